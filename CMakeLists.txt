@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(deltabench VERSION 0.1.0 LANGUAGES CXX)
+
+# one place for the project's compile options; nothing global
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(DeltabenchHelpers)
+
+option(DELTABENCH_BUILD_TESTS "build the test suite" ON)
+option(DELTABENCH_BUILD_BENCHMARKS "build bench/perf (Google Benchmark)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(DELTABENCH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(wind)
+add_subdirectory(payloads)
+add_subdirectory(control)
+add_subdirectory(physics)
+add_subdirectory(bench)
+if(DELTABENCH_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,39 @@
+# Thin wrapper around CMake presets. `make demo` and `make test` do all the set-up.
+PRESET ?= release
+BUILD_DIR := build/$(PRESET)
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_QUIET := -DCMAKE_RULE_MESSAGES=OFF
+
+.PHONY: all deps configure build demo test test-asan bench format clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+$(BUILD_DIR)/CMakeCache.txt: | deps
+	@cmake --preset $(PRESET) $(CMAKE_QUIET) >/dev/null
+
+configure: deps $(BUILD_DIR)/CMakeCache.txt
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) -- --no-print-directory | grep -Ev '^(\[|Consolidate|Built target)' || true
+	@test -x $(BUILD_DIR)/bench/deltabench
+
+demo: build
+	@$(BUILD_DIR)/bench/deltabench demo
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+test-asan:
+	@$(MAKE) --no-print-directory PRESET=asan-ubsan test CTEST_ARGS="-L 'unit|physics'"
+
+bench: build
+	@$(BUILD_DIR)/bench/perf/deltabench_perf
+
+format:
+	@git ls-files '*.h' '*.cc' | xargs clang-format -i
+
+clean:
+	@rm -rf build

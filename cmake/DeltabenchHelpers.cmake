@@ -1,0 +1,42 @@
+# Helpers shared by every module: a warnings target, a module library and its tests.
+
+add_library(deltabench_options INTERFACE)
+add_library(deltabench::options ALIAS deltabench_options)
+target_compile_features(deltabench_options INTERFACE cxx_std_17)
+target_compile_options(deltabench_options INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+    -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion -Wno-sign-conversion>)
+set(DELTABENCH_ROOT ${CMAKE_CURRENT_LIST_DIR}/..)
+
+# deltabench_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# A static library deltabench_<NAME> (alias deltabench::<NAME>); headers are included
+# from the repository root as "<module>/<file>.h".
+function(deltabench_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(deltabench_${name} STATIC ${ARG_SOURCES})
+  add_library(deltabench::${name} ALIAS deltabench_${name})
+  target_include_directories(deltabench_${name} PUBLIC
+    $<BUILD_INTERFACE:${DELTABENCH_ROOT}>)
+  target_link_libraries(deltabench_${name}
+    PUBLIC ${ARG_PUBLIC_DEPS}
+    PRIVATE deltabench::options ${ARG_PRIVATE_DEPS})
+  set_target_properties(deltabench_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# deltabench_test(NAME SOURCES ... DEPS ... [LABELS ...])
+# A GoogleTest executable registered with CTest, one CTest test per gtest case.
+function(deltabench_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT DELTABENCH_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE deltabench::options ${ARG_DEPS} GTest::gtest_main)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${DELTABENCH_ROOT}
+    PROPERTIES LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

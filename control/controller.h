@@ -1,0 +1,76 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+
+namespace deltabench::control {
+
+/// What the controller under test may know: sensor outputs and nothing else. Frames:
+/// W world (ENU), B body (FLU), A arm base (parallel to B). Every `*_valid`/stamp field
+/// says when that sensor last produced a sample; values hold their last sample between
+/// samples (a zero-order hold, as on a real flight computer).
+struct Observation {
+  double t{0.0};  ///< s, controller time (the tick at which Update is called)
+
+  // motion capture (pose with latency; velocity by the mocap system's differentiation)
+  double mocap_stamp{-1.0};                                      ///< s, time of the pose
+  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};                 ///< m
+  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};       ///< body -> world
+  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};                 ///< m/s, world
+
+  // IMU (body frame)
+  double imu_stamp{-1.0};                                  ///< s
+  Eigen::Vector3d specific_force_B{0.0, 0.0, 9.81};        ///< m/s^2, a - g in B
+  Eigen::Vector3d omega_B{Eigen::Vector3d::Zero()};        ///< rad/s
+
+  // servo encoders
+  double servo_stamp{-1.0};                                ///< s
+  Eigen::Vector3d servo_q{Eigen::Vector3d::Zero()};        ///< rad, quantised
+  Eigen::Vector3d servo_q_dot{Eigen::Vector3d::Zero()};    ///< rad/s, quantised
+
+  // what the flight computer knows of the motors (its own last command)
+  Eigen::Vector4d motor_command{Eigen::Vector4d::Zero()};  ///< rad/s
+};
+
+/// References from the planner, for the base and the end-effector.
+struct Reference {
+  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};  ///< m
+  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};  ///< m/s
+  Eigen::Vector3d a_WB{Eigen::Vector3d::Zero()};  ///< m/s^2
+  Eigen::Vector3d j_WB{Eigen::Vector3d::Zero()};  ///< m/s^3
+  double yaw{0.0};                                ///< rad
+  double yaw_rate{0.0};                           ///< rad/s
+
+  /// End-effector reference: in frame A (relative to the arm base) or in the world.
+  enum class EffectorFrame { kArm, kWorld };
+  EffectorFrame effector_frame{EffectorFrame::kArm};
+  Eigen::Vector3d p_E{0.0, 0.0, -0.11};           ///< m, in effector_frame
+  Eigen::Vector3d v_E{Eigen::Vector3d::Zero()};   ///< m/s
+  Eigen::Vector3d a_E{Eigen::Vector3d::Zero()};   ///< m/s^2
+};
+
+/// What the controller returns: collective thrust and body rates for the shared rate
+/// loop, and servo velocity commands for the arm.
+struct Command {
+  double thrust{0.0};                                    ///< N, collective, along +z_B
+  Eigen::Vector3d body_rates{Eigen::Vector3d::Zero()};   ///< rad/s, desired, B
+  /// Optional body-torque feed-forward for the rate loop [N m, B] (zero if unused).
+  Eigen::Vector3d torque_ff{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d servo_velocity{Eigen::Vector3d::Zero()};  ///< rad/s
+};
+
+/// The controller under test: flight and arm, one object.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Back to the state right after construction.
+  virtual void Reset() = 0;
+  /// One control step. Must not throw for finite inputs; a non-finite command ends the
+  /// episode with a reason.
+  virtual Command Update(const Observation& observation, const Reference& reference) = 0;
+  /// Short name ("px4", "ndob", ...).
+  [[nodiscard]] virtual std::string name() const = 0;
+};
+
+}  // namespace deltabench::control

@@ -1,0 +1,2 @@
+#include "control/delta_kinematics.h"
+// implementation in progress

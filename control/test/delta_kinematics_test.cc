@@ -1,0 +1,3 @@
+#include "control/delta_kinematics.h"
+
+#include <gtest/gtest.h>

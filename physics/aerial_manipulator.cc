@@ -1,0 +1,2 @@
+#include "physics/aerial_manipulator.h"
+// implementation in progress

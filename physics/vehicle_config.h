@@ -1,0 +1,68 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "control/delta_kinematics.h"
+#include "payloads/payload.h"
+
+namespace deltabench::physics {
+
+/// The quadrotor base (model.md §1). X layout: rotor i at azimuth 45° + i·90° from x_B,
+/// spinning directions +,-,+,- (rotor 0 front-left... see quadrotor.cc for the table).
+struct QuadrotorConfig {
+  double mass{1.279};                                        ///< kg, rigid base (no arm)
+  Eigen::Vector3d inertia_diag{0.013, 0.013, 0.025};         ///< kg m^2, about the base COM
+  double arm_length{0.18};                                   ///< m, centre to rotor
+  double rotor_height{0.0};                                  ///< m, rotor plane above COM
+  double k_f{5.6e-6};                                        ///< N/(rad/s)^2
+  double km_over_kf{0.016};                                  ///< m, yaw moment per thrust
+  double motor_time_constant{0.025};                         ///< s, first-order lag on omega
+  double omega_min{0.0};                                     ///< rad/s
+  double omega_max{1100.0};                                  ///< rad/s
+  Eigen::Vector3d rotor_drag{0.5, 0.4, 0.0};                 ///< 1/s, mass-normalised D (B)
+  double body_drag{0.03};                                    ///< N/(m/s)^2, quadratic
+  Eigen::Vector3d collision_box{0.30, 0.30, 0.06};           ///< m, full extents (ground)
+};
+
+/// Dynamixel-like servo in velocity mode.
+struct ServoConfig {
+  double velocity_limit{7.0};         ///< rad/s
+  double profile_acceleration{60.0};  ///< rad/s^2, limit on the commanded velocity's rate
+  double torque_limit{1.0};           ///< N m
+  int counts_per_turn{4096};          ///< encoder resolution
+  double velocity_unit{0.229 * 2.0 * M_PI / 60.0};  ///< rad/s per velocity count (0.229 rpm)
+};
+
+/// The delta arm hanging under the base (model.md §2). Its total mass (0.103 kg by
+/// default) is split as below; the servo housings are rigidly part of the base body.
+struct ArmConfig {
+  bool enabled{true};
+  control::DeltaGeometry geometry;
+  Eigen::Vector3d mount_B{0.0, 0.0, -0.04};   ///< m, arm base (frame A origin) in B
+  double servo_mass{0.021};                   ///< kg each, added to the base body
+  double upper_arm_mass{0.008};               ///< kg each
+  double rod_mass{0.002};                     ///< kg each (two rods per lower arm)
+  double platform_mass{0.004};                ///< kg
+  double parallelogram_width{0.03};           ///< m, spacing of the two rods of a lower arm
+  Eigen::Vector3d q_initial{0.35, 0.35, 0.35};  ///< rad, initial servo angles
+  ServoConfig servo;
+};
+
+/// World and integration settings.
+struct WorldConfig {
+  double dt{0.001};             ///< s, physics step
+  double gravity{9.81};         ///< m/s^2
+  bool ground{true};            ///< ground plane at z = 0 (vehicle contact)
+  Eigen::Vector3d initial_position{0.0, 0.0, 1.0};  ///< m, base COM at t = 0
+  double initial_yaw{0.0};      ///< rad
+};
+
+/// Everything the physics needs to build one vehicle.
+struct VehicleConfig {
+  QuadrotorConfig quad;
+  ArmConfig arm;
+  payloads::PayloadSpec payload;
+  WorldConfig world;
+};
+
+}  // namespace deltabench::physics

@@ -1,0 +1,1 @@
+#include "wind/wind_field.h"

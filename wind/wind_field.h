@@ -1,0 +1,43 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace deltabench::wind {
+
+/// The air velocity field the vehicle flies through.
+///
+/// One interface for every model (constant, mean + shear, turbulence, gusts and their
+/// sums). Implementations are stateful (turbulence filters step forward in time), so a
+/// field belongs to exactly one episode. Queries must come in non-decreasing `t`.
+class WindField {
+ public:
+  virtual ~WindField() = default;
+
+  /// Wind velocity [m/s] in the world frame W (ENU) at time `t` [s] and world point
+  /// `p_W` [m].
+  virtual Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) = 0;
+
+  /// Tells the field where the vehicle is and how fast it moves, once per physics tick,
+  /// before any `VelocityAt(t, ...)` of that tick. Frozen-field turbulence uses the
+  /// vehicle's motion relative to the mean wind to advance; static fields ignore it.
+  virtual void Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) {
+    (void)t;
+    (void)p_WB;
+    (void)v_WB;
+  }
+};
+
+/// A uniform wind, constant in time and space.
+class ConstantWind final : public WindField {
+ public:
+  explicit ConstantWind(const Eigen::Vector3d& w_W = Eigen::Vector3d::Zero()) : w_W_(w_W) {}
+  Eigen::Vector3d VelocityAt(double /*t*/, const Eigen::Vector3d& /*p_W*/) override {
+    return w_W_;
+  }
+  void set_velocity(const Eigen::Vector3d& w_W) { w_W_ = w_W; }
+
+ private:
+  Eigen::Vector3d w_W_;
+};
+
+}  // namespace deltabench::wind
