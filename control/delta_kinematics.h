@@ -46,7 +46,7 @@ class DeltaKinematics {
 
   [[nodiscard]] const DeltaGeometry& geometry() const { return geometry_; }
 
-  /// Azimuth of arm i [rad].
+  /// Azimuth of arm i [rad]. Throws std::out_of_range unless i is 0, 1 or 2.
   [[nodiscard]] static double Azimuth(int i);
 
   /// Position of the servo axis of arm i (shoulder), frame A [m].
@@ -64,26 +64,36 @@ class DeltaKinematics {
 
   /// Inverse kinematics: p_AE [m] -> joint angles [rad], the elbow-out solution per arm.
   /// Throws KinematicsError when p_AE is unreachable or needs q outside the bounds.
+  /// Elbow-out: the elbow lies above the shoulder-to-joint line (V_ii > 0), the branch
+  /// Forward produces inside the bounds. A reachable singular pose is returned, not
+  /// rejected (InWorkspace rejects it).
   [[nodiscard]] Eigen::Vector3d Inverse(const Eigen::Vector3d& p_AE) const;
   [[nodiscard]] std::optional<Eigen::Vector3d> TryInverse(const Eigen::Vector3d& p_AE) const;
 
   /// Jacobian J = d p_AE / d q at q (closed form J = L_u M^-1 V of model.md §2).
-  /// Throws KinematicsError at a singularity.
+  /// Throws KinematicsError at a singularity (|det M| or any |V_ii| below the tolerance;
+  /// M has unit rows and V_ii is a cosine, so both are dimensionless) or if the arms
+  /// cannot close. The velocity maps do not check the joint bounds: q may be a measured
+  /// angle slightly past a bound.
   [[nodiscard]] Eigen::Matrix3d Jacobian(const Eigen::Vector3d& q) const;
   [[nodiscard]] std::optional<Eigen::Matrix3d> TryJacobian(const Eigen::Vector3d& q) const;
 
   /// Inverse velocity map: platform velocity (frame A) [m/s] at q -> joint rates [rad/s],
-  /// q_dot = V^-1 M p_dot / L_u. Throws KinematicsError at a singularity.
+  /// q_dot = V^-1 M p_dot / L_u. Throws KinematicsError if some |V_ii| is below the
+  /// tolerance (the only matrix it inverts) or the arms cannot close.
   [[nodiscard]] Eigen::Vector3d JointVelocity(const Eigen::Vector3d& q,
                                               const Eigen::Vector3d& v_AE) const;
   [[nodiscard]] std::optional<Eigen::Vector3d> TryJointVelocity(
       const Eigen::Vector3d& q, const Eigen::Vector3d& v_AE) const;
 
-  /// Forward velocity map: joint rates at q -> platform velocity (frame A).
+  /// Forward velocity map: joint rates at q -> platform velocity (frame A), J q_dot.
+  /// Throws KinematicsError if |det M| is below the tolerance (the only matrix it
+  /// inverts) or the arms cannot close.
   [[nodiscard]] Eigen::Vector3d PlatformVelocity(const Eigen::Vector3d& q,
                                                  const Eigen::Vector3d& q_dot) const;
 
-  /// Whether p_AE is reachable with q inside the bounds and away from singularities.
+  /// Whether p_AE is reachable with q inside the bounds and away from singularities
+  /// (|det M| and every |V_ii| at or above the tolerance).
   [[nodiscard]] bool InWorkspace(const Eigen::Vector3d& p_AE) const;
 
   /// Distance [rad] from q to the nearest joint bound (negative outside).
