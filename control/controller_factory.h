@@ -1,0 +1,39 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/arm_controller.h"
+#include "control/controller.h"
+#include "control/mixer.h"
+#include "control/px4_controller.h"
+#include "control/rate_controller.h"
+#include "control/vehicle_model.h"
+
+namespace deltabench::control {
+
+/// Everything needed to build the flight computer: the controller under test and the
+/// shared rate loop + mixer the bench runs below it.
+struct ControllerConfig {
+  VehicleModel vehicle;           ///< the controllers' belief of the vehicle
+  Px4Config px4;                  ///< "px4" position/attitude gains and limits
+  RateControllerConfig rate;      ///< shared body-rate loop (the bench runs it)
+  MixerConfig mixer;              ///< shared mixer (the bench runs it)
+  ArmControllerConfig arm;        ///< delta-arm task-space controller
+  double outer_loop_rate{100.0};  ///< Hz, position/velocity loop
+};
+
+/// Checks the ranges the controllers rely on; throws std::invalid_argument naming the
+/// field, its value and the range expected.
+void ValidateControllerConfig(const ControllerConfig& config);
+
+/// Names MakeController accepts, in a fixed order.
+[[nodiscard]] std::vector<std::string> ControllerNames();
+
+/// Builds the controller called `name` ("px4"). Throws std::invalid_argument for an
+/// unknown name (the message lists the valid ones) or a bad configuration.
+[[nodiscard]] std::unique_ptr<Controller> MakeController(const std::string& name,
+                                                         const ControllerConfig& config);
+
+}  // namespace deltabench::control

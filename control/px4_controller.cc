@@ -1,0 +1,260 @@
+#include "control/px4_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace deltabench::control {
+namespace {
+
+// v0 + s·v1 with the largest s in [0, 1] such that the norm stays <= max; v0 alone is
+// scaled to max if it is already too long (priority on v0).
+Eigen::Vector2d ConstrainXY(const Eigen::Vector2d& v0, const Eigen::Vector2d& v1, double max) {
+  if ((v0 + v1).norm() <= max) return v0 + v1;
+  if (v0.norm() >= max) return v0.normalized() * max;
+  // |v0 + s v1| = max, s in (0, 1): a s^2 + b s + c = 0
+  const double a = v1.squaredNorm();
+  const double b = 2.0 * v0.dot(v1);
+  const double c = v0.squaredNorm() - max * max;
+  const double s = (-b + std::sqrt(std::max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a);
+  return v0 + s * v1;
+}
+
+// Tilt the unit vector `body_z` toward +z_W so that its angle from z_W is <= max_angle.
+Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_z, double max_angle) {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const double cos_angle = std::clamp(body_z.dot(up), -1.0, 1.0);
+  const double angle = std::min(std::acos(cos_angle), max_angle);
+  Eigen::Vector3d rejection = body_z - cos_angle * up;
+  if (rejection.squaredNorm() < 1e-12) return body_z;
+  rejection.normalize();
+  return std::cos(angle) * up + std::sin(angle) * rejection;
+}
+
+// Attitude with body z along `body_z` (unit) and the heading `yaw` [rad, from x_W].
+Eigen::Quaterniond BodyZToAttitude(const Eigen::Vector3d& body_z, double yaw) {
+  const Eigen::Vector3d y_C(-std::sin(yaw), std::cos(yaw), 0.0);
+  Eigen::Vector3d body_x = y_C.cross(body_z);
+  if (body_z.z() < 0.0) body_x = -body_x;  // keep the nose forward when inverted
+  if (body_x.squaredNorm() < 1e-12) body_x = Eigen::Vector3d::UnitZ();
+  body_x.normalize();
+  const Eigen::Vector3d body_y = body_z.cross(body_x);
+  Eigen::Matrix3d R;
+  R.col(0) = body_x;
+  R.col(1) = body_y;
+  R.col(2) = body_z;
+  return Eigen::Quaterniond(R).normalized();
+}
+
+Eigen::Quaterniond Canonical(const Eigen::Quaterniond& q) {
+  return q.w() < 0.0 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q;
+}
+
+}  // namespace
+
+Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig& arm_config,
+                             const VehicleModel& vehicle, double outer_loop_rate)
+    : config_(config),
+      vehicle_(vehicle),
+      period_(outer_loop_rate > 0.0 ? 1.0 / outer_loop_rate : 0.0),
+      arm_(arm_config, vehicle) {
+  if (!(outer_loop_rate > 0.0)) {
+    throw std::invalid_argument("Px4Controller: outer_loop_rate must be > 0 Hz");
+  }
+  if (!(vehicle.TotalMass() > 0.0) || !(vehicle.gravity > 0.0) ||
+      !(vehicle.MaxCollectiveThrust() > 0.0)) {
+    throw std::invalid_argument("Px4Controller: mass, gravity and thrust must be positive");
+  }
+  if (!(config.xy_vel_p > 0.0) || !(config.z_vel_p >= 0.0) || !(config.xy_p >= 0.0) ||
+      !(config.z_p >= 0.0) || !(config.xy_vel_i >= 0.0) || !(config.z_vel_i >= 0.0) ||
+      !(config.xy_vel_d >= 0.0) || !(config.z_vel_d >= 0.0) || !(config.roll_p >= 0.0) ||
+      !(config.pitch_p >= 0.0) || !(config.yaw_p >= 0.0) || !(config.yaw_weight > 0.0) ||
+      !(config.yaw_weight <= 1.0) || !(config.vel_derivative_cutoff >= 0.0) ||
+      !(config.rate_max.minCoeff() > 0.0)) {
+    throw std::invalid_argument(
+        "Px4Controller: gains must be >= 0, xy_vel_p > 0, rate_max > 0 and yaw_weight in "
+        "(0, 1]");
+  }
+  if (!(config.tilt_max > 0.0) || !(config.tilt_max < M_PI / 2.0)) {
+    throw std::invalid_argument("Px4Controller: tilt_max must be in (0, pi/2) rad");
+  }
+  if (!(config.thrust_min >= 0.0) || !(config.thrust_max > config.thrust_min) ||
+      !(config.thrust_max <= 1.0) || !(config.thrust_xy_margin >= 0.0)) {
+    throw std::invalid_argument(
+        "Px4Controller: need 0 <= thrust_min < thrust_max <= 1, thrust_xy_margin >= 0");
+  }
+  if (!(config.xy_vel_max > 0.0) || !(config.z_vel_max_up > 0.0) ||
+      !(config.z_vel_max_down > 0.0) || !(config.xy_acc_max >= 0.0) ||
+      !(config.z_acc_max_up >= 0.0) || !(config.z_acc_max_down >= 0.0)) {
+    throw std::invalid_argument("Px4Controller: velocity limits > 0, acceleration limits >= 0");
+  }
+  Reset();
+}
+
+void Px4Controller::Reset() {
+  arm_.Reset();
+  started_ = false;
+  t_last_outer_ = 0.0;
+  t_next_outer_ = 0.0;
+  vel_int_.setZero();
+  acc_filtered_.setZero();
+  v_sp_W_.setZero();
+  thrust_W_.setZero();
+  q_WB_sp_.setIdentity();
+}
+
+Command Px4Controller::Update(const Observation& observation, const Reference& reference) {
+  // outer loop on its own schedule, from the controller's clock
+  const double t = observation.t;
+  const double eps = 1e-6 * period_;
+  const bool restart = !started_ || t < t_last_outer_;  // first call, or the clock went back
+  if (restart || t >= t_next_outer_ - eps) {
+    const double dt = restart ? period_ : std::min(t - t_last_outer_, 5.0 * period_);
+    OuterLoop(observation, reference, dt);
+    if (restart) t_next_outer_ = t;
+    while (t_next_outer_ <= t + eps) t_next_outer_ += period_;
+    t_last_outer_ = t;
+    started_ = true;
+  }
+
+  Command command;
+  command.thrust = thrust_W_.norm();
+  command.body_rates = AttitudeLoop(observation.q_WB.normalized(), reference.yaw_rate);
+  command.servo_velocity = arm_.Update(observation, reference);
+  return command;
+}
+
+void Px4Controller::OuterLoop(const Observation& observation, const Reference& reference,
+                              double dt) {
+  const double m = vehicle_.TotalMass();
+  const double g = vehicle_.gravity;
+  const double thrust_full = vehicle_.MaxCollectiveThrust();
+  const double thrust_min = config_.thrust_min * thrust_full;
+  const double thrust_max = config_.thrust_max * thrust_full;
+  const Eigen::Vector3d& p = observation.p_WB;
+  const Eigen::Vector3d& v = observation.v_WB;
+
+  // measured acceleration (world) from the IMU, low-passed
+  const Eigen::Vector3d acc_W =
+      observation.q_WB.normalized() * observation.specific_force_B - g * Eigen::Vector3d::UnitZ();
+  if (!started_ || config_.vel_derivative_cutoff <= 0.0) {
+    acc_filtered_ = acc_W;
+  } else {
+    const double tau = 1.0 / (2.0 * M_PI * config_.vel_derivative_cutoff);
+    acc_filtered_ += (dt / (tau + dt)) * (acc_W - acc_filtered_);
+  }
+
+  // position P -> velocity setpoint, limited (horizontal: priority on the position term)
+  const Eigen::Vector3d kp(config_.xy_p, config_.xy_p, config_.z_p);
+  const Eigen::Vector3d v_sp_position = kp.cwiseProduct(reference.p_WB - p);
+  Eigen::Vector3d v_sp;
+  v_sp.head<2>() =
+      ConstrainXY(v_sp_position.head<2>(), reference.v_WB.head<2>(), config_.xy_vel_max);
+  v_sp.z() = std::clamp(v_sp_position.z() + reference.v_WB.z(), -config_.z_vel_max_down,
+                        config_.z_vel_max_up);
+  v_sp_W_ = v_sp;
+
+  // velocity PID -> acceleration setpoint
+  const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
+  const Eigen::Vector3d kvi(config_.xy_vel_i, config_.xy_vel_i, config_.z_vel_i);
+  const Eigen::Vector3d kvd(config_.xy_vel_d, config_.xy_vel_d, config_.z_vel_d);
+  vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
+  Eigen::Vector3d vel_error = v_sp - v;
+  const Eigen::Vector3d acc_sp =
+      reference.a_WB + kvp.cwiseProduct(vel_error) + vel_int_ - kvd.cwiseProduct(acc_filtered_);
+
+  // acceleration limits
+  Eigen::Vector3d acc_limited = acc_sp;
+  if (config_.xy_acc_max > 0.0 && acc_limited.head<2>().norm() > config_.xy_acc_max) {
+    acc_limited.head<2>() *= config_.xy_acc_max / acc_limited.head<2>().norm();
+  }
+  bool z_acc_clamped_up = false;
+  bool z_acc_clamped_down = false;
+  if (config_.z_acc_max_up > 0.0 && acc_limited.z() > config_.z_acc_max_up) {
+    acc_limited.z() = config_.z_acc_max_up;
+    z_acc_clamped_up = true;
+  }
+  if (config_.z_acc_max_down > 0.0 && acc_limited.z() < -config_.z_acc_max_down) {
+    acc_limited.z() = -config_.z_acc_max_down;
+    z_acc_clamped_down = true;
+  }
+
+  // acceleration -> thrust: attitude from the horizontal part against g, tilt-limited;
+  // the collective keeps the vertical acceleration (altitude priority)
+  Eigen::Vector3d body_z = Eigen::Vector3d(acc_limited.x(), acc_limited.y(), g).normalized();
+  body_z = LimitTilt(body_z, config_.tilt_max);
+  double collective = m * (acc_limited.z() + g) / body_z.z();
+  collective = std::max(collective, thrust_min);
+  Eigen::Vector3d thrust = body_z * collective;
+
+  // vertical anti-windup: stop integrating into a limit
+  if ((thrust.z() <= thrust_min && vel_error.z() <= 0.0) ||
+      (thrust.z() >= thrust_max && vel_error.z() >= 0.0) ||
+      (z_acc_clamped_up && vel_error.z() >= 0.0) || (z_acc_clamped_down && vel_error.z() <= 0.0)) {
+    vel_error.z() = 0.0;
+  }
+
+  // thrust limit with vertical priority, keeping a horizontal margin
+  const double thrust_xy_norm = thrust.head<2>().norm();
+  const double margin = config_.thrust_xy_margin * thrust_full;
+  const double allocated_xy = std::min(thrust_xy_norm, margin);
+  const double thrust_z_max =
+      std::sqrt(std::max(thrust_max * thrust_max - allocated_xy * allocated_xy, 0.0));
+  thrust.z() = std::min(thrust.z(), thrust_z_max);
+  const double thrust_xy_max =
+      std::sqrt(std::max(thrust_max * thrust_max - thrust.z() * thrust.z(), 0.0));
+  if (thrust_xy_norm > thrust_xy_max) {
+    thrust.head<2>() *= thrust_xy_max / thrust_xy_norm;
+  }
+
+  // horizontal tracking anti-windup on what the limits cut off
+  const Eigen::Vector2d acc_produced_xy = thrust.head<2>() / m;
+  const Eigen::Vector2d acc_sp_xy = acc_sp.head<2>();
+  const Eigen::Vector2d acc_kept_xy =
+      acc_sp_xy.squaredNorm() > acc_produced_xy.squaredNorm() ? acc_produced_xy : acc_sp_xy;
+  vel_error.head<2>() -= (2.0 / config_.xy_vel_p) * (acc_sp_xy - acc_kept_xy);
+  vel_int_ += kvi.cwiseProduct(vel_error) * dt;
+  vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
+
+  thrust_W_ = thrust;
+  const double thrust_norm = thrust.norm();
+  const Eigen::Vector3d direction =
+      thrust_norm > 1e-9 ? Eigen::Vector3d(thrust / thrust_norm) : Eigen::Vector3d::UnitZ();
+  q_WB_sp_ = BodyZToAttitude(direction, reference.yaw);
+}
+
+Eigen::Vector3d Px4Controller::AttitudeLoop(const Eigen::Quaterniond& q_WB, double yaw_rate) const {
+  const Eigen::Quaterniond& q_sp = q_WB_sp_;
+  // reduced attitude: the shortest rotation from the current to the desired thrust axis
+  const Eigen::Vector3d e_z = q_WB * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d e_z_d = q_sp * Eigen::Vector3d::UnitZ();
+  const Eigen::Quaterniond q_tilt = Eigen::Quaterniond::FromTwoVectors(e_z, e_z_d);
+  Eigen::Quaterniond q_red;
+  if (std::abs(q_tilt.x()) > 1.0 - 1e-5 || std::abs(q_tilt.y()) > 1.0 - 1e-5) {
+    q_red = q_sp;  // opposite thrust axes: full attitude control
+  } else {
+    q_red = q_tilt * q_WB;
+  }
+  // mix in the yaw error with weight yaw_weight
+  const Eigen::Quaterniond q_mix = Canonical(q_red.conjugate() * q_sp);
+  const double w = std::clamp(q_mix.w(), -1.0, 1.0);
+  const double z = std::clamp(q_mix.z(), -1.0, 1.0);
+  const double yaw_w = config_.yaw_weight;
+  const Eigen::Quaterniond q_yaw(std::cos(yaw_w * std::acos(w)), 0.0, 0.0,
+                                 std::sin(yaw_w * std::asin(z)));
+  const Eigen::Quaterniond q_d = q_red * q_yaw;
+
+  // quaternion P: error 2·vec(q_e), q_e from the current to the desired attitude
+  const Eigen::Quaterniond q_e = Canonical(q_WB.conjugate() * q_d);
+  const Eigen::Vector3d e = 2.0 * q_e.vec();
+  const Eigen::Vector3d gain(config_.roll_p, config_.pitch_p, config_.yaw_p / yaw_w);
+  Eigen::Vector3d rates = gain.cwiseProduct(e);
+  // yaw-rate feed-forward about z_W, in B
+  rates += q_WB.conjugate() * Eigen::Vector3d(0.0, 0.0, yaw_rate);
+  for (int a = 0; a < 3; ++a) {
+    rates(a) = std::clamp(rates(a), -config_.rate_max(a), config_.rate_max(a));
+  }
+  return rates;
+}
+
+}  // namespace deltabench::control

@@ -1,0 +1,108 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "control/arm_controller.h"
+#include "control/controller.h"
+#include "control/vehicle_model.h"
+
+namespace deltabench::control {
+
+/// PX4's multicopter position and attitude control parameters (defaults = PX4 defaults),
+/// expressed in ENU/FLU. PX4 uses NED; only the vertical signs differ: "up" limits are
+/// along +z_W here.
+struct Px4Config {
+  // position loop (P)
+  double xy_p{0.95};  ///< 1/s, MPC_XY_P
+  double z_p{1.0};    ///< 1/s, MPC_Z_P
+  // velocity loop (PID, output acceleration)
+  double xy_vel_p{1.8};               ///< 1/s, MPC_XY_VEL_P_ACC
+  double xy_vel_i{0.4};               ///< 1/s^2, MPC_XY_VEL_I_ACC
+  double xy_vel_d{0.2};               ///< -, MPC_XY_VEL_D_ACC (on the measured acceleration)
+  double z_vel_p{4.0};                ///< 1/s, MPC_Z_VEL_P_ACC
+  double z_vel_i{2.0};                ///< 1/s^2, MPC_Z_VEL_I_ACC
+  double z_vel_d{0.0};                ///< -, MPC_Z_VEL_D_ACC
+  double vel_derivative_cutoff{5.0};  ///< Hz, MPC_VELD_LP, low-pass on the acceleration
+  // limits
+  double xy_vel_max{12.0};       ///< m/s, MPC_XY_VEL_MAX (horizontal speed of the setpoint)
+  double z_vel_max_up{3.0};      ///< m/s, MPC_Z_VEL_MAX_UP
+  double z_vel_max_down{1.5};    ///< m/s, MPC_Z_VEL_MAX_DN
+  double xy_acc_max{5.0};        ///< m/s^2, MPC_ACC_HOR_MAX on the acceleration setpoint (0: off)
+  double z_acc_max_up{4.0};      ///< m/s^2, MPC_ACC_UP_MAX (0: off)
+  double z_acc_max_down{3.0};    ///< m/s^2, MPC_ACC_DOWN_MAX (0: off)
+  double tilt_max{M_PI / 4.0};   ///< rad, MPC_TILTMAX_AIR (45°)
+  double thrust_min{0.12};       ///< fraction of the max collective thrust, MPC_THR_MIN
+  double thrust_max{1.0};        ///< fraction of the max collective thrust, MPC_THR_MAX
+  double thrust_xy_margin{0.3};  ///< fraction kept for horizontal control, MPC_THR_XY_MARG
+  // attitude loop (quaternion P, output body rates)
+  double roll_p{6.5};      ///< 1/s, MC_ROLL_P
+  double pitch_p{6.5};     ///< 1/s, MC_PITCH_P
+  double yaw_p{2.8};       ///< 1/s, MC_YAW_P
+  double yaw_weight{0.4};  ///< -, MC_YAW_WEIGHT (tilt priority)
+  Eigen::Vector3d rate_max{220.0 * M_PI / 180.0, 220.0 * M_PI / 180.0,
+                           200.0 * M_PI / 180.0};  ///< rad/s, MC_{ROLL,PITCH,YAW}RATE_MAX
+};
+
+/// The "px4" baseline: PX4's multicopter cascade with no disturbance estimate.
+///
+/// Outer loop (position + velocity, at `outer_loop_rate`, scheduled from observation.t):
+///   v_sp = v_d + K_p (p_d − p), horizontal norm limited with priority on the position
+///          term, vertical clamped to [−z_vel_max_down, z_vel_max_up];
+///   a_sp = a_d + K_vp (v_sp − v) + ∫K_vi (v_sp − v) − K_vd v̇,
+///          v̇ = R_WB f_B − g z_W from the IMU, low-passed at vel_derivative_cutoff;
+///   z_B,d = normalize(a_x, a_y, g) tilted at most tilt_max, T = m (a_z + g) / z_B,d·z_W
+///          (altitude priority: the vertical thrust is kept when the tilt is limited),
+///          then T >= T_min and the thrust vector limited with vertical priority keeping a
+///          horizontal margin (PX4); m is the believed total mass (mass + payload_mass).
+///   Anti-windup: vertical integrator frozen at the thrust (or acceleration) limits and
+///   clamped to ±g; horizontal tracking anti-windup with gain 2/K_vp on the part of a_sp
+///   the thrust limits cut off.
+/// Attitude loop (every Update): setpoint from the thrust direction and the reference yaw
+/// (x_B,d = normalize(y_C × z_B,d)); PX4's tilt-priority quaternion P controller (yaw
+/// error weighted by yaw_weight, yaw gain compensated), plus the yaw-rate feed-forward
+/// R_WBᵀ (0, 0, ψ̇_d), clamped to rate_max. Output: Command.thrust = |T_vec| and
+/// Command.body_rates; the arm part comes from an ArmController.
+class Px4Controller : public Controller {
+ public:
+  /// Throws std::invalid_argument for a non-positive mass, gain or rate, or a tilt outside
+  /// (0, 90°).
+  Px4Controller(const Px4Config& config, const ArmControllerConfig& arm_config,
+                const VehicleModel& vehicle, double outer_loop_rate = 100.0);
+
+  void Reset() override;
+  Command Update(const Observation& observation, const Reference& reference) override;
+  [[nodiscard]] std::string name() const override { return "px4"; }
+
+  /// Attitude setpoint of the last outer-loop step (body -> world).
+  [[nodiscard]] const Eigen::Quaterniond& attitude_setpoint() const { return q_WB_sp_; }
+  /// Thrust vector setpoint [N, W] of the last outer-loop step.
+  [[nodiscard]] const Eigen::Vector3d& thrust_setpoint_W() const { return thrust_W_; }
+  /// Velocity setpoint [m/s, W] of the last outer-loop step.
+  [[nodiscard]] const Eigen::Vector3d& velocity_setpoint_W() const { return v_sp_W_; }
+  /// Velocity-loop integrator [m/s^2, W].
+  [[nodiscard]] const Eigen::Vector3d& velocity_integral() const { return vel_int_; }
+  [[nodiscard]] const ArmController& arm() const { return arm_; }
+
+ private:
+  void OuterLoop(const Observation& observation, const Reference& reference, double dt);
+  [[nodiscard]] Eigen::Vector3d AttitudeLoop(const Eigen::Quaterniond& q_WB, double yaw_rate) const;
+
+  Px4Config config_;
+  VehicleModel vehicle_;
+  double period_;
+  ArmController arm_;
+  // state (all reset by Reset)
+  bool started_{false};
+  double t_last_outer_{0.0};
+  double t_next_outer_{0.0};
+  Eigen::Vector3d vel_int_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d acc_filtered_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d v_sp_W_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d thrust_W_{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond q_WB_sp_{Eigen::Quaterniond::Identity()};
+};
+
+}  // namespace deltabench::control

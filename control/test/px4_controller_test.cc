@@ -1,0 +1,327 @@
+#include "control/px4_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "control/controller_factory.h"
+#include "control/mixer.h"
+#include "control/rate_controller.h"
+
+namespace deltabench::control {
+namespace {
+
+constexpr double kPhysicsDt = 0.001;  // 1 kHz
+constexpr int kRateEvery = 2;         // rate loop at 500 Hz
+constexpr int kControlEvery = 4;      // controller at 250 Hz (outer loop 100 Hz inside)
+
+// An ideal rigid-body quadrotor: instantaneous motors through the mixer, no drag.
+//   m v̇ = T R e_z − m g e_z + f_ext,   J ω̇ = τ − ω × J ω
+class IdealQuad {
+ public:
+  explicit IdealQuad(const ControllerConfig& config, const Px4Config& px4)
+      : config_(config),
+        controller_(px4, config.arm, config.vehicle, config.outer_loop_rate),
+        rate_(config.rate, config.vehicle),
+        mixer_(config.vehicle, config.mixer) {}
+
+  Eigen::Vector3d p{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d v{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond q{Eigen::Quaterniond::Identity()};
+  Eigen::Vector3d omega{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d f_ext{Eigen::Vector3d::Zero()};
+  Reference reference;
+  std::vector<Command> commands;  // every controller output, for replay checks
+  bool finite{true};
+
+  Px4Controller& controller() { return controller_; }
+
+  /// Vehicle, clock and the shared loops back to the start (the controller is untouched).
+  void Restart() {
+    p.setZero();
+    v.setZero();
+    q.setIdentity();
+    omega.setZero();
+    f_ext.setZero();
+    reference = Reference{};
+    commands.clear();
+    finite = true;
+    rate_.Reset();
+    command_ = Command{};
+    mix_ = MixerResult{};
+    acc_.setZero();
+    k_ = 0;
+  }
+
+  /// Runs for `duration` s, calling `probe(t)` after every physics step.
+  void Run(double duration, const std::function<void(double)>& probe) {
+    const int steps = static_cast<int>(std::lround(duration / kPhysicsDt));
+    const VehicleModel& vm = config_.vehicle;
+    const double m = vm.TotalMass();
+    for (int i = 0; i < steps; ++i, ++k_) {
+      const double t = k_ * kPhysicsDt;
+      if (k_ % kControlEvery == 0) {
+        Observation obs;
+        obs.t = t;
+        obs.mocap_stamp = obs.imu_stamp = obs.servo_stamp = t;
+        obs.p_WB = p;
+        obs.q_WB = q;
+        obs.v_WB = v;
+        obs.omega_B = omega;
+        obs.specific_force_B = q.conjugate() * (acc_ + vm.gravity * Eigen::Vector3d::UnitZ());
+        obs.servo_q = Eigen::Vector3d::Constant(0.35);
+        command_ = controller_.Update(obs, reference);
+        commands.push_back(command_);
+        finite = finite && std::isfinite(command_.thrust) && command_.body_rates.allFinite() &&
+                 command_.servo_velocity.allFinite();
+      }
+      if (k_ % kRateEvery == 0) {
+        const Eigen::Vector3d torque =
+            rate_.Update(command_.body_rates, omega, kRateEvery * kPhysicsDt, command_.torque_ff);
+        mix_ = mixer_.Mix(command_.thrust, torque);
+        rate_.SetSaturation(mix_.saturation);
+      }
+      // semi-implicit Euler
+      acc_ = (q * Eigen::Vector3d(0.0, 0.0, mix_.thrust) + f_ext) / m -
+             vm.gravity * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d J = vm.inertia_diag;
+      const Eigen::Vector3d omega_dot =
+          (mix_.torque - omega.cross(J.cwiseProduct(omega))).cwiseQuotient(J);
+      v += acc_ * kPhysicsDt;
+      p += v * kPhysicsDt;
+      omega += omega_dot * kPhysicsDt;
+      const Eigen::Vector3d rot = omega * kPhysicsDt;
+      const double angle = rot.norm();
+      if (angle > 0.0) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rot / angle));
+      q.normalize();
+      finite = finite && p.allFinite() && v.allFinite() && omega.allFinite();
+      probe(t + kPhysicsDt);
+    }
+  }
+
+  [[nodiscard]] double Tilt() const {
+    return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+  }
+
+ private:
+  ControllerConfig config_;
+  Px4Controller controller_;
+  RateController rate_;
+  Mixer mixer_;
+  Command command_;
+  MixerResult mix_;
+  Eigen::Vector3d acc_{Eigen::Vector3d::Zero()};
+  int k_{0};
+};
+
+double Yaw(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+double Tilt(const Eigen::Quaterniond& q) {
+  return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
+TEST(Px4ControllerTest, ConvergesFromOffset) {
+  const ControllerConfig config;
+  IdealQuad quad(config, config.px4);
+  quad.p = Eigen::Vector3d(0.3, 0.0, 1.0);
+  quad.reference.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
+  quad.reference.yaw = 0.5;
+  double max_tilt = 0.0;
+  double late_error = 0.0;
+  double error_at_1s = 0.0;
+  // PX4's velocity integrator leaves a slow real mode (~0.21 1/s with these gains): the
+  // last millimetres take ~15 s
+  quad.Run(20.0, [&](double t) {
+    max_tilt = std::max(max_tilt, quad.Tilt());
+    const double e = (quad.p - quad.reference.p_WB).norm();
+    if (std::abs(t - 1.0) < 1e-9) error_at_1s = e;
+    if (t > 15.0) late_error = std::max(late_error, e);
+  });
+  ASSERT_TRUE(quad.finite);
+  EXPECT_GT(error_at_1s, 0.1);
+  EXPECT_LT(late_error, 2e-3);
+  EXPECT_LT(std::abs(Yaw(quad.q) - 0.5), 1e-3);
+  EXPECT_LT(max_tilt, config.px4.tilt_max);
+  RecordProperty("late_error_m", std::to_string(late_error));
+  RecordProperty("max_tilt_deg", std::to_string(max_tilt * 180.0 / M_PI));
+}
+
+TEST(Px4ControllerTest, TiltNeverExceedsLimitOnFarStep) {
+  ControllerConfig config;
+  Px4Config px4 = config.px4;
+  px4.xy_vel_max = 50.0;  // let the acceleration demand saturate the tilt
+  px4.xy_acc_max = 0.0;
+  IdealQuad quad(config, px4);
+  quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
+  quad.reference.p_WB = Eigen::Vector3d(30.0, 10.0, 1.0);
+  double max_tilt = 0.0;
+  double max_tilt_sp = 0.0;
+  double min_z = 1.0;
+  quad.Run(4.0, [&](double) {
+    max_tilt = std::max(max_tilt, quad.Tilt());
+    max_tilt_sp = std::max(max_tilt_sp, Tilt(quad.controller().attitude_setpoint()));
+    min_z = std::min(min_z, quad.p.z());
+  });
+  ASSERT_TRUE(quad.finite);
+  const double limit = px4.tilt_max;
+  EXPECT_LE(max_tilt_sp, limit + 1e-9);
+  EXPECT_GT(max_tilt_sp, limit - 1e-3);  // the limit was active
+  // the vehicle follows the setpoint through the attitude and rate loops: a small overshoot
+  EXPECT_LT(max_tilt, limit + 2.5 * M_PI / 180.0);
+  EXPECT_GT(min_z, 1.0 - 0.15);  // altitude priority: at most 15 cm lost on a 45° step
+  RecordProperty("max_tilt_deg", std::to_string(max_tilt * 180.0 / M_PI));
+  RecordProperty("min_z_m", std::to_string(min_z));
+}
+
+TEST(Px4ControllerTest, FarStepRespectsVelocityLimit) {
+  ControllerConfig config;
+  Px4Config px4 = config.px4;
+  px4.xy_vel_max = 2.0;
+  IdealQuad quad(config, px4);
+  quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
+  quad.reference.p_WB = Eigen::Vector3d(-8.0, 6.0, 3.0);
+  double max_speed_xy = 0.0;
+  double max_speed_sp = 0.0;
+  double max_climb = 0.0;
+  quad.Run(12.0, [&](double) {
+    max_speed_xy = std::max(max_speed_xy, quad.v.head<2>().norm());
+    max_speed_sp = std::max(max_speed_sp, quad.controller().velocity_setpoint_W().head<2>().norm());
+    max_climb = std::max(max_climb, quad.v.z());
+  });
+  ASSERT_TRUE(quad.finite);
+  EXPECT_LE(max_speed_sp, 2.0 + 1e-12);
+  EXPECT_LT(max_speed_xy, 2.0 * 1.12);  // PI velocity loop: a small overshoot
+  EXPECT_GT(max_speed_xy, 2.0 * 0.95);
+  EXPECT_LT(max_climb, px4.z_vel_max_up * 1.05);
+  EXPECT_LT((quad.p - quad.reference.p_WB).norm(), 0.05);
+  RecordProperty("max_speed_xy", std::to_string(max_speed_xy));
+  RecordProperty("max_climb", std::to_string(max_climb));
+}
+
+TEST(Px4ControllerTest, VelocityIntegratorRemovesConstantForce) {
+  const ControllerConfig config;
+  IdealQuad quad(config, config.px4);
+  quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
+  quad.reference.p_WB = quad.p;
+  quad.f_ext = Eigen::Vector3d(0.8, -0.5, -1.0);  // N
+  double peak_error = 0.0;
+  double late_error = 0.0;
+  quad.Run(40.0, [&](double t) {
+    const double e = (quad.p - quad.reference.p_WB).norm();
+    peak_error = std::max(peak_error, e);
+    if (t > 35.0) late_error = std::max(late_error, e);
+  });
+  ASSERT_TRUE(quad.finite);
+  EXPECT_GT(peak_error, 0.05);
+  EXPECT_LT(late_error, 2e-3);
+  // PX4 tilts from (a_x, a_y, g) and keeps the vertical thrust, so the horizontal
+  // integrator settles at -f_xy g / (m g - f_z), the vertical one at -f_z / m
+  const double m = config.vehicle.TotalMass();
+  const double g = config.vehicle.gravity;
+  Eigen::Vector3d expected = -quad.f_ext / m;
+  expected.head<2>() = -quad.f_ext.head<2>() * g / (m * g - quad.f_ext.z());
+  EXPECT_LT((quad.controller().velocity_integral() - expected).norm(), 1e-3 * expected.norm());
+  RecordProperty("late_error_m", std::to_string(late_error));
+  RecordProperty("peak_error_m", std::to_string(peak_error));
+}
+
+TEST(Px4ControllerTest, ResetRestoresIdenticalOutputs) {
+  const ControllerConfig config;
+  auto fly = [](IdealQuad& quad) {
+    quad.Restart();
+    quad.p = Eigen::Vector3d(0.2, -0.1, 0.9);
+    quad.reference.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
+    quad.reference.yaw = -0.3;
+    quad.reference.yaw_rate = 0.1;
+    quad.f_ext = Eigen::Vector3d(0.3, 0.0, 0.0);
+    quad.Run(2.0, [](double) {});
+  };
+  // closed loop: a used-then-reset controller flies exactly the first flight again
+  IdealQuad quad(config, config.px4);
+  fly(quad);
+  const std::vector<Command> first = quad.commands;
+  ASSERT_EQ(first.size(), 500u);
+  ASSERT_TRUE(quad.finite);
+  quad.controller().Reset();
+  EXPECT_EQ(quad.controller().velocity_integral().norm(), 0.0);
+  fly(quad);
+  ASSERT_EQ(quad.commands.size(), first.size());
+  for (size_t i = 0; i < first.size(); ++i) {
+    ASSERT_EQ(quad.commands[i].thrust, first[i].thrust) << i;
+    ASSERT_EQ(quad.commands[i].body_rates, first[i].body_rates) << i;
+    ASSERT_EQ(quad.commands[i].servo_velocity, first[i].servo_velocity) << i;
+  }
+
+  // open loop: a fresh and a reset controller agree bit for bit on the same inputs
+  Px4Controller fresh(config.px4, config.arm, config.vehicle);
+  Px4Controller& reset = quad.controller();
+  reset.Reset();
+  Observation obs;
+  obs.servo_q = Eigen::Vector3d::Constant(0.35);
+  Reference ref;
+  ref.p_WB = Eigen::Vector3d(0.5, -0.2, 1.5);
+  ref.yaw = 0.7;
+  int compared = 0;
+  for (int k = 0; k < 300; ++k) {
+    obs.t = 0.004 * k;
+    obs.p_WB = Eigen::Vector3d(0.001 * k, -0.0005 * k, 1.0 + 0.0002 * k);
+    obs.v_WB = Eigen::Vector3d(0.25, -0.125, 0.05);
+    obs.q_WB = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.001 * k, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()));
+    obs.omega_B = Eigen::Vector3d(0.01, -0.02, 0.03) * std::sin(0.1 * k);
+    obs.specific_force_B = Eigen::Vector3d(0.1, 0.0, 9.81);
+    const Command a = fresh.Update(obs, ref);
+    const Command b = reset.Update(obs, ref);
+    ASSERT_TRUE(std::isfinite(a.thrust) && a.body_rates.allFinite());
+    ASSERT_EQ(a.thrust, b.thrust);
+    ASSERT_EQ(a.body_rates, b.body_rates);
+    ASSERT_EQ(a.servo_velocity, b.servo_velocity);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 300);
+}
+
+TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
+  const ControllerConfig config;
+  Px4Controller controller(config.px4, config.arm, config.vehicle);
+  Observation obs;
+  obs.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
+  obs.servo_q = Eigen::Vector3d::Constant(0.35);
+  Reference ref;
+  ref.p_WB = obs.p_WB;
+  const Command c = controller.Update(obs, ref);
+  EXPECT_NEAR(c.thrust, config.vehicle.TotalMass() * config.vehicle.gravity, 1e-12);
+  EXPECT_NEAR(c.body_rates.norm(), 0.0, 1e-12);
+  // a position error east (+x_W) tilts toward +x: positive pitch rate in FLU
+  ref.p_WB.x() += 0.5;
+  obs.t = 0.01;
+  const Command d = controller.Update(obs, ref);
+  EXPECT_GT(d.body_rates.y(), 0.1);
+  EXPECT_NEAR(d.body_rates.x(), 0.0, 1e-9);
+}
+
+TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
+  const ControllerConfig config;
+  const auto controller = MakeController("px4", config);
+  ASSERT_NE(controller, nullptr);
+  EXPECT_EQ(controller->name(), "px4");
+  EXPECT_EQ(ControllerNames(), std::vector<std::string>{"px4"});
+  try {
+    (void)MakeController("lqr", config);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("px4"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("lqr"), std::string::npos);
+  }
+  ControllerConfig bad = config;
+  bad.rate.rate = 100.0;
+  EXPECT_THROW((void)MakeController("px4", bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace deltabench::control
