@@ -1,8 +1,60 @@
 deltabench_module(control
   SOURCES
     delta_kinematics.cc
+    trajectory.cc
+    butterworth.cc
+    ndob.cc
+    eso.cc
+    effector_estimator.cc
+    flatness.cc
+    arm_controller.cc
+    controller_factory.cc
+    inner_loop.cc
+    mixer.cc
+    px4_controller.cc
+    rate_controller.cc
   PUBLIC_DEPS Eigen3::Eigen)
 
 deltabench_test(control_kinematics_test
   SOURCES test/delta_kinematics_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_trajectory_test
+  SOURCES test/trajectory_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_mixer_test
+  SOURCES test/mixer_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_rate_controller_test
+  SOURCES test/rate_controller_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_px4_controller_test
+  SOURCES test/px4_controller_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_arm_controller_test
+  SOURCES test/arm_controller_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_butterworth_test
+  SOURCES test/butterworth_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_ndob_test
+  SOURCES test/ndob_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_eso_test
+  SOURCES test/eso_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_effector_estimator_test
+  SOURCES test/effector_estimator_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_flatness_test
+  SOURCES test/flatness_test.cc
   DEPS deltabench::control)
