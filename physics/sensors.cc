@@ -1,0 +1,308 @@
+#include "physics/sensors.h"
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace deltabench::physics {
+namespace {
+
+[[noreturn]] void Fail(const std::string& field, const std::string& what) {
+  throw std::invalid_argument("sensors: " + field + " " + what);
+}
+
+std::string Str(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+void CheckDt(double physics_dt) {
+  if (!std::isfinite(physics_dt) || physics_dt <= 0.0) {
+    Fail("physics_dt", "= " + Str(physics_dt) + " s must be positive and finite");
+  }
+}
+
+void CheckNonNegative(double value, const char* field, const char* unit) {
+  if (!std::isfinite(value) || value < 0.0) {
+    Fail(field, "= " + Str(value) + " " + unit + " must be finite and >= 0");
+  }
+}
+
+Eigen::Quaterniond SmallRotation(const Eigen::Vector3d& dtheta) {
+  const double angle = dtheta.norm();
+  if (angle == 0.0) {
+    return Eigen::Quaterniond::Identity();
+  }
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, dtheta / angle));
+}
+
+SensorConfig Effective(const SensorConfig& config) {
+  return config.ideal ? Noiseless(config) : config;
+}
+
+}  // namespace
+
+SensorConfig Noiseless(SensorConfig config) {
+  config.imu.accel_noise_density = 0.0;
+  config.imu.gyro_noise_density = 0.0;
+  config.imu.accel_bias_random_walk = 0.0;
+  config.imu.gyro_bias_random_walk = 0.0;
+  config.imu.accel_bias_initial_std = 0.0;
+  config.imu.gyro_bias_initial_std = 0.0;
+  config.mocap.position_noise_std = 0.0;
+  config.mocap.attitude_noise_std = 0.0;
+  config.encoders.quantise = false;
+  config.encoders.position_noise_std = 0.0;
+  config.ideal = false;
+  return config;
+}
+
+std::int64_t SamplePeriodTicks(double rate_hz, double physics_dt, const char* field) {
+  CheckDt(physics_dt);
+  if (!std::isfinite(rate_hz) || rate_hz <= 0.0) {
+    Fail(field, "= " + Str(rate_hz) + " Hz must be positive and finite");
+  }
+  const double ratio = 1.0 / (rate_hz * physics_dt);
+  const double whole = std::round(ratio);
+  if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * whole || whole > 1e15) {
+    Fail(field, "= " + Str(rate_hz) + " Hz does not divide the physics rate " +
+                    Str(1.0 / physics_dt) + " Hz (dt = " + Str(physics_dt) +
+                    " s): the sample period must be a whole number of physics ticks");
+  }
+  return static_cast<std::int64_t>(whole);
+}
+
+// ---------------------------------------------------------------------------------------
+// Imu
+
+Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
+    : config_(config),
+      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "imu.rate_hz")),
+      initial_stream_(stream),
+      stream_(stream) {
+  if (!std::isfinite(config.gravity) || config.gravity < 0.0) {
+    Fail("imu.gravity", "= " + Str(config.gravity) + " m/s^2 must be finite and >= 0");
+  }
+  CheckNonNegative(config.accel_noise_density, "imu.accel_noise_density", "m/s^2/sqrt(Hz)");
+  CheckNonNegative(config.gyro_noise_density, "imu.gyro_noise_density", "rad/s/sqrt(Hz)");
+  CheckNonNegative(config.accel_bias_random_walk, "imu.accel_bias_random_walk", "m/s^3/sqrt(Hz)");
+  CheckNonNegative(config.gyro_bias_random_walk, "imu.gyro_bias_random_walk", "rad/s^2/sqrt(Hz)");
+  CheckNonNegative(config.accel_bias_initial_std, "imu.accel_bias_initial_std", "m/s^2");
+  CheckNonNegative(config.gyro_bias_initial_std, "imu.gyro_bias_initial_std", "rad/s");
+  // the sample period actually used (whole ticks), not 1 / rate_hz
+  const double period_s = static_cast<double>(period_ticks_) * physics_dt;
+  accel_white_std_ = config.accel_noise_density / std::sqrt(period_s);
+  gyro_white_std_ = config.gyro_noise_density / std::sqrt(period_s);
+  accel_walk_std_ = config.accel_bias_random_walk * std::sqrt(period_s);
+  gyro_walk_std_ = config.gyro_bias_random_walk * std::sqrt(period_s);
+  Reset();
+}
+
+Eigen::Vector3d Imu::Draw3(double sigma) {
+  // evaluated in a fixed order (x, y, z)
+  const double x = stream_.Normal();
+  const double y = stream_.Normal();
+  const double z = stream_.Normal();
+  return sigma * Eigen::Vector3d(x, y, z);
+}
+
+void Imu::Reset() {
+  stream_ = initial_stream_;
+  accel_bias_ = Draw3(config_.accel_bias_initial_std);
+  gyro_bias_ = Draw3(config_.gyro_bias_initial_std);
+  last_ = ImuSample();
+  last_.specific_force_B = Eigen::Vector3d(0.0, 0.0, config_.gravity);
+  sample_count_ = 0;
+}
+
+bool Imu::Sample(const TruthState& truth) {
+  if (truth.tick % period_ticks_ != 0) {
+    return false;
+  }
+  const Eigen::Matrix3d R_WB = truth.q_WB.normalized().toRotationMatrix();
+  const Eigen::Vector3d f_B =
+      R_WB.transpose() * (truth.a_WB + Eigen::Vector3d(0.0, 0.0, config_.gravity));
+  const Eigen::Vector3d accel_noise = Draw3(accel_white_std_);
+  const Eigen::Vector3d gyro_noise = Draw3(gyro_white_std_);
+  last_.stamp = truth.t;
+  last_.specific_force_B = f_B + accel_bias_ + accel_noise;
+  last_.omega_B = truth.omega_B + gyro_bias_ + gyro_noise;
+  // the bias walks on to the next sample
+  accel_bias_ += Draw3(accel_walk_std_);
+  gyro_bias_ += Draw3(gyro_walk_std_);
+  ++sample_count_;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// MotionCapture
+
+MotionCapture::MotionCapture(const MotionCaptureConfig& config, double physics_dt,
+                             RandomStream stream)
+    : config_(config),
+      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "mocap.rate_hz")),
+      initial_stream_(stream),
+      stream_(stream) {
+  CheckNonNegative(config.latency, "mocap.latency", "s");
+  CheckNonNegative(config.position_noise_std, "mocap.position_noise_std", "m");
+  CheckNonNegative(config.attitude_noise_std, "mocap.attitude_noise_std", "rad");
+  CheckNonNegative(config.velocity_cutoff_hz, "mocap.velocity_cutoff_hz", "Hz");
+  const double latency_ticks = std::round(config.latency / physics_dt);
+  if (latency_ticks > 1e15) {
+    Fail("mocap.latency", "= " + Str(config.latency) + " s is too large");
+  }
+  latency_ticks_ = static_cast<std::int64_t>(latency_ticks);
+  period_s_ = static_cast<double>(period_ticks_) * physics_dt;
+  filter_alpha_ = config.velocity_cutoff_hz > 0.0
+                      ? 1.0 - std::exp(-2.0 * M_PI * config.velocity_cutoff_hz * period_s_)
+                      : 1.0;
+  Reset();
+}
+
+void MotionCapture::Reset() {
+  stream_ = initial_stream_;
+  in_flight_.clear();
+  have_previous_ = false;
+  have_velocity_ = false;
+  previous_p_WB_.setZero();
+  velocity_state_.setZero();
+  last_ = MocapSample();
+  sample_count_ = 0;
+}
+
+bool MotionCapture::Sample(const TruthState& truth) {
+  if (truth.tick % period_ticks_ == 0) {
+    // expose a frame: noisy pose of now
+    Eigen::Vector3d dp;
+    dp.x() = stream_.Normal();
+    dp.y() = stream_.Normal();
+    dp.z() = stream_.Normal();
+    Eigen::Vector3d dtheta;
+    dtheta.x() = stream_.Normal();
+    dtheta.y() = stream_.Normal();
+    dtheta.z() = stream_.Normal();
+    Frame frame{truth.tick, MocapSample()};
+    frame.sample.stamp = truth.t;
+    frame.sample.p_WB = truth.p_WB + config_.position_noise_std * dp;
+    frame.sample.q_WB =
+        (truth.q_WB.normalized() * SmallRotation(config_.attitude_noise_std * dtheta)).normalized();
+    // velocity from the mocap's own positions
+    if (have_previous_) {
+      const Eigen::Vector3d v_raw = (frame.sample.p_WB - previous_p_WB_) / period_s_;
+      velocity_state_ =
+          have_velocity_ ? velocity_state_ + filter_alpha_ * (v_raw - velocity_state_) : v_raw;
+      have_velocity_ = true;
+    }
+    frame.sample.v_WB = velocity_state_;
+    previous_p_WB_ = frame.sample.p_WB;
+    have_previous_ = true;
+    in_flight_.push_back(frame);
+  }
+  bool delivered = false;
+  while (!in_flight_.empty() && in_flight_.front().tick + latency_ticks_ <= truth.tick) {
+    last_ = in_flight_.front().sample;
+    in_flight_.pop_front();
+    ++sample_count_;
+    delivered = true;
+  }
+  return delivered;
+}
+
+// ---------------------------------------------------------------------------------------
+// ServoEncoders
+
+ServoEncoders::ServoEncoders(const EncoderConfig& config, double physics_dt, RandomStream stream)
+    : config_(config),
+      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "encoders.rate_hz")),
+      resolution_(0.0),
+      initial_stream_(stream),
+      stream_(stream) {
+  if (config.counts_per_turn <= 0) {
+    Fail("encoders.counts_per_turn",
+         "= " + std::to_string(config.counts_per_turn) + " must be a positive integer");
+  }
+  if (!std::isfinite(config.velocity_unit) || config.velocity_unit <= 0.0) {
+    Fail("encoders.velocity_unit",
+         "= " + Str(config.velocity_unit) + " rad/s must be positive and finite");
+  }
+  CheckNonNegative(config.position_noise_std, "encoders.position_noise_std", "rad");
+  resolution_ = 2.0 * M_PI / static_cast<double>(config.counts_per_turn);
+  Reset();
+}
+
+void ServoEncoders::Reset() {
+  stream_ = initial_stream_;
+  last_ = EncoderSample();
+  sample_count_ = 0;
+}
+
+bool ServoEncoders::Sample(const TruthState& truth) {
+  if (truth.tick % period_ticks_ != 0) {
+    return false;
+  }
+  last_.stamp = truth.t;
+  for (int i = 0; i < 3; ++i) {
+    const double q = truth.servo_q[i] + config_.position_noise_std * stream_.Normal();
+    const double q_dot = truth.servo_q_dot[i];
+    if (!config_.quantise) {
+      last_.q[i] = q;
+      last_.q_dot[i] = q_dot;
+      continue;
+    }
+    last_.q[i] = std::round(q / resolution_) * resolution_;
+    const double units = q_dot / config_.velocity_unit;
+    last_.q_dot[i] =
+        (config_.velocity_quantisation == VelocityQuantisation::kTruncate ? std::trunc(units)
+                                                                          : std::round(units)) *
+        config_.velocity_unit;
+  }
+  ++sample_count_;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// SensorSuite
+
+SensorSuite::SensorSuite(const SensorConfig& config, double physics_dt, std::uint64_t episode_seed)
+    : imu_(Effective(config).imu, physics_dt, RandomStream(episode_seed, streams::kImu)),
+      mocap_(Effective(config).mocap, physics_dt, RandomStream(episode_seed, streams::kMocap)),
+      encoders_(Effective(config).encoders, physics_dt,
+                RandomStream(episode_seed, streams::kEncoders)) {}
+
+void SensorSuite::Sample(const TruthState& truth) {
+  if (truth.tick <= last_tick_) {
+    throw std::logic_error("SensorSuite::Sample: tick " + std::to_string(truth.tick) +
+                           " is not after the previous tick " + std::to_string(last_tick_));
+  }
+  last_tick_ = truth.tick;
+  imu_.Sample(truth);
+  mocap_.Sample(truth);
+  encoders_.Sample(truth);
+}
+
+void SensorSuite::Fill(control::Observation* observation) const {
+  const MocapSample& mocap = mocap_.last();
+  observation->mocap_stamp = mocap.stamp;
+  observation->p_WB = mocap.p_WB;
+  observation->q_WB = mocap.q_WB;
+  observation->v_WB = mocap.v_WB;
+  const ImuSample& imu = imu_.last();
+  observation->imu_stamp = imu.stamp;
+  observation->specific_force_B = imu.specific_force_B;
+  observation->omega_B = imu.omega_B;
+  const EncoderSample& encoders = encoders_.last();
+  observation->servo_stamp = encoders.stamp;
+  observation->servo_q = encoders.q;
+  observation->servo_q_dot = encoders.q_dot;
+}
+
+void SensorSuite::Reset() {
+  imu_.Reset();
+  mocap_.Reset();
+  encoders_.Reset();
+  last_tick_ = -1;
+}
+
+}  // namespace deltabench::physics
