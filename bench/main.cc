@@ -1,8 +1,10 @@
 #include <iostream>
+#include <string>
+#include <vector>
 
-#include "bench/version.h"
+#include "bench/cli.h"
 
-int main() {
-  std::cout << "deltabench " << deltabench::bench::Version() << "\n";
-  return 0;
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  return deltabench::bench::RunCli(args, std::cout, std::cerr);
 }

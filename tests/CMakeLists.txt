@@ -1,2 +1,13 @@
-# closed-loop, reproducibility, CLI and config-error tests (module unit tests live in
-# <module>/test/)
+# Closed-loop, reproducibility, CLI and config-error tests (module unit tests live in
+# <module>/test/). Tests run with the repository root as working directory.
+
+deltabench_test(config_test SOURCES config_test.cc DEPS deltabench::bench LABELS cli)
+
+deltabench_test(cli_test SOURCES cli_test.cc DEPS deltabench::bench LABELS cli)
+target_compile_definitions(cli_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+add_dependencies(cli_test deltabench)
+
+deltabench_test(closed_loop_test SOURCES closed_loop_test.cc DEPS deltabench::bench
+  LABELS closed_loop)
+
+deltabench_test(run_cli_test SOURCES run_cli_test.cc DEPS deltabench::bench LABELS cli)

@@ -1,0 +1,76 @@
+#include "bench/cli.h"
+
+#include <exception>
+#include <ostream>
+
+#include "bench/commands.h"
+#include "bench/errors.h"
+#include "bench/version.h"
+#include "physics/aerial_manipulator.h"
+
+namespace deltabench::bench {
+namespace {
+
+void PrintUsage(std::ostream& out) {
+  out << "deltabench " << Version()
+      << " — a test bench for aerial manipulators (quadrotor + delta arm + payload)\n\n"
+         "usage: deltabench COMMAND [ARGS...]\n"
+         "       deltabench COMMAND --help   (options of one command)\n\n"
+         "commands:\n";
+  for (const CommandInfo& c : Commands()) {
+    std::string name = c.name;
+    name.resize(10, ' ');
+    out << "  " << name << c.summary << "\n";
+  }
+  out << "\n  --version  print the version, build type and Bullet version\n"
+         "  --help     this text\n\n"
+         "Exit codes: 0 ok, 1 an episode or check failed, 2 bad input.\n";
+}
+
+}  // namespace
+
+const std::vector<CommandInfo>& Commands() {
+  static const std::vector<CommandInfo> commands = {
+      {"run", "run CONFIG [--set key=value ...] [--seed N] [--out DIR]",
+       "one episode: summary, telemetry.csv, summary.json, manifest.json", &RunCommand},
+      {"kin", "kin [CONFIG] (--fk q1,q2,q3 | --ik x,y,z) [--set key=value ...]",
+       "delta-arm kinematics for the configured geometry", &KinCommand},
+      {"sim", "sim [CONFIG] [--duration S] [--set key=value ...]",
+       "passive simulation: rotors at hover speed, servos holding; prints drift and closure",
+       &SimCommand},
+      {"keys", "keys [CONFIG] [--set key=value ...]",
+       "every configuration key with its value, unit and accepted range", &KeysCommand},
+      {"demo", "demo", "the default job run by `make demo`", &DemoCommand},
+  };
+  return commands;
+}
+
+int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    PrintUsage(out);
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version") {
+    out << "deltabench " << Version() << " (" << BuildType() << ", Bullet "
+        << physics::AerialManipulator::BulletVersion() / 100 << "."
+        << physics::AerialManipulator::BulletVersion() % 100 << ", double precision)\n";
+    return kExitOk;
+  }
+  for (const CommandInfo& c : Commands()) {
+    if (args[0] != c.name) continue;
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    try {
+      return c.run(rest, out, err);
+    } catch (const InputError& e) {
+      err << "error: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      err << "error: " << c.name << ": " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  err << "error: unknown command '" << args[0] << "' (see deltabench --help)\n";
+  return kExitBadInput;
+}
+
+}  // namespace deltabench::bench

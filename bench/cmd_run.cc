@@ -1,0 +1,94 @@
+// deltabench run: one episode, its summary, telemetry, summary.json and manifest.json.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <ostream>
+
+#include "bench/commands.h"
+#include "bench/episode.h"
+#include "bench/errors.h"
+#include "bench/options.h"
+#include "bench/outputs.h"
+#include "bench/scenario.h"
+
+namespace deltabench::bench {
+
+void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
+                         const EpisodeResult& r, double wall_s) {
+  const EpisodeMetrics& m = r.metrics;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
+                "  status            %s%s%s\n"
+                "  base position     RMSE %.3f mm   max %.3f mm\n"
+                "  end-effector      RMSE %.3f mm   std %.3f mm   max %.3f mm (world)\n"
+                "  max tilt          %.2f deg\n"
+                "  saturation        motors %.3f s   servos %.3f s\n"
+                "  loop closure max  %.2e m\n"
+                "  wall time         %.2f s (%.0fx real time)\n",
+                config.controller.c_str(), static_cast<unsigned long long>(r.seed), m.duration,
+                config.episode.settle_time, StatusName(r.status).c_str(),
+                r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
+                m.base_max_error * 1e3, m.ee_rmse * 1e3, m.ee_std * 1e3, m.ee_max_error * 1e3,
+                m.max_tilt * 180.0 / M_PI, m.motor_saturation_time, m.servo_saturation_time,
+                m.closure_error_max, wall_s, m.duration / std::max(wall_s, 1e-9));
+  out << buf;
+}
+
+int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
+  po::options_description desc("options");
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::string out_dir;
+  std::string controller;
+  std::uint64_t seed = 0;
+  double duration = 0.0;
+  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+      "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
+      "seed", po::value(&seed), "episode seed (default: episode.seed of the config)")(
+      "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
+      "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
+      "out", po::value(&out_dir), "output directory: telemetry.csv, summary.json, manifest.json");
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  const po::variables_map vm = ParseArgs("run", args, desc, pos);
+  const char* usage =
+      "run CONFIG [--set key=value ...] [--seed N] [--controller NAME] [--out DIR]";
+  if (vm.count("help")) {
+    PrintHelp(out, usage,
+              "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
+              "(100 Hz, units in the header), DIR/summary.json and DIR/manifest.json.\n"
+              "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
+              "says why), 2 for bad input.",
+              desc);
+    return kExitOk;
+  }
+  if (config_path.empty()) throw InputError("deltabench run: missing CONFIG (see deltabench run --help)");
+  if (vm.count("controller")) sets.push_back("controller.name=" + controller);
+  if (vm.count("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
+  if (vm.count("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
+  const ScenarioConfig config = LoadScenario(config_path, sets);
+
+  EpisodeOptions options;
+  if (!out_dir.empty()) {
+    PrepareOutputDir(out_dir);
+    options.telemetry_path = out_dir + "/telemetry.csv.partial";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const EpisodeResult result = RunEpisode(config, options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  PrintEpisodeSummary(out, config, result, wall);
+
+  if (!out_dir.empty()) {
+    std::vector<std::string> cmdline = {"deltabench", "run"};
+    cmdline.insert(cmdline.end(), args.begin(), args.end());
+    std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
+    WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+    WriteFileAtomic(out_dir + "/manifest.json", Manifest(config, config_path, cmdline).dump(2) + "\n");
+    out << "  wrote             " << out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
+  }
+  return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace deltabench::bench {
+
+/// A subcommand: parses its own arguments (after the subcommand name) and returns the
+/// exit code. Throws InputError for bad input (the dispatcher prints it, exit 2).
+using CommandFn = int (*)(const std::vector<std::string>& args, std::ostream& out,
+                          std::ostream& err);
+
+struct CommandInfo {
+  const char* name;
+  const char* usage;
+  const char* summary;
+  CommandFn run;
+};
+
+/// Every subcommand, in the order `deltabench --help` lists them.
+const std::vector<CommandInfo>& Commands();
+
+int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int KinCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int SimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int DemoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+struct ScenarioConfig;
+struct EpisodeResult;
+/// The short per-episode summary `run` prints.
+void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const EpisodeResult& r,
+                         double wall_s);
+
+}  // namespace deltabench::bench

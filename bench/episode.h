@@ -1,0 +1,66 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/scenario_config.h"
+
+namespace deltabench::bench {
+
+/// How an episode ended.
+enum class EpisodeStatus {
+  kOk,                ///< ran its full duration
+  kNonFinite,         ///< the state or a command became NaN / infinite
+  kFlipped,           ///< tilt past episode.max_tilt
+  kGroundContact,     ///< the vehicle touched the ground
+  kPositionBound,     ///< base error past episode.max_position_error
+  kSpeedBound,        ///< base speed past episode.max_speed
+  kServoSingularity,  ///< the linkage reached a singular configuration
+  kControllerError,   ///< the controller threw or failed
+};
+
+/// "ok", "non_finite", "flipped", ... (stable names used in every output file).
+std::string StatusName(EpisodeStatus status);
+
+/// Per-episode metrics, from ground truth after episode.settle_time.
+struct EpisodeMetrics {
+  double base_rmse{0.0};        ///< m, RMS of |p_WB - p_ref|
+  double base_max_error{0.0};   ///< m, max of |p_WB - p_ref|
+  double ee_rmse{0.0};          ///< m, RMS of |p_WE - p_WE,des| (world)
+  double ee_std{0.0};           ///< m, standard deviation of |p_WE - p_WE,des|
+  double ee_max_error{0.0};     ///< m
+  double max_tilt{0.0};         ///< rad, largest base tilt
+  double motor_saturation_time{0.0};  ///< s, time the mixer could not meet the demand
+  double servo_saturation_time{0.0};  ///< s, time a servo command was at its velocity limit
+  double closure_error_max{0.0};      ///< m, largest ball-joint gap of the linkage
+  double duration{0.0};               ///< s, simulated time until the end
+};
+
+/// Names and values of the metrics, in a fixed order (for tables and CSV columns).
+std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& metrics);
+
+struct EpisodeResult {
+  std::uint64_t seed{0};
+  EpisodeStatus status{EpisodeStatus::kOk};
+  std::string reason;  ///< human-readable, empty when ok
+  EpisodeMetrics metrics;
+};
+
+struct EpisodeOptions {
+  std::string telemetry_path;      ///< CSV time series at telemetry_rate ("" = none)
+  double telemetry_rate{100.0};    ///< Hz
+};
+
+/// Runs one episode of `config` with seed config.episode.seed: builds a fresh world,
+/// sensors, controller and references, flies for episode.duration or until a termination
+/// bound, and returns the metrics. Never throws for a failing flight (that is a status);
+/// throws InputError for a configuration the episode cannot be built from.
+EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options = {});
+
+/// The controller configuration the episode uses: config.control with the vehicle belief
+/// filled from the truth and overridden by config.belief.
+control::ControllerConfig ResolveControllerConfig(const ScenarioConfig& config);
+
+}  // namespace deltabench::bench

@@ -1,0 +1,75 @@
+#include "bench/outputs.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "bench/errors.h"
+#include "bench/params.h"
+#include "bench/version.h"
+#include "physics/aerial_manipulator.h"
+
+namespace deltabench::bench {
+
+namespace fs = std::filesystem;
+
+nlohmann::ordered_json Manifest(const ScenarioConfig& config, const std::string& config_path,
+                                const std::vector<std::string>& command_line) {
+  nlohmann::ordered_json j;
+  j["deltabench_version"] = Version();
+  j["build_type"] = BuildType();
+  const int bullet = physics::AerialManipulator::BulletVersion();
+  j["bullet_version"] = std::to_string(bullet / 100) + "." + std::to_string(bullet % 100);
+  j["bullet_precision"] = "double";
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = 0;
+  j["host"] = host;
+  j["command_line"] = command_line;
+  j["config_file"] = config_path;
+  j["seed"] = config.episode.seed;
+  j["controller"] = config.controller;
+  nlohmann::ordered_json keys = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : ParamTable::Scenario().Dump(config)) keys[key] = value;
+  j["config"] = keys;
+  return j;
+}
+
+nlohmann::ordered_json ResultJson(const EpisodeResult& result) {
+  nlohmann::ordered_json j;
+  j["seed"] = result.seed;
+  j["status"] = StatusName(result.status);
+  j["reason"] = result.reason;
+  nlohmann::ordered_json m;
+  for (const auto& [name, value] : MetricList(result.metrics)) m[name] = value;
+  j["metrics"] = m;
+  return j;
+}
+
+void PrepareOutputDir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError("--out " + dir + ": cannot create the output directory (" +
+                     (ec ? ec.message() : std::string("not a directory")) + ")");
+  }
+  if (access(dir.c_str(), W_OK) != 0) {
+    throw InputError("--out " + dir + ": the output directory is not writable");
+  }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+}
+
+}  // namespace deltabench::bench

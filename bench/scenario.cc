@@ -1,0 +1,56 @@
+#include "bench/scenario.h"
+
+#include <stdexcept>
+
+#include "bench/errors.h"
+#include "bench/ini.h"
+#include "bench/params.h"
+#include "control/delta_kinematics.h"
+#include "payloads/payload.h"
+
+namespace deltabench::bench {
+
+ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  ScenarioConfig config;
+  const ParamTable& table = ParamTable::Scenario();
+  if (!path.empty()) {
+    for (const IniEntry& e : ReadIni(path)) table.Apply(config, e);
+  }
+  for (const std::string& o : overrides) table.Apply(config, ParseOverride(o));
+  ValidateScenario(config);
+  return config;
+}
+
+void ValidateScenario(const ScenarioConfig& config) {
+  const physics::VehicleConfig& v = config.vehicle;
+  if (!(v.quad.omega_min < v.quad.omega_max)) {
+    throw InputError("quad.omega_min (" + FormatDouble(v.quad.omega_min) +
+                     ") must be below quad.omega_max (" + FormatDouble(v.quad.omega_max) + ")");
+  }
+  if (v.arm.enabled) {
+    const control::DeltaGeometry& g = v.arm.geometry;
+    if (!(g.q_min < g.q_max)) {
+      throw InputError("arm.q_min (" + FormatDouble(g.q_min) + ") must be below arm.q_max (" +
+                       FormatDouble(g.q_max) + ")");
+    }
+    try {
+      const control::DeltaKinematics kin(g);
+      (void)kin.Forward(v.arm.q_initial);
+    } catch (const std::exception& e) {
+      throw InputError(std::string("arm geometry / arm.q_initial: ") + e.what());
+    }
+  }
+  try {
+    control::ValidateTrajectoryConfig(config.reference.base, "base_trajectory");
+    control::ValidateTrajectoryConfig(config.reference.effector, "effector_trajectory");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  try {
+    payloads::Validate(v.payload);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+}
+
+}  // namespace deltabench::bench

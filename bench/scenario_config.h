@@ -1,0 +1,63 @@
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "control/controller.h"
+#include "control/controller_factory.h"
+#include "control/trajectory.h"
+#include "physics/sensors.h"
+#include "physics/vehicle_config.h"
+
+namespace deltabench::bench {
+
+/// Episode-level settings: how long, which seed, when to stop early.
+struct EpisodeConfig {
+  double duration{10.0};           ///< s, simulated time
+  std::uint64_t seed{1};           ///< episode seed (sub-streams for wind, noise, draws)
+  std::string name{"episode"};     ///< scenario name, for outputs
+  double settle_time{2.0};         ///< s, metrics start here (after take-over transients)
+  // early-termination bounds (the episode ends with a status and a reason)
+  double max_tilt{1.3962634015954636};  ///< rad (80°): past it the vehicle has flipped
+  double max_position_error{2.0};       ///< m, base distance from its reference
+  double max_speed{30.0};               ///< m/s, base speed (diverged)
+};
+
+/// The controller's belief of the vehicle where it differs from the truth. A NaN field
+/// means "the truth" (the default): the controller is told the true value.
+struct BeliefConfig {
+  double mass{std::nan("")};          ///< kg, vehicle without payload (base + arm)
+  double payload_mass{std::nan("")};  ///< kg
+  double inertia_scale{1.0};          ///< -, believed inertia = scale x true inertia
+  double k_f_scale{1.0};              ///< -, believed thrust coefficient = scale x true
+};
+
+/// References for the base (world frame) and the end-effector (arm or world frame).
+struct ReferenceConfig {
+  control::TrajectoryConfig base{[] {
+    control::TrajectoryConfig t;
+    t.centre = {0.0, 0.0, 1.0};
+    return t;
+  }()};
+  control::TrajectoryConfig effector{[] {
+    control::TrajectoryConfig t;
+    t.centre = {0.0, 0.0, -0.117};
+    return t;
+  }()};
+  control::Reference::EffectorFrame effector_frame{control::Reference::EffectorFrame::kArm};
+};
+
+/// The whole resolved configuration of a scenario: immutable once loaded, shared by every
+/// episode built from it (model), each episode building its own world (data).
+struct ScenarioConfig {
+  EpisodeConfig episode;
+  physics::VehicleConfig vehicle;
+  ReferenceConfig reference;
+  std::string controller{"px4"};        ///< built-in controller name
+  control::ControllerConfig control;    ///< gains, rate loop, mixer, arm (belief filled in)
+  BeliefConfig belief;
+  physics::SensorConfig sensors;
+};
+
+}  // namespace deltabench::bench

@@ -1,0 +1,14 @@
+#pragma once
+
+#include "bench/params.h"
+
+namespace deltabench::bench {
+
+/// Registers every key of a scenario file (sections [episode], [world], [quad], [arm],
+/// [servo], [payload], ...) with its range and unit.
+void RegisterScenarioParams(ParamTable* table);
+
+/// Controller, belief, sensor and termination keys (part of the scenario table).
+void RegisterFlightParams(ParamTable* table);
+
+}  // namespace deltabench::bench

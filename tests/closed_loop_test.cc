@@ -1,0 +1,73 @@
+// Closed-loop flights through the whole stack (physics + sensors + controller + rate
+// loop + mixer), asserting the figures of validation.md and issue "First flight".
+
+#include <gtest/gtest.h>
+
+#include "bench/episode.h"
+#include "bench/scenario.h"
+
+namespace deltabench::bench {
+namespace {
+
+EpisodeResult Fly(const std::string& config, const std::vector<std::string>& sets) {
+  const ScenarioConfig c = LoadScenario(config, sets);
+  return RunEpisode(c);
+}
+
+class HoverTest : public testing::TestWithParam<std::string> {};
+
+// Hover without disturbance: arm still, 0.2 kg payload, default (noisy) sensors, from a
+// 5 cm offset. After settling the base error is < 2 mm RMS.
+TEST_P(HoverTest, ConvergesToTheHoverPoint) {
+  const EpisodeResult r =
+      Fly("configs/vehicle.ini", {"controller.name=" + GetParam(), "payload.mass=0.2",
+                                  "world.initial_position=0.05,-0.03,0.97",
+                                  "episode.duration=25", "episode.settle_time=15"});
+  ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
+  std::cout << "measured: " << GetParam() << " hover base RMSE " << r.metrics.base_rmse * 1e3
+            << " mm, max " << r.metrics.base_max_error * 1e3 << " mm\n";
+  EXPECT_LT(r.metrics.base_rmse, 2e-3);
+  EXPECT_LT(r.metrics.base_max_error, 5e-3);
+  EXPECT_LT(r.metrics.max_tilt, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryController, HoverTest, testing::Values("px4"));
+
+// The arm tracks a slow circle (2 cm radius, 1 cm/s) in its workspace while the vehicle
+// hovers: the end-effector error, relative to the arm base, stays below 1 mm with the
+// encoders' 4096-count resolution.
+TEST(ClosedLoopTest, ArmTracksASlowCircle) {
+  const EpisodeResult r = Fly("configs/vehicle.ini",
+                              {"payload.mass=0.1", "effector_trajectory.type=circle",
+                               "effector_trajectory.centre=0,0,-0.12",
+                               "effector_trajectory.radius=0.02",
+                               "effector_trajectory.speed=0.01", "effector_trajectory.ramp_time=1",
+                               "episode.duration=12", "episode.settle_time=3"});
+  ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
+  std::cout << "measured: arm circle error RMSE " << r.metrics.ee_rmse * 1e3 << " mm, max "
+            << r.metrics.ee_max_error * 1e3 << " mm\n";
+  EXPECT_LT(r.metrics.ee_rmse, 1e-3);
+  EXPECT_LT(r.metrics.ee_max_error, 2e-3);
+}
+
+// The arm's motion disturbs the base: with the px4 baseline, moving a 400 g payload at
+// 10 cm/s gives a base error clearly larger than moving no payload.
+TEST(ClosedLoopTest, ArmMotionDisturbsTheBase) {
+  const std::vector<std::string> fast = {"controller.name=px4", "effector_trajectory.v_max=0.1",
+                                         "episode.duration=15"};
+  std::vector<std::string> heavy = fast;
+  heavy.push_back("payload.mass=0.4");
+  std::vector<std::string> none = fast;
+  none.push_back("payload.mass=0");
+  const EpisodeResult h = Fly("configs/hover_arm_payload.ini", heavy);
+  const EpisodeResult n = Fly("configs/hover_arm_payload.ini", none);
+  ASSERT_EQ(StatusName(h.status), "ok") << h.reason;
+  ASSERT_EQ(StatusName(n.status), "ok") << n.reason;
+  std::cout << "measured: base RMSE 400 g " << h.metrics.base_rmse * 1e3 << " mm vs 0 g "
+            << n.metrics.base_rmse * 1e3 << " mm\n";
+  EXPECT_GT(h.metrics.base_rmse, 2.0 * n.metrics.base_rmse);
+  EXPECT_GT(h.metrics.base_max_error, 2.0 * n.metrics.base_max_error);
+}
+
+}  // namespace
+}  // namespace deltabench::bench
