@@ -1,11 +1,27 @@
 deltabench_module(bench
   SOURCES
+    cli.cc
+    cmd_kin.cc
+    cmd_run.cc
+    cmd_sim.cc
+    csv_writer.cc
+    episode.cc
+    flight_params.cc
+    ini.cc
+    options.cc
+    outputs.cc
+    params.cc
+    scenario.cc
+    scenario_params.cc
+    stats.cc
     version.cc
   PUBLIC_DEPS deltabench::physics deltabench::control deltabench::wind deltabench::payloads
     Boost::program_options nlohmann_json::nlohmann_json)
 
 add_executable(deltabench main.cc)
 target_link_libraries(deltabench PRIVATE deltabench::bench deltabench::options)
+
+add_subdirectory(render)
 
 if(DELTABENCH_BUILD_BENCHMARKS)
   add_subdirectory(perf)
@@ -14,3 +30,5 @@ endif()
 target_compile_definitions(deltabench_bench PRIVATE
   DELTABENCH_VERSION="${PROJECT_VERSION}"
   DELTABENCH_BUILD_TYPE="$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},unknown>")
+
+deltabench_test(bench_stats_test SOURCES test/stats_test.cc DEPS deltabench::bench LABELS unit)

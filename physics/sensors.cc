@@ -79,9 +79,14 @@ std::int64_t SamplePeriodTicks(double rate_hz, double physics_dt, const char* fi
 
 Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
     : config_(config),
-      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "imu.rate_hz")),
+      samples_per_tick_(config.rate_hz * physics_dt),
       initial_stream_(stream),
       stream_(stream) {
+  CheckDt(physics_dt);
+  if (!std::isfinite(config.rate_hz) || config.rate_hz <= 0.0 || samples_per_tick_ > 1.0 + 1e-12) {
+    Fail("imu.rate_hz", "= " + Str(config.rate_hz) + " Hz must be positive and at most the physics rate " +
+                            Str(1.0 / physics_dt) + " Hz");
+  }
   if (!std::isfinite(config.gravity) || config.gravity < 0.0) {
     Fail("imu.gravity", "= " + Str(config.gravity) + " m/s^2 must be finite and >= 0");
   }
@@ -91,8 +96,8 @@ Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
   CheckNonNegative(config.gyro_bias_random_walk, "imu.gyro_bias_random_walk", "rad/s^2/sqrt(Hz)");
   CheckNonNegative(config.accel_bias_initial_std, "imu.accel_bias_initial_std", "m/s^2");
   CheckNonNegative(config.gyro_bias_initial_std, "imu.gyro_bias_initial_std", "rad/s");
-  // the sample period actually used (whole ticks), not 1 / rate_hz
-  const double period_s = static_cast<double>(period_ticks_) * physics_dt;
+  // the mean sample period
+  const double period_s = 1.0 / config.rate_hz;
   accel_white_std_ = config.accel_noise_density / std::sqrt(period_s);
   gyro_white_std_ = config.gyro_noise_density / std::sqrt(period_s);
   accel_walk_std_ = config.accel_bias_random_walk * std::sqrt(period_s);
@@ -117,8 +122,17 @@ void Imu::Reset() {
   sample_count_ = 0;
 }
 
+bool Imu::Due(std::int64_t tick) const {
+  // sample n is taken on the first tick at or after n / rate; the small offset keeps exact
+  // multiples (500 Hz at 1 kHz) on their tick despite rounding
+  auto count = [this](std::int64_t k) {
+    return static_cast<std::int64_t>(std::floor(static_cast<double>(k) * samples_per_tick_ + 1e-9));
+  };
+  return tick == 0 || count(tick) != count(tick - 1);
+}
+
 bool Imu::Sample(const TruthState& truth) {
-  if (truth.tick % period_ticks_ != 0) {
+  if (!Due(truth.tick)) {
     return false;
   }
   const Eigen::Matrix3d R_WB = truth.q_WB.normalized().toRotationMatrix();

@@ -35,7 +35,10 @@ namespace deltabench::physics {
 /// The default rate is 500 Hz, not the 400 Hz of PX4's default gyro rate: 400 Hz does not
 /// divide the default 1 kHz physics rate (use 400 Hz with dt = 0.5 ms, 0.25 ms, ...).
 struct ImuConfig {
-  double rate_hz{500.0};              ///< Hz, output rate; must divide the physics rate exactly
+  /// Hz, output rate, at most the physics rate. It need not divide the physics rate: the
+  /// IMU samples on the tick after each multiple of 1/rate (400 Hz at 1 kHz: intervals of
+  /// 3, 2, 3, 2 ... ticks), as an IMU clocked independently of the simulation would.
+  double rate_hz{400.0};
   double gravity{9.81};               ///< m/s^2, must equal the world's gravity
   double accel_noise_density{0.002};  ///< m/s^2/sqrt(Hz), white noise (std = density*sqrt(rate))
   double gyro_noise_density{3.0e-4};  ///< rad/s/sqrt(Hz), white noise
@@ -114,7 +117,10 @@ class Imu {
   void Reset();
 
   [[nodiscard]] const ImuSample& last() const { return last_; }
-  [[nodiscard]] std::int64_t period_ticks() const { return period_ticks_; }
+  /// Mean sample period in physics ticks (2.5 for 400 Hz at 1 kHz).
+  [[nodiscard]] double period_ticks() const { return 1.0 / samples_per_tick_; }
+  /// Whether physics tick `tick` is a sampling tick.
+  [[nodiscard]] bool Due(std::int64_t tick) const;
   /// Current biases (truth of the sensor model, for tests and telemetry).
   [[nodiscard]] const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
   [[nodiscard]] const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
@@ -124,7 +130,7 @@ class Imu {
   Eigen::Vector3d Draw3(double sigma);
 
   ImuConfig config_;
-  std::int64_t period_ticks_;
+  double samples_per_tick_;  // rate * dt, in (0, 1]
   double accel_white_std_;  // m/s^2 per sample
   double gyro_white_std_;   // rad/s per sample
   double accel_walk_std_;   // m/s^2 per sample step

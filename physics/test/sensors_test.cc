@@ -66,6 +66,7 @@ std::string ThrowMessage(const SensorConfig& config, double dt) {
 
 TEST(SensorsTest, RatesOverOneSecondAtOneKilohertz) {
   SensorConfig config;
+  config.imu.rate_hz = 500.0;
   config.mocap.latency = 0.0;
   SensorSuite suite(config, kDt, 7);
   std::vector<double> imu_stamps, mocap_stamps, encoder_stamps;
@@ -81,7 +82,7 @@ TEST(SensorsTest, RatesOverOneSecondAtOneKilohertz) {
   EXPECT_EQ(suite.imu().period_ticks(), 2);
   EXPECT_EQ(suite.mocap().period_ticks(), 10);
   EXPECT_EQ(suite.encoders().period_ticks(), 10);
-  ASSERT_EQ(imu_stamps.size(), 500u);  // default IMU rate 500 Hz
+  ASSERT_EQ(imu_stamps.size(), 500u);
   ASSERT_EQ(mocap_stamps.size(), 100u);
   ASSERT_EQ(encoder_stamps.size(), 100u);
   EXPECT_EQ(suite.imu().sample_count(), 500);
@@ -94,17 +95,37 @@ TEST(SensorsTest, RatesOverOneSecondAtOneKilohertz) {
   }
 }
 
-TEST(SensorsTest, ImuAt400HzNeedsAMatchingPhysicsStep) {
-  // 400 Hz divides a 2 kHz physics rate: exactly 400 samples in one second
+TEST(SensorsTest, ImuAt400HzOnAOneKilohertzTick) {
+  // the default 400 Hz does not divide 1 kHz: 400 samples per second on intervals of
+  // 3 and 2 ticks, each stamped with its tick's time
   SensorConfig config;
-  config.imu.rate_hz = 400.0;
-  const double dt = 0.0005;
-  SensorSuite suite(config, dt, 3);
-  for (std::int64_t k = 1; k <= 2000; ++k) suite.Sample(TruthAt(k, dt));
-  EXPECT_EQ(suite.imu().period_ticks(), 5);
+  ASSERT_EQ(config.imu.rate_hz, 400.0);
+  SensorSuite suite(config, kDt, 3);
+  std::vector<std::int64_t> ticks;
+  control::Observation obs;
+  double prev = -1.0;
+  for (std::int64_t k = 1; k <= 1000; ++k) {
+    suite.Sample(TruthAt(k, kDt));
+    suite.Fill(&obs);
+    if (obs.imu_stamp != prev) {
+      prev = obs.imu_stamp;
+      ticks.push_back(k);
+      EXPECT_EQ(obs.imu_stamp, static_cast<double>(k) * kDt);
+    }
+  }
   EXPECT_EQ(suite.imu().sample_count(), 400);
-  EXPECT_EQ(suite.imu().last().stamp, static_cast<double>(2000) * dt);
-  // and does not divide 1 kHz
+  EXPECT_EQ(suite.imu().period_ticks(), 2.5);
+  for (std::size_t i = 1; i < ticks.size(); ++i) {
+    const std::int64_t gap = ticks[i] - ticks[i - 1];
+    EXPECT_TRUE(gap == 2 || gap == 3) << gap;
+  }
+  // 400 Hz at 2 kHz: every 5 ticks exactly
+  SensorSuite fine(config, 0.0005, 3);
+  for (std::int64_t k = 1; k <= 2000; ++k) fine.Sample(TruthAt(k, 0.0005));
+  EXPECT_EQ(fine.imu().period_ticks(), 5.0);
+  EXPECT_EQ(fine.imu().sample_count(), 400);
+  // faster than the physics is an error
+  config.imu.rate_hz = 2000.0;
   EXPECT_NE(ThrowMessage(config, kDt).find("imu.rate_hz"), std::string::npos);
 }
 
@@ -265,6 +286,7 @@ TEST(SensorsTest, EncoderRoundModeAndIdeal) {
 
 TEST(SensorsTest, ImuWhiteNoiseStdIsDensityTimesRootRate) {
   ImuConfig config;
+  config.rate_hz = 500.0;
   config.accel_bias_random_walk = 0.0;
   config.gyro_bias_random_walk = 0.0;
   config.accel_bias_initial_std = 0.0;
@@ -302,6 +324,7 @@ TEST(SensorsTest, ImuBiasRandomWalkVarianceGrowsLinearly) {
   config.gyro_bias_initial_std = 0.0;
   config.accel_bias_random_walk = 0.01;
   config.gyro_bias_random_walk = 0.001;
+  config.rate_hz = 500.0;
   const int seeds = 1500;
   const std::vector<int> checkpoints = {100, 200, 400};  // samples taken before the reading
   std::vector<std::vector<double>> accel(checkpoints.size()), gyro(checkpoints.size());
@@ -401,6 +424,7 @@ TEST(SensorsTest, MocapVelocityLowPassReducesNoise) {
 TEST(SensorsTest, SpecificForceInHoverAndTilted) {
   SensorConfig config;
   config.ideal = true;
+  config.imu.rate_hz = 500.0;  // a sample every second tick
   SensorSuite suite(config, kDt, 1);
   control::Observation obs;
   TruthState truth = TruthAt(2);
@@ -568,7 +592,6 @@ TEST(SensorsTest, BadConfigNamesTheField) {
     void (*edit)(SensorConfig*);
   };
   const Case cases[] = {
-      {"imu.rate_hz", [](SensorConfig* c) { c->imu.rate_hz = 300.0; }},
       {"imu.rate_hz", [](SensorConfig* c) { c->imu.rate_hz = 2000.0; }},
       {"imu.rate_hz", [](SensorConfig* c) { c->imu.rate_hz = -500.0; }},
       {"mocap.rate_hz", [](SensorConfig* c) { c->mocap.rate_hz = 120.0; }},
