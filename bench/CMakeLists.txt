@@ -4,6 +4,7 @@ deltabench_module(bench
     cmd_kin.cc
     cmd_run.cc
     cmd_sim.cc
+    cmd_snapshot.cc
     csv_writer.cc
     episode.cc
     flight_params.cc
@@ -22,6 +23,10 @@ add_executable(deltabench main.cc)
 target_link_libraries(deltabench PRIVATE deltabench::bench deltabench::options)
 
 add_subdirectory(render)
+if(TARGET deltabench_render)
+  target_link_libraries(deltabench_bench PRIVATE deltabench::render)
+  target_compile_definitions(deltabench_bench PRIVATE DELTABENCH_HAVE_RENDER=1)
+endif()
 
 if(DELTABENCH_BUILD_BENCHMARKS)
   add_subdirectory(perf)

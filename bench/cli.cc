@@ -33,6 +33,8 @@ const std::vector<CommandInfo>& Commands() {
   static const std::vector<CommandInfo> commands = {
       {"run", "run CONFIG [--set key=value ...] [--seed N] [--out DIR]",
        "one episode: summary, telemetry.csv, summary.json, manifest.json", &RunCommand},
+      {"snapshot", "snapshot CONFIG --at T1,T2,... --out DIR",
+       "PNG frames of an episode, rendered headless (EGL)", &SnapshotCommand},
       {"kin", "kin [CONFIG] (--fk q1,q2,q3 | --ik x,y,z) [--set key=value ...]",
        "delta-arm kinematics for the configured geometry", &KinCommand},
       {"sim", "sim [CONFIG] [--duration S] [--set key=value ...]",

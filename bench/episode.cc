@@ -247,6 +247,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   update_reference(0.0);
   desired_effector(sim.state());
   if (telemetry) write_row(sim.state(), "ok");
+  if (options.on_tick) options.on_tick(TickView{sim, ref, p_WE_des});
 
   for (std::int64_t k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -313,6 +314,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
     m.closure_error_max = std::max(m.closure_error_max, s.closure_error);
     m.duration = s.t;
 
+    if (options.on_tick) options.on_tick(TickView{sim, ref, p_WE_des});
     const bool last = result.status != EpisodeStatus::kOk || k + 1 == ticks;
     if (telemetry && (((k + 1) % telemetry_period == 0) || last)) {
       write_row(s, result.status == EpisodeStatus::kOk ? "ok" : StatusName(result.status));

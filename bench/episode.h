@@ -1,11 +1,14 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "bench/scenario_config.h"
+#include "physics/aerial_manipulator.h"
 
 namespace deltabench::bench {
 
@@ -48,9 +51,19 @@ struct EpisodeResult {
   EpisodeMetrics metrics;
 };
 
+/// What an observer of the episode sees after each physics tick (for snapshots, the
+/// viewer, tests). Valid only during the call.
+struct TickView {
+  const physics::AerialManipulator& sim;
+  const control::Reference& reference;   ///< the reference of the last control step
+  const Eigen::Vector3d& p_WE_des;       ///< m, desired end-effector position, world
+};
+
 struct EpisodeOptions {
   std::string telemetry_path;      ///< CSV time series at telemetry_rate ("" = none)
   double telemetry_rate{100.0};    ///< Hz
+  /// Called after every physics tick (and once before the first) when set.
+  std::function<void(const TickView&)> on_tick;
 };
 
 /// Runs one episode of `config` with seed config.episode.seed: builds a fresh world,

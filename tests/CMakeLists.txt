@@ -11,3 +11,8 @@ deltabench_test(closed_loop_test SOURCES closed_loop_test.cc DEPS deltabench::be
   LABELS closed_loop)
 
 deltabench_test(run_cli_test SOURCES run_cli_test.cc DEPS deltabench::bench LABELS cli)
+
+if(TARGET deltabench_render)
+  deltabench_test(snapshot_cli_test SOURCES snapshot_cli_test.cc
+    DEPS deltabench::bench deltabench::render LABELS render)
+endif()
