@@ -1,5 +1,25 @@
 deltabench_module(physics
   SOURCES
     aerial_manipulator.cc
+    aero_drag.cc
+    config_validation.cc
+    rotor_model.cc
+    sensors.cc
+    servo_profile.cc
   PUBLIC_DEPS deltabench::wind deltabench::payloads deltabench::control Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)
+
+deltabench_test(physics_sensors_test SOURCES test/sensors_test.cc DEPS deltabench::physics LABELS unit)
+
+deltabench_test(physics_truth_test
+  SOURCES test/physics_truth_test.cc
+  DEPS deltabench::physics
+  LABELS physics)
+deltabench_test(physics_servo_test
+  SOURCES test/physics_servo_test.cc
+  DEPS deltabench::physics
+  LABELS physics)
+deltabench_test(physics_model_test
+  SOURCES test/physics_model_test.cc
+  DEPS deltabench::physics
+  LABELS physics)

@@ -1,2 +1,763 @@
 #include "physics/aerial_manipulator.h"
-// implementation in progress
+
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "control/delta_kinematics.h"
+#include "physics/aero_drag.h"
+#include "physics/config_validation.h"
+#include "physics/rotor_model.h"
+#include "physics/servo_profile.h"
+
+namespace deltabench::physics {
+namespace {
+
+// collision groups: only the base and the payload touch the ground; arm parts touch nothing
+constexpr int kGroupGround = 1;
+constexpr int kGroupBase = 2;
+constexpr int kGroupPayload = 4;
+
+// btHingeConstraint::getHingeAngle() reads minus the rotation of the upper arm about the
+// hinge frame's z axis (the tangential axis t_i), and q is the positive rotation about t_i,
+// so q = kHingeSign * hinge angle; the hinge motor's target velocity is d(hinge angle)/dt.
+// Checked by physics_servo_test (SignMatchesKinematics).
+constexpr double kHingeSign = -1.0;
+
+// a box's collision margin (Bullet's default 0.04 m would exceed thin boxes)
+constexpr double kBoxMargin = 0.002;
+// a joint this close to a range limit counts as resting on its stop [rad]
+constexpr double kAtStopTolerance = 1e-6;
+// a manifold point closer than this counts as ground contact [m]
+constexpr double kContactDistance = 1e-3;
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btMatrix3x3 ToBtMatrix(const Eigen::Matrix3d& m) {
+  return btMatrix3x3(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1),
+                     m(2, 2));
+}
+
+Eigen::Matrix3d ToEigen(const btMatrix3x3& m) {
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
+  }
+  return r;
+}
+
+btTransform MakeTransform(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
+  return btTransform(ToBtMatrix(R), ToBt(p));
+}
+
+// an orthonormal right-handed frame whose x axis is the unit vector x
+Eigen::Matrix3d FrameFromX(const Eigen::Vector3d& x, const Eigen::Vector3d& hint) {
+  Eigen::Vector3d y = hint - hint.dot(x) * x;
+  if (y.norm() < 1e-6) y = x.unitOrthogonal();
+  y.normalize();
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = x.cross(y);
+  return r;
+}
+
+// inertia of a solid cylinder along x [kg m^2]
+Eigen::Vector3d RodInertia(double mass, double length, double diameter) {
+  const double r2 = 0.25 * diameter * diameter;
+  const double transverse = mass * (3.0 * r2 + length * length) / 12.0;
+  return {0.5 * mass * r2, transverse, transverse};
+}
+
+// hinge axis (tangential, z of the hinge frames) in W, from the base's frame
+Eigen::Vector3d HingeAxis(const btHingeConstraint& h) {
+  return ToEigen(h.getRigidBodyA().getWorldTransform().getBasis() *
+                 h.getAFrame().getBasis().getColumn(2));
+}
+
+// joint angle q from the two hinge frames (exact atan2, in the kinematics' convention)
+double HingeQ(const btHingeConstraint& h) {
+  const btMatrix3x3 frame_a =
+      h.getRigidBodyA().getWorldTransform().getBasis() * h.getAFrame().getBasis();
+  const btVector3 swing =
+      h.getRigidBodyB().getWorldTransform().getBasis() * h.getBFrame().getBasis().getColumn(1);
+  const double hinge_angle =
+      std::atan2(swing.dot(frame_a.getColumn(0)), swing.dot(frame_a.getColumn(1)));
+  return kHingeSign * hinge_angle;
+}
+
+// Bullet's Dantzig solver, fed so that it can factor the equality rows at once.
+//
+// btDantzigLCP moves rows with lo = -BT_INFINITY, hi = +BT_INFINITY to the front and solves
+// them by one LDL^T factorisation; only the bounded rows (motors, limits, contacts) are
+// pivoted. btMLCPSolver marks unbounded rows with +-SIMD_INFINITY (DBL_MAX) instead, so
+// the stock btDantzigSolver pivots every row (O(n) pivots of O(n^2)). This wrapper maps the
+// bounds and is otherwise the same algorithm; a failed or non-finite solve returns false,
+// and btMLCPSolver then falls back to its iterative solver (counted).
+//
+// One-sided rows (contacts, joint stops) and friction rows get their diagonal raised by a
+// relative 1e-6 (constraint-force mixing on those rows only): redundant contacts, e.g. a
+// box flat on the ground with four contact points, otherwise made the factorisation
+// singular and the solve fell back to the iterative solver hundreds of times per second
+// of ground contact. Equality rows (ball joints, hinges, fixed joints) and the
+// torque-limited servo motors stay exact.
+class EqualityAwareDantzigSolver : public btMLCPSolverInterface {
+ public:
+  bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo,
+                 const btVectorXu& hi, const btAlignedObjectArray<int>& limitDependency,
+                 int /*numIterations*/, bool /*useSparsity*/) override {
+    const int n = b.rows();
+    if (n == 0) return true;
+    const auto size = static_cast<std::size_t>(n);
+    a_.assign(A.getBufferPointer(), A.getBufferPointer() + size * size);
+    b_.resize(size);
+    x_.assign(size, 0.0);
+    w_.assign(size, 0.0);
+    lo_.resize(size);
+    hi_.resize(size);
+    dependencies_.resize(size);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      b_[k] = b[i];
+      lo_[k] = lo[i] <= -SIMD_INFINITY ? -BT_INFINITY : lo[i];
+      hi_[k] = hi[i] >= SIMD_INFINITY ? BT_INFINITY : hi[i];
+      dependencies_[k] = limitDependency[i];
+      // one-sided rows (contacts, joint stops) and friction rows; motors stay exact
+      if (lo_[k] == 0.0 || hi_[k] == 0.0 || dependencies_[k] >= 0) {
+        a_[k * size + k] *= 1.0 + kBoundedRowRegularisation;
+      }
+    }
+    if (!btSolveDantzigLCP(n, a_.data(), x_.data(), b_.data(), w_.data(), 0, lo_.data(), hi_.data(),
+                           dependencies_.data(), scratch_)) {
+      return false;
+    }
+    for (double v : x_) {
+      if (!std::isfinite(v) || std::abs(v) >= kMaxImpulse) return false;
+    }
+    for (int i = 0; i < n; ++i) x[i] = x_[static_cast<std::size_t>(i)];
+    return true;
+  }
+
+ private:
+  // an impulse this large [N s] means the solve went wrong (as in btDantzigSolver)
+  static constexpr double kMaxImpulse = 1000.0;
+  static constexpr double kBoundedRowRegularisation = 1e-6;
+  std::vector<btScalar> a_, b_, x_, w_, lo_, hi_;
+  std::vector<int> dependencies_;
+  btDantzigScratchMemory scratch_;
+};
+
+enum class BodyKind { kBase, kUpperArm, kRod, kPlatform, kPayload };
+
+struct Body {
+  std::string name;
+  BodyKind kind{BodyKind::kBase};
+  double mass{0.0};
+  double length{0.0};  // links: along local x
+  btRigidBody* rb{nullptr};
+};
+
+// one ball joint of the linkage (its pivots live in the constraint)
+struct BallJoint {
+  btPoint2PointConstraint* constraint{nullptr};
+};
+
+}  // namespace
+
+struct AerialManipulator::Impl {
+  explicit Impl(const VehicleConfig& cfg, wind::WindField* w)
+      : config(cfg), wind(w), rotors(cfg.quad, cfg.world.dt) {}
+  ~Impl();
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  void Build();
+  btRigidBody* AddBody(const std::string& name, BodyKind kind, double mass,
+                       const Eigen::Vector3d& inertia, btCollisionShape* shape,
+                       const Eigen::Matrix3d& R_W, const Eigen::Vector3d& p_W, int group, int mask,
+                       double length = 0.0);
+  void AddConstraint(btTypedConstraint* c);
+  btCollisionShape* Own(btCollisionShape* shape) {
+    shapes.emplace_back(shape);
+    return shape;
+  }
+
+  [[nodiscard]] Eigen::Matrix3d R_WB() const {
+    return ToEigen(base->getWorldTransform().getBasis()) * R_BC.transpose();
+  }
+  [[nodiscard]] Eigen::Vector3d Wind(double t, const Eigen::Vector3d& p_W) const {
+    return wind != nullptr ? wind->VelocityAt(t, p_W) : Eigen::Vector3d::Zero();
+  }
+  void ApplyForces();
+  void UpdateState(const Eigen::Vector3d& v_prev, const Eigen::Vector3d& omega_prev,
+                   bool differentiate);
+
+  VehicleConfig config;
+  wind::WindField* wind;
+  RotorModel rotors;
+  std::optional<control::DeltaKinematics> kinematics;
+  std::vector<ServoProfile> servos;
+
+  double base_mass{0.0};
+  double total_mass{0.0};
+  double hover_omega{0.0};
+  Eigen::Matrix3d R_BC{Eigen::Matrix3d::Identity()};  // base body's principal axes in B
+
+  // Bullet objects; the world is declared last so that it goes first
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btMLCPSolverInterface> lcp;
+  std::unique_ptr<btMLCPSolver> solver;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> rigid_bodies;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+
+  std::vector<Body> bodies;  // dynamic bodies; bodies[0] is the base
+  btRigidBody* base{nullptr};
+  btRigidBody* ground{nullptr};
+  btRigidBody* anchor{nullptr};
+  btRigidBody* platform{nullptr};
+  btRigidBody* payload{nullptr};
+  std::array<btHingeConstraint*, 3> hinges{};
+  // hinge axis and the arm's lever (pivot - COM) at the start of the tick [W], where the
+  // solver evaluated the joint rows
+  std::array<Eigen::Vector3d, 3> hinge_axis_pre{};
+  std::array<Eigen::Vector3d, 3> hinge_lever_pre{};
+  std::array<btJointFeedback, 3> hinge_feedback{};
+  std::vector<BallJoint> balls;
+  btFixedConstraint* hold{nullptr};
+  btJointFeedback hold_feedback{};
+
+  TruthState state;
+};
+
+AerialManipulator::Impl::~Impl() {
+  if (world) {
+    for (auto& c : constraints) world->removeConstraint(c.get());
+    for (auto& rb : rigid_bodies) world->removeRigidBody(rb.get());
+  }
+  world.reset();
+}
+
+btRigidBody* AerialManipulator::Impl::AddBody(const std::string& name, BodyKind kind, double mass,
+                                              const Eigen::Vector3d& inertia,
+                                              btCollisionShape* shape, const Eigen::Matrix3d& R_W,
+                                              const Eigen::Vector3d& p_W, int group, int mask,
+                                              double length) {
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, ToBt(inertia));
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  info.m_restitution = 0.0;
+  info.m_friction = 0.5;
+  info.m_startWorldTransform = MakeTransform(R_W, p_W);
+  auto rb = std::make_unique<btRigidBody>(info);
+  rb->setDamping(0.0, 0.0);
+  rb->setSleepingThresholds(0.0, 0.0);
+  rb->setActivationState(DISABLE_DEACTIVATION);
+  btRigidBody* raw = rb.get();
+  world->addRigidBody(raw, group, mask);
+  rigid_bodies.push_back(std::move(rb));
+  if (mass > 0.0) bodies.push_back(Body{name, kind, mass, length, raw});
+  return raw;
+}
+
+void AerialManipulator::Impl::AddConstraint(btTypedConstraint* c) {
+  constraints.emplace_back(c);
+  world->addConstraint(c, true);
+}
+
+void AerialManipulator::Impl::Build() {
+  const QuadrotorConfig& quad = config.quad;
+  const ArmConfig& arm = config.arm;
+  const payloads::PayloadSpec& spec = config.payload;
+  const bool arm_on = arm.enabled;
+  const bool payload_on = spec.mass > 0.0;
+  const double dt = config.world.dt;
+
+  if (arm_on) {
+    kinematics.emplace(arm.geometry);
+    for (int i = 0; i < 3; ++i) servos.emplace_back(arm.servo, dt);
+  }
+  const control::DeltaGeometry& g = arm.geometry;
+
+  // base mass properties: the quadrotor's own mass is placed so that the combined centre of
+  // mass (quadrotor + servo housings at the shoulders) is B's origin
+  std::array<Eigen::Vector3d, 3> servo_B;
+  Eigen::Vector3d servo_sum = Eigen::Vector3d::Zero();
+  const double m_servo = arm_on ? arm.servo_mass : 0.0;
+  for (int i = 0; i < 3; ++i) {
+    servo_B[i] =
+        arm_on ? Eigen::Vector3d(arm.mount_B + kinematics->Shoulder(i)) : Eigen::Vector3d::Zero();
+    servo_sum += servo_B[i];
+  }
+  const Eigen::Vector3d d_B = -(m_servo / quad.mass) * servo_sum;
+  base_mass = quad.mass + 3.0 * m_servo;
+  const auto point_inertia = [](double m, const Eigen::Vector3d& r) -> Eigen::Matrix3d {
+    return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  };
+  Eigen::Matrix3d I_B = quad.inertia_diag.asDiagonal();
+  I_B += point_inertia(quad.mass, d_B);
+  for (int i = 0; i < 3; ++i) I_B += point_inertia(m_servo, servo_B[i]);
+  Eigen::Vector3d I_C = I_B.diagonal();
+  const double off_diagonal =
+      std::max({std::abs(I_B(0, 1)), std::abs(I_B(0, 2)), std::abs(I_B(1, 2))});
+  if (off_diagonal > 1e-12 * I_B.trace()) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_B);
+    R_BC = eig.eigenvectors();
+    if (R_BC.determinant() < 0.0) R_BC.col(2) = -R_BC.col(2);
+    I_C = eig.eigenvalues();
+  }
+
+  // masses and hover speed
+  total_mass = base_mass;
+  if (arm_on) {
+    total_mass += 3.0 * arm.upper_arm_mass + 6.0 * arm.rod_mass + arm.platform_mass;
+  }
+  if (payload_on) total_mass += spec.mass;
+  hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * quad.k_f));
+
+  // world: MLCP with the Dantzig solver; no split impulse (it would solve a second LCP)
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+  broadphase = std::make_unique<btDbvtBroadphase>();
+  lcp = std::make_unique<EqualityAwareDantzigSolver>();
+  solver = std::make_unique<btMLCPSolver>(lcp.get());
+  world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                    solver.get(), collision_config.get());
+  world->setGravity(btVector3(0.0, 0.0, -config.world.gravity));
+  btContactSolverInfo& info = world->getSolverInfo();
+  info.m_splitImpulse = 0;
+  info.m_globalCfm = 0.0;  // joints stay rigid; contacts are regularised in the LCP
+  // joint drift correction per step (Baumgarte); 0.8 instead of Bullet's 0.2 cut the ball-joint
+  // gap of a tumbling vehicle (8 rad/s) from 26 to 6 um with the exact MLCP solve
+  info.m_erp = 0.8;
+  info.m_numIterations = 50;  // only used by the iterative fallback
+
+  // ground plane and the anchor that holds the base on request
+  if (config.world.ground) {
+    btCollisionShape* plane = Own(new btStaticPlaneShape(btVector3(0.0, 0.0, 1.0), 0.0));
+    ground = AddBody("ground", BodyKind::kBase, 0.0, Eigen::Vector3d::Zero(), plane,
+                     Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), kGroupGround,
+                     kGroupBase | kGroupPayload);
+  }
+  btCollisionShape* point = Own(new btSphereShape(0.001));
+  anchor = AddBody("anchor", BodyKind::kBase, 0.0, Eigen::Vector3d::Zero(), point,
+                   Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0, 0);
+
+  // base
+  const Eigen::Matrix3d R_WB0 =
+      Eigen::AngleAxisd(config.world.initial_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d p_WB0 = config.world.initial_position;
+  auto* box = new btBoxShape(ToBt(0.5 * quad.collision_box));
+  box->setMargin(std::min(kBoxMargin, 0.25 * quad.collision_box.minCoeff()));
+  Own(box);
+  base = AddBody("base", BodyKind::kBase, base_mass, I_C, box, R_WB0 * R_BC, p_WB0, kGroupBase,
+                 config.world.ground ? kGroupGround : 0);
+
+  // pose of a point / frame given in A
+  const auto to_world = [&](const Eigen::Vector3d& p_A) -> Eigen::Vector3d {
+    return p_WB0 + R_WB0 * (arm.mount_B + p_A);
+  };
+  btRigidBody* payload_parent = base;
+  btTransform payload_frame_in_parent;
+  Eigen::Vector3d payload_p_W = to_world(spec.com_offset);
+
+  if (arm_on) {
+    const Eigen::Vector3d& q0 = arm.q_initial;
+    const Eigen::Vector3d p_AE0 = kinematics->Forward(q0);
+    const double w = arm.parallelogram_width;
+    const double link_d = arm.link_diameter;
+    btCollisionShape* link_shape = Own(new btSphereShape(0.5 * link_d));
+
+    // moving platform: a disc in A's axes at p_AE
+    const double r = g.effector_radius;
+    const double t_p = arm.platform_thickness;
+    const double m_p = arm.platform_mass;
+    const Eigen::Vector3d I_p{m_p * (3.0 * r * r + t_p * t_p) / 12.0,
+                              m_p * (3.0 * r * r + t_p * t_p) / 12.0, 0.5 * m_p * r * r};
+    platform = AddBody("platform", BodyKind::kPlatform, m_p, I_p, link_shape, R_WB0,
+                       to_world(p_AE0), 0, 0);
+
+    for (int i = 0; i < 3; ++i) {
+      const double phi = control::DeltaKinematics::Azimuth(i);
+      const Eigen::Vector3d radial{std::cos(phi), std::sin(phi), 0.0};
+      const Eigen::Vector3d tangent{-std::sin(phi), std::cos(phi), 0.0};
+      const Eigen::Vector3d shoulder = kinematics->Shoulder(i);
+      const Eigen::Vector3d elbow = kinematics->Elbow(i, q0[i]);
+      const Eigen::Vector3d joint = kinematics->PlatformJoint(i, p_AE0);
+
+      // upper arm: local x from shoulder to elbow, local y along the hinge axis
+      Eigen::Matrix3d R_AU;
+      R_AU.col(0) = (elbow - shoulder).normalized();
+      R_AU.col(1) = tangent;
+      R_AU.col(2) = R_AU.col(0).cross(tangent);
+      const Eigen::Vector3d com_U = 0.5 * (shoulder + elbow);
+      btRigidBody* upper =
+          AddBody("upper_arm_" + std::to_string(i), BodyKind::kUpperArm, arm.upper_arm_mass,
+                  RodInertia(arm.upper_arm_mass, g.upper_arm, link_d), link_shape, R_WB0 * R_AU,
+                  to_world(com_U), 0, 0, g.upper_arm);
+
+      // hinge: frame z = tangent in both bodies; frame x = radial (q = 0) in the base and
+      // the upper arm's direction in the arm, so that the hinge angle reads -q
+      Eigen::Matrix3d F_B;
+      F_B.col(0) = radial;
+      F_B.col(1) = -Eigen::Vector3d::UnitZ();
+      F_B.col(2) = tangent;
+      Eigen::Matrix3d F_U;
+      F_U << 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0;
+      const btTransform frame_base =
+          MakeTransform(R_BC.transpose() * F_B, R_BC.transpose() * (arm.mount_B + shoulder));
+      const btTransform frame_upper =
+          MakeTransform(F_U, Eigen::Vector3d(-0.5 * g.upper_arm, 0.0, 0.0));
+      auto* hinge = new btHingeConstraint(*base, *upper, frame_base, frame_upper, false);
+      const double lo = kHingeSign * g.q_min;
+      const double hi = kHingeSign * g.q_max;
+      hinge->setLimit(std::min(lo, hi), std::max(lo, hi));
+      hinge->setUseFrameOffset(false);
+      hinge->enableAngularMotor(true, 0.0, arm.servo.torque_limit * dt);
+      hinge->setJointFeedback(&hinge_feedback[static_cast<std::size_t>(i)]);
+      AddConstraint(hinge);
+      hinges[static_cast<std::size_t>(i)] = hinge;
+
+      // the two rods of the parallelogram, ball-jointed at both ends
+      for (int side = 0; side < 2; ++side) {
+        const double s = side == 0 ? 0.5 * w : -0.5 * w;
+        const Eigen::Vector3d top = elbow + s * tangent;
+        const Eigen::Vector3d bottom = joint + s * tangent;
+        const Eigen::Matrix3d R_AR = FrameFromX((bottom - top).normalized(), tangent);
+        const Eigen::Vector3d com_R = 0.5 * (top + bottom);
+        const double length = (bottom - top).norm();
+        btRigidBody* rod =
+            AddBody("rod_" + std::to_string(i) + (side == 0 ? "a" : "b"), BodyKind::kRod,
+                    arm.rod_mass, RodInertia(arm.rod_mass, length, link_d), link_shape,
+                    R_WB0 * R_AR, to_world(com_R), 0, 0, length);
+        auto* ball_top =
+            new btPoint2PointConstraint(*upper, *rod, ToBt(R_AU.transpose() * (top - com_U)),
+                                        btVector3(-0.5 * length, 0.0, 0.0));
+        auto* ball_bottom = new btPoint2PointConstraint(
+            *rod, *platform, btVector3(0.5 * length, 0.0, 0.0), ToBt(bottom - p_AE0));
+        AddConstraint(ball_top);
+        AddConstraint(ball_bottom);
+        balls.push_back(BallJoint{ball_top});
+        balls.push_back(BallJoint{ball_bottom});
+      }
+    }
+    payload_parent = platform;
+    payload_frame_in_parent = MakeTransform(Eigen::Matrix3d::Identity(), spec.com_offset);
+    payload_p_W = to_world(p_AE0 + spec.com_offset);
+  } else {
+    payload_frame_in_parent =
+        MakeTransform(R_BC.transpose(), R_BC.transpose() * (arm.mount_B + spec.com_offset));
+  }
+
+  // payload: its own body, fixed to the platform (or to the base without an arm)
+  if (payload_on) {
+    btCollisionShape* shape = nullptr;
+    switch (spec.shape) {
+      case payloads::Shape::kBox: {
+        auto* b = new btBoxShape(ToBt(0.5 * spec.box_size));
+        b->setMargin(std::min(kBoxMargin, 0.25 * spec.box_size.minCoeff()));
+        shape = b;
+        break;
+      }
+      case payloads::Shape::kCylinder: {
+        auto* c = new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height));
+        c->setMargin(std::min(kBoxMargin, 0.25 * std::min(spec.radius, spec.height)));
+        shape = c;
+        break;
+      }
+      case payloads::Shape::kSphere:
+      case payloads::Shape::kGiven:
+        shape = new btSphereShape(spec.radius);
+        break;
+    }
+    Own(shape);
+    payload =
+        AddBody("payload", BodyKind::kPayload, spec.mass, payloads::PrincipalInertia(spec), shape,
+                R_WB0, payload_p_W, kGroupPayload, config.world.ground ? kGroupGround : 0);
+    auto* fixed = new btFixedConstraint(*payload_parent, *payload, payload_frame_in_parent,
+                                        btTransform::getIdentity());
+    AddConstraint(fixed);
+  }
+
+  state.motor_command = rotors.command();
+  state.motor_omega = rotors.omega();
+  UpdateState(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), false);
+}
+
+void AerialManipulator::Impl::ApplyForces() {
+  const double t = static_cast<double>(state.tick) * config.world.dt;
+  const Eigen::Matrix3d R = R_WB();
+  const Eigen::Vector3d p_WB = ToEigen(base->getCenterOfMassPosition());
+  const Eigen::Vector3d v_WB = ToEigen(base->getLinearVelocity());
+  const Eigen::Vector3d omega_W = ToEigen(base->getAngularVelocity());
+  if (wind != nullptr) wind->Advance(t, p_WB, v_WB);
+
+  // rotors: thrust and rotor drag at each rotor, yaw moments about z_B
+  rotors.Advance();
+  const Eigen::Vector4d thrust = rotors.Thrust();
+  const Eigen::Vector3d z_W = R.col(2);
+  const QuadrotorConfig& quad = config.quad;
+  Eigen::Vector3d aero = Eigen::Vector3d::Zero();
+  Eigen::Vector3d yaw_torque = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d r_W = R * rotors.Position(i);
+    const Eigen::Vector3d v_air = v_WB + omega_W.cross(r_W) - Wind(t, p_WB + r_W);
+    const Eigen::Vector3d drag =
+        RotorDrag(v_air, R, quad.rotor_drag, total_mass, rotors.omega()[i], hover_omega);
+    base->applyForce(ToBt(thrust[i] * z_W + drag), ToBt(r_W));
+    aero += drag;
+    yaw_torque += rotors.YawMoment(i) * z_W;
+  }
+  base->applyTorque(ToBt(yaw_torque));
+
+  // body drag at the base centre of mass
+  const Eigen::Vector3d wind_base = Wind(t, p_WB);
+  const Eigen::Vector3d body_drag = QuadraticDrag(v_WB - wind_base, quad.body_drag);
+  base->applyCentralForce(ToBt(body_drag));
+  aero += body_drag;
+
+  // arm links, platform and payload: drag from the wind at their centres
+  const AeroConfig& air = config.aero;
+  for (std::size_t k = 1; k < bodies.size(); ++k) {
+    const Body& b = bodies[k];
+    const Eigen::Vector3d p = ToEigen(b.rb->getCenterOfMassPosition());
+    const Eigen::Vector3d v_air = ToEigen(b.rb->getLinearVelocity()) - Wind(t, p);
+    const double speed = v_air.norm();
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    if (speed > 0.0) {
+      const Eigen::Matrix3d R_b = ToEigen(b.rb->getWorldTransform().getBasis());
+      switch (b.kind) {
+        case BodyKind::kUpperArm:
+        case BodyKind::kRod:
+          f = CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
+                                    air.air_density, air.link_cd);
+          break;
+        case BodyKind::kPlatform:
+          f = BluffDrag(v_air,
+                        DiscProjectedArea(config.arm.geometry.effector_radius,
+                                          config.arm.platform_thickness, R_b.col(2), v_air / speed),
+                        air.air_density, air.platform_cd);
+          break;
+        case BodyKind::kPayload:
+          f = BluffDrag(v_air,
+                        PayloadProjectedArea(config.payload, R_b.transpose() * v_air / speed),
+                        air.air_density, air.payload_cd);
+          break;
+        case BodyKind::kBase:
+          break;
+      }
+    }
+    b.rb->applyCentralForce(ToBt(f));
+    aero += f;
+  }
+  state.wind_W = wind_base;
+  state.aero_force_W = aero;
+
+  // servos: the profile velocity is the hinge motor's target, torque-limited in the solver
+  const double max_impulse = config.arm.servo.torque_limit * config.world.dt;
+  for (std::size_t i = 0; i < servos.size(); ++i) {
+    btHingeConstraint* h = hinges[i];
+    h->enableAngularMotor(true, kHingeSign * servos[i].Advance(), max_impulse);
+    const btTransform& T_upper = h->getRigidBodyB().getWorldTransform();
+    hinge_axis_pre[i] = HingeAxis(*h);
+    hinge_lever_pre[i] = ToEigen(T_upper.getBasis() * h->getBFrame().getOrigin());
+  }
+}
+
+void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
+                                          const Eigen::Vector3d& omega_prev, bool differentiate) {
+  const double dt = config.world.dt;
+  const Eigen::Matrix3d R = R_WB();
+  const Eigen::Vector3d omega_W = ToEigen(base->getAngularVelocity());
+  state.t = static_cast<double>(state.tick) * dt;
+  state.p_WB = ToEigen(base->getCenterOfMassPosition());
+  state.q_WB = Eigen::Quaterniond(R).normalized();
+  state.v_WB = ToEigen(base->getLinearVelocity());
+  state.omega_B = R.transpose() * omega_W;
+  if (differentiate) {
+    state.a_WB = (state.v_WB - v_prev) / dt;
+    state.alpha_B = R.transpose() * (omega_W - omega_prev) / dt;
+  } else {
+    state.a_WB.setZero();
+    state.alpha_B.setZero();
+  }
+  state.motor_omega = rotors.omega();
+  state.motor_command = rotors.command();
+  state.rotor_thrust = rotors.Thrust();
+  state.p_WA = state.p_WB + R * config.arm.mount_B;
+
+  if (config.arm.enabled) {
+    const control::DeltaGeometry& g = config.arm.geometry;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto e = static_cast<Eigen::Index>(i);
+      btHingeConstraint* h = hinges[i];
+      const Eigen::Vector3d axis = HingeAxis(*h);
+      const double q = HingeQ(*h);
+      state.servo_q[e] = q;
+      state.servo_q_dot[e] =
+          ToEigen(h->getRigidBodyB().getAngularVelocity() - h->getRigidBodyA().getAngularVelocity())
+              .dot(axis);
+      // the feedback torque is about the arm's COM: shift it to the pivot and project it on
+      // the axis, both as the solver saw them at the start of the tick
+      const btJointFeedback& fb = hinge_feedback[i];
+      const Eigen::Vector3d torque = ToEigen(fb.m_appliedTorqueBodyB) -
+                                     hinge_lever_pre[i].cross(ToEigen(fb.m_appliedForceBodyB));
+      state.servo_torque[e] = differentiate ? torque.dot(hinge_axis_pre[i]) : 0.0;
+      state.servo_at_stop[i] = h->getSolveLimit() != 0 || q <= g.q_min + kAtStopTolerance ||
+                               q >= g.q_max - kAtStopTolerance;
+    }
+    state.p_WE = ToEigen(platform->getCenterOfMassPosition());
+    state.v_WE = ToEigen(platform->getLinearVelocity());
+    state.p_AE = R.transpose() * (state.p_WE - state.p_WA);
+    double gap = 0.0;
+    for (const BallJoint& b : balls) {
+      const btPoint2PointConstraint* c = b.constraint;
+      const btVector3 a = c->getRigidBodyA().getWorldTransform() * c->getPivotInA();
+      const btVector3 bb = c->getRigidBodyB().getWorldTransform() * c->getPivotInB();
+      gap = std::max(gap, static_cast<double>((a - bb).length()));
+    }
+    state.closure_error = gap;
+    const Eigen::Matrix3d R_WP = ToEigen(platform->getWorldTransform().getBasis());
+    state.platform_tilt = Eigen::AngleAxisd(R.transpose() * R_WP).angle();
+  }
+
+  bool contact = false;
+  if (ground != nullptr) {
+    const int n = dispatcher->getNumManifolds();
+    for (int k = 0; k < n && !contact; ++k) {
+      const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(k);
+      if (m->getBody0() != ground && m->getBody1() != ground) continue;
+      for (int c = 0; c < m->getNumContacts(); ++c) {
+        if (m->getContactPoint(c).getDistance() < kContactDistance) contact = true;
+      }
+    }
+  }
+  state.ground_contact = contact;
+}
+
+AerialManipulator::AerialManipulator(const VehicleConfig& config, wind::WindField* wind) {
+  ValidateVehicleConfig(config);
+  impl_ = std::make_unique<Impl>(config, wind);
+  impl_->Build();
+}
+
+AerialManipulator::~AerialManipulator() = default;
+
+void AerialManipulator::SetMotorCommands(const Eigen::Vector4d& omega_cmd) {
+  impl_->rotors.SetCommand(omega_cmd);
+  impl_->state.motor_command = impl_->rotors.command();
+}
+
+void AerialManipulator::SetServoVelocityCommands(const Eigen::Vector3d& q_dot_cmd) {
+  for (std::size_t i = 0; i < impl_->servos.size(); ++i) {
+    impl_->servos[i].SetCommand(q_dot_cmd[static_cast<Eigen::Index>(i)]);
+  }
+}
+
+void AerialManipulator::Step() {
+  Impl& s = *impl_;
+  const Eigen::Vector3d v_prev = ToEigen(s.base->getLinearVelocity());
+  const Eigen::Vector3d omega_prev = ToEigen(s.base->getAngularVelocity());
+  s.ApplyForces();
+  s.world->stepSimulation(s.config.world.dt, 0, s.config.world.dt);
+  ++s.state.tick;
+  s.UpdateState(v_prev, omega_prev, true);
+}
+
+const TruthState& AerialManipulator::state() const { return impl_->state; }
+const VehicleConfig& AerialManipulator::config() const { return impl_->config; }
+double AerialManipulator::TotalMass() const { return impl_->total_mass; }
+double AerialManipulator::HoverOmega() const { return impl_->hover_omega; }
+
+Eigen::Vector3d AerialManipulator::SystemCom() const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double mass = 0.0;
+  for (const Body& b : impl_->bodies) {
+    sum += b.mass * ToEigen(b.rb->getCenterOfMassPosition());
+    mass += b.mass;
+  }
+  return sum / mass;
+}
+
+Eigen::Vector3d AerialManipulator::SystemMomentum() const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Body& b : impl_->bodies) sum += b.mass * ToEigen(b.rb->getLinearVelocity());
+  return sum;
+}
+
+void AerialManipulator::SetMotorSpeeds(const Eigen::Vector4d& omega) {
+  impl_->rotors.SetSpeeds(omega);
+  impl_->state.motor_omega = impl_->rotors.omega();
+  impl_->state.motor_command = impl_->rotors.command();
+  impl_->state.rotor_thrust = impl_->rotors.Thrust();
+}
+
+void AerialManipulator::HoldBase(bool hold) {
+  Impl& s = *impl_;
+  if (hold == (s.hold != nullptr)) return;
+  if (hold) {
+    auto* fixed = new btFixedConstraint(*s.base, *s.anchor, btTransform::getIdentity(),
+                                        s.base->getWorldTransform());
+    fixed->setJointFeedback(&s.hold_feedback);
+    s.AddConstraint(fixed);
+    s.hold = fixed;
+  } else {
+    s.world->removeConstraint(s.hold);
+    auto it = std::find_if(s.constraints.begin(), s.constraints.end(),
+                           [&](const auto& c) { return c.get() == s.hold; });
+    s.constraints.erase(it);
+    s.hold = nullptr;
+    s.hold_feedback = btJointFeedback{};
+  }
+}
+
+Eigen::Vector3d AerialManipulator::BaseHoldForce() const {
+  if (impl_->hold == nullptr) return Eigen::Vector3d::Zero();
+  return ToEigen(impl_->hold_feedback.m_appliedForceBodyA);
+}
+
+Eigen::Vector3d AerialManipulator::BaseHoldTorque() const {
+  if (impl_->hold == nullptr) return Eigen::Vector3d::Zero();
+  return ToEigen(impl_->hold_feedback.m_appliedTorqueBodyA);
+}
+
+void AerialManipulator::EnableGravity(bool enabled) {
+  impl_->world->setGravity(btVector3(0.0, 0.0, enabled ? -impl_->config.world.gravity : 0.0));
+}
+
+long AerialManipulator::solver_fallbacks() const { return impl_->solver->getNumFallbacks(); }
+
+std::vector<BodyPose> AerialManipulator::BodyPoses() const {
+  std::vector<BodyPose> poses;
+  poses.reserve(impl_->bodies.size());
+  for (const Body& b : impl_->bodies) {
+    BodyPose pose;
+    pose.name = b.name;
+    pose.p_W = ToEigen(b.rb->getCenterOfMassPosition());
+    const Eigen::Matrix3d R =
+        b.kind == BodyKind::kBase ? impl_->R_WB() : ToEigen(b.rb->getWorldTransform().getBasis());
+    pose.q_W = Eigen::Quaterniond(R).normalized();
+    pose.v_W = ToEigen(b.rb->getLinearVelocity());
+    pose.omega_W = ToEigen(b.rb->getAngularVelocity());
+    pose.mass = b.mass;
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+int AerialManipulator::BulletVersion() { return btGetVersion(); }
+
+}  // namespace deltabench::physics

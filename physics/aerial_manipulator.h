@@ -13,10 +13,18 @@
 namespace deltabench::physics {
 
 /// Pose of one simulated body, for rendering and tests.
+///
+/// p_W is the body's centre of mass. q_W is the body's frame: for "base" frame B; for
+/// "upper_arm_i" x from shoulder to elbow and y along the hinge axis (tangential); for
+/// "rod_ia"/"rod_ib" x from the elbow end to the platform end; for "platform" and
+/// "payload" the axes of frame A (parallel to B at rest).
 struct BodyPose {
   std::string name;  ///< "base", "upper_arm_0", "rod_0a", "platform", "payload", ...
-  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};
-  Eigen::Quaterniond q_W{Eigen::Quaterniond::Identity()};
+  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};            ///< m, centre of mass
+  Eigen::Quaterniond q_W{Eigen::Quaterniond::Identity()};  ///< body -> world
+  Eigen::Vector3d v_W{Eigen::Vector3d::Zero()};            ///< m/s, centre of mass
+  Eigen::Vector3d omega_W{Eigen::Vector3d::Zero()};        ///< rad/s, world frame
+  double mass{0.0};                                        ///< kg
 };
 
 /// The aerial manipulator in a Bullet world: quadrotor base, rotors with motor lag, the
@@ -25,6 +33,15 @@ struct BodyPose {
 ///
 /// Bullet stays behind this header (pimpl): nothing that includes it sees Bullet.
 /// One instance per episode; not thread-safe (Bullet's Debian build keeps globals).
+///
+/// Frames: B's origin is the centre of mass of the rigid base body (quadrotor + the three
+/// servo housings), so TruthState::p_WB is that point; frame A = B shifted by
+/// ArmConfig::mount_B. Joint angle q_i follows control::DeltaKinematics (below the
+/// horizontal positive). One Step() is one Bullet step of world.dt (no substeps); every
+/// external force (thrust, drag) is applied exactly once per tick, wind sampled at
+/// t = tick * dt (the start of the tick), after one WindField::Advance per tick.
+/// Without an arm (ArmConfig::enabled = false) the servo housings are left out too and a
+/// payload, if any, is fixed to the base at mount_B + com_offset.
 class AerialManipulator {
  public:
   /// Builds the world with the arm at `config.arm.q_initial` (placed with the closed-form
@@ -62,8 +79,12 @@ class AerialManipulator {
   // --- test and analysis hooks ---------------------------------------------------------
   /// Pins the base to the world with a fixed constraint (true) or frees it (false).
   void HoldBase(bool hold);
-  /// Force [N, W] the hold constraint applied to the base over the last tick.
+  /// Force [N, W] the hold constraint applied to the base over the last tick (zero when
+  /// not held). Read from the constraint's joint feedback; tests check it against the
+  /// momentum balance.
   [[nodiscard]] Eigen::Vector3d BaseHoldForce() const;
+  /// Torque [N m, W] about the base COM that the hold constraint applied over the last tick.
+  [[nodiscard]] Eigen::Vector3d BaseHoldTorque() const;
   /// Gravity on (config value) or off.
   void EnableGravity(bool enabled);
   /// Times the MLCP solver fell back to its iterative solver.

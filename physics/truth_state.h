@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 
 namespace deltabench::physics {
@@ -12,32 +13,36 @@ struct TruthState {
   std::int64_t tick{0};  ///< physics ticks done
   double t{0.0};         ///< s, tick * dt (never accumulated)
 
-  // base (rigid quadrotor body, at its centre of mass)
-  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};              ///< m
-  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};    ///< body -> world
-  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};              ///< m/s, world
-  Eigen::Vector3d omega_B{Eigen::Vector3d::Zero()};           ///< rad/s, body frame
-  Eigen::Vector3d a_WB{Eigen::Vector3d::Zero()};              ///< m/s^2, world, over the last tick
-  Eigen::Vector3d alpha_B{Eigen::Vector3d::Zero()};           ///< rad/s^2, body, over the last tick
+  // base (rigid quadrotor body incl. the servo housings, at its centre of mass = origin of B)
+  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};            ///< m
+  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};  ///< body -> world
+  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};            ///< m/s, world
+  Eigen::Vector3d omega_B{Eigen::Vector3d::Zero()};         ///< rad/s, body frame
+  Eigen::Vector3d a_WB{Eigen::Vector3d::Zero()};            ///< m/s^2, world, over the last tick
+  Eigen::Vector3d alpha_B{Eigen::Vector3d::Zero()};         ///< rad/s^2, body, over the last tick
 
   // rotors
-  Eigen::Vector4d motor_omega{Eigen::Vector4d::Zero()};       ///< rad/s, actual
-  Eigen::Vector4d motor_command{Eigen::Vector4d::Zero()};     ///< rad/s, after clamping
-  Eigen::Vector4d rotor_thrust{Eigen::Vector4d::Zero()};      ///< N
+  Eigen::Vector4d motor_omega{Eigen::Vector4d::Zero()};    ///< rad/s, actual
+  Eigen::Vector4d motor_command{Eigen::Vector4d::Zero()};  ///< rad/s, after clamping
+  Eigen::Vector4d rotor_thrust{Eigen::Vector4d::Zero()};   ///< N
 
   // arm (zeros when the arm is disabled)
-  Eigen::Vector3d servo_q{Eigen::Vector3d::Zero()};           ///< rad, true joint angles
-  Eigen::Vector3d servo_q_dot{Eigen::Vector3d::Zero()};       ///< rad/s
-  Eigen::Vector3d servo_torque{Eigen::Vector3d::Zero()};      ///< N m, applied by the servos
-  Eigen::Vector3d p_AE{Eigen::Vector3d::Zero()};              ///< m, platform centre in frame A
-  Eigen::Vector3d p_WE{Eigen::Vector3d::Zero()};              ///< m, platform centre, world
-  Eigen::Vector3d v_WE{Eigen::Vector3d::Zero()};              ///< m/s, world
-  double closure_error{0.0};   ///< m, largest ball-joint gap of the linkage
-  double platform_tilt{0.0};   ///< rad, platform orientation error relative to the base
+  Eigen::Vector3d servo_q{Eigen::Vector3d::Zero()};       ///< rad, true joint angles
+  Eigen::Vector3d servo_q_dot{Eigen::Vector3d::Zero()};   ///< rad/s
+  Eigen::Vector3d servo_torque{Eigen::Vector3d::Zero()};  ///< N m, applied by the servos
+  /// Joint i rests on its range limit [q_min, q_max]; while it does, servo_torque[i] also
+  /// holds the reaction of the mechanical stop (Bullet solves both in one row).
+  std::array<bool, 3> servo_at_stop{};
+  Eigen::Vector3d p_WA{Eigen::Vector3d::Zero()};  ///< m, arm base (frame A origin)
+  Eigen::Vector3d p_AE{Eigen::Vector3d::Zero()};  ///< m, platform centre in frame A
+  Eigen::Vector3d p_WE{Eigen::Vector3d::Zero()};  ///< m, platform centre, world
+  Eigen::Vector3d v_WE{Eigen::Vector3d::Zero()};  ///< m/s, world
+  double closure_error{0.0};                      ///< m, largest ball-joint gap of the linkage
+  double platform_tilt{0.0};  ///< rad, platform orientation error relative to the base
 
   // aerodynamics
-  Eigen::Vector3d wind_W{Eigen::Vector3d::Zero()};            ///< m/s, at the base
-  Eigen::Vector3d aero_force_W{Eigen::Vector3d::Zero()};      ///< N, all drag on all bodies
+  Eigen::Vector3d wind_W{Eigen::Vector3d::Zero()};        ///< m/s, at the base
+  Eigen::Vector3d aero_force_W{Eigen::Vector3d::Zero()};  ///< N, all drag on all bodies
 
   bool ground_contact{false};
 };

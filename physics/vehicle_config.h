@@ -1,27 +1,35 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "control/delta_kinematics.h"
 #include "payloads/payload.h"
 
 namespace deltabench::physics {
 
-/// The quadrotor base (model.md §1). X layout: rotor i at azimuth 45° + i·90° from x_B,
-/// spinning directions +,-,+,- (rotor 0 front-left... see quadrotor.cc for the table).
+/// The quadrotor base (model.md §1). X layout: rotor i (i = 0..3) at azimuth
+/// 45° + i·90° from x_B at distance `arm_length` (0 front-left, 1 rear-left, 2 rear-right,
+/// 3 front-right), yaw-moment signs s = (+1, -1, +1, -1) about +z_B.
+///
+/// Frame B: FLU, origin at the centre of mass of the rigid base body (the quadrotor plus
+/// the three servo housings, which are rigidly part of it); p_WB is that point. Every
+/// offset in B (rotor plane, arm mount) is measured from it. `mass` and `inertia_diag`
+/// describe the quadrotor alone about its own centre of mass; the physics places that
+/// mass so that the combined centre of mass falls on B's origin.
 struct QuadrotorConfig {
-  double mass{1.279};                                        ///< kg, rigid base (no arm)
-  Eigen::Vector3d inertia_diag{0.013, 0.013, 0.025};         ///< kg m^2, about the base COM
-  double arm_length{0.18};                                   ///< m, centre to rotor
-  double rotor_height{0.0};                                  ///< m, rotor plane above COM
-  double k_f{5.6e-6};                                        ///< N/(rad/s)^2
-  double km_over_kf{0.016};                                  ///< m, yaw moment per thrust
-  double motor_time_constant{0.025};                         ///< s, first-order lag on omega
-  double omega_min{0.0};                                     ///< rad/s
-  double omega_max{1100.0};                                  ///< rad/s
-  Eigen::Vector3d rotor_drag{0.5, 0.4, 0.0};                 ///< 1/s, mass-normalised D (B)
-  double body_drag{0.03};                                    ///< N/(m/s)^2, quadratic
-  Eigen::Vector3d collision_box{0.30, 0.30, 0.06};           ///< m, full extents (ground)
+  double mass{1.279};                                 ///< kg, rigid base (no arm)
+  Eigen::Vector3d inertia_diag{0.013, 0.013, 0.025};  ///< kg m^2, about its own COM
+  double arm_length{0.18};                            ///< m, centre to rotor
+  double rotor_height{0.0};                           ///< m, rotor plane above COM
+  double k_f{5.6e-6};                                 ///< N/(rad/s)^2
+  double km_over_kf{0.016};                           ///< m, yaw moment per thrust
+  double motor_time_constant{0.025};                  ///< s, first-order lag on omega
+  double omega_min{0.0};                              ///< rad/s
+  double omega_max{1100.0};                           ///< rad/s
+  Eigen::Vector3d rotor_drag{0.5, 0.4, 0.0};          ///< 1/s, mass-normalised D (B)
+  double body_drag{0.03};                             ///< N/(m/s)^2, quadratic
+  Eigen::Vector3d collision_box{0.30, 0.30, 0.06};    ///< m, full extents (ground)
 };
 
 /// Dynamixel-like servo in velocity mode.
@@ -35,26 +43,39 @@ struct ServoConfig {
 
 /// The delta arm hanging under the base (model.md §2). Its total mass (0.103 kg by
 /// default) is split as below; the servo housings are rigidly part of the base body.
+/// Upper arms and lower-arm rods are modelled as solid cylinders of `link_diameter`.
 struct ArmConfig {
   bool enabled{true};
   control::DeltaGeometry geometry;
-  Eigen::Vector3d mount_B{0.0, 0.0, -0.04};   ///< m, arm base (frame A origin) in B
-  double servo_mass{0.021};                   ///< kg each, added to the base body
-  double upper_arm_mass{0.008};               ///< kg each
-  double rod_mass{0.002};                     ///< kg each (two rods per lower arm)
-  double platform_mass{0.004};                ///< kg
-  double parallelogram_width{0.03};           ///< m, spacing of the two rods of a lower arm
+  Eigen::Vector3d mount_B{0.0, 0.0, -0.04};     ///< m, arm base (frame A origin) in B
+  double servo_mass{0.021};                     ///< kg each, added to the base body
+  double upper_arm_mass{0.008};                 ///< kg each
+  double rod_mass{0.002};                       ///< kg each (two rods per lower arm)
+  double platform_mass{0.004};                  ///< kg
+  double parallelogram_width{0.03};             ///< m, spacing of the two rods of a lower arm
+  double link_diameter{0.006};                  ///< m, upper arms and rods (inertia, drag)
+  double platform_thickness{0.003};             ///< m, moving platform (a disc of radius r)
   Eigen::Vector3d q_initial{0.35, 0.35, 0.35};  ///< rad, initial servo angles
   ServoConfig servo;
 };
 
+/// Aerodynamic drag of the arm and payload (quadratic, F = -1/2 rho C_d A |v| v with the
+/// air-relative velocity v at the body's centre and the projected area A of its shape).
+/// Rotor and body drag of the base are in QuadrotorConfig.
+struct AeroConfig {
+  double air_density{1.225};  ///< kg/m^3
+  double link_cd{1.2};        ///< -, cylinder in cross-flow (upper arms, rods; normal part)
+  double platform_cd{1.17};   ///< -, disc; area pi r^2 |n.v| + 2 r t sqrt(1 - (n.v)^2)
+  double payload_cd{0.47};    ///< -, payload; area projected from its shape
+};
+
 /// World and integration settings.
 struct WorldConfig {
-  double dt{0.001};             ///< s, physics step
-  double gravity{9.81};         ///< m/s^2
-  bool ground{true};            ///< ground plane at z = 0 (vehicle contact)
+  double dt{0.001};                                 ///< s, physics step
+  double gravity{9.81};                             ///< m/s^2
+  bool ground{true};                                ///< ground plane at z = 0 (vehicle contact)
   Eigen::Vector3d initial_position{0.0, 0.0, 1.0};  ///< m, base COM at t = 0
-  double initial_yaw{0.0};      ///< rad
+  double initial_yaw{0.0};                          ///< rad
 };
 
 /// Everything the physics needs to build one vehicle.
@@ -62,6 +83,7 @@ struct VehicleConfig {
   QuadrotorConfig quad;
   ArmConfig arm;
   payloads::PayloadSpec payload;
+  AeroConfig aero;
   WorldConfig world;
 };
 

@@ -18,8 +18,10 @@ class WindField {
   virtual Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) = 0;
 
   /// Tells the field where the vehicle is and how fast it moves, once per physics tick,
-  /// before any `VelocityAt(t, ...)` of that tick. Frozen-field turbulence uses the
-  /// vehicle's motion relative to the mean wind to advance; static fields ignore it.
+  /// before any `VelocityAt(t, ...)` of that tick: `t` [s], vehicle reference point `p_WB`
+  /// [m] and its velocity `v_WB` [m/s], world frame. Frozen-field turbulence anchors itself
+  /// at the first call (default mode) or advances with the vehicle's motion relative to the
+  /// mean wind (v_eff = vehicle mode, see wind/frozen_turbulence.h); static fields ignore it.
   virtual void Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) {
     (void)t;
     (void)p_WB;
@@ -31,9 +33,7 @@ class WindField {
 class ConstantWind final : public WindField {
  public:
   explicit ConstantWind(const Eigen::Vector3d& w_W = Eigen::Vector3d::Zero()) : w_W_(w_W) {}
-  Eigen::Vector3d VelocityAt(double /*t*/, const Eigen::Vector3d& /*p_W*/) override {
-    return w_W_;
-  }
+  Eigen::Vector3d VelocityAt(double /*t*/, const Eigen::Vector3d& /*p_W*/) override { return w_W_; }
   void set_velocity(const Eigen::Vector3d& w_W) { w_W_ = w_W; }
 
  private:

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "wind/composite_wind.h"
+#include "wind/wind_config.h"
+#include "wind/wind_field.h"
+
+namespace deltabench::wind {
+
+/// Sub-stream ids under RandomStream(episode_seed, streams::kWind): each component draws
+/// from its own, so changing one component's settings never changes another's numbers.
+namespace wind_streams {
+inline constexpr std::uint64_t kTurbulence = 1;  ///< then Derive(0/1/2) for u, v, w
+inline constexpr std::uint64_t kGusts = 2;       ///< then Derive(0) arrivals, Derive(1) shapes
+}  // namespace wind_streams
+
+/// Builds the wind of one episode: a CompositeWind of, in this order, "mean" (MeanWind, if
+/// the speed is > 0), "turbulence" (DrydenTurbulence or VonKarmanTurbulence, if the model is
+/// not none) and "gusts" (DiscreteGust, if any scheduled gust or a rate > 0).
+/// `physics_dt` [s] is the tick at which Advance() will be called (it sets the turbulence
+/// grid step). With the default ConvectionSpeed::kMean the realisation depends only on
+/// (config, physics_dt, episode_seed) and the vehicle's initial position (the anchor of the
+/// frozen field), not on how the vehicle then flies. Validates the configuration first;
+/// throws std::invalid_argument naming the bad field.
+std::unique_ptr<CompositeWind> MakeWindField(const WindConfig& config, double physics_dt,
+                                             std::uint64_t episode_seed);
+
+}  // namespace deltabench::wind
