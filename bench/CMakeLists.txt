@@ -16,6 +16,7 @@ deltabench_module(bench
     scenario_params.cc
     stats.cc
     version.cc
+    wind_params.cc
   PUBLIC_DEPS deltabench::physics deltabench::control deltabench::wind deltabench::payloads
     Boost::program_options nlohmann_json::nlohmann_json)
 

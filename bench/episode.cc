@@ -14,6 +14,7 @@
 #include "control/trajectory.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
+#include "wind/wind_factory.h"
 #include "wind/wind_field.h"
 
 namespace deltabench::bench {
@@ -158,8 +159,13 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   const bool arm = config.vehicle.arm.enabled;
   const control::DeltaKinematics kin(config.vehicle.arm.geometry);
 
-  wind::ConstantWind wind;
-  physics::AerialManipulator sim(config.vehicle, &wind);
+  std::unique_ptr<wind::WindField> wind;
+  try {
+    wind = wind::MakeWindField(ResolveWindConfig(config), dt, config.episode.seed);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  physics::AerialManipulator sim(config.vehicle, wind.get());
   sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
   sensors->Sample(sim.state());
 

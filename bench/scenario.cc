@@ -47,6 +47,11 @@ void ValidateScenario(const ScenarioConfig& config) {
     throw InputError(e.what());
   }
   try {
+    wind::Validate(ResolveWindConfig(config));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  try {
     payloads::Validate(v.payload);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());

@@ -9,6 +9,7 @@
 #include "control/trajectory.h"
 #include "physics/sensors.h"
 #include "physics/vehicle_config.h"
+#include "wind/wind_config.h"
 
 namespace deltabench::bench {
 
@@ -58,6 +59,18 @@ struct ScenarioConfig {
   control::ControllerConfig control;    ///< gains, rate loop, mixer, arm (belief filled in)
   BeliefConfig belief;
   physics::SensorConfig sensors;
+  /// The wind. turbulence.model is derived: none when `turbulence_on` is false, else
+  /// `turbulence_model` (see ResolveWindConfig).
+  wind::WindConfig wind;
+  bool turbulence_on{false};
+  wind::TurbulenceModel turbulence_model{wind::TurbulenceModel::kDryden};
 };
+
+/// The wind configuration an episode uses (turbulence model resolved).
+inline wind::WindConfig ResolveWindConfig(const ScenarioConfig& config) {
+  wind::WindConfig w = config.wind;
+  w.turbulence.model = config.turbulence_on ? config.turbulence_model : wind::TurbulenceModel::kNone;
+  return w;
+}
 
 }  // namespace deltabench::bench

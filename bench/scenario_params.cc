@@ -100,6 +100,12 @@ void RegisterArm(ParamTable* t) {
   t->Add(DoubleParam("arm.parallelogram_width",
                      [](auto& c) -> auto& { return c.vehicle.arm.parallelogram_width; }, 1e-3, 0.5,
                      "m", "spacing of the two rods of a lower arm"));
+  t->Add(DoubleParam("arm.link_diameter",
+                     [](auto& c) -> auto& { return c.vehicle.arm.link_diameter; }, 1e-4, 0.1, "m",
+                     "diameter of the upper arms and rods (inertia, drag)"));
+  t->Add(DoubleParam("arm.platform_thickness",
+                     [](auto& c) -> auto& { return c.vehicle.arm.platform_thickness; }, 1e-4, 0.1,
+                     "m", "thickness of the moving platform disc"));
   t->Add(Vec3Param("arm.q_initial", [](auto& c) -> auto& { return c.vehicle.arm.q_initial; }, -M_PI,
                    M_PI, "rad", "servo angles at t = 0"));
 }
@@ -120,6 +126,17 @@ void RegisterServo(ParamTable* t) {
   t->Add(DoubleParam("servo.velocity_unit",
                      [](auto& c) -> auto& { return c.vehicle.arm.servo.velocity_unit; }, 1e-6, 1.0,
                      "rad/s", "resolution of the velocity feedback"));
+}
+
+void RegisterAero(ParamTable* t) {
+  t->Add(DoubleParam("aero.air_density", [](auto& c) -> auto& { return c.vehicle.aero.air_density; },
+                     0.0, 5.0, "kg/m^3", "air density"));
+  t->Add(DoubleParam("aero.link_cd", [](auto& c) -> auto& { return c.vehicle.aero.link_cd; }, 0.0,
+                     5.0, "", "drag coefficient of arm links (cylinder in cross-flow)"));
+  t->Add(DoubleParam("aero.platform_cd", [](auto& c) -> auto& { return c.vehicle.aero.platform_cd; },
+                     0.0, 5.0, "", "drag coefficient of the moving platform (disc)"));
+  t->Add(DoubleParam("aero.payload_cd", [](auto& c) -> auto& { return c.vehicle.aero.payload_cd; },
+                     0.0, 5.0, "", "drag coefficient of the payload"));
 }
 
 void RegisterPayload(ParamTable* t) {
@@ -210,9 +227,11 @@ void RegisterScenarioParams(ParamTable* table) {
   RegisterQuad(table);
   RegisterArm(table);
   RegisterServo(table);
+  RegisterAero(table);
   RegisterPayload(table);
   RegisterReferences(table);
   RegisterFlightParams(table);
+  RegisterWindParams(table);
 }
 
 }  // namespace deltabench::bench

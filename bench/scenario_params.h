@@ -11,4 +11,7 @@ void RegisterScenarioParams(ParamTable* table);
 /// Controller, belief, sensor and termination keys (part of the scenario table).
 void RegisterFlightParams(ParamTable* table);
 
+/// [wind] keys (part of the scenario table).
+void RegisterWindParams(ParamTable* table);
+
 }  // namespace deltabench::bench

@@ -164,15 +164,19 @@ double IncompleteBeta(double a, double b, double x, double y, double log_x, doub
 // ln of the Student-t density constant Gamma((v+1)/2) / (sqrt(v pi) Gamma(v/2))
 double LogTDensityConstant(double df) { return -LogBeta(0.5 * df, 0.5) - 0.5 * std::log(df); }
 
-// P(T > t) for t >= 0 and ln of it, computed from the tail (no cancellation)
+// ln of the power-law bound c v^((v-1)/2) t^-v of P(T > t) (the density is below
+// c (t^2/v)^(-(v+1)/2)); it is also the asymptotic tail for t^2 >> v
+double LogTTailBound(double log_t, double df) {
+  return LogTDensityConstant(df) + 0.5 * (df - 1.0) * std::log(df) - df * log_t;
+}
+
+// P(T > t) for t >= 0, computed from the tail (no cancellation)
 double TUpperTail(double t, double df) {
   if (t == 0.0) return 0.5;
   if (std::isinf(t)) return 0.0;
   const double r = t / std::sqrt(df);
-  if (r > 1e100) {
-    // power-law tail c v^((v-1)/2) t^-v; relative error of order v^2 / t^2 < 1e-190
-    return std::exp(LogTDensityConstant(df) + 0.5 * (df - 1.0) * std::log(df) - df * std::log(t));
-  }
+  // relative error of the asymptotic tail is of order v^2 / t^2 < 1e-190
+  if (r > 1e100) return std::exp(LogTTailBound(std::log(t), df));
   const double s = r * r;  // t^2 / v
   const double x = 1.0 / (1.0 + s);
   const double y = s / (1.0 + s);
@@ -181,11 +185,20 @@ double TUpperTail(double t, double df) {
   return 0.5 * IncompleteBeta(0.5 * df, 0.5, x, y, log_x, log_y);
 }
 
-double TDensity(double t, double df) {
-  return std::exp(LogTDensityConstant(df) - 0.5 * (df + 1.0) * std::log1p(t * t / df));
+// ln P(T > t) for t > 0, without underflow in the far tail
+double LogTUpperTail(double t, double df) {
+  if (t / std::sqrt(df) > 1e100) return LogTTailBound(std::log(t), df);
+  return std::log(TUpperTail(t, df));
 }
 
-// t > 0 with P(T > t) = q, for q in (0, 0.5)
+// ln of the Student-t density at t > 0, without overflow of t^2
+double LogTDensity(double t, double df) {
+  const double r = t / std::sqrt(df);
+  const double log1p_s = r < 1e100 ? std::log1p(r * r) : 2.0 * std::log(r);
+  return LogTDensityConstant(df) - 0.5 * (df + 1.0) * log1p_s;
+}
+
+// t > 0 with P(T > t) = q, for q in (0, 0.5); +inf when that t exceeds the double range
 double TUpperQuantile(double q, double df) {
   if (df == 1.0) return 1.0 / std::tan(kPi * q);
   if (df == 2.0) return (1.0 - 2.0 * q) / std::sqrt(2.0 * q * (1.0 - q));
@@ -200,27 +213,35 @@ double TUpperQuantile(double q, double df) {
   const double cf = z + (g1 + (g2 + (g3 + g4 / df) / df) / df) / df;
   if (df >= 1e8) return cf;
 
-  // bracket (0, hi]: the density is below c (t^2/v)^(-(v+1)/2), so
-  // P(T > t) < c v^((v-1)/2) t^-v, and the t where that bound equals q lies above the root
-  double lo = 0.0;
-  double hi =
-      std::exp((LogTDensityConstant(df) + 0.5 * (df - 1.0) * std::log(df) - std::log(q)) / df);
-  double t = (cf > lo && cf < hi) ? cf : 0.5 * hi;
+  // bracket [lo, hi]: S(1e-300) rounds to 1/2 > q; the tail bound equals q at a t above
+  // the root
   const double log_q = std::log(q);
-  for (int it = 0; it < 400; ++it) {
-    const double s = TUpperTail(t, df);
-    if (s > q) {
+  const double log_max = std::log(std::numeric_limits<double>::max());
+  double lo = 1e-300;
+  const double log_hi = (LogTDensityConstant(df) + 0.5 * (df - 1.0) * std::log(df) - log_q) / df;
+  double hi;
+  if (log_hi < log_max) {
+    hi = std::exp(log_hi);
+  } else {
+    hi = std::numeric_limits<double>::max();
+    if (LogTUpperTail(hi, df) > log_q) return kInf;
+  }
+  double t = (cf > lo && cf < hi) ? cf : std::exp(0.5 * (std::log(lo) + std::log(hi)));
+  for (int it = 0; it < 500; ++it) {
+    const double ls = LogTUpperTail(t, df);
+    if (ls > log_q) {
       lo = t;
-    } else if (s < q) {
+    } else if (ls < log_q) {
       hi = t;
     } else {
       return t;
     }
-    // newton step on g(t) = ln S(t) - ln q, g'(t) = -f(t) / S(t)
-    const double step = (std::log(s) - log_q) * s / TDensity(t, df);
-    double next = t + step;
+    // newton step in u = ln t on g(u) = ln S - ln q, dg/du = -t f(t) / S(t); the update
+    // is multiplicative so that t keeps full precision
+    const double du = (ls - log_q) * std::exp(ls - LogTDensity(t, df) - std::log(t));
+    double next = t * std::exp(du);
     if (!(next > lo && next < hi)) {
-      next = (lo > 0.0 && hi > 4.0 * lo) ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+      next = std::exp(0.5 * (std::log(lo) + std::log(hi)));  // bisect in ln t
     }
     if (std::fabs(next - t) <= 2.0 * kEps * t || hi - lo <= 2.0 * kEps * hi) return next;
     t = next;

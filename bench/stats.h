@@ -63,9 +63,13 @@ double NormalCdf(double x);
 double NormalQuantile(double p);
 
 /// Regularised incomplete beta function I_x(a, b) for a > 0, b > 0, x in [0, 1], by the
-/// continued fraction of DLMF 8.17.22 (modified Lentz), using the symmetry
-/// I_x(a, b) = 1 - I_{1-x}(b, a) on the side where the fraction converges fast. Relative
-/// accuracy about 1e-14. Throws std::invalid_argument on arguments out of range.
+/// continued fraction of DLMF 8.17.22 in its even-contracted form (modified Lentz), using
+/// the symmetry I_x(a, b) = 1 - I_{1-x}(b, a) on the side where the fraction converges
+/// fast and, when a or b is <= 1, where it has no cancellation (so the Student-t tail
+/// stays accurate at any df). Measured against 40-digit references: relative error
+/// below 1e-13 for min(a, b) <= 1 or a + b <= 1000; when both a and b are large it
+/// degrades near the mode (1e-12 at a = 5e4, b = 500). Throws std::invalid_argument on
+/// arguments out of range.
 double RegularizedIncompleteBeta(double a, double b, double x);
 
 /// Student-t cumulative distribution P(T <= t) for `df` > 0 degrees of freedom (not
@@ -75,10 +79,12 @@ double RegularizedIncompleteBeta(double a, double b, double x);
 double StudentTCdf(double t, double df);
 
 /// Student-t quantile: the t with P(T <= t) = p, for p in [0, 1] and df > 0. Closed forms
-/// for df = 1 and 2; a Cornish-Fisher expansion for df >= 1e8; otherwise the tail
-/// equation P(T > t) = q is solved by safeguarded Newton steps on log P(T > t) inside a
-/// bracket (0, t_max], where t_max comes from the power-law tail bound, to full double
-/// precision. Throws std::invalid_argument if p is outside [0, 1] or df <= 0.
+/// for df = 1 and 2; a Cornish-Fisher expansion (4 terms) for df >= 1e8; otherwise the
+/// tail equation P(T > t) = q is solved by Newton steps on ln P(T > t) in ln t, kept
+/// inside a bracket whose upper end comes from the power-law tail bound, to a few ulp
+/// (checked against 40-digit references from df 1 to 1e9 and p down to 1e-12). Returns
+/// +-inf where the quantile exceeds the double range (df < 1, tiny p). Throws
+/// std::invalid_argument if p is outside [0, 1] or df <= 0.
 double StudentTQuantile(double p, double df);
 
 /// Sample quantile of `sorted` (ascending, finite, non-empty) at probability q in
@@ -110,8 +116,9 @@ enum class BootstrapMethod {
 /// dropped): `resamples` resamples of size n drawn with replacement, indices uniform
 /// without modulo bias from RandomStream(seed, kBootstrapStreamId). Same inputs and seed
 /// give the same interval. Undefined (NaN) when fewer than 2 finite values remain.
-/// The percentile and BCa bootstraps under-cover at small n (about 93 % at n = 20 for a
-/// nominal 95 %); prefer the t interval of `Summarize` for means of near-normal data.
+/// The percentile and BCa bootstraps under-cover at small n (measured 92.4 % and 92.5 %
+/// at n = 20, normal data, nominal 95 %; the t interval gives 95.3 %); prefer the t
+/// interval of `Summarize` for means, and the bootstrap for skewed data at large n.
 /// Throws std::invalid_argument if level is not in (0, 1) or resamples < 2.
 Interval BootstrapMeanCI(const std::vector<double>& values, double level, int resamples,
                          std::uint64_t seed, BootstrapMethod method = BootstrapMethod::kBca);
@@ -180,12 +187,15 @@ struct PairedComparison {
   /// mean(a_i - b_i); positive when b is better.
   double mean_difference{std::numeric_limits<double>::quiet_NaN()};
   Interval difference_ci;  // paired Student-t interval of mean(a - b)
-  double t_p_value{std::numeric_limits<double>::quiet_NaN()};  // paired t test, two-sided
+  /// Paired t test of mean(a - b) = 0, two-sided; NaN if pairs < 2; 1 if every
+  /// difference is 0, and 0 if every difference is the same non-zero value.
+  double t_p_value{std::numeric_limits<double>::quiet_NaN()};
   /// (mean(a) - mean(b)) / mean(a), i.e. 1 - mean(b)/mean(a): the fraction by which b
   /// lowers the mean error of a (0.2 = 20 % lower). A ratio of means, not a mean of
   /// per-episode ratios (which small a_i would dominate). NaN if mean(a) = 0.
   double relative_improvement{std::numeric_limits<double>::quiet_NaN()};
-  /// Paired bootstrap interval of relative_improvement: pairs resampled together.
+  /// Paired bootstrap interval of relative_improvement (CompareOptions.method): pairs
+  /// are resampled together, so the correlation between a and b is kept.
   Interval relative_ci;
   WilcoxonResult wilcoxon;  // signed-rank test on d_i = a_i - b_i
 };
