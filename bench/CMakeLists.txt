@@ -5,8 +5,10 @@ deltabench_module(bench
     cmd_run.cc
     cmd_sim.cc
     cmd_snapshot.cc
+    cmd_wind.cc
     csv_writer.cc
     episode.cc
+    events.cc
     flight_params.cc
     ini.cc
     options.cc

@@ -35,6 +35,8 @@ const std::vector<CommandInfo>& Commands() {
        "one episode: summary, telemetry.csv, summary.json, manifest.json", &RunCommand},
       {"snapshot", "snapshot CONFIG --at T1,T2,... --out DIR",
        "PNG frames of an episode, rendered headless (EGL)", &SnapshotCommand},
+      {"wind", "wind CONFIG --duration S [--at x,y,z | --follow] --out wind.csv",
+       "dump one realisation of the configured wind field", &WindCommand},
       {"kin", "kin [CONFIG] (--fk q1,q2,q3 | --ik x,y,z) [--set key=value ...]",
        "delta-arm kinematics for the configured geometry", &KinCommand},
       {"sim", "sim [CONFIG] [--duration S] [--set key=value ...]",

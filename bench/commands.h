@@ -23,6 +23,7 @@ const std::vector<CommandInfo>& Commands();
 
 int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int KinCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int SimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

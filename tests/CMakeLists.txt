@@ -16,3 +16,5 @@ if(TARGET deltabench_render)
   deltabench_test(snapshot_cli_test SOURCES snapshot_cli_test.cc
     DEPS deltabench::bench deltabench::render LABELS render)
 endif()
+
+deltabench_test(wind_cli_test SOURCES wind_cli_test.cc DEPS deltabench::bench LABELS cli)
