@@ -1,4 +1,6 @@
 # Thin wrapper around CMake presets. `make demo` and `make test` do all the set-up.
+SHELL := /bin/bash
+.SHELLFLAGS := -o pipefail -c
 PRESET ?= release
 BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -17,7 +19,7 @@ $(BUILD_DIR)/CMakeCache.txt: | deps
 configure: deps $(BUILD_DIR)/CMakeCache.txt
 
 build: configure
-	@cmake --build $(BUILD_DIR) -j $(JOBS) -- --no-print-directory | grep -Ev '^(\[|Consolidate|Built target)' || true
+	@cmake --build $(BUILD_DIR) -j $(JOBS) -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
 	@test -x $(BUILD_DIR)/bench/deltabench
 
 demo: build
@@ -26,8 +28,11 @@ demo: build
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
-test-asan:
-	@$(MAKE) --no-print-directory PRESET=asan-ubsan test CTEST_ARGS="-L 'unit|physics'"
+# unit and physics tests under AddressSanitizer + UBSan (builds only those tests)
+test-asan: deps
+	@test -f build/asan-ubsan/CMakeCache.txt || cmake --preset asan-ubsan $(CMAKE_QUIET) >/dev/null
+	@cmake --build build/asan-ubsan -j $(JOBS) --target unit_physics_tests -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
+	@cd build/asan-ubsan && ctest --output-on-failure -j $(JOBS) -L 'unit|physics'
 
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf

@@ -35,6 +35,10 @@ function(deltabench_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # executables of the unit and physics tests, for the sanitizer build (`make test-asan`)
+  if(ARG_LABELS MATCHES "unit|physics")
+    set_property(GLOBAL APPEND PROPERTY DELTABENCH_UNIT_PHYSICS_TESTS ${name})
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${DELTABENCH_ROOT}
     PROPERTIES LABELS "${ARG_LABELS}"

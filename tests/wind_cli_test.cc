@@ -50,12 +50,12 @@ TEST(WindCliTest, DumpsARealisationWithSeedAndParameters) {
   EXPECT_NE(a.find("seed 5"), std::string::npos);
   EXPECT_NE(a.find("# wind.turbulence = mean_wind"), std::string::npos);
   EXPECT_NE(a.find("t_s,x_m,y_m,z_m,wind_x_mps,wind_y_mps,wind_z_mps"), std::string::npos);
-  // 20 s at 0.01 s: 2001 samples (t = 0 included) + header lines
+  // 20 s at 0.01 s: 2000 samples, t = 0 ... 19.99 s
   std::istringstream lines(a);
   std::string line;
   int rows = 0;
   while (std::getline(lines, line)) rows += (!line.empty() && line[0] != '#' && line[0] != 't');
-  EXPECT_EQ(rows, 2001);
+  EXPECT_EQ(rows, 2000);
 }
 
 TEST(WindCliTest, BadInputExitsTwo) {
