@@ -8,6 +8,8 @@ deltabench_module(control
     effector_estimator.cc
     flatness.cc
     arm_controller.cc
+    attitude_control.cc
+    reference_controller.cc
     controller_factory.cc
     inner_loop.cc
     mixer.cc

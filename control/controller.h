@@ -71,6 +71,14 @@ class Controller {
   virtual Command Update(const Observation& observation, const Reference& reference) = 0;
   /// Short name ("px4", "ndob", ...).
   [[nodiscard]] virtual std::string name() const = 0;
+  /// The flight computer is told a new payload mass [kg] (a `payload.belief` event, or an
+  /// attach / release with belief=update); the controller uses it from its next Update.
+  /// Returns false when the controller cannot take a belief update (the default), and the
+  /// bench then rejects such events. Never called with a negative or non-finite mass.
+  virtual bool SetPayloadBelief(double mass_kg) {
+    (void)mass_kg;
+    return false;
+  }
 };
 
 }  // namespace deltabench::control

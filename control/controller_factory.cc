@@ -40,7 +40,7 @@ void ValidateControllerConfig(const ControllerConfig& config) {
           config.px4.tilt_max, "in (0, pi/2) rad");
 }
 
-std::vector<std::string> ControllerNames() { return {"px4"}; }
+std::vector<std::string> ControllerNames() { return {"px4", "ndob", "ndob_hpf", "eso"}; }
 
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const ControllerConfig& config) {
@@ -48,6 +48,18 @@ std::unique_ptr<Controller> MakeController(const std::string& name,
   if (name == "px4") {
     return std::make_unique<Px4Controller>(config.px4, config.arm, config.vehicle,
                                            config.outer_loop_rate);
+  }
+  const struct {
+    const char* name;
+    DisturbanceMode mode;
+  } reference_modes[] = {{"ndob", DisturbanceMode::kNdob},
+                         {"ndob_hpf", DisturbanceMode::kNdobHpf},
+                         {"eso", DisturbanceMode::kEso}};
+  for (const auto& r : reference_modes) {
+    if (name == r.name) {
+      return std::make_unique<ReferenceController>(r.mode, config.reference_method, config.arm,
+                                                   config.vehicle, config.outer_loop_rate);
+    }
   }
   std::ostringstream message;
   message << "unknown controller '" << name << "'; valid names:";

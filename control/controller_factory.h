@@ -9,6 +9,7 @@
 #include "control/mixer.h"
 #include "control/px4_controller.h"
 #include "control/rate_controller.h"
+#include "control/reference_controller.h"
 #include "control/vehicle_model.h"
 
 namespace deltabench::control {
@@ -18,6 +19,9 @@ namespace deltabench::control {
 struct ControllerConfig {
   VehicleModel vehicle;           ///< the controllers' belief of the vehicle
   Px4Config px4;                  ///< "px4" position/attitude gains and limits
+  /// "ndob", "ndob_hpf", "eso": the reference method's gains, observers and cut-offs (one
+  /// struct for the three, so that they differ only in the disturbance estimate)
+  ReferenceControllerConfig reference_method;
   RateControllerConfig rate;      ///< shared body-rate loop (the bench runs it)
   MixerConfig mixer;              ///< shared mixer (the bench runs it)
   ArmControllerConfig arm;        ///< delta-arm task-space controller
@@ -31,7 +35,7 @@ void ValidateControllerConfig(const ControllerConfig& config);
 /// Names MakeController accepts, in a fixed order.
 [[nodiscard]] std::vector<std::string> ControllerNames();
 
-/// Builds the controller called `name` ("px4"). Throws std::invalid_argument for an
+/// Builds the controller called `name` ("px4", "ndob", "ndob_hpf", "eso"). Throws std::invalid_argument for an
 /// unknown name (the message lists the valid ones) or a bad configuration.
 [[nodiscard]] std::unique_ptr<Controller> MakeController(const std::string& name,
                                                          const ControllerConfig& config);

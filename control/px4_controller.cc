@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/attitude_control.h"
+
 namespace deltabench::control {
 namespace {
 
@@ -18,36 +20,6 @@ Eigen::Vector2d ConstrainXY(const Eigen::Vector2d& v0, const Eigen::Vector2d& v1
   const double c = v0.squaredNorm() - max * max;
   const double s = (-b + std::sqrt(std::max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a);
   return v0 + s * v1;
-}
-
-// Tilt the unit vector `body_z` toward +z_W so that its angle from z_W is <= max_angle.
-Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_z, double max_angle) {
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  const double cos_angle = std::clamp(body_z.dot(up), -1.0, 1.0);
-  const double angle = std::min(std::acos(cos_angle), max_angle);
-  Eigen::Vector3d rejection = body_z - cos_angle * up;
-  if (rejection.squaredNorm() < 1e-12) return body_z;
-  rejection.normalize();
-  return std::cos(angle) * up + std::sin(angle) * rejection;
-}
-
-// Attitude with body z along `body_z` (unit) and the heading `yaw` [rad, from x_W].
-Eigen::Quaterniond BodyZToAttitude(const Eigen::Vector3d& body_z, double yaw) {
-  const Eigen::Vector3d y_C(-std::sin(yaw), std::cos(yaw), 0.0);
-  Eigen::Vector3d body_x = y_C.cross(body_z);
-  if (body_z.z() < 0.0) body_x = -body_x;  // keep the nose forward when inverted
-  if (body_x.squaredNorm() < 1e-12) body_x = Eigen::Vector3d::UnitZ();
-  body_x.normalize();
-  const Eigen::Vector3d body_y = body_z.cross(body_x);
-  Eigen::Matrix3d R;
-  R.col(0) = body_x;
-  R.col(1) = body_y;
-  R.col(2) = body_z;
-  return Eigen::Quaterniond(R).normalized();
-}
-
-Eigen::Quaterniond Canonical(const Eigen::Quaterniond& q) {
-  return q.w() < 0.0 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q;
 }
 
 }  // namespace
@@ -224,31 +196,12 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
 }
 
 Eigen::Vector3d Px4Controller::AttitudeLoop(const Eigen::Quaterniond& q_WB, double yaw_rate) const {
-  const Eigen::Quaterniond& q_sp = q_WB_sp_;
-  // reduced attitude: the shortest rotation from the current to the desired thrust axis
-  const Eigen::Vector3d e_z = q_WB * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d e_z_d = q_sp * Eigen::Vector3d::UnitZ();
-  const Eigen::Quaterniond q_tilt = Eigen::Quaterniond::FromTwoVectors(e_z, e_z_d);
-  Eigen::Quaterniond q_red;
-  if (std::abs(q_tilt.x()) > 1.0 - 1e-5 || std::abs(q_tilt.y()) > 1.0 - 1e-5) {
-    q_red = q_sp;  // opposite thrust axes: full attitude control
-  } else {
-    q_red = q_tilt * q_WB;
-  }
-  // mix in the yaw error with weight yaw_weight
-  const Eigen::Quaterniond q_mix = Canonical(q_red.conjugate() * q_sp);
-  const double w = std::clamp(q_mix.w(), -1.0, 1.0);
-  const double z = std::clamp(q_mix.z(), -1.0, 1.0);
-  const double yaw_w = config_.yaw_weight;
-  const Eigen::Quaterniond q_yaw(std::cos(yaw_w * std::acos(w)), 0.0, 0.0,
-                                 std::sin(yaw_w * std::asin(z)));
-  const Eigen::Quaterniond q_d = q_red * q_yaw;
-
-  // quaternion P: error 2·vec(q_e), q_e from the current to the desired attitude
-  const Eigen::Quaterniond q_e = Canonical(q_WB.conjugate() * q_d);
-  const Eigen::Vector3d e = 2.0 * q_e.vec();
-  const Eigen::Vector3d gain(config_.roll_p, config_.pitch_p, config_.yaw_p / yaw_w);
-  Eigen::Vector3d rates = gain.cwiseProduct(e);
+  AttitudeGains gains;
+  gains.roll_p = config_.roll_p;
+  gains.pitch_p = config_.pitch_p;
+  gains.yaw_p = config_.yaw_p;
+  gains.yaw_weight = config_.yaw_weight;
+  Eigen::Vector3d rates = AttitudeRates(q_WB, q_WB_sp_, gains);
   // yaw-rate feed-forward about z_W, in B
   rates += q_WB.conjugate() * Eigen::Vector3d(0.0, 0.0, yaw_rate);
   for (int a = 0; a < 3; ++a) {

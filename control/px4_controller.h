@@ -75,6 +75,12 @@ class Px4Controller : public Controller {
   void Reset() override;
   Command Update(const Observation& observation, const Reference& reference) override;
   [[nodiscard]] std::string name() const override { return "px4"; }
+  /// Sets VehicleModel::payload_mass (the believed total mass m of the thrust law); the
+  /// integrators keep their state.
+  bool SetPayloadBelief(double mass_kg) override {
+    vehicle_.payload_mass = mass_kg;
+    return true;
+  }
 
   /// Attitude setpoint of the last outer-loop step (body -> world).
   [[nodiscard]] const Eigen::Quaterniond& attitude_setpoint() const { return q_WB_sp_; }

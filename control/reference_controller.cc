@@ -1,0 +1,357 @@
+#include "control/reference_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace deltabench::control {
+namespace {
+
+void Require(bool ok, const std::string& key, const char* field, double value,
+             const std::string& expected) {
+  if (ok) return;
+  std::ostringstream message;
+  message << key << "." << field << " = " << value << ", expected " << expected;
+  throw std::invalid_argument(message.str());
+}
+
+bool NonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+NdobConfig MakeNdobConfig(const ReferenceControllerConfig& c, const VehicleModel& v,
+                          double rate) {
+  NdobConfig n;
+  n.gain = c.ndob_gain;
+  n.mass = v.TotalMass();
+  n.cutoff_hz = c.ndob_cutoff_hz;
+  n.rate_hz = rate;
+  n.gravity = v.gravity;
+  return n;
+}
+
+EsoConfig MakeEsoConfig(const ReferenceControllerConfig& c, double rate) {
+  EsoConfig e;
+  e.bandwidth = c.eso_bandwidth;
+  e.rate_hz = rate;
+  e.b0 = 1.0;
+  return e;
+}
+
+EffectorEstimatorConfig MakeEffectorConfig(const ReferenceControllerConfig& c,
+                                           const VehicleModel& v, double rate) {
+  EffectorEstimatorConfig e;
+  e.payload_mass = v.payload_mass;
+  e.moving_mass = c.effector_moving_mass;
+  e.rate_hz = rate;
+  e.acceleration_cutoff_hz = c.effector_acc_cutoff_hz;
+  e.high_pass_cutoff_hz = c.effector_high_pass_hz;
+  e.high_pass = c.effector_high_pass;
+  return e;
+}
+
+FlatnessConfig MakeFlatnessConfig(const VehicleModel& v) {
+  FlatnessConfig f;
+  f.mass = v.TotalMass();
+  f.rotor_drag = v.rotor_drag;
+  f.gravity = v.gravity;
+  return f;
+}
+
+const VehicleModel& Checked(const VehicleModel& v, const ReferenceControllerConfig& c,
+                            double rate) {
+  if (!(rate > 0.0) || !std::isfinite(rate)) {
+    throw std::invalid_argument("ReferenceController: outer_loop_rate must be > 0 Hz");
+  }
+  if (!(v.TotalMass() > 0.0) || !(v.gravity > 0.0) || !(v.MaxCollectiveThrust() > 0.0)) {
+    throw std::invalid_argument(
+        "ReferenceController: mass, gravity and thrust must be positive");
+  }
+  ValidateReferenceControllerConfig(c, rate);
+  return v;
+}
+
+}  // namespace
+
+void ValidateReferenceControllerConfig(const ReferenceControllerConfig& c, double rate,
+                                       const std::string& key) {
+  const char* gain = ">= 0";
+  Require(NonNegative(c.xy_pos_p), key, "xy_pos_p", c.xy_pos_p, gain);
+  Require(NonNegative(c.z_pos_p), key, "z_pos_p", c.z_pos_p, gain);
+  Require(Positive(c.xy_vel_p), key, "xy_vel_p", c.xy_vel_p, "> 0 1/s");
+  Require(Positive(c.z_vel_p), key, "z_vel_p", c.z_vel_p, "> 0 1/s");
+  Require(NonNegative(c.xy_vel_i), key, "xy_vel_i", c.xy_vel_i, gain);
+  Require(NonNegative(c.z_vel_i), key, "z_vel_i", c.z_vel_i, gain);
+  Require(NonNegative(c.xy_vel_d), key, "xy_vel_d", c.xy_vel_d, gain);
+  Require(NonNegative(c.z_vel_d), key, "z_vel_d", c.z_vel_d, gain);
+  Require(NonNegative(c.acc_cutoff_hz), key, "acc_cutoff_hz", c.acc_cutoff_hz, ">= 0 Hz");
+  Require(NonNegative(c.integral_limit), key, "integral_limit", c.integral_limit, ">= 0 m/s^2");
+  Require(Positive(c.xy_vel_max), key, "xy_vel_max", c.xy_vel_max, "> 0 m/s");
+  Require(Positive(c.z_vel_max), key, "z_vel_max", c.z_vel_max, "> 0 m/s");
+  Require(Positive(c.xy_acc_max), key, "xy_acc_max", c.xy_acc_max, "> 0 m/s^2");
+  Require(Positive(c.z_acc_max_up), key, "z_acc_max_up", c.z_acc_max_up, "> 0 m/s^2");
+  Require(Positive(c.z_acc_max_down) && c.z_acc_max_down < 9.0, key, "z_acc_max_down",
+          c.z_acc_max_down, "in (0, 9) m/s^2 (below g: the thrust must stay upward)");
+  Require(c.tilt_max > 0.0 && c.tilt_max < M_PI / 2.0, key, "tilt_max", c.tilt_max,
+          "in (0, pi/2) rad");
+  Require(NonNegative(c.thrust_min) && c.thrust_min < c.thrust_max, key, "thrust_min",
+          c.thrust_min, ">= 0 and < thrust_max");
+  Require(c.thrust_max > 0.0 && c.thrust_max <= 1.0, key, "thrust_max", c.thrust_max,
+          "in (0, 1]");
+  Require(NonNegative(c.compensation_max), key, "compensation_max", c.compensation_max,
+          ">= 0 m/s^2");
+  Require(NonNegative(c.attitude.roll_p), key, "attitude.roll_p", c.attitude.roll_p, gain);
+  Require(NonNegative(c.attitude.pitch_p), key, "attitude.pitch_p", c.attitude.pitch_p, gain);
+  Require(NonNegative(c.attitude.yaw_p), key, "attitude.yaw_p", c.attitude.yaw_p, gain);
+  Require(c.attitude.yaw_weight > 0.0 && c.attitude.yaw_weight <= 1.0, key,
+          "attitude.yaw_weight", c.attitude.yaw_weight, "in (0, 1]");
+  Require(c.rate_max.allFinite() && c.rate_max.minCoeff() > 0.0, key, "rate_max",
+          c.rate_max.minCoeff(), "> 0 rad/s on every axis");
+  Require(Positive(c.ndob_gain) && c.ndob_gain < 2.0 * rate, key, "ndob_gain", c.ndob_gain,
+          "> 0 kg/s (and (gain/mass)/outer_loop_rate < 2)");
+  Require(Positive(c.ndob_cutoff_hz) && c.ndob_cutoff_hz < 0.5 * rate, key, "ndob_cutoff_hz",
+          c.ndob_cutoff_hz, "in (0, outer_loop_rate / 2) Hz");
+  Require(Positive(c.eso_bandwidth) && c.eso_bandwidth < M_PI * rate, key, "eso_bandwidth",
+          c.eso_bandwidth, "in (0, pi outer_loop_rate) rad/s");
+  Require(Positive(c.effector_acc_cutoff_hz) && c.effector_acc_cutoff_hz < 0.5 * rate, key,
+          "effector_acc_cutoff_hz", c.effector_acc_cutoff_hz, "in (0, outer_loop_rate / 2) Hz");
+  Require(Positive(c.effector_high_pass_hz) && c.effector_high_pass_hz < 0.5 * rate, key,
+          "effector_high_pass_hz", c.effector_high_pass_hz, "in (0, outer_loop_rate / 2) Hz");
+  Require(NonNegative(c.effector_moving_mass), key, "effector_moving_mass",
+          c.effector_moving_mass, ">= 0 kg");
+  Require(c.effector_sign == 1.0 || c.effector_sign == -1.0, key, "effector_sign",
+          c.effector_sign, "+1 or -1");
+}
+
+ReferenceController::ReferenceController(DisturbanceMode mode,
+                                         const ReferenceControllerConfig& config,
+                                         const ArmControllerConfig& arm_config,
+                                         const VehicleModel& vehicle, double outer_loop_rate)
+    : mode_(mode),
+      config_(config),
+      vehicle_(Checked(vehicle, config, outer_loop_rate)),
+      period_(1.0 / outer_loop_rate),
+      arm_(arm_config, vehicle),
+      ndob_(MakeNdobConfig(config, vehicle, outer_loop_rate)),
+      eso_(MakeEsoConfig(config, outer_loop_rate)),
+      effector_(MakeEffectorConfig(config, vehicle, outer_loop_rate), vehicle.arm_geometry),
+      flatness_(MakeFlatnessConfig(vehicle)) {
+  Reset();
+}
+
+std::string ReferenceController::name() const {
+  switch (mode_) {
+    case DisturbanceMode::kNdob: return "ndob";
+    case DisturbanceMode::kNdobHpf: return "ndob_hpf";
+    case DisturbanceMode::kEso: return "eso";
+  }
+  return "reference";
+}
+
+void ReferenceController::Reset() {
+  arm_.Reset();
+  ndob_.Reset();
+  eso_.Reset();
+  effector_.Reset();
+  flatness_.Reset();
+  started_ = false;
+  eso_started_ = false;
+  t_last_outer_ = 0.0;
+  t_next_outer_ = 0.0;
+  last_imu_stamp_ = -1.0;
+  last_servo_stamp_ = -1.0;
+  omega_hat_.setZero();
+  acc_filtered_.setZero();
+  vel_int_.setZero();
+  a_c_.setZero();
+  compensation_.setZero();
+  f_high_.setZero();
+  torque_ff_B_.setZero();
+  rates_ff_.setZero();
+  thrust_ = 0.0;
+  q_sp_.setIdentity();
+}
+
+Command ReferenceController::Update(const Observation& observation, const Reference& reference) {
+  // outer loop on its own schedule, from the controller's clock (as Px4Controller)
+  const double t = observation.t;
+  const double eps = 1e-6 * period_;
+  const bool restart = !started_ || t < t_last_outer_;
+  if (restart || t >= t_next_outer_ - eps) {
+    const double dt = restart ? period_ : std::min(t - t_last_outer_, 5.0 * period_);
+    OuterLoop(observation, reference, dt);
+    if (restart) t_next_outer_ = t;
+    while (t_next_outer_ <= t + eps) t_next_outer_ += period_;
+    t_last_outer_ = t;
+    started_ = true;
+  }
+
+  const Eigen::Quaterniond q_WB = observation.q_WB.normalized();
+  Eigen::Vector3d rates = AttitudeRates(q_WB, q_sp_, config_.attitude);
+  // flatness rates are in the setpoint body frame: move them into the current one
+  if (config_.rate_feedforward) rates += q_WB.conjugate() * (q_sp_ * rates_ff_);
+  for (int a = 0; a < 3; ++a) {
+    rates(a) = std::clamp(rates(a), -config_.rate_max(a), config_.rate_max(a));
+  }
+
+  Command command;
+  command.thrust = thrust_;
+  command.body_rates = rates;
+  command.torque_ff = torque_ff_B_;
+  command.servo_velocity = arm_.Update(observation, reference);
+  return command;
+}
+
+void ReferenceController::UpdateEstimators(const Observation& observation,
+                                           const Eigen::Matrix3d& R_WB, double dt) {
+  const Eigen::Vector3d& p = observation.p_WB;
+  const Eigen::Vector3d& v = observation.v_WB;
+
+  // believed thrust: the last motor commands through the believed motor lag
+  const Eigen::Vector4d& omega_cmd = observation.motor_command;
+  const double tau = vehicle_.motor_time_constant;
+  if (!started_ || !config_.ndob_motor_lag || !(tau > 0.0)) {
+    omega_hat_ = omega_cmd;
+  } else {
+    omega_hat_ += (1.0 - std::exp(-dt / tau)) * (omega_cmd - omega_hat_);
+  }
+  const double thrust_applied = vehicle_.k_f * omega_hat_.squaredNorm();
+
+  if (mode_ == DisturbanceMode::kEso) {
+    // start the observer on the first mocap frame (before it the pose is a placeholder)
+    if (observation.mocap_stamp < 0.0) return;
+    if (!eso_started_) {
+      eso_.Reset(p, v, Eigen::Vector3d::Zero());
+      eso_started_ = true;
+    } else {
+      eso_.Update(p, a_c_);
+    }
+    return;
+  }
+
+  // NDOB on each new IMU sample; the specific force is corrected by the believed rotor drag
+  // (the flatness thrust already pays for it)
+  if (observation.imu_stamp >= 0.0 && observation.imu_stamp != last_imu_stamp_) {
+    last_imu_stamp_ = observation.imu_stamp;
+    const Eigen::Vector3d drag_B =
+        vehicle_.rotor_drag.cwiseProduct(R_WB.transpose() * v);  // D R^T v
+    const Eigen::Vector3d f_B = observation.specific_force_B + drag_B;
+    if (config_.ndob_attitude == NdobAttitude::kCommanded && started_) {
+      // thrust along the commanded axis: rotate the measurement into the setpoint frame
+      const Eigen::Matrix3d R_sp = q_sp_.toRotationMatrix();
+      ndob_.Update(R_sp.transpose() * (R_WB * f_B), q_sp_, thrust_applied);
+    } else {
+      ndob_.Update(f_B, Eigen::Quaterniond(R_WB), thrust_applied);
+    }
+  }
+
+  if (mode_ == DisturbanceMode::kNdobHpf && observation.servo_stamp >= 0.0 &&
+      observation.servo_stamp != last_servo_stamp_) {
+    last_servo_stamp_ = observation.servo_stamp;
+    effector_.Update(observation.servo_q, observation.servo_q_dot, R_WB);
+    f_high_ = config_.effector_sign * effector_.f_high();
+    // moments about the body origin [B], cancelled by the rate loop's feed-forward
+    const Eigen::Vector3d lever_B = vehicle_.arm_mount_B + effector_.p_AE();
+    Eigen::Vector3d moment_B = Eigen::Vector3d::Zero();
+    if (config_.torque_feedforward) moment_B += lever_B.cross(R_WB.transpose() * f_high_);
+    if (config_.weight_moment_feedforward) {
+      // the payload's apparent weight: it is carried at the vehicle's specific force,
+      // about (T / m) along -z_B (in free flight the world weight alone exerts no moment)
+      const double specific = started_ ? thrust_ / vehicle_.TotalMass() : vehicle_.gravity;
+      const Eigen::Vector3d apparent_weight_B(0.0, 0.0, -vehicle_.payload_mass * specific);
+      moment_B += lever_B.cross(apparent_weight_B);
+    }
+    torque_ff_B_ = -moment_B;
+  }
+}
+
+void ReferenceController::OuterLoop(const Observation& observation, const Reference& reference,
+                                    double dt) {
+  const double m = vehicle_.TotalMass();
+  const double g = vehicle_.gravity;
+  const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d R_WB = observation.q_WB.normalized().toRotationMatrix();
+  const Eigen::Vector3d& p = observation.p_WB;
+  const Eigen::Vector3d& v = observation.v_WB;
+
+  // measured acceleration (world) from the IMU, low-passed, for the K_vd term
+  const Eigen::Vector3d acc_W = R_WB * observation.specific_force_B - g * z_W;
+  if (!started_ || config_.acc_cutoff_hz <= 0.0) {
+    acc_filtered_ = acc_W;
+  } else {
+    const double tau = 1.0 / (2.0 * M_PI * config_.acc_cutoff_hz);
+    acc_filtered_ += (dt / (tau + dt)) * (acc_W - acc_filtered_);
+  }
+
+  UpdateEstimators(observation, R_WB, dt);
+
+  // disturbance compensation [m/s^2]
+  Eigen::Vector3d comp = Eigen::Vector3d::Zero();
+  switch (mode_) {
+    case DisturbanceMode::kNdob: comp = ndob_.estimate() / m; break;
+    case DisturbanceMode::kNdobHpf:
+      comp = ndob_.estimate() / m;
+      if (config_.force_feedforward) comp += f_high_ / m;
+      break;
+    case DisturbanceMode::kEso: comp = eso_.disturbance(); break;
+  }
+  if (comp.norm() > config_.compensation_max) comp *= config_.compensation_max / comp.norm();
+  compensation_ = comp;
+
+  // position P -> velocity command (limited)
+  const Eigen::Vector3d kpp(config_.xy_pos_p, config_.xy_pos_p, config_.z_pos_p);
+  Eigen::Vector3d v_cmd = reference.v_WB + kpp.cwiseProduct(reference.p_WB - p);
+  const double v_xy = v_cmd.head<2>().norm();
+  if (v_xy > config_.xy_vel_max) v_cmd.head<2>() *= config_.xy_vel_max / v_xy;
+  v_cmd.z() = std::clamp(v_cmd.z(), -config_.z_vel_max, config_.z_vel_max);
+
+  // velocity PID -> acceleration command
+  const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
+  const Eigen::Vector3d kvi(config_.xy_vel_i, config_.xy_vel_i, config_.z_vel_i);
+  const Eigen::Vector3d kvd(config_.xy_vel_d, config_.xy_vel_d, config_.z_vel_d);
+  Eigen::Vector3d e_v = v_cmd - v;
+  const Eigen::Vector3d a_fb =
+      kvp.cwiseProduct(e_v) + vel_int_ + kvd.cwiseProduct(reference.a_WB - acc_filtered_);
+  const Eigen::Vector3d a_des = reference.a_WB + a_fb - comp;
+
+  // limits: horizontal norm, vertical range, then tilt of a + g z_W
+  Eigen::Vector3d a = a_des;
+  const double a_xy = a.head<2>().norm();
+  if (a_xy > config_.xy_acc_max) a.head<2>() *= config_.xy_acc_max / a_xy;
+  a.z() = std::clamp(a.z(), -config_.z_acc_max_down, config_.z_acc_max_up);
+  const double xy_max_tilt = std::tan(config_.tilt_max) * (a.z() + g);
+  const double a_xy_limited = a.head<2>().norm();
+  if (a_xy_limited > xy_max_tilt) a.head<2>() *= xy_max_tilt / a_xy_limited;
+
+  // thrust, attitude and feed-forward rates by the flatness map
+  FlatnessInput in;
+  in.acceleration = a;
+  in.jerk = reference.j_WB;
+  in.velocity = v;
+  in.yaw = reference.yaw;
+  in.yaw_rate = reference.yaw_rate;
+  const FlatnessOutput out = flatness_.Compute(in);
+  const double thrust_full = vehicle_.MaxCollectiveThrust();
+  const double thrust =
+      std::clamp(out.thrust, config_.thrust_min * thrust_full, config_.thrust_max * thrust_full);
+
+  // anti-windup: no integration into a limit that cut the acceleration command
+  for (int i = 0; i < 3; ++i) {
+    const double cut = a_des(i) - a(i);
+    if ((cut > 1e-12 && e_v(i) > 0.0) || (cut < -1e-12 && e_v(i) < 0.0)) e_v(i) = 0.0;
+  }
+  if ((thrust > out.thrust && e_v.z() < 0.0) || (thrust < out.thrust && e_v.z() > 0.0)) {
+    e_v.z() = 0.0;
+  }
+  vel_int_ += kvi.cwiseProduct(e_v) * dt;
+  for (int i = 0; i < 3; ++i) {
+    vel_int_(i) = std::clamp(vel_int_(i), -config_.integral_limit, config_.integral_limit);
+  }
+
+  a_c_ = a;
+  thrust_ = thrust;
+  q_sp_ = Eigen::Quaterniond(out.R_WB).normalized();
+  rates_ff_ = out.body_rates;
+}
+
+}  // namespace deltabench::control
