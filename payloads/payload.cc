@@ -1,5 +1,6 @@
 #include "payloads/payload.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace deltabench::payloads {
@@ -47,6 +48,44 @@ void Validate(const PayloadSpec& spec) {
           "payload.inertia must be positive and satisfy the triangle inequality");
     }
   }
+  if (spec.attachment == Attachment::kCable) {
+    if (!(spec.cable_length > 0.0) || !std::isfinite(spec.cable_length)) {
+      throw std::invalid_argument("payload.cable_length must be > 0");
+    }
+    if (!spec.cable_anchor.allFinite()) {
+      throw std::invalid_argument("payload.cable_anchor must be finite");
+    }
+    if (spec.cable_model == CableModel::kSpringDamper) {
+      if (!(spec.cable_stiffness > 0.0) || !std::isfinite(spec.cable_stiffness)) {
+        throw std::invalid_argument("payload.cable_stiffness must be > 0");
+      }
+      if (!(spec.cable_damping >= 0.0) || !std::isfinite(spec.cable_damping)) {
+        throw std::invalid_argument("payload.cable_damping must be >= 0");
+      }
+    }
+  }
+}
+
+Attachment ParseAttachment(const std::string& name) {
+  if (name == "rigid") return Attachment::kRigid;
+  if (name == "cable") return Attachment::kCable;
+  throw std::invalid_argument("unknown payload attachment '" + name +
+                              "' (expected rigid or cable)");
+}
+
+std::string AttachmentName(Attachment attachment) {
+  return attachment == Attachment::kCable ? "cable" : "rigid";
+}
+
+CableModel ParseCableModel(const std::string& name) {
+  if (name == "rigid_link") return CableModel::kRigidLink;
+  if (name == "spring_damper") return CableModel::kSpringDamper;
+  throw std::invalid_argument("unknown cable model '" + name +
+                              "' (expected rigid_link or spring_damper)");
+}
+
+std::string CableModelName(CableModel model) {
+  return model == CableModel::kSpringDamper ? "spring_damper" : "rigid_link";
 }
 
 Shape ParseShape(const std::string& name) {

@@ -8,8 +8,26 @@ namespace deltabench::payloads {
 /// Shape used to derive the inertia of a payload.
 enum class Shape { kSphere, kBox, kCylinder, kGiven };
 
+/// How the payload hangs from the moving platform.
+enum class Attachment {
+  kRigid,  ///< fixed to the platform at com_offset
+  kCable,  ///< suspended on a cable of cable_length below cable_anchor
+};
+
+/// How a cable is modelled (the swing is physics in both).
+enum class CableModel {
+  /// A massless rigid rod: a ball joint at the anchor, the payload rigidly fixed to the rod's
+  /// lower end at its centre of mass (a compound pendulum of length cable_length).
+  kRigidLink,
+  /// A massless stiff spring-damper along the line anchor -> payload centre of mass that can
+  /// only pull (tension = max(0, k (d - L) + c d')); the payload is a point-mass pendulum.
+  kSpringDamper,
+};
+
 /// What the payload is (truth). physics/ turns this into a rigid body fixed to the moving
-/// platform; the controller's belief of it is configured separately.
+/// platform or hanging on a cable; the controller's belief of it is configured separately
+/// (and changes only through events). When and how it is attached or released is an
+/// episode's events (bench/events.h), not part of the spec.
 struct PayloadSpec {
   double mass{0.0};                                       ///< kg (0: no payload)
   Eigen::Vector3d com_offset{0.0, 0.0, -0.02};            ///< m, from platform centre, frame A
@@ -18,6 +36,16 @@ struct PayloadSpec {
   Eigen::Vector3d box_size{0.04, 0.04, 0.04};             ///< m, full edge lengths
   double height{0.04};                                    ///< m, cylinder (along z)
   Eigen::Vector3d inertia_diag{Eigen::Vector3d::Zero()};  ///< kg m^2, for kGiven
+  Attachment attachment{Attachment::kRigid};
+  /// m, frame A, the cable's top point from the platform centre (kCable; com_offset is then
+  /// unused). Without an arm, from the arm mount point (frame A origin).
+  Eigen::Vector3d cable_anchor{Eigen::Vector3d::Zero()};
+  /// m, anchor to the payload's centre of mass (kCable; the rest length for kSpringDamper).
+  /// At attach the payload hangs this far straight below the anchor (along -z_W).
+  double cable_length{0.3};
+  CableModel cable_model{CableModel::kRigidLink};
+  double cable_stiffness{2000.0};  ///< N/m, kSpringDamper
+  double cable_damping{2.0};       ///< N s/m, kSpringDamper (axial)
 };
 
 /// Principal moments of inertia [kg m^2] about the payload's centre of mass.
@@ -28,5 +56,11 @@ void Validate(const PayloadSpec& spec);
 
 Shape ParseShape(const std::string& name);        ///< "sphere" | "box" | "cylinder" | "given"
 std::string ShapeName(Shape shape);
+/// "rigid" | "cable"; throws std::invalid_argument listing the names.
+Attachment ParseAttachment(const std::string& name);
+std::string AttachmentName(Attachment attachment);
+/// "rigid_link" | "spring_damper"; throws std::invalid_argument listing the names.
+CableModel ParseCableModel(const std::string& name);
+std::string CableModelName(CableModel model);
 
 }  // namespace deltabench::payloads

@@ -23,3 +23,11 @@ deltabench_test(physics_model_test
   SOURCES test/physics_model_test.cc
   DEPS deltabench::physics
   LABELS physics)
+deltabench_test(physics_payload_events_test
+  SOURCES test/payload_events_test.cc
+  DEPS deltabench::physics
+  LABELS physics)
+deltabench_test(physics_payload_cable_test
+  SOURCES test/payload_cable_test.cc
+  DEPS deltabench::physics
+  LABELS physics)

@@ -39,6 +39,8 @@ constexpr double kBoxMargin = 0.002;
 constexpr double kAtStopTolerance = 1e-6;
 // a manifold point closer than this counts as ground contact [m]
 constexpr double kContactDistance = 1e-3;
+// largest sqrt(k/m) dt (and c dt / m) of a spring-damper cable (explicit forces)
+constexpr double kMaxCableOmegaDt = 0.5;
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d ToEigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
@@ -165,7 +167,38 @@ struct Body {
   double mass{0.0};
   double length{0.0};  // links: along local x
   btRigidBody* rb{nullptr};
+  int payload{-1};  // payloads: index into Impl::payload_bodies
 };
+
+// one payload body, attached or released
+struct PayloadBody {
+  payloads::PayloadSpec spec;
+  btRigidBody* rb{nullptr};
+  std::size_t body{0};                // index into Impl::bodies
+  btTypedConstraint* joint{nullptr};  // fixed joint or cable ball joint while attached
+  bool attached{false};
+  btVector3 anchor_in_parent{0, 0, 0};  // cable: the top point, parent's local frame
+  btVector3 top_in_payload{0, 0, 0};    // rigid-link cable: the ball joint, payload frame
+};
+
+btCollisionShape* NewPayloadShape(const payloads::PayloadSpec& spec) {
+  switch (spec.shape) {
+    case payloads::Shape::kBox: {
+      auto* b = new btBoxShape(ToBt(0.5 * spec.box_size));
+      b->setMargin(std::min(kBoxMargin, 0.25 * spec.box_size.minCoeff()));
+      return b;
+    }
+    case payloads::Shape::kCylinder: {
+      auto* c = new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height));
+      c->setMargin(std::min(kBoxMargin, 0.25 * std::min(spec.radius, spec.height)));
+      return c;
+    }
+    case payloads::Shape::kSphere:
+    case payloads::Shape::kGiven:
+      break;
+  }
+  return new btSphereShape(spec.radius);
+}
 
 // one ball joint of the linkage (its pivots live in the constraint)
 struct BallJoint {
@@ -199,6 +232,31 @@ struct AerialManipulator::Impl {
     return wind != nullptr ? wind->VelocityAt(t, p_W) : Eigen::Vector3d::Zero();
   }
   void ApplyForces();
+  void ApplyCableForces();
+  // frame of a point p_M given in A's axes from the payload mount (platform centre, or the
+  // arm base without an arm), in the mount body's local frame
+  [[nodiscard]] btTransform MountFrame(const Eigen::Vector3d& p_M) const;
+  // adds a payload body at `pose` with the given velocities and attaches it
+  void AddPayload(const payloads::PayloadSpec& spec, const btTransform& pose, const btVector3& v_W,
+                  const btVector3& omega_W);
+  [[nodiscard]] PayloadBody* Attached() {
+    return !payload_bodies.empty() && payload_bodies.back().attached ? &payload_bodies.back()
+                                                                     : nullptr;
+  }
+  [[nodiscard]] const PayloadBody* Attached() const {
+    return !payload_bodies.empty() && payload_bodies.back().attached ? &payload_bodies.back()
+                                                                     : nullptr;
+  }
+  [[nodiscard]] btVector3 CableAnchorWorld(const PayloadBody& p) const {
+    return mount_parent->getWorldTransform() * p.anchor_in_parent;
+  }
+  // the rigid link's ball joint as carried by the payload (equals the anchor up to the
+  // constraint error)
+  [[nodiscard]] btVector3 CableJointOnPayload(const PayloadBody& p) const {
+    return p.rb->getWorldTransform() * p.top_in_payload;
+  }
+  void RemoveConstraint(btTypedConstraint* c);
+  void UpdatePayloadState();
   void UpdateState(const Eigen::Vector3d& v_prev, const Eigen::Vector3d& omega_prev,
                    bool differentiate);
 
@@ -209,8 +267,12 @@ struct AerialManipulator::Impl {
   std::vector<ServoProfile> servos;
 
   double base_mass{0.0};
+  double vehicle_mass{0.0};  // base + arm, no payload
   double total_mass{0.0};
   double hover_omega{0.0};
+  // the rotor-drag model's mass and hover speed (fixed at construction)
+  double drag_mass{0.0};
+  double drag_hover_omega{0.0};
   Eigen::Matrix3d R_BC{Eigen::Matrix3d::Identity()};  // base body's principal axes in B
 
   // Bullet objects; the world is declared last so that it goes first
@@ -229,7 +291,8 @@ struct AerialManipulator::Impl {
   btRigidBody* ground{nullptr};
   btRigidBody* anchor{nullptr};
   btRigidBody* platform{nullptr};
-  btRigidBody* payload{nullptr};
+  btRigidBody* mount_parent{nullptr};       // body the payload hangs on: platform, or base
+  std::vector<PayloadBody> payload_bodies;  // in attach order; only the last may be attached
   std::array<btHingeConstraint*, 3> hinges{};
   // hinge axis and the arm's lever (pivot - COM) at the start of the tick [W], where the
   // solver evaluated the joint rows
@@ -325,8 +388,11 @@ void AerialManipulator::Impl::Build() {
   if (arm_on) {
     total_mass += 3.0 * arm.upper_arm_mass + 6.0 * arm.rod_mass + arm.platform_mass;
   }
+  vehicle_mass = total_mass;
   if (payload_on) total_mass += spec.mass;
   hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * quad.k_f));
+  drag_mass = total_mass;
+  drag_hover_omega = hover_omega;
 
   // world: MLCP with the Dantzig solver; no split impulse (it would solve a second LCP)
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
@@ -370,9 +436,8 @@ void AerialManipulator::Impl::Build() {
   const auto to_world = [&](const Eigen::Vector3d& p_A) -> Eigen::Vector3d {
     return p_WB0 + R_WB0 * (arm.mount_B + p_A);
   };
-  btRigidBody* payload_parent = base;
-  btTransform payload_frame_in_parent;
-  Eigen::Vector3d payload_p_W = to_world(spec.com_offset);
+  mount_parent = base;
+  Eigen::Vector3d p_AM0 = Eigen::Vector3d::Zero();  // payload mount point in A at t = 0
 
   if (arm_on) {
     const Eigen::Vector3d& q0 = arm.q_initial;
@@ -454,47 +519,130 @@ void AerialManipulator::Impl::Build() {
         balls.push_back(BallJoint{ball_bottom});
       }
     }
-    payload_parent = platform;
-    payload_frame_in_parent = MakeTransform(Eigen::Matrix3d::Identity(), spec.com_offset);
-    payload_p_W = to_world(p_AE0 + spec.com_offset);
-  } else {
-    payload_frame_in_parent =
-        MakeTransform(R_BC.transpose(), R_BC.transpose() * (arm.mount_B + spec.com_offset));
+    mount_parent = platform;
+    p_AM0 = p_AE0;
   }
 
-  // payload: its own body, fixed to the platform (or to the base without an arm)
+  // payload: its own body, fixed to the platform (or to the base without an arm) or on a
+  // cable, at rest
   if (payload_on) {
-    btCollisionShape* shape = nullptr;
-    switch (spec.shape) {
-      case payloads::Shape::kBox: {
-        auto* b = new btBoxShape(ToBt(0.5 * spec.box_size));
-        b->setMargin(std::min(kBoxMargin, 0.25 * spec.box_size.minCoeff()));
-        shape = b;
-        break;
-      }
-      case payloads::Shape::kCylinder: {
-        auto* c = new btCylinderShapeZ(btVector3(spec.radius, spec.radius, 0.5 * spec.height));
-        c->setMargin(std::min(kBoxMargin, 0.25 * std::min(spec.radius, spec.height)));
-        shape = c;
-        break;
-      }
-      case payloads::Shape::kSphere:
-      case payloads::Shape::kGiven:
-        shape = new btSphereShape(spec.radius);
-        break;
+    const bool cable = spec.attachment == payloads::Attachment::kCable;
+    Eigen::Vector3d p_W = to_world(p_AM0 + spec.com_offset);
+    if (cable) {
+      p_W = to_world(p_AM0 + spec.cable_anchor) - spec.cable_length * Eigen::Vector3d::UnitZ();
     }
-    Own(shape);
-    payload =
-        AddBody("payload", BodyKind::kPayload, spec.mass, payloads::PrincipalInertia(spec), shape,
-                R_WB0, payload_p_W, kGroupPayload, config.world.ground ? kGroupGround : 0);
-    auto* fixed = new btFixedConstraint(*payload_parent, *payload, payload_frame_in_parent,
-                                        btTransform::getIdentity());
-    AddConstraint(fixed);
+    AddPayload(spec, MakeTransform(R_WB0, p_W), btVector3(0, 0, 0), btVector3(0, 0, 0));
   }
 
   state.motor_command = rotors.command();
   state.motor_omega = rotors.omega();
   UpdateState(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), false);
+}
+
+btTransform AerialManipulator::Impl::MountFrame(const Eigen::Vector3d& p_M) const {
+  if (config.arm.enabled) return MakeTransform(Eigen::Matrix3d::Identity(), p_M);
+  return MakeTransform(R_BC.transpose(), R_BC.transpose() * (config.arm.mount_B + p_M));
+}
+
+void AerialManipulator::Impl::RemoveConstraint(btTypedConstraint* c) {
+  world->removeConstraint(c);
+  auto it = std::find_if(constraints.begin(), constraints.end(),
+                         [&](const auto& owned) { return owned.get() == c; });
+  constraints.erase(it);
+}
+
+namespace {
+
+// a spring-damper cable is integrated explicitly with the other forces: keep its natural
+// frequency and damping rate well inside the step's stability limit
+void CheckCableStep(const payloads::PayloadSpec& spec, double dt) {
+  if (spec.attachment != payloads::Attachment::kCable ||
+      spec.cable_model != payloads::CableModel::kSpringDamper) {
+    return;
+  }
+  const double omega_dt = std::sqrt(spec.cable_stiffness / spec.mass) * dt;
+  if (omega_dt > kMaxCableOmegaDt) {
+    throw std::invalid_argument(
+        "payload.cable_stiffness " + std::to_string(spec.cable_stiffness) +
+        " N/m is too stiff for world.dt with this payload mass (sqrt(k/m) dt = " +
+        std::to_string(omega_dt) + ", must be <= " + std::to_string(kMaxCableOmegaDt) + ")");
+  }
+  if (spec.cable_damping * dt / spec.mass > kMaxCableOmegaDt) {
+    throw std::invalid_argument("payload.cable_damping " + std::to_string(spec.cable_damping) +
+                                " N s/m is too high for world.dt with this payload mass (c dt / m "
+                                "must be <= " +
+                                std::to_string(kMaxCableOmegaDt) + ")");
+  }
+}
+
+}  // namespace
+
+void AerialManipulator::Impl::AddPayload(const payloads::PayloadSpec& spec, const btTransform& pose,
+                                         const btVector3& v_W, const btVector3& omega_W) {
+  CheckCableStep(spec, config.world.dt);
+  // the previous (released) payload gives up the name "payload"
+  if (!payload_bodies.empty()) {
+    bodies[payload_bodies.back().body].name =
+        "payload_dropped_" + std::to_string(payload_bodies.size());
+  }
+  btCollisionShape* shape = Own(NewPayloadShape(spec));
+  const Eigen::Matrix3d R = ToEigen(pose.getBasis());
+  const Eigen::Vector3d p = ToEigen(pose.getOrigin());
+  PayloadBody pb;
+  pb.spec = spec;
+  pb.rb = AddBody("payload", BodyKind::kPayload, spec.mass, payloads::PrincipalInertia(spec), shape,
+                  R, p, kGroupPayload, config.world.ground ? kGroupGround : 0);
+  pb.body = bodies.size() - 1;
+  bodies.back().payload = static_cast<int>(payload_bodies.size());
+  pb.rb->setLinearVelocity(v_W);
+  pb.rb->setAngularVelocity(omega_W);
+  pb.attached = true;
+  if (spec.attachment == payloads::Attachment::kRigid) {
+    auto* fixed = new btFixedConstraint(*mount_parent, *pb.rb, MountFrame(spec.com_offset),
+                                        btTransform::getIdentity());
+    AddConstraint(fixed);
+    pb.joint = fixed;
+  } else {
+    pb.anchor_in_parent = MountFrame(spec.cable_anchor).getOrigin();
+    const btVector3 anchor_W = mount_parent->getWorldTransform() * pb.anchor_in_parent;
+    pb.top_in_payload = pb.rb->getWorldTransform().invXform(anchor_W);
+    if (spec.cable_model == payloads::CableModel::kRigidLink) {
+      auto* ball = new btPoint2PointConstraint(*mount_parent, *pb.rb, pb.anchor_in_parent,
+                                               pb.top_in_payload);
+      AddConstraint(ball);
+      pb.joint = ball;
+    } else {
+      // the spring acts on the payload's centre of mass
+      pb.top_in_payload = btVector3(0, 0, 0);
+    }
+  }
+  payload_bodies.push_back(pb);
+  total_mass = vehicle_mass + spec.mass;
+  hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * config.quad.k_f));
+}
+
+void AerialManipulator::Impl::ApplyCableForces() {
+  const PayloadBody* p = Attached();
+  if (p == nullptr || p->spec.attachment != payloads::Attachment::kCable ||
+      p->spec.cable_model != payloads::CableModel::kSpringDamper) {
+    return;
+  }
+  const btVector3 top = CableAnchorWorld(*p);
+  const btVector3 r_parent = top - mount_parent->getCenterOfMassPosition();
+  const Eigen::Vector3d d =
+      ToEigen(top) - ToEigen(p->rb->getCenterOfMassPosition());  // payload -> anchor
+  const double length = d.norm();
+  if (!(length > 0.0)) return;
+  const Eigen::Vector3d u = d / length;
+  const Eigen::Vector3d v_anchor = ToEigen(mount_parent->getLinearVelocity() +
+                                           mount_parent->getAngularVelocity().cross(r_parent));
+  const double length_rate = u.dot(v_anchor - ToEigen(p->rb->getLinearVelocity()));
+  // a cable only pulls
+  const double tension = std::max(0.0, p->spec.cable_stiffness * (length - p->spec.cable_length) +
+                                           p->spec.cable_damping * length_rate);
+  if (length <= p->spec.cable_length || tension <= 0.0) return;
+  p->rb->applyCentralForce(ToBt(tension * u));
+  mount_parent->applyForce(ToBt(-tension * u), r_parent);
 }
 
 void AerialManipulator::Impl::ApplyForces() {
@@ -516,7 +664,7 @@ void AerialManipulator::Impl::ApplyForces() {
     const Eigen::Vector3d r_W = R * rotors.Position(i);
     const Eigen::Vector3d v_air = v_WB + omega_W.cross(r_W) - Wind(t, p_WB + r_W);
     const Eigen::Vector3d drag =
-        RotorDrag(v_air, R, quad.rotor_drag, total_mass, rotors.omega()[i], hover_omega);
+        RotorDrag(v_air, R, quad.rotor_drag, drag_mass, rotors.omega()[i], drag_hover_omega);
     base->applyForce(ToBt(thrust[i] * z_W + drag), ToBt(r_W));
     aero += drag;
     yaw_torque += rotors.YawMoment(i) * z_W;
@@ -552,9 +700,11 @@ void AerialManipulator::Impl::ApplyForces() {
                         air.air_density, air.platform_cd);
           break;
         case BodyKind::kPayload:
-          f = BluffDrag(v_air,
-                        PayloadProjectedArea(config.payload, R_b.transpose() * v_air / speed),
-                        air.air_density, air.payload_cd);
+          f = BluffDrag(
+              v_air,
+              PayloadProjectedArea(payload_bodies[static_cast<std::size_t>(b.payload)].spec,
+                                   R_b.transpose() * v_air / speed),
+              air.air_density, air.payload_cd);
           break;
         case BodyKind::kBase:
           break;
@@ -565,6 +715,7 @@ void AerialManipulator::Impl::ApplyForces() {
   }
   state.wind_W = wind_base;
   state.aero_force_W = aero;
+  ApplyCableForces();
 
   // servos: the profile velocity is the hinge motor's target, torque-limited in the solver
   const double max_impulse = config.arm.servo.torque_limit * config.world.dt;
@@ -574,6 +725,27 @@ void AerialManipulator::Impl::ApplyForces() {
     const btTransform& T_upper = h->getRigidBodyB().getWorldTransform();
     hinge_axis_pre[i] = HingeAxis(*h);
     hinge_lever_pre[i] = ToEigen(T_upper.getBasis() * h->getBFrame().getOrigin());
+  }
+}
+
+void AerialManipulator::Impl::UpdatePayloadState() {
+  const PayloadBody* attached = Attached();
+  state.payload_attached = attached != nullptr;
+  state.payload_mass = attached != nullptr ? attached->spec.mass : 0.0;
+  state.cable_length = 0.0;
+  state.cable_error = 0.0;
+  if (!payload_bodies.empty()) {
+    const btRigidBody* rb = payload_bodies.back().rb;
+    state.p_WP = ToEigen(rb->getCenterOfMassPosition());
+    state.v_WP = ToEigen(rb->getLinearVelocity());
+  }
+  if (attached != nullptr && attached->spec.attachment == payloads::Attachment::kCable) {
+    const btVector3 top = CableAnchorWorld(*attached);
+    state.cable_length =
+        static_cast<double>((top - attached->rb->getCenterOfMassPosition()).length());
+    if (attached->joint != nullptr) {
+      state.cable_error = static_cast<double>((top - CableJointOnPayload(*attached)).length());
+    }
   }
 }
 
@@ -634,12 +806,22 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
     state.platform_tilt = Eigen::AngleAxisd(R.transpose() * R_WP).angle();
   }
 
+  UpdatePayloadState();
+
+  // ground contact of the vehicle (a released payload on the ground does not count)
+  const auto released = [&](const btCollisionObject* o) {
+    for (const PayloadBody& p : payload_bodies) {
+      if (!p.attached && p.rb == o) return true;
+    }
+    return false;
+  };
   bool contact = false;
   if (ground != nullptr) {
     const int n = dispatcher->getNumManifolds();
     for (int k = 0; k < n && !contact; ++k) {
       const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(k);
       if (m->getBody0() != ground && m->getBody1() != ground) continue;
+      if (released(m->getBody0() == ground ? m->getBody1() : m->getBody0())) continue;
       for (int c = 0; c < m->getNumContacts(); ++c) {
         if (m->getContactPoint(c).getDistance() < kContactDistance) contact = true;
       }
@@ -715,10 +897,7 @@ void AerialManipulator::HoldBase(bool hold) {
     s.AddConstraint(fixed);
     s.hold = fixed;
   } else {
-    s.world->removeConstraint(s.hold);
-    auto it = std::find_if(s.constraints.begin(), s.constraints.end(),
-                           [&](const auto& c) { return c.get() == s.hold; });
-    s.constraints.erase(it);
+    s.RemoveConstraint(s.hold);
     s.hold = nullptr;
     s.hold_feedback = btJointFeedback{};
   }
@@ -732,6 +911,63 @@ Eigen::Vector3d AerialManipulator::BaseHoldForce() const {
 Eigen::Vector3d AerialManipulator::BaseHoldTorque() const {
   if (impl_->hold == nullptr) return Eigen::Vector3d::Zero();
   return ToEigen(impl_->hold_feedback.m_appliedTorqueBodyA);
+}
+
+void AerialManipulator::AttachPayload(const payloads::PayloadSpec& spec) {
+  Impl& s = *impl_;
+  if (s.Attached() != nullptr) {
+    throw std::logic_error("AttachPayload: a payload is already attached");
+  }
+  CheckPayload(spec, s.config.world.dt);
+  const btTransform& T_parent = s.mount_parent->getWorldTransform();
+  const btVector3 c_parent = s.mount_parent->getCenterOfMassPosition();
+  const btVector3 v_parent = s.mount_parent->getLinearVelocity();
+  const btVector3 w_parent = s.mount_parent->getAngularVelocity();
+  if (spec.attachment == payloads::Attachment::kRigid) {
+    const btTransform pose = T_parent * s.MountFrame(spec.com_offset);
+    const btVector3 v = v_parent + w_parent.cross(pose.getOrigin() - c_parent);
+    s.AddPayload(spec, pose, v, w_parent);
+  } else {
+    const btTransform anchor = T_parent * s.MountFrame(spec.cable_anchor);
+    const btVector3 v = v_parent + w_parent.cross(anchor.getOrigin() - c_parent);
+    const btTransform pose(anchor.getBasis(),
+                           anchor.getOrigin() - btVector3(0, 0, spec.cable_length));
+    s.AddPayload(spec, pose, v, btVector3(0, 0, 0));
+  }
+  s.UpdatePayloadState();
+}
+
+void AerialManipulator::ReleasePayload() {
+  Impl& s = *impl_;
+  PayloadBody* p = s.Attached();
+  if (p == nullptr) throw std::logic_error("ReleasePayload: no payload is attached");
+  if (p->joint != nullptr) s.RemoveConstraint(p->joint);
+  p->joint = nullptr;
+  p->attached = false;
+  s.total_mass = s.vehicle_mass;
+  s.hover_omega = std::sqrt(s.total_mass * s.config.world.gravity / (4.0 * s.config.quad.k_f));
+  s.UpdatePayloadState();
+}
+
+void AerialManipulator::CheckPayload(const payloads::PayloadSpec& spec, double dt) {
+  if (!(spec.mass > 0.0)) throw std::invalid_argument("payload.mass must be > 0 to attach");
+  payloads::Validate(spec);
+  CheckCableStep(spec, dt);
+}
+
+bool AerialManipulator::payload_attached() const { return impl_->Attached() != nullptr; }
+
+const payloads::PayloadSpec& AerialManipulator::attached_payload() const {
+  const PayloadBody* p = impl_->Attached();
+  if (p == nullptr) throw std::logic_error("attached_payload: no payload is attached");
+  return p->spec;
+}
+
+void AerialManipulator::KickPayload(const Eigen::Vector3d& delta_v_W) {
+  Impl& s = *impl_;
+  if (s.payload_bodies.empty()) throw std::logic_error("KickPayload: there is no payload");
+  btRigidBody* rb = s.payload_bodies.back().rb;
+  rb->setLinearVelocity(rb->getLinearVelocity() + ToBt(delta_v_W));
 }
 
 void AerialManipulator::EnableGravity(bool enabled) {
@@ -754,6 +990,19 @@ std::vector<BodyPose> AerialManipulator::BodyPoses() const {
     pose.omega_W = ToEigen(b.rb->getAngularVelocity());
     pose.mass = b.mass;
     poses.push_back(pose);
+  }
+  const PayloadBody* p = impl_->Attached();
+  if (p != nullptr && p->spec.attachment == payloads::Attachment::kCable) {
+    const Eigen::Vector3d top = ToEigen(impl_->CableAnchorWorld(*p));
+    const Eigen::Vector3d bottom = ToEigen(p->rb->getCenterOfMassPosition());
+    BodyPose cable;
+    cable.name = "cable";
+    cable.p_W = 0.5 * (top + bottom);
+    cable.length = (bottom - top).norm();
+    const Eigen::Vector3d x = cable.length > 0.0 ? Eigen::Vector3d((bottom - top) / cable.length)
+                                                 : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+    cable.q_W = Eigen::Quaterniond(FrameFromX(x, Eigen::Vector3d::UnitY())).normalized();
+    poses.push_back(cable);
   }
   return poses;
 }

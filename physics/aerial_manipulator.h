@@ -17,14 +17,19 @@ namespace deltabench::physics {
 /// p_W is the body's centre of mass. q_W is the body's frame: for "base" frame B; for
 /// "upper_arm_i" x from shoulder to elbow and y along the hinge axis (tangential); for
 /// "rod_ia"/"rod_ib" x from the elbow end to the platform end; for "platform" and
-/// "payload" the axes of frame A (parallel to B at rest).
+/// "payload" the axes of frame A (parallel to B at rest) at attach. "payload" is the
+/// attached payload or the last released one; an older released payload is
+/// "payload_dropped_N" (N = 1, 2, ... in release order). An attached cable adds a massless
+/// "cable" entry: p_W its midpoint, q_W's x axis from the anchor down to the payload's
+/// centre of mass, `length` the anchor-to-centre-of-mass distance.
 struct BodyPose {
-  std::string name;  ///< "base", "upper_arm_0", "rod_0a", "platform", "payload", ...
+  std::string name;  ///< "base", "upper_arm_0", "rod_0a", "platform", "payload", "cable", ...
   Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};            ///< m, centre of mass
   Eigen::Quaterniond q_W{Eigen::Quaterniond::Identity()};  ///< body -> world
   Eigen::Vector3d v_W{Eigen::Vector3d::Zero()};            ///< m/s, centre of mass
   Eigen::Vector3d omega_W{Eigen::Vector3d::Zero()};        ///< rad/s, world frame
   double mass{0.0};                                        ///< kg
+  double length{0.0};                                      ///< m, "cable" only
 };
 
 /// The aerial manipulator in a Bullet world: quadrotor base, rotors with motor lag, the
@@ -42,6 +47,13 @@ struct BodyPose {
 /// t = tick * dt (the start of the tick), after one WindField::Advance per tick.
 /// Without an arm (ArmConfig::enabled = false) the servo housings are left out too and a
 /// payload, if any, is fixed to the base at mount_B + com_offset.
+///
+/// Payload: `config.payload` with mass > 0 is attached at construction; AttachPayload and
+/// ReleasePayload change it between ticks. A rigid payload is its own body on a fixed
+/// joint; a cable payload hangs on a rigid link (ball joint at the anchor) or on a
+/// spring-damper applied as forces each tick (see payloads::CableModel). A released payload
+/// stays in the world as a free body (drag still acts, it can land on the ground; its
+/// ground contact is never the vehicle's).
 class AerialManipulator {
  public:
   /// Builds the world with the arm at `config.arm.q_initial` (placed with the closed-form
@@ -64,11 +76,34 @@ class AerialManipulator {
   [[nodiscard]] const TruthState& state() const;
   [[nodiscard]] const VehicleConfig& config() const;
 
-  /// Total mass [kg]: base + servos + links + platform + payload.
+  /// Total mass [kg]: base + servos + links + platform + the attached payload.
   [[nodiscard]] double TotalMass() const;
   /// Rotor speed [rad/s] at which four rotors carry TotalMass() in still air.
+  /// (The rotor-drag model keeps the mass and hover speed of construction: attaching or
+  /// releasing a payload does not change the rotors.)
   [[nodiscard]] double HoverOmega() const;
-  /// System centre of mass [m, W] and linear momentum [kg m/s, W] over all bodies.
+
+  /// Attaches a payload now (between two ticks): a new body of `spec` appears, rigid at the
+  /// platform's point com_offset (frame A axes) or, for a cable, cable_length straight
+  /// below the anchor (along -z_W); it moves with the platform's velocity at that point
+  /// (its angular velocity: the platform's when rigid, zero on a cable). Bodies released
+  /// earlier stay in the world. Throws std::logic_error if a payload is attached and
+  /// std::invalid_argument for a spec with mass <= 0 or an unphysical one.
+  void AttachPayload(const payloads::PayloadSpec& spec);
+  /// Releases the attached payload now (between two ticks) by removing its joint or cable:
+  /// it flies on with the velocity it has (linear momentum of every body unchanged).
+  /// Throws std::logic_error when none is attached.
+  void ReleasePayload();
+  [[nodiscard]] bool payload_attached() const;
+  /// Checks that `spec` can be attached in a world of step `dt` [s]: mass > 0, physical
+  /// (payloads::Validate), a spring-damper cable with sqrt(k/m) dt <= 0.5 and c dt / m <=
+  /// 0.5 (its force is integrated explicitly). Throws std::invalid_argument naming the field.
+  static void CheckPayload(const payloads::PayloadSpec& spec, double dt);
+  /// The spec of the attached payload; throws std::logic_error when none is attached.
+  [[nodiscard]] const payloads::PayloadSpec& attached_payload() const;
+
+  /// System centre of mass [m, W] and linear momentum [kg m/s, W] over all bodies
+  /// (released payloads included).
   [[nodiscard]] Eigen::Vector3d SystemCom() const;
   [[nodiscard]] Eigen::Vector3d SystemMomentum() const;
 
@@ -85,11 +120,15 @@ class AerialManipulator {
   [[nodiscard]] Eigen::Vector3d BaseHoldForce() const;
   /// Torque [N m, W] about the base COM that the hold constraint applied over the last tick.
   [[nodiscard]] Eigen::Vector3d BaseHoldTorque() const;
+  /// Adds `delta_v_W` [m/s, W] to the velocity of the payload's centre of mass (an impulse
+  /// m delta_v at it; for a cable the joint redistributes it on the next tick), e.g. to
+  /// start a swing. Throws std::logic_error when there is no payload.
+  void KickPayload(const Eigen::Vector3d& delta_v_W);
   /// Gravity on (config value) or off.
   void EnableGravity(bool enabled);
   /// Times the MLCP solver fell back to its iterative solver.
   [[nodiscard]] long solver_fallbacks() const;
-  /// Poses of every body (base, upper arms, rods, platform, payload).
+  /// Poses of every body (base, upper arms, rods, platform, payloads, then the cable).
   [[nodiscard]] std::vector<BodyPose> BodyPoses() const;
   /// Bullet's version number (e.g. 324).
   [[nodiscard]] static int BulletVersion();

@@ -44,6 +44,19 @@ struct TruthState {
   Eigen::Vector3d wind_W{Eigen::Vector3d::Zero()};        ///< m/s, at the base
   Eigen::Vector3d aero_force_W{Eigen::Vector3d::Zero()};  ///< N, all drag on all bodies
 
+  // payload (see AerialManipulator::AttachPayload / ReleasePayload)
+  bool payload_attached{false};  ///< a payload hangs on the platform now
+  double payload_mass{0.0};      ///< kg, of the attached payload (0 when none)
+  /// m, centre of mass of the attached payload, else of the last released one (zero when
+  /// there never was a payload)
+  Eigen::Vector3d p_WP{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d v_WP{Eigen::Vector3d::Zero()};  ///< m/s, same body as p_WP
+  /// m, attached cable: distance from the anchor to the payload's centre of mass (0 otherwise)
+  double cable_length{0.0};
+  /// m, attached rigid-link cable: gap of its ball joint (constraint error); 0 otherwise
+  double cable_error{0.0};
+
+  /// The vehicle (not a released payload) touches the ground.
   bool ground_contact{false};
 };
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace deltabench::wind {
 
@@ -62,6 +63,18 @@ void DiscreteGust::DrawUpTo(double t) {
     random_.push_back(g);
     next_arrival_ -= std::log(1.0 - arrivals_.Uniform()) / config_.rate;
   }
+}
+
+void DiscreteGust::AddScheduled(const ScheduledGust& gust) {
+  if (!std::isfinite(gust.start) || !gust.amplitude.allFinite()) {
+    throw std::invalid_argument("wind.gust: start and amplitude must be finite");
+  }
+  for (double d : {gust.rise, gust.hold, gust.fall}) {
+    if (!(d >= 0.0) || !std::isfinite(d)) {
+      throw std::invalid_argument("wind.gust: rise, hold and fall must be finite and >= 0 s");
+    }
+  }
+  scheduled_.push_back(gust);
 }
 
 Eigen::Vector3d DiscreteGust::VelocityAt(double t, const Eigen::Vector3d& /*p_W*/) {

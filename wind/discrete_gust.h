@@ -33,6 +33,11 @@ class DiscreteGust final : public WindField {
 
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
 
+  /// Adds a scheduled gust at run time (timed events); it adds to the others from its
+  /// start on and draws nothing from the streams. Throws std::invalid_argument for a
+  /// negative or non-finite duration or a non-finite amplitude / start.
+  void AddScheduled(const ScheduledGust& gust);
+
   /// The random gusts drawn so far (start, world amplitude, rise, hold, fall).
   [[nodiscard]] const std::vector<ScheduledGust>& random_gusts() const { return random_; }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace deltabench::wind {
 
@@ -27,6 +28,22 @@ double MeanWindProfile::SpeedAt(double height) const {
     }
   }
   return config_.speed;
+}
+
+void MeanWind::set_speed(double speed) {
+  if (!(speed >= 0.0) || !std::isfinite(speed)) {
+    throw std::invalid_argument("wind.mean_speed must be finite and >= 0 m/s");
+  }
+  MeanWindConfig c = profile_.config();
+  c.speed = speed;
+  profile_ = MeanWindProfile(c);
+}
+
+void MeanWind::set_direction_deg(double direction_deg) {
+  if (!std::isfinite(direction_deg)) throw std::invalid_argument("wind.direction must be finite");
+  MeanWindConfig c = profile_.config();
+  c.direction_deg = direction_deg;
+  profile_ = MeanWindProfile(c);
 }
 
 Eigen::Vector3d MeanWind::VelocityAt(double /*t*/, const Eigen::Vector3d& p_W) {

@@ -25,6 +25,7 @@ class MeanWindProfile {
   [[nodiscard]] const Eigen::Vector3d& along_W() const { return along_W_; }
   /// z_W x along_W: the turbulence's v axis (to the left of the wind).
   [[nodiscard]] const Eigen::Vector3d& across_W() const { return across_W_; }
+  [[nodiscard]] const MeanWindConfig& config() const { return config_; }
 
  private:
   MeanWindConfig config_;
@@ -38,6 +39,13 @@ class MeanWind final : public WindField {
   explicit MeanWind(const MeanWindConfig& config) : profile_(config) {}
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
   [[nodiscard]] const MeanWindProfile& profile() const { return profile_; }
+  /// Changes the speed [m/s, at reference_height, >= 0] from now on (timed events); the
+  /// shear model and direction stay. Throws std::invalid_argument for a negative or
+  /// non-finite speed.
+  void set_speed(double speed);
+  /// Changes the direction [deg, MeanWindConfig::direction_deg] from now on. Throws
+  /// std::invalid_argument when not finite.
+  void set_direction_deg(double direction_deg);
 
  private:
   MeanWindProfile profile_;
