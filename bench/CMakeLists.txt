@@ -8,6 +8,7 @@ deltabench_module(bench
     cmd_wind.cc
     csv_writer.cc
     episode.cc
+    events.cc
     flight_params.cc
     ini.cc
     options.cc

@@ -8,6 +8,7 @@
 #include "bench/commands.h"
 #include "bench/episode.h"
 #include "bench/errors.h"
+#include "bench/events.h"
 #include "bench/options.h"
 #include "bench/outputs.h"
 #include "bench/scenario.h"
@@ -40,12 +41,15 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   po::options_description desc("options");
   std::string config_path;
   std::vector<std::string> sets;
+  std::vector<std::string> event_texts;
   std::string out_dir;
   std::string controller;
   std::uint64_t seed = 0;
   double duration = 0.0;
   desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
       "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
+      "event", po::value(&event_texts)->composing(),
+      "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
       "seed", po::value(&seed), "episode seed (default: episode.seed of the config)")(
       "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
       "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
@@ -54,13 +58,18 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   pos.add("config", 1);
   const po::variables_map vm = ParseArgs("run", args, desc, pos);
   const char* usage =
-      "run CONFIG [--set key=value ...] [--seed N] [--controller NAME] [--out DIR]";
+      "run CONFIG [--set key=value ...] [--event 'T NAME ...' ...] [--seed N] [--controller NAME]"
+      " [--out DIR]";
   if (vm.count("help")) {
     PrintHelp(out, usage,
               "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
               "(100 Hz, units in the header), DIR/summary.json and DIR/manifest.json.\n"
               "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
-              "says why), 2 for bad input.",
+              "says why), 2 for bad input.\n"
+              "Events (--event, after the config's [events]): payload.release, payload.attach\n"
+              "[mass= shape= ... belief=update], payload.belief mass=M, wind.mean_speed=V,\n"
+              "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
+              "controller.switch NAME; each applies at tick ceil(T / world.dt).",
               desc);
     return kExitOk;
   }
@@ -68,7 +77,12 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   if (vm.count("controller")) sets.push_back("controller.name=" + controller);
   if (vm.count("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
   if (vm.count("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
-  const ScenarioConfig config = LoadScenario(config_path, sets);
+  ScenarioConfig config = LoadScenario(config_path, sets);
+  for (std::size_t i = 0; i < event_texts.size(); ++i) {
+    config.events.push_back(
+        {"--event " + std::to_string(i + 1), event_texts[i], "--event #" + std::to_string(i + 1)});
+  }
+  (void)ResolveEvents(config);  // bad events are input errors before anything is written
 
   EpisodeOptions options;
   if (!out_dir.empty()) {

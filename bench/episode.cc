@@ -14,6 +14,9 @@
 #include "control/trajectory.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
+#include "wind/discrete_gust.h"
+#include "wind/mean_wind.h"
+#include "wind/random_stream.h"
 #include "wind/wind_factory.h"
 #include "wind/wind_field.h"
 
@@ -75,6 +78,7 @@ std::vector<std::string> TelemetryColumns() {
   add3("aero_force_W", "N");
   c.push_back("motor_saturated[-]");
   c.push_back("status");
+  c.push_back("event");
   return c;
 }
 
@@ -128,9 +132,46 @@ control::ControllerConfig ResolveControllerConfig(const ScenarioConfig& config) 
   return c;
 }
 
+namespace {
+
+[[noreturn]] void EventFail(const Event& e, const std::string& why) {
+  throw InputError(e.origin + ": event '" + e.text + "': " + why);
+}
+
+// Checks, before the first tick, that every controller that will be flying when a belief
+// event applies takes belief updates (probed on a fresh instance with the initial belief).
+void CheckBeliefSupport(const ScenarioConfig& config, const control::ControllerConfig& ccfg,
+                        const std::vector<Event>& events) {
+  std::string current = config.controller;
+  for (const Event& e : events) {
+    if (e.kind == EventKind::kControllerSwitch) current = e.controller;
+    if (!e.ChangesBelief()) continue;
+    std::unique_ptr<control::Controller> probe;
+    try {
+      probe = control::MakeController(current, ccfg);
+    } catch (const std::invalid_argument& ex) {
+      throw InputError(ex.what());
+    }
+    if (!probe->SetPayloadBelief(ccfg.vehicle.payload_mass)) {
+      EventFail(e, "controller '" + current + "' does not take payload belief updates");
+    }
+  }
+}
+
+}  // namespace
+
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options) {
   const double dt = config.vehicle.world.dt;
-  const control::ControllerConfig ccfg = ResolveControllerConfig(config);
+  control::ControllerConfig ccfg = ResolveControllerConfig(config);
+  const std::vector<Event> events = ResolveEvents(config);
+  if (config.vehicle.payload.mass > 0.0) {
+    try {
+      physics::AerialManipulator::CheckPayload(config.vehicle.payload, dt);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+  CheckBeliefSupport(config, ccfg, events);
   const std::int64_t control_period =
       PeriodTicks(ccfg.outer_loop_rate, dt, "controller.outer_loop_rate");
   const std::int64_t rate_period = PeriodTicks(ccfg.rate.rate, dt, "rate_loop.rate");
@@ -159,9 +200,10 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   const bool arm = config.vehicle.arm.enabled;
   const control::DeltaKinematics kin(config.vehicle.arm.geometry);
 
-  std::unique_ptr<wind::WindField> wind;
+  std::unique_ptr<wind::CompositeWind> wind;
+  const wind::WindConfig wind_config = ResolveWindConfig(config);
   try {
-    wind = wind::MakeWindField(ResolveWindConfig(config), dt, config.episode.seed);
+    wind = wind::MakeWindField(wind_config, dt, config.episode.seed);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -218,6 +260,96 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
     const auto q = kin.TryInverse(p_AE_des);
     q_cmd = q ? *q : Eigen::Vector3d::Constant(std::nan(""));
   };
+  // timed events: scripted ones from `events`, live ones from options.live_events
+  std::size_t next_event = 0;
+  std::string pending_events;  // applied since the last telemetry row
+  wind::MeanWindConfig mean_wind = wind_config.mean;
+  const auto set_belief = [&](const Event& e, double mass) {
+    ccfg.vehicle.payload_mass = mass;
+    if (!controller->SetPayloadBelief(mass)) {
+      EventFail(e, "controller '" + controller->name() + "' does not take payload belief updates");
+    }
+  };
+  const auto apply_event = [&](const Event& e) {
+    switch (e.kind) {
+      case EventKind::kPayloadRelease:
+        if (!sim.payload_attached()) EventFail(e, "no payload is attached (nothing to release)");
+        sim.ReleasePayload();
+        if (e.update_belief) set_belief(e, 0.0);
+        break;
+      case EventKind::kPayloadAttach:
+        if (sim.payload_attached()) EventFail(e, "a payload is already attached");
+        try {
+          sim.AttachPayload(e.payload);
+        } catch (const std::exception& ex) {
+          EventFail(e, ex.what());
+        }
+        if (e.update_belief) set_belief(e, e.payload.mass);
+        break;
+      case EventKind::kPayloadBelief:
+        set_belief(e, e.value);
+        break;
+      case EventKind::kWindMeanSpeed:
+      case EventKind::kWindDirection: {
+        if (e.kind == EventKind::kWindMeanSpeed) {
+          mean_wind.speed = e.value;
+        } else {
+          mean_wind.direction_deg = e.value;
+        }
+        auto* mean = dynamic_cast<wind::MeanWind*>(wind->Find("mean"));
+        if (mean != nullptr) {
+          mean->set_speed(mean_wind.speed);
+          mean->set_direction_deg(mean_wind.direction_deg);
+        } else if (mean_wind.speed > 0.0) {
+          wind->Add("mean", std::make_unique<wind::MeanWind>(mean_wind));
+        }
+        break;
+      }
+      case EventKind::kWindGust: {
+        auto* gusts = dynamic_cast<wind::DiscreteGust*>(wind->Find("gusts"));
+        if (gusts == nullptr) {
+          // no gusts configured: an empty gust field (no random gusts, draws nothing)
+          auto added = std::make_unique<wind::DiscreteGust>(
+              wind::GustConfig{}, wind_config.mean.direction_deg,
+              RandomStream(config.episode.seed, streams::kWind).Derive(wind::wind_streams::kGusts));
+          gusts = added.get();
+          wind->Add("gusts", std::move(added));
+        }
+        gusts->AddScheduled(e.gust);
+        break;
+      }
+      case EventKind::kControllerSwitch:
+        try {
+          controller = control::MakeController(e.controller, ccfg);
+        } catch (const std::invalid_argument& ex) {
+          EventFail(e, ex.what());
+        }
+        break;
+    }
+  };
+  const auto apply_events = [&](std::int64_t k) {
+    std::vector<Event> now;
+    while (next_event < events.size() && events[next_event].tick == k) {
+      now.push_back(events[next_event++]);
+    }
+    if (options.live_events) {
+      std::vector<Event> live;
+      options.live_events(k, &live);
+      for (Event& e : live) {
+        e.tick = k;
+        e.time = static_cast<double>(k) * dt;
+        e.gust.start = e.time;
+        now.push_back(std::move(e));
+      }
+    }
+    for (const Event& e : now) {
+      apply_event(e);
+      const AppliedEvent applied{k, static_cast<double>(k) * dt, RecordedText(e, dt)};
+      pending_events += (pending_events.empty() ? "" : "; ") + applied.text;
+      result.events.push_back(applied);
+    }
+  };
+
   auto write_row = [&](const physics::TruthState& s, const std::string& status) {
     CsvWriter& w = *telemetry;
     auto add3 = [&w](const Eigen::Vector3d& v) {
@@ -247,11 +379,14 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
     add3(s.aero_force_W);
     w.Add(inner->last().saturated ? 1.0 : 0.0);
     w.AddText(status);
+    w.AddText(pending_events);
+    pending_events.clear();
     w.EndRow();
   };
 
   update_reference(0.0);
   desired_effector(sim.state());
+  apply_events(0);
   if (telemetry) write_row(sim.state(), "ok");
   if (options.on_tick) options.on_tick(TickView{sim, ref, p_WE_des});
 
@@ -322,6 +457,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
 
     if (options.on_tick) options.on_tick(TickView{sim, ref, p_WE_des});
     const bool last = result.status != EpisodeStatus::kOk || k + 1 == ticks;
+    if (!last) apply_events(k + 1);
     if (telemetry && (((k + 1) % telemetry_period == 0) || last)) {
       write_row(s, result.status == EpisodeStatus::kOk ? "ok" : StatusName(result.status));
     }

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/events.h"
 #include "bench/scenario_config.h"
 #include "physics/aerial_manipulator.h"
 
@@ -44,11 +45,19 @@ struct EpisodeMetrics {
 /// Names and values of the metrics, in a fixed order (for tables and CSV columns).
 std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& metrics);
 
+/// An event as the episode applied it.
+struct AppliedEvent {
+  std::int64_t tick{0};  ///< physics tick it was applied at (before that tick ran)
+  double t{0.0};         ///< s, tick * dt
+  std::string text;      ///< RecordedText: "T NAME ..." with T = t; replays exactly
+};
+
 struct EpisodeResult {
   std::uint64_t seed{0};
   EpisodeStatus status{EpisodeStatus::kOk};
   std::string reason;  ///< human-readable, empty when ok
   EpisodeMetrics metrics;
+  std::vector<AppliedEvent> events;  ///< scripted and live, in the order applied
 };
 
 /// What an observer of the episode sees after each physics tick (for snapshots, the
@@ -60,16 +69,29 @@ struct TickView {
 };
 
 struct EpisodeOptions {
-  std::string telemetry_path;      ///< CSV time series at telemetry_rate ("" = none)
+  /// CSV time series at telemetry_rate ("" = none). Its last column, `event`, lists the
+  /// events applied since the previous row (their RecordedText, joined with "; "; empty
+  /// when none): a row at time t lists those applied at times in (t_previous_row, t].
+  std::string telemetry_path;
   double telemetry_rate{100.0};    ///< Hz
   /// Called after every physics tick (and once before the first) when set.
   std::function<void(const TickView&)> on_tick;
+  /// Live events (the interactive viewer): called with tick k once the state at k dt is
+  /// known (after on_tick of tick k - 1), before tick k runs; the events it appends (built
+  /// with ParseEvent, their time is ignored) are applied at tick k after the scripted ones
+  /// of that tick, exactly as `--event "RecordedText"` would apply them. A live event that
+  /// does not fit the state (release with nothing attached, ...) throws InputError.
+  std::function<void(std::int64_t tick, std::vector<Event>* events)> live_events;
 };
 
 /// Runs one episode of `config` with seed config.episode.seed: builds a fresh world,
 /// sensors, controller and references, flies for episode.duration or until a termination
 /// bound, and returns the metrics. Never throws for a failing flight (that is a status);
-/// throws InputError for a configuration the episode cannot be built from.
+/// throws InputError for a configuration the episode cannot be built from, including an
+/// invalid event sequence (ResolveEvents) or a belief event for a controller that cannot
+/// take belief updates — all checked before the first tick. Timed events (bench/events.h)
+/// apply at the start of their tick; the controller's payload belief changes only through
+/// them.
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options = {});
 
 /// The controller configuration the episode uses: config.control with the vehicle belief

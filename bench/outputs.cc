@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "bench/errors.h"
+#include "bench/events.h"
 #include "bench/params.h"
 #include "bench/version.h"
 #include "physics/aerial_manipulator.h"
@@ -34,6 +35,16 @@ nlohmann::ordered_json Manifest(const ScenarioConfig& config, const std::string&
   nlohmann::ordered_json keys = nlohmann::ordered_json::object();
   for (const auto& [key, value] : ParamTable::Scenario().Dump(config)) keys[key] = value;
   j["config"] = keys;
+  // timed events in the order they apply: applied time (tick * dt), as written, origin
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const Event& e : ResolveEvents(config)) {
+    nlohmann::ordered_json item;
+    item["time"] = static_cast<double>(e.tick) * config.vehicle.world.dt;
+    item["text"] = e.text;
+    item["origin"] = e.origin;
+    events.push_back(item);
+  }
+  j["events"] = events;
   return j;
 }
 

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "bench/errors.h"
+#include "bench/events.h"
 #include "bench/ini.h"
 #include "bench/params.h"
 #include "control/delta_kinematics.h"
@@ -13,10 +14,27 @@ namespace deltabench::bench {
 ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   ScenarioConfig config;
   const ParamTable& table = ParamTable::Scenario();
+  // `[events]` keys are event texts (bench/events.h); a later entry of the same name
+  // (an including file, --set events.NAME=...) replaces the earlier one in place
+  const auto apply = [&](const IniEntry& e) {
+    const std::string prefix = "events.";
+    if (e.key.rfind(prefix, 0) != 0 || e.key.size() == prefix.size()) {
+      table.Apply(config, e);
+      return;
+    }
+    const EventEntry entry{e.key.substr(prefix.size()), e.value, e.origin};
+    for (EventEntry& old : config.events) {
+      if (old.name == entry.name) {
+        old = entry;
+        return;
+      }
+    }
+    config.events.push_back(entry);
+  };
   if (!path.empty()) {
-    for (const IniEntry& e : ReadIni(path)) table.Apply(config, e);
+    for (const IniEntry& e : ReadIni(path)) apply(e);
   }
-  for (const std::string& o : overrides) table.Apply(config, ParseOverride(o));
+  for (const std::string& o : overrides) apply(ParseOverride(o));
   ValidateScenario(config);
   return config;
 }
@@ -56,6 +74,7 @@ void ValidateScenario(const ScenarioConfig& config) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+  (void)ResolveEvents(config);  // the [events] section: syntax and sequence
 }
 
 }  // namespace deltabench::bench

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "control/controller.h"
 #include "control/controller_factory.h"
@@ -49,6 +50,13 @@ struct ReferenceConfig {
   control::Reference::EffectorFrame effector_frame{control::Reference::EffectorFrame::kArm};
 };
 
+/// One timed event as configured (syntax and rules in bench/events.h).
+struct EventEntry {
+  std::string name;    ///< its `[events]` key ("release"), or "--event N"
+  std::string text;    ///< "T NAME [k=v ...]", e.g. "2.0 payload.release"
+  std::string origin;  ///< "configs/x.ini:12" or "--event"
+};
+
 /// The whole resolved configuration of a scenario: immutable once loaded, shared by every
 /// episode built from it (model), each episode building its own world (data).
 struct ScenarioConfig {
@@ -64,6 +72,9 @@ struct ScenarioConfig {
   wind::WindConfig wind;
   bool turbulence_on{false};
   wind::TurbulenceModel turbulence_model{wind::TurbulenceModel::kDryden};
+  /// Timed events (`[events]` keys, then `--event`s), in the order given; applied in time
+  /// order, ties in this order.
+  std::vector<EventEntry> events;
 };
 
 /// The wind configuration an episode uses (turbulence model resolved).

@@ -161,6 +161,28 @@ void RegisterPayload(ParamTable* t) {
   t->Add(Vec3Param("payload.inertia",
                    [](auto& c) -> auto& { return c.vehicle.payload.inertia_diag; }, 0.0, 10.0,
                    "kg m^2", "principal inertia for shape = given"));
+  using payloads::Attachment;
+  using payloads::CableModel;
+  t->Add(ChoiceParam<Attachment>(
+      "payload.attachment", [](auto& c) -> auto& { return c.vehicle.payload.attachment; },
+      {{"rigid", Attachment::kRigid}, {"cable", Attachment::kCable}},
+      "rigid: fixed at com_offset; cable: hanging cable_length below cable_anchor"));
+  t->Add(Vec3Param(
+      "payload.cable_anchor", [](auto& c) -> auto& { return c.vehicle.payload.cable_anchor; }, -1.0,
+      1.0, "m", "cable's top point from the platform centre (frame A)"));
+  t->Add(DoubleParam(
+      "payload.cable_length", [](auto& c) -> auto& { return c.vehicle.payload.cable_length; }, 1e-3,
+      10.0, "m", "cable anchor to payload centre of mass (spring: rest length)"));
+  t->Add(ChoiceParam<CableModel>(
+      "payload.cable_model", [](auto& c) -> auto& { return c.vehicle.payload.cable_model; },
+      {{"rigid_link", CableModel::kRigidLink}, {"spring_damper", CableModel::kSpringDamper}},
+      "cable as a massless rigid rod (ball joint at the anchor) or a pull-only spring-damper"));
+  t->Add(DoubleParam(
+      "payload.cable_stiffness", [](auto& c) -> auto& { return c.vehicle.payload.cable_stiffness; },
+      1e-3, 1e7, "N/m", "spring-damper cable stiffness"));
+  t->Add(DoubleParam(
+      "payload.cable_damping", [](auto& c) -> auto& { return c.vehicle.payload.cable_damping; },
+      0.0, 1e5, "N s/m", "spring-damper cable axial damping"));
 }
 
 // One trajectory section ("base_trajectory", "effector_trajectory"); `get` picks the

@@ -18,3 +18,5 @@ if(TARGET deltabench_render)
 endif()
 
 deltabench_test(wind_cli_test SOURCES wind_cli_test.cc DEPS deltabench::bench LABELS cli)
+
+deltabench_test(events_test SOURCES events_test.cc DEPS deltabench::bench LABELS cli closed_loop)
