@@ -1,10 +1,15 @@
 deltabench_module(bench
   SOURCES
+    batch.cc
     cli.cc
+    cmd_batch.cc
     cmd_kin.cc
+    cmd_reproduce.cc
     cmd_run.cc
     cmd_sim.cc
     cmd_snapshot.cc
+    cmd_sweep.cc
+    cmd_view.cc
     cmd_wind.cc
     csv_writer.cc
     episode.cc
@@ -14,9 +19,13 @@ deltabench_module(bench
     options.cc
     outputs.cc
     params.cc
+    plot.cc
+    randomize.cc
+    reproduce.cc
     scenario.cc
     scenario_params.cc
     stats.cc
+    sweep.cc
     version.cc
     wind_params.cc
   PUBLIC_DEPS deltabench::physics deltabench::control deltabench::wind deltabench::payloads
@@ -29,6 +38,12 @@ add_subdirectory(render)
 if(TARGET deltabench_render)
   target_link_libraries(deltabench_bench PRIVATE deltabench::render)
   target_compile_definitions(deltabench_bench PRIVATE DELTABENCH_HAVE_RENDER=1)
+endif()
+
+add_subdirectory(viewer)
+if(TARGET deltabench_viewer)
+  target_link_libraries(deltabench_bench PRIVATE deltabench::viewer)
+  target_compile_definitions(deltabench_bench PRIVATE DELTABENCH_HAVE_VIEWER=1)
 endif()
 
 if(DELTABENCH_BUILD_BENCHMARKS)

@@ -35,6 +35,8 @@ const std::vector<CommandInfo>& Commands() {
        "one episode: summary, telemetry.csv, summary.json, manifest.json", &RunCommand},
       {"snapshot", "snapshot CONFIG --at T1,T2,... --out DIR",
        "PNG frames of an episode, rendered headless (EGL)", &SnapshotCommand},
+      {"view", "view CONFIG [--script FILE] [--screenshot out.png] [--exit-after S]",
+       "interactive viewer: fly live, change wind / payload / controller", &ViewCommand},
       {"wind", "wind CONFIG --duration S [--at x,y,z | --follow] --out wind.csv",
        "dump one realisation of the configured wind field", &WindCommand},
       {"kin", "kin [CONFIG] (--fk q1,q2,q3 | --ik x,y,z) [--set key=value ...]",
@@ -44,6 +46,12 @@ const std::vector<CommandInfo>& Commands() {
        &SimCommand},
       {"keys", "keys [CONFIG] [--set key=value ...]",
        "every configuration key with its value, unit and accepted range", &KeysCommand},
+      {"batch", "batch CONFIG --episodes N [--jobs J] [--seed S] --out DIR",
+       "Monte Carlo batch: N seeded episodes on J worker processes, statistics", &BatchCommand},
+      {"sweep", "sweep CONFIG --sweep key=values ... --episodes N --out DIR",
+       "grid of batches over any keys: table, paired comparisons, plots", &SweepCommand},
+      {"reproduce", "reproduce --out DIR [--episodes N]",
+       "the reference study's three experiments and their tables", &ReproduceCommand},
       {"demo", "demo", "the default job run by `make demo`", &DemoCommand},
   };
   return commands;

@@ -23,11 +23,15 @@ const std::vector<CommandInfo>& Commands();
 
 int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int ViewCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int KinCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int SimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int DemoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int SweepCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 struct ScenarioConfig;
 struct EpisodeResult;

@@ -200,8 +200,11 @@ struct PairedComparison {
   WilcoxonResult wilcoxon;  // signed-rank test on d_i = a_i - b_i
 };
 
-/// Compares `a` (baseline) and `b` (candidate) pair by pair. Throws
-/// std::invalid_argument if the sizes differ or the options are out of range.
+/// Compares `a` (baseline) and `b` (candidate) pair by pair; pairs where either value is
+/// NaN or +-inf are dropped (and counted). For a metric where higher is better, swap a
+/// and b. The bootstrap resamples pair indices, so pass the pairs in a fixed order
+/// (episode index) for reproducible bytes. Throws std::invalid_argument if the sizes
+/// differ or the options are out of range.
 PairedComparison Compare(const std::vector<double>& a, const std::vector<double>& b,
                          const CompareOptions& options = {});
 

@@ -16,6 +16,7 @@ deltabench_module(render
     mesh_data.cc
     offscreen_renderer.cc
     scene_builder.cc
+    scene_renderer.cc
   PUBLIC_DEPS Eigen3::Eigen deltabench::control deltabench::payloads
   PRIVATE_DEPS PkgConfig::EPOXY PNG::PNG)
 

@@ -1,0 +1,155 @@
+#include "bench/plot.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "bench/params.h"
+
+extern char** environ;
+
+namespace deltabench::bench {
+namespace {
+
+std::string GnuplotPath() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
+  std::stringstream ss(dirs);
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    if (dir.empty()) continue;
+    const std::string candidate = dir + "/gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return "";
+}
+
+// a gnuplot string literal in single quotes
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      out += "''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("NaN"); }
+
+}  // namespace
+
+bool GnuplotAvailable() { return !GnuplotPath().empty(); }
+
+bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
+  const std::string gnuplot = GnuplotPath();
+  if (gnuplot.empty()) return false;
+  std::string script_path = png_path;
+  if (script_path.size() > 4 && script_path.compare(script_path.size() - 4, 4, ".png") == 0) {
+    script_path.resize(script_path.size() - 4);
+  }
+  script_path += ".gp";
+
+  // dodge the series sideways so that their error bars do not hide each other
+  double x_min = INFINITY;
+  double x_max = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    for (const double x : s.x) {
+      x_min = std::min(x_min, x);
+      x_max = std::max(x_max, x);
+    }
+  }
+  const double span = std::isfinite(x_max - x_min) && x_max > x_min ? x_max - x_min : 1.0;
+  const double dodge = spec.series.size() > 1 ? 0.012 * span : 0.0;
+  const double pad = spec.x_categories.empty() ? 0.06 * span : 0.5;
+
+  std::ostringstream gp;
+  gp << "# drawn by deltabench; redraw with: gnuplot " << script_path << "\n"
+     << "set terminal pngcairo size 1200,800 enhanced font 'DejaVu Sans,14' linewidth 2\n"
+     << "set output " << Quote(png_path) << "\n"
+     << "set encoding utf8\n"
+     << "set title " << Quote(spec.title + (spec.note.empty() ? "" : "\n{/*0.8 " + spec.note + "}"))
+     << "\n"
+     << "set xlabel " << Quote(spec.x_label) << "\n"
+     << "set ylabel " << Quote(spec.y_label) << "\n"
+     << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
+     << "set key outside right top box opaque\n"
+     << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
+     << "set yrange [0:*]\n"
+     << "set xrange [" << Num(x_min - pad) << ":" << Num(x_max + pad) << "]\n"
+     << "set bars 2\n";
+  if (!spec.x_categories.empty()) {
+    gp << "set xtics (";
+    for (std::size_t i = 0; i < spec.x_categories.size(); ++i) {
+      gp << (i ? ", " : "") << Quote(spec.x_categories[i]) << " " << i;
+    }
+    gp << ")\n";
+  }
+  for (std::size_t k = 0; k < spec.series.size(); ++k) {
+    const PlotSeries& s = spec.series[k];
+    const double offset = dodge * (static_cast<double>(k) - 0.5 * static_cast<double>(spec.series.size() - 1));
+    gp << "$s" << k << " << EOD\n";
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      gp << Num(s.x[i] + offset) << " " << Num(s.y[i]) << " " << Num(s.lo[i]) << " " << Num(s.hi[i])
+         << "\n";
+    }
+    gp << "EOD\n";
+  }
+  gp << "plot ";
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                   "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  for (std::size_t k = 0; k < spec.series.size(); ++k) {
+    gp << (k ? ", \\\n     " : "") << "$s" << k
+       << " using 1:2:3:4 with yerrorlines lw 2 pt " << (5 + 2 * (k % 4)) << " ps 1.3 lc rgb '"
+       << kColours[k % 8] << "' title " << Quote(spec.series[k].label);
+  }
+  gp << "\n";
+  {
+    std::ofstream out(script_path, std::ios::binary | std::ios::trunc);
+    out << gp.str();
+    if (!out) throw std::runtime_error("cannot write '" + script_path + "'");
+  }
+
+  // gnuplot SCRIPT, output to the null device except its error messages
+  pid_t pid = 0;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  const std::string log_path = script_path + ".log";
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> argv_s = {gnuplot, script_path};
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const int rc = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    std::remove(log_path.c_str());
+    return false;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  std::ifstream log_in(log_path);
+  std::stringstream log;
+  log << log_in.rdbuf();
+  std::remove(log_path.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("gnuplot failed on " + script_path + ": " + log.str());
+  }
+  return true;
+}
+
+}  // namespace deltabench::bench
