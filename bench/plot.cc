@@ -33,6 +33,18 @@ std::string GnuplotPath() {
   return "";
 }
 
+// text shown literally by gnuplot's enhanced-text mode (its markup characters escaped)
+std::string EnhancedLiteral(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
 // a gnuplot string literal in single quotes
 std::string Quote(const std::string& s) {
   std::string out = "'";
@@ -79,10 +91,12 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
      << "set terminal pngcairo size 1200,800 enhanced font 'DejaVu Sans,14' linewidth 2\n"
      << "set output " << Quote(png_path) << "\n"
      << "set encoding utf8\n"
-     << "set title " << Quote(spec.title + (spec.note.empty() ? "" : "\n{/*0.8 " + spec.note + "}"))
+     << "set title " << Quote(EnhancedLiteral(spec.title))
+     << (spec.note.empty() ? std::string()
+                           : ".\"\\n\"." + Quote("{/*0.8 " + EnhancedLiteral(spec.note) + "}"))
      << "\n"
-     << "set xlabel " << Quote(spec.x_label) << "\n"
-     << "set ylabel " << Quote(spec.y_label) << "\n"
+     << "set xlabel " << Quote(spec.x_label) << " noenhanced\n"
+     << "set ylabel " << Quote(spec.y_label) << " noenhanced\n"
      << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
      << "set key outside right top box opaque\n"
      << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
@@ -112,7 +126,7 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     gp << (k ? ", \\\n     " : "") << "$s" << k
        << " using 1:2:3:4 with yerrorlines lw 2 pt " << (5 + 2 * (k % 4)) << " ps 1.3 lc rgb '"
-       << kColours[k % 8] << "' title " << Quote(spec.series[k].label);
+       << kColours[k % 8] << "' title " << Quote(spec.series[k].label) << " noenhanced";
   }
   gp << "\n";
   {
