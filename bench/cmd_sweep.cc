@@ -47,6 +47,7 @@ int SweepCommand(const std::vector<std::string>& args, std::ostream& out, std::o
     return kExitOk;
   }
   a.seed_given = vm.count("seed") > 0;
+  ApplyControllerPluginOption(&a);
   if (sweeps.empty()) throw InputError("deltabench sweep: give at least one --sweep key=values");
   std::vector<SweepAxis> axes;
   for (const std::string& s : sweeps) axes.push_back(ParseSweepAxis(s));

@@ -8,6 +8,7 @@
 #include "bench/csv_writer.h"
 #include "bench/errors.h"
 #include "bench/params.h"
+#include "bench/plugin_controller.h"
 #include "bench/running_stats.h"
 #include "control/delta_kinematics.h"
 #include "control/inner_loop.h"
@@ -146,12 +147,8 @@ void CheckBeliefSupport(const ScenarioConfig& config, const control::ControllerC
   for (const Event& e : events) {
     if (e.kind == EventKind::kControllerSwitch) current = e.controller;
     if (!e.ChangesBelief()) continue;
-    std::unique_ptr<control::Controller> probe;
-    try {
-      probe = control::MakeController(current, ccfg);
-    } catch (const std::invalid_argument& ex) {
-      throw InputError(ex.what());
-    }
+    const std::unique_ptr<control::Controller> probe =
+        MakeScenarioController(config, current, ccfg);
     if (!probe->SetPayloadBelief(ccfg.vehicle.payload_mass)) {
       EventFail(e, "controller '" + current + "' does not take payload belief updates");
     }
@@ -186,8 +183,8 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   std::unique_ptr<control::Controller> controller;
   std::optional<control::InnerLoop> inner;
   std::optional<physics::SensorSuite> sensors;
+  controller = MakeScenarioController(config, config.controller, ccfg);
   try {
-    controller = control::MakeController(config.controller, ccfg);
     inner.emplace(ccfg.rate, ccfg.mixer, ccfg.vehicle);
     sensors.emplace(scfg, dt, config.episode.seed);
   } catch (const std::invalid_argument& e) {
@@ -399,6 +396,9 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
       obs.motor_command = sim.state().motor_command;
       try {
         cmd = controller->Update(obs, ref);
+      } catch (const PluginFailure& e) {
+        fail(EpisodeStatus::kControllerError, e.what());
+        break;
       } catch (const std::exception& e) {
         fail(EpisodeStatus::kControllerError, std::string("controller threw: ") + e.what());
         break;

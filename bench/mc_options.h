@@ -23,11 +23,16 @@ struct MonteCarloArgs {
   bool resume{false};
   std::string telemetry{"none"};
   bool quiet{false};
+  std::string controller_plugin;  ///< --controller-plugin PATH ("" = none)
 };
 
 /// Adds CONFIG, --episodes, --jobs, --seed, --set, --randomize, --out, --resume,
-/// --telemetry and --quiet to `desc`, stored in `a`.
+/// --telemetry, --quiet and --controller-plugin to `desc`, stored in `a`.
 void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a);
+
+/// --controller-plugin PATH as the overrides controller.plugin=PATH, controller.name=plugin
+/// put before the --set ones in a->sets (so a --set or a swept controller still wins).
+void ApplyControllerPluginOption(MonteCarloArgs* a);
 
 /// Checks the parsed options and turns them into BatchOptions (the master seed defaults to
 /// `config_seed`; progress on `err` when it is a terminal and not --quiet). Throws

@@ -10,6 +10,7 @@
 #include "bench/errors.h"
 #include "bench/events.h"
 #include "bench/params.h"
+#include "bench/plugin_controller.h"
 #include "bench/version.h"
 #include "physics/aerial_manipulator.h"
 
@@ -31,7 +32,15 @@ nlohmann::ordered_json Manifest(const ScenarioConfig& config, const std::string&
   j["command_line"] = command_line;
   j["config_file"] = config_path;
   j["seed"] = config.episode.seed;
-  j["controller"] = config.controller;
+  j["controller"] = ControllerDisplayName(config);
+  if (!config.controller_plugin.empty()) {
+    nlohmann::ordered_json plugin;
+    plugin["path"] = config.controller_plugin;
+    nlohmann::ordered_json keys = nlohmann::ordered_json::object();
+    for (const auto& [key, value] : config.plugin_config) keys[key] = value;
+    plugin["config"] = keys;  // the [plugin] section, as passed to dbc_create
+    j["controller_plugin"] = plugin;
+  }
   nlohmann::ordered_json keys = nlohmann::ordered_json::object();
   for (const auto& [key, value] : ParamTable::Scenario().Dump(config)) keys[key] = value;
   j["config"] = keys;

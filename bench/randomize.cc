@@ -385,7 +385,7 @@ BatchScenario LoadBatchScenario(const std::string& path, const std::vector<std::
     for (const IniEntry& e : ReadIni(path)) {
       if (e.key.compare(0, prefix.size(), prefix) == 0) {
         out.randomizer.Add(e.key.substr(prefix.size()), e.value, e.origin);
-      } else {
+      } else if (!ApplyPluginEntry(out.config, e)) {
         table.Apply(out.config, e);
       }
     }
@@ -401,7 +401,7 @@ BatchScenario LoadBatchScenario(const std::string& path, const std::vector<std::
       throw InputError(e.origin + ": key '" + e.key +
                        "' is also randomised; drop the --set or the randomize entry");
     }
-    table.Apply(out.config, e);
+    if (!ApplyPluginEntry(out.config, e)) table.Apply(out.config, e);
   }
   ValidateScenario(out.config);
   return out;

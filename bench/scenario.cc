@@ -6,10 +6,25 @@
 #include "bench/events.h"
 #include "bench/ini.h"
 #include "bench/params.h"
+#include "bench/plugin_controller.h"
 #include "control/delta_kinematics.h"
 #include "payloads/payload.h"
 
 namespace deltabench::bench {
+
+bool ApplyPluginEntry(ScenarioConfig& config, const IniEntry& entry) {
+  const std::string prefix = "plugin.";
+  if (entry.key.rfind(prefix, 0) != 0 || entry.key.size() == prefix.size()) return false;
+  const std::string key = entry.key.substr(prefix.size());
+  for (auto& [k, v] : config.plugin_config) {
+    if (k == key) {
+      v = entry.value;
+      return true;
+    }
+  }
+  config.plugin_config.emplace_back(key, entry.value);
+  return true;
+}
 
 ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   ScenarioConfig config;
@@ -17,6 +32,7 @@ ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::stri
   // `[events]` keys are event texts (bench/events.h); a later entry of the same name
   // (an including file, --set events.NAME=...) replaces the earlier one in place
   const auto apply = [&](const IniEntry& e) {
+    if (ApplyPluginEntry(config, e)) return;
     const std::string prefix = "events.";
     if (e.key.rfind(prefix, 0) != 0 || e.key.size() == prefix.size()) {
       table.Apply(config, e);
@@ -75,6 +91,7 @@ void ValidateScenario(const ScenarioConfig& config) {
     throw InputError(e.what());
   }
   (void)ResolveEvents(config);  // the [events] section: syntax and sequence
+  ValidateControllerKeys(config);  // reference_method.*, controller.plugin and [plugin]
 }
 
 }  // namespace deltabench::bench

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/ini.h"
 #include "bench/scenario_config.h"
 
 namespace deltabench::bench {
@@ -13,6 +14,11 @@ namespace deltabench::bench {
 /// Throws InputError naming file, line, key, value and what was expected.
 ScenarioConfig LoadScenario(const std::string& path,
                             const std::vector<std::string>& overrides = {});
+
+/// A `[plugin]` entry ("plugin.KEY", the controller plug-in's own keys, passed to it as
+/// text): stores it in config.plugin_config (a later KEY replaces the value in place) and
+/// returns true; returns false for any other key.
+bool ApplyPluginEntry(ScenarioConfig& config, const IniEntry& entry);
 
 /// Cross-field checks (bounds ordered, arm closes at its initial pose, payload physical).
 /// Throws InputError naming the keys involved.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/controller.h"
@@ -63,7 +64,14 @@ struct ScenarioConfig {
   EpisodeConfig episode;
   physics::VehicleConfig vehicle;
   ReferenceConfig reference;
-  std::string controller{"px4"};        ///< built-in controller name
+  std::string controller{"px4"};        ///< built-in controller name, or "plugin"
+  /// Path of the controller plug-in (control/plugin_abi.h) flown when controller is
+  /// "plugin" (`controller.plugin`, `--controller-plugin`); "" = none.
+  std::string controller_plugin;
+  /// The `[plugin]` section: `plugin.KEY = VALUE` entries, passed to the plug-in's
+  /// dbc_create as KEY=VALUE text, in the order first given (a later entry of the same KEY
+  /// replaces the value in place).
+  std::vector<std::pair<std::string, std::string>> plugin_config;
   control::ControllerConfig control;    ///< gains, rate loop, mixer, arm (belief filled in)
   BeliefConfig belief;
   physics::SensorConfig sensors;

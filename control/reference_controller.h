@@ -43,7 +43,9 @@ enum class NdobAttitude {
 /// latency and the ~10 rad/s attitude loop support with margin; the velocity integrator is
 /// kept small because the observer removes the steady force; the NDOB gain c = 7 kg/s gives
 /// c/m ≈ 4 rad/s (above the position loop, below the attitude loop); the ESO bandwidth
-/// 10 rad/s is the usual 3–5x the velocity loop; the end-effector high-pass cut-off matches
+/// is 5 rad/s, about the velocity loop's (measured: 10 rad/s, the textbook 3x, makes the
+/// hover-with-moving-payload scenario oscillate, 139 mm base RMSE and 38 deg tilt at 400 g,
+/// against 56 mm at 5 rad/s); the end-effector high-pass cut-off matches
 /// the NDOB bandwidth (0.6 Hz) so the two bands meet where the NDOB stops tracking.
 /// See docs/controllers.md for the measured effect.
 struct ReferenceControllerConfig {

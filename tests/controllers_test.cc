@@ -1,0 +1,257 @@
+// Every controller under test (the built-ins px4, ndob, ndob_hpf, eso and the example
+// plug-in) against the same contract, the NDOB's force estimate and its closed-loop
+// effect, and the reference study's ordering on the hover-with-moving-payload scenario.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/episode.h"
+#include "bench/plugin_controller.h"
+#include "bench/scenario.h"
+#include "control/reference_controller.h"
+
+namespace deltabench::bench {
+namespace {
+
+// The example plug-in (examples/controller_plugin) under its dbc_name()
+const char* const kPlugin = "example_pd";
+
+std::vector<std::string> ControllerSets(const std::string& name) {
+  if (name == kPlugin) {
+    return {std::string("controller.plugin=") + DELTABENCH_EXAMPLE_PLUGIN,
+            "controller.name=plugin"};
+  }
+  return {"controller.name=" + name};
+}
+
+ScenarioConfig Scenario(const std::string& name, std::vector<std::string> sets = {}) {
+  std::vector<std::string> all = ControllerSets(name);
+  all.insert(all.end(), sets.begin(), sets.end());
+  return LoadScenario("configs/vehicle.ini", all);
+}
+
+std::unique_ptr<control::Controller> Make(const ScenarioConfig& config) {
+  return MakeScenarioController(config, config.controller, ResolveControllerConfig(config));
+}
+
+struct Step {
+  control::Observation observation;
+  control::Reference reference;
+};
+
+// 3 s of sensor readings at 100 Hz near the hover point (offsets, a small tilt, rates,
+// the arm moving a little about its initial pose, motors near hover), with the sensors'
+// stamps advancing as the bench's do.
+std::vector<Step> Inputs(const ScenarioConfig& config) {
+  const control::ControllerConfig c = ResolveControllerConfig(config);
+  const double hover_omega =
+      std::sqrt(c.vehicle.TotalMass() * c.vehicle.gravity / (4.0 * c.vehicle.k_f));
+  const Eigen::Vector3d q0 = config.vehicle.arm.q_initial;
+  std::vector<Step> steps;
+  for (int k = 0; k < 300; ++k) {
+    const double t = 0.01 * k;
+    Step s;
+    control::Observation& o = s.observation;
+    o.t = t;
+    o.mocap_stamp = t - 0.01;
+    o.p_WB = {0.05 * std::sin(t), -0.03 * std::cos(2.0 * t), 1.0 + 0.02 * std::sin(3.0 * t)};
+    o.v_WB = {0.05 * std::cos(t), 0.06 * std::sin(2.0 * t), 0.06 * std::cos(3.0 * t)};
+    o.q_WB = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.03 * std::sin(1.5 * t), Eigen::Vector3d(1.0, 0.5, 0.1).normalized()));
+    o.imu_stamp = t;
+    o.specific_force_B = {0.2 * std::sin(t), -0.1 * std::cos(t), 9.81 + 0.3 * std::sin(2.0 * t)};
+    o.omega_B = {0.02 * std::cos(1.5 * t), -0.01 * std::sin(t), 0.005};
+    o.servo_stamp = t;
+    o.servo_q = q0 + Eigen::Vector3d(0.05, -0.03, 0.02) * std::sin(t);
+    o.servo_q_dot = Eigen::Vector3d(0.05, -0.03, 0.02) * std::cos(t);
+    o.motor_command = Eigen::Vector4d::Constant(hover_omega) +
+                      Eigen::Vector4d(1.0, -1.0, 2.0, -2.0) * 5.0 * std::sin(t);
+    s.reference.p_WB = {0.0, 0.0, 1.0};
+    s.reference.p_E = {0.0, 0.0, -0.117};
+    steps.push_back(s);
+  }
+  return steps;
+}
+
+std::vector<control::Command> Fly(control::Controller* c, const std::vector<Step>& steps,
+                                  std::size_t n = 0) {
+  std::vector<control::Command> out;
+  const std::size_t count = n == 0 ? steps.size() : n;
+  for (std::size_t k = 0; k < count; ++k)
+    out.push_back(c->Update(steps[k].observation, steps[k].reference));
+  return out;
+}
+
+// bit-for-bit
+void ExpectSame(const std::vector<control::Command>& a, const std::vector<control::Command>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].thrust, b[k].thrust) << "step " << k;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(a[k].body_rates(i), b[k].body_rates(i)) << "step " << k;
+      ASSERT_EQ(a[k].torque_ff(i), b[k].torque_ff(i)) << "step " << k;
+      ASSERT_EQ(a[k].servo_velocity(i), b[k].servo_velocity(i)) << "step " << k;
+    }
+  }
+}
+
+class EveryControllerTest : public testing::TestWithParam<std::string> {};
+
+TEST_P(EveryControllerTest, CommandsAreFinite) {
+  const ScenarioConfig config = Scenario(GetParam());
+  const std::unique_ptr<control::Controller> c = Make(config);
+  const double max_thrust = ResolveControllerConfig(config).vehicle.MaxCollectiveThrust();
+  for (const control::Command& cmd : Fly(c.get(), Inputs(config))) {
+    ASSERT_TRUE(std::isfinite(cmd.thrust));
+    ASSERT_TRUE(cmd.body_rates.allFinite());
+    ASSERT_TRUE(cmd.torque_ff.allFinite());
+    ASSERT_TRUE(cmd.servo_velocity.allFinite());
+    EXPECT_GT(cmd.thrust, 0.0);
+    EXPECT_LE(cmd.thrust, max_thrust * (1.0 + 1e-9));
+  }
+}
+
+TEST_P(EveryControllerTest, ResetRestoresTheInitialBehaviour) {
+  const ScenarioConfig config = Scenario(GetParam());
+  const std::vector<Step> steps = Inputs(config);
+  const std::unique_ptr<control::Controller> c = Make(config);
+  const std::vector<control::Command> first = Fly(c.get(), steps);
+  c->Reset();
+  ExpectSame(Fly(c.get(), steps), first);
+  // after a partial flight too, and against a new instance
+  c->Reset();
+  (void)Fly(c.get(), steps, 77);
+  c->Reset();
+  ExpectSame(Fly(c.get(), steps), first);
+  const std::unique_ptr<control::Controller> fresh = Make(config);
+  ExpectSame(Fly(fresh.get(), steps), first);
+}
+
+TEST_P(EveryControllerTest, SameInputsGiveTheSameOutputs) {
+  const ScenarioConfig config = Scenario(GetParam());
+  const std::vector<Step> steps = Inputs(config);
+  // two instances alive at once, called alternately (no shared state between instances)
+  const std::unique_ptr<control::Controller> a = Make(config);
+  const std::unique_ptr<control::Controller> b = Make(config);
+  std::vector<control::Command> out_a, out_b;
+  for (const Step& s : steps) {
+    out_a.push_back(a->Update(s.observation, s.reference));
+    out_b.push_back(b->Update(s.observation, s.reference));
+  }
+  ExpectSame(out_a, out_b);
+}
+
+// Closed loop: from a (10, -5, -5) cm offset, 0.2 kg payload, noisy sensors; after 4 s the
+// base is back at the hover point.
+TEST_P(EveryControllerTest, HoverConverges) {
+  std::vector<std::string> sets = {"payload.mass=0.2", "world.initial_position=0.1,-0.05,0.95",
+                                   "episode.duration=6", "episode.settle_time=4"};
+  // the plug-in is told the mass by its own key (the built-ins by their vehicle belief)
+  if (GetParam() == kPlugin) sets.push_back("plugin.mass=1.582");
+  const ScenarioConfig config = Scenario(GetParam(), sets);
+  const EpisodeResult r = RunEpisode(config);
+  ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
+  std::cout << "measured: " << GetParam() << " hover after 4 s: base RMSE "
+            << r.metrics.base_rmse * 1e3 << " mm, max " << r.metrics.base_max_error * 1e3
+            << " mm\n";
+  // measured: 0.8 (example_pd) to 5.1 mm (px4) RMS
+  EXPECT_LT(r.metrics.base_rmse, 0.01);
+  EXPECT_LT(r.metrics.base_max_error, 0.02);
+  EXPECT_LT(r.metrics.max_tilt, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, EveryControllerTest,
+                         testing::Values("px4", "ndob", "ndob_hpf", "eso", kPlugin),
+                         [](const testing::TestParamInfo<std::string>& p) { return p.param; });
+
+// NDOB: at rest under a constant external force (the motors give 3 N less than the weight,
+// so something else holds the vehicle up), the estimate follows 1 - exp(-t c / m).
+TEST(NdobTest, EstimateConvergesWithTimeConstantMassOverGain) {
+  const ScenarioConfig config = Scenario("ndob");
+  const control::ControllerConfig cc = ResolveControllerConfig(config);
+  control::ReferenceController c(control::DisturbanceMode::kNdob, cc.reference_method, cc.arm,
+                                 cc.vehicle, cc.outer_loop_rate);
+  const double m = cc.vehicle.TotalMass();
+  const double tau = m / cc.reference_method.ndob_gain;
+  const double f = 3.0;  // N, upward
+  const double omega = std::sqrt((m * cc.vehicle.gravity - f) / (4.0 * cc.vehicle.k_f));
+  control::Observation o;
+  o.p_WB = {0.0, 0.0, 1.0};
+  o.specific_force_B = {0.0, 0.0, cc.vehicle.gravity};
+  o.servo_q = config.vehicle.arm.q_initial;
+  o.motor_command = Eigen::Vector4d::Constant(omega);
+  control::Reference ref;
+  ref.p_WB = o.p_WB;
+  double crossing = -1.0;
+  double at_tau = 0.0;
+  for (int k = 0; k <= 200 * static_cast<int>(std::ceil(tau)); ++k) {
+    o.t = k / cc.outer_loop_rate;
+    o.mocap_stamp = o.imu_stamp = o.servo_stamp = o.t;
+    (void)c.Update(o, ref);
+    const double ratio = c.f_low().z() / f;
+    if (crossing < 0.0 && ratio >= 1.0 - std::exp(-1.0)) crossing = o.t;
+    if (std::abs(o.t - tau) < 0.5 / cc.outer_loop_rate) at_tau = ratio;
+    EXPECT_NEAR(c.f_low().x(), 0.0, 1e-9);
+    EXPECT_NEAR(c.f_low().y(), 0.0, 1e-9);
+  }
+  std::cout << "measured: NDOB tau = m/c = " << tau << " s, 63.2 % reached at " << crossing
+            << " s, estimate at tau " << at_tau << " of the force\n";
+  // the 20 Hz smoothing adds ~11 ms of delay to the first-order lag
+  EXPECT_NEAR(crossing, tau, 0.05 * tau);
+  EXPECT_NEAR(at_tau, 1.0 - std::exp(-1.0), 0.03);
+  EXPECT_NEAR(c.f_low().z(), f, 1e-3 * f);  // after 5+ tau
+}
+
+// Closed loop: 300 g the controller does not know about (belief.payload_mass = 0) is a
+// constant downward force of about 2.9 N. With the velocity integrators off, the loop
+// alone leaves a steady sag of d / (K_pp K_vp); the NDOB's compensation removes it.
+TEST(NdobTest, CompensationRemovesTheSteadyErrorOfAConstantForce) {
+  const std::vector<std::string> sets = {
+      "payload.mass=0.3",           "belief.payload_mass=0", "reference_method.xy_vel_i=0",
+      "reference_method.z_vel_i=0", "episode.duration=8",    "episode.settle_time=5"};
+  std::vector<std::string> off = sets;
+  off.push_back("reference_method.compensation_max=0");
+  const EpisodeResult with = RunEpisode(Scenario("ndob", sets));
+  const EpisodeResult without = RunEpisode(Scenario("ndob", off));
+  ASSERT_EQ(StatusName(with.status), "ok") << with.reason;
+  ASSERT_EQ(StatusName(without.status), "ok") << without.reason;
+  std::cout << "measured: unknown 0.3 kg, integrators off: base RMSE without compensation "
+            << without.metrics.base_rmse * 1e3 << " mm, with the NDOB "
+            << with.metrics.base_rmse * 1e3 << " mm\n";
+  // d / (K_pp K_vp) = (0.3 g / 1.382 kg) / (1.6 * 4.0) = 0.333 m
+  EXPECT_NEAR(without.metrics.base_rmse, 0.333, 0.05);
+  EXPECT_LT(with.metrics.base_rmse, 0.05 * without.metrics.base_rmse);
+}
+
+// The reference study's ordering (model.md §7, experiment 1, 400 g at 10 cm/s): base RMSE
+// px4 > ndob > ndob_hpf, on each of a few seeds (10 s episodes; the statistics are the
+// Monte Carlo sweep's, `deltabench reproduce`).
+TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
+  for (const int seed : {1, 2}) {
+    double rmse[3] = {0.0, 0.0, 0.0};
+    const char* const names[3] = {"px4", "ndob", "ndob_hpf"};
+    for (int i = 0; i < 3; ++i) {
+      const ScenarioConfig config =
+          LoadScenario("configs/hover_arm_payload.ini",
+                       {std::string("controller.name=") + names[i], "payload.mass=0.4",
+                        "effector_trajectory.v_max=0.1", "episode.duration=10",
+                        "episode.seed=" + std::to_string(seed)});
+      const EpisodeResult r = RunEpisode(config);
+      ASSERT_EQ(StatusName(r.status), "ok") << names[i] << ": " << r.reason;
+      rmse[i] = r.metrics.base_rmse;
+    }
+    std::cout << "measured: seed " << seed << " base RMSE px4 " << rmse[0] * 1e3 << " mm, ndob "
+              << rmse[1] * 1e3 << " mm, ndob_hpf " << rmse[2] * 1e3 << " mm\n";
+    // measured (10 s): about 143, 94 and 12 mm
+    EXPECT_GT(rmse[0], 1.25 * rmse[1]) << "seed " << seed;
+    EXPECT_GT(rmse[1], 3.0 * rmse[2]) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace deltabench::bench

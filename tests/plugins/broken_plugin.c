@@ -1,0 +1,64 @@
+/*
+ * Deliberately broken controller plug-ins for tests/plugin_test.cc, one per compile
+ * definition:
+ *   BROKEN_MISSING_UPDATE  no dbc_update
+ *   BROKEN_ABI_VERSION     dbc_abi_version returns 999
+ *   BROKEN_NAN             a NaN thrust from t >= 1 s
+ *   BROKEN_ERROR           dbc_update returns 3 with a message from t >= 0.5 s
+ * Otherwise a hover-thrust controller (level attitude, arm still).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "control/plugin_abi.h"
+
+typedef struct {
+  double hover_thrust;
+} broken;
+
+DBC_EXPORT uint32_t dbc_abi_version(void) {
+#ifdef BROKEN_ABI_VERSION
+  return 999;
+#else
+  return DELTABENCH_CONTROLLER_ABI_VERSION;
+#endif
+}
+
+DBC_EXPORT void* dbc_create(const dbc_kv* config, size_t n, char* error, size_t error_size) {
+  broken* b = (broken*)calloc(1, sizeof *b);
+  (void)config;
+  (void)n;
+  if (b == NULL) {
+    snprintf(error, error_size, "out of memory");
+    return NULL;
+  }
+  b->hover_thrust = 1.582 * 9.81;
+  return b;
+}
+
+DBC_EXPORT void dbc_reset(void* controller) { (void)controller; }
+
+#ifndef BROKEN_MISSING_UPDATE
+DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_reference* r,
+                          dbc_command* cmd, char* error, size_t error_size) {
+  const broken* b = (const broken*)controller;
+  (void)r;
+  (void)error;
+  (void)error_size;
+  cmd->thrust = b->hover_thrust;
+#ifdef BROKEN_NAN
+  if (o->t >= 1.0) cmd->thrust = nan("");
+#endif
+#ifdef BROKEN_ERROR
+  if (o->t >= 0.5) {
+    snprintf(error, error_size, "estimator diverged (test)");
+    return 3;
+  }
+#endif
+  (void)o;
+  return 0;
+}
+#endif
+
+DBC_EXPORT void dbc_destroy(void* controller) { free(controller); }
