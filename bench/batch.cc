@@ -27,6 +27,7 @@
 #include "bench/errors.h"
 #include "bench/outputs.h"
 #include "bench/params.h"
+#include "bench/plugin_controller.h"
 #include "bench/scenario.h"
 
 namespace deltabench::bench {
@@ -113,6 +114,21 @@ std::string Hex64(std::uint64_t v) {
   return buf;
 }
 
+// true when episode `index` belongs to this invocation (every episode unless sharded)
+bool InShard(const BatchOptions& o, std::int64_t index) {
+  return o.shard_count < 1 || index % o.shard_count == o.shard_index;
+}
+
+std::int64_t ShardEpisodes(const BatchOptions& o) {
+  if (o.shard_count < 1) return o.episodes;
+  return o.episodes / o.shard_count + (o.shard_index < o.episodes % o.shard_count ? 1 : 0);
+}
+
+std::string ShardText(const BatchOptions& o) {
+  return o.shard_count < 1 ? std::string("none")
+                           : std::to_string(o.shard_index + 1) + "/" + std::to_string(o.shard_count);
+}
+
 std::vector<std::string> MetricNames() {
   std::vector<std::string> names;
   for (const auto& [name, value] : MetricList(EpisodeMetrics{})) names.push_back(name);
@@ -169,6 +185,14 @@ nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& opti
   b["hash"] = Hex64(s.hash);
   b["jobs"] = jobs;
   b["complete"] = complete;
+  if (options.shard_count >= 1) {
+    nlohmann::ordered_json sh;
+    sh["index"] = options.shard_index + 1;
+    sh["count"] = options.shard_count;
+    sh["episodes"] = ShardEpisodes(options);
+    sh["assignment"] = "index % count == index_1based - 1";
+    b["shard"] = sh;
+  }
   j["batch"] = b;
   return j;
 }
@@ -185,7 +209,7 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   for (std::size_t i = 0; i < s.header.size(); ++i) s.header_line += (i ? "," : "") + CsvQuote(s.header[i]);
   s.hash = BatchHash(s, options);
   s.done.assign(static_cast<std::size_t>(options.episodes), false);
-  s.report.episodes = options.episodes;
+  s.report.episodes = ShardEpisodes(options);
   s.index_width = static_cast<int>(std::to_string(std::max<std::int64_t>(options.episodes - 1, 0)).size());
 
   const std::string dir = cell->out_dir;
@@ -206,9 +230,15 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
     throw InputError("--resume: " + csv_path + " has no manifest.json beside it; refusing to resume");
   }
   std::string stored;
+  std::string stored_shard = "none";
   try {
     const nlohmann::json m = nlohmann::json::parse(ReadWholeFile(manifest_path));
     stored = m.at("batch").at("hash").get<std::string>();
+    if (m.at("batch").contains("shard")) {
+      const nlohmann::json& sh = m.at("batch").at("shard");
+      stored_shard = std::to_string(sh.at("index").get<std::int64_t>()) + "/" +
+                     std::to_string(sh.at("count").get<std::int64_t>());
+    }
   } catch (const std::exception& e) {
     throw InputError("--resume: " + manifest_path + " is not a batch manifest (" + e.what() + ")");
   }
@@ -217,6 +247,10 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
                      " holds a different batch (config, randomisation, seed or episode count "
                      "differ: manifest hash " + stored + ", this batch " + Hex64(s.hash) +
                      "); refusing to resume it");
+  }
+  if (stored_shard != ShardText(options)) {
+    throw InputError("--resume: " + dir + " holds shard " + stored_shard + " of the batch, not " +
+                     ShardText(options) + "; refusing to resume it");
   }
   if (!has_csv) return s;
   const std::vector<std::string> lines = CompleteLines(ReadWholeFile(csv_path));
@@ -234,7 +268,8 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
     std::uint64_t seed = 0;
     if (cells.size() != s.header.size() || !ParseInt64(cells[0], &index) || index < 0 ||
         index >= options.episodes || !ParseUint64(cells[1], &seed) ||
-        seed != EpisodeSeed(options.seed, static_cast<std::uint64_t>(index))) {
+        seed != EpisodeSeed(options.seed, static_cast<std::uint64_t>(index)) ||
+        !InShard(options, index)) {
       continue;  // not a row of this batch (e.g. cut short by a kill)
     }
     if (s.done[static_cast<std::size_t>(index)]) continue;  // keep the first copy
@@ -609,23 +644,27 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
     seen[static_cast<std::size_t>(index)] = true;
     order.emplace_back(index, k);
   }
-  if (static_cast<std::int64_t>(order.size()) != options.episodes) {
+  if (static_cast<std::int64_t>(order.size()) != ShardEpisodes(options)) {
     throw std::runtime_error(EpisodeCsvPath(*s) + ": " + std::to_string(order.size()) + " of " +
-                             std::to_string(options.episodes) + " episodes present");
+                             std::to_string(ShardEpisodes(options)) + " episodes present");
   }
   std::sort(order.begin(), order.end());
   std::string text = lines[0] + "\n";
   for (const auto& [index, k] : order) text += lines[k] + "\n";
   WriteFileAtomic(EpisodeCsvPath(*s), text);
-
-  const EpisodeTable table = ReadEpisodeTable(EpisodeCsvPath(*s));
-  const BatchSummary summary = SummarizeTable(table);
-  s->report.failed = summary.failures;
-  WriteFileAtomic(s->cell->out_dir + "/summary.json", SummaryJson(summary, options.seed));
-  std::string title = s->cell->scenario.config.episode.name + ", controller " +
-                      s->cell->scenario.config.controller;
-  for (const auto& [k, v] : s->cell->labels) title += ", " + k + " = " + v;
-  WriteFileAtomic(s->cell->out_dir + "/summary.md", SummaryMarkdown(summary, title));
+  if (options.shard_count >= 1) {  // a shard: the summary is written by `deltabench merge`
+    const EpisodeTable shard_table = ReadEpisodeTable(EpisodeCsvPath(*s));
+    s->report.failed = shard_table.failures();
+  } else {
+    const EpisodeTable table = ReadEpisodeTable(EpisodeCsvPath(*s));
+    const BatchSummary summary = SummarizeTable(table);
+    s->report.failed = summary.failures;
+    WriteFileAtomic(s->cell->out_dir + "/summary.json", SummaryJson(summary, options.seed));
+    std::string title = s->cell->scenario.config.episode.name + ", controller " +
+                        ControllerDisplayName(s->cell->scenario.config);
+    for (const auto& [k, v] : s->cell->labels) title += ", " + k + " = " + v;
+    WriteFileAtomic(s->cell->out_dir + "/summary.md", SummaryMarkdown(summary, title));
+  }
   WriteFileAtomic(s->cell->out_dir + "/manifest.json",
                   CellManifest(*s, options, jobs, true).dump(2) + "\n");
   // telemetry of episodes cut short by a kill
@@ -693,6 +732,20 @@ TelemetryPolicy ParseTelemetryPolicy(const std::string& text) {
     return p;
   }
   throw InputError("--telemetry '" + text + "': expected none, failed, all or first:K (K >= 1)");
+}
+
+std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions& options,
+                         const BatchTask& task) {
+  CellState s;
+  s.cell = const_cast<BatchCell*>(&cells.at(task.cell));
+  s.index_width = static_cast<int>(std::to_string(std::max<std::int64_t>(options.episodes - 1, 0)).size());
+  if (options.before_episode) options.before_episode(task.cell, task.index);
+  try {
+    return RunOneEpisode(s, task.index, options);
+  } catch (const std::exception& e) {
+    return FormatRow(task.index, EpisodeSeed(options.seed, static_cast<std::uint64_t>(task.index)), {},
+                     s.cell->scenario.randomizer.entries().size(), nullptr, kStatusError, e.what());
+  }
 }
 
 int AvailableCores() {
@@ -923,6 +976,10 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   if (options.jobs < 0) {
     throw InputError("--jobs " + std::to_string(options.jobs) + ": expected an integer >= 1");
   }
+  if (options.shard_count >= 1 &&
+      (options.shard_index < 0 || options.shard_index >= options.shard_count)) {
+    throw InputError("--shard " + ShardText(options) + ": expected K/N with 1 <= K <= N");
+  }
   const auto start = Clock::now();
   // every check before anything is written
   std::vector<CellState> states;
@@ -931,7 +988,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   std::deque<Task> tasks;
   for (std::size_t c = 0; c < states.size(); ++c) {
     for (std::int64_t i = 0; i < options.episodes; ++i) {
-      if (!states[c].done[static_cast<std::size_t>(i)]) tasks.push_back({c, i});
+      if (!states[c].done[static_cast<std::size_t>(i)] && InShard(options, i)) tasks.push_back({c, i});
     }
   }
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : AvailableCores(),
@@ -945,8 +1002,21 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   sigemptyset(&ignore.sa_mask);
   ::sigaction(SIGPIPE, &ignore, &previous);
   try {
-    Pool pool(states, options, std::move(tasks), jobs);
-    pool.Run();
+    if (options.executor) {
+      std::vector<BatchTask> list;
+      for (const Task& t : tasks) list.push_back({t.cell, t.index});
+      options.executor(
+          list, [&](const BatchTask& t) { return RunBatchTask(cells, options, t); },
+          [&](const BatchTask& t, const std::string& row) {
+            CellState& s = states[t.cell];
+            WriteAll(s.fd, row + "\n");
+            s.done[static_cast<std::size_t>(t.index)] = true;
+            ++s.report.ran;
+          });
+    } else {
+      Pool pool(states, options, std::move(tasks), jobs);
+      pool.Run();
+    }
   } catch (...) {
     ::sigaction(SIGPIPE, &previous, nullptr);
     for (CellState& s : states) {

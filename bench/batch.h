@@ -50,6 +50,19 @@ struct BatchCell {
   std::vector<std::pair<std::string, std::string>> labels;
 };
 
+/// One episode of one cell of a batch.
+struct BatchTask {
+  std::size_t cell{0};
+  std::int64_t index{0};
+};
+
+/// Runs `tasks` (in any order, anywhere): `run` computes a task's CSV row in the calling
+/// process (never throws), `record` stores a finished row; call `record` from the thread
+/// that called the executor, once per task.
+using BatchExecutor = std::function<void(
+    const std::vector<BatchTask>& tasks, const std::function<std::string(const BatchTask&)>& run,
+    const std::function<void(const BatchTask&, const std::string& row)>& record)>;
+
 struct BatchOptions {
   std::int64_t episodes{0};  ///< episodes per cell, >= 1
   int jobs{0};               ///< worker processes; 0: every core this process may use
@@ -61,6 +74,15 @@ struct BatchOptions {
   /// Test hook: called in the worker process right before episode `index` of cell
   /// `cell` runs (e.g. to raise a signal and check that the batch survives it).
   std::function<void(std::size_t cell, std::int64_t index)> before_episode;
+  /// Shard `shard_index` (0-based) of `shard_count` (bench/shard.h): when shard_count >= 1,
+  /// only the episodes with index % shard_count == shard_index run, episodes.csv holds
+  /// just their rows, the manifest records the shard and no summary is written
+  /// (`deltabench merge` writes it). 0: a whole batch.
+  std::int64_t shard_index{0};
+  std::int64_t shard_count{0};
+  /// Runs the pending tasks elsewhere than on forked workers (MPI ranks, bench/mpi_batch.h);
+  /// empty: the worker processes.
+  BatchExecutor executor;
 };
 
 /// Outcome of RunBatches, per cell.
@@ -84,6 +106,12 @@ struct BatchReport {
 /// without `resume`, or (with `resume`) a batch whose manifest describes another config,
 /// seed or episode count. Throws std::runtime_error when a worker cannot be started.
 BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& options);
+
+/// The CSV row of one task, computed in this process without touching the output files
+/// other than the task's telemetry (what an executor's remote side runs). Never throws: a
+/// failure is an "error" row.
+std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions& options,
+                         const BatchTask& task);
 
 /// The number of cores this process may run on (at least 1).
 int AvailableCores();

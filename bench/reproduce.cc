@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bench/errors.h"
+#include "bench/mpi_batch.h"
 #include "bench/outputs.h"
 #include "bench/plot.h"
 #include "bench/sweep.h"
@@ -54,6 +55,10 @@ std::vector<Experiment> ReferenceExperiments() {
 
 int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
                  const BatchOptions& options, std::ostream& out) {
+  if (MpiLaunchRanks() > 1) {  // one MPI pass per process; the experiments are three passes
+    throw InputError("deltabench reproduce does not run over MPI ranks: run it in one process "
+                     "per node, or each experiment's sweep under mpirun");
+  }
   const std::vector<Experiment> all = ReferenceExperiments();
   for (const int k : reproduce.only) {
     if (k < 1 || k > static_cast<int>(all.size())) {

@@ -13,6 +13,7 @@
 #include "bench/episode.h"
 #include "bench/errors.h"
 #include "bench/ini.h"
+#include "bench/mpi_batch.h"
 #include "bench/outputs.h"
 #include "bench/param_types.h"
 #include "bench/scenario.h"
@@ -247,7 +248,12 @@ std::vector<CellResult> RunCells(const std::string& config_path, const std::vect
     }
     batch.push_back(std::move(c));
   }
-  RunBatches(batch, options);
+  if (MpiLaunchRanks() > 1) {
+    // every cell's episodes spread over the ranks in one pass; only rank 0 reads them back
+    if (!RunBatchesMpi(batch, options).root) return {};
+  } else {
+    RunBatches(batch, options);
+  }
   std::vector<CellResult> results;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     CellResult r;
@@ -393,6 +399,7 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
   }
   const std::vector<CellSpec> cells = GridCells(axes);
   const std::vector<CellResult> results = RunCells(config_path, sets, randomize, cells, out_dir, options);
+  if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
 
   // sweep.csv: every statistic of every metric of every cell
   std::vector<std::string> metric_names;

@@ -57,8 +57,10 @@ struct CellResult {
 
 /// Builds the cells (LoadBatchScenario of `config_path` with `sets` + the cell's own
 /// overrides and `randomize`), runs them all on one worker pool into OUT/cells/<dir_name>
-/// and reads back their tables. Throws InputError when a cell overrides a randomised key,
-/// and whatever RunBatches throws.
+/// and reads back their tables. Under an MPI launch with more than one rank the episodes of
+/// every cell are spread over the ranks in one pass (RunBatchesMpi) and only rank 0 reads
+/// the tables back: the other ranks get an empty result. Throws InputError when a cell
+/// overrides a randomised key, and whatever RunBatches throws.
 std::vector<CellResult> RunCells(const std::string& config_path, const std::vector<std::string>& sets,
                                  const std::vector<std::string>& randomize,
                                  const std::vector<CellSpec>& cells, const std::string& out_dir,
