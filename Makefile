@@ -6,7 +6,7 @@ BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_QUIET := -DCMAKE_RULE_MESSAGES=OFF
 
-.PHONY: all deps configure build demo test test-asan bench format clean
+.PHONY: all deps configure build demo test test-asan bench images format clean
 
 all: build
 
@@ -36,6 +36,10 @@ test-asan: deps
 
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf
+
+# README images (docs/images/) made by the bench: a snapshot and a sweep plot
+images: build
+	@scripts/make-images $(BUILD_DIR)
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

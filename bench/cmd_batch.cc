@@ -10,7 +10,10 @@
 #include "bench/errors.h"
 #include "bench/options.h"
 #include "bench/mc_options.h"
+#include "bench/mpi_batch.h"
+#include "bench/shard.h"
 #include "bench/randomize.h"
+#include "bench/snapshots.h"
 
 namespace deltabench::bench {
 
@@ -29,7 +32,16 @@ void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a) {
       "resume", po::bool_switch(&a->resume), "continue the batch found in --out")(
       "telemetry", po::value(&a->telemetry)->default_value("none"),
       "time series kept per episode: none, failed, all or first:K")(
-      "quiet,q", po::bool_switch(&a->quiet), "no progress display");
+      "quiet,q", po::bool_switch(&a->quiet), "no progress display")(
+      "controller-plugin", po::value(&a->controller_plugin),
+      "fly a controller plug-in .so (same as --set controller.plugin=PATH --set "
+      "controller.name=plugin; its keys: the [plugin] section)");
+}
+
+void ApplyControllerPluginOption(MonteCarloArgs* a) {
+  if (a->controller_plugin.empty()) return;
+  a->sets.insert(a->sets.begin(),
+                 {"controller.plugin=" + a->controller_plugin, "controller.name=plugin"});
 }
 
 BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& command,
@@ -62,13 +74,21 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
   MonteCarloArgs a;
   desc.add_options()("help,h", "this text");
   AddMonteCarloOptions(desc, &a);
+  SnapshotArgs snapshot_args;  // --snapshot-at: first and worst episode, re-run after the batch
+  AddSnapshotOptions(desc, &snapshot_args);
+  std::string shard_text;
+  bool verbose = false;
+  desc.add_options()("shard", po::value(&shard_text),
+                     "K/N: run only the episodes with index % N == K-1 (a scheduler array task; "
+                     "combine the N directories with deltabench merge)")(
+      "verbose", po::bool_switch(&verbose), "under mpirun: per-rank episodes and busy time on stderr");
   po::positional_options_description pos;
   pos.add("config", 1);
   const po::variables_map vm = ParseArgs("batch", args, desc, pos);
   const char* usage =
       "batch CONFIG --episodes N [--jobs J] [--seed S] [--set key=value ...]\n"
       "                 [--randomize key=dist ...] [--telemetry none|failed|all|first:K]\n"
-      "                 [--resume] [--quiet] --out DIR";
+      "                 [--controller-plugin PATH] [--resume] [--quiet] --out DIR";
   if (vm.count("help")) {
     PrintHelp(out, usage,
               "Runs N seeded episodes on J worker processes. Parameters listed in the config's\n"
@@ -79,20 +99,37 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
               "p95, max, 95 % CI of the mean; failure rate with its Wilson interval) and\n"
               "DIR/manifest.json. The same seed gives the same bytes whatever J. A killed\n"
               "batch continues with --resume. Exit 0 when the batch is complete (failed\n"
-              "episodes are results), 2 for bad input.",
+              "episodes are results), 2 for bad input. --shard K/N runs one shard of a\n"
+              "scheduler array (deltabench merge combines them); under mpirun the episodes\n"
+              "are spread over the ranks, rank 0 writing the same files (docs/cluster.md).",
               desc);
     return kExitOk;
   }
   a.seed_given = vm.count("seed") > 0;
+  ApplyControllerPluginOption(&a);
   if (a.config_path.empty()) throw InputError("deltabench batch: missing CONFIG (see deltabench batch --help)");
   BatchCell cell;
   cell.scenario = LoadBatchScenario(a.config_path, a.sets, a.randomize);
   cell.config_path = a.config_path;
   cell.out_dir = a.out_dir;
-  const BatchOptions options =
+  BatchOptions options =
       MonteCarloBatchOptions(a, "batch", args, err, cell.scenario.config.episode.seed);
+  if (!shard_text.empty()) {
+    const ShardSpec shard = ParseShard(shard_text);
+    options.shard_index = shard.index;
+    options.shard_count = shard.count;
+  }
+  CheckBatchSnapshots(snapshot_args, cell.scenario.config);
   std::vector<BatchCell> cells = {cell};
-  const BatchReport report = RunBatches(cells, options);
+  BatchReport report;
+  if (LaunchedByMpi()) {
+    const MpiBatchResult mpi = RunBatchesMpi(cells, options);
+    if (!mpi.root) return kExitOk;  // rank 0 reports
+    report = mpi.report;
+    if (verbose) PrintRankTimes(mpi.ranks, err);
+  } else {
+    report = RunBatches(cells, options);
+  }
   const CellReport& r = report.cells[0];
   char line[256];
   std::snprintf(line, sizeof line,
@@ -108,7 +145,13 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
     while ((n = std::fread(buf, 1, sizeof buf, md)) > 0) out.write(buf, static_cast<std::streamsize>(n));
     std::fclose(md);
   }
-  out << "wrote " << a.out_dir << "/{episodes.csv, summary.json, summary.md, manifest.json}\n";
+  if (options.shard_count >= 1) {
+    out << "wrote " << a.out_dir << "/{episodes.csv, manifest.json} (shard " << shard_text
+        << "; deltabench merge writes the summary)\n";
+  } else {
+    out << "wrote " << a.out_dir << "/{episodes.csv, summary.json, summary.md, manifest.json}\n";
+  }
+  WriteBatchSnapshots(snapshot_args, cell, options, out, err);
   return kExitOk;
 }
 

@@ -11,7 +11,9 @@
 #include "bench/events.h"
 #include "bench/options.h"
 #include "bench/outputs.h"
+#include "bench/plugin_controller.h"
 #include "bench/scenario.h"
+#include "bench/snapshots.h"
 
 namespace deltabench::bench {
 
@@ -28,7 +30,7 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
                 "  saturation        motors %.3f s   servos %.3f s\n"
                 "  loop closure max  %.2e m\n"
                 "  wall time         %.2f s (%.0fx real time)\n",
-                config.controller.c_str(), static_cast<unsigned long long>(r.seed), m.duration,
+                ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed), m.duration,
                 config.episode.settle_time, StatusName(r.status).c_str(),
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
                 m.base_max_error * 1e3, m.ee_rmse * 1e3, m.ee_std * 1e3, m.ee_max_error * 1e3,
@@ -44,6 +46,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::vector<std::string> event_texts;
   std::string out_dir;
   std::string controller;
+  std::string plugin;
   std::uint64_t seed = 0;
   double duration = 0.0;
   desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
@@ -52,14 +55,18 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
       "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
       "seed", po::value(&seed), "episode seed (default: episode.seed of the config)")(
       "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
+      "controller-plugin", po::value(&plugin),
+      "fly a controller plug-in .so (control/plugin_abi.h; its keys: the [plugin] section)")(
       "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
       "out", po::value(&out_dir), "output directory: telemetry.csv, summary.json, manifest.json");
+  SnapshotArgs snapshot_args;
+  AddSnapshotOptions(desc, &snapshot_args);
   po::positional_options_description pos;
   pos.add("config", 1);
   const po::variables_map vm = ParseArgs("run", args, desc, pos);
   const char* usage =
       "run CONFIG [--set key=value ...] [--event 'T NAME ...' ...] [--seed N] [--controller NAME]"
-      " [--out DIR]";
+      " [--controller-plugin PATH] [--out DIR]";
   if (vm.count("help")) {
     PrintHelp(out, usage,
               "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
@@ -74,6 +81,9 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
     return kExitOk;
   }
   if (config_path.empty()) throw InputError("deltabench run: missing CONFIG (see deltabench run --help)");
+  if (vm.count("controller-plugin")) {
+    sets.insert(sets.begin(), {"controller.plugin=" + plugin, "controller.name=plugin"});
+  }
   if (vm.count("controller")) sets.push_back("controller.name=" + controller);
   if (vm.count("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
   if (vm.count("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
@@ -84,15 +94,20 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   (void)ResolveEvents(config);  // bad events are input errors before anything is written
 
+  const std::unique_ptr<EpisodeSnapshotter> snapshotter =
+      MakeRunSnapshotter(snapshot_args, config, out_dir);  // before anything is written
+
   EpisodeOptions options;
   if (!out_dir.empty()) {
     PrepareOutputDir(out_dir);
     options.telemetry_path = out_dir + "/telemetry.csv.partial";
+    if (snapshotter) snapshotter->Attach(&options);
   }
   const auto start = std::chrono::steady_clock::now();
   const EpisodeResult result = RunEpisode(config, options);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PrintEpisodeSummary(out, config, result, wall);
+  if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
 
   if (!out_dir.empty()) {
     std::vector<std::string> cmdline = {"deltabench", "run"};

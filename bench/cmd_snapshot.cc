@@ -1,11 +1,8 @@
-// deltabench snapshot: PNG frames of an episode at chosen times, rendered headless (EGL).
+// deltabench snapshot: PNG frames of an episode at chosen times, rendered headless (EGL),
+// or a frame sequence (optionally assembled into an MP4 with ffmpeg).
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <ostream>
-#include <set>
 
 #include "bench/commands.h"
 #include "bench/episode.h"
@@ -14,53 +11,38 @@
 #include "bench/outputs.h"
 #include "bench/param_types.h"
 #include "bench/scenario.h"
-
-#ifdef DELTABENCH_HAVE_RENDER
-#include "bench/render/camera.h"
-#include "bench/render/image.h"
-#include "bench/render/offscreen_renderer.h"
-#include "bench/render/scene_builder.h"
-#endif
+#include "bench/snapshots.h"
 
 namespace deltabench::bench {
-namespace {
-
-std::pair<int, int> ParseSize(const std::string& s) {
-  int w = 0;
-  int h = 0;
-  char x = 0;
-  char rest = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
-      w < 16 || h < 16 || w > 8192 || h > 8192) {
-    throw InputError("--size '" + s + "': expected WIDTHxHEIGHT, each in [16, 8192] (e.g. 1280x720)");
-  }
-  return {w, h};
-}
-
-}  // namespace
 
 int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   po::options_description desc("options");
-  std::string config_path, at, camera = "chase", size = "1280x720", out_dir;
+  std::string config_path, at, camera = "chase", size = "1280x720", out_dir, video;
   std::vector<std::string> sets;
   double every = 0.0;
+  double fps = 0.0;
   desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
       "at", po::value(&at), "times [s], comma-separated: --at 1.0,2.5,4.0")(
-      "snapshot-every", po::value(&every), "a frame every DT seconds (frame sequence)")(
+      "snapshot-every", po::value(&every),
+      "a frame every DT seconds from t = 0 (frame sequence DIR/frame_00000.png, ...)")(
+      "video", po::value(&video),
+      "with --snapshot-every: also assemble the frames into this MP4 (needs ffmpeg)")(
+      "fps", po::value(&fps), "video frame rate (default 1 / DT: real time)")(
       "camera", po::value(&camera), "chase | side | top | effector")(
       "size", po::value(&size), "image size WIDTHxHEIGHT (default 1280x720)")(
-      "set", po::value(&sets)->composing(), "override a key")(
-      "out", po::value(&out_dir), "output directory for the PNG files");
+      "set", po::value(&sets)->composing(), "override a key")("out", po::value(&out_dir),
+                                                              "output directory for the PNG files");
   po::positional_options_description pos;
   pos.add("config", 1);
   const po::variables_map vm = ParseArgs("snapshot", args, desc, pos);
   if (vm.count("help")) {
     PrintHelp(out,
-              "snapshot CONFIG (--at T1,T2,... | --snapshot-every DT) [--camera chase] "
-              "[--size 1280x720] --out DIR",
+              "snapshot CONFIG (--at T1,T2,... | --snapshot-every DT [--video OUT.mp4]) "
+              "[--camera chase] [--size 1280x720] --out DIR",
               "Flies the episode and renders PNG frames at the given times, headless (EGL:\n"
               "an NVIDIA device when present, else Mesa's software renderer). Frames are\n"
-              "DIR/snapshot_tSSS.sss.png.",
+              "DIR/snapshot_tSSS.sss.png for --at, DIR/frame_NNNNN.png (frame N at N * DT)\n"
+              "for --snapshot-every. Exit 2 with what is missing when EGL does not work.",
               desc);
     return kExitOk;
   }
@@ -69,103 +51,48 @@ int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std
   if (at.empty() == (every <= 0.0)) {
     throw InputError("deltabench snapshot: give --at T1,T2,... or --snapshot-every DT (> 0)");
   }
+  if (!video.empty() && every <= 0.0) {
+    throw InputError("--video needs --snapshot-every DT (a frame sequence)");
+  }
+  if (vm.count("fps") && !(fps > 0.0 && fps <= 1000.0)) {
+    throw InputError("--fps " + FormatDouble(fps) + ": expected a frame rate in (0, 1000]");
+  }
   const ScenarioConfig config = LoadScenario(config_path, sets);
   const double dt = config.vehicle.world.dt;
-  std::set<std::int64_t> ticks;
+  SnapshotSpec spec;
+  spec.camera = camera;
+  ParseSnapshotSize(size, "--size", &spec);
+  const std::string frame_prefix = "frame_";
   if (!at.empty()) {
-    for (const std::string& item : SplitList(at)) {
-      double t = 0.0;
-      try {
-        t = ParseNumber(item);
-      } catch (const std::invalid_argument&) {
-        throw InputError("--at '" + at + "': '" + item + "' is not a number");
-      }
-      if (t < 0.0 || t > config.episode.duration) {
-        throw InputError("--at " + item + ": expected a time in [0, episode.duration = " +
-                         FormatDouble(config.episode.duration) + "] s");
-      }
-      ticks.insert(std::llround(t / dt));
-    }
+    AddSnapshotTimes(at, "--at", config.episode.duration, dt, "snapshot_", &spec);
   } else {
-    const auto n = static_cast<std::int64_t>(std::floor(config.episode.duration / every + 1e-9));
-    for (std::int64_t i = 0; i <= n; ++i) ticks.insert(std::llround(static_cast<double>(i) * every / dt));
+    AddSnapshotEvery(every, config.episode.duration, dt, frame_prefix, &spec);
   }
-  const auto [width, height] = ParseSize(size);
-
-#ifndef DELTABENCH_HAVE_RENDER
-  (void)err;
-  (void)width;
-  (void)height;
-  throw InputError("deltabench snapshot: this build has no renderer (needs libepoxy-dev and "
-                   "libpng-dev at build time)");
-#else
-  render::Camera::Preset preset;
-  try {
-    preset = render::Camera::ParsePreset(camera);
-  } catch (const std::invalid_argument&) {
-    throw InputError("--camera '" + camera + "': expected chase, side, top or effector");
+  if (!video.empty() && !ExecutableOnPath("ffmpeg")) {
+    throw InputError(
+        "--video: ffmpeg is not installed (apt-get install ffmpeg); without --video "
+        "the numbered frames DIR/frame_%05d.png are written and can be assembled "
+        "later");
   }
-  std::string why;
-  std::unique_ptr<render::OffscreenRenderer> renderer = render::OffscreenRenderer::Create(&why);
-  if (!renderer) throw InputError("deltabench snapshot: rendering unavailable: " + why);
+  EpisodeSnapshotter snapshotter(config, spec, out_dir);
   PrepareOutputDir(out_dir);
 
-  std::vector<Eigen::Vector3d> base_path, base_ref, ee_path, ee_ref;
-  std::vector<std::string> written;
-  std::int64_t tick = 0;
-  double render_s = 0.0;
   EpisodeOptions options;
-  options.on_tick = [&](const TickView& v) {
-    const physics::TruthState& s = v.sim.state();
-    tick = s.tick;
-    if (s.tick % 10 == 0) {
-      base_path.push_back(s.p_WB);
-      base_ref.push_back(v.reference.p_WB);
-      ee_path.push_back(s.p_WE);
-      ee_ref.push_back(v.p_WE_des);
-    }
-    if (!ticks.count(s.tick)) return;
-    const auto start = std::chrono::steady_clock::now();
-    render::SceneBuilder builder(config.vehicle);
-    builder.AddVehicle(v.sim.BodyPoses());
-    builder.AddTrajectory(base_ref, render::TrajectoryKind::kBaseReference);
-    builder.AddTrajectory(base_path, render::TrajectoryKind::kBaseActual);
-    if (config.vehicle.arm.enabled) {
-      builder.AddTrajectory(ee_ref, render::TrajectoryKind::kEffectorReference);
-      builder.AddTrajectory(ee_path, render::TrajectoryKind::kEffectorActual);
-    }
-    builder.SetWind(s.p_WB + Eigen::Vector3d(0.0, 0.0, 0.35), s.wind_W);
-    builder.SetOverlay(s.t, config.controller, (s.p_WB - v.reference.p_WB).norm(),
-                       config.vehicle.arm.enabled ? (s.p_WE - v.p_WE_des).norm() : -1.0);
-    const double yaw = std::atan2(2.0 * (s.q_WB.w() * s.q_WB.z() + s.q_WB.x() * s.q_WB.y()),
-                                  1.0 - 2.0 * (s.q_WB.y() * s.q_WB.y() + s.q_WB.z() * s.q_WB.z()));
-    const render::Camera cam = render::Camera::FromPreset(preset, s.p_WB, yaw, s.p_WE);
-    const render::Image image = renderer->Render(builder.scene(), cam, width, height);
-    char name[64];
-    std::snprintf(name, sizeof name, "snapshot_t%07.3f.png", s.t);
-    const std::string path = out_dir + "/" + name;
-    render::WritePng(image, path + ".partial");
-    std::filesystem::rename(path + ".partial", path);
-    written.push_back(path);
-    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  snapshotter.Attach(&options);
   const EpisodeResult result = RunEpisode(config, options);
-  for (const std::string& p : written) out << "wrote " << p << "\n";
-  const std::size_t missing = ticks.size() - written.size();
-  if (missing > 0) {
+  for (const std::string& p : snapshotter.written()) out << "wrote " << p << "\n";
+  if (snapshotter.missing() > 0) {
     err << "warning: the episode ended (" << StatusName(result.status) << ": " << result.reason
-        << ") before " << missing << " of the requested times\n";
+        << ") before " << snapshotter.missing() << " of the requested times\n";
   }
-  if (!written.empty()) {
-    char line[160];
-    std::snprintf(line, sizeof line, "%zu frames %dx%d via %s, %.0f ms per frame\n", written.size(),
-                  width, height, renderer->description().c_str(),
-                  1e3 * render_s / static_cast<double>(written.size()));
-    out << line;
+  if (!snapshotter.written().empty()) out << snapshotter.Describe() << "\n";
+  if (!video.empty() && !snapshotter.written().empty()) {
+    const double rate = fps > 0.0 ? fps : 1.0 / every;
+    AssembleVideo(out_dir, frame_prefix, rate, video);
+    out << "wrote " << video << " (" << snapshotter.written().size() << " frames at "
+        << FormatDouble(rate) << " fps)\n";
   }
-  (void)tick;
   return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
-#endif
 }
 
 }  // namespace deltabench::bench

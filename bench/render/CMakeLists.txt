@@ -29,9 +29,4 @@ deltabench_test(render_test
   DEPS deltabench::render deltabench::physics
   LABELS render)
 
-if(DELTABENCH_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(deltabench_render_perf render_perf.cc)
-  target_link_libraries(deltabench_render_perf
-    PRIVATE deltabench::render deltabench::options benchmark::benchmark)
-endif()
+# snapshot timing: bench/perf/render_perf.cc (deltabench_render_perf)

@@ -55,8 +55,10 @@ bool EncodeRaw(const Image& image, int compression, std::vector<std::uint8_t>* o
   }
   png_set_write_fn(png, out, AppendBytes, FlushNothing);
   png_set_compression_level(png, compression);
-  // one fixed filter: fast, and the output does not depend on a heuristic's state
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  // fast levels: no filter at all (measured on 1280x720 snapshots: the smallest and the
+  // fastest at levels 1-3, since the flat-shaded areas repeat as they are); higher levels:
+  // libpng's per-row filter choice (deterministic), for the smallest files
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, compression <= 3 ? PNG_FILTER_NONE : PNG_ALL_FILTERS);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

@@ -14,13 +14,15 @@ struct Image {
 };
 
 /// PNG bytes of `image` (8-bit RGB, no timestamp or other metadata, so the bytes depend
-/// on the pixels only). `compression` is the zlib level 0..9 (3: fast, ~15 % larger than 6). Throws
-/// std::invalid_argument for an inconsistent image and std::runtime_error if libpng fails.
-std::vector<std::uint8_t> EncodePng(const Image& image, int compression = 3);
+/// on the pixels only). `compression` is the zlib level 0..9: 1 (the default) is the
+/// fast one snapshots use (~10 ms for 1280x720 on one core), 9 the smallest file (tens of
+/// times slower). Throws std::invalid_argument for an inconsistent image and
+/// std::runtime_error if libpng fails.
+std::vector<std::uint8_t> EncodePng(const Image& image, int compression = 1);
 
 /// Writes EncodePng(image) to `path`. Throws std::runtime_error naming the path if the
 /// file cannot be written.
-void WritePng(const Image& image, const std::string& path, int compression = 3);
+void WritePng(const Image& image, const std::string& path, int compression = 1);
 
 /// Reads a PNG file into 8-bit RGB (gray, palette, 16-bit and alpha are converted; alpha
 /// is dropped). Throws std::runtime_error naming the path on failure.

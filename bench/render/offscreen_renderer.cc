@@ -286,7 +286,11 @@ std::string CreateContext(OffscreenRenderer::Context* out) {
 void OffscreenRenderer::Context::InitGl() {
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  samples = std::clamp(static_cast<int>(max_samples), 1, kWantedSamples);
+  int wanted = kWantedSamples;
+  if (const char* env = std::getenv("DELTABENCH_MSAA"); env != nullptr && env[0] != '\0') {
+    wanted = std::atoi(env);  // 0 or 1: no multisampling
+  }
+  samples = std::clamp(static_cast<int>(max_samples), 1, std::max(wanted, 1));
   GLint max_rb = 0;
   GLint max_viewport[2] = {0, 0};
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);

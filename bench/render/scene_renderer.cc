@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -152,6 +153,9 @@ vec3 ToneMap(vec3 c) {
 }
 
 float ShadowFactor(vec4 light_clip) {
+#ifdef DELTABENCH_UNSHADOWED
+  return 1.0;  // a variant for the ground outside the shadow map's footprint
+#endif
   if (u_shadow_on == 0) return 1.0;
   vec3 p = light_clip.xyz / light_clip.w * 0.5 + 0.5;
   if (p.x <= 0.0 || p.x >= 1.0 || p.y <= 0.0 || p.y >= 1.0) return 1.0;
@@ -241,14 +245,16 @@ void main() {}
 
 const char* const kGroundVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
-uniform vec3 u_centre;
-uniform float u_half_size;
+uniform vec4 u_rect;  // x0, y0, x1, y1 [m]: the part of the ground this draw covers
+uniform float u_ground_z;
 uniform mat4 u_view_proj;
 uniform mat4 u_light_view_proj;
 out vec3 v_pos;
 out vec4 v_light;
 void main() {
-  vec3 world = u_centre + vec3(a_pos.xy * u_half_size, 0.0);
+  // corners picked, not interpolated, so that neighbouring parts share exact edges
+  vec3 world = vec3(a_pos.x < 0.0 ? u_rect.x : u_rect.z, a_pos.y < 0.0 ? u_rect.y : u_rect.w,
+                    u_ground_z);
   v_pos = world;
   v_light = u_light_view_proj * vec4(world, 1.0);
   gl_Position = u_view_proj * vec4(world, 1.0);
@@ -399,7 +405,25 @@ void main() {
 
 // ---- draw lists ---------------------------------------------------------------------
 
-enum class MeshId { kBox, kCylinder, kSphere, kCone };
+// the round meshes come in two tessellations; a body drawn smaller than kDetailPx on
+// screen (and every body in the shadow map) uses the coarse one, so that the many small
+// rods and joints of the arm cost a fraction of the triangles (llvmpipe is bound by them)
+enum class MeshId { kBox, kCylinder, kSphere, kCone, kCylinderCoarse, kSphereCoarse, kConeCoarse };
+constexpr std::size_t kMeshCount = 7;
+constexpr double kDetailPx = 24.0;  // projected bounding radius [px] above which a body is fine
+
+MeshId Coarse(MeshId id) {
+  switch (id) {
+    case MeshId::kCylinder:
+      return MeshId::kCylinderCoarse;
+    case MeshId::kSphere:
+      return MeshId::kSphereCoarse;
+    case MeshId::kCone:
+      return MeshId::kConeCoarse;
+    default:
+      return id;
+  }
+}
 
 struct DrawItem {
   MeshId mesh;
@@ -518,10 +542,11 @@ struct SceneRenderer::Gl {
   GLuint body_program{0};
   GLuint depth_program{0};
   GLuint ground_program{0};
+  GLuint ground_unshadowed_program{0};
   GLuint sky_program{0};
   GLuint line_program{0};
   GLuint text_program{0};
-  std::array<GpuMesh, 4> meshes{};
+  std::array<GpuMesh, kMeshCount> meshes{};
   GpuMesh quad{};
   GLuint empty_vao{0};
   GLuint line_vao{0};
@@ -541,6 +566,13 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
   gl.depth_program = LinkProgram(kDepthVs, "", kDepthFs, "depth");
   gl.ground_program =
       LinkProgram(kGroundVs, "", std::string(kGroundFsHead) + lit_head + kGroundFsMain, "ground");
+  // software rasterisers run both sides of a branch, so the ground outside the shadow
+  // map's footprint gets its own program without the 16-tap shadow lookup
+  gl.ground_unshadowed_program =
+      LinkProgram(kGroundVs, "",
+                  std::string(kGroundFsHead) + "#define DELTABENCH_UNSHADOWED 1\n" + lit_head +
+                      kGroundFsMain,
+                  "ground (unshadowed)");
   gl.sky_program = LinkProgram(kSkyVs, "", kSkyFs, "sky");
   gl.line_program = LinkProgram(kLineVs, kLineGs, kLineFs, "line");
   gl.text_program = LinkProgram(kTextVs, "", kTextFs, "text");
@@ -549,6 +581,9 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
   gl.meshes[static_cast<std::size_t>(MeshId::kCylinder)] = Upload(UnitCylinder(48));
   gl.meshes[static_cast<std::size_t>(MeshId::kSphere)] = Upload(UnitSphere(20, 40));
   gl.meshes[static_cast<std::size_t>(MeshId::kCone)] = Upload(UnitCone(40));
+  gl.meshes[static_cast<std::size_t>(MeshId::kCylinderCoarse)] = Upload(UnitCylinder(16));
+  gl.meshes[static_cast<std::size_t>(MeshId::kSphereCoarse)] = Upload(UnitSphere(8, 16));
+  gl.meshes[static_cast<std::size_t>(MeshId::kConeCoarse)] = Upload(UnitCone(16));
   MeshData quad_data;
   quad_data.vertices = {-1, -1, 0, 0, 0, 1, 1, -1, 0, 0, 0, 1, 1, 1, 0, 0, 0, 1, -1, 1, 0, 0, 0, 1};
   quad_data.indices = {0, 1, 2, 0, 2, 3};
@@ -624,7 +659,8 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
 
 SceneRenderer::~SceneRenderer() {
   Gl& gl = *gl_;
-  for (GLuint p : {gl.body_program, gl.depth_program, gl.ground_program, gl.sky_program,
+  for (GLuint p : {gl.body_program, gl.depth_program, gl.ground_program,
+                   gl.ground_unshadowed_program, gl.sky_program,
                    gl.line_program, gl.text_program}) {
     if (p != 0) glDeleteProgram(p);
   }
@@ -649,6 +685,7 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
   const Eigen::Matrix4f view_proj = view_proj_d.cast<float>();
   const Eigen::Matrix4f inv_view_proj = view_proj_d.inverse().cast<float>();
   const double scale = static_cast<double>(h) / 720.0;  // widths are given at 720 px
+  const double focal_px = camera.Projection(aspect)(1, 1) * 0.5 * static_cast<double>(h);
 
   // draw list
   std::vector<DrawItem> items;
@@ -673,6 +710,7 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
   const bool shadows = !bounds.isEmpty();
   Eigen::Matrix4f light_view_proj = Eigen::Matrix4f::Identity();
   double shadow_texel = 0.0;
+  Eigen::AlignedBox2d footprint;  // where the shadow map can darken the ground (xy, m)
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
@@ -686,6 +724,19 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
         std::abs(kLightDir.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
     light_view_proj = Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up);
     shadow_texel = 1.0 / kShadowSize;
+    // the light frustum's square cross-section, cast along the light onto the ground
+    const Eigen::Vector3d f = -kLightDir;
+    const Eigen::Vector3d side = f.cross(up).normalized();
+    const Eigen::Vector3d upward = side.cross(f);
+    const double margin = 1.02 * r;  // the PCF kernel reaches a few texels beyond the square
+    for (const double a : {-1.0, 1.0}) {
+      for (const double b : {-1.0, 1.0}) {
+        const Eigen::Vector3d corner = c + margin * (a * side + b * upward);
+        const Eigen::Vector3d on_ground =
+            corner - kLightDir * ((corner.z() - scene.ground_z) / kLightDir.z());
+        footprint.extend(on_ground.head<2>());
+      }
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, gl.shadow_fbo);
     glViewport(0, 0, kShadowSize, kShadowSize);
     glClear(GL_DEPTH_BUFFER_BIT);
@@ -697,7 +748,7 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
     for (const DrawItem& item : items) {
       if (!item.caster) continue;
       SetMat4(gl.depth_program, "u_model", item.model);
-      DrawMesh(gl.meshes[static_cast<std::size_t>(item.mesh)]);
+      DrawMesh(gl.meshes[static_cast<std::size_t>(Coarse(item.mesh))]);
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
     glEnable(GL_CULL_FACE);
@@ -726,14 +777,36 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
   glBindTexture(GL_TEXTURE_2D, gl.shadow_texture);
 
   if (scene.ground) {
-    glUseProgram(gl.ground_program);
-    set_lighting(gl.ground_program);
-    const Eigen::Vector3d centre{camera.target().x(), camera.target().y(), scene.ground_z};
-    SetVec3(gl.ground_program, "u_centre", centre);
-    SetFloat(gl.ground_program, "u_half_size", camera.far_clip());
-    SetFloat(gl.ground_program, "u_spacing", std::max(scene.grid_spacing, 1e-3));
+    // a square of half size far_clip around the camera target, cut into 3 x 3 parts: the
+    // shadow footprint in the middle (shadowed program), the rest around it (unshadowed)
+    const double half = camera.far_clip();
+    const Eigen::Vector2d lo = camera.target().head<2>() - Eigen::Vector2d::Constant(half);
+    const Eigen::Vector2d hi = camera.target().head<2>() + Eigen::Vector2d::Constant(half);
+    Eigen::Vector2d in_lo = lo;
+    Eigen::Vector2d in_hi = lo;  // empty: no shadowed part
+    if (shadows && !footprint.isEmpty()) {
+      in_lo = footprint.min().cwiseMax(lo).cwiseMin(hi);
+      in_hi = footprint.max().cwiseMax(in_lo).cwiseMin(hi);
+    }
+    const std::array<double, 4> xs{lo.x(), in_lo.x(), in_hi.x(), hi.x()};
+    const std::array<double, 4> ys{lo.y(), in_lo.y(), in_hi.y(), hi.y()};
     glDisable(GL_CULL_FACE);  // visible from below too
-    DrawMesh(gl.quad);
+    for (const GLuint program : {gl.ground_unshadowed_program, gl.ground_program}) {
+      glUseProgram(program);
+      set_lighting(program);
+      SetFloat(program, "u_ground_z", scene.ground_z);
+      SetFloat(program, "u_spacing", std::max(scene.grid_spacing, 1e-3));
+      for (std::size_t i = 0; i < 3; ++i) {
+        for (std::size_t j = 0; j < 3; ++j) {
+          const bool middle = i == 1 && j == 1;
+          if (middle != (program == gl.ground_program)) continue;
+          if (!(xs[i + 1] > xs[i]) || !(ys[j + 1] > ys[j])) continue;
+          glUniform4f(Loc(program, "u_rect"), static_cast<float>(xs[i]), static_cast<float>(ys[j]),
+                      static_cast<float>(xs[i + 1]), static_cast<float>(ys[j + 1]));
+          DrawMesh(gl.quad);
+        }
+      }
+    }
     glEnable(GL_CULL_FACE);
   }
 
@@ -746,7 +819,12 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
     SetFloat(gl.body_program, "u_opacity", item.opacity);
     SetFloat(gl.body_program, "u_specular", item.specular);
     SetInt(gl.body_program, "u_unlit", item.unlit ? 1 : 0);
-    DrawMesh(gl.meshes[static_cast<std::size_t>(item.mesh)]);
+    // projected bounding radius: radius * P(1,1) * (h / 2) / w_clip
+    const Eigen::Vector4d clip = view_proj_d * item.centre.homogeneous();
+    const double radius_px =
+        clip.w() > 1e-6 ? item.radius * focal_px / clip.w() : std::numeric_limits<double>::max();
+    DrawMesh(gl.meshes[static_cast<std::size_t>(radius_px < kDetailPx ? Coarse(item.mesh)
+                                                                       : item.mesh)]);
   };
   std::vector<const DrawItem*> transparent;
   for (const DrawItem& item : items) {
