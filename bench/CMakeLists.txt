@@ -4,6 +4,7 @@ deltabench_module(bench
     cli.cc
     cmd_batch.cc
     cmd_kin.cc
+    cmd_merge.cc
     cmd_reproduce.cc
     cmd_run.cc
     cmd_sim.cc
@@ -16,20 +17,37 @@ deltabench_module(bench
     events.cc
     flight_params.cc
     ini.cc
+    mpi_batch.cc
     options.cc
     outputs.cc
     params.cc
     plot.cc
+    plugin_controller.cc
     randomize.cc
     reproduce.cc
     scenario.cc
     scenario_params.cc
+    snapshots.cc
+    shard.cc
     stats.cc
     sweep.cc
     version.cc
     wind_params.cc
   PUBLIC_DEPS deltabench::physics deltabench::control deltabench::wind deltabench::payloads
     Boost::program_options nlohmann_json::nlohmann_json)
+
+# controller plug-ins are loaded with dlopen (bench/plugin_controller.cc)
+target_link_libraries(deltabench_bench PRIVATE ${CMAKE_DL_LIBS})
+
+# optional MPI component: `mpirun -np N deltabench batch ...` (bench/mpi_batch.cc)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(deltabench_bench PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(deltabench_bench PRIVATE DELTABENCH_HAVE_MPI=1)
+  message(STATUS "deltabench: MPI component on (MPI ${MPI_CXX_VERSION})")
+else()
+  message(STATUS "deltabench: MPI component off (no MPI found; install libopenmpi-dev)")
+endif()
 
 add_executable(deltabench main.cc)
 target_link_libraries(deltabench PRIVATE deltabench::bench deltabench::options)

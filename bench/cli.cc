@@ -48,6 +48,8 @@ const std::vector<CommandInfo>& Commands() {
        "every configuration key with its value, unit and accepted range", &KeysCommand},
       {"batch", "batch CONFIG --episodes N [--jobs J] [--seed S] --out DIR",
        "Monte Carlo batch: N seeded episodes on J worker processes, statistics", &BatchCommand},
+      {"merge", "merge DIR_1 ... DIR_N --out DIR",
+       "the shards of a batch (batch --shard K/N) into the files of one run", &MergeCommand},
       {"sweep", "sweep CONFIG --sweep key=values ... --episodes N --out DIR",
        "grid of batches over any keys: table, paired comparisons, plots", &SweepCommand},
       {"reproduce", "reproduce --out DIR [--episodes N]",

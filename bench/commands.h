@@ -32,6 +32,7 @@ int DemoCommand(const std::vector<std::string>& args, std::ostream& out, std::os
 int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int SweepCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int MergeCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 struct ScenarioConfig;
 struct EpisodeResult;
