@@ -41,7 +41,9 @@ std::string Slurp(const std::string& path) {
 }
 
 std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/batch_test/" + name;
+  // per process: ctest runs the tests of this file in parallel processes
+  const std::string dir =
+      ::testing::TempDir() + "/batch_test/" + std::to_string(::getpid()) + "/" + name;
   fs::remove_all(dir);
   return dir;
 }
