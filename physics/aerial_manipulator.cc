@@ -168,7 +168,26 @@ struct Body {
   double length{0.0};  // links: along local x
   btRigidBody* rb{nullptr};
   int payload{-1};  // payloads: index into Impl::payload_bodies
+  // the body's own frame (origin at its centre of mass) in rb's frame: identity unless the
+  // body shares its rigid body with others (platform and a merged rigid payload)
+  bool offset{false};
+  btTransform local{btTransform::getIdentity()};
 };
+
+// the body's own frame in W
+btTransform Frame(const Body& b) {
+  return b.offset ? b.rb->getWorldTransform() * b.local : b.rb->getWorldTransform();
+}
+// the body's centre of mass and its velocity [W]
+btVector3 Com(const Body& b) {
+  return b.offset ? b.rb->getWorldTransform() * b.local.getOrigin()
+                  : b.rb->getCenterOfMassPosition();
+}
+btVector3 Velocity(const Body& b) {
+  if (!b.offset) return b.rb->getLinearVelocity();
+  return b.rb->getLinearVelocity() +
+         b.rb->getAngularVelocity().cross(Com(b) - b.rb->getCenterOfMassPosition());
+}
 
 // one payload body, attached or released
 struct PayloadBody {
@@ -177,6 +196,11 @@ struct PayloadBody {
   std::size_t body{0};                // index into Impl::bodies
   btTypedConstraint* joint{nullptr};  // fixed joint or cable ball joint while attached
   bool attached{false};
+  // rigid on the platform: no body and no joint of its own while attached, its mass merged
+  // into the platform's rigid body (rb is the platform's then)
+  bool merged{false};
+  btTransform in_platform{btTransform::getIdentity()};  // merged: its frame in the platform's
+  btCollisionShape* shape{nullptr};
   btVector3 anchor_in_parent{0, 0, 0};  // cable: the top point, parent's local frame
   btVector3 top_in_payload{0, 0, 0};    // rigid-link cable: the ball joint, payload frame
 };
@@ -219,6 +243,12 @@ struct AerialManipulator::Impl {
                        const Eigen::Vector3d& inertia, btCollisionShape* shape,
                        const Eigen::Matrix3d& R_W, const Eigen::Vector3d& p_W, int group, int mask,
                        double length = 0.0);
+  btRigidBody* NewRigidBody(double mass, const Eigen::Vector3d& inertia, btCollisionShape* shape,
+                            const btTransform& pose, int group, int mask);
+  // rebuilds the platform's rigid body for the merged payload `merged` (null: the platform
+  // alone): mass, centre of mass, principal axes, collision shape, the ball joints' pivots;
+  // the platform's pose and velocity field are kept
+  void SetPlatformMassProperties(const PayloadBody* merged);
   void AddConstraint(btTypedConstraint* c);
   btCollisionShape* Own(btCollisionShape* shape) {
     shapes.emplace_back(shape);
@@ -291,6 +321,11 @@ struct AerialManipulator::Impl {
   btRigidBody* ground{nullptr};
   btRigidBody* anchor{nullptr};
   btRigidBody* platform{nullptr};
+  std::size_t platform_body{0};  // index into bodies
+  btCollisionShape* platform_shape{nullptr};
+  Eigen::Vector3d platform_inertia{Eigen::Vector3d::Zero()};
+  // the linkage's ball joints on the platform and their pivots in the platform's frame
+  std::vector<std::pair<btPoint2PointConstraint*, btVector3>> platform_joints;
   btRigidBody* mount_parent{nullptr};       // body the payload hangs on: platform, or base
   std::vector<PayloadBody> payload_bodies;  // in attach order; only the last may be attached
   std::array<btHingeConstraint*, 3> hinges{};
@@ -319,12 +354,20 @@ btRigidBody* AerialManipulator::Impl::AddBody(const std::string& name, BodyKind 
                                               btCollisionShape* shape, const Eigen::Matrix3d& R_W,
                                               const Eigen::Vector3d& p_W, int group, int mask,
                                               double length) {
+  btRigidBody* raw = NewRigidBody(mass, inertia, shape, MakeTransform(R_W, p_W), group, mask);
+  if (mass > 0.0) bodies.push_back(Body{name, kind, mass, length, raw});
+  return raw;
+}
+
+btRigidBody* AerialManipulator::Impl::NewRigidBody(double mass, const Eigen::Vector3d& inertia,
+                                                   btCollisionShape* shape, const btTransform& pose,
+                                                   int group, int mask) {
   btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, ToBt(inertia));
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;
   info.m_restitution = 0.0;
   info.m_friction = 0.5;
-  info.m_startWorldTransform = MakeTransform(R_W, p_W);
+  info.m_startWorldTransform = pose;
   auto rb = std::make_unique<btRigidBody>(info);
   rb->setDamping(0.0, 0.0);
   rb->setSleepingThresholds(0.0, 0.0);
@@ -332,7 +375,6 @@ btRigidBody* AerialManipulator::Impl::AddBody(const std::string& name, BodyKind 
   btRigidBody* raw = rb.get();
   world->addRigidBody(raw, group, mask);
   rigid_bodies.push_back(std::move(rb));
-  if (mass > 0.0) bodies.push_back(Body{name, kind, mass, length, raw});
   return raw;
 }
 
@@ -395,7 +437,13 @@ void AerialManipulator::Impl::Build() {
   drag_hover_omega = hover_omega;
 
   // world: MLCP with the Dantzig solver; no split impulse (it would solve a second LCP)
-  collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  // small pools: the world has a handful of contact pairs at most (base, payloads and the
+  // ground; Bullet allocates beyond a pool when one runs out), and the default pools of 4096
+  // manifolds and algorithms cost about 1 ms of allocation and page faults per world
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 32;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 32;
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   lcp = std::make_unique<EqualityAwareDantzigSolver>();
@@ -454,6 +502,9 @@ void AerialManipulator::Impl::Build() {
                               m_p * (3.0 * r * r + t_p * t_p) / 12.0, 0.5 * m_p * r * r};
     platform = AddBody("platform", BodyKind::kPlatform, m_p, I_p, link_shape, R_WB0,
                        to_world(p_AE0), 0, 0);
+    platform_body = bodies.size() - 1;
+    platform_shape = link_shape;
+    platform_inertia = I_p;
 
     for (int i = 0; i < 3; ++i) {
       const double phi = control::DeltaKinematics::Azimuth(i);
@@ -515,6 +566,7 @@ void AerialManipulator::Impl::Build() {
             *rod, *platform, btVector3(0.5 * length, 0.0, 0.0), ToBt(bottom - p_AE0));
         AddConstraint(ball_top);
         AddConstraint(ball_bottom);
+        platform_joints.emplace_back(ball_bottom, ToBt(bottom - p_AE0));
         balls.push_back(BallJoint{ball_top});
         balls.push_back(BallJoint{ball_bottom});
       }
@@ -590,6 +642,25 @@ void AerialManipulator::Impl::AddPayload(const payloads::PayloadSpec& spec, cons
   const Eigen::Vector3d p = ToEigen(pose.getOrigin());
   PayloadBody pb;
   pb.spec = spec;
+  pb.shape = shape;
+  if (spec.attachment == payloads::Attachment::kRigid && mount_parent == platform) {
+    // rigid on the platform: one rigid body with the platform (no joint rows in the solve);
+    // it moves with the platform's velocity field, so `v_W` and `omega_W` are implied
+    pb.rb = platform;
+    pb.merged = true;
+    pb.attached = true;
+    pb.in_platform = Frame(bodies[platform_body]).inverse() * pose;
+    pb.body = bodies.size();
+    Body body{"payload", BodyKind::kPayload, spec.mass, 0.0, platform};
+    body.payload = static_cast<int>(payload_bodies.size());
+    body.offset = true;
+    bodies.push_back(body);
+    payload_bodies.push_back(pb);
+    SetPlatformMassProperties(&payload_bodies.back());
+    total_mass = vehicle_mass + spec.mass;
+    hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * config.quad.k_f));
+    return;
+  }
   pb.rb = AddBody("payload", BodyKind::kPayload, spec.mass, payloads::PrincipalInertia(spec), shape,
                   R, p, kGroupPayload, config.world.ground ? kGroupGround : 0);
   pb.body = bodies.size() - 1;
@@ -619,6 +690,73 @@ void AerialManipulator::Impl::AddPayload(const payloads::PayloadSpec& spec, cons
   payload_bodies.push_back(pb);
   total_mass = vehicle_mass + spec.mass;
   hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * config.quad.k_f));
+}
+
+void AerialManipulator::Impl::SetPlatformMassProperties(const PayloadBody* merged) {
+  Body& plat = bodies[platform_body];
+  const btTransform T_WP = Frame(plat);  // platform frame: its centre, A's axes at attach
+  const btVector3 v_P = Velocity(plat);
+  const btVector3 omega = platform->getAngularVelocity();
+
+  // mass, centre of mass c and inertia about c, in the platform frame
+  const double m_p = plat.mass;
+  double mass = m_p;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = platform_inertia.asDiagonal();
+  Eigen::Matrix3d R_PC = Eigen::Matrix3d::Identity();  // rigid body axes in the platform frame
+  Eigen::Vector3d I_C = platform_inertia;
+  if (merged != nullptr) {
+    const double m_l = merged->spec.mass;
+    const Eigen::Vector3d d = ToEigen(merged->in_platform.getOrigin());
+    const Eigen::Matrix3d R_PL = ToEigen(merged->in_platform.getBasis());
+    mass = m_p + m_l;
+    c = (m_l / mass) * d;
+    const auto point_inertia = [](double m, const Eigen::Vector3d& r) -> Eigen::Matrix3d {
+      return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+    };
+    const Eigen::Vector3d I_L = payloads::PrincipalInertia(merged->spec);
+    inertia += point_inertia(m_p, -c) + R_PL * I_L.asDiagonal() * R_PL.transpose() +
+               point_inertia(m_l, d - c);
+    I_C = inertia.diagonal();
+    const double off_diagonal =
+        std::max({std::abs(inertia(0, 1)), std::abs(inertia(0, 2)), std::abs(inertia(1, 2))});
+    if (off_diagonal > 1e-12 * inertia.trace()) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
+      R_PC = eig.eigenvectors();
+      if (R_PC.determinant() < 0.0) R_PC.col(2) = -R_PC.col(2);
+      I_C = eig.eigenvalues();
+    }
+  }
+  const btTransform T_PC = MakeTransform(R_PC, c);  // rigid body frame in the platform frame
+  const btTransform T_CP = T_PC.inverse();
+
+  world->removeRigidBody(platform);
+  btCollisionShape* shape = platform_shape;
+  int group = 0;
+  int mask = 0;
+  if (merged != nullptr) {
+    auto* compound = new btCompoundShape(false, 1);
+    compound->addChildShape(T_CP * merged->in_platform, merged->shape);
+    shape = Own(compound);
+    group = kGroupPayload;
+    mask = config.world.ground ? kGroupGround : 0;
+  }
+  platform->setCollisionShape(shape);
+  platform->setMassProps(mass, ToBt(I_C));
+  platform->setCenterOfMassTransform(T_WP * T_PC);
+  platform->setLinearVelocity(v_P +
+                              omega.cross(platform->getCenterOfMassPosition() - T_WP.getOrigin()));
+  platform->setAngularVelocity(omega);
+  world->addRigidBody(platform, group, mask);
+
+  plat.offset = merged != nullptr;
+  plat.local = T_CP;
+  if (merged != nullptr) {
+    Body& payload_body = bodies[merged->body];
+    payload_body.offset = true;
+    payload_body.local = T_CP * merged->in_platform;
+  }
+  for (auto& [joint, pivot_P] : platform_joints) joint->setPivotB(T_CP * pivot_P);
 }
 
 void AerialManipulator::Impl::ApplyCableForces() {
@@ -681,12 +819,13 @@ void AerialManipulator::Impl::ApplyForces() {
   const AeroConfig& air = config.aero;
   for (std::size_t k = 1; k < bodies.size(); ++k) {
     const Body& b = bodies[k];
-    const Eigen::Vector3d p = ToEigen(b.rb->getCenterOfMassPosition());
-    const Eigen::Vector3d v_air = ToEigen(b.rb->getLinearVelocity()) - Wind(t, p);
+    const btVector3 com = Com(b);
+    const Eigen::Vector3d p = ToEigen(com);
+    const Eigen::Vector3d v_air = ToEigen(Velocity(b)) - Wind(t, p);
     const double speed = v_air.norm();
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     if (speed > 0.0) {
-      const Eigen::Matrix3d R_b = ToEigen(b.rb->getWorldTransform().getBasis());
+      const Eigen::Matrix3d R_b = ToEigen(Frame(b).getBasis());
       switch (b.kind) {
         case BodyKind::kUpperArm:
         case BodyKind::kRod:
@@ -710,7 +849,11 @@ void AerialManipulator::Impl::ApplyForces() {
           break;
       }
     }
-    b.rb->applyCentralForce(ToBt(f));
+    if (b.offset) {
+      b.rb->applyForce(ToBt(f), com - b.rb->getCenterOfMassPosition());
+    } else {
+      b.rb->applyCentralForce(ToBt(f));
+    }
     aero += f;
   }
   state.wind_W = wind_base;
@@ -735,9 +878,9 @@ void AerialManipulator::Impl::UpdatePayloadState() {
   state.cable_length = 0.0;
   state.cable_error = 0.0;
   if (!payload_bodies.empty()) {
-    const btRigidBody* rb = payload_bodies.back().rb;
-    state.p_WP = ToEigen(rb->getCenterOfMassPosition());
-    state.v_WP = ToEigen(rb->getLinearVelocity());
+    const Body& b = bodies[payload_bodies.back().body];
+    state.p_WP = ToEigen(Com(b));
+    state.v_WP = ToEigen(Velocity(b));
   }
   if (attached != nullptr && attached->spec.attachment == payloads::Attachment::kCable) {
     const btVector3 top = CableAnchorWorld(*attached);
@@ -791,8 +934,10 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
       state.servo_at_stop[i] = h->getSolveLimit() != 0 || q <= g.q_min + kAtStopTolerance ||
                                q >= g.q_max - kAtStopTolerance;
     }
-    state.p_WE = ToEigen(platform->getCenterOfMassPosition());
-    state.v_WE = ToEigen(platform->getLinearVelocity());
+    const Body& plat = bodies[platform_body];
+    const btTransform T_WP = Frame(plat);
+    state.p_WE = ToEigen(T_WP.getOrigin());
+    state.v_WE = ToEigen(Velocity(plat));
     state.p_AE = R.transpose() * (state.p_WE - state.p_WA);
     double gap = 0.0;
     for (const BallJoint& b : balls) {
@@ -802,7 +947,7 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
       gap = std::max(gap, static_cast<double>((a - bb).length()));
     }
     state.closure_error = gap;
-    const Eigen::Matrix3d R_WP = ToEigen(platform->getWorldTransform().getBasis());
+    const Eigen::Matrix3d R_WP = ToEigen(T_WP.getBasis());
     state.platform_tilt = Eigen::AngleAxisd(R.transpose() * R_WP).angle();
   }
 
@@ -868,7 +1013,7 @@ Eigen::Vector3d AerialManipulator::SystemCom() const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double mass = 0.0;
   for (const Body& b : impl_->bodies) {
-    sum += b.mass * ToEigen(b.rb->getCenterOfMassPosition());
+    sum += b.mass * ToEigen(Com(b));
     mass += b.mass;
   }
   return sum / mass;
@@ -876,7 +1021,7 @@ Eigen::Vector3d AerialManipulator::SystemCom() const {
 
 Eigen::Vector3d AerialManipulator::SystemMomentum() const {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const Body& b : impl_->bodies) sum += b.mass * ToEigen(b.rb->getLinearVelocity());
+  for (const Body& b : impl_->bodies) sum += b.mass * ToEigen(Velocity(b));
   return sum;
 }
 
@@ -941,6 +1086,23 @@ void AerialManipulator::ReleasePayload() {
   Impl& s = *impl_;
   PayloadBody* p = s.Attached();
   if (p == nullptr) throw std::logic_error("ReleasePayload: no payload is attached");
+  if (p->merged) {
+    // split the platform's rigid body: the payload leaves as its own body with the velocity
+    // of its point of the common rigid body (momentum unchanged), the platform keeps its own
+    Body& b = s.bodies[p->body];
+    const btTransform pose = Frame(b);
+    const btVector3 v = Velocity(b);
+    const btVector3 omega = s.platform->getAngularVelocity();
+    p->merged = false;
+    s.SetPlatformMassProperties(nullptr);
+    p->rb = s.NewRigidBody(p->spec.mass, payloads::PrincipalInertia(p->spec), p->shape, pose,
+                           kGroupPayload, s.config.world.ground ? kGroupGround : 0);
+    p->rb->setLinearVelocity(v);
+    p->rb->setAngularVelocity(omega);
+    b.rb = p->rb;
+    b.offset = false;
+    b.local = btTransform::getIdentity();
+  }
   if (p->joint != nullptr) s.RemoveConstraint(p->joint);
   p->joint = nullptr;
   p->attached = false;
@@ -966,7 +1128,14 @@ const payloads::PayloadSpec& AerialManipulator::attached_payload() const {
 void AerialManipulator::KickPayload(const Eigen::Vector3d& delta_v_W) {
   Impl& s = *impl_;
   if (s.payload_bodies.empty()) throw std::logic_error("KickPayload: there is no payload");
-  btRigidBody* rb = s.payload_bodies.back().rb;
+  const PayloadBody& p = s.payload_bodies.back();
+  btRigidBody* rb = p.rb;
+  if (p.merged) {
+    // an impulse m delta_v at the payload's centre of mass, on the common rigid body
+    rb->applyImpulse(ToBt(p.spec.mass * delta_v_W),
+                     Com(s.bodies[p.body]) - rb->getCenterOfMassPosition());
+    return;
+  }
   rb->setLinearVelocity(rb->getLinearVelocity() + ToBt(delta_v_W));
 }
 
@@ -982,11 +1151,11 @@ std::vector<BodyPose> AerialManipulator::BodyPoses() const {
   for (const Body& b : impl_->bodies) {
     BodyPose pose;
     pose.name = b.name;
-    pose.p_W = ToEigen(b.rb->getCenterOfMassPosition());
+    pose.p_W = ToEigen(Com(b));
     const Eigen::Matrix3d R =
-        b.kind == BodyKind::kBase ? impl_->R_WB() : ToEigen(b.rb->getWorldTransform().getBasis());
+        b.kind == BodyKind::kBase ? impl_->R_WB() : ToEigen(Frame(b).getBasis());
     pose.q_W = Eigen::Quaterniond(R).normalized();
-    pose.v_W = ToEigen(b.rb->getLinearVelocity());
+    pose.v_W = ToEigen(Velocity(b));
     pose.omega_W = ToEigen(b.rb->getAngularVelocity());
     pose.mass = b.mass;
     poses.push_back(pose);

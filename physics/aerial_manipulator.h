@@ -49,9 +49,13 @@ struct BodyPose {
 /// payload, if any, is fixed to the base at mount_B + com_offset.
 ///
 /// Payload: `config.payload` with mass > 0 is attached at construction; AttachPayload and
-/// ReleasePayload change it between ticks. A rigid payload is its own body on a fixed
-/// joint; a cable payload hangs on a rigid link (ball joint at the anchor) or on a
-/// spring-damper applied as forces each tick (see payloads::CableModel). A released payload
+/// ReleasePayload change it between ticks. A rigid payload on the platform is merged into
+/// the platform's rigid body while attached (combined mass, centre of mass and inertia, the
+/// ball joints' pivots moved with the body frame: no joint rows in the solve); release splits
+/// it again, both parts keeping their velocities in the common rigid motion. Without an arm a
+/// rigid payload is its own body on a fixed joint to the base; a cable payload hangs on a
+/// rigid link (ball joint at the anchor) or on a spring-damper applied as forces each tick
+/// (see payloads::CableModel). A released payload
 /// stays in the world as a free body (drag still acts, it can land on the ground; its
 /// ground contact is never the vehicle's).
 class AerialManipulator {

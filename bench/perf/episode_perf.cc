@@ -2,8 +2,14 @@
 // no telemetry file) against the bare physics step of the same model, in one run.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "bench/episode.h"
 #include "bench/scenario.h"
@@ -60,6 +66,131 @@ void BM_Episode(benchmark::State& state) {
   state.counters["realtime_factor"] = dt / per_tick;
 }
 BENCHMARK(BM_Episode)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// CPU time of this thread [s]: on a shared machine it leaves out the time other processes
+// hold the core (wall time would count it)
+double ThreadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// CPU seconds of one RunEpisode call
+double EpisodeSeconds(const ScenarioConfig& config, const EpisodeOptions& options,
+                      double* closure_max) {
+  const double start = ThreadSeconds();
+  const EpisodeResult result = RunEpisode(config, options);
+  const double s = ThreadSeconds() - start;
+  *closure_max = std::max(*closure_max, result.metrics.closure_error_max);
+  benchmark::DoNotOptimize(result.metrics.base_rmse);
+  return s;
+}
+
+// physics steps only (AerialManipulator::Step: forces, Bullet step, state update) of the
+// scenario's model in still air, servos swinging, rotors at hover speed; no ground, as the
+// uncontrolled vehicle drifts (the hovering episode never touches it); CPU s per tick
+double PhysicsSecondsPerTick(const ScenarioConfig& config, std::int64_t ticks) {
+  physics::VehicleConfig vehicle = config.vehicle;
+  vehicle.world.ground = false;
+  physics::AerialManipulator sim(vehicle, nullptr);
+  sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
+  const double w = 2.0 * M_PI * 0.5;
+  const double start = ThreadSeconds();
+  for (std::int64_t k = 0; k < ticks; ++k) {
+    const double t = sim.state().t;
+    sim.SetServoVelocityCommands(
+        0.1 * w * Eigen::Vector3d(std::cos(w * t), std::cos(w * t + 2.1), std::cos(w * t + 4.2)));
+    sim.Step();
+  }
+  return (ThreadSeconds() - start) / static_cast<double>(ticks);
+}
+
+// Every figure of the speed targets (docs/performance.md) in one run: CPU time of this
+// thread, the measurements interleaved round by round (load changes hit all alike), medians
+// over the rounds.
+//  1. full model (arm + rigid payload + Dryden wind + sensors + ndob_hpf + metrics), 1 kHz,
+//     10 s episodes: real-time factor (target >= 40)
+//  2. all-in us per tick / physics step of the same model, 10 s of steps (target <= 1.10)
+//  3. vehicle only (no arm, no payload), 250 Hz physics (the rate loop runs at >= 250 Hz, so
+//     240 Hz is not accepted; 250 Hz is the conservative neighbour), px4 (outer loop 50 Hz),
+//     no telemetry: real-time factor (target >= 450)
+//  4. episode start-up (a one-tick episode) / a 10 s episode (target <= 5 %)
+//  5. telemetry on (100 Hz CSV) / off (target <= 1.10)
+void BM_Targets(benchmark::State& state) {
+  constexpr int kRounds = 7;
+  const std::string file = "configs/hover_arm_payload.ini";
+  const std::vector<std::string> full_keys = {"episode.duration=10", "controller.name=ndob_hpf",
+                                              "wind.speed=3", "wind.turbulence=moderate",
+                                              "wind.turbulence_model=dryden"};
+  const ScenarioConfig full = LoadScenario(file, full_keys);
+  std::vector<std::string> startup_keys = full_keys;
+  startup_keys.push_back("episode.duration=0.001");
+  const ScenarioConfig startup = LoadScenario(file, startup_keys);
+  const ScenarioConfig quad = LoadScenario(
+      file, {"episode.duration=10", "controller.name=px4", "arm.enabled=false", "payload.mass=0",
+             "world.dt=0.004", "controller.outer_loop_rate=50", "rate_loop.rate=250",
+             "imu.rate=250", "mocap.rate=50", "encoders.rate=50"});
+  const std::string csv =
+      (std::filesystem::temp_directory_path() / "deltabench_perf_telemetry.csv").string();
+  EpisodeOptions with_telemetry;
+  with_telemetry.telemetry_path = csv;
+  const double dt = full.vehicle.world.dt;
+  const auto ticks = static_cast<std::int64_t>(std::llround(full.episode.duration / dt));
+  const double quad_dt = quad.vehicle.world.dt;
+  const auto quad_ticks = static_cast<double>(std::llround(quad.episode.duration / quad_dt));
+
+  for (auto _ : state) {
+    std::vector<double> full_tick, physics_tick, startup_s, ratio_physics, ratio_startup,
+        ratio_telemetry, quad_tick;
+    double closure = 0.0;
+    double unused = 0.0;
+    for (int r = 0; r < kRounds; ++r) {
+      const double f = EpisodeSeconds(full, {}, &closure);
+      const double p = PhysicsSecondsPerTick(full, ticks);
+      const double tel = EpisodeSeconds(full, with_telemetry, &unused);
+      const double st = EpisodeSeconds(startup, {}, &unused);
+      const double q = EpisodeSeconds(quad, {}, &unused) / quad_ticks;
+      full_tick.push_back(f / static_cast<double>(ticks));
+      physics_tick.push_back(p);
+      startup_s.push_back(st);
+      ratio_physics.push_back(f / static_cast<double>(ticks) / p);
+      ratio_startup.push_back(st / f);
+      ratio_telemetry.push_back(tel / f);
+      quad_tick.push_back(q);
+    }
+    const double full_med = Median(full_tick);
+    const double quad_med = Median(quad_tick);
+    state.counters["1_full_rtf"] = dt / full_med;
+    state.counters["1_full_us_per_tick"] = full_med * 1e6;
+    state.counters["1_closure_max_mm"] = closure * 1e3;
+    state.counters["2_physics_us_per_step"] = Median(physics_tick) * 1e6;
+    state.counters["2_allin_over_physics"] = Median(ratio_physics);
+    state.counters["3_quad250_rtf"] = quad_dt / quad_med;
+    state.counters["3_quad250_us_per_tick"] = quad_med * 1e6;
+    state.counters["4_startup_ms"] = Median(startup_s) * 1e3;
+    state.counters["4_startup_fraction"] = Median(ratio_startup);
+    state.counters["5_telemetry_ratio"] = Median(ratio_telemetry);
+
+    std::printf(
+        "targets (CPU time, medians of %d interleaved rounds):\n"
+        "  1 full model 1 kHz: %.2f us/tick, %.1fx real time (target >= 40), closure max %.4f mm\n"
+        "  2 all-in / physics step: %.2f / %.2f us, ratio %.3f (target <= 1.10)\n"
+        "  3 vehicle only 250 Hz px4: %.2f us/tick, %.0fx real time (target >= 450)\n"
+        "  4 start-up: %.3f ms = %.2f %% of a 10 s episode (target <= 5 %%)\n"
+        "  5 telemetry on / off: %.3f (target <= 1.10)\n",
+        kRounds, full_med * 1e6, dt / full_med, closure * 1e3, full_med * 1e6,
+        Median(physics_tick) * 1e6, Median(ratio_physics), quad_med * 1e6, quad_dt / quad_med,
+        Median(startup_s) * 1e3, 100.0 * Median(ratio_startup), Median(ratio_telemetry));
+  }
+  std::filesystem::remove(csv);
+}
+BENCHMARK(BM_Targets)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 }  // namespace deltabench::bench
