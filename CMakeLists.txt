@@ -32,8 +32,8 @@ add_subdirectory(physics)
 add_subdirectory(bench)
 if(DELTABENCH_BUILD_TESTS)
   add_subdirectory(tests)
-  # `cmake --build ... --target unit_physics_tests` builds only what `ctest -L 'unit|physics'`
-  # runs (used by the sanitizer build in CI)
+  # `cmake --build ... --target unit_physics_tests` builds the core modules' unit and physics
+  # tests, what the sanitizer build in CI runs with `ctest -L 'unit|physics'`
   get_property(unit_physics_tests GLOBAL PROPERTY DELTABENCH_UNIT_PHYSICS_TESTS)
   add_custom_target(unit_physics_tests DEPENDS ${unit_physics_tests})
 endif()

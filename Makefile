@@ -28,7 +28,7 @@ demo: build
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
-# unit and physics tests under AddressSanitizer + UBSan (builds only those tests)
+# unit and physics tests of the core modules under AddressSanitizer + UBSan (builds only those)
 test-asan: deps
 	@test -f build/asan-ubsan/CMakeCache.txt || cmake --preset asan-ubsan $(CMAKE_QUIET) >/dev/null
 	@cmake --build build/asan-ubsan -j $(JOBS) --target unit_physics_tests -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }

@@ -35,12 +35,16 @@ function(deltabench_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  # executables of the unit and physics tests, for the sanitizer build (`make test-asan`)
-  if(ARG_LABELS MATCHES "unit|physics")
+  # executables of the unit and physics tests of the core modules (wind, payloads, control,
+  # physics), for the sanitizer build (`make test-asan`), which so need not build the bench
+  # library; a test executable that is not built has no label, so `ctest -L` skips it
+  if(ARG_LABELS MATCHES "unit|physics" AND NOT ARG_DEPS MATCHES "deltabench::(bench|render|viewer)")
     set_property(GLOBAL APPEND PROPERTY DELTABENCH_UNIT_PHYSICS_TESTS ${name})
   endif()
+  # one label per test: gtest_discover_tests flattens a list value of PROPERTIES
+  list(GET ARG_LABELS 0 labels)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${DELTABENCH_ROOT}
-    PROPERTIES LABELS "${ARG_LABELS}"
+    PROPERTIES LABELS "${labels}"
     DISCOVERY_TIMEOUT 60)
 endfunction()

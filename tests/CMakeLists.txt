@@ -28,7 +28,7 @@ endif()
 
 deltabench_test(wind_cli_test SOURCES wind_cli_test.cc DEPS deltabench::bench LABELS cli)
 
-deltabench_test(events_test SOURCES events_test.cc DEPS deltabench::bench LABELS cli closed_loop)
+deltabench_test(events_test SOURCES events_test.cc DEPS deltabench::bench LABELS closed_loop)
 
 # Monte Carlo: randomisation, batches (worker processes, resume, CRN), sweeps.
 deltabench_test(randomize_test SOURCES randomize_test.cc DEPS deltabench::bench LABELS unit)
