@@ -25,7 +25,7 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
                 "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
                 "  status            %s%s%s\n"
                 "  base position     RMSE %.3f mm   max %.3f mm\n"
-                "  end-effector      RMSE %.3f mm   std %.3f mm   max %.3f mm (world)\n"
+                "  end-effector      RMSE %.3f mm   std %.3f mm   max %.3f mm (%s)\n"
                 "  max tilt          %.2f deg\n"
                 "  saturation        motors %.3f s   servos %.3f s\n"
                 "  loop closure max  %.2e m\n"
@@ -34,6 +34,9 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
                 config.episode.settle_time, StatusName(r.status).c_str(),
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
                 m.base_max_error * 1e3, m.ee_rmse * 1e3, m.ee_std * 1e3, m.ee_max_error * 1e3,
+                config.reference.effector_frame == control::Reference::EffectorFrame::kWorld
+                    ? "world reference"
+                    : "arm-frame reference, placed at the actual base",
                 m.max_tilt * 180.0 / M_PI, m.motor_saturation_time, m.servo_saturation_time,
                 m.closure_error_max, wall_s, m.duration / std::max(wall_s, 1e-9));
   out << buf;

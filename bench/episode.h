@@ -32,7 +32,10 @@ std::string StatusName(EpisodeStatus status);
 struct EpisodeMetrics {
   double base_rmse{0.0};        ///< m, RMS of |p_WB - p_ref|
   double base_max_error{0.0};   ///< m, max of |p_WB - p_ref|
-  double ee_rmse{0.0};          ///< m, RMS of |p_WE - p_WE,des| (world)
+  /// m, RMS of |p_WE - p_WE,des| in W; for an arm-frame reference p_WE,des is that reference
+  /// placed at the actual base pose (the arm's tracking error), for a world-frame reference
+  /// it is the reference itself (the error the base's motion adds included)
+  double ee_rmse{0.0};
   double ee_std{0.0};           ///< m, standard deviation of |p_WE - p_WE,des|
   double ee_max_error{0.0};     ///< m
   double max_tilt{0.0};         ///< rad, largest base tilt
