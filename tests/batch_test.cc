@@ -25,6 +25,7 @@
 #include "control/controller_factory.h"
 #include "wind/random_stream.h"
 #include "wind/wind_factory.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
@@ -33,12 +34,7 @@ namespace fs = std::filesystem;
 
 const char* kConfig = "configs/hover_arm_payload.ini";
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 std::string FreshDir(const std::string& name) {
   // per process: ctest runs the tests of this file in parallel processes

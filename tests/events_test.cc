@@ -16,18 +16,14 @@
 #include "bench/errors.h"
 #include "bench/events.h"
 #include "bench/scenario.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 fs::path Dir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) / "deltabench_events_test" / name;

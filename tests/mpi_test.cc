@@ -13,18 +13,14 @@
 #include <string>
 
 #include "bench/mpi_batch.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 std::string FreshDir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/mpi_test/" + std::to_string(::getpid()) + "/" + name;

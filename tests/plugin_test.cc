@@ -15,6 +15,7 @@
 #include "bench/errors.h"
 #include "bench/plugin_controller.h"
 #include "bench/scenario.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
@@ -38,12 +39,7 @@ fs::path Dir(const std::string& name) {
   return d;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 std::string LoadError(const std::string& path) {
   try {

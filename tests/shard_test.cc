@@ -15,18 +15,14 @@
 #include "bench/batch.h"
 #include "bench/cli.h"
 #include "bench/errors.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 // one directory per test process (ctest may run the tests of this file in parallel)
 std::string Root() { return ::testing::TempDir() + "/shard_test/" + std::to_string(::getpid()); }

@@ -13,18 +13,14 @@
 #include "bench/episode.h"
 #include "bench/errors.h"
 #include "control/controller_factory.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 std::string ErrorOf(const std::string& text) {
   try {

@@ -9,18 +9,14 @@
 
 #include "bench/cli.h"
 #include "bench/errors.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 int Cli(const std::vector<std::string>& args, std::string* err = nullptr) {
   std::ostringstream o, e;
