@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "control/attitude_control.h"
@@ -28,7 +29,7 @@ Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig&
                              const VehicleModel& vehicle, double outer_loop_rate)
     : config_(config),
       vehicle_(vehicle),
-      period_(outer_loop_rate > 0.0 ? 1.0 / outer_loop_rate : 0.0),
+      schedule_(outer_loop_rate > 0.0 ? 1.0 / outer_loop_rate : 0.0),
       arm_(arm_config, vehicle) {
   if (!(outer_loop_rate > 0.0)) {
     throw std::invalid_argument("Px4Controller: outer_loop_rate must be > 0 Hz");
@@ -66,8 +67,7 @@ Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig&
 void Px4Controller::Reset() {
   arm_.Reset();
   started_ = false;
-  t_last_outer_ = 0.0;
-  t_next_outer_ = 0.0;
+  schedule_.Reset();
   vel_int_.setZero();
   acc_filtered_.setZero();
   v_sp_W_.setZero();
@@ -77,15 +77,8 @@ void Px4Controller::Reset() {
 
 Command Px4Controller::Update(const Observation& observation, const Reference& reference) {
   // outer loop on its own schedule, from the controller's clock
-  const double t = observation.t;
-  const double eps = 1e-6 * period_;
-  const bool restart = !started_ || t < t_last_outer_;  // first call, or the clock went back
-  if (restart || t >= t_next_outer_ - eps) {
-    const double dt = restart ? period_ : std::min(t - t_last_outer_, 5.0 * period_);
-    OuterLoop(observation, reference, dt);
-    if (restart) t_next_outer_ = t;
-    while (t_next_outer_ <= t + eps) t_next_outer_ += period_;
-    t_last_outer_ = t;
+  if (const std::optional<double> dt = schedule_.Due(observation.t)) {
+    OuterLoop(observation, reference, *dt);
     started_ = true;
   }
 

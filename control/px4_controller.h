@@ -7,6 +7,7 @@
 
 #include "control/arm_controller.h"
 #include "control/controller.h"
+#include "control/outer_loop_schedule.h"
 #include "control/vehicle_model.h"
 
 namespace deltabench::control {
@@ -98,12 +99,10 @@ class Px4Controller : public Controller {
 
   Px4Config config_;
   VehicleModel vehicle_;
-  double period_;
+  OuterLoopSchedule schedule_;
   ArmController arm_;
   // state (all reset by Reset)
-  bool started_{false};
-  double t_last_outer_{0.0};
-  double t_next_outer_{0.0};
+  bool started_{false};  // an outer step has run (filters and estimates initialised)
   Eigen::Vector3d vel_int_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d acc_filtered_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d v_sp_W_{Eigen::Vector3d::Zero()};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -130,7 +131,7 @@ ReferenceController::ReferenceController(DisturbanceMode mode,
     : mode_(mode),
       config_(config),
       vehicle_(Checked(vehicle, config, outer_loop_rate)),
-      period_(1.0 / outer_loop_rate),
+      schedule_(1.0 / outer_loop_rate),
       arm_(arm_config, vehicle),
       ndob_(MakeNdobConfig(config, vehicle, outer_loop_rate)),
       eso_(MakeEsoConfig(config, outer_loop_rate)),
@@ -156,8 +157,7 @@ void ReferenceController::Reset() {
   flatness_.Reset();
   started_ = false;
   eso_started_ = false;
-  t_last_outer_ = 0.0;
-  t_next_outer_ = 0.0;
+  schedule_.Reset();
   last_imu_stamp_ = -1.0;
   last_servo_stamp_ = -1.0;
   omega_hat_.setZero();
@@ -173,16 +173,9 @@ void ReferenceController::Reset() {
 }
 
 Command ReferenceController::Update(const Observation& observation, const Reference& reference) {
-  // outer loop on its own schedule, from the controller's clock (as Px4Controller)
-  const double t = observation.t;
-  const double eps = 1e-6 * period_;
-  const bool restart = !started_ || t < t_last_outer_;
-  if (restart || t >= t_next_outer_ - eps) {
-    const double dt = restart ? period_ : std::min(t - t_last_outer_, 5.0 * period_);
-    OuterLoop(observation, reference, dt);
-    if (restart) t_next_outer_ = t;
-    while (t_next_outer_ <= t + eps) t_next_outer_ += period_;
-    t_last_outer_ = t;
+  // outer loop on its own schedule, from the controller's clock
+  if (const std::optional<double> dt = schedule_.Due(observation.t)) {
+    OuterLoop(observation, reference, *dt);
     started_ = true;
   }
 

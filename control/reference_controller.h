@@ -8,6 +8,7 @@
 #include "control/arm_controller.h"
 #include "control/attitude_control.h"
 #include "control/controller.h"
+#include "control/outer_loop_schedule.h"
 #include "control/effector_estimator.h"
 #include "control/eso.h"
 #include "control/flatness.h"
@@ -173,17 +174,15 @@ class ReferenceController : public Controller {
   DisturbanceMode mode_;
   ReferenceControllerConfig config_;
   VehicleModel vehicle_;
-  double period_;
+  OuterLoopSchedule schedule_;
   ArmController arm_;
   Ndob ndob_;
   Eso eso_;
   EffectorEstimator effector_;
   FlatnessMap flatness_;
   // state (all reset by Reset)
-  bool started_{false};
+  bool started_{false};  // an outer step has run (filters and estimates initialised)
   bool eso_started_{false};
-  double t_last_outer_{0.0};
-  double t_next_outer_{0.0};
   double last_imu_stamp_{-1.0};
   double last_servo_stamp_{-1.0};
   Eigen::Vector4d omega_hat_{Eigen::Vector4d::Zero()};

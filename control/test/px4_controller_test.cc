@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "control/controller_factory.h"
@@ -322,6 +323,35 @@ TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
   ControllerConfig bad = config;
   bad.rate.rate = 100.0;
   EXPECT_THROW((void)MakeController("px4", bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace deltabench::control
+
+namespace deltabench::control {
+namespace {
+
+TEST(OuterLoopSchedule, RunsEveryPeriodOnTheControllersClockAndRestartsWhenItGoesBack) {
+  OuterLoopSchedule schedule(0.01);
+  ASSERT_TRUE(schedule.Due(0.5).has_value());  // the first call starts the schedule
+  EXPECT_FALSE(schedule.Due(0.505).has_value());
+  EXPECT_NEAR(schedule.Due(0.51).value_or(-1.0), 0.01, 1e-12);
+  // called at 1 kHz: due once per 10 ms, with dt the time since the last step
+  int steps = 0;
+  for (int k = 1; k <= 100; ++k) {
+    const std::optional<double> dt = schedule.Due(0.51 + 0.001 * k);
+    if (dt) {
+      ++steps;
+      EXPECT_NEAR(*dt, 0.01, 1e-9);
+    }
+  }
+  EXPECT_EQ(steps, 10);
+  EXPECT_FALSE(schedule.Due(0.6105).has_value());
+  // a gap is capped at 5 periods; a clock that went back restarts with one period
+  EXPECT_NEAR(*schedule.Due(1.0), 0.05, 1e-12);
+  EXPECT_NEAR(*schedule.Due(0.2), 0.01, 1e-12);
+  schedule.Reset();
+  EXPECT_NEAR(*schedule.Due(0.3), 0.01, 1e-12);
 }
 
 }  // namespace
