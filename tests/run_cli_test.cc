@@ -19,16 +19,8 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult Cli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = RunCli(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test::Cli;
+using test::CliResult;
 
 fs::path Dir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) / "deltabench_run_test" / name;

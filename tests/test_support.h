@@ -6,6 +6,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "bench/cli.h"
 
 namespace deltabench::test {
 
@@ -15,6 +18,18 @@ inline std::string Slurp(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// Exit code and the two output streams of one in-process `deltabench ARGS...`.
+struct CliResult {
+  int code;
+  std::string out, err;
+};
+
+inline CliResult Cli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = bench::RunCli(args, out, err);
+  return {code, out.str(), err.str()};
 }
 
 }  // namespace deltabench::test
