@@ -30,6 +30,7 @@ deltabench_module(bench
     snapshots.cc
     shard.cc
     stats.cc
+    subprocess.cc
     sweep.cc
     version.cc
     wind_params.cc

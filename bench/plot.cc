@@ -1,12 +1,7 @@
 #include "bench/plot.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -14,24 +9,13 @@
 #include <stdexcept>
 
 #include "bench/params.h"
+#include "bench/subprocess.h"
 
-extern char** environ;
 
 namespace deltabench::bench {
 namespace {
 
-std::string GnuplotPath() {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
-  std::stringstream ss(dirs);
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (dir.empty()) continue;
-    const std::string candidate = dir + "/gnuplot";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return "";
-}
+std::string GnuplotPath() { return FindOnPath("gnuplot"); }
 
 // text shown literally by gnuplot's enhanced-text mode (its markup characters escaped)
 std::string EnhancedLiteral(const std::string& s) {
@@ -136,33 +120,9 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   }
 
   // gnuplot SCRIPT, output to the null device except its error messages
-  pid_t pid = 0;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  const std::string log_path = script_path + ".log";
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> argv_s = {gnuplot, script_path};
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const int rc = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    std::remove(log_path.c_str());
-    return false;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  std::ifstream log_in(log_path);
-  std::stringstream log;
-  log << log_in.rdbuf();
-  std::remove(log_path.c_str());
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("gnuplot failed on " + script_path + ": " + log.str());
-  }
+  const ToolRun run = RunTool({gnuplot, script_path}, script_path + ".log");
+  if (!run.started) return false;
+  if (!run.ok) throw std::runtime_error("gnuplot failed on " + script_path + ": " + run.log);
   return true;
 }
 

@@ -1,7 +1,5 @@
 #include "bench/snapshots.h"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +21,7 @@
 #include "bench/param_types.h"
 #include "bench/randomize.h"
 #include "bench/scenario.h"
+#include "bench/subprocess.h"
 
 #ifdef DELTABENCH_HAVE_RENDER
 #include "bench/render/camera.h"
@@ -31,7 +30,6 @@
 #include "bench/render/scene_builder.h"
 #endif
 
-extern char** environ;
 
 namespace deltabench::bench {
 
@@ -41,18 +39,6 @@ std::string TimeName(const std::string& prefix, double t) {
   char name[64];
   std::snprintf(name, sizeof name, "t%07.3f.png", t);
   return prefix + name;
-}
-
-std::string FindOnPath(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path != nullptr ? path : "/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (dir.empty()) continue;
-    const std::string candidate = dir + "/" + name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return "";
 }
 
 }  // namespace
@@ -308,32 +294,11 @@ void AssembleVideo(const std::string& dir, const std::string& prefix, double fps
                                      "-pix_fmt",   "yuv420p",
                                      "-movflags",  "+faststart",
                                      partial};
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    std::remove(log_path.c_str());
-    throw std::runtime_error("cannot start " + ffmpeg);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  std::ifstream log_in(log_path);
-  std::stringstream log;
-  log << log_in.rdbuf();
-  std::remove(log_path.c_str());
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  const ToolRun run = RunTool(argv_s, log_path);
+  if (!run.started) throw std::runtime_error("cannot start " + ffmpeg);
+  if (!run.ok) {
     std::remove(partial.c_str());
-    throw std::runtime_error("ffmpeg failed making " + mp4_path + ": " + log.str());
+    throw std::runtime_error("ffmpeg failed making " + mp4_path + ": " + run.log);
   }
   std::filesystem::rename(partial, mp4_path);
 }
