@@ -16,6 +16,11 @@ Eigen::Vector3d CompositeWind::VelocityAt(double t, const Eigen::Vector3d& p_W) 
   return w_W;
 }
 
+void CompositeWind::AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
+                                    std::size_t n) {
+  for (auto& c : components_) c->AddVelocitiesAt(t, p_W, w_W, n);
+}
+
 void CompositeWind::Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) {
   for (auto& c : components_) c->Advance(t, p_WB, v_WB);
 }

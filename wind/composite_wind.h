@@ -18,6 +18,10 @@ class CompositeWind final : public WindField {
   void Add(std::string name, std::unique_ptr<WindField> component);
 
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
+  /// Adds every component's velocities in the order added (each point's sum in the same
+  /// order as VelocityAt's).
+  void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
+                       std::size_t n) override;
   void Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) override;
 
   [[nodiscard]] size_t size() const { return components_.size(); }

@@ -91,4 +91,11 @@ Eigen::Vector3d DiscreteGust::VelocityAt(double t, const Eigen::Vector3d& /*p_W*
   return w_W;
 }
 
+void DiscreteGust::AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
+                                   std::size_t n) {
+  if (n == 0) return;
+  const Eigen::Vector3d w = VelocityAt(t, p_W[0]);
+  for (std::size_t k = 0; k < n; ++k) w_W[k] += w;
+}
+
 }  // namespace deltabench::wind

@@ -32,6 +32,9 @@ class DiscreteGust final : public WindField {
   DiscreteGust(const GustConfig& config, double mean_direction_deg, const RandomStream& stream);
 
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
+  /// Gusts are uniform in space: one evaluation for all points.
+  void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
+                       std::size_t n) override;
 
   /// Adds a scheduled gust at run time (timed events); it adds to the others from its
   /// start on and draws nothing from the streams. Throws std::invalid_argument for a

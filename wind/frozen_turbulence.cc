@@ -45,7 +45,12 @@ FrozenTurbulence::FrozenTurbulence(const std::array<RationalShape, 3>& shapes,
                           grid_step_);
     streams_.push_back(stream.Derive(static_cast<std::uint64_t>(c)));
   }
-  ring_.assign(static_cast<size_t>(capacity_), Eigen::Vector3d::Zero());
+  // the ring holds a power of two of samples (an index is a mask, not a division); only the
+  // newest capacity_ of them are ever read
+  std::size_t ring_size = 1;
+  while (ring_size < static_cast<std::size_t>(capacity_)) ring_size *= 2;
+  ring_mask_ = ring_size - 1;
+  ring_.assign(ring_size, Eigen::Vector3d::Zero());
   // stationary start at grid index 0 (xi = -offset * grid_step)
   for (int c = 0; c < 3; ++c) {
     filters_[static_cast<size_t>(c)].DrawStationary(streams_[static_cast<size_t>(c)]);
@@ -55,7 +60,7 @@ FrozenTurbulence::FrozenTurbulence(const std::array<RationalShape, 3>& shapes,
 }
 
 Eigen::Vector3d& FrozenTurbulence::Slot(std::int64_t k) {
-  return ring_[static_cast<size_t>(k % capacity_)];
+  return ring_[static_cast<std::size_t>(k) & ring_mask_];  // k >= 0
 }
 
 void FrozenTurbulence::GenerateUpTo(std::int64_t k) {
@@ -110,6 +115,12 @@ Eigen::Vector3d FrozenTurbulence::VelocityAt(double t, const Eigen::Vector3d& p_
   // a query before any Advance() anchors the field at the origin and t = 0
   anchored_ = true;
   return ToWorld(ComponentsAt(CoordinateOf(t, p_W)));
+}
+
+void FrozenTurbulence::AddVelocitiesAt(double t, const Eigen::Vector3d* p_W,
+                                       Eigen::Vector3d* w_W, std::size_t n) {
+  anchored_ = true;
+  for (std::size_t k = 0; k < n; ++k) w_W[k] += ToWorld(ComponentsAt(CoordinateOf(t, p_W[k])));
 }
 
 void FrozenTurbulence::Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) {

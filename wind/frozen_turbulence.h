@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -65,6 +66,8 @@ class FrozenTurbulence : public WindField {
                    const RandomStream& stream);
 
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
+  void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
+                       std::size_t n) override;
   void Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) override;
 
   /// (u, v, w) [m/s] in the mean-wind frame at distance coordinate xi [m] (generates
@@ -96,9 +99,10 @@ class FrozenTurbulence : public WindField {
   double grid_step_;
   double jump_limit_;       // samples
   std::int64_t offset_;     // grid index of xi = 0
-  std::int64_t capacity_;   // ring buffer size
+  std::int64_t capacity_;   // samples kept (the history)
   std::int64_t newest_{0};  // newest generated grid index
-  std::vector<Eigen::Vector3d> ring_;
+  std::vector<Eigen::Vector3d> ring_;  // a power of two >= capacity_ of samples
+  std::size_t ring_mask_{0};
 
   bool anchored_{false};
   double t0_{0.0};

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 
 namespace deltabench::wind {
 
@@ -16,6 +17,14 @@ class WindField {
   /// Wind velocity [m/s] in the world frame W (ENU) at time `t` [s] and world point
   /// `p_W` [m].
   virtual Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) = 0;
+
+  /// Adds the wind velocity at each of the `n` points `p_W[k]` to `w_W[k]` (time `t`): the
+  /// same values as `VelocityAt`, in one call for the many points of one tick (the physics
+  /// samples every body). Fields override it where that saves work.
+  virtual void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
+                               std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) w_W[k] += VelocityAt(t, p_W[k]);
+  }
 
   /// Tells the field where the vehicle is and how fast it moves, once per physics tick,
   /// before any `VelocityAt(t, ...)` of that tick: `t` [s], vehicle reference point `p_WB`
@@ -34,6 +43,10 @@ class ConstantWind final : public WindField {
  public:
   explicit ConstantWind(const Eigen::Vector3d& w_W = Eigen::Vector3d::Zero()) : w_W_(w_W) {}
   Eigen::Vector3d VelocityAt(double /*t*/, const Eigen::Vector3d& /*p_W*/) override { return w_W_; }
+  void AddVelocitiesAt(double /*t*/, const Eigen::Vector3d* /*p_W*/, Eigen::Vector3d* w_W,
+                       std::size_t n) override {
+    for (std::size_t k = 0; k < n; ++k) w_W[k] += w_W_;
+  }
   void set_velocity(const Eigen::Vector3d& w_W) { w_W_ = w_W; }
 
  private:

@@ -260,6 +260,43 @@ TEST_F(FrozenField, HistoryLimitsAndInvalidCoordinates) {
   EXPECT_LT(far.norm(), 10.0);
 }
 
+// the many-point query gives VelocityAt's values bit for bit, for every model and both
+// convection modes (two fields of the same seed: one asked point by point, one at once)
+TEST(WindField, ManyPointQueryMatchesPointQueries) {
+  for (const TurbulenceModel model : {TurbulenceModel::kDryden, TurbulenceModel::kVonKarman}) {
+    for (const ConvectionSpeed mode : {ConvectionSpeed::kMean, ConvectionSpeed::kVehicle}) {
+      WindConfig c = Full();
+      c.turbulence.model = model;
+      c.turbulence.v_eff = mode;
+      const double dt = 0.001;
+      auto one = MakeWindField(c, dt, 7);
+      auto many = MakeWindField(c, dt, 7);
+      std::vector<Eigen::Vector3d> points(9);
+      double worst = 0.0;
+      for (int k = 0; k < 5000; ++k) {
+        const double t = k * dt;
+        const Eigen::Vector3d p_WB(0.5 * t, 0.1 * std::sin(t), 1.5);
+        const Eigen::Vector3d v_WB(0.5, 0.1 * std::cos(t), 0.0);
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          const auto d = static_cast<double>(i);
+          points[i] = p_WB + Eigen::Vector3d(0.1 * d, -0.05, -0.02 * d);
+        }
+        one->Advance(t, p_WB, v_WB);
+        many->Advance(t, p_WB, v_WB);
+        std::vector<Eigen::Vector3d> at(points.size(), Eigen::Vector3d::Zero());
+        many->AddVelocitiesAt(t, points.data(), at.data(), points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          const Eigen::Vector3d w = one->VelocityAt(t, points[i]);
+          worst = std::max(worst, (w - at[i]).cwiseAbs().maxCoeff());
+          ASSERT_EQ(std::memcmp(w.data(), at[i].data(), sizeof(double) * 3), 0)
+              << "point " << i << " at t = " << t;
+        }
+      }
+      EXPECT_EQ(worst, 0.0);
+    }
+  }
+}
+
 TEST(WindFactory, ComposesTheConfiguredComponents) {
   auto calm = MakeWindField(WindConfig{}, 0.001, 1);
   EXPECT_EQ(calm->size(), 0u);
