@@ -36,13 +36,40 @@ std::string Mm(double metres) { return Num(metres * 1e3, "%.3g") + " mm"; }
 
 std::string ArmName(int i) { return "arm " + std::to_string(i); }
 
-Eigen::Vector3d Radial(int i) {
-  const double phi = DeltaKinematics::Azimuth(i);
-  return {std::cos(phi), std::sin(phi), 0.0};
+// the radial unit vectors, computed once (the kinematics asks for them many times a tick)
+const Eigen::Vector3d& Radial(int i) {
+  static const std::array<Eigen::Vector3d, 3> radial = [] {
+    std::array<Eigen::Vector3d, 3> r;
+    for (int k = 0; k < 3; ++k) {
+      const double phi = DeltaKinematics::Azimuth(k);
+      r[static_cast<std::size_t>(k)] = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
+    }
+    return r;
+  }();
+  return radial[static_cast<std::size_t>(i)];
 }
 
-Eigen::Vector3d UpperArmRate(int i, double q_i) {
-  return -std::sin(q_i) * Radial(i) - std::cos(q_i) * Eigen::Vector3d::UnitZ();
+// cos q_i and sin q_i of a joint configuration, computed once for the forward and the
+// velocity kinematics
+struct JointTrig {
+  explicit JointTrig(const Eigen::Vector3d& q) {
+    for (int i = 0; i < 3; ++i) {
+      c(i) = std::cos(q(i));
+      s(i) = std::sin(q(i));
+    }
+  }
+  Eigen::Vector3d c;
+  Eigen::Vector3d s;
+};
+
+// elbow of arm i at joint angle q_i, from cos q_i and sin q_i
+Eigen::Vector3d ElbowAt(const DeltaGeometry& g, int i, double cos_q, double sin_q) {
+  return g.base_radius * Radial(i) +
+         g.upper_arm * (cos_q * Radial(i) - sin_q * Eigen::Vector3d::UnitZ());
+}
+
+Eigen::Vector3d UpperArmRate(int i, double cos_q, double sin_q) {
+  return -sin_q * Radial(i) - cos_q * Eigen::Vector3d::UnitZ();
 }
 
 bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
@@ -70,13 +97,14 @@ struct VelocityTerms {
   Eigen::Vector3d V;  // V_ii = beta_i . d alpha_i / d q_i
 };
 
-VelocityTerms ComputeTerms(const DeltaKinematics& kin, const Eigen::Vector3d& q,
+VelocityTerms ComputeTerms(const DeltaKinematics& kin, const JointTrig& trig,
                            const Eigen::Vector3d& p) {
   VelocityTerms terms;
   for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d beta = (kin.PlatformJoint(i, p) - kin.Elbow(i, q(i))).normalized();
+    const Eigen::Vector3d elbow = ElbowAt(kin.geometry(), i, trig.c(i), trig.s(i));
+    const Eigen::Vector3d beta = (kin.PlatformJoint(i, p) - elbow).normalized();
     terms.M.row(i) = beta.transpose();
-    terms.V(i) = beta.dot(UpperArmRate(i, q(i)));
+    terms.V(i) = beta.dot(UpperArmRate(i, trig.c(i), trig.s(i)));
   }
   return terms;
 }
@@ -104,8 +132,8 @@ std::string PlatformSingularity(const VelocityTerms& terms, double tolerance) {
 
 // Three-sphere intersection without the joint-bound check. Returns false and the reason if
 // the lower arms cannot close.
-bool SolveForward(const DeltaKinematics& kin, const Eigen::Vector3d& q, Eigen::Vector3d* p,
-                  std::string* why) {
+bool SolveForward(const DeltaKinematics& kin, const Eigen::Vector3d& q, const JointTrig& trig,
+                  Eigen::Vector3d* p, std::string* why) {
   const DeltaGeometry& g = kin.geometry();
   if (!AllFinite(q)) {
     *why = "q is not finite";
@@ -113,7 +141,9 @@ bool SolveForward(const DeltaKinematics& kin, const Eigen::Vector3d& q, Eigen::V
   }
   // sphere centres: elbow_i - r u_i, all with radius L_l
   std::array<Eigen::Vector3d, 3> c;
-  for (int i = 0; i < 3; ++i) c[i] = kin.Elbow(i, q(i)) - g.effector_radius * Radial(i);
+  for (int i = 0; i < 3; ++i) {
+    c[i] = ElbowAt(g, i, trig.c(i), trig.s(i)) - g.effector_radius * Radial(i);
+  }
   const Eigen::Vector3d a = c[0] - c[2];
   const Eigen::Vector3d b = c[1] - c[2];
   const Eigen::Vector3d axb = a.cross(b);
@@ -280,8 +310,7 @@ double DeltaKinematics::Azimuth(int i) {
 Eigen::Vector3d DeltaKinematics::Shoulder(int i) const { return geometry_.base_radius * Radial(i); }
 
 Eigen::Vector3d DeltaKinematics::Elbow(int i, double q_i) const {
-  return Shoulder(i) + geometry_.upper_arm *
-                           (std::cos(q_i) * Radial(i) - std::sin(q_i) * Eigen::Vector3d::UnitZ());
+  return ElbowAt(geometry_, i, std::cos(q_i), std::sin(q_i));
 }
 
 Eigen::Vector3d DeltaKinematics::PlatformJoint(int i, const Eigen::Vector3d& p_AE) const {
@@ -291,7 +320,8 @@ Eigen::Vector3d DeltaKinematics::PlatformJoint(int i, const Eigen::Vector3d& p_A
 Eigen::Vector3d DeltaKinematics::Forward(const Eigen::Vector3d& q) const {
   std::string why = AllFinite(q) ? JointBoundViolation(geometry_, q) : "q is not finite";
   Eigen::Vector3d p;
-  if (!why.empty() || !SolveForward(*this, q, &p, &why)) {
+  const JointTrig trig(q);
+  if (!why.empty() || !SolveForward(*this, q, trig, &p, &why)) {
     throw KinematicsError("forward kinematics: " + why);
   }
   return p;
@@ -301,7 +331,8 @@ std::optional<Eigen::Vector3d> DeltaKinematics::TryForward(const Eigen::Vector3d
   if (!AllFinite(q) || !JointBoundViolation(geometry_, q).empty()) return std::nullopt;
   Eigen::Vector3d p;
   std::string why;
-  if (!SolveForward(*this, q, &p, &why)) return std::nullopt;
+  const JointTrig trig(q);
+  if (!SolveForward(*this, q, trig, &p, &why)) return std::nullopt;
   return p;
 }
 
@@ -324,8 +355,9 @@ std::optional<Eigen::Vector3d> DeltaKinematics::TryInverse(const Eigen::Vector3d
 Eigen::Matrix3d DeltaKinematics::Jacobian(const Eigen::Vector3d& q) const {
   Eigen::Vector3d p;
   std::string why;
-  if (!SolveForward(*this, q, &p, &why)) throw KinematicsError("jacobian: " + why);
-  const VelocityTerms terms = ComputeTerms(*this, q, p);
+  const JointTrig trig(q);
+  if (!SolveForward(*this, q, trig, &p, &why)) throw KinematicsError("jacobian: " + why);
+  const VelocityTerms terms = ComputeTerms(*this, trig, p);
   why = PlatformSingularity(terms, geometry_.singularity_tolerance);
   const std::string arms = ArmSingularity(terms, geometry_.singularity_tolerance);
   if (!arms.empty()) why += (why.empty() ? "" : "; ") + arms;
@@ -337,8 +369,9 @@ Eigen::Matrix3d DeltaKinematics::Jacobian(const Eigen::Vector3d& q) const {
 std::optional<Eigen::Matrix3d> DeltaKinematics::TryJacobian(const Eigen::Vector3d& q) const {
   Eigen::Vector3d p;
   std::string why;
-  if (!SolveForward(*this, q, &p, &why)) return std::nullopt;
-  const VelocityTerms terms = ComputeTerms(*this, q, p);
+  const JointTrig trig(q);
+  if (!SolveForward(*this, q, trig, &p, &why)) return std::nullopt;
+  const VelocityTerms terms = ComputeTerms(*this, trig, p);
   const double tol = geometry_.singularity_tolerance;
   if (!PlatformSingularity(terms, tol).empty() || !ArmSingularity(terms, tol).empty()) {
     return std::nullopt;
@@ -350,8 +383,9 @@ Eigen::Vector3d DeltaKinematics::JointVelocity(const Eigen::Vector3d& q,
                                                const Eigen::Vector3d& v_AE) const {
   Eigen::Vector3d p;
   std::string why;
-  if (!SolveForward(*this, q, &p, &why)) throw KinematicsError("joint velocity: " + why);
-  const VelocityTerms terms = ComputeTerms(*this, q, p);
+  const JointTrig trig(q);
+  if (!SolveForward(*this, q, trig, &p, &why)) throw KinematicsError("joint velocity: " + why);
+  const VelocityTerms terms = ComputeTerms(*this, trig, p);
   why = ArmSingularity(terms, geometry_.singularity_tolerance);
   if (!why.empty()) throw KinematicsError("joint velocity: " + why);
   // q_dot = V^-1 M v / L_u, row by row
@@ -362,8 +396,9 @@ std::optional<Eigen::Vector3d> DeltaKinematics::TryJointVelocity(
     const Eigen::Vector3d& q, const Eigen::Vector3d& v_AE) const {
   Eigen::Vector3d p;
   std::string why;
-  if (!SolveForward(*this, q, &p, &why)) return std::nullopt;
-  const VelocityTerms terms = ComputeTerms(*this, q, p);
+  const JointTrig trig(q);
+  if (!SolveForward(*this, q, trig, &p, &why)) return std::nullopt;
+  const VelocityTerms terms = ComputeTerms(*this, trig, p);
   if (!ArmSingularity(terms, geometry_.singularity_tolerance).empty()) return std::nullopt;
   if (!AllFinite(v_AE)) return std::nullopt;
   return Eigen::Vector3d((terms.M * v_AE).cwiseQuotient(terms.V) / geometry_.upper_arm);
@@ -373,8 +408,9 @@ Eigen::Vector3d DeltaKinematics::PlatformVelocity(const Eigen::Vector3d& q,
                                                   const Eigen::Vector3d& q_dot) const {
   Eigen::Vector3d p;
   std::string why;
-  if (!SolveForward(*this, q, &p, &why)) throw KinematicsError("platform velocity: " + why);
-  const VelocityTerms terms = ComputeTerms(*this, q, p);
+  const JointTrig trig(q);
+  if (!SolveForward(*this, q, trig, &p, &why)) throw KinematicsError("platform velocity: " + why);
+  const VelocityTerms terms = ComputeTerms(*this, trig, p);
   why = PlatformSingularity(terms, geometry_.singularity_tolerance);
   if (!why.empty()) throw KinematicsError("platform velocity: " + why);
   // p_dot = L_u M^-1 V q_dot
@@ -397,7 +433,7 @@ std::string DeltaKinematics::WorkspaceViolation(const Eigen::Vector3d& p_AE) con
   Eigen::Vector3d q;
   std::string why;
   if (!SolveInverse(geometry_, p_AE, &q, &why)) return why;
-  const VelocityTerms terms = ComputeTerms(*this, q, p_AE);
+  const VelocityTerms terms = ComputeTerms(*this, JointTrig(q), p_AE);
   why = PlatformSingularity(terms, geometry_.singularity_tolerance);
   const std::string arms = ArmSingularity(terms, geometry_.singularity_tolerance);
   if (!arms.empty()) why += (why.empty() ? "" : "; ") + arms;
