@@ -100,6 +100,13 @@ void RegisterArm(ParamTable* t) {
   t->Add(DoubleParam("arm.parallelogram_width",
                      [](auto& c) -> auto& { return c.vehicle.arm.parallelogram_width; }, 1e-3, 0.5,
                      "m", "spacing of the two rods of a lower arm"));
+  using physics::LowerArmModel;
+  t->Add(ChoiceParam<LowerArmModel>(
+      "arm.lower_arm_model", [](auto& c) -> auto& { return c.vehicle.arm.lower_arm_model; },
+      {{"equivalent_rod", LowerArmModel::kEquivalentRod}, {"two_rods", LowerArmModel::kTwoRods}},
+      "lower arms as one body per parallelogram with both rods' mass and the platform's "
+      "orientation held to the base (6 ball joints), or as two rods each (12 ball joints); "
+      "same motion, the first at about half the cost per step"));
   t->Add(DoubleParam("arm.link_diameter",
                      [](auto& c) -> auto& { return c.vehicle.arm.link_diameter; }, 1e-4, 0.1, "m",
                      "diameter of the upper arms and rods (inertia, drag)"));

@@ -31,3 +31,7 @@ deltabench_test(physics_payload_cable_test
   SOURCES test/payload_cable_test.cc
   DEPS deltabench::physics
   LABELS physics)
+deltabench_test(physics_linkage_models_test
+  SOURCES test/linkage_models_test.cc
+  DEPS deltabench::physics
+  LABELS physics)

@@ -159,7 +159,71 @@ class EqualityAwareDantzigSolver : public btMLCPSolverInterface {
   btDantzigScratchMemory scratch_;
 };
 
-enum class BodyKind { kBase, kUpperArm, kRod, kPlatform, kPayload };
+// A ball joint whose buildJacobian() does nothing: btPoint2PointConstraint's fills
+// Jacobian entries that only Bullet's obsolete solver path reads (about 3 % of a step);
+// the constraint rows (getInfo1/getInfo2) are btPoint2PointConstraint's.
+class BallJointConstraint : public btPoint2PointConstraint {
+ public:
+  using btPoint2PointConstraint::btPoint2PointConstraint;
+  void buildJacobian() override {}
+};
+
+// Holds the orientation of a frame on body B to that of a frame on body A (three angular
+// rows, translation free): R_WA R_A = R_WB R_B. The rows are along the world axes; the
+// drift is corrected by erp per step like Bullet's joints, from the rotation vector that
+// takes A's frame to B's.
+class OrientationLock : public btTypedConstraint {
+ public:
+  // a type of its own (Bullet's debug drawer and serializer skip it)
+  OrientationLock(btRigidBody& a, btRigidBody& b, const btMatrix3x3& frame_a,
+                  const btMatrix3x3& frame_b)
+      : btTypedConstraint(MAX_CONSTRAINT_TYPE, a, b), frame_a_(frame_a), frame_b_(frame_b) {}
+
+  void SetFrameB(const btMatrix3x3& frame_b) { frame_b_ = frame_b; }
+
+  // angle between the two frames [rad]
+  [[nodiscard]] double Error() const { return ErrorVector().length(); }
+
+  void getInfo1(btConstraintInfo1* info) override {
+    info->m_numConstraintRows = 3;
+    info->nub = 3;
+  }
+
+  void getInfo2(btConstraintInfo2* info) override {
+    const btVector3 theta = ErrorVector();
+    const btScalar k = info->fps * info->erp;
+    for (int r = 0; r < 3; ++r) {
+      const int row = r * info->rowskip;
+      info->m_J1angularAxis[row + r] = 1.0;
+      info->m_J2angularAxis[row + r] = -1.0;
+      info->m_constraintError[row] = k * theta[r];
+      info->m_lowerLimit[row] = -SIMD_INFINITY;
+      info->m_upperLimit[row] = SIMD_INFINITY;
+    }
+  }
+
+  void setParam(int /*num*/, btScalar /*value*/, int /*axis*/) override {}
+  [[nodiscard]] btScalar getParam(int /*num*/, int /*axis*/) const override { return 0.0; }
+
+ private:
+  // rotation vector theta [W] with R_WB R_B = exp(theta) R_WA R_A
+  [[nodiscard]] btVector3 ErrorVector() const {
+    const btMatrix3x3 q_a = m_rbA.getWorldTransform().getBasis() * frame_a_;
+    const btMatrix3x3 q_b = m_rbB.getWorldTransform().getBasis() * frame_b_;
+    btQuaternion e;
+    (q_b * q_a.transpose()).getRotation(e);
+    if (e.w() < 0.0) e = -e;
+    const btVector3 v(e.x(), e.y(), e.z());
+    const btScalar s = v.length();
+    if (s < 1e-300) return btVector3(0, 0, 0);
+    return v * (2.0 * std::atan2(s, e.w()) / s);
+  }
+
+  btMatrix3x3 frame_a_;
+  btMatrix3x3 frame_b_;
+};
+
+enum class BodyKind { kBase, kUpperArm, kRod, kRodPair, kPlatform, kPayload };
 
 struct Body {
   std::string name;
@@ -167,6 +231,9 @@ struct Body {
   double mass{0.0};
   double length{0.0};  // links: along local x
   btRigidBody* rb{nullptr};
+  // kRodPair: the lower arm's rod spacing (w t_i, one rod at +1/2 of it, the other at -1/2)
+  // in the base frame B; t_i is fixed in B
+  Eigen::Vector3d spacing_B{Eigen::Vector3d::Zero()};
   int payload{-1};  // payloads: index into Impl::payload_bodies
   // the body's own frame (origin at its centre of mass) in rb's frame: identity unless the
   // body shares its rigid body with others (platform and a merged rigid payload)
@@ -226,7 +293,7 @@ btCollisionShape* NewPayloadShape(const payloads::PayloadSpec& spec) {
 
 // one ball joint of the linkage (its pivots live in the constraint)
 struct BallJoint {
-  btPoint2PointConstraint* constraint{nullptr};
+  BallJointConstraint* constraint{nullptr};
 };
 
 }  // namespace
@@ -257,9 +324,6 @@ struct AerialManipulator::Impl {
 
   [[nodiscard]] Eigen::Matrix3d R_WB() const {
     return ToEigen(base->getWorldTransform().getBasis()) * R_BC.transpose();
-  }
-  [[nodiscard]] Eigen::Vector3d Wind(double t, const Eigen::Vector3d& p_W) const {
-    return wind != nullptr ? wind->VelocityAt(t, p_W) : Eigen::Vector3d::Zero();
   }
   void ApplyForces();
   void ApplyCableForces();
@@ -325,7 +389,10 @@ struct AerialManipulator::Impl {
   btCollisionShape* platform_shape{nullptr};
   Eigen::Vector3d platform_inertia{Eigen::Vector3d::Zero()};
   // the linkage's ball joints on the platform and their pivots in the platform's frame
-  std::vector<std::pair<btPoint2PointConstraint*, btVector3>> platform_joints;
+  std::vector<std::pair<BallJointConstraint*, btVector3>> platform_joints;
+  // equivalent-rod lower arms: the platform's orientation held to the base's, and the
+  // platform frame's orientation in the base body's frame
+  OrientationLock* platform_lock{nullptr};
   btRigidBody* mount_parent{nullptr};       // body the payload hangs on: platform, or base
   std::vector<PayloadBody> payload_bodies;  // in attach order; only the last may be attached
   std::array<btHingeConstraint*, 3> hinges{};
@@ -335,6 +402,9 @@ struct AerialManipulator::Impl {
   std::array<Eigen::Vector3d, 3> hinge_lever_pre{};
   std::array<btJointFeedback, 3> hinge_feedback{};
   std::vector<BallJoint> balls;
+  // ApplyForces' wind query: the points and the wind found there (kept to reuse the memory)
+  std::vector<Eigen::Vector3d> wind_points;
+  std::vector<Eigen::Vector3d> wind_at;
   btFixedConstraint* hold{nullptr};
   btJointFeedback hold_feedback{};
 
@@ -547,22 +617,27 @@ void AerialManipulator::Impl::Build() {
       AddConstraint(hinge);
       hinges[static_cast<std::size_t>(i)] = hinge;
 
-      // the two rods of the parallelogram, ball-jointed at both ends
-      for (int side = 0; side < 2; ++side) {
-        const double s = side == 0 ? 0.5 * w : -0.5 * w;
+      // the lower arm: the two rods of the parallelogram, or one body on its centre line
+      // with both rods' mass and inertia; ball-jointed at both ends
+      const bool two_rods = arm.lower_arm_model == LowerArmModel::kTwoRods;
+      for (int side = 0; side < (two_rods ? 2 : 1); ++side) {
+        const double s = !two_rods ? 0.0 : side == 0 ? 0.5 * w : -0.5 * w;
         const Eigen::Vector3d top = elbow + s * tangent;
         const Eigen::Vector3d bottom = joint + s * tangent;
         const Eigen::Matrix3d R_AR = FrameFromX((bottom - top).normalized(), tangent);
         const Eigen::Vector3d com_R = 0.5 * (top + bottom);
         const double length = (bottom - top).norm();
-        btRigidBody* rod =
-            AddBody("rod_" + std::to_string(i) + (side == 0 ? "a" : "b"), BodyKind::kRod,
-                    arm.rod_mass, RodInertia(arm.rod_mass, length, link_d), link_shape,
-                    R_WB0 * R_AR, to_world(com_R), 0, 0, length);
+        const double mass = two_rods ? arm.rod_mass : 2.0 * arm.rod_mass;
+        const std::string name =
+            "rod_" + std::to_string(i) + (!two_rods ? "" : side == 0 ? "a" : "b");
+        btRigidBody* rod = AddBody(name, two_rods ? BodyKind::kRod : BodyKind::kRodPair, mass,
+                                   RodInertia(mass, length, link_d), link_shape, R_WB0 * R_AR,
+                                   to_world(com_R), 0, 0, length);
+        if (!two_rods) bodies.back().spacing_B = w * tangent;
         auto* ball_top =
-            new btPoint2PointConstraint(*upper, *rod, ToBt(R_AU.transpose() * (top - com_U)),
-                                        btVector3(-0.5 * length, 0.0, 0.0));
-        auto* ball_bottom = new btPoint2PointConstraint(
+            new BallJointConstraint(*upper, *rod, ToBt(R_AU.transpose() * (top - com_U)),
+                                    btVector3(-0.5 * length, 0.0, 0.0));
+        auto* ball_bottom = new BallJointConstraint(
             *rod, *platform, btVector3(0.5 * length, 0.0, 0.0), ToBt(bottom - p_AE0));
         AddConstraint(ball_top);
         AddConstraint(ball_bottom);
@@ -570,6 +645,13 @@ void AerialManipulator::Impl::Build() {
         balls.push_back(BallJoint{ball_top});
         balls.push_back(BallJoint{ball_bottom});
       }
+    }
+    if (arm.lower_arm_model == LowerArmModel::kEquivalentRod) {
+      // the platform frame (A's axes at rest) keeps B's orientation, as the parallelograms
+      // hold it
+      platform_lock = new OrientationLock(*base, *platform, ToBtMatrix(R_BC.transpose()),
+                                          btMatrix3x3::getIdentity());
+      AddConstraint(platform_lock);
     }
     mount_parent = platform;
     p_AM0 = p_AE0;
@@ -757,6 +839,7 @@ void AerialManipulator::Impl::SetPlatformMassProperties(const PayloadBody* merge
     payload_body.local = T_CP * merged->in_platform;
   }
   for (auto& [joint, pivot_P] : platform_joints) joint->setPivotB(T_CP * pivot_P);
+  if (platform_lock != nullptr) platform_lock->SetFrameB(T_CP.getBasis());
 }
 
 void AerialManipulator::Impl::ApplyCableForces() {
@@ -789,7 +872,20 @@ void AerialManipulator::Impl::ApplyForces() {
   const Eigen::Vector3d p_WB = ToEigen(base->getCenterOfMassPosition());
   const Eigen::Vector3d v_WB = ToEigen(base->getLinearVelocity());
   const Eigen::Vector3d omega_W = ToEigen(base->getAngularVelocity());
-  if (wind != nullptr) wind->Advance(t, p_WB, v_WB);
+  // the wind at every point that feels drag, in one query: the four rotors, the base's
+  // centre of mass, then the centre of every other body (still air without a field)
+  std::array<Eigen::Vector3d, 4> r_rotor_W;
+  for (int i = 0; i < 4; ++i) r_rotor_W[static_cast<std::size_t>(i)] = R * rotors.Position(i);
+  const std::size_t n_points = 5 + (bodies.size() - 1);
+  wind_points.resize(n_points);
+  wind_at.assign(n_points, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < 4; ++i) wind_points[i] = p_WB + r_rotor_W[i];
+  wind_points[4] = p_WB;
+  for (std::size_t k = 1; k < bodies.size(); ++k) wind_points[4 + k] = ToEigen(Com(bodies[k]));
+  if (wind != nullptr) {
+    wind->Advance(t, p_WB, v_WB);
+    wind->AddVelocitiesAt(t, wind_points.data(), wind_at.data(), n_points);
+  }
 
   // rotors: thrust and rotor drag at each rotor, yaw moments about z_B
   rotors.Advance();
@@ -799,8 +895,9 @@ void AerialManipulator::Impl::ApplyForces() {
   Eigen::Vector3d aero = Eigen::Vector3d::Zero();
   Eigen::Vector3d yaw_torque = Eigen::Vector3d::Zero();
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d r_W = R * rotors.Position(i);
-    const Eigen::Vector3d v_air = v_WB + omega_W.cross(r_W) - Wind(t, p_WB + r_W);
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector3d& r_W = r_rotor_W[k];
+    const Eigen::Vector3d v_air = v_WB + omega_W.cross(r_W) - wind_at[k];
     const Eigen::Vector3d drag =
         RotorDrag(v_air, R, quad.rotor_drag, drag_mass, rotors.omega()[i], drag_hover_omega);
     base->applyForce(ToBt(thrust[i] * z_W + drag), ToBt(r_W));
@@ -810,7 +907,7 @@ void AerialManipulator::Impl::ApplyForces() {
   base->applyTorque(ToBt(yaw_torque));
 
   // body drag at the base centre of mass
-  const Eigen::Vector3d wind_base = Wind(t, p_WB);
+  const Eigen::Vector3d wind_base = wind_at[4];
   const Eigen::Vector3d body_drag = QuadraticDrag(v_WB - wind_base, quad.body_drag);
   base->applyCentralForce(ToBt(body_drag));
   aero += body_drag;
@@ -820,8 +917,7 @@ void AerialManipulator::Impl::ApplyForces() {
   for (std::size_t k = 1; k < bodies.size(); ++k) {
     const Body& b = bodies[k];
     const btVector3 com = Com(b);
-    const Eigen::Vector3d p = ToEigen(com);
-    const Eigen::Vector3d v_air = ToEigen(Velocity(b)) - Wind(t, p);
+    const Eigen::Vector3d v_air = ToEigen(Velocity(b)) - wind_at[4 + k];
     const double speed = v_air.norm();
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     if (speed > 0.0) {
@@ -831,6 +927,11 @@ void AerialManipulator::Impl::ApplyForces() {
         case BodyKind::kRod:
           f = CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
                                     air.air_density, air.link_cd);
+          break;
+        case BodyKind::kRodPair:
+          // both rods, with the air at the centre line (they are w apart)
+          f = 2.0 * CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
+                                          air.air_density, air.link_cd);
           break;
         case BodyKind::kPlatform:
           f = BluffDrag(v_air,
@@ -941,7 +1042,7 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
     state.p_AE = R.transpose() * (state.p_WE - state.p_WA);
     double gap = 0.0;
     for (const BallJoint& b : balls) {
-      const btPoint2PointConstraint* c = b.constraint;
+      const BallJointConstraint* c = b.constraint;
       const btVector3 a = c->getRigidBodyA().getWorldTransform() * c->getPivotInA();
       const btVector3 bb = c->getRigidBodyB().getWorldTransform() * c->getPivotInB();
       gap = std::max(gap, static_cast<double>((a - bb).length()));
@@ -1158,7 +1259,23 @@ std::vector<BodyPose> AerialManipulator::BodyPoses() const {
     pose.v_W = ToEigen(Velocity(b));
     pose.omega_W = ToEigen(b.rb->getAngularVelocity());
     pose.mass = b.mass;
-    poses.push_back(pose);
+    if (b.kind != BodyKind::kRodPair) {
+      poses.push_back(pose);
+      continue;
+    }
+    // an equivalent rod stands for the parallelogram's two rods, each at half the spacing
+    // from the centre line; the spacing turns with the base
+    const Eigen::Vector3d half = 0.5 * (impl_->R_WB() * b.spacing_B);
+    const Eigen::Vector3d omega_base = ToEigen(impl_->base->getAngularVelocity());
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      BodyPose rod = pose;
+      rod.name = b.name + (side == 0 ? "a" : "b");
+      rod.p_W = pose.p_W + sign * half;
+      rod.v_W = pose.v_W + sign * omega_base.cross(half);
+      rod.mass = 0.5 * b.mass;
+      poses.push_back(rod);
+    }
   }
   const PayloadBody* p = impl_->Attached();
   if (p != nullptr && p->spec.attachment == payloads::Attachment::kCable) {

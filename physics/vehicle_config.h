@@ -41,11 +41,26 @@ struct ServoConfig {
   double velocity_unit{0.229 * 2.0 * M_PI / 60.0};  ///< rad/s per velocity count (0.229 rpm)
 };
 
+/// How the lower arms (parallelograms of two rods) enter the Bullet model.
+///
+/// kEquivalentRod (default): one rigid body per lower arm along the centre line of its
+/// parallelogram (elbow midpoint to platform-edge midpoint), with the two rods' mass and
+/// inertia, ball-jointed at both ends (6 ball joints), and the platform's orientation held
+/// to the base's by a 3-row orientation constraint: the motion the parallelograms allow.
+/// The couple the parallelograms carry lies across the hinge axes, so it reaches the base
+/// through the hinges either way and never loads the servos. Left out: the kinetic energy of
+/// the rods' spacing turning with the base, (m_rod w^2 / 4) |omega_B x t_i|^2 per arm.
+/// kTwoRods: both rods of every parallelogram as bodies with ball joints at both ends
+/// (12 ball joints; the platform is held level by the rods themselves). Same motion;
+/// 2.1x the cost per step (physics_linkage_test compares the two).
+enum class LowerArmModel { kEquivalentRod, kTwoRods };
+
 /// The delta arm hanging under the base (model.md §2). Its total mass (0.103 kg by
 /// default) is split as below; the servo housings are rigidly part of the base body.
 /// Upper arms and lower-arm rods are modelled as solid cylinders of `link_diameter`.
 struct ArmConfig {
   bool enabled{true};
+  LowerArmModel lower_arm_model{LowerArmModel::kEquivalentRod};
   control::DeltaGeometry geometry;
   Eigen::Vector3d mount_B{0.0, 0.0, -0.04};     ///< m, arm base (frame A origin) in B
   double servo_mass{0.021};                     ///< kg each, added to the base body

@@ -11,12 +11,14 @@
 namespace deltabench::physics {
 namespace {
 
-// arm: 0 = disabled, 1 = arm without payload, 2 = arm with a 0.2 kg payload
+// arm: 0 = disabled, 1 = arm without payload, 2 = arm with a 0.2 kg payload, 3 = as 2 with
+// both rods of every parallelogram as bodies (arm.lower_arm_model = two_rods)
 void BM_PhysicsStep(benchmark::State& state) {
   const auto variant = state.range(0);
   VehicleConfig config;
   config.arm.enabled = variant > 0;
-  config.payload.mass = variant == 2 ? 0.2 : 0.0;
+  config.payload.mass = variant >= 2 ? 0.2 : 0.0;
+  if (variant == 3) config.arm.lower_arm_model = LowerArmModel::kTwoRods;
   // free flight without a controller: restart every 2 s, before the uncontrolled vehicle
   // drifts far (no ground, so no contacts enter the solve)
   config.world.ground = false;
@@ -51,6 +53,7 @@ void BM_PhysicsStep(benchmark::State& state) {
   state.counters["solver_fallbacks"] = static_cast<double>(fallbacks);
 }
 BENCHMARK(BM_PhysicsStep)->Arg(2)->ArgName("full")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PhysicsStep)->Arg(3)->ArgName("full_two_rods")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PhysicsStep)->Arg(1)->ArgName("no_payload")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PhysicsStep)->Arg(0)->ArgName("quad_only")->Unit(benchmark::kMicrosecond);
 

@@ -71,8 +71,18 @@ TEST(PhysicsTruth, ArmDisabledHover) {
   EXPECT_NEAR(up.state().a_WB.z(), a_expected, 1e-6 * a_expected + 1e-9);
 }
 
-TEST(PhysicsTruth, MomentumConservedWithArmMoving) {
-  VehicleConfig config = DefaultConfig(0.2);
+// the truths of the linkage hold for both models of the lower arms
+class PhysicsTruthLinkage : public ::testing::TestWithParam<LowerArmModel> {
+ protected:
+  [[nodiscard]] VehicleConfig Config() const {
+    VehicleConfig config = DefaultConfig(0.2);
+    config.arm.lower_arm_model = GetParam();
+    return config;
+  }
+};
+
+TEST_P(PhysicsTruthLinkage, MomentumConservedWithArmMoving) {
+  VehicleConfig config = Config();
   // still air exerts drag on moving bodies: turn aerodynamics off for a closed system
   config.aero.air_density = 0.0;
   config.quad.body_drag = 0.0;
@@ -101,8 +111,8 @@ TEST(PhysicsTruth, MomentumConservedWithArmMoving) {
   EXPECT_EQ(sim.solver_fallbacks(), 0);
 }
 
-TEST(PhysicsTruth, ReactionOnHeldBaseMatchesMomentumBalance) {
-  VehicleConfig config = DefaultConfig(0.2);
+TEST_P(PhysicsTruthLinkage, ReactionOnHeldBaseMatchesMomentumBalance) {
+  VehicleConfig config = Config();
   AerialManipulator sim(config, nullptr);
   sim.SetMotorSpeeds(Eigen::Vector4d::Zero());
   sim.HoldBase(true);
@@ -156,8 +166,8 @@ TEST(PhysicsTruth, ReactionOnHeldBaseMatchesMomentumBalance) {
   EXPECT_EQ(sim.solver_fallbacks(), 0);
 }
 
-TEST(PhysicsTruth, LoopClosureUnderFastMotion) {
-  VehicleConfig config = DefaultConfig(0.2);
+TEST_P(PhysicsTruthLinkage, LoopClosureUnderFastMotion) {
+  VehicleConfig config = Config();
   AerialManipulator sim(config, nullptr);
   sim.HoldBase(true);
   const Eigen::Vector3d phase{0.0, 2.0 * M_PI / 3.0, 4.0 * M_PI / 3.0};
@@ -183,6 +193,13 @@ TEST(PhysicsTruth, LoopClosureUnderFastMotion) {
   EXPECT_LT(tilt, 1e-3);
   EXPECT_EQ(sim.solver_fallbacks(), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(LowerArms, PhysicsTruthLinkage,
+                         ::testing::Values(LowerArmModel::kEquivalentRod, LowerArmModel::kTwoRods),
+                         [](const ::testing::TestParamInfo<LowerArmModel>& param) {
+                           return param.param == LowerArmModel::kTwoRods ? "two_rods"
+                                                                         : "equivalent_rod";
+                         });
 
 TEST(PhysicsTruth, KinematicsConsistentAtRandomPoses) {
   VehicleConfig config = DefaultConfig(0.2);
