@@ -173,7 +173,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
       PeriodTicks(ccfg.outer_loop_rate, dt, "controller.outer_loop_rate");
   const std::int64_t rate_period = PeriodTicks(ccfg.rate.rate, dt, "rate_loop.rate");
   const std::int64_t telemetry_period =
-      options.telemetry_path.empty() ? 0 : PeriodTicks(options.telemetry_rate, dt, "telemetry rate");
+      options.telemetry_path.empty() ? 0 : PeriodTicks(config.episode.telemetry_rate, dt, "episode.telemetry_rate");
   const double rate_dt = static_cast<double>(rate_period) * dt;
 
   physics::SensorConfig scfg = config.sensors;
@@ -220,7 +220,9 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   control::Reference ref;
   control::Command cmd;
   Eigen::Vector3d p_WE_des = sim.state().p_WE;
-  Eigen::Vector3d q_cmd = Eigen::Vector3d::Constant(std::nan(""));
+  // the desired end-effector in A; its joint angles (telemetry q_cmd) are solved only for
+  // the rows written
+  Eigen::Vector3d p_AE_des = Eigen::Vector3d::Zero();
   const double servo_limit = config.vehicle.arm.servo.velocity_limit;
   const std::int64_t ticks = std::llround(config.episode.duration / dt);
 
@@ -247,15 +249,13 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   auto desired_effector = [&](const physics::TruthState& s) {
     const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
     const Eigen::Vector3d p_WA = s.p_WB + R_WB * config.vehicle.arm.mount_B;
-    Eigen::Vector3d p_AE_des = ref.p_E;
+    p_AE_des = ref.p_E;
     if (ref.effector_frame == control::Reference::EffectorFrame::kWorld) {
       p_WE_des = ref.p_E;
       p_AE_des = R_WB.transpose() * (ref.p_E - p_WA);
     } else {
       p_WE_des = p_WA + R_WB * ref.p_E;
     }
-    const auto q = kin.TryInverse(p_AE_des);
-    q_cmd = q ? *q : Eigen::Vector3d::Constant(std::nan(""));
   };
   // timed events: scripted ones from `events`, live ones from options.live_events
   std::size_t next_event = 0;
@@ -366,7 +366,8 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
     add3(ref.v_WB);
     add3(s.p_WE);
     add3(p_WE_des);
-    add3(q_cmd);
+    const auto q_cmd = kin.TryInverse(p_AE_des);
+    add3(q_cmd ? *q_cmd : Eigen::Vector3d::Constant(std::nan("")));
     add3(obs.servo_q);
     add3(cmd.servo_velocity);
     for (int i = 0; i < 4; ++i) w.Add(s.motor_omega(i));

@@ -72,11 +72,10 @@ struct TickView {
 };
 
 struct EpisodeOptions {
-  /// CSV time series at telemetry_rate ("" = none). Its last column, `event`, lists the
+  /// CSV time series at episode.telemetry_rate ("" = none). Its last column, `event`, lists the
   /// events applied since the previous row (their RecordedText, joined with "; "; empty
   /// when none): a row at time t lists those applied at times in (t_previous_row, t].
   std::string telemetry_path;
-  double telemetry_rate{100.0};    ///< Hz
   /// Called after every physics tick (and once before the first) when set.
   std::function<void(const TickView&)> on_tick;
   /// Live events (the interactive viewer): called with tick k once the state at k dt is

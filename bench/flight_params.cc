@@ -220,7 +220,7 @@ void RegisterController(ParamTable* t) {
 
   RegisterReferenceMethod(t);
 
-  t->Add(DoubleParam("rate_loop.rate", [](auto& c) -> auto& { return c.control.rate.rate; }, 250.0,
+  t->Add(DoubleParam("rate_loop.rate", [](auto& c) -> auto& { return c.control.rate.rate; }, 100.0,
                      1000.0, "Hz", "body-rate loop + mixer rate (divides the physics rate)"));
   t->Add(Vec3Param("rate_loop.p", [](auto& c) -> auto& { return c.control.rate.p; }, 0.0, 10.0,
                    "", "MC_*RATE_P roll,pitch,yaw (PX4-normalised)"));
@@ -298,6 +298,9 @@ void RegisterLimits(ParamTable* t) {
   t->Add(DoubleParam("episode.settle_time",
                      [](auto& c) -> auto& { return c.episode.settle_time; }, 0.0, 1e5, "s",
                      "metrics start at this time"));
+  t->Add(DoubleParam("episode.telemetry_rate",
+                     [](auto& c) -> auto& { return c.episode.telemetry_rate; }, 1e-3, 1e4, "Hz",
+                     "telemetry CSV row rate (divides the physics rate)"));
   t->Add(DoubleParam("episode.max_tilt", [](auto& c) -> auto& { return c.episode.max_tilt; }, 0.01,
                      M_PI, "rad", "tilt past which the episode ends as flipped"));
   t->Add(DoubleParam("episode.max_position_error",

@@ -21,6 +21,7 @@ struct EpisodeConfig {
   std::uint64_t seed{1};           ///< episode seed (sub-streams for wind, noise, draws)
   std::string name{"episode"};     ///< scenario name, for outputs
   double settle_time{2.0};         ///< s, metrics start here (after take-over transients)
+  double telemetry_rate{100.0};    ///< Hz, telemetry CSV rows (must divide the physics rate)
   // early-termination bounds (the episode ends with a status and a reason)
   double max_tilt{1.3962634015954636};  ///< rad (80°): past it the vehicle has flipped
   double max_position_error{2.0};       ///< m, base distance from its reference

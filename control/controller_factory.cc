@@ -28,8 +28,8 @@ void ValidateControllerConfig(const ControllerConfig& config) {
   Require(v.omega_min >= 0.0, "vehicle.omega_min", v.omega_min, ">= 0 rad/s");
   Require(v.omega_max > v.omega_min, "vehicle.omega_max", v.omega_max, "> omega_min");
   Require(v.gravity > 0.0, "vehicle.gravity", v.gravity, "> 0 m/s^2");
-  Require(config.rate.rate >= 250.0 && config.rate.rate <= 1000.0, "rate.rate", config.rate.rate,
-          "in [250, 1000] Hz");
+  Require(config.rate.rate >= 100.0 && config.rate.rate <= 1000.0, "rate.rate", config.rate.rate,
+          "in [100, 1000] Hz");
   Require(config.outer_loop_rate > 0.0 && config.outer_loop_rate <= config.rate.rate,
           "outer_loop_rate", config.outer_loop_rate, "in (0, rate.rate] Hz");
   Require(config.arm.kp >= 0.0, "arm.kp", config.arm.kp, ">= 0 1/s");

@@ -22,7 +22,7 @@ namespace deltabench::control {
 /// The mixer sacrifices yaw when that authority is exceeded and reports it; the integrator
 /// freezes then. Set `acceleration_scale` > 0 to impose α_ref instead.
 struct RateControllerConfig {
-  double rate{500.0};  ///< Hz, rate the bench runs this loop at (250..1000); dt is passed in
+  double rate{500.0};  ///< Hz, rate the bench runs this loop at (100..1000); dt is passed in
 
   Eigen::Vector3d p{0.15, 0.15, 0.2};    ///< MC_{ROLL,PITCH,YAW}RATE_P, 1/(rad/s) normalised
   Eigen::Vector3d i{0.2, 0.2, 0.1};      ///< MC_*RATE_I, normalised / (rad/s s)

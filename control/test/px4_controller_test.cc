@@ -321,7 +321,7 @@ TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
     EXPECT_NE(std::string(e.what()).find("lqr"), std::string::npos);
   }
   ControllerConfig bad = config;
-  bad.rate.rate = 100.0;
+  bad.rate.rate = 50.0;  // below the rate loop's 100 Hz floor
   EXPECT_THROW((void)MakeController("px4", bad), std::invalid_argument);
 }
 
