@@ -20,25 +20,31 @@ namespace deltabench::bench {
 void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
                          const EpisodeResult& r, double wall_s) {
   const EpisodeMetrics& m = r.metrics;
+  char arm[256] = "  end-effector      none (arm.enabled = false)\n";
+  if (config.vehicle.arm.enabled) {
+    std::snprintf(arm, sizeof arm,
+                  "  end-effector      RMSE %.3f mm   std %.3f mm   max %.3f mm (%s)\n"
+                  "  loop closure max  %.2e m\n",
+                  m.ee_rmse * 1e3, m.ee_std * 1e3, m.ee_max_error * 1e3,
+                  config.reference.effector_frame == control::Reference::EffectorFrame::kWorld
+                      ? "world reference"
+                      : "arm-frame reference, placed at the actual base",
+                  m.closure_error_max);
+  }
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
                 "  status            %s%s%s\n"
                 "  base position     RMSE %.3f mm   max %.3f mm\n"
-                "  end-effector      RMSE %.3f mm   std %.3f mm   max %.3f mm (%s)\n"
+                "%s"
                 "  max tilt          %.2f deg\n"
                 "  saturation        motors %.3f s   servos %.3f s\n"
-                "  loop closure max  %.2e m\n"
                 "  wall time         %.2f s (%.0fx real time)\n",
                 ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed), m.duration,
                 config.episode.settle_time, StatusName(r.status).c_str(),
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
-                m.base_max_error * 1e3, m.ee_rmse * 1e3, m.ee_std * 1e3, m.ee_max_error * 1e3,
-                config.reference.effector_frame == control::Reference::EffectorFrame::kWorld
-                    ? "world reference"
-                    : "arm-frame reference, placed at the actual base",
-                m.max_tilt * 180.0 / M_PI, m.motor_saturation_time, m.servo_saturation_time,
-                m.closure_error_max, wall_s, m.duration / std::max(wall_s, 1e-9));
+                m.base_max_error * 1e3, arm, m.max_tilt * 180.0 / M_PI, m.motor_saturation_time,
+                m.servo_saturation_time, wall_s, m.duration / std::max(wall_s, 1e-9));
   out << buf;
 }
 
@@ -96,6 +102,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
         {"--event " + std::to_string(i + 1), event_texts[i], "--event #" + std::to_string(i + 1)});
   }
   (void)ResolveEvents(config);  // bad events are input errors before anything is written
+  CheckEpisodeRates(config, !out_dir.empty());
 
   const std::unique_ptr<EpisodeSnapshotter> snapshotter =
       MakeRunSnapshotter(snapshot_args, config, out_dir);  // before anything is written

@@ -157,6 +157,14 @@ void CheckBeliefSupport(const ScenarioConfig& config, const control::ControllerC
 
 }  // namespace
 
+void CheckEpisodeRates(const ScenarioConfig& config, bool telemetry) {
+  const double dt = config.vehicle.world.dt;
+  const control::ControllerConfig ccfg = ResolveControllerConfig(config);
+  (void)PeriodTicks(ccfg.outer_loop_rate, dt, "controller.outer_loop_rate");
+  (void)PeriodTicks(ccfg.rate.rate, dt, "rate_loop.rate");
+  if (telemetry) (void)PeriodTicks(config.episode.telemetry_rate, dt, "episode.telemetry_rate");
+}
+
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options) {
   const double dt = config.vehicle.world.dt;
   control::ControllerConfig ccfg = ResolveControllerConfig(config);

@@ -96,6 +96,11 @@ struct EpisodeOptions {
 /// them.
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options = {});
 
+/// The loop rates RunEpisode will use (controller.outer_loop_rate, rate_loop.rate and, with
+/// `telemetry`, episode.telemetry_rate) must divide the physics rate: throws InputError
+/// naming the key otherwise. For the commands to check before they write anything.
+void CheckEpisodeRates(const ScenarioConfig& config, bool telemetry);
+
 /// The controller configuration the episode uses: config.control with the vehicle belief
 /// filled from the truth and overridden by config.belief.
 control::ControllerConfig ResolveControllerConfig(const ScenarioConfig& config);

@@ -105,5 +105,39 @@ TEST(RunCliTest, BadOverridesExitTwoNamingTheKey) {
   EXPECT_EQ(r.code, kExitBadInput);
 }
 
+// the plain quadrotor at 240 Hz physics: 48 Hz telemetry rows, no arm lines in the summary;
+// the default 100 Hz telemetry rate does not divide 240 Hz and is refused by name
+TEST(RunCliTest, QuadrotorAt240HzWritesItsTelemetryRate) {
+  const fs::path d = Dir("quad240");
+  CliResult r = Cli(Args({"run", "configs/quadrotor_240hz.ini", "--out", d.string()}));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("end-effector      none (arm.enabled = false)"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("loop closure"), std::string::npos) << r.out;
+  std::istringstream csv(Slurp(d / "telemetry.csv"));
+  std::string line;
+  std::vector<double> t;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+  ASSERT_EQ(t.size(), 97u);  // t = 0 and 2 s at 48 Hz
+  EXPECT_NEAR(t[1] - t[0], 1.0 / 48.0, 1e-12);
+  EXPECT_NEAR(t.back(), 2.0, 1e-12);
+
+  const fs::path bad = Dir("quad240_bad");
+  r = Cli(Args({"run", "configs/quadrotor_240hz.ini", "--set", "episode.telemetry_rate=100",
+                "--out", bad.string()}));
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("episode.telemetry_rate = 100 Hz: must divide the physics rate 240 Hz"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(bad));  // nothing written
+  // a batch that keeps telemetry is refused the same way, before its directory exists
+  r = Cli({"batch", "configs/quadrotor_240hz.ini", "--episodes", "2", "--set",
+           "episode.telemetry_rate=100", "--telemetry", "all", "-q", "--out", bad.string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("episode.telemetry_rate = 100 Hz"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 }  // namespace
 }  // namespace deltabench::bench
