@@ -106,7 +106,7 @@ void RegisterArm(ParamTable* t) {
       {{"equivalent_rod", LowerArmModel::kEquivalentRod}, {"two_rods", LowerArmModel::kTwoRods}},
       "lower arms as one body per parallelogram with both rods' mass and the platform's "
       "orientation held to the base (6 ball joints), or as two rods each (12 ball joints); "
-      "same motion, the first at about half the cost per step"));
+      "same motion, the second at about 1.6x the cost per step"));
   t->Add(DoubleParam("arm.link_diameter",
                      [](auto& c) -> auto& { return c.vehicle.arm.link_diameter; }, 1e-4, 0.1, "m",
                      "diameter of the upper arms and rods (inertia, drag)"));

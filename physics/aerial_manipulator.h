@@ -16,7 +16,9 @@ namespace deltabench::physics {
 ///
 /// p_W is the body's centre of mass. q_W is the body's frame: for "base" frame B; for
 /// "upper_arm_i" x from shoulder to elbow and y along the hinge axis (tangential); for
-/// "rod_ia"/"rod_ib" x from the elbow end to the platform end; for "platform" and
+/// "rod_ia"/"rod_ib" x from the elbow end to the platform end (with the equivalent-rod
+/// lower arms, ArmConfig::lower_arm_model, the two rods are placed half the rod spacing
+/// either side of the simulated centre-line body, each with half its mass); for "platform" and
 /// "payload" the axes of frame A (parallel to B at rest) at attach. "payload" is the
 /// attached payload or the last released one; an older released payload is
 /// "payload_dropped_N" (N = 1, 2, ... in release order). An attached cable adds a massless
@@ -33,7 +35,8 @@ struct BodyPose {
 };
 
 /// The aerial manipulator in a Bullet world: quadrotor base, rotors with motor lag, the
-/// delta linkage as a closed chain of rigid bodies (maximal coordinates, MLCP/Dantzig),
+/// delta linkage as a closed chain of rigid bodies (maximal coordinates, MLCP/Dantzig;
+/// lower arms as in physics::LowerArmModel),
 /// servos, payload, drag from the wind at every body, ground.
 ///
 /// Bullet stays behind this header (pimpl): nothing that includes it sees Bullet.

@@ -52,7 +52,7 @@ struct ServoConfig {
 /// the rods' spacing turning with the base, (m_rod w^2 / 4) |omega_B x t_i|^2 per arm.
 /// kTwoRods: both rods of every parallelogram as bodies with ball joints at both ends
 /// (12 ball joints; the platform is held level by the rods themselves). Same motion;
-/// 2.1x the cost per step (physics_linkage_test compares the two).
+/// about 1.6x the cost per step (physics_linkage_models_test compares the two).
 enum class LowerArmModel { kEquivalentRod, kTwoRods };
 
 /// The delta arm hanging under the base (model.md §2). Its total mass (0.103 kg by

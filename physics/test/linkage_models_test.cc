@@ -31,10 +31,9 @@ struct Trace {
 };
 
 // The arm swinging at 2 Hz (servo rates up to 4.4 rad/s, inside the servos' acceleration
-// limit) for `ticks`, the base held or free. The servos stay off their stops: a servo
-// pressed against its stop has a motor row and a stop row on the same axis, whose split
-// (and so the tick the servo leaves the stop) is not unique and differs between any two
-// models.
+// limit) for `ticks`, the base held or free. The servos stay off their stops: at a stop the
+// hinge's row is the stop or the motor depending on a comparison of the hinge angle with
+// the stop, which two models equal to round-off may decide differently.
 Trace Drive(VehicleConfig config, LowerArmModel model, bool hold, int ticks) {
   config.arm.lower_arm_model = model;
   AerialManipulator sim(config, nullptr);
