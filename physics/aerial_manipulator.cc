@@ -181,9 +181,6 @@ class OrientationLock : public btTypedConstraint {
 
   void SetFrameB(const btMatrix3x3& frame_b) { frame_b_ = frame_b; }
 
-  // angle between the two frames [rad]
-  [[nodiscard]] double Error() const { return ErrorVector().length(); }
-
   void getInfo1(btConstraintInfo1* info) override {
     info->m_numConstraintRows = 3;
     info->nub = 3;
@@ -390,8 +387,7 @@ struct AerialManipulator::Impl {
   Eigen::Vector3d platform_inertia{Eigen::Vector3d::Zero()};
   // the linkage's ball joints on the platform and their pivots in the platform's frame
   std::vector<std::pair<BallJointConstraint*, btVector3>> platform_joints;
-  // equivalent-rod lower arms: the platform's orientation held to the base's, and the
-  // platform frame's orientation in the base body's frame
+  // equivalent-rod lower arms: the platform's orientation held to the base's
   OrientationLock* platform_lock{nullptr};
   btRigidBody* mount_parent{nullptr};       // body the payload hangs on: platform, or base
   std::vector<PayloadBody> payload_bodies;  // in attach order; only the last may be attached
@@ -402,7 +398,8 @@ struct AerialManipulator::Impl {
   std::array<Eigen::Vector3d, 3> hinge_lever_pre{};
   std::array<btJointFeedback, 3> hinge_feedback{};
   std::vector<BallJoint> balls;
-  // ApplyForces' wind query: the points and the wind found there (kept to reuse the memory)
+  // ApplyForces' drag points (rotors, base, every other body's centre) and the wind found
+  // there (kept to reuse the memory)
   std::vector<Eigen::Vector3d> wind_points;
   std::vector<Eigen::Vector3d> wind_at;
   btFixedConstraint* hold{nullptr};
@@ -916,7 +913,7 @@ void AerialManipulator::Impl::ApplyForces() {
   const AeroConfig& air = config.aero;
   for (std::size_t k = 1; k < bodies.size(); ++k) {
     const Body& b = bodies[k];
-    const btVector3 com = Com(b);
+    const btVector3 com = ToBt(wind_points[4 + k]);
     const Eigen::Vector3d v_air = ToEigen(Velocity(b)) - wind_at[4 + k];
     const double speed = v_air.norm();
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
