@@ -117,12 +117,6 @@ Eigen::Vector3d FrozenTurbulence::VelocityAt(double t, const Eigen::Vector3d& p_
   return ToWorld(ComponentsAt(CoordinateOf(t, p_W)));
 }
 
-void FrozenTurbulence::AddVelocitiesAt(double t, const Eigen::Vector3d* p_W,
-                                       Eigen::Vector3d* w_W, std::size_t n) {
-  anchored_ = true;
-  for (std::size_t k = 0; k < n; ++k) w_W[k] += ToWorld(ComponentsAt(CoordinateOf(t, p_W[k])));
-}
-
 void FrozenTurbulence::Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) {
   if (mode_ == ConvectionSpeed::kMean) {
     if (!anchored_) {

@@ -66,8 +66,6 @@ class FrozenTurbulence : public WindField {
                    const RandomStream& stream);
 
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
-  void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
-                       std::size_t n) override;
   void Advance(double t, const Eigen::Vector3d& p_WB, const Eigen::Vector3d& v_WB) override;
 
   /// (u, v, w) [m/s] in the mean-wind frame at distance coordinate xi [m] (generates

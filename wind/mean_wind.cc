@@ -50,9 +50,4 @@ Eigen::Vector3d MeanWind::VelocityAt(double /*t*/, const Eigen::Vector3d& p_W) {
   return profile_.VelocityAt(p_W.z());
 }
 
-void MeanWind::AddVelocitiesAt(double /*t*/, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
-                               std::size_t n) {
-  for (std::size_t k = 0; k < n; ++k) w_W[k] += profile_.VelocityAt(p_W[k].z());
-}
-
 }  // namespace deltabench::wind

@@ -38,8 +38,6 @@ class MeanWind final : public WindField {
  public:
   explicit MeanWind(const MeanWindConfig& config) : profile_(config) {}
   Eigen::Vector3d VelocityAt(double t, const Eigen::Vector3d& p_W) override;
-  void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
-                       std::size_t n) override;
   [[nodiscard]] const MeanWindProfile& profile() const { return profile_; }
   /// Changes the speed [m/s, at reference_height, >= 0] from now on (timed events); the
   /// shear model and direction stay. Throws std::invalid_argument for a negative or

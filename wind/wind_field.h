@@ -20,7 +20,8 @@ class WindField {
 
   /// Adds the wind velocity at each of the `n` points `p_W[k]` to `w_W[k]` (time `t`): the
   /// same values as `VelocityAt`, in one call for the many points of one tick (the physics
-  /// samples every body). Fields override it where that saves work.
+  /// samples every body). Fields override it where that saves work (the composite passes the
+  /// whole query to each component; gusts, uniform in space, are evaluated once).
   virtual void AddVelocitiesAt(double t, const Eigen::Vector3d* p_W, Eigen::Vector3d* w_W,
                                std::size_t n) {
     for (std::size_t k = 0; k < n; ++k) w_W[k] += VelocityAt(t, p_W[k]);
@@ -43,10 +44,6 @@ class ConstantWind final : public WindField {
  public:
   explicit ConstantWind(const Eigen::Vector3d& w_W = Eigen::Vector3d::Zero()) : w_W_(w_W) {}
   Eigen::Vector3d VelocityAt(double /*t*/, const Eigen::Vector3d& /*p_W*/) override { return w_W_; }
-  void AddVelocitiesAt(double /*t*/, const Eigen::Vector3d* /*p_W*/, Eigen::Vector3d* w_W,
-                       std::size_t n) override {
-    for (std::size_t k = 0; k < n; ++k) w_W[k] += w_W_;
-  }
   void set_velocity(const Eigen::Vector3d& w_W) { w_W_ = w_W; }
 
  private:
