@@ -212,8 +212,8 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   s.report.episodes = ShardEpisodes(options);
   s.index_width = static_cast<int>(std::to_string(std::max<std::int64_t>(options.episodes - 1, 0)).size());
 
-  // rates that do not divide the physics rate would fail every episode
-  CheckEpisodeRates(cell->scenario.config, options.telemetry.mode != TelemetryPolicy::Mode::kNone);
+  // an input error of the cell's configuration would fail every episode
+  CheckEpisode(cell->scenario.config, options.telemetry.mode != TelemetryPolicy::Mode::kNone);
   const std::string dir = cell->out_dir;
   if (fs::exists(dir) && !fs::is_directory(dir)) {
     throw InputError("--out " + dir + ": exists and is not a directory");

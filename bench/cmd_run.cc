@@ -101,8 +101,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
     config.events.push_back(
         {"--event " + std::to_string(i + 1), event_texts[i], "--event #" + std::to_string(i + 1)});
   }
-  (void)ResolveEvents(config);  // bad events are input errors before anything is written
-  CheckEpisodeRates(config, !out_dir.empty());
+  CheckEpisode(config, !out_dir.empty());  // every input error before anything is written
 
   const std::unique_ptr<EpisodeSnapshotter> snapshotter =
       MakeRunSnapshotter(snapshot_args, config, out_dir);  // before anything is written

@@ -157,12 +157,11 @@ void CheckBeliefSupport(const ScenarioConfig& config, const control::ControllerC
 
 }  // namespace
 
-void CheckEpisodeRates(const ScenarioConfig& config, bool telemetry) {
-  const double dt = config.vehicle.world.dt;
-  const control::ControllerConfig ccfg = ResolveControllerConfig(config);
-  (void)PeriodTicks(ccfg.outer_loop_rate, dt, "controller.outer_loop_rate");
-  (void)PeriodTicks(ccfg.rate.rate, dt, "rate_loop.rate");
-  if (telemetry) (void)PeriodTicks(config.episode.telemetry_rate, dt, "episode.telemetry_rate");
+void CheckEpisode(const ScenarioConfig& config, bool telemetry) {
+  EpisodeOptions check;
+  check.check_only = true;
+  if (telemetry) check.telemetry_path = "(checked, never opened)";
+  (void)RunEpisode(config, check);
 }
 
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options) {
@@ -215,6 +214,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   physics::AerialManipulator sim(config.vehicle, wind.get());
   sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
   sensors->Sample(sim.state());
+  if (options.check_only) return EpisodeResult{};
 
   std::unique_ptr<CsvWriter> telemetry;
   if (telemetry_period > 0) telemetry = std::make_unique<CsvWriter>(options.telemetry_path, TelemetryColumns());

@@ -84,6 +84,10 @@ struct EpisodeOptions {
   /// of that tick, exactly as `--event "RecordedText"` would apply them. A live event that
   /// does not fit the state (release with nothing attached, ...) throws InputError.
   std::function<void(std::int64_t tick, std::vector<Event>* events)> live_events;
+  /// Build everything (world, sensors, controller, references, the telemetry rate when
+  /// telemetry_path is set) and return before the first tick, opening no file: every
+  /// InputError the episode can raise, raised before a command writes anything.
+  bool check_only{false};
 };
 
 /// Runs one episode of `config` with seed config.episode.seed: builds a fresh world,
@@ -96,10 +100,10 @@ struct EpisodeOptions {
 /// them.
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options = {});
 
-/// The loop rates RunEpisode will use (controller.outer_loop_rate, rate_loop.rate and, with
-/// `telemetry`, episode.telemetry_rate) must divide the physics rate: throws InputError
-/// naming the key otherwise. For the commands to check before they write anything.
-void CheckEpisodeRates(const ScenarioConfig& config, bool telemetry);
+/// Throws the InputError RunEpisode would throw for `config` (with a telemetry file when
+/// `telemetry`), without flying or writing anything: for commands to call before they
+/// create their outputs.
+void CheckEpisode(const ScenarioConfig& config, bool telemetry);
 
 /// The controller configuration the episode uses: config.control with the vehicle belief
 /// filled from the truth and overridden by config.belief.

@@ -106,7 +106,8 @@ TEST(RunCliTest, BadOverridesExitTwoNamingTheKey) {
 }
 
 // the plain quadrotor at 240 Hz physics: 48 Hz telemetry rows, no arm lines in the summary;
-// the default 100 Hz telemetry rate does not divide 240 Hz and is refused by name
+// the default 100 Hz telemetry rate does not divide 240 Hz and is refused by name, like any
+// other input error of the episode, before anything is written
 TEST(RunCliTest, QuadrotorAt240HzWritesItsTelemetryRate) {
   const fs::path d = Dir("quad240");
   CliResult r = Cli(Args({"run", "configs/quadrotor_240hz.ini", "--out", d.string()}));
@@ -131,6 +132,14 @@ TEST(RunCliTest, QuadrotorAt240HzWritesItsTelemetryRate) {
             std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(bad));  // nothing written
+  // so is any input error found while the episode is built (here a sensor rate)
+  r = Cli(Args({"run", "configs/quadrotor_240hz.ini", "--set", "mocap.rate=50", "--out",
+                bad.string()}));
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("mocap.rate_hz = 50 Hz does not divide the physics rate"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(bad));
   // a batch that keeps telemetry is refused the same way, before its directory exists
   r = Cli({"batch", "configs/quadrotor_240hz.ini", "--episodes", "2", "--set",
            "episode.telemetry_rate=100", "--telemetry", "all", "-q", "--out", bad.string()});
