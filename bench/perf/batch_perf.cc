@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench/batch.h"
+#include "bench/perf/perf_support.h"
 #include "bench/randomize.h"
 
 namespace deltabench::bench {
@@ -20,12 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using perf::Median;
 
 // one batch of `episodes` in a fresh directory; wall-clock seconds
 double BatchSeconds(const std::vector<std::string>& sets, std::int64_t episodes, int jobs) {

@@ -3,15 +3,14 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "bench/episode.h"
+#include "bench/perf/perf_support.h"
 #include "bench/scenario.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
@@ -19,67 +18,9 @@
 namespace deltabench::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using perf::Median;
+using perf::ThreadSeconds;
 
-// Bare physics: the same vehicle and payload, servos driven, no controller; [s per tick]
-double BarePhysicsSecondsPerTick(const ScenarioConfig& config, std::int64_t ticks,
-                                 bool with_sensors) {
-  physics::VehicleConfig v = config.vehicle;
-  v.world.ground = false;
-  physics::AerialManipulator sim(v, nullptr);
-  physics::SensorSuite sensors(config.sensors, v.world.dt, 1);
-  sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
-  const double w = 2.0 * M_PI * 0.5;
-  const auto start = Clock::now();
-  for (std::int64_t k = 0; k < ticks; ++k) {
-    const double t = sim.state().t;
-    sim.SetServoVelocityCommands(0.1 * w * Eigen::Vector3d(std::cos(w * t), std::cos(w * t + 2.1),
-                                                           std::cos(w * t + 4.2)));
-    sim.Step();
-    if (with_sensors) sensors.Sample(sim.state());
-  }
-  return std::chrono::duration<double>(Clock::now() - start).count() / static_cast<double>(ticks);
-}
-
-// The hover scenario of experiment 1 (px4, 0.2 kg, arm moving), 10 s per episode.
-void BM_Episode(benchmark::State& state) {
-  ScenarioConfig config =
-      LoadScenario("configs/hover_arm_payload.ini", {"episode.duration=10"});
-  const double dt = config.vehicle.world.dt;
-  const auto ticks = static_cast<std::int64_t>(std::llround(config.episode.duration / dt));
-  double episode_s = 0.0;
-  std::int64_t episodes = 0;
-  for (auto _ : state) {
-    const auto start = Clock::now();
-    const EpisodeResult r = RunEpisode(config);
-    episode_s += std::chrono::duration<double>(Clock::now() - start).count();
-    ++episodes;
-    benchmark::DoNotOptimize(r.metrics.base_rmse);
-  }
-  const double per_tick = episode_s / static_cast<double>(episodes * ticks);
-  const double physics = BarePhysicsSecondsPerTick(config, 2000, false);
-  const double with_sensors = BarePhysicsSecondsPerTick(config, 2000, true);
-  state.counters["episode_us_per_tick"] = per_tick * 1e6;
-  state.counters["physics_us_per_step"] = physics * 1e6;
-  state.counters["physics_sensors_us_per_step"] = with_sensors * 1e6;
-  state.counters["non_physics_overhead"] = (per_tick - physics) / per_tick;
-  state.counters["realtime_factor"] = dt / per_tick;
-}
-BENCHMARK(BM_Episode)->Unit(benchmark::kMillisecond)->Iterations(3);
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// CPU time of this thread [s]: on a shared machine it leaves out the time other processes
-// hold the core (wall time would count it)
-double ThreadSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 // CPU seconds of one RunEpisode call
 double EpisodeSeconds(const ScenarioConfig& config, const EpisodeOptions& options,
@@ -93,12 +34,15 @@ double EpisodeSeconds(const ScenarioConfig& config, const EpisodeOptions& option
 }
 
 // physics steps only (AerialManipulator::Step: forces, Bullet step, state update) of the
-// scenario's model in still air, servos swinging, rotors at hover speed; no ground, as the
-// uncontrolled vehicle drifts (the hovering episode never touches it); CPU s per tick
-double PhysicsSecondsPerTick(const ScenarioConfig& config, std::int64_t ticks) {
+// scenario's model in still air, servos swinging, rotors at hover speed, and the sensors
+// sampled when `with_sensors`; no ground, as the uncontrolled vehicle drifts (the hovering
+// episode never touches it); CPU s per tick
+double PhysicsSecondsPerTick(const ScenarioConfig& config, std::int64_t ticks,
+                             bool with_sensors = false) {
   physics::VehicleConfig vehicle = config.vehicle;
   vehicle.world.ground = false;
   physics::AerialManipulator sim(vehicle, nullptr);
+  physics::SensorSuite sensors(config.sensors, vehicle.world.dt, 1);
   sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
   const double w = 2.0 * M_PI * 0.5;
   const double start = ThreadSeconds();
@@ -107,9 +51,35 @@ double PhysicsSecondsPerTick(const ScenarioConfig& config, std::int64_t ticks) {
     sim.SetServoVelocityCommands(
         0.1 * w * Eigen::Vector3d(std::cos(w * t), std::cos(w * t + 2.1), std::cos(w * t + 4.2)));
     sim.Step();
+    if (with_sensors) sensors.Sample(sim.state());
   }
   return (ThreadSeconds() - start) / static_cast<double>(ticks);
 }
+
+// The hover scenario of experiment 1 (px4, 0.2 kg, arm moving), 10 s per episode.
+void BM_Episode(benchmark::State& state) {
+  ScenarioConfig config =
+      LoadScenario("configs/hover_arm_payload.ini", {"episode.duration=10"});
+  const double dt = config.vehicle.world.dt;
+  const auto ticks = static_cast<std::int64_t>(std::llround(config.episode.duration / dt));
+  double episode_s = 0.0;
+  double closure = 0.0;
+  std::int64_t episodes = 0;
+  for (auto _ : state) {
+    episode_s += EpisodeSeconds(config, {}, &closure);
+    ++episodes;
+  }
+  const double per_tick = episode_s / static_cast<double>(episodes * ticks);
+  const double physics = PhysicsSecondsPerTick(config, 2000, false);
+  const double with_sensors = PhysicsSecondsPerTick(config, 2000, true);
+  state.counters["episode_us_per_tick"] = per_tick * 1e6;
+  state.counters["physics_us_per_step"] = physics * 1e6;
+  state.counters["physics_sensors_us_per_step"] = with_sensors * 1e6;
+  state.counters["non_physics_overhead"] = (per_tick - physics) / per_tick;
+  state.counters["realtime_factor"] = dt / per_tick;
+  state.counters["closure_error_max_m"] = closure;
+}
+BENCHMARK(BM_Episode)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Every figure of the speed targets (docs/performance.md) in one run: CPU time of this
 // thread, the measurements interleaved round by round (load changes hit all alike), medians
