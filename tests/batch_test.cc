@@ -30,6 +30,8 @@
 namespace deltabench::bench {
 namespace {
 
+using test::Cli;
+
 namespace fs = std::filesystem;
 
 const char* kConfig = "configs/hover_arm_payload.ini";
@@ -70,14 +72,6 @@ BatchOptions Options(std::int64_t episodes, int jobs) {
 BatchReport RunOne(BatchCell cell, const BatchOptions& o) {
   std::vector<BatchCell> cells = {std::move(cell)};
   return RunBatches(cells, o);
-}
-
-int Cli(const std::vector<std::string>& args, std::string* err_text = nullptr) {
-  std::ostringstream out;
-  std::ostringstream err;
-  const int rc = RunCli(args, out, err);
-  if (err_text != nullptr) *err_text = err.str();
-  return rc;
 }
 
 // the reference batch every determinism / resume test compares with: 8 episodes, 2 workers

@@ -20,6 +20,8 @@
 namespace deltabench::bench {
 namespace {
 
+using test::Cli;
+
 namespace fs = std::filesystem;
 
 using test::Slurp;
@@ -31,14 +33,6 @@ std::string FreshDir(const std::string& name) {
   const std::string dir = Root() + "/" + name;
   fs::remove_all(dir);
   return dir;
-}
-
-int Cli(const std::vector<std::string>& args, std::string* err_text = nullptr) {
-  std::ostringstream out;
-  std::ostringstream err;
-  const int rc = RunCli(args, out, err);
-  if (err_text != nullptr) *err_text = err.str();
-  return rc;
 }
 
 // batch of 10 one-second episodes with a drawn payload mass; `extra` appended
@@ -55,7 +49,7 @@ std::vector<std::string> Batch(const std::string& out, std::vector<std::string> 
 const std::string& SingleDir() {
   static const std::string dir = [] {
     const std::string d = FreshDir("single");
-    EXPECT_EQ(Cli(Batch(d, {"--jobs", "2"})), 0);
+    EXPECT_EQ(Cli(Batch(d, {"--jobs", "2"})).code, 0);
     return d;
   }();
   return dir;
@@ -66,7 +60,7 @@ const std::string& ShardRoot() {
   static const std::string dir = [] {
     const std::string d = FreshDir("shards");
     for (int k = 1; k <= 3; ++k) {
-      EXPECT_EQ(Cli(Batch(d + "/s" + std::to_string(k), {"--jobs", "1", "--shard", std::to_string(k) + "/3"})), 0);
+      EXPECT_EQ(Cli(Batch(d + "/s" + std::to_string(k), {"--jobs", "1", "--shard", std::to_string(k) + "/3"})).code, 0);
     }
     return d;
   }();
@@ -146,7 +140,7 @@ TEST(Merge, RefusesADuplicatedShard) {
 
 TEST(Merge, RefusesAForeignShard) {
   const std::string foreign = FreshDir("foreign");
-  ASSERT_EQ(Cli(Batch(foreign, {"--jobs", "1", "--shard", "2/3"}, "12")), 0);  // another seed
+  ASSERT_EQ(Cli(Batch(foreign, {"--jobs", "1", "--shard", "2/3"}, "12")).code, 0);  // another seed
   const std::string out = FreshDir("with_foreign");
   std::string err;
   EXPECT_EQ(Cli({"merge", S(1), foreign, S(3), "--out", out}, &err), 2);
@@ -157,7 +151,7 @@ TEST(Merge, RefusesAForeignShard) {
   EXPECT_NE(err.find("not a shard"), std::string::npos) << err;
   // another shard count
   const std::string other = FreshDir("other_count");
-  ASSERT_EQ(Cli(Batch(other, {"--jobs", "1", "--shard", "2/2"})), 0);
+  ASSERT_EQ(Cli(Batch(other, {"--jobs", "1", "--shard", "2/2"})).code, 0);
   EXPECT_EQ(Cli({"merge", S(1), other, "--out", out}, &err), 2);
   EXPECT_NE(err.find("different shard counts"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
@@ -185,7 +179,7 @@ TEST(Shard, ResumeFinishesAShardAndRefusesAnotherShardsDirectory) {
   std::string csv = Slurp(dir + "/episodes.csv");
   csv.erase(csv.rfind('\n', csv.size() - 2) + 1);
   std::ofstream(dir + "/episodes.csv") << csv;
-  ASSERT_EQ(Cli(Batch(dir, {"--jobs", "1", "--shard", "1/3", "--resume"})), 0);
+  ASSERT_EQ(Cli(Batch(dir, {"--jobs", "1", "--shard", "1/3", "--resume"})).code, 0);
   EXPECT_EQ(Slurp(dir + "/episodes.csv"), Slurp(S(1) + "/episodes.csv"));
   std::string err;
   EXPECT_EQ(Cli(Batch(dir, {"--jobs", "1", "--shard", "2/3", "--resume"}), &err), 2);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/cli.h"
@@ -30,6 +31,13 @@ inline CliResult Cli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
   const int code = bench::RunCli(args, out, err);
   return {code, out.str(), err.str()};
+}
+
+/// Exit code of one in-process `deltabench ARGS...`, its standard error into *err_text.
+inline int Cli(const std::vector<std::string>& args, std::string* err_text) {
+  CliResult r = Cli(args);
+  *err_text = std::move(r.err);
+  return r.code;
 }
 
 }  // namespace deltabench::test
