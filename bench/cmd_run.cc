@@ -79,7 +79,8 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   if (vm.count("help")) {
     PrintHelp(out, usage,
               "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
-              "(100 Hz, units in the header), DIR/summary.json and DIR/manifest.json.\n"
+              "(rows at episode.telemetry_rate, 100 Hz by default; units in the header),\n"
+              "DIR/summary.json and DIR/manifest.json.\n"
               "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
               "says why), 2 for bad input.\n"
               "Events (--event, after the config's [events]): payload.release, payload.attach\n"
