@@ -398,9 +398,11 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
 
   for (std::int64_t k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
-    if (k % control_period == 0) {
+    const bool control_tick = k % control_period == 0;
+    const bool rate_tick = k % rate_period == 0;
+    if (control_tick || rate_tick) sensors->Fill(&obs);  // the latest samples, for both loops
+    if (control_tick) {
       update_reference(t);
-      sensors->Fill(&obs);
       obs.t = t;
       obs.motor_command = sim.state().motor_command;
       try {
@@ -419,8 +421,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
       }
       if (arm) sim.SetServoVelocityCommands(cmd.servo_velocity);
     }
-    if (k % rate_period == 0) {
-      sensors->Fill(&obs);
+    if (rate_tick) {
       const control::MixerResult& mix = inner->Update(cmd, obs.omega_B, rate_dt);
       sim.SetMotorCommands(mix.omega);
     }
@@ -428,12 +429,13 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
     sim.Step();
     const physics::TruthState& s = sim.state();
     sensors->Sample(s);
+    const double tilt = Tilt(s.q_WB);
 
     // termination checks on the truth
     if (!Finite(s)) {
       fail(EpisodeStatus::kNonFinite, "state became non-finite at t = " + FormatDouble(s.t) + " s");
-    } else if (Tilt(s.q_WB) > config.episode.max_tilt) {
-      fail(EpisodeStatus::kFlipped, "tilt " + FormatDouble(Tilt(s.q_WB)) + " rad > episode.max_tilt at t = " +
+    } else if (tilt > config.episode.max_tilt) {
+      fail(EpisodeStatus::kFlipped, "tilt " + FormatDouble(tilt) + " rad > episode.max_tilt at t = " +
                                         FormatDouble(s.t) + " s");
     } else if (s.ground_contact) {
       fail(EpisodeStatus::kGroundContact, "vehicle touched the ground at t = " + FormatDouble(s.t) + " s");
@@ -455,7 +457,7 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
       const Eigen::Vector3d b = base_traj->Sample(s.t).p;
       base_err.Add((s.p_WB - b).norm());
       if (arm) ee_err.Add((s.p_WE - p_WE_des).norm());
-      m.max_tilt = std::max(m.max_tilt, Tilt(s.q_WB));
+      m.max_tilt = std::max(m.max_tilt, tilt);
       if (inner->last().saturated) m.motor_saturation_time += dt;
       if (arm && cmd.servo_velocity.cwiseAbs().maxCoeff() >= servo_limit * (1.0 - 1e-9)) {
         m.servo_saturation_time += dt;
