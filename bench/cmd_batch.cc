@@ -122,7 +122,7 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
   CheckBatchSnapshots(snapshot_args, cell.scenario.config);
   std::vector<BatchCell> cells = {cell};
   BatchReport report;
-  if (LaunchedByMpi()) {
+  if (MpiLaunchRanks() > 1) {
     const MpiBatchResult mpi = RunBatchesMpi(cells, options);
     if (!mpi.root) return kExitOk;  // rank 0 reports
     report = mpi.report;
