@@ -156,19 +156,16 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
     if (!failures.empty()) section << "\nFailed episodes (not in the means):\n" << failures;
 
     // paired comparison of each controller against the first, per case
-    std::vector<CellResult> paired_cells = results;
     const std::vector<PairedRow> paired =
-        PairedComparisons(paired_cells, "controller.name", e.metrics, options.seed);
+        PairedComparisons(results, "controller.name", e.metrics, options.seed);
     if (!paired.empty()) {
       std::vector<std::vector<std::string>> prow;
       for (const PairedRow& p : paired) {
         const PairedComparison& c = p.result;
         prow.push_back({p.group.empty() ? "" : p.group[0].second, p.candidate + " vs " + p.baseline,
                         DisplayOf(p.metric).label,
-                        FormatMeanCI(100.0 * c.relative_improvement,
-                                     {100.0 * c.relative_ci.lo, 100.0 * c.relative_ci.hi, 0.95}, 3),
-                        std::isfinite(c.wilcoxon.p_value) ? FormatSignificant(c.wilcoxon.p_value, 2)
-                                                          : "nan"});
+                        FormatPercentCI(c.relative_improvement, c.relative_ci),
+                        FormatP(c.wilcoxon.p_value)});
       }
       section << "\nPaired on the same episodes: improvement = 1 - mean(candidate)/mean(baseline) "
                  "[95 % bootstrap CI], Wilcoxon signed-rank p.\n\n"

@@ -52,6 +52,8 @@ std::string AxisLabel(const std::string& key) {
   return p != nullptr && !p->unit.empty() ? key + " [" + p->unit + "]" : key;
 }
 
+}  // namespace
+
 std::string FormatPercentCI(double v, const Interval& ci) {
   return FormatMeanCI(100.0 * v, {100.0 * ci.lo, 100.0 * ci.hi, ci.level}, 3);
 }
@@ -61,8 +63,6 @@ std::string FormatP(double p) {
   if (p < 1e-4) return "<1e-4";
   return FormatSignificant(p, 2);
 }
-
-}  // namespace
 
 std::string TextTable(const std::vector<std::string>& header,
                       const std::vector<std::vector<std::string>>& rows) {
@@ -248,17 +248,21 @@ std::vector<CellResult> RunCells(const std::string& config_path, const std::vect
     }
     batch.push_back(std::move(c));
   }
+  BatchReport report;
   if (MpiLaunchRanks() > 1) {
     // every cell's episodes spread over the ranks in one pass; only rank 0 reads them back
-    if (!RunBatchesMpi(batch, options).root) return {};
+    const MpiBatchResult mpi = RunBatchesMpi(batch, options);
+    if (!mpi.root) return {};
+    report = mpi.report;
   } else {
-    RunBatches(batch, options);
+    report = RunBatches(batch, options);
   }
   std::vector<CellResult> results;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     CellResult r;
     r.spec = cells[i];
     r.dir = batch[i].out_dir;
+    r.ran = i < report.cells.size() ? report.cells[i].ran : 0;
     r.table = ReadEpisodeTable(r.dir + "/episodes.csv");
     r.summary = SummarizeTable(r.table);
     results.push_back(std::move(r));
@@ -402,8 +406,6 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
   if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
 
   // sweep.csv: every statistic of every metric of every cell
-  std::vector<std::string> metric_names;
-  for (const auto& [name, value] : MetricList(EpisodeMetrics{})) metric_names.push_back(name);
   std::string csv = "cell";
   for (const SweepAxis& a : axes) csv += "," + CsvQuote(a.key);
   csv += ",metric,unit,count,mean,std,min,p5,p50,p95,max,ci95_lo,ci95_hi,episodes,failures,"
@@ -508,6 +510,11 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
   manifest["cells"] = cj;
   WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
 
+  std::int64_t ran = 0;
+  for (const CellResult& r : results) ran += r.ran;
+  const std::int64_t total = options.episodes * static_cast<std::int64_t>(results.size());
+  out << total << " episodes in " << results.size() << " cells (" << ran << " run now, "
+      << total - ran << " resumed)\n";
   out << "\n" << table;
   if (!paired_text.empty()) out << "\n" << paired_text;
   WriteSweepPlots(results, axes, sweep, out_dir, options.episodes, out);

@@ -47,12 +47,18 @@ struct MetricDisplay {
 };
 MetricDisplay DisplayOf(const std::string& metric);
 
+/// A fraction and its interval as percent, "12.3 [10.1, 14.5]".
+std::string FormatPercentCI(double v, const Interval& ci);
+/// A p-value to two significant digits, "<1e-4" below 1e-4, "nan" when undefined.
+std::string FormatP(double p);
+
 /// A finished cell: what it is and its per-episode table.
 struct CellResult {
   CellSpec spec;
   std::string dir;
   EpisodeTable table;
   BatchSummary summary;
+  std::int64_t ran{0};  ///< episodes run by this invocation (the rest were resumed)
 };
 
 /// Builds the cells (LoadBatchScenario of `config_path` with `sets` + the cell's own

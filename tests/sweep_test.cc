@@ -127,6 +127,11 @@ TEST(Sweep, WritesTableComparisonsAndPlotOnCommonEpisodes) {
                    out2, err),
             0);
   EXPECT_EQ(Slurp(dir + "/sweep.csv"), csv);
+  const std::string total = std::to_string(3 * n_cells);
+  EXPECT_NE(out2.str().find(total + " episodes in " + std::to_string(n_cells) + " cells (0 run now, " +
+                            total + " resumed)"),
+            std::string::npos)
+      << out2.str();
 }
 
 TEST(SweepCli, BadInputIsExitTwoAndWritesNothing) {
