@@ -8,12 +8,12 @@ RotorModel::RotorModel(const QuadrotorConfig& config, double dt)
     : config_(config), lag_factor_(1.0 - std::exp(-dt / config.motor_time_constant)) {
   omega_ = Clamp(omega_);
   command_ = omega_;
-}
-
-Eigen::Vector3d RotorModel::Position(int i) const {
-  const double azimuth = M_PI / 4.0 + i * M_PI / 2.0;
-  return {config_.arm_length * std::cos(azimuth), config_.arm_length * std::sin(azimuth),
-          config_.rotor_height};
+  for (int i = 0; i < 4; ++i) {
+    const double azimuth = M_PI / 4.0 + i * M_PI / 2.0;
+    positions_[static_cast<std::size_t>(i)] =
+        Eigen::Vector3d(config_.arm_length * std::cos(azimuth),
+                        config_.arm_length * std::sin(azimuth), config_.rotor_height);
+  }
 }
 
 double RotorModel::Sign(int i) { return (i % 2 == 0) ? 1.0 : -1.0; }

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 
 #include "physics/vehicle_config.h"
 
@@ -18,7 +20,9 @@ class RotorModel {
   RotorModel(const QuadrotorConfig& config, double dt);
 
   /// Rotor i position [m] in B (from the base COM), i = 0..3.
-  [[nodiscard]] Eigen::Vector3d Position(int i) const;
+  [[nodiscard]] const Eigen::Vector3d& Position(int i) const {
+    return positions_[static_cast<std::size_t>(i)];
+  }
   /// Yaw-moment sign s_i (+1, -1, +1, -1).
   [[nodiscard]] static double Sign(int i);
 
@@ -43,6 +47,7 @@ class RotorModel {
   double lag_factor_;
   Eigen::Vector4d omega_{Eigen::Vector4d::Zero()};
   Eigen::Vector4d command_{Eigen::Vector4d::Zero()};
+  std::array<Eigen::Vector3d, 4> positions_;  // fixed in B, computed once
 };
 
 }  // namespace deltabench::physics
