@@ -11,21 +11,12 @@
 #include "bench/cli.h"
 #include "bench/errors.h"
 #include "control/delta_kinematics.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-Result Invoke(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = RunCli(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test::Cli;
 
 Eigen::Vector3d FirstLine(const std::string& text) {
   std::istringstream in(text.substr(0, text.find('\n')));
@@ -36,31 +27,31 @@ Eigen::Vector3d FirstLine(const std::string& text) {
 }
 
 TEST(CliTest, HelpAndVersion) {
-  Result r = Invoke({"--help"});
+  test::CliResult r = Cli({"--help"});
   EXPECT_EQ(r.code, kExitOk);
   for (const char* cmd : {"kin", "sim", "keys", "demo"}) {
     EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
   }
-  r = Invoke({"--version"});
+  r = Cli({"--version"});
   EXPECT_EQ(r.code, kExitOk);
   EXPECT_EQ(r.out.rfind("deltabench 0.1.0 (", 0), 0u) << r.out;
   EXPECT_NE(r.out.find("Bullet 3.24"), std::string::npos) << r.out;
-  r = Invoke({"kin", "--help"});
+  r = Cli({"kin", "--help"});
   EXPECT_EQ(r.code, kExitOk);
   EXPECT_NE(r.out.find("--fk"), std::string::npos);
 }
 
 TEST(CliTest, UnknownCommandAndOptionExitTwo) {
-  Result r = Invoke({"fly"});
+  test::CliResult r = Cli({"fly"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_EQ(r.err, "error: unknown command 'fly' (see deltabench --help)\n");
-  r = Invoke({"kin", "--fast"});
+  r = Cli({"kin", "--fast"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find("unrecognised option '--fast'"), std::string::npos) << r.err;
 }
 
 TEST(CliTest, KinForwardFirstLineIsTheAnswer) {
-  const Result r = Invoke({"kin", "--fk", "0.35,0.35,0.35"});
+  const test::CliResult r = Cli({"kin", "--fk", "0.35,0.35,0.35"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   const control::DeltaKinematics kin{control::DeltaGeometry{}};
   const Eigen::Vector3d expected = kin.Forward(Eigen::Vector3d::Constant(0.35));
@@ -71,33 +62,33 @@ TEST(CliTest, KinForwardFirstLineIsTheAnswer) {
 }
 
 TEST(CliTest, KinInverseRoundTripsForward) {
-  const Result f = Invoke({"kin", "--fk", "0.2,0.5,0.3"});
+  const test::CliResult f = Cli({"kin", "--fk", "0.2,0.5,0.3"});
   ASSERT_EQ(f.code, kExitOk) << f.err;
   const Eigen::Vector3d p = FirstLine(f.out);
   char arg[128];
   std::snprintf(arg, sizeof arg, "%.12f,%.12f,%.12f", p.x(), p.y(), p.z());
-  const Result i = Invoke({"kin", "--ik", arg});
+  const test::CliResult i = Cli({"kin", "--ik", arg});
   ASSERT_EQ(i.code, kExitOk) << i.err;
   EXPECT_LT((FirstLine(i.out) - Eigen::Vector3d(0.2, 0.5, 0.3)).norm(), 1e-8);
 }
 
 TEST(CliTest, KinOutsideWorkspaceIsAClearError) {
-  Result r = Invoke({"kin", "--ik", "0,0,-0.5"});
+  test::CliResult r = Cli({"kin", "--ik", "0,0,-0.5"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_EQ(r.err.rfind("error: deltabench kin --ik 0,0,-0.5: outside the workspace: ", 0), 0u)
       << r.err;
   EXPECT_EQ(r.out, "");
-  r = Invoke({"kin", "--fk", "1,2"});
+  r = Cli({"kin", "--fk", "1,2"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_EQ(r.err, "error: deltabench kin --fk '1,2': expected three comma-separated numbers\n");
-  r = Invoke({"kin"});
+  r = Cli({"kin"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_EQ(r.err, "error: deltabench kin: give exactly one of --fk or --ik\n");
 }
 
 TEST(CliTest, KinUsesTheConfiguredGeometry) {
-  const Result a = Invoke({"kin", "--fk", "0.35,0.35,0.35"});
-  const Result b = Invoke({"kin", "--fk", "0.35,0.35,0.35", "--set", "arm.lower_arm=0.18"});
+  const test::CliResult a = Cli({"kin", "--fk", "0.35,0.35,0.35"});
+  const test::CliResult b = Cli({"kin", "--fk", "0.35,0.35,0.35", "--set", "arm.lower_arm=0.18"});
   ASSERT_EQ(b.code, kExitOk) << b.err;
   EXPECT_LT(FirstLine(b.out).z(), FirstLine(a.out).z() - 0.01);
 }

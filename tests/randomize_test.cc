@@ -153,7 +153,8 @@ TEST(Randomizer, DrawsArePureFunctionsOfSeedAndKey) {
 
 TEST(EpisodeSeed, IsAPureFunctionWithDistinctValues) {
   EXPECT_EQ(EpisodeSeed(1, 0), RandomStream(1, 0).NextU64());
-  EXPECT_EQ(EpisodeSeed(1, 5), EpisodeSeed(1, 5));
+  // pinned: the seeds of a batch must not change between builds (recorded in episodes.csv)
+  EXPECT_EQ(EpisodeSeed(1, 5), 15153251764837968574ULL);
   std::set<std::uint64_t> seen;
   for (std::uint64_t i = 0; i < 10000; ++i) seen.insert(EpisodeSeed(3, i));
   EXPECT_EQ(seen.size(), 10000u);

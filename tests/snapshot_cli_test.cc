@@ -17,19 +17,15 @@
 #include "bench/render/image.h"
 #include "bench/render/offscreen_renderer.h"
 #include "bench/snapshots.h"
+#include "bench/subprocess.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-int Cli(const std::vector<std::string>& args, std::string* out, std::string* err) {
-  std::ostringstream o, e;
-  const int code = RunCli(args, o, e);
-  *out = o.str();
-  *err = e.str();
-  return code;
-}
+using test::Cli;
 
 TEST(SnapshotCliTest, WritesTheRequestedFramesAtTheRequestedSize) {
   std::string why;
@@ -43,11 +39,14 @@ TEST(SnapshotCliTest, WritesTheRequestedFramesAtTheRequestedSize) {
           &out, &err),
       kExitOk)
       << err;
+  std::vector<render::Image> frames;
   for (const char* name : {"snapshot_t000.250.png", "snapshot_t000.500.png"}) {
     const render::Image img = render::ReadPng((dir / name).string());
     EXPECT_EQ(img.width, 320);
     EXPECT_EQ(img.height, 180);
+    frames.push_back(img);
   }
+  EXPECT_NE(frames[0].rgb, frames[1].rgb);  // two moments, two pictures
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 2);
 }
 
@@ -153,7 +152,7 @@ TEST(SnapshotCliTest, VideoWithoutFfmpegIsAClearErrorBeforeAnythingIsWritten) {
 
 TEST(SnapshotCliTest, VideoIsAssembledWhenFfmpegIsInstalled) {
   if (!HaveEgl()) GTEST_SKIP() << "no EGL here";
-  if (!ExecutableOnPath("ffmpeg")) GTEST_SKIP() << "ffmpeg is not installed";
+  if (FindOnPath("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg is not installed";
   const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_video_ok";
   fs::remove_all(dir);
   std::string out, err;

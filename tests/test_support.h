@@ -33,6 +33,15 @@ inline CliResult Cli(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
+/// Exit code of one in-process `deltabench ARGS...`, its two output streams into *out_text
+/// and *err_text.
+inline int Cli(const std::vector<std::string>& args, std::string* out_text, std::string* err_text) {
+  CliResult r = Cli(args);
+  *out_text = std::move(r.out);
+  *err_text = std::move(r.err);
+  return r.code;
+}
+
 /// Exit code of one in-process `deltabench ARGS...`, its standard error into *err_text.
 inline int Cli(const std::vector<std::string>& args, std::string* err_text) {
   CliResult r = Cli(args);

@@ -18,18 +18,14 @@
 #include "bench/render/image.h"
 #include "bench/scenario.h"
 #include "bench/viewer/viewer_session.h"
+#include "tests/test_support.h"
 
 namespace deltabench::viewer {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 std::vector<std::string> EventLines(const fs::path& path) {
   std::ifstream in(path);
@@ -92,9 +88,9 @@ TEST(ViewerSessionTest, LiveEventsApplyAtTheTickReachedAndReplayExactly) {
   bench::EpisodeOptions options;
   options.telemetry_path = (dir / "replay.csv").string();
   EXPECT_EQ(bench::RunEpisode(replay, options).status, bench::EpisodeStatus::kOk);
-  const std::string live = ReadFile(dir / "live.csv");
+  const std::string live = Slurp(dir / "live.csv");
   EXPECT_GT(live.size(), 10000u);
-  EXPECT_EQ(live, ReadFile(dir / "replay.csv"));
+  EXPECT_EQ(live, Slurp(dir / "replay.csv"));
 }
 
 TEST(ViewerSessionTest, ScriptEventsApplyAtTheirTicksAndResetForgetsLiveOnes) {
@@ -153,7 +149,7 @@ TEST(ViewerCliTest, ScriptedSessionScreenshotAndSavedEventsReplayHeadless) {
                           (dir / "s.png").string(), "--save-events", (dir / "ev.txt").string(),
                           "--telemetry", (dir / "view.csv").string(), "--size", "640x360"},
                          dir / "view.log");
-  const std::string log = ReadFile(dir / "view.log");
+  const std::string log = Slurp(dir / "view.log");
   if (code == 2 && log.find("cannot open a window") != std::string::npos) {
     GTEST_SKIP() << "no GL window under xvfb-run: " << log;
   }
@@ -185,10 +181,10 @@ TEST(ViewerCliTest, ScriptedSessionScreenshotAndSavedEventsReplayHeadless) {
       args.push_back("--event");
       args.push_back(e);
     }
-    EXPECT_EQ(Shell(args, dir / (name + ".log")), 0) << ReadFile(dir / (name + ".log"));
-    return ReadFile(dir / name / "telemetry.csv");
+    EXPECT_EQ(Shell(args, dir / (name + ".log")), 0) << Slurp(dir / (name + ".log"));
+    return Slurp(dir / name / "telemetry.csv");
   };
-  const std::string viewer_csv = ReadFile(dir / "view.csv");
+  const std::string viewer_csv = Slurp(dir / "view.csv");
   const std::string saved_csv = run(EventLines(dir / "ev.txt"), "saved");
   EXPECT_GT(saved_csv.size(), 10000u);
   EXPECT_EQ(saved_csv, viewer_csv);
