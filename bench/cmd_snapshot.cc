@@ -12,6 +12,7 @@
 #include "bench/param_types.h"
 #include "bench/scenario.h"
 #include "bench/snapshots.h"
+#include "bench/subprocess.h"
 
 namespace deltabench::bench {
 
@@ -68,7 +69,7 @@ int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std
   } else {
     AddSnapshotEvery(every, config.episode.duration, dt, frame_prefix, &spec);
   }
-  if (!video.empty() && !ExecutableOnPath("ffmpeg")) {
+  if (!video.empty() && FindOnPath("ffmpeg").empty()) {
     throw InputError(
         "--video: ffmpeg is not installed (apt-get install ffmpeg); without --video "
         "the numbered frames DIR/frame_%05d.png are written and can be assembled "

@@ -269,8 +269,6 @@ std::string ProbeRenderingInChild() {
 #endif
 }
 
-bool ExecutableOnPath(const std::string& name) { return !FindOnPath(name).empty(); }
-
 void AssembleVideo(const std::string& dir, const std::string& prefix, double fps,
                    const std::string& mp4_path) {
   const std::string ffmpeg = FindOnPath("ffmpeg");

@@ -74,8 +74,6 @@ class EpisodeSnapshotter {
 /// Returns "" when it does, else what is missing.
 std::string ProbeRenderingInChild();
 
-/// True when `name` is an executable on PATH.
-bool ExecutableOnPath(const std::string& name);
 
 /// Assembles the numbered frames "<dir>/<prefix>%05d.png" into an H.264 MP4 at `fps`
 /// frames per second with ffmpeg. Throws InputError when ffmpeg is not installed and

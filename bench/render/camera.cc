@@ -96,27 +96,22 @@ std::string Camera::PresetName(Preset preset) {
   return "unknown";
 }
 
-void Camera::SetClip(double near_clip, double far_clip) {
-  if (!(near_clip > 0.0 && far_clip > near_clip)) {
-    throw std::invalid_argument("camera: clip distances need 0 < near < far");
-  }
-  near_ = near_clip;
-  far_ = far_clip;
-}
-
-Eigen::Matrix4d Camera::View() const {
-  const Eigen::Vector3d f = (target_ - eye_).normalized();
-  const Eigen::Vector3d s = f.cross(up_).normalized();
+Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& up) {
+  const Eigen::Vector3d f = (target - eye).normalized();
+  const Eigen::Vector3d s = f.cross(up).normalized();
   const Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
   view.block<1, 3>(0, 0) = s.transpose();
   view.block<1, 3>(1, 0) = u.transpose();
   view.block<1, 3>(2, 0) = -f.transpose();
-  view(0, 3) = -s.dot(eye_);
-  view(1, 3) = -u.dot(eye_);
-  view(2, 3) = f.dot(eye_);
+  view(0, 3) = -s.dot(eye);
+  view(1, 3) = -u.dot(eye);
+  view(2, 3) = f.dot(eye);
   return view;
 }
+
+Eigen::Matrix4d Camera::View() const { return LookAt(eye_, target_, up_); }
 
 Eigen::Matrix4d Camera::Projection(double aspect) const {
   const double t = 1.0 / std::tan(0.5 * fov_y_deg_ * kPi / 180.0);

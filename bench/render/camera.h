@@ -47,12 +47,7 @@ class Camera {
 
   [[nodiscard]] const Eigen::Vector3d& eye() const { return eye_; }
   [[nodiscard]] const Eigen::Vector3d& target() const { return target_; }
-  [[nodiscard]] const Eigen::Vector3d& up() const { return up_; }
-  [[nodiscard]] double fov_y_deg() const { return fov_y_deg_; }
-  [[nodiscard]] double near_clip() const { return near_; }
   [[nodiscard]] double far_clip() const { return far_; }
-  /// Clip distances [m], 0 < near < far; throws std::invalid_argument otherwise.
-  void SetClip(double near_clip, double far_clip);
 
  private:
   Eigen::Vector3d eye_;
@@ -62,5 +57,10 @@ class Camera {
   double near_{0.02};  ///< m
   double far_{60.0};   ///< m
 };
+
+/// World -> view transform of an eye at `eye` looking at `target` with `up` roughly up
+/// (OpenGL convention: the view looks along -z).
+[[nodiscard]] Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                                     const Eigen::Vector3d& up);
 
 }  // namespace deltabench::render

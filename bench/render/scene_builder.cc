@@ -173,6 +173,10 @@ int SceneBuilder::AddVehicle(const std::vector<physics::BodyPose>& poses) {
           AddPart(Kind::kSphere, {p.radius, 0.0, 0.0}, style_.payload, pose.p_W, q, 0.45f);
           break;
       }
+    } else if (pose.name == "cable") {
+      // p_W its midpoint, x from the anchor down to the payload, `length` long
+      const Eigen::Vector3d half = 0.5 * pose.length * (q * Eigen::Vector3d::UnitX());
+      AddCable(pose.p_W - half, pose.p_W + half);
     } else {
       ++unknown;
       const double r =

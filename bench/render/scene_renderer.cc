@@ -507,21 +507,6 @@ void AddWindArrow(const WindArrow& w, std::vector<DrawItem>* items) {
                             w.colour, 1.0f, 0.4f));
 }
 
-Eigen::Matrix4f LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                       const Eigen::Vector3d& up) {
-  const Eigen::Vector3d f = (target - eye).normalized();
-  const Eigen::Vector3d s = f.cross(up).normalized();
-  const Eigen::Vector3d u = s.cross(f);
-  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
-  view.block<1, 3>(0, 0) = s.transpose();
-  view.block<1, 3>(1, 0) = u.transpose();
-  view.block<1, 3>(2, 0) = -f.transpose();
-  view(0, 3) = -s.dot(eye);
-  view(1, 3) = -u.dot(eye);
-  view(2, 3) = f.dot(eye);
-  return view.cast<float>();
-}
-
 Eigen::Matrix4f Ortho(double half, double near_clip, double far_clip) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m(0, 0) = 1.0 / half;
@@ -722,7 +707,7 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
     const double far_clip = 2.0 * r + height_above / kLightDir.z() + 1.0;
     const Eigen::Vector3d up =
         std::abs(kLightDir.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
-    light_view_proj = Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up);
+    light_view_proj = Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up).cast<float>();
     shadow_texel = 1.0 / kShadowSize;
     // the light frustum's square cross-section, cast along the light onto the ground
     const Eigen::Vector3d f = -kLightDir;

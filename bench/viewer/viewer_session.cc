@@ -164,7 +164,6 @@ void Session::Fly() {
     f.poses = v.sim.BodyPoses();
     f.p_WB = s.p_WB;
     f.q_WB = s.q_WB;
-    f.p_WB_ref = v.reference.p_WB;
     f.p_WE = s.p_WE;
     f.p_WE_des = v.p_WE_des;
     f.wind_W = s.wind_W;

@@ -23,7 +23,6 @@ struct Frame {
   std::vector<physics::BodyPose> poses;
   Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};      ///< m
   Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};
-  Eigen::Vector3d p_WB_ref{Eigen::Vector3d::Zero()};  ///< m, base reference
   Eigen::Vector3d p_WE{Eigen::Vector3d::Zero()};      ///< m, end-effector
   Eigen::Vector3d p_WE_des{Eigen::Vector3d::Zero()};  ///< m, desired end-effector
   Eigen::Vector3d wind_W{Eigen::Vector3d::Zero()};    ///< m/s, wind at the base
@@ -83,8 +82,6 @@ class Session {
   [[nodiscard]] std::vector<std::string> Dropped() const;
   /// A copy of the latest frame.
   [[nodiscard]] Frame Snapshot() const;
-  [[nodiscard]] const bench::ScenarioConfig& config() const { return config_; }
-  [[nodiscard]] double dt() const { return config_.vehicle.world.dt; }
 
  private:
   void Fly();

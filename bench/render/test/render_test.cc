@@ -238,6 +238,25 @@ TEST(SceneBuilderTest, RotorDiscsSitInTheXLayout) {
   }
 }
 
+// a suspended payload's cable (physics::BodyPose "cable") is drawn as a thin cylinder from
+// the anchor to the payload
+TEST(SceneBuilderTest, CableIsDrawnFromTheAnchorToThePayload) {
+  physics::VehicleConfig config;
+  SceneBuilder builder(config);
+  physics::BodyPose cable;
+  cable.name = "cable";
+  cable.p_W = {0.1, 0.2, 0.5};
+  cable.length = 0.3;
+  cable.q_W = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(builder.AddVehicle({cable}), 0);
+  ASSERT_EQ(builder.scene().bodies.size(), 1u);
+  const SceneBody& body = builder.scene().bodies[0];
+  EXPECT_EQ(body.kind, SceneBody::Kind::kCylinder);
+  EXPECT_NEAR(body.size.y(), 0.3, 1e-12);  // its length
+  EXPECT_LT((body.p_W - cable.p_W).norm(), 1e-12);
+  EXPECT_NEAR(std::abs((body.q_W * Eigen::Vector3d::UnitZ()).z()), 1.0, 1e-12);  // vertical
+}
+
 TEST(SceneBuilderTest, UnknownBodiesGetADefaultShape) {
   physics::VehicleConfig config;
   SceneBuilder builder(config);
