@@ -61,53 +61,6 @@ void WriteAll(int fd, const std::string& text) {
   }
 }
 
-std::string ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-// complete lines of `text` (a trailing line without '\n' is dropped)
-std::vector<std::string> CompleteLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t nl = text.find('\n', start);
-    if (nl == std::string::npos) break;
-    lines.push_back(text.substr(start, nl - start));
-    start = nl + 1;
-  }
-  return lines;
-}
-
-bool ParseInt64(const std::string& s, std::int64_t* out) {
-  if (s.empty()) return false;
-  std::size_t pos = 0;
-  try {
-    const long long v = std::stoll(s, &pos);
-    if (pos != s.size()) return false;
-    *out = v;
-  } catch (const std::exception&) {
-    return false;
-  }
-  return true;
-}
-
-bool ParseUint64(const std::string& s, std::uint64_t* out) {
-  if (s.empty() || s[0] == '-') return false;
-  std::size_t pos = 0;
-  try {
-    const unsigned long long v = std::stoull(s, &pos);
-    if (pos != s.size()) return false;
-    *out = v;
-  } catch (const std::exception&) {
-    return false;
-  }
-  return true;
-}
-
 std::string Hex64(std::uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
@@ -234,7 +187,7 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   std::string stored;
   std::string stored_shard = "none";
   try {
-    const nlohmann::json m = nlohmann::json::parse(ReadWholeFile(manifest_path));
+    const nlohmann::json m = nlohmann::json::parse(ReadFileText(manifest_path));
     stored = m.at("batch").at("hash").get<std::string>();
     if (m.at("batch").contains("shard")) {
       const nlohmann::json& sh = m.at("batch").at("shard");
@@ -255,7 +208,7 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
                      ShardText(options) + "; refusing to resume it");
   }
   if (!has_csv) return s;
-  const std::vector<std::string> lines = CompleteLines(ReadWholeFile(csv_path));
+  const std::vector<std::string> lines = CompleteLines(ReadFileText(csv_path));
   if (lines.empty() || lines[0] != s.header_line) {
     throw InputError("--resume: " + csv_path + " does not start with the expected header");
   }
@@ -633,7 +586,7 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
     ::close(s->fd);
     s->fd = -1;
   }
-  const std::vector<std::string> lines = CompleteLines(ReadWholeFile(EpisodeCsvPath(*s)));
+  const std::vector<std::string> lines = CompleteLines(ReadFileText(EpisodeCsvPath(*s)));
   std::vector<std::pair<std::int64_t, std::size_t>> order;  // (index, line)
   std::vector<bool> seen(static_cast<std::size_t>(options.episodes), false);
   for (std::size_t k = 1; k < lines.size(); ++k) {
@@ -696,6 +649,45 @@ nlohmann::ordered_json SummaryToJson(const Summary& s) {
 }
 
 }  // namespace
+
+std::vector<std::string> CompleteLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) break;
+    lines.push_back(text.substr(start, nl - start));
+    start = nl + 1;
+  }
+  return lines;
+}
+
+bool ParseInt64(const std::string& s, std::int64_t* out) {
+  if (s.empty()) return false;
+  std::size_t pos = 0;
+  try {
+    const long long v = std::stoll(s, &pos);
+    if (pos != s.size()) return false;
+    *out = v;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
+bool ParseUint64(const std::string& s, std::uint64_t* out) {
+  if (s.empty() || s[0] == '-') return false;
+  std::size_t pos = 0;
+  try {
+    const unsigned long long v = std::stoull(s, &pos);
+    if (pos != s.size()) return false;
+    *out = v;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
 
 // ---------------------------------------------------------------- public
 
@@ -769,16 +761,6 @@ std::string MetricUnit(const std::string& metric) {
   return it == units.end() ? std::string() : it->second;
 }
 
-std::string CsvQuote(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::vector<std::string> CsvSplit(const std::string& line) {
   std::vector<std::string> cells;
   std::string cell;
@@ -827,7 +809,7 @@ std::int64_t EpisodeTable::failures() const {
 }
 
 EpisodeTable ReadEpisodeTable(const std::string& path) {
-  const std::vector<std::string> lines = CompleteLines(ReadWholeFile(path));
+  const std::vector<std::string> lines = CompleteLines(ReadFileText(path));
   if (lines.empty()) throw std::runtime_error(path + ": empty");
   const std::vector<std::string> header = CsvSplit(lines[0]);
   if (header.size() < 4 || header[0] != "index" || header[1] != "seed" ||

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/csv_writer.h"
 #include "bench/randomize.h"
 #include "bench/stats.h"
 
@@ -159,10 +160,13 @@ BatchSummary SummarizeTable(const EpisodeTable& table);
 std::string SummaryJson(const BatchSummary& summary, std::uint64_t master_seed);
 std::string SummaryMarkdown(const BatchSummary& summary, const std::string& title);
 
-/// CSV cell quoting (RFC 4180: quoted when it holds a comma, quote or line break).
-std::string CsvQuote(const std::string& text);
 /// Splits one CSV line into cells (RFC 4180 quoting). Throws std::runtime_error when a
 /// quote is not closed.
 std::vector<std::string> CsvSplit(const std::string& line);
+/// The complete lines of `text` (a trailing line without '\n' is left out).
+std::vector<std::string> CompleteLines(const std::string& text);
+/// Whole-string integer parses; false for anything else (empty, sign for unsigned, junk).
+bool ParseInt64(const std::string& s, std::int64_t* out);
+bool ParseUint64(const std::string& s, std::uint64_t* out);
 
 }  // namespace deltabench::bench

@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <ostream>
 
 #include "bench/batch.h"
+#include "bench/outputs.h"
 #include "bench/commands.h"
 #include "bench/errors.h"
 #include "bench/options.h"
@@ -138,13 +140,8 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
                 static_cast<long long>(r.episodes - r.ran), report.jobs, report.wall_s,
                 static_cast<long long>(r.failed));
   out << line;
-  std::FILE* md = std::fopen((a.out_dir + "/summary.md").c_str(), "r");
-  if (md != nullptr) {
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, md)) > 0) out.write(buf, static_cast<std::streamsize>(n));
-    std::fclose(md);
-  }
+  const std::string md = a.out_dir + "/summary.md";
+  if (std::filesystem::exists(md)) out << ReadFileText(md);
   if (options.shard_count >= 1) {
     out << "wrote " << a.out_dir << "/{episodes.csv, manifest.json} (shard " << shard_text
         << "; deltabench merge writes the summary)\n";

@@ -44,18 +44,19 @@ void CsvWriter::Add(double value) {
   buffer_.append(buf, res.ptr);
 }
 
+std::string CsvQuote(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 void CsvWriter::AddText(const std::string& text) {
   Cell();
-  if (text.find_first_of(",\"\n") == std::string::npos) {
-    buffer_ += text;
-    return;
-  }
-  buffer_ += '"';
-  for (char c : text) {
-    if (c == '"') buffer_ += '"';
-    buffer_ += c;
-  }
-  buffer_ += '"';
+  buffer_ += CsvQuote(text);
 }
 
 void CsvWriter::EndRow() {

@@ -6,6 +6,9 @@
 
 namespace deltabench::bench {
 
+/// CSV cell quoting (RFC 4180: quoted when it holds a comma, quote or line break).
+std::string CsvQuote(const std::string& text);
+
 /// Buffered CSV output for time series: a header of column names (units in brackets,
 /// e.g. "p_WB.x[m]"), then rows of numbers written in their shortest round-trip form
 /// (same value, same bytes) plus optional text cells. Loads directly in pandas
@@ -20,7 +23,7 @@ class CsvWriter {
 
   /// Appends one number cell to the current row.
   void Add(double value);
-  /// Appends one text cell (quoted when it contains a comma or a quote).
+  /// Appends one text cell (CsvQuote).
   void AddText(const std::string& text);
   /// Ends the row; throws std::logic_error if it has the wrong number of cells.
   void EndRow();

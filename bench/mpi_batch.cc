@@ -160,11 +160,8 @@ MpiBatchResult RunBatchesMpi(std::vector<BatchCell>& cells, const BatchOptions& 
   // ------------------------------------------------ rank 0
   const std::string held_file = cells.empty() ? std::string() : cells[0].out_dir + "/mpi_in_flight.txt";
   if (options.resume && !held_file.empty() && fs::exists(held_file)) {
-    std::ifstream in(held_file);
-    std::stringstream text;
-    text << in.rdbuf();
     std::fprintf(stderr, "resuming; the previous run ended with these episodes unfinished:\n%s",
-                 text.str().c_str());
+                 ReadFileText(held_file).c_str());
   }
   struct sigaction term {};
   struct sigaction previous {};

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include "bench/errors.h"
@@ -78,6 +79,14 @@ void PrepareOutputDir(const std::string& dir) {
   if (access(dir.c_str(), W_OK) != 0) {
     throw InputError("--out " + dir + ": the output directory is not writable");
   }
+}
+
+std::string ReadFileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& text) {

@@ -20,22 +20,11 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("merge: cannot read " + path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-bool ParseInteger(const std::string& s, std::int64_t* out) {
-  if (s.empty()) return false;
-  std::size_t pos = 0;
   try {
-    *out = std::stoll(s, &pos);
-  } catch (const std::exception&) {
-    return false;
+    return ReadFileText(path);
+  } catch (const std::runtime_error&) {
+    throw InputError("merge: cannot read " + path);
   }
-  return pos == s.size();
 }
 
 std::string ShardName(std::int64_t index, std::int64_t count) {
@@ -85,14 +74,10 @@ Shard LoadShard(const std::string& dir) {
   }
   const std::string csv = dir + "/episodes.csv";
   const std::string text = Slurp(csv);
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t nl = text.find('\n', start);
-    if (nl == std::string::npos) break;
-    s.lines.push_back(text.substr(start, nl - start));
-    start = nl + 1;
+  s.lines = CompleteLines(text);
+  if (!text.empty() && text.back() != '\n') {
+    throw InputError("merge: " + csv + ": the last line is cut short");
   }
-  if (start != text.size()) throw InputError("merge: " + csv + ": the last line is cut short");
   if (s.lines.empty()) throw InputError("merge: " + csv + ": empty");
   try {
     (void)ReadEpisodeTable(csv);  // every cell parses
@@ -125,8 +110,8 @@ ShardSpec ParseShard(const std::string& text) {
   const std::size_t slash = text.find('/');
   std::int64_t k = 0;
   std::int64_t n = 0;
-  if (slash == std::string::npos || !ParseInteger(text.substr(0, slash), &k) ||
-      !ParseInteger(text.substr(slash + 1), &n) || n < 1 || k < 1 || k > n || n > (1LL << 40)) {
+  if (slash == std::string::npos || !ParseInt64(text.substr(0, slash), &k) ||
+      !ParseInt64(text.substr(slash + 1), &n) || n < 1 || k < 1 || k > n || n > (1LL << 40)) {
     throw InputError("--shard '" + text + "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
   }
   return {k - 1, n};
@@ -179,7 +164,7 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
       const std::vector<std::string> cells = CsvSplit(s.lines[l]);
       std::int64_t e = 0;
       const std::string where = s.dir + "/episodes.csv:" + std::to_string(l + 1);
-      if (!ParseInteger(cells[0], &e) || e < 0 || e >= s.episodes) {
+      if (!ParseInt64(cells[0], &e) || e < 0 || e >= s.episodes) {
         throw InputError("merge: " + where + ": index '" + cells[0] + "' is not in [0, " +
                          std::to_string(s.episodes) + ")");
       }
