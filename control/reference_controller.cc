@@ -200,16 +200,6 @@ void ReferenceController::UpdateEstimators(const Observation& observation,
   const Eigen::Vector3d& p = observation.p_WB;
   const Eigen::Vector3d& v = observation.v_WB;
 
-  // believed thrust: the last motor commands through the believed motor lag
-  const Eigen::Vector4d& omega_cmd = observation.motor_command;
-  const double tau = vehicle_.motor_time_constant;
-  if (!started_ || !config_.ndob_motor_lag || !(tau > 0.0)) {
-    omega_hat_ = omega_cmd;
-  } else {
-    omega_hat_ += (1.0 - std::exp(-dt / tau)) * (omega_cmd - omega_hat_);
-  }
-  const double thrust_applied = vehicle_.k_f * omega_hat_.squaredNorm();
-
   if (mode_ == DisturbanceMode::kEso) {
     // start the observer on the first mocap frame (before it the pose is a placeholder)
     if (observation.mocap_stamp < 0.0) return;
@@ -221,6 +211,16 @@ void ReferenceController::UpdateEstimators(const Observation& observation,
     }
     return;
   }
+
+  // NDOB: the believed thrust, the last motor commands through the believed motor lag
+  const Eigen::Vector4d& omega_cmd = observation.motor_command;
+  const double tau = vehicle_.motor_time_constant;
+  if (!started_ || !config_.ndob_motor_lag || !(tau > 0.0)) {
+    omega_hat_ = omega_cmd;
+  } else {
+    omega_hat_ += (1.0 - std::exp(-dt / tau)) * (omega_cmd - omega_hat_);
+  }
+  const double thrust_applied = vehicle_.k_f * omega_hat_.squaredNorm();
 
   // NDOB on each new IMU sample; the specific force is corrected by the believed rotor drag
   // (the flatness thrust already pays for it)
