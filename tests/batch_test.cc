@@ -38,13 +38,7 @@ const char* kConfig = "configs/hover_arm_payload.ini";
 
 using test::Slurp;
 
-std::string FreshDir(const std::string& name) {
-  // per process: ctest runs the tests of this file in parallel processes
-  const std::string dir =
-      ::testing::TempDir() + "/batch_test/" + std::to_string(::getpid()) + "/" + name;
-  fs::remove_all(dir);
-  return dir;
-}
+std::string FreshDir(const std::string& name) { return test::FreshDir("batch_test", name); }
 
 std::size_t Lines(const std::string& path) {
   const std::string text = Slurp(path);

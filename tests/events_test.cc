@@ -26,8 +26,7 @@ namespace fs = std::filesystem;
 using test::Slurp;
 
 fs::path Dir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / "deltabench_events_test" / name;
-  fs::remove_all(d);
+  const fs::path d = test::FreshDir("events_test", name);
   fs::create_directories(d);
   return d;
 }

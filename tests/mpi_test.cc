@@ -22,12 +22,7 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/mpi_test/" + std::to_string(::getpid()) + "/" + name;
-  fs::remove_all(dir);
-  fs::create_directories(fs::path(dir).parent_path());
-  return dir;
-}
+std::string FreshDir(const std::string& name) { return test::FreshDir("mpi_test", name); }
 
 bool HaveMpirun() { return std::system("command -v mpirun > /dev/null 2>&1") == 0; }
 

@@ -25,11 +25,7 @@ namespace fs = std::filesystem;
 using test::Cli;
 using test::CliResult;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / "deltabench_plugin_test" / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::FreshDir("plugin_test", name); }
 
 using test::Slurp;
 

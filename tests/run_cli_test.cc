@@ -22,11 +22,7 @@ using test::Slurp;
 using test::Cli;
 using test::CliResult;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / "deltabench_run_test" / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::FreshDir("run_test", name); }
 
 const std::vector<std::string> kShort = {"--set", "episode.duration=2", "--set",
                                          "episode.settle_time=0.5"};

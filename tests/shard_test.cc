@@ -26,14 +26,7 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-// one directory per test process (ctest may run the tests of this file in parallel)
-std::string Root() { return ::testing::TempDir() + "/shard_test/" + std::to_string(::getpid()); }
-
-std::string FreshDir(const std::string& name) {
-  const std::string dir = Root() + "/" + name;
-  fs::remove_all(dir);
-  return dir;
-}
+std::string FreshDir(const std::string& name) { return test::FreshDir("shard_test", name); }
 
 // batch of 10 one-second episodes with a drawn payload mass; `extra` appended
 std::vector<std::string> Batch(const std::string& out, std::vector<std::string> extra = {},

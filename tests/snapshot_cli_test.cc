@@ -30,8 +30,7 @@ using test::Cli;
 TEST(SnapshotCliTest, WritesTheRequestedFramesAtTheRequestedSize) {
   std::string why;
   if (!render::OffscreenRenderer::Create(&why)) GTEST_SKIP() << "no EGL here: " << why;
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_test";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_test");
   std::string out, err;
   ASSERT_EQ(
       Cli({"snapshot", "configs/hover_arm_payload.ini", "--at", "0.25,0.5", "--size", "320x180",
@@ -66,8 +65,7 @@ TEST(SnapshotCliTest, BadArgumentsExitTwo) {
 
 TEST(SnapshotCliTest, NoEglIsAClearErrorWithExitTwo) {
   setenv("DELTABENCH_EGL_DISABLE", "1", 1);
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_noegl";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_noegl");
   std::string out, err;
   const int code =
       Cli({"snapshot", "configs/hover_arm_payload.ini", "--at", "0.1", "--out", dir.string()}, &out,
@@ -98,8 +96,7 @@ void ExpectSize(const fs::path& png, int width, int height) {
 
 TEST(SnapshotCliTest, SnapshotEveryWritesANumberedSequence) {
   if (!HaveEgl()) GTEST_SKIP() << "no EGL here";
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_every";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_every");
   std::string out, err;
   ASSERT_EQ(Cli({"snapshot", "configs/hover_arm_payload.ini", "--snapshot-every", "0.2", "--size",
                  "96x64", "--set", "episode.duration=0.5", "--out", dir.string()},
@@ -130,8 +127,7 @@ TEST(SnapshotCliTest, SnapshotEveryRejectsAPeriodBelowOneTick) {
 }
 
 TEST(SnapshotCliTest, VideoWithoutFfmpegIsAClearErrorBeforeAnythingIsWritten) {
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_video";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_video");
   const fs::path empty_bin = fs::path(testing::TempDir()) / "deltabench_empty_path";
   fs::create_directories(empty_bin);
   const char* old_path = std::getenv("PATH");
@@ -153,8 +149,7 @@ TEST(SnapshotCliTest, VideoWithoutFfmpegIsAClearErrorBeforeAnythingIsWritten) {
 TEST(SnapshotCliTest, VideoIsAssembledWhenFfmpegIsInstalled) {
   if (!HaveEgl()) GTEST_SKIP() << "no EGL here";
   if (FindOnPath("ffmpeg").empty()) GTEST_SKIP() << "ffmpeg is not installed";
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_video_ok";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_video_ok");
   std::string out, err;
   ASSERT_EQ(Cli({"snapshot", "configs/hover_arm_payload.ini", "--snapshot-every", "0.1", "--video",
                  (dir / "episode.mp4").string(), "--size", "64x48", "--set", "episode.duration=0.3",
@@ -167,8 +162,7 @@ TEST(SnapshotCliTest, VideoIsAssembledWhenFfmpegIsInstalled) {
 
 TEST(SnapshotCliTest, RunSnapshotAtWritesFramesIntoTheRunDirectory) {
   if (!HaveEgl()) GTEST_SKIP() << "no EGL here";
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_run_snapshot";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "run_snapshot");
   std::string out, err;
   ASSERT_EQ(Cli({"run", "configs/hover_arm_payload.ini", "--set", "episode.duration=0.5", "--set",
                  "episode.settle_time=0.1", "--snapshot-at", "0.1,0.4", "--camera", "top", "--size",
@@ -185,8 +179,7 @@ TEST(SnapshotCliTest, RunSnapshotAtWritesFramesIntoTheRunDirectory) {
 }
 
 TEST(SnapshotCliTest, RunSnapshotAtBadInputExitsTwoBeforeWriting) {
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_run_snapshot_bad";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "run_snapshot_bad");
   std::string out, err;
   EXPECT_EQ(Cli({"run", "configs/hover_arm_payload.ini", "--snapshot-at", "0.1"}, &out, &err),
             kExitBadInput);
@@ -220,8 +213,7 @@ TEST(SnapshotCliTest, RunSnapshotAtBadInputExitsTwoBeforeWriting) {
 
 TEST(SnapshotCliTest, BatchSnapshotAtRendersTheFirstAndTheWorstEpisode) {
   if (!HaveEgl()) GTEST_SKIP() << "no EGL here";
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_batch_snapshot";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "batch_snapshot");
   std::string out, err;
   ASSERT_EQ(Cli({"batch", "configs/hover_arm_payload.ini", "--episodes", "3", "--jobs", "2",
                  "--quiet", "--set", "episode.duration=0.5", "--set", "episode.settle_time=0.1",
@@ -241,8 +233,7 @@ TEST(SnapshotCliTest, BatchSnapshotAtRendersTheFirstAndTheWorstEpisode) {
 }
 
 TEST(SnapshotCliTest, BatchSnapshotAtWithoutEglExitsTwoBeforeTheBatch) {
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_batch_snapshot_noegl";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "batch_snapshot_noegl");
   setenv("DELTABENCH_EGL_DISABLE", "1", 1);
   std::string out, err;
   const int code =
@@ -276,8 +267,7 @@ Process Shell(const std::string& command) {
 }
 
 TEST(SnapshotCliTest, BrokenEglInAFreshProcessIsAClearErrorWithExitTwo) {
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_snapshot_broken_egl";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_broken_egl");
   const std::string args =
       std::string(" snapshot configs/hover_arm_payload.ini --at 0.1 --out ") + dir.string();
   Process p = Shell("DELTABENCH_EGL_PLATFORM=invalid " DELTABENCH_BINARY + args);

@@ -2,6 +2,9 @@
 
 // Helpers shared by the CLI and batch tests.
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,6 +22,17 @@ inline std::string Slurp(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A fresh directory path for one test, <gtest TempDir>/<suite>/<pid>/<name>: removed if an
+/// earlier run left it, its parent created, the directory itself absent. Per process,
+/// because ctest runs the tests of one file in parallel processes.
+inline std::filesystem::path FreshDir(const std::string& suite, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / suite /
+                                    std::to_string(::getpid()) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir.parent_path());
+  return dir;
 }
 
 /// Exit code and the two output streams of one in-process `deltabench ARGS...`.

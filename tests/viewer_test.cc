@@ -48,8 +48,7 @@ Frame WaitForTick(const Session& session, std::int64_t tick) {
 }
 
 TEST(ViewerSessionTest, LiveEventsApplyAtTheTickReachedAndReplayExactly) {
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_viewer_session";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("viewer_test", "viewer_session");
   fs::create_directories(dir);
   const bench::ScenarioConfig config =
       bench::LoadScenario("configs/hover_arm_payload.ini", {"episode.duration=1.5"});
@@ -131,8 +130,7 @@ TEST(ViewerCliTest, ScriptedSessionScreenshotAndSavedEventsReplayHeadless) {
   if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) {
     GTEST_SKIP() << "xvfb-run is not installed";
   }
-  const fs::path dir = fs::path(testing::TempDir()) / "deltabench_viewer_cli";
-  fs::remove_all(dir);
+  const fs::path dir = test::FreshDir("viewer_test", "viewer_cli");
   fs::create_directories(dir);
   const std::vector<std::string> script = {"0.5 wind.mean_speed=4", "1 payload.release",
                                            "1.8 payload.attach mass=0.15",
