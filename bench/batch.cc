@@ -614,11 +614,8 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
     const EpisodeTable table = ReadEpisodeTable(EpisodeCsvPath(*s));
     const BatchSummary summary = SummarizeTable(table);
     s->report.failed = summary.failures;
-    WriteFileAtomic(s->cell->out_dir + "/summary.json", SummaryJson(summary, options.seed));
-    std::string title = s->cell->scenario.config.episode.name + ", controller " +
-                        ControllerDisplayName(s->cell->scenario.config);
-    for (const auto& [k, v] : s->cell->labels) title += ", " + k + " = " + v;
-    WriteFileAtomic(s->cell->out_dir + "/summary.md", SummaryMarkdown(summary, title));
+    WriteBatchSummary(s->cell->out_dir, summary, options.seed, s->cell->scenario.config.episode.name,
+                      ControllerDisplayName(s->cell->scenario.config), s->cell->labels);
   }
   WriteFileAtomic(s->cell->out_dir + "/manifest.json",
                   CellManifest(*s, options, jobs, true).dump(2) + "\n");
@@ -907,6 +904,16 @@ std::string SummaryJson(const BatchSummary& summary, std::uint64_t master_seed) 
   for (const auto& [name, s] : summary.drawn) drawn[name] = SummaryToJson(s);
   j["drawn"] = drawn;
   return j.dump(2) + "\n";
+}
+
+void WriteBatchSummary(const std::string& dir, const BatchSummary& summary,
+                       std::uint64_t master_seed, const std::string& name,
+                       const std::string& controller,
+                       const std::vector<std::pair<std::string, std::string>>& labels) {
+  WriteFileAtomic(dir + "/summary.json", SummaryJson(summary, master_seed));
+  std::string title = name + ", controller " + controller;
+  for (const auto& [k, v] : labels) title += ", " + k + " = " + v;
+  WriteFileAtomic(dir + "/summary.md", SummaryMarkdown(summary, title));
 }
 
 std::string SummaryMarkdown(const BatchSummary& summary, const std::string& title) {

@@ -159,6 +159,13 @@ BatchSummary SummarizeTable(const EpisodeTable& table);
 /// summary.json / summary.md texts of a batch.
 std::string SummaryJson(const BatchSummary& summary, std::uint64_t master_seed);
 std::string SummaryMarkdown(const BatchSummary& summary, const std::string& title);
+/// Writes DIR/summary.json and DIR/summary.md of a batch of scenario `name` flown by
+/// `controller` (display name) in the sweep cell `labels` (empty for a plain batch): the
+/// same bytes whether the batch ran whole or its shards were merged.
+void WriteBatchSummary(const std::string& dir, const BatchSummary& summary,
+                       std::uint64_t master_seed, const std::string& name,
+                       const std::string& controller,
+                       const std::vector<std::pair<std::string, std::string>>& labels);
 
 /// Splits one CSV line into cells (RFC 4180 quoting). Throws std::runtime_error when a
 /// quote is not closed.

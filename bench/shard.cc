@@ -210,12 +210,12 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
   const BatchSummary summary = SummarizeTable(table);
   report.episodes = summary.episodes;
   report.failed = summary.failures;
-  WriteFileAtomic(out_dir + "/summary.json", SummaryJson(summary, first.master_seed));
   const Json& m = shards[by_index.at(0)].manifest;
-  std::string title = m.at("config").at("episode.name").get<std::string>() + ", controller " +
-                      m.at("controller").get<std::string>();
-  for (const auto& [k, v] : m.at("batch").at("cell").items()) title += ", " + k + " = " + v.get<std::string>();
-  WriteFileAtomic(out_dir + "/summary.md", SummaryMarkdown(summary, title));
+  std::vector<std::pair<std::string, std::string>> labels;
+  for (const auto& [k, v] : m.at("batch").at("cell").items()) labels.emplace_back(k, v.get<std::string>());
+  WriteBatchSummary(out_dir, summary, first.master_seed,
+                    m.at("config").at("episode.name").get<std::string>(),
+                    m.at("controller").get<std::string>(), labels);
   for (const auto& [index, k] : by_index) CopyTelemetry(shards[k], out_dir, &report);
   Json manifest = m;
   Json& b = manifest["batch"];
