@@ -964,8 +964,9 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   if (options.episodes < 1) {
     throw InputError("--episodes " + std::to_string(options.episodes) + ": expected an integer >= 1");
   }
-  if (options.jobs < 0) {
-    throw InputError("--jobs " + std::to_string(options.jobs) + ": expected an integer >= 1");
+  if (options.jobs < 0 || options.jobs > 4096) {
+    throw InputError("--jobs " + std::to_string(options.jobs) +
+                     ": expected an integer in [1, 4096] (0 or none: every core)");
   }
   if (options.shard_count >= 1 &&
       (options.shard_index < 0 || options.shard_index >= options.shard_count)) {

@@ -53,12 +53,7 @@ BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& 
     throw InputError("deltabench " + command + ": missing CONFIG (see deltabench " + command + " --help)");
   }
   if (a.out_dir.empty()) throw InputError("deltabench " + command + ": missing --out DIR");
-  if (a.episodes < 1) {
-    throw InputError("--episodes " + std::to_string(a.episodes) + ": expected an integer >= 1");
-  }
-  if (a.jobs < 0 || a.jobs > 4096) {
-    throw InputError("--jobs " + std::to_string(a.jobs) + ": expected an integer in [1, 4096]");
-  }
+  // --episodes and --jobs are checked by RunBatches, before anything is written
   BatchOptions o;
   o.episodes = a.episodes;
   o.jobs = a.jobs;
