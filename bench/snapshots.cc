@@ -41,6 +41,17 @@ std::string TimeName(const std::string& prefix, double t) {
   return prefix + name;
 }
 
+#ifdef DELTABENCH_HAVE_RENDER
+// the camera preset named on the command line (--camera), or an InputError
+render::Camera::Preset CameraPreset(const std::string& name) {
+  try {
+    return render::Camera::ParsePreset(name);
+  } catch (const std::invalid_argument&) {
+    throw InputError("--camera '" + name + "': expected chase, side, top or effector");
+  }
+}
+#endif
+
 }  // namespace
 
 void ParseSnapshotSize(const std::string& text, const std::string& option, SnapshotSpec* spec) {
@@ -127,21 +138,13 @@ struct EpisodeSnapshotter::Impl {
       return path;
     };
     render::SceneBuilder builder(config.vehicle);
-    builder.AddVehicle(v.sim.BodyPoses());
-    builder.AddTrajectory(with_now(base_ref, v.reference.p_WB),
-                          render::TrajectoryKind::kBaseReference);
-    builder.AddTrajectory(with_now(base_path, s.p_WB), render::TrajectoryKind::kBaseActual);
-    if (config.vehicle.arm.enabled) {
-      builder.AddTrajectory(with_now(ee_ref, v.p_WE_des),
-                            render::TrajectoryKind::kEffectorReference);
-      builder.AddTrajectory(with_now(ee_path, s.p_WE), render::TrajectoryKind::kEffectorActual);
-    }
-    builder.SetWind(s.p_WB + Eigen::Vector3d(0.0, 0.0, 0.35), s.wind_W);
+    builder.AddEpisodeFrame(v.sim.BodyPoses(), with_now(base_ref, v.reference.p_WB),
+                            with_now(base_path, s.p_WB), with_now(ee_ref, v.p_WE_des),
+                            with_now(ee_path, s.p_WE), s.p_WB, s.wind_W);
     builder.SetOverlay(s.t, config.controller, (s.p_WB - v.reference.p_WB).norm(),
                        config.vehicle.arm.enabled ? (s.p_WE - v.p_WE_des).norm() : -1.0);
-    const double yaw = std::atan2(2.0 * (s.q_WB.w() * s.q_WB.z() + s.q_WB.x() * s.q_WB.y()),
-                                  1.0 - 2.0 * (s.q_WB.y() * s.q_WB.y() + s.q_WB.z() * s.q_WB.z()));
-    const render::Camera cam = render::Camera::FromPreset(preset, s.p_WB, yaw, s.p_WE);
+    const render::Camera cam =
+        render::Camera::FromPreset(preset, s.p_WB, render::Yaw(s.q_WB), s.p_WE);
     const render::Image image = renderer->Render(builder.scene(), cam, spec.width, spec.height);
     const std::string path = out_dir + "/" + frame->second;
     render::WritePng(image, path + ".partial");
@@ -163,12 +166,7 @@ EpisodeSnapshotter::EpisodeSnapshotter(const ScenarioConfig& config, SnapshotSpe
       "rendering unavailable: this build has no renderer (needs libepoxy-dev and libpng-dev at "
       "build time)");
 #else
-  try {
-    impl_->preset = render::Camera::ParsePreset(impl_->spec.camera);
-  } catch (const std::invalid_argument&) {
-    throw InputError("--camera '" + impl_->spec.camera +
-                     "': expected chase, side, top or effector");
-  }
+  impl_->preset = CameraPreset(impl_->spec.camera);
   std::string why;
   impl_->renderer = render::OffscreenRenderer::Create(&why);
   if (!impl_->renderer) throw InputError("rendering unavailable: " + why);
@@ -320,11 +318,7 @@ SnapshotSpec SpecFromArgs(const SnapshotArgs& a, const ScenarioConfig& config,
   AddSnapshotTimes(a.at, "--snapshot-at", config.episode.duration, config.vehicle.world.dt, prefix,
                    &spec);
 #ifdef DELTABENCH_HAVE_RENDER
-  try {
-    (void)render::Camera::ParsePreset(a.camera);
-  } catch (const std::invalid_argument&) {
-    throw InputError("--camera '" + a.camera + "': expected chase, side, top or effector");
-  }
+  (void)CameraPreset(a.camera);
 #endif
   return spec;
 }

@@ -96,6 +96,11 @@ std::string Camera::PresetName(Preset preset) {
   return "unknown";
 }
 
+double Yaw(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
 Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                        const Eigen::Vector3d& up) {
   const Eigen::Vector3d f = (target - eye).normalized();

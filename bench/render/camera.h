@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 
 namespace deltabench::render {
@@ -57,6 +58,9 @@ class Camera {
   double near_{0.02};  ///< m
   double far_{60.0};   ///< m
 };
+
+/// Heading [rad] of the attitude q (rotation of the body x axis about world z).
+[[nodiscard]] double Yaw(const Eigen::Quaterniond& q);
 
 /// World -> view transform of an eye at `eye` looking at `target` with `up` roughly up
 /// (OpenGL convention: the view looks along -z).

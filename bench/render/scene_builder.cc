@@ -222,6 +222,22 @@ void SceneBuilder::AddCable(const Eigen::Vector3d& top_W, const Eigen::Vector3d&
           0.2f);
 }
 
+void SceneBuilder::AddEpisodeFrame(const std::vector<physics::BodyPose>& poses,
+                                   const std::vector<Eigen::Vector3d>& base_ref,
+                                   const std::vector<Eigen::Vector3d>& base_path,
+                                   const std::vector<Eigen::Vector3d>& ee_ref,
+                                   const std::vector<Eigen::Vector3d>& ee_path,
+                                   const Eigen::Vector3d& p_WB, const Eigen::Vector3d& wind_W) {
+  AddVehicle(poses);
+  AddTrajectory(base_ref, TrajectoryKind::kBaseReference);
+  AddTrajectory(base_path, TrajectoryKind::kBaseActual);
+  if (config_.arm.enabled) {
+    AddTrajectory(ee_ref, TrajectoryKind::kEffectorReference);
+    AddTrajectory(ee_path, TrajectoryKind::kEffectorActual);
+  }
+  SetWind(p_WB + Eigen::Vector3d(0.0, 0.0, 0.35), wind_W);
+}
+
 void SceneBuilder::SetWind(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& wind_W) {
   WindArrow arrow;
   arrow.origin_W = origin_W;

@@ -52,6 +52,15 @@ class SceneBuilder {
   void AddCable(const Eigen::Vector3d& top_W, const Eigen::Vector3d& bottom_W);
   /// The wind arrow at `origin_W` [m] for the local wind `wind_W` [m/s].
   void SetWind(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& wind_W);
+  /// One frame of an episode (snapshots and the viewer): the vehicle at `poses`, the base's
+  /// reference and flown paths, the end-effector's (with an arm), and the wind `wind_W` as
+  /// an arrow 0.35 m above the base at p_WB [m].
+  void AddEpisodeFrame(const std::vector<physics::BodyPose>& poses,
+                       const std::vector<Eigen::Vector3d>& base_ref,
+                       const std::vector<Eigen::Vector3d>& base_path,
+                       const std::vector<Eigen::Vector3d>& ee_ref,
+                       const std::vector<Eigen::Vector3d>& ee_path, const Eigen::Vector3d& p_WB,
+                       const Eigen::Vector3d& wind_W);
   /// Overlay: "t = 2.000 s", "controller: <name>", and the base and end-effector position
   /// errors [m] in mm (a negative error leaves its line out).
   void SetOverlay(double t, const std::string& controller, double base_error,

@@ -41,11 +41,6 @@ std::string Num(double v) {
   return buf;
 }
 
-double Yaw(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
 // owns the window and the ImGui context; tears them down in order
 struct Window {
   GLFWwindow* window{nullptr};
@@ -137,19 +132,13 @@ void FollowEvent(const bench::Event& e, const std::vector<std::string>& controll
 
 render::Scene BuildScene(const bench::ScenarioConfig& config, const Frame& f) {
   render::SceneBuilder builder(config.vehicle);
-  builder.AddVehicle(f.poses);
-  builder.AddTrajectory(f.base_ref, render::TrajectoryKind::kBaseReference);
-  builder.AddTrajectory(f.base_path, render::TrajectoryKind::kBaseActual);
-  if (config.vehicle.arm.enabled) {
-    builder.AddTrajectory(f.ee_ref, render::TrajectoryKind::kEffectorReference);
-    builder.AddTrajectory(f.ee_path, render::TrajectoryKind::kEffectorActual);
-  }
-  builder.SetWind(f.p_WB + Eigen::Vector3d(0.0, 0.0, 0.35), f.wind_W);
+  builder.AddEpisodeFrame(f.poses, f.base_ref, f.base_path, f.ee_ref, f.ee_path, f.p_WB,
+                          f.wind_W);
   return builder.scene();
 }
 
 render::Camera ViewCamera(const Controls& c, const Frame& f) {
-  const double yaw = Yaw(f.q_WB);
+  const double yaw = render::Yaw(f.q_WB);
   if (c.camera >= 0 && c.camera < 4) {
     return render::Camera::FromPreset(static_cast<render::Camera::Preset>(c.camera), f.p_WB, yaw,
                                       f.p_WE);
