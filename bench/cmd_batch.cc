@@ -119,7 +119,7 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
   CheckBatchSnapshots(snapshot_args, cell.scenario.config);
   std::vector<BatchCell> cells = {cell};
   BatchReport report;
-  if (MpiLaunchRanks() > 1) {
+  if (LaunchedByMpi()) {
     const MpiBatchResult mpi = RunBatchesMpi(cells, options);
     if (!mpi.root) return kExitOk;  // rank 0 reports
     report = mpi.report;

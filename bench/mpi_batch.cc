@@ -32,6 +32,11 @@
 
 namespace deltabench::bench {
 
+bool LaunchedByMpi() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
+         std::getenv("PMI_SIZE") != nullptr;
+}
+
 void PrintRankTimes(const std::vector<MpiRankTime>& ranks, std::ostream& err) {
   double lo = 0.0;
   double hi = 0.0;

@@ -25,8 +25,11 @@
 /// a launch under mpirun with more than one rank is refused with a clear error.
 namespace deltabench::bench {
 
+/// True when this process was started by an MPI launcher (OMPI_COMM_WORLD_SIZE, PMIX_RANK
+/// or PMI_SIZE in the environment).
+bool LaunchedByMpi();
+
 /// The number of ranks the MPI launcher started (from the environment; 1 when none).
-/// batch, sweep and reproduce spread their episodes over the ranks when it is above 1.
 int MpiLaunchRanks();
 
 /// True when this build has the MPI component.
