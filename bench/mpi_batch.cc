@@ -1,6 +1,7 @@
 #include "bench/mpi_batch.h"
 
 #include <algorithm>
+#include <array>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -32,9 +33,15 @@
 
 namespace deltabench::bench {
 
+namespace {
+// the launchers' rank-count variables (Open MPI, PMI, PMIx)
+constexpr std::array<const char*, 3> kSizeVariables = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE",
+                                                       "PMIX_SIZE"};
+}  // namespace
+
 bool LaunchedByMpi() {
-  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
-         std::getenv("PMI_SIZE") != nullptr;
+  return std::any_of(kSizeVariables.begin(), kSizeVariables.end(),
+                     [](const char* name) { return std::getenv(name) != nullptr; });
 }
 
 void PrintRankTimes(const std::vector<MpiRankTime>& ranks, std::ostream& err) {
@@ -60,7 +67,7 @@ void PrintRankTimes(const std::vector<MpiRankTime>& ranks, std::ostream& err) {
 }
 
 int MpiLaunchRanks() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+  for (const char* name : kSizeVariables) {
     const char* v = std::getenv(name);
     if (v != nullptr && std::atoi(v) > 0) return std::atoi(v);
   }

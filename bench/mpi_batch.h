@@ -25,8 +25,8 @@
 /// a launch under mpirun with more than one rank is refused with a clear error.
 namespace deltabench::bench {
 
-/// True when this process was started by an MPI launcher (OMPI_COMM_WORLD_SIZE, PMIX_RANK
-/// or PMI_SIZE in the environment).
+/// True when this process was started by an MPI launcher (OMPI_COMM_WORLD_SIZE, PMI_SIZE
+/// or PMIX_SIZE in the environment, the variables MpiLaunchRanks reads).
 bool LaunchedByMpi();
 
 /// The number of ranks the MPI launcher started (from the environment; 1 when none).
