@@ -35,10 +35,11 @@ function(deltabench_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  # executables of the unit and physics tests of the core modules (wind, payloads, control,
-  # physics), for the sanitizer build (`make test-asan`), which so need not build the bench
-  # library; a test executable that is not built has no label, so `ctest -L` skips it
-  if(ARG_LABELS MATCHES "unit|physics" AND NOT ARG_DEPS MATCHES "deltabench::(bench|render|viewer)")
+  # executables of the unit and physics tests of the core modules (common, wind, payloads,
+  # control, physics), for the sanitizer build (`make test-asan`), which so need not build the bench
+  # rooms; a test executable that is not built has no label, so `ctest -L` skips it
+  if(ARG_LABELS MATCHES "unit|physics" AND NOT ARG_DEPS MATCHES
+     "deltabench::(io|scenario|episode|montecarlo|snapshot|render|viewer|cli)")
     set_property(GLOBAL APPEND PROPERTY DELTABENCH_UNIT_PHYSICS_TESTS ${name})
   endif()
   # one label per test: gtest_discover_tests flattens a list value of PROPERTIES

@@ -6,7 +6,7 @@ deltabench_module(physics
     rotor_model.cc
     sensors.cc
     servo_profile.cc
-  PUBLIC_DEPS deltabench::wind deltabench::payloads deltabench::control Eigen3::Eigen
+  PUBLIC_DEPS deltabench::common deltabench::wind deltabench::payloads deltabench::control Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)
 
 deltabench_test(physics_sensors_test SOURCES test/sensors_test.cc DEPS deltabench::physics LABELS unit)

@@ -8,7 +8,7 @@
 
 #include "control/controller.h"
 #include "physics/truth_state.h"
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 
 namespace deltabench::physics {
 

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/episode.h"
-#include "bench/scenario.h"
+#include "bench/episode/episode.h"
+#include "bench/scenario/scenario.h"
 
 namespace deltabench::bench {
 namespace {

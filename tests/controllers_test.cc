@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/episode.h"
-#include "bench/plugin_controller.h"
-#include "bench/scenario.h"
+#include "bench/episode/episode.h"
+#include "bench/episode/plugin_controller.h"
+#include "bench/scenario/scenario.h"
 #include "control/reference_controller.h"
 
 namespace deltabench::bench {

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "bench/cli.h"
+#include "bench/cli/cli.h"
 
 namespace deltabench::test {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 #include "wind/wind_config.h"
 #include "wind/wind_field.h"
 

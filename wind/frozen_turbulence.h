@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "wind/mean_wind.h"
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 #include "wind/shaping_filter.h"
 #include "wind/turbulence_parameters.h"
 #include "wind/wind_config.h"

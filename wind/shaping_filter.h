@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 
 namespace deltabench::wind {
 

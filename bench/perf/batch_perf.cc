@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/batch.h"
+#include "bench/montecarlo/batch.h"
 #include "bench/perf/perf_support.h"
-#include "bench/randomize.h"
+#include "bench/montecarlo/randomize.h"
 
 namespace deltabench::bench {
 namespace {

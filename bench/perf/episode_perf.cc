@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/episode.h"
+#include "bench/episode/episode.h"
 #include "bench/perf/perf_support.h"
-#include "bench/scenario.h"
+#include "bench/scenario/scenario.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
 

@@ -17,7 +17,8 @@ deltabench_module(render
     offscreen_renderer.cc
     scene_builder.cc
     scene_renderer.cc
-  PUBLIC_DEPS Eigen3::Eigen deltabench::control deltabench::payloads
+  PUBLIC_DEPS Eigen3::Eigen deltabench::common deltabench::physics deltabench::control
+    deltabench::payloads
   PRIVATE_DEPS PkgConfig::EPOXY PNG::PNG)
 
 # writes a PNG of the default vehicle (docs/images/snapshot_default.png)

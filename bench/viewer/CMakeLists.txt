@@ -19,5 +19,10 @@ deltabench_module(viewer
   SOURCES
     viewer.cc
     viewer_session.cc
-  PUBLIC_DEPS deltabench::bench deltabench::render
+  PUBLIC_DEPS deltabench::episode deltabench::render
   PRIVATE_DEPS PkgConfig::IMGUI glfw PkgConfig::VIEWER_EPOXY Threads::Threads ${CMAKE_DL_LIBS})
+
+deltabench_test(viewer_test SOURCES test/viewer_test.cc
+  DEPS deltabench::viewer deltabench::cli LABELS viewer)
+target_compile_definitions(viewer_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+add_dependencies(viewer_test deltabench)

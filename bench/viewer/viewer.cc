@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/errors.h"
-#include "bench/params.h"
+#include "bench/io/errors.h"
+#include "bench/scenario/params.h"
 #include "bench/render/camera.h"
 #include "bench/render/image.h"
 #include "bench/render/scene_builder.h"
@@ -418,7 +418,7 @@ int RunViewer(const bench::ScenarioConfig& config, const ViewerOptions& options,
     out << "wrote " << options.save_events_path << " (" << recorded.size() << " events)\n";
   }
   for (const std::string& d : session.Dropped()) err << "warning: dropped " << d << "\n";
-  out << "viewer: stopped at t = " << bench::FormatDouble(f.t) << " s, " << f.status << "\n";
+  out << "viewer: stopped at t = " << FormatDouble(f.t) << " s, " << f.status << "\n";
   renderer.reset();  // while the context is current
   const bool failed = f.status.rfind("error", 0) == 0 ||
                       (f.finished && f.status.rfind("ok", 0) != 0 && f.status != "stopped");

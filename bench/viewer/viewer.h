@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/scenario_config.h"
+#include "bench/scenario/scenario_config.h"
 
 namespace deltabench::viewer {
 

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <utility>
 
-#include "bench/episode.h"
-#include "bench/errors.h"
-#include "bench/params.h"
+#include "bench/episode/episode.h"
+#include "bench/io/errors.h"
+#include "bench/scenario/params.h"
 
 namespace deltabench::viewer {
 namespace {
@@ -141,7 +141,7 @@ void Session::Fly() {
     bool attached = frame_.tick < 0 ? config_.vehicle.payload.mass > 0.0 : frame_.payload_attached;
     for (bench::Event& e : due) {
       if ((IsRelease(e) && !attached) || (IsAttach(e) && attached)) {
-        dropped_.push_back("t = " + bench::FormatDouble(static_cast<double>(k) * dt) + ": " +
+        dropped_.push_back("t = " + FormatDouble(static_cast<double>(k) * dt) + ": " +
                            e.body + ": " +
                            (attached ? "a payload is already attached" : "no payload attached"));
         continue;

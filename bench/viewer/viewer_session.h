@@ -9,8 +9,8 @@
 #include <thread>
 #include <vector>
 
-#include "bench/events.h"
-#include "bench/scenario_config.h"
+#include "bench/scenario/events.h"
+#include "bench/scenario/scenario_config.h"
 #include "physics/aerial_manipulator.h"
 
 namespace deltabench::viewer {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 
 namespace deltabench::control {
 namespace {

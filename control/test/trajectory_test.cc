@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "control/delta_kinematics.h"
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 
 namespace deltabench::control {
 namespace {

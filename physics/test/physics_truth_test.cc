@@ -9,7 +9,7 @@
 #include "control/delta_kinematics.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/test/physics_test_support.h"
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 
 namespace deltabench::physics {
 namespace {

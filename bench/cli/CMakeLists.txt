@@ -1,0 +1,41 @@
+# The commands: one file per command (cmd_<name>.cc), option parsing and help, and the
+# `deltabench` executable.
+deltabench_module(cli
+  SOURCES
+    cli.cc
+    cmd_batch.cc
+    cmd_demo.cc
+    cmd_keys.cc
+    cmd_kin.cc
+    cmd_merge.cc
+    cmd_reproduce.cc
+    cmd_run.cc
+    cmd_sim.cc
+    cmd_snapshot.cc
+    cmd_sweep.cc
+    cmd_view.cc
+    cmd_wind.cc
+    mc_options.cc
+    options.cc
+  PUBLIC_DEPS deltabench::snapshot deltabench::montecarlo Boost::program_options)
+if(TARGET deltabench_viewer)
+  target_link_libraries(deltabench_cli PRIVATE deltabench::viewer)
+  target_compile_definitions(deltabench_cli PRIVATE DELTABENCH_HAVE_VIEWER=1)
+endif()
+
+add_executable(deltabench main.cc)
+target_link_libraries(deltabench PRIVATE deltabench::cli deltabench::options)
+# the binary stays where the README says: build/<preset>/bench/deltabench
+set_target_properties(deltabench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+deltabench_test(cli_test SOURCES test/cli_test.cc DEPS deltabench::cli LABELS cli)
+target_compile_definitions(cli_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+add_dependencies(cli_test deltabench)
+deltabench_test(cli_run_test SOURCES test/run_cli_test.cc DEPS deltabench::cli LABELS cli)
+deltabench_test(cli_wind_test SOURCES test/wind_cli_test.cc DEPS deltabench::cli LABELS cli)
+if(TARGET deltabench_render)
+  deltabench_test(cli_snapshot_test SOURCES test/snapshot_cli_test.cc
+    DEPS deltabench::cli deltabench::render LABELS render)
+  target_compile_definitions(cli_snapshot_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+  add_dependencies(cli_snapshot_test deltabench)
+endif()

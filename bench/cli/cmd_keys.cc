@@ -1,0 +1,37 @@
+// deltabench keys: every configuration key with its value, unit and accepted range.
+
+#include <ostream>
+
+#include "bench/cli/commands.h"
+#include "bench/cli/options.h"
+#include "bench/io/errors.h"
+#include "bench/scenario/params.h"
+#include "bench/scenario/scenario.h"
+
+namespace deltabench::bench {
+
+int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
+  po::options_description desc("options");
+  std::string config_path;
+  std::vector<std::string> sets;
+  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+      "set", po::value(&sets)->composing(), "override a key");
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  const po::variables_map vm = ParseArgs("keys", args, desc, pos);
+  if (vm.count("help")) {
+    PrintHelp(out, "keys [CONFIG] [--set key=value ...]",
+              "Every configuration key with its resolved value, unit, accepted values and meaning.",
+              desc);
+    return kExitOk;
+  }
+  const ScenarioConfig config = LoadScenario(config_path, sets);
+  for (const Param& p : ParamTable::Scenario().params()) {
+    out << p.key << " = " << p.format(config);
+    if (!p.unit.empty()) out << "  [" << p.unit << "]";
+    out << "\n    " << p.help << "; " << p.expected << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace deltabench::bench

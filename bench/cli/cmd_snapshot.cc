@@ -1,0 +1,99 @@
+// deltabench snapshot: PNG frames of an episode at chosen times, rendered headless (EGL),
+// or a frame sequence (optionally assembled into an MP4 with ffmpeg).
+
+#include <cmath>
+#include <ostream>
+
+#include "bench/cli/commands.h"
+#include "bench/episode/episode.h"
+#include "bench/io/errors.h"
+#include "bench/cli/options.h"
+#include "bench/io/atomic_file.h"
+#include "bench/scenario/param_types.h"
+#include "bench/scenario/scenario.h"
+#include "bench/snapshot/snapshots.h"
+#include "bench/io/subprocess.h"
+
+namespace deltabench::bench {
+
+int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  po::options_description desc("options");
+  std::string config_path, at, camera = "chase", size = "1280x720", out_dir, video;
+  std::vector<std::string> sets;
+  double every = 0.0;
+  double fps = 0.0;
+  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+      "at", po::value(&at), "times [s], comma-separated: --at 1.0,2.5,4.0")(
+      "snapshot-every", po::value(&every),
+      "a frame every DT seconds from t = 0 (frame sequence DIR/frame_00000.png, ...)")(
+      "video", po::value(&video),
+      "with --snapshot-every: also assemble the frames into this MP4 (needs ffmpeg)")(
+      "fps", po::value(&fps), "video frame rate (default 1 / DT: real time)")(
+      "camera", po::value(&camera), "chase | side | top | effector")(
+      "size", po::value(&size), "image size WIDTHxHEIGHT (default 1280x720)")(
+      "set", po::value(&sets)->composing(), "override a key")("out", po::value(&out_dir),
+                                                              "output directory for the PNG files");
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  const po::variables_map vm = ParseArgs("snapshot", args, desc, pos);
+  if (vm.count("help")) {
+    PrintHelp(out,
+              "snapshot CONFIG (--at T1,T2,... | --snapshot-every DT [--video OUT.mp4]) "
+              "[--camera chase] [--size 1280x720] --out DIR",
+              "Flies the episode and renders PNG frames at the given times, headless (EGL:\n"
+              "an NVIDIA device when present, else Mesa's software renderer). Frames are\n"
+              "DIR/snapshot_tSSS.sss.png for --at, DIR/frame_NNNNN.png (frame N at N * DT)\n"
+              "for --snapshot-every. Exit 2 with what is missing when EGL does not work.",
+              desc);
+    return kExitOk;
+  }
+  if (config_path.empty()) throw InputError("deltabench snapshot: missing CONFIG");
+  if (out_dir.empty()) throw InputError("deltabench snapshot: missing --out DIR");
+  if (at.empty() == (every <= 0.0)) {
+    throw InputError("deltabench snapshot: give --at T1,T2,... or --snapshot-every DT (> 0)");
+  }
+  if (!video.empty() && every <= 0.0) {
+    throw InputError("--video needs --snapshot-every DT (a frame sequence)");
+  }
+  if (vm.count("fps") && !(fps > 0.0 && fps <= 1000.0)) {
+    throw InputError("--fps " + FormatDouble(fps) + ": expected a frame rate in (0, 1000]");
+  }
+  const ScenarioConfig config = LoadScenario(config_path, sets);
+  const double dt = config.vehicle.world.dt;
+  SnapshotSpec spec;
+  spec.camera = camera;
+  ParseSnapshotSize(size, "--size", &spec);
+  const std::string frame_prefix = "frame_";
+  if (!at.empty()) {
+    AddSnapshotTimes(at, "--at", config.episode.duration, dt, "snapshot_", &spec);
+  } else {
+    AddSnapshotEvery(every, config.episode.duration, dt, frame_prefix, &spec);
+  }
+  if (!video.empty() && FindOnPath("ffmpeg").empty()) {
+    throw InputError(
+        "--video: ffmpeg is not installed (apt-get install ffmpeg); without --video "
+        "the numbered frames DIR/frame_%05d.png are written and can be assembled "
+        "later");
+  }
+  EpisodeSnapshotter snapshotter(config, spec, out_dir);
+  PrepareOutputDir(out_dir);
+
+  EpisodeOptions options;
+  snapshotter.Attach(&options);
+  const EpisodeResult result = RunEpisode(config, options);
+  for (const std::string& p : snapshotter.written()) out << "wrote " << p << "\n";
+  if (snapshotter.missing() > 0) {
+    err << "warning: the episode ended (" << StatusName(result.status) << ": " << result.reason
+        << ") before " << snapshotter.missing() << " of the requested times\n";
+  }
+  if (!snapshotter.written().empty()) out << snapshotter.Describe() << "\n";
+  if (!video.empty() && !snapshotter.written().empty()) {
+    const double rate = fps > 0.0 ? fps : 1.0 / every;
+    AssembleVideo(out_dir, frame_prefix, rate, video);
+    out << "wrote " << video << " (" << snapshotter.written().size() << " frames at "
+        << FormatDouble(rate) << " fps)\n";
+  }
+  return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+}
+
+}  // namespace deltabench::bench

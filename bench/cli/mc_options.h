@@ -1,0 +1,44 @@
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "bench/montecarlo/batch.h"
+#include "bench/cli/options.h"
+
+namespace deltabench::bench {
+
+/// The command-line options shared by batch, sweep and reproduce.
+struct MonteCarloArgs {
+  std::string config_path;
+  std::int64_t episodes{0};
+  int jobs{0};
+  std::uint64_t seed{1};
+  bool seed_given{false};
+  std::vector<std::string> sets;
+  std::vector<std::string> randomize;
+  std::string out_dir;
+  bool resume{false};
+  std::string telemetry{"none"};
+  bool quiet{false};
+  std::string controller_plugin;  ///< --controller-plugin PATH ("" = none)
+};
+
+/// Adds CONFIG, --episodes, --jobs, --seed, --set, --randomize, --out, --resume,
+/// --telemetry, --quiet and --controller-plugin to `desc`, stored in `a`.
+void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a);
+
+/// --controller-plugin PATH as the overrides controller.plugin=PATH, controller.name=plugin
+/// put before the --set ones in a->sets (so a --set or a swept controller still wins).
+void ApplyControllerPluginOption(MonteCarloArgs* a);
+
+/// Checks the parsed options and turns them into BatchOptions (the master seed defaults to
+/// `config_seed`; progress on `err` when it is a terminal and not --quiet). Throws
+/// InputError naming the option.
+BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& command,
+                                    const std::vector<std::string>& args, std::ostream& err,
+                                    std::uint64_t config_seed);
+
+}  // namespace deltabench::bench

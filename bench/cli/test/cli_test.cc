@@ -1,0 +1,105 @@
+// The deltabench command as a user types it: help, version, kin, exit codes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "bench/cli/cli.h"
+#include "bench/io/errors.h"
+#include "control/delta_kinematics.h"
+#include "tests/test_support.h"
+
+namespace deltabench::bench {
+namespace {
+
+using test::Cli;
+
+Eigen::Vector3d FirstLine(const std::string& text) {
+  std::istringstream in(text.substr(0, text.find('\n')));
+  Eigen::Vector3d v;
+  in >> v.x() >> v.y() >> v.z();
+  EXPECT_TRUE(in) << text;
+  return v;
+}
+
+TEST(CliTest, HelpAndVersion) {
+  test::CliResult r = Cli({"--help"});
+  EXPECT_EQ(r.code, kExitOk);
+  for (const char* cmd : {"kin", "sim", "keys", "demo"}) {
+    EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
+  }
+  r = Cli({"--version"});
+  EXPECT_EQ(r.code, kExitOk);
+  EXPECT_EQ(r.out.rfind("deltabench 0.1.0 (", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("Bullet 3.24"), std::string::npos) << r.out;
+  r = Cli({"kin", "--help"});
+  EXPECT_EQ(r.code, kExitOk);
+  EXPECT_NE(r.out.find("--fk"), std::string::npos);
+}
+
+TEST(CliTest, UnknownCommandAndOptionExitTwo) {
+  test::CliResult r = Cli({"fly"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "error: unknown command 'fly' (see deltabench --help)\n");
+  r = Cli({"kin", "--fast"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("unrecognised option '--fast'"), std::string::npos) << r.err;
+}
+
+TEST(CliTest, KinForwardFirstLineIsTheAnswer) {
+  const test::CliResult r = Cli({"kin", "--fk", "0.35,0.35,0.35"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const control::DeltaKinematics kin{control::DeltaGeometry{}};
+  const Eigen::Vector3d expected = kin.Forward(Eigen::Vector3d::Constant(0.35));
+  EXPECT_LT((FirstLine(r.out) - expected).norm(), 1e-9);
+  EXPECT_NE(r.out.find("# Jacobian"), std::string::npos);
+  EXPECT_NE(r.out.find("# condition number"), std::string::npos);
+  EXPECT_NE(r.out.find("# distance to the workspace boundary"), std::string::npos);
+}
+
+TEST(CliTest, KinInverseRoundTripsForward) {
+  const test::CliResult f = Cli({"kin", "--fk", "0.2,0.5,0.3"});
+  ASSERT_EQ(f.code, kExitOk) << f.err;
+  const Eigen::Vector3d p = FirstLine(f.out);
+  char arg[128];
+  std::snprintf(arg, sizeof arg, "%.12f,%.12f,%.12f", p.x(), p.y(), p.z());
+  const test::CliResult i = Cli({"kin", "--ik", arg});
+  ASSERT_EQ(i.code, kExitOk) << i.err;
+  EXPECT_LT((FirstLine(i.out) - Eigen::Vector3d(0.2, 0.5, 0.3)).norm(), 1e-8);
+}
+
+TEST(CliTest, KinOutsideWorkspaceIsAClearError) {
+  test::CliResult r = Cli({"kin", "--ik", "0,0,-0.5"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err.rfind("error: deltabench kin --ik 0,0,-0.5: outside the workspace: ", 0), 0u)
+      << r.err;
+  EXPECT_EQ(r.out, "");
+  r = Cli({"kin", "--fk", "1,2"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "error: deltabench kin --fk '1,2': expected three comma-separated numbers\n");
+  r = Cli({"kin"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "error: deltabench kin: give exactly one of --fk or --ik\n");
+}
+
+TEST(CliTest, KinUsesTheConfiguredGeometry) {
+  const test::CliResult a = Cli({"kin", "--fk", "0.35,0.35,0.35"});
+  const test::CliResult b = Cli({"kin", "--fk", "0.35,0.35,0.35", "--set", "arm.lower_arm=0.18"});
+  ASSERT_EQ(b.code, kExitOk) << b.err;
+  EXPECT_LT(FirstLine(b.out).z(), FirstLine(a.out).z() - 0.01);
+}
+
+TEST(CliTest, BinaryExitCodeIsTwoOnBadInput) {
+  const std::string cmd = std::string(DELTABENCH_BINARY) +
+                          " kin --fk 0.35,0.35,0.35 --set quad.mass=-3 >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+}  // namespace
+}  // namespace deltabench::bench

@@ -1,0 +1,14 @@
+# One episode: set-up, event application, termination, metrics, the telemetry recorder and
+# the adapter that flies a controller plug-in.
+deltabench_module(episode
+  SOURCES
+    episode.cc
+    plugin_controller.cc
+  PUBLIC_DEPS deltabench::scenario)
+
+deltabench_test(episode_events_test SOURCES test/events_test.cc DEPS deltabench::cli
+  LABELS closed_loop)
+deltabench_test(episode_plugin_test SOURCES test/plugin_test.cc
+  DEPS deltabench::cli LABELS cli)
+target_compile_definitions(episode_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
+add_dependencies(episode_plugin_test ${DELTABENCH_TEST_PLUGINS})

@@ -1,0 +1,57 @@
+#pragma once
+
+// The adapter that flies a controller plug-in (bench/scenario/plugin_library.h loads it)
+// in an episode.
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/scenario/plugin_library.h"
+#include "bench/scenario/scenario_config.h"
+#include "control/controller.h"
+#include "control/controller_factory.h"
+
+namespace deltabench::bench {
+
+/// Thrown by PluginController::Update when the plug-in's dbc_update returns non-zero (or
+/// throws across the ABI); the episode ends with status controller_error and this reason.
+class PluginFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// control::Controller adapter around one instance of a plug-in.
+class PluginController : public control::Controller {
+ public:
+  /// dbc_create with `config` (key/value text). Throws InputError when it returns NULL
+  /// (with the plug-in's message).
+  PluginController(std::shared_ptr<const PluginLibrary> library,
+                   const std::vector<std::pair<std::string, std::string>>& config);
+  ~PluginController() override;
+  PluginController(const PluginController&) = delete;
+  PluginController& operator=(const PluginController&) = delete;
+
+  void Reset() override;
+  /// Throws PluginFailure when dbc_update fails; a non-finite command is returned as is
+  /// (the episode ends with status non_finite).
+  control::Command Update(const control::Observation& observation,
+                          const control::Reference& reference) override;
+  [[nodiscard]] std::string name() const override { return library_->name; }
+
+ private:
+  std::shared_ptr<const PluginLibrary> library_;
+  void* handle_{nullptr};
+};
+
+/// The controller an episode flies: the built-in `name` (control::MakeController), or, for
+/// "plugin", an instance of config.controller_plugin with config.plugin_config. Throws
+/// InputError for a bad configuration or plug-in.
+std::unique_ptr<control::Controller> MakeScenarioController(
+    const ScenarioConfig& config, const std::string& name,
+    const control::ControllerConfig& controller_config);
+
+}  // namespace deltabench::bench

@@ -1,0 +1,12 @@
+# Files and tools: atomic writes, CSV, gnuplot plots, external programs, the version.
+deltabench_module(io
+  SOURCES
+    atomic_file.cc
+    csv.cc
+    plot.cc
+    subprocess.cc
+    version.cc
+  PUBLIC_DEPS deltabench::common)
+target_compile_definitions(deltabench_io PRIVATE
+  DELTABENCH_VERSION="${PROJECT_VERSION}"
+  DELTABENCH_BUILD_TYPE="$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},unknown>")

@@ -1,0 +1,129 @@
+#include "bench/io/plot.h"
+
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/number_text.h"
+#include "bench/io/subprocess.h"
+
+
+namespace deltabench::bench {
+namespace {
+
+std::string GnuplotPath() { return FindOnPath("gnuplot"); }
+
+// text shown literally by gnuplot's enhanced-text mode (its markup characters escaped)
+std::string EnhancedLiteral(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
+// a gnuplot string literal in single quotes
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      out += "''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("NaN"); }
+
+}  // namespace
+
+bool GnuplotAvailable() { return !GnuplotPath().empty(); }
+
+bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
+  const std::string gnuplot = GnuplotPath();
+  if (gnuplot.empty()) return false;
+  std::string script_path = png_path;
+  if (script_path.size() > 4 && script_path.compare(script_path.size() - 4, 4, ".png") == 0) {
+    script_path.resize(script_path.size() - 4);
+  }
+  script_path += ".gp";
+
+  // dodge the series sideways so that their error bars do not hide each other
+  double x_min = INFINITY;
+  double x_max = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    for (const double x : s.x) {
+      x_min = std::min(x_min, x);
+      x_max = std::max(x_max, x);
+    }
+  }
+  const double span = std::isfinite(x_max - x_min) && x_max > x_min ? x_max - x_min : 1.0;
+  const double dodge = spec.series.size() > 1 ? 0.012 * span : 0.0;
+  const double pad = spec.x_categories.empty() ? 0.06 * span : 0.5;
+
+  std::ostringstream gp;
+  gp << "# drawn by deltabench; redraw with: gnuplot " << script_path << "\n"
+     << "set terminal pngcairo size 1200,800 enhanced font 'DejaVu Sans,14' linewidth 2\n"
+     << "set output " << Quote(png_path) << "\n"
+     << "set encoding utf8\n"
+     << "set title " << Quote(EnhancedLiteral(spec.title))
+     << (spec.note.empty() ? std::string()
+                           : ".\"\\n\"." + Quote("{/*0.8 " + EnhancedLiteral(spec.note) + "}"))
+     << "\n"
+     << "set xlabel " << Quote(spec.x_label) << " noenhanced\n"
+     << "set ylabel " << Quote(spec.y_label) << " noenhanced\n"
+     << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
+     << "set key outside right top box opaque\n"
+     << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
+     << "set yrange [0:*]\n"
+     << "set xrange [" << Num(x_min - pad) << ":" << Num(x_max + pad) << "]\n"
+     << "set bars 2\n";
+  if (!spec.x_categories.empty()) {
+    gp << "set xtics (";
+    for (std::size_t i = 0; i < spec.x_categories.size(); ++i) {
+      gp << (i ? ", " : "") << Quote(spec.x_categories[i]) << " " << i;
+    }
+    gp << ")\n";
+  }
+  for (std::size_t k = 0; k < spec.series.size(); ++k) {
+    const PlotSeries& s = spec.series[k];
+    const double offset = dodge * (static_cast<double>(k) - 0.5 * static_cast<double>(spec.series.size() - 1));
+    gp << "$s" << k << " << EOD\n";
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      gp << Num(s.x[i] + offset) << " " << Num(s.y[i]) << " " << Num(s.lo[i]) << " " << Num(s.hi[i])
+         << "\n";
+    }
+    gp << "EOD\n";
+  }
+  gp << "plot ";
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                   "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  for (std::size_t k = 0; k < spec.series.size(); ++k) {
+    gp << (k ? ", \\\n     " : "") << "$s" << k
+       << " using 1:2:3:4 with yerrorlines lw 2 pt " << (5 + 2 * (k % 4)) << " ps 1.3 lc rgb '"
+       << kColours[k % 8] << "' title " << Quote(spec.series[k].label) << " noenhanced";
+  }
+  gp << "\n";
+  {
+    std::ofstream out(script_path, std::ios::binary | std::ios::trunc);
+    out << gp.str();
+    if (!out) throw std::runtime_error("cannot write '" + script_path + "'");
+  }
+
+  // gnuplot SCRIPT, output to the null device except its error messages
+  const ToolRun run = RunTool({gnuplot, script_path}, script_path + ".log");
+  if (!run.started) return false;
+  if (!run.ok) throw std::runtime_error("gnuplot failed on " + script_path + ": " + run.log);
+  return true;
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,214 @@
+#include "bench/montecarlo/reproduce.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <sstream>
+
+#include "bench/io/errors.h"
+#include "bench/montecarlo/mpi_batch.h"
+#include "bench/io/atomic_file.h"
+#include "bench/io/plot.h"
+#include "bench/montecarlo/sweep.h"
+#include "control/controller_factory.h"
+
+namespace deltabench::bench {
+
+std::vector<Experiment> ReferenceExperiments() {
+  std::vector<Experiment> e(3);
+  e[0].id = "exp1_disturbance_rejection";
+  e[0].title = "Experiment 1: disturbance rejection (hover while the arm moves a payload)";
+  e[0].config = "configs/hover_arm_payload.ini";
+  e[0].controllers = {"px4", "ndob", "ndob_hpf"};
+  e[0].cases = {{"5 cm/s, 200 g", {"payload.mass=0.2", "effector_trajectory.v_max=0.05"}},
+                {"5 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.05"}},
+                {"10 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.1"}}};
+  e[0].metrics = {"base_rmse", "base_max_error"};
+  e[0].metric_labels = {"RMSE", "max"};
+
+  e[1].id = "exp2_trajectory_compensation";
+  e[1].title = "Experiment 2: trajectory compensation in wind (figure-eight, 200 g)";
+  e[1].config = "configs/figure_eight_wind.ini";
+  e[1].controllers = {"px4", "ndob", "ndob_hpf"};
+  e[1].cases = {{"figure-eight 1.5 m/s, 200 g, wind", {"payload.mass=0.2"}}};
+  e[1].metrics = {"base_rmse", "ee_rmse"};
+  e[1].metric_labels = {"vehicle RMSE", "end-effector RMSE"};
+
+  e[2].id = "exp3_ee_stabilisation";
+  e[2].title = "Experiment 3: end-effector stabilisation (base circles, end-effector holds)";
+  e[2].config = "configs/ee_stabilisation.ini";
+  e[2].controllers = {"px4", "eso", "ndob_hpf"};
+  for (const double d : {0.08, 0.12}) {
+    for (const double v : {0.01, 0.05}) {
+      std::ostringstream label;
+      label << d << " m, " << v * 100.0 << " cm/s";
+      const std::string r = FormatDouble(d / 2.0);
+      e[2].cases.push_back({label.str(),
+                            {"base_trajectory.radius=" + r, "base_trajectory.centre=-" + r + ",0,1",
+                             "base_trajectory.speed=" + FormatDouble(v)}});
+    }
+  }
+  e[2].metrics = {"ee_rmse", "ee_std"};
+  e[2].metric_labels = {"RMSE", "std"};
+  return e;
+}
+
+int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
+                 const BatchOptions& options, std::ostream& out) {
+  if (MpiLaunchRanks() > 1) {  // one MPI pass per process; the experiments are three passes
+    throw InputError("deltabench reproduce does not run over MPI ranks: run it in one process "
+                     "per node, or each experiment's sweep under mpirun");
+  }
+  const std::vector<Experiment> all = ReferenceExperiments();
+  for (const int k : reproduce.only) {
+    if (k < 1 || k > static_cast<int>(all.size())) {
+      throw InputError("--only " + std::to_string(k) + ": expected experiment numbers 1 to " +
+                       std::to_string(all.size()));
+    }
+  }
+  const std::vector<std::string> available = control::ControllerNames();
+  std::ostringstream md;
+  md << "# The reference study's experiments (model.md §7), regenerated\n\n"
+     << options.episodes << " episodes per cell, master seed " << options.seed
+     << "; the same episodes (wind, noise, draws) for every controller and case. Each value is "
+        "the mean over the episodes that ran to their end, with its 95 % confidence interval "
+        "(Student t); errors in mm.\n";
+  for (std::size_t x = 0; x < all.size(); ++x) {
+    if (!reproduce.only.empty() &&
+        std::find(reproduce.only.begin(), reproduce.only.end(), static_cast<int>(x) + 1) ==
+            reproduce.only.end()) {
+      continue;
+    }
+    const Experiment& e = all[x];
+    std::vector<std::string> controllers;
+    std::vector<std::string> missing;
+    for (const std::string& c : e.controllers) {
+      (std::find(available.begin(), available.end(), c) != available.end() ? controllers : missing)
+          .push_back(c);
+    }
+    std::ostringstream section;
+    section << "\n## " << e.title << "\n\n";
+    if (!missing.empty()) {
+      section << "Controllers not built in, skipped:";
+      for (const std::string& m : missing) section << " " << m;
+      section << "\n\n";
+    }
+    if (controllers.empty()) {
+      out << section.str();
+      md << section.str();
+      continue;
+    }
+    std::vector<CellSpec> cells;
+    for (std::size_t c = 0; c < e.cases.size(); ++c) {
+      for (const std::string& ctrl : controllers) {
+        CellSpec s;
+        s.labels = {{"case", e.cases[c].label}, {"controller.name", ctrl}};
+        s.sets = e.cases[c].sets;
+        s.sets.push_back("controller.name=" + ctrl);
+        s.dir_name = "case" + std::to_string(c + 1) + "_" + ctrl;
+        cells.push_back(s);
+      }
+    }
+    out << "\n" << e.title << " (" << e.config << ")\n" << std::flush;
+    const std::vector<CellResult> results =
+        RunCells(e.config, reproduce.sets, {}, cells, out_dir + "/" + e.id, options);
+    auto cell_of = [&](std::size_t c, std::size_t k) -> const CellResult& {
+      return results[c * controllers.size() + k];
+    };
+
+    std::vector<std::string> header = {"controller"};
+    for (const ExperimentCase& c : e.cases) {
+      for (std::size_t m = 0; m < e.metrics.size(); ++m) {
+        header.push_back(m == 0 ? c.label + ": " + e.metric_labels[m] : e.metric_labels[m]);
+      }
+    }
+    std::vector<std::vector<std::string>> rows;
+    std::string failures;
+    for (std::size_t k = 0; k < controllers.size(); ++k) {
+      std::vector<std::string> row = {controllers[k]};
+      for (std::size_t c = 0; c < e.cases.size(); ++c) {
+        const CellResult& r = cell_of(c, k);
+        for (const std::string& metric : e.metrics) {
+          for (const auto& [name, s] : r.summary.metrics) {
+            if (name == metric) row.push_back(FormatMetric(s, DisplayOf(metric)));
+          }
+        }
+        if (r.summary.failures > 0) {
+          failures += "  " + controllers[k] + ", " + e.cases[c].label + ": " +
+                      std::to_string(r.summary.failures) + " of " +
+                      std::to_string(r.summary.episodes) + " episodes failed (";
+          for (const auto& [status, n] : r.summary.status_counts) {
+            if (status != "ok") failures += status + " " + std::to_string(n) + " ";
+          }
+          failures.back() = ')';
+          failures += "\n";
+        }
+      }
+      rows.push_back(row);
+    }
+    std::string units;
+    for (std::size_t m = 0; m < e.metrics.size(); ++m) {
+      units += (m ? ", " : "") + e.metric_labels[m] + " = " + DisplayOf(e.metrics[m]).label + " [" +
+               DisplayOf(e.metrics[m]).unit + "]";
+    }
+    section << units << "; mean [95 % CI], " << options.episodes << " episodes per cell.\n\n"
+            << TextTable(header, rows);
+    if (!failures.empty()) section << "\nFailed episodes (not in the means):\n" << failures;
+
+    // paired comparison of each controller against the first, per case
+    const std::vector<PairedRow> paired =
+        PairedComparisons(results, "controller.name", e.metrics, options.seed);
+    if (!paired.empty()) {
+      std::vector<std::vector<std::string>> prow;
+      for (const PairedRow& p : paired) {
+        const PairedComparison& c = p.result;
+        prow.push_back({p.group.empty() ? "" : p.group[0].second, p.candidate + " vs " + p.baseline,
+                        DisplayOf(p.metric).label,
+                        FormatPercentCI(c.relative_improvement, c.relative_ci),
+                        FormatP(c.wilcoxon.p_value)});
+      }
+      section << "\nPaired on the same episodes: improvement = 1 - mean(candidate)/mean(baseline) "
+                 "[95 % bootstrap CI], Wilcoxon signed-rank p.\n\n"
+              << TextTable({"case", "comparison", "metric", "improvement [%]", "Wilcoxon p"}, prow);
+    }
+    out << section.str() << std::flush;
+    md << section.str();
+
+    // one plot per metric: metric vs case, one line per controller
+    if (GnuplotAvailable()) {
+      for (const std::string& metric : e.metrics) {
+        const MetricDisplay d = DisplayOf(metric);
+        PlotSpec spec;
+        spec.title = e.title;
+        spec.note = "mean with 95 % CI of the mean, " + std::to_string(options.episodes) +
+                    " episodes per point, common random numbers";
+        spec.x_label = "case";
+        spec.y_label = d.label + " [" + d.unit + "]";
+        for (const ExperimentCase& c : e.cases) spec.x_categories.push_back(c.label);
+        for (std::size_t k = 0; k < controllers.size(); ++k) {
+          PlotSeries s;
+          s.label = controllers[k];
+          for (std::size_t c = 0; c < e.cases.size(); ++c) {
+            for (const auto& [name, sum] : cell_of(c, k).summary.metrics) {
+              if (name != metric) continue;
+              s.x.push_back(static_cast<double>(c));
+              s.y.push_back(sum.mean * d.scale);
+              s.lo.push_back(sum.mean_ci.lo * d.scale);
+              s.hi.push_back(sum.mean_ci.hi * d.scale);
+            }
+          }
+          spec.series.push_back(s);
+        }
+        const std::string path = out_dir + "/" + e.id + "_" + metric + ".png";
+        if (WritePlot(spec, path)) out << "wrote " << path << "\n";
+      }
+    } else {
+      out << "plots skipped: gnuplot is not installed (apt-get install gnuplot-nox)\n";
+    }
+  }
+  WriteFileAtomic(out_dir + "/reproduce.md", md.str());
+  out << "\nwrote " << out_dir << "/reproduce.md\n";
+  return kExitOk;
+}
+
+}  // namespace deltabench::bench

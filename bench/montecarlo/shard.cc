@@ -1,0 +1,236 @@
+#include "bench/montecarlo/shard.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "bench/montecarlo/batch.h"
+#include "bench/io/errors.h"
+#include "bench/io/atomic_file.h"
+#include "bench/montecarlo/randomize.h"
+
+namespace deltabench::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+std::string Slurp(const std::string& path) {
+  try {
+    return ReadFileText(path);
+  } catch (const std::runtime_error&) {
+    throw InputError("merge: cannot read " + path);
+  }
+}
+
+std::string ShardName(std::int64_t index, std::int64_t count) {
+  return std::to_string(index + 1) + "/" + std::to_string(count);
+}
+
+struct Shard {
+  std::string dir;
+  Json manifest;
+  std::string hash;
+  std::int64_t index{0};
+  std::int64_t count{0};
+  std::int64_t episodes{0};
+  std::uint64_t master_seed{0};
+  std::int64_t jobs{0};
+  std::vector<std::string> lines;  // episodes.csv, header first
+};
+
+Shard LoadShard(const std::string& dir) {
+  Shard s;
+  s.dir = dir;
+  const std::string path = dir + "/manifest.json";
+  if (!fs::exists(path)) throw InputError("merge: " + dir + " has no manifest.json (not a batch shard)");
+  try {
+    s.manifest = Json::parse(Slurp(path));
+    const Json& b = s.manifest.at("batch");
+    s.hash = b.at("hash").get<std::string>();
+    s.episodes = b.at("episodes").get<std::int64_t>();
+    s.master_seed = b.at("master_seed").get<std::uint64_t>();
+    s.jobs = b.at("jobs").get<std::int64_t>();
+    if (!b.contains("shard")) {
+      throw InputError("merge: " + dir + " holds a whole batch, not a shard (no batch.shard in its manifest)");
+    }
+    s.index = b.at("shard").at("index").get<std::int64_t>() - 1;
+    s.count = b.at("shard").at("count").get<std::int64_t>();
+    if (!b.at("complete").get<bool>()) {
+      throw InputError("merge: " + dir + " is an incomplete shard " + ShardName(s.index, s.count) +
+                       "; finish it with the same deltabench batch command and --resume");
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError("merge: " + path + " is not a batch manifest (" + e.what() + ")");
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count) {
+    throw InputError("merge: " + path + ": batch.shard " + ShardName(s.index, s.count) + " is not K/N with 1 <= K <= N");
+  }
+  const std::string csv = dir + "/episodes.csv";
+  const std::string text = Slurp(csv);
+  s.lines = CompleteLines(text);
+  if (!text.empty() && text.back() != '\n') {
+    throw InputError("merge: " + csv + ": the last line is cut short");
+  }
+  if (s.lines.empty()) throw InputError("merge: " + csv + ": empty");
+  try {
+    (void)ReadEpisodeTable(csv);  // every cell parses
+  } catch (const std::exception& e) {
+    throw InputError(std::string("merge: ") + e.what());
+  }
+  return s;
+}
+
+void CopyTelemetry(const Shard& s, const std::string& out_dir, MergeReport* report) {
+  const fs::path from = fs::path(s.dir) / "telemetry";
+  std::error_code ec;
+  if (!fs::is_directory(from, ec)) return;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(from)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".csv") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) return;
+  PrepareOutputDir(out_dir + "/telemetry");
+  for (const fs::path& f : files) {
+    fs::copy_file(f, fs::path(out_dir) / "telemetry" / f.filename(), fs::copy_options::overwrite_existing);
+    ++report->telemetry_files;
+  }
+}
+
+}  // namespace
+
+ShardSpec ParseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  std::int64_t k = 0;
+  std::int64_t n = 0;
+  if (slash == std::string::npos || !ParseInt64(text.substr(0, slash), &k) ||
+      !ParseInt64(text.substr(slash + 1), &n) || n < 1 || k < 1 || k > n || n > (1LL << 40)) {
+    throw InputError("--shard '" + text + "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
+  }
+  return {k - 1, n};
+}
+
+MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("merge: no shard directories given");
+  if (out_dir.empty()) throw InputError("merge: missing --out DIR");
+  // ------------------------------------------------ every check first
+  std::vector<Shard> shards;
+  for (const std::string& d : dirs) shards.push_back(LoadShard(d));
+  const Shard& first = shards.front();
+  std::map<std::int64_t, std::size_t> by_index;  // shard index -> position in shards
+  for (std::size_t k = 0; k < shards.size(); ++k) {
+    const Shard& s = shards[k];
+    if (s.hash != first.hash) {
+      throw InputError("merge: " + s.dir + " is a shard of another batch than " + first.dir +
+                       " (manifest hash " + s.hash + " vs " + first.hash +
+                       ": config, randomisation, seed or episode count differ)");
+    }
+    if (s.count != first.count) {
+      throw InputError("merge: " + s.dir + " is shard " + ShardName(s.index, s.count) + " but " +
+                       first.dir + " is shard " + ShardName(first.index, first.count) +
+                       " (different shard counts)");
+    }
+    const auto [it, inserted] = by_index.emplace(s.index, k);
+    if (!inserted) {
+      throw InputError("merge: shard " + ShardName(s.index, s.count) + " is given twice: " +
+                       shards[it->second].dir + " and " + s.dir);
+    }
+    if (s.lines[0] != first.lines[0]) {
+      throw InputError("merge: " + s.dir + "/episodes.csv has other columns than " + first.dir + "/episodes.csv");
+    }
+  }
+  std::vector<std::string> missing;
+  for (std::int64_t i = 0; i < first.count; ++i) {
+    if (by_index.count(i) == 0) missing.push_back(ShardName(i, first.count));
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
+    throw InputError("merge: missing shard" + std::string(missing.size() > 1 ? "s " : " ") + list + " of " +
+                     std::to_string(first.count) + " (batch " + first.hash + ")");
+  }
+  // rows: each episode once, in its shard, with its seed
+  std::vector<const std::string*> rows(static_cast<std::size_t>(first.episodes), nullptr);
+  for (const auto& [index, k] : by_index) {
+    const Shard& s = shards[k];
+    for (std::size_t l = 1; l < s.lines.size(); ++l) {
+      const std::vector<std::string> cells = CsvSplit(s.lines[l]);
+      std::int64_t e = 0;
+      const std::string where = s.dir + "/episodes.csv:" + std::to_string(l + 1);
+      if (!ParseInt64(cells[0], &e) || e < 0 || e >= s.episodes) {
+        throw InputError("merge: " + where + ": index '" + cells[0] + "' is not in [0, " +
+                         std::to_string(s.episodes) + ")");
+      }
+      if (e % s.count != s.index) {
+        throw InputError("merge: " + where + ": episode " + cells[0] + " does not belong to shard " +
+                         ShardName(s.index, s.count));
+      }
+      if (cells[1] != std::to_string(EpisodeSeed(s.master_seed, static_cast<std::uint64_t>(e)))) {
+        throw InputError("merge: " + where + ": seed " + cells[1] + " is not episode " + cells[0] +
+                         "'s seed for master seed " + std::to_string(s.master_seed));
+      }
+      if (rows[static_cast<std::size_t>(e)] != nullptr) {
+        throw InputError("merge: " + where + ": episode " + cells[0] + " appears twice");
+      }
+      rows[static_cast<std::size_t>(e)] = &s.lines[l];
+    }
+  }
+  std::vector<std::int64_t> absent;
+  for (std::size_t e = 0; e < rows.size(); ++e) {
+    if (rows[e] == nullptr) absent.push_back(static_cast<std::int64_t>(e));
+  }
+  if (!absent.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < absent.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(absent[k]);
+    if (absent.size() > 10) list += ", ...";
+    throw InputError("merge: " + std::to_string(absent.size()) + " episode(s) missing from the shards: " + list);
+  }
+  if (fs::exists(out_dir + "/manifest.json") || fs::exists(out_dir + "/episodes.csv")) {
+    throw InputError("merge: --out " + out_dir + " already holds a batch; choose another directory");
+  }
+  if (fs::exists(out_dir) && !fs::is_directory(out_dir)) {
+    throw InputError("merge: --out " + out_dir + ": exists and is not a directory");
+  }
+  PrepareOutputDir(out_dir);
+
+  // ------------------------------------------------ the files of a single run
+  MergeReport report;
+  std::string text = first.lines[0] + "\n";
+  for (const std::string* row : rows) text += *row + "\n";
+  const std::string csv = out_dir + "/episodes.csv";
+  WriteFileAtomic(csv, text);
+  const EpisodeTable table = ReadEpisodeTable(csv);
+  const BatchSummary summary = SummarizeTable(table);
+  report.episodes = summary.episodes;
+  report.failed = summary.failures;
+  const Json& m = shards[by_index.at(0)].manifest;
+  std::vector<std::pair<std::string, std::string>> labels;
+  for (const auto& [k, v] : m.at("batch").at("cell").items()) labels.emplace_back(k, v.get<std::string>());
+  WriteBatchSummary(out_dir, summary, first.master_seed,
+                    m.at("config").at("episode.name").get<std::string>(),
+                    m.at("controller").get<std::string>(), labels);
+  for (const auto& [index, k] : by_index) CopyTelemetry(shards[k], out_dir, &report);
+  Json manifest = m;
+  Json& b = manifest["batch"];
+  b.erase("shard");
+  std::int64_t jobs = 0;
+  Json from = Json::array();
+  for (const auto& [index, k] : by_index) {
+    jobs += shards[k].jobs;
+    from.push_back(shards[k].dir);
+  }
+  b["jobs"] = jobs;
+  b["complete"] = true;
+  b["merged_from"] = from;
+  WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  return report;
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,326 @@
+#include "bench/scenario/events.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "bench/io/errors.h"
+#include "bench/scenario/param_types.h"
+#include "bench/scenario/params.h"
+#include "control/controller_factory.h"
+#include "physics/aerial_manipulator.h"
+
+namespace deltabench::bench {
+namespace {
+
+// bounds of the event arguments
+constexpr double kMaxWindSpeed = 100.0;     // m/s
+constexpr double kMaxGustDuration = 1e4;    // s
+constexpr double kMaxPayloadBelief = 10.0;  // kg, as belief.payload_mass
+
+std::vector<std::string> Tokens(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  std::string token;
+  while (in >> token) out.push_back(token);
+  return out;
+}
+
+std::string Join(const std::vector<std::string>& tokens, std::size_t first) {
+  std::string out;
+  for (std::size_t i = first; i < tokens.size(); ++i) out += (out.empty() ? "" : " ") + tokens[i];
+  return out;
+}
+
+class EventParser {
+ public:
+  EventParser(const std::string& text, const std::string& origin, const ScenarioConfig& config)
+      : config_(config) {
+    tokens_ = Tokens(text);
+    event_.origin = origin;
+    event_.text = Join(tokens_, 0);
+  }
+
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw InputError(event_.origin + ": event '" + event_.text + "': " + why);
+  }
+
+  Event Parse() {
+    if (tokens_.size() < 2) Fail("expected 'T NAME [key=value ...]' (T in s)");
+    event_.body = Join(tokens_, 1);
+    try {
+      event_.time = ParseNumber(tokens_[0]);
+    } catch (const std::invalid_argument&) {
+      Fail("time '" + tokens_[0] + "' is not a number");
+    }
+    if (event_.time < 0.0) Fail("negative time " + tokens_[0] + " s");
+    event_.tick = EventTick(event_.time, config_.vehicle.world.dt);
+
+    std::string name = tokens_[1];
+    const auto eq = name.find('=');
+    if (eq != std::string::npos) {
+      inline_value_ = name.substr(eq + 1);
+      has_inline_ = true;
+      name = name.substr(0, eq);
+    }
+    for (std::size_t i = 2; i < tokens_.size(); ++i) {
+      const std::string& t = tokens_[i];
+      const auto e = t.find('=');
+      if (e == std::string::npos) {
+        positional_.push_back(t);
+        continue;
+      }
+      const std::string key = t.substr(0, e);
+      if (key.empty()) Fail("argument '" + t + "' has no key");
+      for (const auto& [k, v] : args_) {
+        if (k == key) Fail("argument '" + key + "' given twice");
+      }
+      args_.emplace_back(key, t.substr(e + 1));
+    }
+
+    if (name == "payload.release") {
+      event_.kind = EventKind::kPayloadRelease;
+      Only({"belief"}, 0, false);
+      event_.update_belief = Belief();
+    } else if (name == "payload.attach") {
+      ParseAttach();
+    } else if (name == "payload.belief") {
+      event_.kind = EventKind::kPayloadBelief;
+      Only({"mass"}, 0, false);
+      event_.value = Number("mass", Required("mass"), 0.0, kMaxPayloadBelief);
+    } else if (name == "wind.mean_speed") {
+      event_.kind = EventKind::kWindMeanSpeed;
+      Only({}, 0, true);
+      event_.value = Number(name, inline_value_, 0.0, kMaxWindSpeed);
+    } else if (name == "wind.direction") {
+      event_.kind = EventKind::kWindDirection;
+      Only({}, 0, true);
+      event_.value = Number(name, inline_value_, -360.0, 360.0);
+    } else if (name == "wind.gust") {
+      ParseGust();
+    } else if (name == "controller.switch") {
+      event_.kind = EventKind::kControllerSwitch;
+      Only({}, 1, false);
+      event_.controller = positional_[0];
+      const std::vector<std::string> names = control::ControllerNames();
+      if (std::find(names.begin(), names.end(), event_.controller) == names.end()) {
+        std::string list;
+        for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+        Fail("unknown controller '" + event_.controller + "' (expected one of: " + list + ")");
+      }
+    } else {
+      Fail("unknown event '" + name +
+           "' (expected payload.release, payload.attach, payload.belief, wind.mean_speed=V, "
+           "wind.direction=DEG, wind.gust or controller.switch NAME)");
+    }
+    return event_;
+  }
+
+ private:
+  // allows only the keys `keys`, exactly `positional` bare arguments and an inline value
+  // ("name=value") iff `inline_value`
+  void Only(const std::vector<std::string>& keys, std::size_t positional, bool inline_value) {
+    const std::string name = tokens_[1].substr(0, tokens_[1].find('='));
+    if (inline_value && !has_inline_) Fail("expected " + name + "=VALUE");
+    if (!inline_value && has_inline_) Fail("'" + name + "' takes no '=' value");
+    if (positional_.size() != positional) {
+      if (positional == 0)
+        Fail("unexpected argument '" + positional_[0] + "' (expected key=value)");
+      Fail("expected " + std::to_string(positional) + " name argument(s), got " +
+           std::to_string(positional_.size()));
+    }
+    for (const auto& [k, v] : args_) {
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
+        std::string list;
+        for (const std::string& n : keys) list += (list.empty() ? "" : ", ") + n;
+        Fail("unknown argument '" + k + "'" +
+             (list.empty() ? std::string(" (" + name + " takes none)")
+                           : " (expected " + list + ")"));
+      }
+    }
+  }
+
+  [[nodiscard]] const std::string* Find(const std::string& key) const {
+    for (const auto& [k, v] : args_) {
+      if (k == key) return &v;
+    }
+    return nullptr;
+  }
+
+  std::string Required(const std::string& key) const {
+    const std::string* v = Find(key);
+    if (v == nullptr) Fail("missing argument " + key + "=");
+    return *v;
+  }
+
+  double Number(const std::string& key, const std::string& value, double lo, double hi) const {
+    double v = 0.0;
+    try {
+      v = ParseNumber(value);
+    } catch (const std::invalid_argument&) {
+      Fail(key + " '" + value + "' is not a number");
+    }
+    if (v < lo || v > hi) Fail(key + " " + value + " is outside " + RangeText(lo, hi));
+    return v;
+  }
+
+  bool Belief() const {
+    const std::string* v = Find("belief");
+    if (v == nullptr || *v == "keep") return false;
+    if (*v == "update") return true;
+    Fail("belief '" + *v + "': expected keep or update");
+  }
+
+  void ParseAttach() {
+    event_.kind = EventKind::kPayloadAttach;
+    static const std::vector<std::string> kKeys = {
+        "mass",        "shape",           "radius",        "box_size",     "height",
+        "inertia",     "com_offset",      "attachment",    "cable_anchor", "cable_length",
+        "cable_model", "cable_stiffness", "cable_damping", "belief"};
+    Only(kKeys, 0, false);
+    event_.update_belief = Belief();
+    ScenarioConfig scratch = config_;
+    const ParamTable& table = ParamTable::Scenario();
+    for (const auto& [k, v] : args_) {
+      if (k == "belief") continue;
+      const Param* p = table.Find("payload." + k);
+      if (p == nullptr) Fail("unknown argument '" + k + "'");
+      try {
+        p->parse(scratch, v);
+      } catch (const std::invalid_argument&) {
+        Fail(k + " '" + v + "': expected " + p->expected +
+             (p->unit.empty() ? "" : " [" + p->unit + "]"));
+      }
+    }
+    event_.payload = scratch.vehicle.payload;
+    if (!(event_.payload.mass > 0.0)) {
+      Fail("the payload's mass must be > 0 kg (give mass=, the scenario's payload.mass is " +
+           FormatDouble(event_.payload.mass) + ")");
+    }
+    try {
+      physics::AerialManipulator::CheckPayload(event_.payload, config_.vehicle.world.dt);
+    } catch (const std::invalid_argument& e) {
+      Fail(e.what());
+    }
+  }
+
+  void ParseGust() {
+    event_.kind = EventKind::kWindGust;
+    Only({"amplitude", "rise", "hold", "fall"}, 0, false);
+    const std::string a = Required("amplitude");
+    try {
+      event_.gust.amplitude = ParseVec3(a);
+    } catch (const std::invalid_argument&) {
+      Fail("amplitude '" + a + "': expected x,y,z [m/s] (no spaces)");
+    }
+    if (event_.gust.amplitude.cwiseAbs().maxCoeff() > kMaxWindSpeed) {
+      Fail("amplitude '" + a + "' is outside " + RangeText(-kMaxWindSpeed, kMaxWindSpeed) + " m/s");
+    }
+    const auto duration = [&](const char* key, double fallback) {
+      const std::string* v = Find(key);
+      return v == nullptr ? fallback : Number(key, *v, 0.0, kMaxGustDuration);
+    };
+    event_.gust.rise = duration("rise", 1.0);
+    event_.gust.hold = duration("hold", 0.0);
+    event_.gust.fall = duration("fall", event_.gust.rise);
+    event_.gust.start = static_cast<double>(event_.tick) * config_.vehicle.world.dt;
+  }
+
+  const ScenarioConfig& config_;
+  std::vector<std::string> tokens_;
+  Event event_;
+  std::string inline_value_;
+  bool has_inline_{false};
+  std::vector<std::pair<std::string, std::string>> args_;
+  std::vector<std::string> positional_;
+};
+
+}  // namespace
+
+std::string EventKindName(EventKind kind) {
+  switch (kind) {
+    case EventKind::kPayloadRelease:
+      return "payload.release";
+    case EventKind::kPayloadAttach:
+      return "payload.attach";
+    case EventKind::kPayloadBelief:
+      return "payload.belief";
+    case EventKind::kWindMeanSpeed:
+      return "wind.mean_speed";
+    case EventKind::kWindDirection:
+      return "wind.direction";
+    case EventKind::kWindGust:
+      return "wind.gust";
+    case EventKind::kControllerSwitch:
+      return "controller.switch";
+  }
+  return "unknown";
+}
+
+std::int64_t EventTick(double time, double dt) {
+  const double x = time / dt;
+  return static_cast<std::int64_t>(std::ceil(x - 1e-9 * std::max(1.0, x)));
+}
+
+Event ParseEvent(const std::string& text, const std::string& origin, const ScenarioConfig& config) {
+  return EventParser(text, origin, config).Parse();
+}
+
+std::vector<Event> ResolveEvents(const ScenarioConfig& config) {
+  std::vector<Event> events;
+  events.reserve(config.events.size());
+  for (const EventEntry& e : config.events) {
+    const std::string origin =
+        e.origin.rfind("--event", 0) == 0 ? e.origin : e.origin + " [events] " + e.name;
+    events.push_back(ParseEvent(e.text, origin, config));
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.tick < b.tick; });
+
+  const double dt = config.vehicle.world.dt;
+  const std::int64_t ticks = std::llround(config.episode.duration / dt);
+  bool attached = config.vehicle.payload.mass > 0.0;
+  for (const Event& e : events) {
+    const auto fail = [&e](const std::string& why) {
+      throw InputError(e.origin + ": event '" + e.text + "': " + why);
+    };
+    if (e.tick >= ticks) {
+      fail("time " + FormatDouble(e.time) +
+           " s is at or after the end of the episode "
+           "(episode.duration = " +
+           FormatDouble(config.episode.duration) + " s)");
+    }
+    const std::string at = " at t = " + FormatDouble(static_cast<double>(e.tick) * dt) + " s";
+    if (e.kind == EventKind::kPayloadRelease) {
+      if (!attached) fail("no payload is attached" + at + " (nothing to release)");
+      attached = false;
+    } else if (e.kind == EventKind::kPayloadAttach) {
+      if (attached) fail("a payload is already attached" + at + " (release it first)");
+      attached = true;
+    }
+  }
+  return events;
+}
+
+std::string RecordedText(const Event& event, double dt) {
+  // the shortest decimal that is k dt to round-off and reads back as tick k (1.501, not
+  // 1.5010000000000001)
+  const double t = static_cast<double>(event.tick) * dt;
+  std::string time = FormatDouble(t);
+  for (int digits = 1; digits < 17; ++digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, t);
+    const double v = std::strtod(buf, nullptr);
+    if (std::abs(v - t) <= 1e-12 * std::max(1.0, std::abs(t)) && EventTick(v, dt) == event.tick) {
+      time = buf;
+      break;
+    }
+  }
+  return time + " " + event.body;
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench/scenario/scenario_config.h"
+
+namespace deltabench::bench {
+
+/// The manifest of an output directory: version, build, Bullet version, the command line,
+/// the config file, the seed and every resolved key (so the run can be repeated).
+nlohmann::ordered_json Manifest(const ScenarioConfig& config, const std::string& config_path,
+                                const std::vector<std::string>& command_line);
+
+}  // namespace deltabench::bench

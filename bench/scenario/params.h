@@ -1,0 +1,55 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/scenario/ini.h"
+#include "common/number_text.h"
+#include "bench/scenario/scenario_config.h"
+
+namespace deltabench::bench {
+
+/// One configurable parameter: its key ("quad.mass"), unit, help text, what values are
+/// accepted, and how it reads and writes a ScenarioConfig. Every key a config file,
+/// `--set`, a sweep or a randomisation can touch is one of these; there is no other way
+/// into a ScenarioConfig.
+struct Param {
+  std::string key;
+  std::string unit;      ///< "kg", "m", "rad/s", "" for dimensionless / text
+  std::string help;
+  std::string expected;  ///< "a number in [0.01, 100]", "one of: sphere, box"
+  /// Parses `value` into `config`; throws std::invalid_argument when the value is not
+  /// acceptable (the table adds file, line, key and `expected` to the message).
+  std::function<void(ScenarioConfig&, const std::string&)> parse;
+  /// The value in `config`, formatted so that `parse` reads back the same bits.
+  std::function<std::string(const ScenarioConfig&)> format;
+  /// For scalar numeric parameters (sweeps, randomisation): a direct reference.
+  std::function<double*(ScenarioConfig&)> scalar;
+};
+
+/// The table of every parameter of a scenario.
+class ParamTable {
+ public:
+  /// The scenario table (built once, immutable).
+  static const ParamTable& Scenario();
+
+  /// Applies one entry; throws InputError "ORIGIN: key 'K' value 'V': expected ..." for
+  /// an unknown key (with close matches suggested) or a bad value.
+  void Apply(ScenarioConfig& config, const IniEntry& entry) const;
+
+  [[nodiscard]] const Param* Find(const std::string& key) const;
+  [[nodiscard]] const std::vector<Param>& params() const { return params_; }
+
+  /// Every key with its current value, in table order (for the manifest and `--help`).
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> Dump(
+      const ScenarioConfig& config) const;
+
+  void Add(Param param);
+
+ private:
+  std::vector<Param> params_;
+};
+
+}  // namespace deltabench::bench

@@ -1,0 +1,58 @@
+#pragma once
+
+// Controllers under test compiled separately: a shared library written against the C ABI
+// of control/plugin_abi.h, loaded at run time (`--controller-plugin PATH`,
+// `controller.plugin = PATH` with `controller.name = plugin`). docs/controllers.md has the
+// guide.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/scenario/scenario_config.h"
+#include "control/plugin_abi.h"
+
+namespace deltabench::bench {
+
+/// A loaded plug-in library: its entry points, checked at load. Loaded with RTLD_NODELETE,
+/// so that the code stays mapped for the life of the process (instances may be created
+/// and destroyed many times, one per episode).
+struct PluginLibrary {
+  std::string path;  ///< as given
+  std::string name;  ///< dbc_name() when exported and non-empty, else the file stem
+  std::uint32_t (*abi_version)() = nullptr;
+  void* (*create)(const dbc_kv* config, std::size_t n, char* error,
+                  std::size_t error_size) = nullptr;
+  void (*reset)(void* controller) = nullptr;
+  int (*update)(void* controller, const dbc_observation* observation,
+                const dbc_reference* reference, dbc_command* command, char* error,
+                std::size_t error_size) = nullptr;
+  void (*destroy)(void* controller) = nullptr;
+};
+
+/// Loads the plug-in at `path` and checks it: the file exists and loads, it exports
+/// dbc_abi_version, dbc_create, dbc_reset, dbc_update and dbc_destroy, and its ABI version
+/// is DELTABENCH_CONTROLLER_ABI_VERSION. Throws InputError naming `origin` (the key or
+/// option that gave the path), the file, and the missing symbol or the version found and
+/// expected.
+std::shared_ptr<const PluginLibrary> LoadPluginLibrary(
+    const std::string& path, const std::string& origin = "controller.plugin");
+
+/// One instance of the plug-in: dbc_create with `config` (key/value text). Throws
+/// InputError with the plug-in's message when it returns NULL (or throws across the ABI).
+void* CreatePluginInstance(const PluginLibrary& library,
+                           const std::vector<std::pair<std::string, std::string>>& config);
+
+/// The checks of the controller keys at load: reference_method.* ranges that depend on
+/// other keys, controller.name = plugin with a plug-in that loads and accepts the [plugin]
+/// keys (one instance is created and destroyed), no [plugin] keys without a plug-in.
+/// Throws InputError naming the key.
+void ValidateControllerKeys(const ScenarioConfig& config);
+
+/// The name of the controller under test for outputs: config.controller, or for "plugin"
+/// the plug-in's dbc_name() (else its file stem).
+std::string ControllerDisplayName(const ScenarioConfig& config);
+
+}  // namespace deltabench::bench

@@ -1,0 +1,402 @@
+#include "bench/snapshot/snapshots.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "bench/io/errors.h"
+#include "bench/io/atomic_file.h"
+#include "bench/scenario/param_types.h"
+#include "bench/montecarlo/randomize.h"
+#include "bench/scenario/scenario.h"
+#include "bench/io/subprocess.h"
+
+#ifdef DELTABENCH_HAVE_RENDER
+#include "bench/render/camera.h"
+#include "bench/render/image.h"
+#include "bench/render/offscreen_renderer.h"
+#include "bench/render/scene_builder.h"
+#endif
+
+
+namespace deltabench::bench {
+
+namespace {
+
+std::string TimeName(const std::string& prefix, double t) {
+  char name[64];
+  std::snprintf(name, sizeof name, "t%07.3f.png", t);
+  return prefix + name;
+}
+
+#ifdef DELTABENCH_HAVE_RENDER
+// the camera preset named on the command line (--camera), or an InputError
+render::Camera::Preset CameraPreset(const std::string& name) {
+  try {
+    return render::Camera::ParsePreset(name);
+  } catch (const std::invalid_argument&) {
+    throw InputError("--camera '" + name + "': expected chase, side, top or effector");
+  }
+}
+#endif
+
+}  // namespace
+
+void ParseSnapshotSize(const std::string& text, const std::string& option, SnapshotSpec* spec) {
+  int w = 0;
+  int h = 0;
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192) {
+    throw InputError(option + " '" + text +
+                     "': expected WIDTHxHEIGHT, each in [16, 8192] (e.g. 1280x720)");
+  }
+  spec->width = w;
+  spec->height = h;
+}
+
+void AddSnapshotTimes(const std::string& text, const std::string& option, double duration,
+                      double dt, const std::string& prefix, SnapshotSpec* spec) {
+  const std::vector<std::string> items = SplitList(text);
+  if (items.empty()) throw InputError(option + " '" + text + "': expected times [s], T1,T2,...");
+  for (const std::string& item : items) {
+    double t = 0.0;
+    try {
+      t = ParseNumber(item);
+    } catch (const std::invalid_argument&) {
+      throw InputError(option + " '" + text + "': '" + item + "' is not a number");
+    }
+    if (!(t >= 0.0 && t <= duration)) {
+      throw InputError(option + " " + item + ": expected a time in [0, episode.duration = " +
+                       FormatDouble(duration) + "] s");
+    }
+    const std::int64_t tick = std::llround(t / dt);
+    spec->frames[tick] = TimeName(prefix, static_cast<double>(tick) * dt);
+  }
+}
+
+void AddSnapshotEvery(double every, double duration, double dt, const std::string& prefix,
+                      SnapshotSpec* spec) {
+  if (!(every >= dt * (1.0 - 1e-9)) || !std::isfinite(every)) {
+    throw InputError("--snapshot-every " + FormatDouble(every) +
+                     ": expected a period [s] of at least one physics tick (world.dt = " +
+                     FormatDouble(dt) + " s)");
+  }
+  const auto n = static_cast<std::int64_t>(std::floor(duration / every + 1e-9));
+  if (n > 99999) {
+    throw InputError("--snapshot-every " + FormatDouble(every) + ": " + std::to_string(n + 1) +
+                     " frames, more than 100000");
+  }
+  for (std::int64_t i = 0; i <= n; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%05lld.png", static_cast<long long>(i));
+    spec->frames[std::llround(static_cast<double>(i) * every / dt)] = prefix + name;
+  }
+}
+
+// ---- the snapshotter ------------------------------------------------------------------
+
+struct EpisodeSnapshotter::Impl {
+  ScenarioConfig config;
+  SnapshotSpec spec;
+  std::string out_dir;
+  std::vector<std::string> written;
+  double seconds{0.0};
+  std::string description;
+#ifdef DELTABENCH_HAVE_RENDER
+  render::Camera::Preset preset{};
+  std::unique_ptr<render::OffscreenRenderer> renderer;
+  std::vector<Eigen::Vector3d> base_path, base_ref, ee_path, ee_ref;
+
+  void OnTick(const TickView& v) {
+    const physics::TruthState& s = v.sim.state();
+    if (s.tick % 10 == 0) {
+      base_path.push_back(s.p_WB);
+      base_ref.push_back(v.reference.p_WB);
+      ee_path.push_back(s.p_WE);
+      ee_ref.push_back(v.p_WE_des);
+    }
+    const auto frame = spec.frames.find(s.tick);
+    if (frame == spec.frames.end()) return;
+    const auto start = std::chrono::steady_clock::now();
+    // the paths up to this tick, ending exactly at the current state
+    const auto with_now = [](std::vector<Eigen::Vector3d> path, const Eigen::Vector3d& now) {
+      path.push_back(now);
+      return path;
+    };
+    render::SceneBuilder builder(config.vehicle);
+    builder.AddEpisodeFrame(v.sim.BodyPoses(), with_now(base_ref, v.reference.p_WB),
+                            with_now(base_path, s.p_WB), with_now(ee_ref, v.p_WE_des),
+                            with_now(ee_path, s.p_WE), s.p_WB, s.wind_W);
+    builder.SetOverlay(s.t, config.controller, (s.p_WB - v.reference.p_WB).norm(),
+                       config.vehicle.arm.enabled ? (s.p_WE - v.p_WE_des).norm() : -1.0);
+    const render::Camera cam =
+        render::Camera::FromPreset(preset, s.p_WB, render::Yaw(s.q_WB), s.p_WE);
+    const render::Image image = renderer->Render(builder.scene(), cam, spec.width, spec.height);
+    const std::string path = out_dir + "/" + frame->second;
+    render::WritePng(image, path + ".partial");
+    std::filesystem::rename(path + ".partial", path);
+    written.push_back(path);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+#endif
+};
+
+EpisodeSnapshotter::EpisodeSnapshotter(const ScenarioConfig& config, SnapshotSpec spec,
+                                       std::string out_dir)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->config = config;
+  impl_->spec = std::move(spec);
+  impl_->out_dir = std::move(out_dir);
+#ifndef DELTABENCH_HAVE_RENDER
+  throw InputError(
+      "rendering unavailable: this build has no renderer (needs libepoxy-dev and libpng-dev at "
+      "build time)");
+#else
+  impl_->preset = CameraPreset(impl_->spec.camera);
+  std::string why;
+  impl_->renderer = render::OffscreenRenderer::Create(&why);
+  if (!impl_->renderer) throw InputError("rendering unavailable: " + why);
+  const int max = impl_->renderer->max_size();
+  if (impl_->spec.width > max || impl_->spec.height > max) {
+    throw InputError("--size " + std::to_string(impl_->spec.width) + "x" +
+                     std::to_string(impl_->spec.height) + ": this renderer's limit is " +
+                     std::to_string(max) + " px");
+  }
+  impl_->description = impl_->renderer->description();
+#endif
+}
+
+EpisodeSnapshotter::~EpisodeSnapshotter() = default;
+
+void EpisodeSnapshotter::Attach(EpisodeOptions* options) {
+#ifdef DELTABENCH_HAVE_RENDER
+  std::function<void(const TickView&)> previous = options->on_tick;
+  Impl* impl = impl_.get();
+  options->on_tick = [previous, impl](const TickView& v) {
+    if (previous) previous(v);
+    impl->OnTick(v);
+  };
+#else
+  (void)options;
+#endif
+}
+
+const std::vector<std::string>& EpisodeSnapshotter::written() const { return impl_->written; }
+
+std::size_t EpisodeSnapshotter::missing() const {
+  return impl_->spec.frames.size() - impl_->written.size();
+}
+
+std::string EpisodeSnapshotter::Describe() const {
+  const std::size_t n = impl_->written.size();
+  char line[512];
+  std::snprintf(line, sizeof line, "%zu frame%s %dx%d via %s, %.0f ms per frame", n,
+                n == 1 ? "" : "s", impl_->spec.width, impl_->spec.height,
+                impl_->description.c_str(),
+                n > 0 ? 1e3 * impl_->seconds / static_cast<double>(n) : 0.0);
+  return line;
+}
+
+// ---- helpers ----------------------------------------------------------------------
+
+std::string ProbeRenderingInChild() {
+#ifndef DELTABENCH_HAVE_RENDER
+  return "this build has no renderer (needs libepoxy-dev and libpng-dev at build time)";
+#else
+  int fds[2];
+  if (::pipe(fds) != 0) return "cannot probe rendering (pipe failed)";
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return "cannot probe rendering (fork failed)";
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string why;
+    const bool ok = render::OffscreenRenderer::Create(&why) != nullptr;
+    if (!ok) {
+      const char* p = why.data();
+      std::size_t left = why.size();
+      while (left > 0) {
+        const ssize_t n = ::write(fds[1], p, left);
+        if (n <= 0) break;
+        p += n;
+        left -= static_cast<std::size_t>(n);
+      }
+    }
+    ::_exit(ok ? 0 : 1);
+  }
+  ::close(fds[1]);
+  std::string message;
+  char buf[512];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n > 0) {
+      message.append(buf, static_cast<std::size_t>(n));
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (!message.empty()) return message;
+  return "render: the EGL probe process died (" +
+         std::string(WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                         : "exit " + std::to_string(WEXITSTATUS(status))) +
+         ")";
+#endif
+}
+
+void AssembleVideo(const std::string& dir, const std::string& prefix, double fps,
+                   const std::string& mp4_path) {
+  const std::string ffmpeg = FindOnPath("ffmpeg");
+  if (ffmpeg.empty()) {
+    throw InputError(
+        "--video: ffmpeg is not installed (apt-get install ffmpeg); the frames are "
+        "numbered so that `ffmpeg -framerate FPS -i " +
+        dir + "/" + prefix + "%05d.png -pix_fmt yuv420p out.mp4` assembles them");
+  }
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6g", fps);
+  const std::string partial = mp4_path + ".partial.mp4";
+  const std::string log_path = mp4_path + ".log";
+  // H.264 wants even dimensions; yuv420p plays everywhere
+  std::vector<std::string> argv_s = {ffmpeg,       "-y",
+                                     "-loglevel",  "error",
+                                     "-framerate", rate,
+                                     "-i",         dir + "/" + prefix + "%05d.png",
+                                     "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                     "-c:v",       "libx264",
+                                     "-pix_fmt",   "yuv420p",
+                                     "-movflags",  "+faststart",
+                                     partial};
+  const ToolRun run = RunTool(argv_s, log_path);
+  if (!run.started) throw std::runtime_error("cannot start " + ffmpeg);
+  if (!run.ok) {
+    std::remove(partial.c_str());
+    throw std::runtime_error("ffmpeg failed making " + mp4_path + ": " + run.log);
+  }
+  std::filesystem::rename(partial, mp4_path);
+}
+
+// ---- run and batch ------------------------------------------------------------------
+
+void AddSnapshotOptions(po::options_description& desc, SnapshotArgs* a) {
+  desc.add_options()("snapshot-at", po::value(&a->at),
+                     "PNG snapshots at these times [s], comma-separated (headless EGL)")(
+      "camera", po::value(&a->camera), "snapshot camera: chase | side | top | effector")(
+      "size", po::value(&a->size), "snapshot size WIDTHxHEIGHT (default 1280x720)");
+}
+
+namespace {
+
+SnapshotSpec SpecFromArgs(const SnapshotArgs& a, const ScenarioConfig& config,
+                          const std::string& prefix) {
+  SnapshotSpec spec;
+  spec.camera = a.camera;
+  ParseSnapshotSize(a.size, "--size", &spec);
+  AddSnapshotTimes(a.at, "--snapshot-at", config.episode.duration, config.vehicle.world.dt, prefix,
+                   &spec);
+#ifdef DELTABENCH_HAVE_RENDER
+  (void)CameraPreset(a.camera);
+#endif
+  return spec;
+}
+
+}  // namespace
+
+std::unique_ptr<EpisodeSnapshotter> MakeRunSnapshotter(const SnapshotArgs& a,
+                                                       const ScenarioConfig& config,
+                                                       const std::string& out_dir) {
+  if (a.at.empty()) return nullptr;
+  if (out_dir.empty()) throw InputError("--snapshot-at needs --out DIR (the frames go there)");
+  return std::make_unique<EpisodeSnapshotter>(config, SpecFromArgs(a, config, "snapshot_"),
+                                              out_dir);
+}
+
+void CheckBatchSnapshots(const SnapshotArgs& a, const ScenarioConfig& config) {
+  if (a.at.empty()) return;
+  (void)SpecFromArgs(a, config, "");
+  const std::string why = ProbeRenderingInChild();
+  if (!why.empty()) throw InputError("--snapshot-at: rendering unavailable: " + why);
+}
+
+void WriteBatchSnapshots(const SnapshotArgs& a, const BatchCell& cell, const BatchOptions& options,
+                         std::ostream& out, std::ostream& err) {
+  if (a.at.empty()) return;
+  const EpisodeTable table = ReadEpisodeTable(cell.out_dir + "/episodes.csv");
+  const auto metric = std::find(table.metric_names.begin(), table.metric_names.end(), "base_rmse");
+  if (table.index.empty() || metric == table.metric_names.end()) return;
+  const std::vector<double>& rmse =
+      table.metrics[static_cast<std::size_t>(metric - table.metric_names.begin())];
+  std::size_t first = 0;
+  std::size_t worst = table.index.size();
+  for (std::size_t row = 0; row < table.index.size(); ++row) {
+    if (table.index[row] < table.index[first]) first = row;
+    if (std::isfinite(rmse[row]) && (worst == table.index.size() || rmse[row] > rmse[worst])) {
+      worst = row;
+    }
+  }
+  std::vector<std::pair<std::size_t, std::string>> picks = {{first, "first"}};
+  if (worst < table.index.size()) {
+    if (worst == first) {
+      picks[0].second = "first and worst base RMSE";
+    } else {
+      picks.emplace_back(worst, "worst base RMSE");
+    }
+  }
+  const std::string dir = cell.out_dir + "/snapshots";
+  PrepareOutputDir(dir);
+  for (const auto& [row, role] : picks) {
+    const std::int64_t index = table.index[row];
+    ScenarioConfig config = cell.scenario.config;
+    const std::uint64_t seed = EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
+    config.episode.seed = seed;
+    (void)cell.scenario.randomizer.Apply(config, seed);
+    ValidateScenario(config);
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "episode%06lld_", static_cast<long long>(index));
+    EpisodeSnapshotter snapshotter(config, SpecFromArgs(a, config, prefix), dir);
+    EpisodeOptions eo;
+    snapshotter.Attach(&eo);
+    const EpisodeResult result = RunEpisode(config, eo);
+    char line[256];
+    std::snprintf(line, sizeof line, "episode %lld (%s, seed %llu, base RMSE %.3f mm): ",
+                  static_cast<long long>(index), role.c_str(),
+                  static_cast<unsigned long long>(seed), result.metrics.base_rmse * 1e3);
+    out << line << snapshotter.Describe() << "\n";
+    for (const std::string& p : snapshotter.written()) out << "wrote " << p << "\n";
+    if (std::isfinite(rmse[row]) &&
+        std::abs(result.metrics.base_rmse - rmse[row]) > 1e-9 * std::max(1.0, rmse[row])) {
+      err << "warning: episode " << index << " re-ran to base RMSE "
+          << FormatDouble(result.metrics.base_rmse) << " m, episodes.csv has "
+          << FormatDouble(rmse[row]) << " m\n";
+    }
+    if (snapshotter.missing() > 0) {
+      err << "warning: episode " << index << " ended (" << StatusName(result.status) << ": "
+          << result.reason << ") before " << snapshotter.missing() << " of the requested times\n";
+    }
+  }
+}
+
+}  // namespace deltabench::bench

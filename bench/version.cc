@@ -1,8 +1,0 @@
-#include "bench/version.h"
-
-namespace deltabench::bench {
-
-std::string Version() { return DELTABENCH_VERSION; }
-std::string BuildType() { return DELTABENCH_BUILD_TYPE; }
-
-}  // namespace deltabench::bench

@@ -1,0 +1,8 @@
+#pragma once
+
+namespace deltabench {
+
+/// pi to double precision (M_PI is not standard C++).
+inline constexpr double kPi = 3.14159265358979323846;
+
+}  // namespace deltabench

@@ -1,0 +1,27 @@
+# Controllers under test for the suite: the example plug-in (its own CMake project, built
+# here) and tiny broken plug-ins for the error paths, all plain C against
+# control/plugin_abi.h. Included from the top level before bench/, so that every test
+# directory sees DELTABENCH_PLUGIN_DEFINITIONS (the plug-ins' paths as compile
+# definitions) and DELTABENCH_TEST_PLUGINS (their targets).
+enable_language(C)
+add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin
+  ${CMAKE_BINARY_DIR}/examples/controller_plugin)
+set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR)
+set(DELTABENCH_TEST_PLUGINS pd_controller)
+foreach(kind IN LISTS DELTABENCH_BROKEN_PLUGINS)
+  string(TOLOWER ${kind} lower)
+  add_library(broken_${lower} MODULE ${CMAKE_CURRENT_LIST_DIR}/broken_plugin.c)
+  target_include_directories(broken_${lower} PRIVATE ${DELTABENCH_ROOT})
+  target_compile_definitions(broken_${lower} PRIVATE BROKEN_${kind}=1)
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(broken_${lower} PRIVATE -Wall -Wextra)
+  endif()
+  target_link_libraries(broken_${lower} PRIVATE m)
+  list(APPEND DELTABENCH_TEST_PLUGINS broken_${lower})
+endforeach()
+set(DELTABENCH_PLUGIN_DEFINITIONS
+  DELTABENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:pd_controller>"
+  DELTABENCH_BROKEN_MISSING_UPDATE="$<TARGET_FILE:broken_missing_update>"
+  DELTABENCH_BROKEN_ABI_VERSION="$<TARGET_FILE:broken_abi_version>"
+  DELTABENCH_BROKEN_NAN="$<TARGET_FILE:broken_nan>"
+  DELTABENCH_BROKEN_ERROR="$<TARGET_FILE:broken_error>")
