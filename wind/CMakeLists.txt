@@ -10,9 +10,10 @@ deltabench_module(wind
     von_karman_turbulence.cc
     discrete_gust.cc
     composite_wind.cc
+    episode_wind.cc
     wind_factory.cc
     wind_series.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS deltabench::common Eigen3::Eigen)
 
 deltabench_test(wind_unit_test
   SOURCES

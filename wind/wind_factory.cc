@@ -7,13 +7,13 @@
 #include "wind/discrete_gust.h"
 #include "wind/dryden_turbulence.h"
 #include "wind/mean_wind.h"
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 #include "wind/turbulence_parameters.h"
 #include "wind/von_karman_turbulence.h"
 
 namespace deltabench::wind {
 
-std::unique_ptr<CompositeWind> MakeWindField(const WindConfig& config, double physics_dt,
+std::unique_ptr<EpisodeWind> MakeWindField(const WindConfig& config, double physics_dt,
                                              std::uint64_t episode_seed) {
   Validate(config);
   if (!(physics_dt > 0.0) || !std::isfinite(physics_dt)) {
@@ -47,7 +47,7 @@ std::unique_ptr<CompositeWind> MakeWindField(const WindConfig& config, double ph
     wind->Add("gusts", std::make_unique<DiscreteGust>(config.gusts, config.mean.direction_deg,
                                                       root.Derive(wind_streams::kGusts)));
   }
-  return wind;
+  return std::make_unique<EpisodeWind>(std::move(wind), config, root);
 }
 
 }  // namespace deltabench::wind

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "wind/composite_wind.h"
+#include "wind/episode_wind.h"
 #include "wind/wind_config.h"
 #include "wind/wind_field.h"
 
@@ -16,7 +17,7 @@ inline constexpr std::uint64_t kTurbulence = 1;  ///< then Derive(0/1/2) for u, 
 inline constexpr std::uint64_t kGusts = 2;       ///< then Derive(0) arrivals, Derive(1) shapes
 }  // namespace wind_streams
 
-/// Builds the wind of one episode: a CompositeWind of, in this order, "mean" (MeanWind, if
+/// Builds the wind of one episode: an EpisodeWind summing, in this order, "mean" (MeanWind, if
 /// the speed is > 0), "turbulence" (DrydenTurbulence or VonKarmanTurbulence, if the model is
 /// not none) and "gusts" (DiscreteGust, if any scheduled gust or a rate > 0).
 /// `physics_dt` [s] is the tick at which Advance() will be called (it sets the turbulence
@@ -24,7 +25,7 @@ inline constexpr std::uint64_t kGusts = 2;       ///< then Derive(0) arrivals, D
 /// (config, physics_dt, episode_seed) and the vehicle's initial position (the anchor of the
 /// frozen field), not on how the vehicle then flies. Validates the configuration first;
 /// throws std::invalid_argument naming the bad field.
-std::unique_ptr<CompositeWind> MakeWindField(const WindConfig& config, double physics_dt,
+std::unique_ptr<EpisodeWind> MakeWindField(const WindConfig& config, double physics_dt,
                                              std::uint64_t episode_seed);
 
 }  // namespace deltabench::wind

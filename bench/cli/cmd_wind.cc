@@ -84,7 +84,7 @@ int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     path = wind::FixedPoint(p);
   }
-  std::unique_ptr<wind::CompositeWind> field;
+  std::unique_ptr<wind::EpisodeWind> field;
   try {
     field = wind::MakeWindField(ResolveWindConfig(config), physics_dt, config.episode.seed);
   } catch (const std::invalid_argument& e) {

@@ -3,7 +3,11 @@
 deltabench_module(episode
   SOURCES
     episode.cc
+    event_application.cc
+    metrics.cc
     plugin_controller.cc
+    telemetry_recorder.cc
+    termination.cc
   PUBLIC_DEPS deltabench::scenario)
 
 deltabench_test(episode_events_test SOURCES test/events_test.cc DEPS deltabench::cli

@@ -1,25 +1,21 @@
 #include "bench/episode/episode.h"
 
 #include <cmath>
-#include <memory>
 #include <optional>
 #include <stdexcept>
 
-#include "bench/io/csv.h"
-#include "bench/io/errors.h"
-#include "bench/scenario/params.h"
+#include "bench/episode/event_application.h"
 #include "bench/episode/plugin_controller.h"
-#include "bench/episode/running_stats.h"
+#include "bench/episode/telemetry_recorder.h"
+#include "bench/episode/termination.h"
+#include "bench/io/errors.h"
+#include "common/number_text.h"
 #include "control/delta_kinematics.h"
 #include "control/inner_loop.h"
 #include "control/trajectory.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
-#include "wind/discrete_gust.h"
-#include "wind/mean_wind.h"
-#include "common/random_stream.h"
 #include "wind/wind_factory.h"
-#include "wind/wind_field.h"
 
 namespace deltabench::bench {
 namespace {
@@ -41,76 +37,58 @@ double ArmMass(const physics::ArmConfig& arm) {
   return 3.0 * (arm.servo_mass + arm.upper_arm_mass + 2.0 * arm.rod_mass) + arm.platform_mass;
 }
 
-double Tilt(const Eigen::Quaterniond& q_WB) {
-  const double c = (q_WB * Eigen::Vector3d::UnitZ()).z();
-  return std::acos(std::clamp(c, -1.0, 1.0));
-}
-
 bool Finite(const control::Command& c) {
   return std::isfinite(c.thrust) && c.body_rates.allFinite() && c.torque_ff.allFinite() &&
          c.servo_velocity.allFinite();
 }
 
-bool Finite(const physics::TruthState& s) {
-  return s.p_WB.allFinite() && s.v_WB.allFinite() && s.q_WB.coeffs().allFinite() &&
-         s.omega_B.allFinite() && s.p_WE.allFinite();
+// Checks, before the first tick, that every controller that will be flying when a belief
+// event applies takes belief updates (probed on a fresh instance with the initial belief).
+void CheckBeliefSupport(const ScenarioConfig& config, const control::ControllerConfig& ccfg,
+                        const std::vector<Event>& events) {
+  std::string current = config.controller;
+  for (const Event& e : events) {
+    if (e.kind == EventKind::kControllerSwitch) current = e.controller;
+    if (!e.ChangesBelief()) continue;
+    const std::unique_ptr<control::Controller> probe =
+        MakeScenarioController(config, current, ccfg);
+    if (!probe->SetPayloadBelief(ccfg.vehicle.payload_mass)) {
+      EventFail(e, "controller '" + current + "' does not take payload belief updates");
+    }
+  }
 }
 
-std::vector<std::string> TelemetryColumns() {
-  std::vector<std::string> c = {"t[s]"};
-  auto add3 = [&c](const std::string& name, const std::string& unit) {
-    for (const char* axis : {"x", "y", "z"}) c.push_back(name + "." + axis + "[" + unit + "]");
-  };
-  add3("p_WB", "m");
-  for (const char* q : {"w", "x", "y", "z"}) c.push_back(std::string("q_WB.") + q + "[-]");
-  add3("v_WB", "m/s");
-  add3("omega_B", "rad/s");
-  add3("p_ref", "m");
-  add3("v_ref", "m/s");
-  add3("p_WE", "m");
-  add3("p_WE_des", "m");
-  for (int i = 0; i < 3; ++i) c.push_back("q_cmd." + std::to_string(i) + "[rad]");
-  for (int i = 0; i < 3; ++i) c.push_back("q_meas." + std::to_string(i) + "[rad]");
-  for (int i = 0; i < 3; ++i) c.push_back("q_dot_cmd." + std::to_string(i) + "[rad/s]");
-  for (int i = 0; i < 4; ++i) c.push_back("omega_motor." + std::to_string(i) + "[rad/s]");
-  c.push_back("thrust_cmd[N]");
-  add3("rates_cmd", "rad/s");
-  add3("wind_W", "m/s");
-  add3("aero_force_W", "N");
-  c.push_back("motor_saturated[-]");
-  c.push_back("status");
-  c.push_back("event");
-  return c;
+// The checks of the episode's payload and belief events, before anything is built.
+bool CheckPayloadAndBeliefs(const ScenarioConfig& config, const control::ControllerConfig& ccfg,
+                            const std::vector<Event>& events) {
+  if (config.vehicle.payload.mass > 0.0) {
+    try {
+      physics::AerialManipulator::CheckPayload(config.vehicle.payload, config.vehicle.world.dt);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+  CheckBeliefSupport(config, ccfg, events);
+  return true;
+}
+
+template <typename F>
+auto AsInputError(F build) -> decltype(build()) {
+  try {
+    return build();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+}
+
+physics::SensorConfig EpisodeSensors(const ScenarioConfig& config) {
+  physics::SensorConfig scfg = config.sensors;
+  scfg.imu.gravity = config.vehicle.world.gravity;
+  if (scfg.ideal) scfg = physics::Noiseless(scfg);
+  return scfg;
 }
 
 }  // namespace
-
-std::string StatusName(EpisodeStatus status) {
-  switch (status) {
-    case EpisodeStatus::kOk: return "ok";
-    case EpisodeStatus::kNonFinite: return "non_finite";
-    case EpisodeStatus::kFlipped: return "flipped";
-    case EpisodeStatus::kGroundContact: return "ground_contact";
-    case EpisodeStatus::kPositionBound: return "position_bound";
-    case EpisodeStatus::kSpeedBound: return "speed_bound";
-    case EpisodeStatus::kServoSingularity: return "servo_singularity";
-    case EpisodeStatus::kControllerError: return "controller_error";
-  }
-  return "unknown";
-}
-
-std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& m) {
-  return {{"base_rmse", m.base_rmse},
-          {"base_max_error", m.base_max_error},
-          {"ee_rmse", m.ee_rmse},
-          {"ee_std", m.ee_std},
-          {"ee_max_error", m.ee_max_error},
-          {"max_tilt", m.max_tilt},
-          {"motor_saturation_time", m.motor_saturation_time},
-          {"servo_saturation_time", m.servo_saturation_time},
-          {"closure_error_max", m.closure_error_max},
-          {"duration", m.duration}};
-}
 
 nlohmann::ordered_json ResultJson(const EpisodeResult& result) {
   nlohmann::ordered_json j;
@@ -122,7 +100,6 @@ nlohmann::ordered_json ResultJson(const EpisodeResult& result) {
   j["metrics"] = m;
   return j;
 }
-
 
 control::ControllerConfig ResolveControllerConfig(const ScenarioConfig& config) {
   control::ControllerConfig c = config.control;
@@ -145,355 +122,265 @@ control::ControllerConfig ResolveControllerConfig(const ScenarioConfig& config) 
   return c;
 }
 
-namespace {
+// ---------------------------------------------------------------- set-up
 
-[[noreturn]] void EventFail(const Event& e, const std::string& why) {
-  throw InputError(e.origin + ": event '" + e.text + "': " + why);
+/// Everything one episode owns, built in this order by the constructor.
+struct Episode::State {
+  State(const ScenarioConfig& c, EpisodeOptions o);
+
+  const ScenarioConfig& config;
+  EpisodeOptions options;
+  double dt;
+  control::ControllerConfig ccfg;
+  std::vector<Event> events;
+  bool checked;  // CheckPayloadAndBeliefs passed
+  std::int64_t control_period;
+  std::int64_t rate_period;
+  std::int64_t telemetry_period;
+  double rate_dt;
+  std::unique_ptr<control::Controller> controller;
+  control::InnerLoop inner;
+  physics::SensorSuite sensors;
+  std::unique_ptr<control::Trajectory> base_traj;
+  std::unique_ptr<control::Trajectory> ee_traj;
+  bool arm;
+  control::DeltaKinematics kin;
+  std::unique_ptr<wind::EpisodeWind> wind;
+  physics::AerialManipulator sim;
+  std::unique_ptr<TelemetryRecorder> telemetry;
+
+  // what changes as it flies
+  EpisodeResult result;
+  MetricsRecorder metrics;
+  control::Observation obs;
+  control::Reference ref;
+  control::Command cmd;
+  Eigen::Vector3d p_WE_des{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d p_AE_des{Eigen::Vector3d::Zero()};  // the desired end-effector in A
+  std::int64_t ticks{0};
+  std::int64_t k{0};  // the tick the next Step runs
+  bool ended{false};
+  std::size_t next_event{0};
+  std::string pending_events;  // applied since the last telemetry row
+
+  void UpdateReference(double t);
+  void DesiredEffector(const physics::TruthState& s);
+  void ApplyEvents(std::int64_t tick);
+  void WriteRow(const physics::TruthState& s, const std::string& status);
+  void Fail(EpisodeStatus status, std::string why) {
+    result.status = status;
+    result.reason = std::move(why);
+  }
+  [[nodiscard]] TickView View() const { return TickView{sim, ref, p_WE_des}; }
+};
+
+Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
+    : config(c),
+      options(std::move(o)),
+      dt(c.vehicle.world.dt),
+      ccfg(ResolveControllerConfig(c)),
+      events(ResolveEvents(c)),
+      checked(CheckPayloadAndBeliefs(c, ccfg, events)),
+      control_period(PeriodTicks(ccfg.outer_loop_rate, dt, "controller.outer_loop_rate")),
+      rate_period(PeriodTicks(ccfg.rate.rate, dt, "rate_loop.rate")),
+      telemetry_period(options.telemetry_path.empty()
+                           ? 0
+                           : PeriodTicks(c.episode.telemetry_rate, dt, "episode.telemetry_rate")),
+      rate_dt(static_cast<double>(rate_period) * dt),
+      controller(MakeScenarioController(c, c.controller, ccfg)),
+      inner(AsInputError([&] { return control::InnerLoop(ccfg.rate, ccfg.mixer, ccfg.vehicle); })),
+      sensors(AsInputError([&] {
+        return physics::SensorSuite(EpisodeSensors(c), dt, c.episode.seed);
+      })),
+      base_traj(control::MakeTrajectory(c.reference.base, "base_trajectory")),
+      ee_traj(control::MakeTrajectory(c.reference.effector, "effector_trajectory")),
+      arm(c.vehicle.arm.enabled),
+      kin(c.vehicle.arm.geometry),
+      wind(AsInputError(
+          [&] { return wind::MakeWindField(ResolveWindConfig(c), dt, c.episode.seed); })),
+      sim(c.vehicle, wind.get()),
+      metrics(c.episode.settle_time, dt, c.vehicle.arm.servo.velocity_limit, c.vehicle.arm.enabled) {
+  sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
+  sensors.Sample(sim.state());
+  p_WE_des = sim.state().p_WE;
+  ticks = std::llround(c.episode.duration / dt);
+  result.seed = c.episode.seed;
 }
 
-// Checks, before the first tick, that every controller that will be flying when a belief
-// event applies takes belief updates (probed on a fresh instance with the initial belief).
-void CheckBeliefSupport(const ScenarioConfig& config, const control::ControllerConfig& ccfg,
-                        const std::vector<Event>& events) {
-  std::string current = config.controller;
-  for (const Event& e : events) {
-    if (e.kind == EventKind::kControllerSwitch) current = e.controller;
-    if (!e.ChangesBelief()) continue;
-    const std::unique_ptr<control::Controller> probe =
-        MakeScenarioController(config, current, ccfg);
-    if (!probe->SetPayloadBelief(ccfg.vehicle.payload_mass)) {
-      EventFail(e, "controller '" + current + "' does not take payload belief updates");
-    }
+// the reference at time t
+void Episode::State::UpdateReference(double t) {
+  const control::TrajectorySample b = base_traj->Sample(t);
+  const control::TrajectorySample e = ee_traj->Sample(t);
+  ref.p_WB = b.p;
+  ref.v_WB = b.v;
+  ref.a_WB = b.a;
+  ref.j_WB = b.j;
+  ref.yaw = b.yaw;
+  ref.yaw_rate = b.yaw_rate;
+  ref.effector_frame = config.reference.effector_frame;
+  ref.p_E = e.p;
+  ref.v_E = e.v;
+  ref.a_E = e.a;
+}
+
+// the desired end-effector, in W and in A, for the truth state s
+void Episode::State::DesiredEffector(const physics::TruthState& s) {
+  const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
+  const Eigen::Vector3d p_WA = s.p_WB + R_WB * config.vehicle.arm.mount_B;
+  p_AE_des = ref.p_E;
+  if (ref.effector_frame == control::Reference::EffectorFrame::kWorld) {
+    p_WE_des = ref.p_E;
+    p_AE_des = R_WB.transpose() * (ref.p_E - p_WA);
+  } else {
+    p_WE_des = p_WA + R_WB * ref.p_E;
   }
 }
 
-}  // namespace
+// the scripted events of `tick`, then the live ones
+void Episode::State::ApplyEvents(std::int64_t tick) {
+  std::vector<Event> now;
+  while (next_event < events.size() && events[next_event].tick == tick) {
+    now.push_back(events[next_event++]);
+  }
+  if (options.live_events) {
+    std::vector<Event> live;
+    options.live_events(tick, &live);
+    for (Event& e : live) {
+      e.tick = tick;
+      e.time = static_cast<double>(tick) * dt;
+      e.gust.start = e.time;
+      now.push_back(std::move(e));
+    }
+  }
+  const EventTargets targets{sim, *wind, controller, ccfg};
+  for (const Event& e : now) {
+    ApplyEvent(e, targets);
+    const AppliedEvent applied{tick, static_cast<double>(tick) * dt, RecordedText(e, dt)};
+    pending_events += (pending_events.empty() ? "" : "; ") + applied.text;
+    result.events.push_back(applied);
+  }
+}
+
+void Episode::State::WriteRow(const physics::TruthState& s, const std::string& status) {
+  telemetry->Row(s, {ref, p_WE_des, p_AE_des, obs.servo_q, cmd, inner.last().saturated}, status,
+                 pending_events);
+  pending_events.clear();
+}
+
+Episode::Episode(const ScenarioConfig& config, EpisodeOptions options)
+    : s_(std::make_unique<State>(config, std::move(options))) {
+  State& s = *s_;
+  if (s.options.check_only) {
+    s.ended = true;
+    return;
+  }
+  if (s.telemetry_period > 0) {
+    s.telemetry = std::make_unique<TelemetryRecorder>(s.options.telemetry_path, s.kin);
+  }
+  s.UpdateReference(0.0);
+  s.DesiredEffector(s.sim.state());
+  s.ApplyEvents(0);
+  if (s.telemetry) s.WriteRow(s.sim.state(), "ok");
+  if (s.options.on_tick) s.options.on_tick(s.View());
+  s.ended = s.ticks <= 0;
+}
+
+Episode::~Episode() = default;
+
+bool Episode::done() const { return s_->ended; }
+std::int64_t Episode::tick() const { return s_->k; }
+TickView Episode::view() const { return s_->View(); }
+
+// ---------------------------------------------------------------- one tick
+
+bool Episode::Step() {
+  State& e = *s_;
+  if (e.ended) return false;
+  const std::int64_t k = e.k;
+  const double t = static_cast<double>(k) * e.dt;
+  const bool control_tick = k % e.control_period == 0;
+  const bool rate_tick = k % e.rate_period == 0;
+  if (control_tick || rate_tick) e.sensors.Fill(&e.obs);  // the latest samples, for both loops
+  if (control_tick) {
+    e.UpdateReference(t);
+    e.obs.t = t;
+    e.obs.motor_command = e.sim.state().motor_command;
+    try {
+      e.cmd = e.controller->Update(e.obs, e.ref);
+    } catch (const PluginFailure& ex) {
+      e.Fail(EpisodeStatus::kControllerError, ex.what());
+    } catch (const std::exception& ex) {
+      e.Fail(EpisodeStatus::kControllerError, std::string("controller threw: ") + ex.what());
+    }
+    if (e.result.status == EpisodeStatus::kOk && !Finite(e.cmd)) {
+      e.Fail(EpisodeStatus::kNonFinite,
+             "controller returned a non-finite command at t = " + FormatDouble(t) + " s");
+    }
+    if (e.result.status != EpisodeStatus::kOk) {
+      e.ended = true;
+      return false;
+    }
+    if (e.arm) e.sim.SetServoVelocityCommands(e.cmd.servo_velocity);
+  }
+  if (rate_tick) {
+    const control::MixerResult& mix = e.inner.Update(e.cmd, e.obs.omega_B, e.rate_dt);
+    e.sim.SetMotorCommands(mix.omega);
+  }
+
+  e.sim.Step();
+  const physics::TruthState& s = e.sim.state();
+  e.sensors.Sample(s);
+  const double tilt = Tilt(s.q_WB);
+  if (const std::optional<Termination> end =
+          CheckTermination(s, tilt, e.ref.p_WB, e.config.episode, e.arm ? &e.kin : nullptr)) {
+    e.Fail(end->status, end->reason);
+  }
+
+  // metrics on the truth (after the settle time)
+  e.DesiredEffector(s);
+  MetricSample m;
+  m.t = s.t;
+  if (e.metrics.Counts(s.t)) m.base_error = s.p_WB - e.base_traj->Sample(s.t).p;
+  m.ee_error = s.p_WE - e.p_WE_des;
+  m.tilt = tilt;
+  m.motor_saturated = e.inner.last().saturated;
+  m.servo_command_max = e.cmd.servo_velocity.cwiseAbs().maxCoeff();
+  m.closure_error = s.closure_error;
+  e.metrics.Add(m);
+
+  if (e.options.on_tick) e.options.on_tick(e.View());
+  const bool last = e.result.status != EpisodeStatus::kOk || k + 1 == e.ticks;
+  if (!last) e.ApplyEvents(k + 1);
+  if (e.telemetry && (((k + 1) % e.telemetry_period == 0) || last)) {
+    e.WriteRow(s, e.result.status == EpisodeStatus::kOk ? "ok" : StatusName(e.result.status));
+  }
+  e.k = k + 1;
+  e.ended = last;
+  return !last;
+}
+
+EpisodeResult Episode::Finish() {
+  State& s = *s_;
+  s.result.metrics = s.metrics.Finish();
+  if (s.telemetry) s.telemetry->Flush();
+  return s.result;
+}
+
+// ---------------------------------------------------------------- the loop
+
+EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options) {
+  Episode episode(config, options);
+  if (options.check_only) return EpisodeResult{};
+  while (episode.Step()) {
+  }
+  return episode.Finish();
+}
 
 void CheckEpisode(const ScenarioConfig& config, bool telemetry) {
   EpisodeOptions check;
   check.check_only = true;
   if (telemetry) check.telemetry_path = "(checked, never opened)";
   (void)RunEpisode(config, check);
-}
-
-EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options) {
-  const double dt = config.vehicle.world.dt;
-  control::ControllerConfig ccfg = ResolveControllerConfig(config);
-  const std::vector<Event> events = ResolveEvents(config);
-  if (config.vehicle.payload.mass > 0.0) {
-    try {
-      physics::AerialManipulator::CheckPayload(config.vehicle.payload, dt);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-  }
-  CheckBeliefSupport(config, ccfg, events);
-  const std::int64_t control_period =
-      PeriodTicks(ccfg.outer_loop_rate, dt, "controller.outer_loop_rate");
-  const std::int64_t rate_period = PeriodTicks(ccfg.rate.rate, dt, "rate_loop.rate");
-  const std::int64_t telemetry_period =
-      options.telemetry_path.empty() ? 0 : PeriodTicks(config.episode.telemetry_rate, dt, "episode.telemetry_rate");
-  const double rate_dt = static_cast<double>(rate_period) * dt;
-
-  physics::SensorConfig scfg = config.sensors;
-  scfg.imu.gravity = config.vehicle.world.gravity;
-  if (scfg.ideal) scfg = physics::Noiseless(scfg);
-
-  std::unique_ptr<control::Controller> controller;
-  std::optional<control::InnerLoop> inner;
-  std::optional<physics::SensorSuite> sensors;
-  controller = MakeScenarioController(config, config.controller, ccfg);
-  try {
-    inner.emplace(ccfg.rate, ccfg.mixer, ccfg.vehicle);
-    sensors.emplace(scfg, dt, config.episode.seed);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
-  const std::unique_ptr<control::Trajectory> base_traj =
-      control::MakeTrajectory(config.reference.base, "base_trajectory");
-  const std::unique_ptr<control::Trajectory> ee_traj =
-      control::MakeTrajectory(config.reference.effector, "effector_trajectory");
-  const bool arm = config.vehicle.arm.enabled;
-  const control::DeltaKinematics kin(config.vehicle.arm.geometry);
-
-  std::unique_ptr<wind::CompositeWind> wind;
-  const wind::WindConfig wind_config = ResolveWindConfig(config);
-  try {
-    wind = wind::MakeWindField(wind_config, dt, config.episode.seed);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
-  physics::AerialManipulator sim(config.vehicle, wind.get());
-  sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
-  sensors->Sample(sim.state());
-  if (options.check_only) return EpisodeResult{};
-
-  std::unique_ptr<CsvWriter> telemetry;
-  if (telemetry_period > 0) telemetry = std::make_unique<CsvWriter>(options.telemetry_path, TelemetryColumns());
-
-  EpisodeResult result;
-  result.seed = config.episode.seed;
-  RunningStats base_err, ee_err;
-  EpisodeMetrics& m = result.metrics;
-
-  control::Observation obs;
-  control::Reference ref;
-  control::Command cmd;
-  Eigen::Vector3d p_WE_des = sim.state().p_WE;
-  // the desired end-effector in A; its joint angles (telemetry q_cmd) are solved only for
-  // the rows written
-  Eigen::Vector3d p_AE_des = Eigen::Vector3d::Zero();
-  const double servo_limit = config.vehicle.arm.servo.velocity_limit;
-  const std::int64_t ticks = std::llround(config.episode.duration / dt);
-
-  auto fail = [&result](EpisodeStatus s, std::string why) {
-    result.status = s;
-    result.reason = std::move(why);
-  };
-
-  // reference and desired end-effector world position for the truth state at time t
-  auto update_reference = [&](double t) {
-    const control::TrajectorySample b = base_traj->Sample(t);
-    const control::TrajectorySample e = ee_traj->Sample(t);
-    ref.p_WB = b.p;
-    ref.v_WB = b.v;
-    ref.a_WB = b.a;
-    ref.j_WB = b.j;
-    ref.yaw = b.yaw;
-    ref.yaw_rate = b.yaw_rate;
-    ref.effector_frame = config.reference.effector_frame;
-    ref.p_E = e.p;
-    ref.v_E = e.v;
-    ref.a_E = e.a;
-  };
-  auto desired_effector = [&](const physics::TruthState& s) {
-    const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
-    const Eigen::Vector3d p_WA = s.p_WB + R_WB * config.vehicle.arm.mount_B;
-    p_AE_des = ref.p_E;
-    if (ref.effector_frame == control::Reference::EffectorFrame::kWorld) {
-      p_WE_des = ref.p_E;
-      p_AE_des = R_WB.transpose() * (ref.p_E - p_WA);
-    } else {
-      p_WE_des = p_WA + R_WB * ref.p_E;
-    }
-  };
-  // timed events: scripted ones from `events`, live ones from options.live_events
-  std::size_t next_event = 0;
-  std::string pending_events;  // applied since the last telemetry row
-  wind::MeanWindConfig mean_wind = wind_config.mean;
-  const auto set_belief = [&](const Event& e, double mass) {
-    ccfg.vehicle.payload_mass = mass;
-    if (!controller->SetPayloadBelief(mass)) {
-      EventFail(e, "controller '" + controller->name() + "' does not take payload belief updates");
-    }
-  };
-  const auto apply_event = [&](const Event& e) {
-    switch (e.kind) {
-      case EventKind::kPayloadRelease:
-        if (!sim.payload_attached()) EventFail(e, "no payload is attached (nothing to release)");
-        sim.ReleasePayload();
-        if (e.update_belief) set_belief(e, 0.0);
-        break;
-      case EventKind::kPayloadAttach:
-        if (sim.payload_attached()) EventFail(e, "a payload is already attached");
-        try {
-          sim.AttachPayload(e.payload);
-        } catch (const std::exception& ex) {
-          EventFail(e, ex.what());
-        }
-        if (e.update_belief) set_belief(e, e.payload.mass);
-        break;
-      case EventKind::kPayloadBelief:
-        set_belief(e, e.value);
-        break;
-      case EventKind::kWindMeanSpeed:
-      case EventKind::kWindDirection: {
-        if (e.kind == EventKind::kWindMeanSpeed) {
-          mean_wind.speed = e.value;
-        } else {
-          mean_wind.direction_deg = e.value;
-        }
-        auto* mean = dynamic_cast<wind::MeanWind*>(wind->Find("mean"));
-        if (mean != nullptr) {
-          mean->set_speed(mean_wind.speed);
-          mean->set_direction_deg(mean_wind.direction_deg);
-        } else if (mean_wind.speed > 0.0) {
-          wind->Add("mean", std::make_unique<wind::MeanWind>(mean_wind));
-        }
-        break;
-      }
-      case EventKind::kWindGust: {
-        auto* gusts = dynamic_cast<wind::DiscreteGust*>(wind->Find("gusts"));
-        if (gusts == nullptr) {
-          // no gusts configured: an empty gust field (no random gusts, draws nothing)
-          auto added = std::make_unique<wind::DiscreteGust>(
-              wind::GustConfig{}, wind_config.mean.direction_deg,
-              RandomStream(config.episode.seed, streams::kWind).Derive(wind::wind_streams::kGusts));
-          gusts = added.get();
-          wind->Add("gusts", std::move(added));
-        }
-        gusts->AddScheduled(e.gust);
-        break;
-      }
-      case EventKind::kControllerSwitch:
-        try {
-          controller = control::MakeController(e.controller, ccfg);
-        } catch (const std::invalid_argument& ex) {
-          EventFail(e, ex.what());
-        }
-        break;
-    }
-  };
-  const auto apply_events = [&](std::int64_t k) {
-    std::vector<Event> now;
-    while (next_event < events.size() && events[next_event].tick == k) {
-      now.push_back(events[next_event++]);
-    }
-    if (options.live_events) {
-      std::vector<Event> live;
-      options.live_events(k, &live);
-      for (Event& e : live) {
-        e.tick = k;
-        e.time = static_cast<double>(k) * dt;
-        e.gust.start = e.time;
-        now.push_back(std::move(e));
-      }
-    }
-    for (const Event& e : now) {
-      apply_event(e);
-      const AppliedEvent applied{k, static_cast<double>(k) * dt, RecordedText(e, dt)};
-      pending_events += (pending_events.empty() ? "" : "; ") + applied.text;
-      result.events.push_back(applied);
-    }
-  };
-
-  auto write_row = [&](const physics::TruthState& s, const std::string& status) {
-    CsvWriter& w = *telemetry;
-    auto add3 = [&w](const Eigen::Vector3d& v) {
-      w.Add(v.x());
-      w.Add(v.y());
-      w.Add(v.z());
-    };
-    w.Add(s.t);
-    add3(s.p_WB);
-    w.Add(s.q_WB.w());
-    w.Add(s.q_WB.x());
-    w.Add(s.q_WB.y());
-    w.Add(s.q_WB.z());
-    add3(s.v_WB);
-    add3(s.omega_B);
-    add3(ref.p_WB);
-    add3(ref.v_WB);
-    add3(s.p_WE);
-    add3(p_WE_des);
-    const auto q_cmd = kin.TryInverse(p_AE_des);
-    add3(q_cmd ? *q_cmd : Eigen::Vector3d::Constant(std::nan("")));
-    add3(obs.servo_q);
-    add3(cmd.servo_velocity);
-    for (int i = 0; i < 4; ++i) w.Add(s.motor_omega(i));
-    w.Add(cmd.thrust);
-    add3(cmd.body_rates);
-    add3(s.wind_W);
-    add3(s.aero_force_W);
-    w.Add(inner->last().saturated ? 1.0 : 0.0);
-    w.AddText(status);
-    w.AddText(pending_events);
-    pending_events.clear();
-    w.EndRow();
-  };
-
-  update_reference(0.0);
-  desired_effector(sim.state());
-  apply_events(0);
-  if (telemetry) write_row(sim.state(), "ok");
-  if (options.on_tick) options.on_tick(TickView{sim, ref, p_WE_des});
-
-  for (std::int64_t k = 0; k < ticks; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const bool control_tick = k % control_period == 0;
-    const bool rate_tick = k % rate_period == 0;
-    if (control_tick || rate_tick) sensors->Fill(&obs);  // the latest samples, for both loops
-    if (control_tick) {
-      update_reference(t);
-      obs.t = t;
-      obs.motor_command = sim.state().motor_command;
-      try {
-        cmd = controller->Update(obs, ref);
-      } catch (const PluginFailure& e) {
-        fail(EpisodeStatus::kControllerError, e.what());
-        break;
-      } catch (const std::exception& e) {
-        fail(EpisodeStatus::kControllerError, std::string("controller threw: ") + e.what());
-        break;
-      }
-      if (!Finite(cmd)) {
-        fail(EpisodeStatus::kNonFinite, "controller returned a non-finite command at t = " +
-                                            FormatDouble(t) + " s");
-        break;
-      }
-      if (arm) sim.SetServoVelocityCommands(cmd.servo_velocity);
-    }
-    if (rate_tick) {
-      const control::MixerResult& mix = inner->Update(cmd, obs.omega_B, rate_dt);
-      sim.SetMotorCommands(mix.omega);
-    }
-
-    sim.Step();
-    const physics::TruthState& s = sim.state();
-    sensors->Sample(s);
-    const double tilt = Tilt(s.q_WB);
-
-    // termination checks on the truth
-    if (!Finite(s)) {
-      fail(EpisodeStatus::kNonFinite, "state became non-finite at t = " + FormatDouble(s.t) + " s");
-    } else if (tilt > config.episode.max_tilt) {
-      fail(EpisodeStatus::kFlipped, "tilt " + FormatDouble(tilt) + " rad > episode.max_tilt at t = " +
-                                        FormatDouble(s.t) + " s");
-    } else if (s.ground_contact) {
-      fail(EpisodeStatus::kGroundContact, "vehicle touched the ground at t = " + FormatDouble(s.t) + " s");
-    } else if ((s.p_WB - ref.p_WB).norm() > config.episode.max_position_error) {
-      fail(EpisodeStatus::kPositionBound, "base error " + FormatDouble((s.p_WB - ref.p_WB).norm()) +
-                                              " m > episode.max_position_error at t = " +
-                                              FormatDouble(s.t) + " s");
-    } else if (s.v_WB.norm() > config.episode.max_speed) {
-      fail(EpisodeStatus::kSpeedBound, "base speed " + FormatDouble(s.v_WB.norm()) +
-                                           " m/s > episode.max_speed at t = " + FormatDouble(s.t) + " s");
-    } else if (arm && !kin.TryJacobian(s.servo_q)) {
-      fail(EpisodeStatus::kServoSingularity,
-           "linkage singular or outside the joint range at t = " + FormatDouble(s.t) + " s");
-    }
-
-    // metrics on the truth, after the settle time
-    desired_effector(s);
-    if (s.t >= config.episode.settle_time - 1e-12) {
-      const Eigen::Vector3d b = base_traj->Sample(s.t).p;
-      base_err.Add((s.p_WB - b).norm());
-      if (arm) ee_err.Add((s.p_WE - p_WE_des).norm());
-      m.max_tilt = std::max(m.max_tilt, tilt);
-      if (inner->last().saturated) m.motor_saturation_time += dt;
-      if (arm && cmd.servo_velocity.cwiseAbs().maxCoeff() >= servo_limit * (1.0 - 1e-9)) {
-        m.servo_saturation_time += dt;
-      }
-    }
-    m.closure_error_max = std::max(m.closure_error_max, s.closure_error);
-    m.duration = s.t;
-
-    if (options.on_tick) options.on_tick(TickView{sim, ref, p_WE_des});
-    const bool last = result.status != EpisodeStatus::kOk || k + 1 == ticks;
-    if (!last) apply_events(k + 1);
-    if (telemetry && (((k + 1) % telemetry_period == 0) || last)) {
-      write_row(s, result.status == EpisodeStatus::kOk ? "ok" : StatusName(result.status));
-    }
-    if (result.status != EpisodeStatus::kOk) break;
-  }
-
-  m.base_rmse = base_err.rms();
-  m.base_max_error = base_err.max();
-  m.ee_rmse = ee_err.rms();
-  m.ee_std = ee_err.stddev();
-  m.ee_max_error = ee_err.max();
-  if (telemetry) telemetry->Flush();
-  return result;
 }
 
 }  // namespace deltabench::bench

@@ -4,50 +4,17 @@
 #include <nlohmann/json.hpp>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "bench/episode/metrics.h"
 #include "bench/scenario/events.h"
 #include "bench/scenario/scenario_config.h"
 #include "physics/aerial_manipulator.h"
 
 namespace deltabench::bench {
-
-/// How an episode ended.
-enum class EpisodeStatus {
-  kOk,                ///< ran its full duration
-  kNonFinite,         ///< the state or a command became NaN / infinite
-  kFlipped,           ///< tilt past episode.max_tilt
-  kGroundContact,     ///< the vehicle touched the ground
-  kPositionBound,     ///< base error past episode.max_position_error
-  kSpeedBound,        ///< base speed past episode.max_speed
-  kServoSingularity,  ///< the linkage reached a singular configuration
-  kControllerError,   ///< the controller threw or failed
-};
-
-/// "ok", "non_finite", "flipped", ... (stable names used in every output file).
-std::string StatusName(EpisodeStatus status);
-
-/// Per-episode metrics, from ground truth after episode.settle_time.
-struct EpisodeMetrics {
-  double base_rmse{0.0};        ///< m, RMS of |p_WB - p_ref|
-  double base_max_error{0.0};   ///< m, max of |p_WB - p_ref|
-  /// m, RMS of |p_WE - p_WE,des| in W; for an arm-frame reference p_WE,des is that reference
-  /// placed at the actual base pose (the arm's tracking error), for a world-frame reference
-  /// it is the reference itself (the error the base's motion adds included)
-  double ee_rmse{0.0};
-  double ee_std{0.0};           ///< m, standard deviation of |p_WE - p_WE,des|
-  double ee_max_error{0.0};     ///< m
-  double max_tilt{0.0};         ///< rad, largest base tilt
-  double motor_saturation_time{0.0};  ///< s, time the mixer could not meet the demand
-  double servo_saturation_time{0.0};  ///< s, time a servo command was at its velocity limit
-  double closure_error_max{0.0};      ///< m, largest ball-joint gap of the linkage
-  double duration{0.0};               ///< s, simulated time until the end
-};
-
-/// Names and values of the metrics, in a fixed order (for tables and CSV columns).
-std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& metrics);
 
 /// An event as the episode applied it.
 struct AppliedEvent {
@@ -93,6 +60,41 @@ struct EpisodeOptions {
   /// telemetry_path is set) and return before the first tick, opening no file: every
   /// InputError the episode can raise, raised before a command writes anything.
   bool check_only{false};
+};
+
+/// One episode, stepped tick by tick: `run`, `batch`, `snapshot`, the viewer and the
+/// benchmarks all fly through it (RunEpisode is its loop). The constructor builds a fresh
+/// world, wind, sensors, controller and references from `config` (seed
+/// config.episode.seed), applies the events of tick 0, writes the first telemetry row and
+/// calls on_tick once; each Step() then runs one physics tick: the controller on its ticks,
+/// the rate loop and mixer on theirs, the physics, the sensors, the termination checks, the
+/// metrics, on_tick, the events of the next tick and the telemetry row when due.
+class Episode {
+ public:
+  /// Throws InputError for a configuration the episode cannot be built from (as
+  /// RunEpisode). With options.check_only it builds everything, opens no file and does not
+  /// start: only the checks.
+  Episode(const ScenarioConfig& config, EpisodeOptions options);
+  ~Episode();
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+
+  /// Runs the next physics tick. Returns false once the episode has ended (its duration
+  /// reached or a termination bound hit); then it does nothing. Never throws for a failing
+  /// flight; throws InputError for a live event that does not fit the state.
+  bool Step();
+  /// True once the episode has ended.
+  [[nodiscard]] bool done() const;
+  /// The physics tick the next Step() runs.
+  [[nodiscard]] std::int64_t tick() const;
+  /// The state as an observer sees it (valid until the next Step()).
+  [[nodiscard]] TickView view() const;
+  /// The metrics so far and the status; flushes the telemetry file.
+  EpisodeResult Finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 /// Runs one episode of `config` with seed config.episode.seed: builds a fresh world,

@@ -713,16 +713,6 @@ int AvailableCores() {
   return n > 0 ? static_cast<int>(n) : 1;
 }
 
-std::string MetricUnit(const std::string& metric) {
-  static const std::map<std::string, std::string> units = {
-      {"base_rmse", "m"},          {"base_max_error", "m"},
-      {"ee_rmse", "m"},            {"ee_std", "m"},
-      {"ee_max_error", "m"},       {"max_tilt", "rad"},
-      {"motor_saturation_time", "s"}, {"servo_saturation_time", "s"},
-      {"closure_error_max", "m"},  {"duration", "s"}};
-  const auto it = units.find(metric);
-  return it == units.end() ? std::string() : it->second;
-}
 
 
 std::vector<double> EpisodeTable::OkValues(const std::string& metric) const {

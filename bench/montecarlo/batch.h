@@ -122,8 +122,6 @@ int AvailableCores();
 inline constexpr const char* kStatusCrashed = "crashed";
 inline constexpr const char* kStatusError = "error";
 
-/// Unit of a metric of MetricList ("m", "rad", "s"; "" when unknown).
-std::string MetricUnit(const std::string& metric);
 
 /// The per-episode table of a finished batch, read back from its episodes.csv.
 struct EpisodeTable {

@@ -299,17 +299,17 @@ TEST(WindField, ManyPointQueryMatchesPointQueries) {
 
 TEST(WindFactory, ComposesTheConfiguredComponents) {
   auto calm = MakeWindField(WindConfig{}, 0.001, 1);
-  EXPECT_EQ(calm->size(), 0u);
+  EXPECT_EQ(calm->components().size(), 0u);
   EXPECT_EQ(calm->VelocityAt(1.0, Eigen::Vector3d(1, 2, 3)), Eigen::Vector3d::Zero());
   auto full = MakeWindField(Full(), 0.001, 1);
-  ASSERT_EQ(full->size(), 3u);
-  EXPECT_EQ(full->name(0), "mean");
-  EXPECT_EQ(full->name(1), "turbulence");
-  EXPECT_EQ(full->name(2), "gusts");
-  EXPECT_NE(dynamic_cast<DrydenTurbulence*>(full->Find("turbulence")), nullptr);
+  ASSERT_EQ(full->components().size(), 3u);
+  EXPECT_EQ(full->components().name(0), "mean");
+  EXPECT_EQ(full->components().name(1), "turbulence");
+  EXPECT_EQ(full->components().name(2), "gusts");
+  EXPECT_NE(dynamic_cast<DrydenTurbulence*>(full->components().Find("turbulence")), nullptr);
   WindConfig vk = Full();
   vk.turbulence.model = TurbulenceModel::kVonKarman;
-  EXPECT_EQ(dynamic_cast<DrydenTurbulence*>(MakeWindField(vk, 0.001, 1)->Find("turbulence")),
+  EXPECT_EQ(dynamic_cast<DrydenTurbulence*>(MakeWindField(vk, 0.001, 1)->components().Find("turbulence")),
             nullptr);
   // the sum is the sum of the parts
   for (int k = 0; k < 5000; ++k) {
@@ -318,9 +318,9 @@ TEST(WindFactory, ComposesTheConfiguredComponents) {
   }
   const Eigen::Vector3d p(0.1, 0.2, 1.0);
   Eigen::Vector3d parts = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < full->size(); ++i) parts += full->component(i).VelocityAt(5.0, p);
+  for (size_t i = 0; i < full->components().size(); ++i) parts += full->components().component(i).VelocityAt(5.0, p);
   EXPECT_LT((full->VelocityAt(5.0, p) - parts).norm(), 1e-14);
-  EXPECT_NEAR(full->Find("mean")->VelocityAt(5.0, p).norm(),
+  EXPECT_NEAR(full->components().Find("mean")->VelocityAt(5.0, p).norm(),
               MeanWindProfile(Full().mean).SpeedAt(1.0), 1e-15);
   // bad inputs throw, naming the field
   EXPECT_THROW(MakeWindField(Full(), 0.0, 1), std::invalid_argument);

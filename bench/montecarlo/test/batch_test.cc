@@ -260,7 +260,7 @@ TEST(Batch, ControllersMeetTheSameWindAndDraws) {
   // the whole episode. (The telemetry column samples the field where each vehicle is, and
   // the vehicles fly differently, so only its first row — both at the start point — agrees.)
   for (std::size_t row = 0; row < a.seed.size(); ++row) {
-    std::vector<std::unique_ptr<wind::CompositeWind>> fields;
+    std::vector<std::unique_ptr<wind::EpisodeWind>> fields;
     for (const BatchCell& cell : cells) {
       ScenarioConfig config = cell.scenario.config;
       config.episode.seed = a.seed[row];

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench/io/csv.h"
+#include "control/controller.h"
+#include "control/delta_kinematics.h"
+#include "physics/truth_state.h"
+
+namespace deltabench::bench {
+
+/// What one telemetry row shows besides the truth.
+struct TelemetryInputs {
+  const control::Reference& reference;     ///< of the last control step
+  const Eigen::Vector3d& p_WE_des;         ///< m, desired end-effector, world
+  const Eigen::Vector3d& p_AE_des;         ///< m, the same in frame A (q_cmd solved from it)
+  const Eigen::Vector3d& servo_q_measured; ///< rad, encoders as the controller saw them
+  const control::Command& command;         ///< of the last control step
+  bool motor_saturated;
+};
+
+/// The telemetry CSV of an episode: one row at t = 0, then every `period` ticks and at the
+/// last tick, with units in the header (TelemetryColumns); the last column lists the events
+/// applied since the previous row.
+class TelemetryRecorder {
+ public:
+  /// Opens `path` (truncates). Throws std::runtime_error when it cannot.
+  TelemetryRecorder(const std::string& path, const control::DeltaKinematics& kin);
+
+  /// The column names (with units), in order.
+  static std::vector<std::string> Columns();
+
+  void Row(const physics::TruthState& s, const TelemetryInputs& in, const std::string& status,
+           const std::string& events);
+  void Flush();
+
+ private:
+  CsvWriter writer_;
+  const control::DeltaKinematics& kin_;
+};
+
+}  // namespace deltabench::bench
