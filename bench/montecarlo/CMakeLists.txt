@@ -3,12 +3,15 @@
 deltabench_module(montecarlo
   SOURCES
     batch.cc
+    batch_summary.cc
+    episode_table.cc
     mpi_batch.cc
     randomize.cc
     reproduce.cc
     shard.cc
     stats.cc
     sweep.cc
+    worker_pool.cc
   PUBLIC_DEPS deltabench::episode)
 
 # optional MPI component: `mpirun -np N deltabench batch ...` (mpi_batch.cc)

@@ -41,26 +41,7 @@ constexpr int kFormatVersion = 1;  // of episodes.csv; part of the batch hash
 
 // ---------------------------------------------------------------- small helpers
 
-std::string OneLine(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return text;
-}
 
-void WriteAll(int fd, const std::string& text) {
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("write: ") + std::strerror(errno));
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-}
 
 std::string Hex64(std::uint64_t v) {
   char buf[17];
@@ -83,11 +64,6 @@ std::string ShardText(const BatchOptions& o) {
                            : std::to_string(o.shard_index + 1) + "/" + std::to_string(o.shard_count);
 }
 
-std::vector<std::string> MetricNames() {
-  std::vector<std::string> names;
-  for (const auto& [name, value] : MetricList(EpisodeMetrics{})) names.push_back(name);
-  return names;
-}
 
 // ---------------------------------------------------------------- per-cell state
 
@@ -254,21 +230,6 @@ void OpenCell(CellState* s, const BatchOptions& options, int jobs) {
 
 // ---------------------------------------------------------------- one episode -> one row
 
-std::string FormatRow(std::int64_t index, std::uint64_t seed, const std::vector<std::string>& drawn,
-                      std::size_t drawn_count, const std::vector<double>* metrics,
-                      const std::string& status, const std::string& reason) {
-  std::string row = std::to_string(index) + "," + std::to_string(seed);
-  for (std::size_t k = 0; k < drawn_count; ++k) {
-    row += "," + (k < drawn.size() ? CsvQuote(drawn[k]) : std::string());
-  }
-  const std::size_t n_metrics = MetricNames().size();
-  for (std::size_t k = 0; k < n_metrics; ++k) {
-    row += ",";
-    if (metrics != nullptr) row += FormatDouble((*metrics)[k]);
-  }
-  row += "," + CsvQuote(status) + "," + CsvQuote(OneLine(reason));
-  return row;
-}
 
 std::string TelemetryPath(const CellState& s, std::int64_t index) {
   std::string name = std::to_string(index);
@@ -314,271 +275,20 @@ std::string RunOneEpisode(const CellState& s, std::int64_t index, const BatchOpt
   return FormatRow(index, seed, drawn, n_drawn, &metrics, StatusName(result.status), result.reason);
 }
 
-// ---------------------------------------------------------------- worker processes
-
-struct Task {
-  std::size_t cell;
-  std::int64_t index;
-};
-
-struct Worker {
-  pid_t pid{-1};
-  int task_fd{-1};    // parent writes task lines
-  int result_fd{-1};  // parent reads row lines
-  std::string buffer;
-  std::optional<Task> in_flight;
-};
-
-[[noreturn]] void WorkerMain(int task_fd, int result_fd, pid_t parent,
-                             const std::vector<CellState>& cells, const BatchOptions& options) {
-  // die with the parent (a killed batch leaves no orphan workers behind)
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() != parent) ::_exit(1);
-  std::signal(SIGPIPE, SIG_DFL);
-  std::string buffer;
-  char chunk[256];
-  while (true) {
-    const std::size_t nl = buffer.find('\n');
-    if (nl == std::string::npos) {
-      const ssize_t n = ::read(task_fd, chunk, sizeof chunk);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) ::_exit(0);  // no more tasks
-      buffer.append(chunk, static_cast<std::size_t>(n));
-      continue;
-    }
-    const std::string line = buffer.substr(0, nl);
-    buffer.erase(0, nl + 1);
-    std::size_t cell = 0;
-    long long index = 0;
-    if (std::sscanf(line.c_str(), "%zu %lld", &cell, &index) != 2 || cell >= cells.size()) {
-      ::_exit(3);
-    }
-    if (options.before_episode) options.before_episode(cell, index);
-    std::string row;
-    try {
-      row = RunOneEpisode(cells[cell], index, options);
-    } catch (const std::exception& e) {
-      row = FormatRow(index, EpisodeSeed(options.seed, static_cast<std::uint64_t>(index)), {},
-                      cells[cell].cell->scenario.randomizer.entries().size(), nullptr,
-                      kStatusError, e.what());
-    }
-    try {
-      WriteAll(result_fd, std::to_string(cell) + "\t" + row + "\n");
-    } catch (const std::exception&) {
-      ::_exit(4);
-    }
+// the row of an episode whose worker died: its draws, no metrics, status "crashed"
+std::string CrashedRow(const CellState& s, std::int64_t index, const BatchOptions& options,
+                       const std::string& reason) {
+  const std::uint64_t seed = EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
+  ScenarioConfig config = s.cell->scenario.config;
+  std::vector<std::string> drawn;
+  try {
+    drawn = s.cell->scenario.randomizer.Apply(config, seed);
+  } catch (const std::exception&) {
+    drawn.clear();
   }
+  return FormatRow(index, seed, drawn, s.cell->scenario.randomizer.entries().size(), nullptr,
+                   kStatusCrashed, reason);
 }
-
-std::string DescribeExit(int status) {
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    const char* name = ::strsignal(sig);
-    return "worker process killed by signal " + std::to_string(sig) + " (" +
-           (name ? name : "unknown") + ") during the episode";
-  }
-  if (WIFEXITED(status)) {
-    return "worker process exited with status " + std::to_string(WEXITSTATUS(status)) +
-           " during the episode";
-  }
-  return "worker process ended during the episode";
-}
-
-class Pool {
- public:
-  Pool(std::vector<CellState>& cells, const BatchOptions& options, std::deque<Task> tasks, int jobs)
-      : cells_(cells), options_(options), pending_(std::move(tasks)), jobs_(jobs) {}
-
-  void Run() {
-    total_ = static_cast<std::int64_t>(pending_.size());
-    start_ = Clock::now();
-    for (int w = 0; w < jobs_ && !pending_.empty(); ++w) Spawn();
-    while (Alive() > 0) {
-      std::vector<pollfd> fds;
-      std::vector<std::size_t> who;
-      for (std::size_t w = 0; w < workers_.size(); ++w) {
-        if (workers_[w].result_fd >= 0) {
-          fds.push_back({workers_[w].result_fd, POLLIN, 0});
-          who.push_back(w);
-        }
-      }
-      const int ready = ::poll(fds.data(), fds.size(), 250);
-      if (ready < 0 && errno != EINTR) throw std::runtime_error("poll failed");
-      for (std::size_t k = 0; ready > 0 && k < fds.size(); ++k) {
-        if (fds[k].revents != 0) Service(who[k]);
-      }
-      Progress(false);
-    }
-    Progress(true);
-  }
-
- private:
-  std::size_t Alive() const {
-    return static_cast<std::size_t>(std::count_if(workers_.begin(), workers_.end(),
-                                                  [](const Worker& w) { return w.result_fd >= 0; }));
-  }
-
-  void Spawn() {
-    int task_pipe[2];
-    int result_pipe[2];
-    if (::pipe(task_pipe) != 0) throw std::runtime_error("pipe failed");
-    if (::pipe(result_pipe) != 0) {
-      ::close(task_pipe[0]);
-      ::close(task_pipe[1]);
-      throw std::runtime_error("pipe failed");
-    }
-    std::fflush(nullptr);
-    const pid_t parent = ::getpid();
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      for (int fd : {task_pipe[0], task_pipe[1], result_pipe[0], result_pipe[1]}) ::close(fd);
-      throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(errno));
-    }
-    if (pid == 0) {
-      // the child keeps only its own two pipe ends
-      for (const Worker& w : workers_) {
-        if (w.task_fd >= 0) ::close(w.task_fd);
-        if (w.result_fd >= 0) ::close(w.result_fd);
-      }
-      for (const CellState& c : cells_) {
-        if (c.fd >= 0) ::close(c.fd);
-      }
-      ::close(task_pipe[1]);
-      ::close(result_pipe[0]);
-      WorkerMain(task_pipe[0], result_pipe[1], parent, cells_, options_);
-    }
-    ::close(task_pipe[0]);
-    ::close(result_pipe[1]);
-    ::fcntl(task_pipe[1], F_SETFD, FD_CLOEXEC);
-    ::fcntl(result_pipe[0], F_SETFD, FD_CLOEXEC);
-    Worker w;
-    w.pid = pid;
-    w.task_fd = task_pipe[1];
-    w.result_fd = result_pipe[0];
-    workers_.push_back(std::move(w));
-    Feed(workers_.size() - 1);
-  }
-
-  // gives worker w its next task, or closes its task pipe when there is none
-  void Feed(std::size_t w) {
-    Worker& worker = workers_[w];
-    if (worker.task_fd < 0) return;
-    if (pending_.empty()) {
-      ::close(worker.task_fd);
-      worker.task_fd = -1;
-      return;
-    }
-    const Task t = pending_.front();
-    try {
-      WriteAll(worker.task_fd, std::to_string(t.cell) + " " + std::to_string(t.index) + "\n");
-    } catch (const std::exception&) {
-      // the worker is gone; the task stays pending and its EOF is handled in Service
-      ::close(worker.task_fd);
-      worker.task_fd = -1;
-      return;
-    }
-    pending_.pop_front();
-    worker.in_flight = t;
-  }
-
-  void Service(std::size_t w) {
-    char chunk[65536];
-    const ssize_t n = ::read(workers_[w].result_fd, chunk, sizeof chunk);
-    if (n < 0 && errno == EINTR) return;
-    if (n > 0) {
-      workers_[w].buffer.append(chunk, static_cast<std::size_t>(n));
-      std::size_t nl;
-      while ((nl = workers_[w].buffer.find('\n')) != std::string::npos) {
-        const std::string line = workers_[w].buffer.substr(0, nl);
-        workers_[w].buffer.erase(0, nl + 1);
-        const auto tab = line.find('\t');
-        const std::size_t cell = std::stoul(line.substr(0, tab));
-        Record(cell, line.substr(tab + 1));
-        workers_[w].in_flight.reset();
-        Feed(w);
-      }
-      return;
-    }
-    // end of file: the worker has exited
-    Worker& worker = workers_[w];
-    ::close(worker.result_fd);
-    worker.result_fd = -1;
-    if (worker.task_fd >= 0) {
-      ::close(worker.task_fd);
-      worker.task_fd = -1;
-    }
-    int status = 0;
-    while (::waitpid(worker.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (worker.in_flight) {
-      const Task t = *worker.in_flight;
-      worker.in_flight.reset();
-      Record(t.cell, CrashedRow(t, DescribeExit(status)));
-    }
-    if (!pending_.empty()) Spawn();
-  }
-
-  std::string CrashedRow(const Task& t, const std::string& reason) const {
-    const CellState& s = cells_[t.cell];
-    const std::uint64_t seed = EpisodeSeed(options_.seed, static_cast<std::uint64_t>(t.index));
-    ScenarioConfig config = s.cell->scenario.config;
-    std::vector<std::string> drawn;
-    try {
-      drawn = s.cell->scenario.randomizer.Apply(config, seed);
-    } catch (const std::exception&) {
-      drawn.clear();
-    }
-    return FormatRow(t.index, seed, drawn, s.cell->scenario.randomizer.entries().size(), nullptr,
-                     kStatusCrashed, reason);
-  }
-
-  void Record(std::size_t cell, const std::string& row) {
-    CellState& s = cells_[cell];
-    WriteAll(s.fd, row + "\n");  // one write per row: a kill never leaves half a row mid-file
-    const std::vector<std::string> cells = CsvSplit(row);
-    std::int64_t index = 0;
-    ParseInt64(cells[0], &index);
-    s.done[static_cast<std::size_t>(index)] = true;
-    ++s.report.ran;
-    ++done_;
-    if (cells[cells.size() - 2] != "ok") ++failed_;
-  }
-
-  void Progress(bool final) {
-    if (options_.progress == nullptr || total_ == 0) return;
-    const auto now = Clock::now();
-    if (!final && now - last_progress_ < std::chrono::milliseconds(250)) return;
-    last_progress_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0.0 ? static_cast<double>(done_) / elapsed : 0.0;
-    char buf[200];
-    if (final) {
-      std::snprintf(buf, sizeof buf, "\r%lld/%lld episodes, %.2f episodes/s, %.1f s, %lld failed\x1b[K\n",
-                    static_cast<long long>(done_), static_cast<long long>(total_), rate, elapsed,
-                    static_cast<long long>(failed_));
-    } else {
-      const double eta = rate > 0.0 ? static_cast<double>(total_ - done_) / rate : 0.0;
-      std::snprintf(buf, sizeof buf,
-                    "\r%lld/%lld episodes (%.0f %%), %.2f episodes/s, ETA %d min %02d s, %lld failed\x1b[K",
-                    static_cast<long long>(done_), static_cast<long long>(total_),
-                    100.0 * static_cast<double>(done_) / static_cast<double>(total_), rate,
-                    static_cast<int>(eta) / 60, static_cast<int>(eta) % 60,
-                    static_cast<long long>(failed_));
-    }
-    *options_.progress << buf << std::flush;
-  }
-
-  std::vector<CellState>& cells_;
-  const BatchOptions& options_;
-  std::deque<Task> pending_;
-  int jobs_;
-  std::vector<Worker> workers_;
-  std::int64_t total_{0};
-  std::int64_t done_{0};
-  std::int64_t failed_{0};
-  Clock::time_point start_;
-  Clock::time_point last_progress_;
-};
 
 // ---------------------------------------------------------------- final files
 
@@ -630,21 +340,6 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
   }
 }
 
-nlohmann::ordered_json SummaryToJson(const Summary& s) {
-  nlohmann::ordered_json j;
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
-  j["count"] = s.count;
-  j["mean"] = num(s.mean);
-  j["std"] = num(s.stddev);
-  j["min"] = num(s.min);
-  j["p5"] = num(s.p5);
-  j["p50"] = num(s.p50);
-  j["p95"] = num(s.p95);
-  j["max"] = num(s.max);
-  j["ci95"] = {num(s.mean_ci.lo), num(s.mean_ci.hi)};
-  j["ci_method"] = "student_t";
-  return j;
-}
 
 }  // namespace
 
@@ -705,186 +400,15 @@ std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions
   }
 }
 
-int AvailableCores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? static_cast<int>(n) : 1;
-}
 
 
 
-std::vector<double> EpisodeTable::OkValues(const std::string& metric) const {
-  const auto it = std::find(metric_names.begin(), metric_names.end(), metric);
-  if (it == metric_names.end()) throw std::invalid_argument("no metric '" + metric + "'");
-  const std::vector<double>& column = metrics[static_cast<std::size_t>(it - metric_names.begin())];
-  std::vector<double> out(column.size(), std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t r = 0; r < column.size(); ++r) {
-    if (status[r] == "ok") out[r] = column[r];
-  }
-  return out;
-}
 
-std::int64_t EpisodeTable::failures() const {
-  return static_cast<std::int64_t>(
-      std::count_if(status.begin(), status.end(), [](const std::string& s) { return s != "ok"; }));
-}
 
-EpisodeTable ReadEpisodeTable(const std::string& path) {
-  const std::vector<std::string> lines = CompleteLines(ReadFileText(path));
-  if (lines.empty()) throw std::runtime_error(path + ": empty");
-  const std::vector<std::string> header = CsvSplit(lines[0]);
-  if (header.size() < 4 || header[0] != "index" || header[1] != "seed" ||
-      header[header.size() - 2] != "status" || header.back() != "reason") {
-    throw std::runtime_error(path + ": not an episodes.csv header");
-  }
-  EpisodeTable t;
-  const std::vector<std::string> metric_names = MetricNames();
-  std::vector<std::size_t> metric_cols;
-  std::vector<std::size_t> drawn_cols;
-  for (std::size_t c = 2; c + 2 < header.size(); ++c) {
-    if (std::find(metric_names.begin(), metric_names.end(), header[c]) != metric_names.end()) {
-      t.metric_names.push_back(header[c]);
-      metric_cols.push_back(c);
-    } else {
-      t.drawn_keys.push_back(header[c]);
-      drawn_cols.push_back(c);
-    }
-  }
-  t.metrics.resize(metric_cols.size());
-  t.drawn.resize(drawn_cols.size());
-  for (std::size_t k = 1; k < lines.size(); ++k) {
-    const std::vector<std::string> cells = CsvSplit(lines[k]);
-    if (cells.size() != header.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(k + 1) + ": wrong number of cells");
-    }
-    std::int64_t index = 0;
-    std::uint64_t seed = 0;
-    if (!ParseInt64(cells[0], &index) || !ParseUint64(cells[1], &seed)) {
-      throw std::runtime_error(path + ":" + std::to_string(k + 1) + ": bad index or seed");
-    }
-    t.index.push_back(index);
-    t.seed.push_back(seed);
-    t.status.push_back(cells[header.size() - 2]);
-    t.reason.push_back(cells.back());
-    for (std::size_t m = 0; m < metric_cols.size(); ++m) {
-      const std::string& v = cells[metric_cols[m]];
-      t.metrics[m].push_back(v.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(v));
-    }
-    for (std::size_t d = 0; d < drawn_cols.size(); ++d) t.drawn[d].push_back(cells[drawn_cols[d]]);
-  }
-  return t;
-}
 
-BatchSummary SummarizeTable(const EpisodeTable& table) {
-  BatchSummary s;
-  s.episodes = static_cast<std::int64_t>(table.index.size());
-  s.failures = table.failures();
-  s.failure_ci = WilsonInterval(s.failures, s.episodes, 0.95);
-  std::map<std::string, std::int64_t> counts;
-  for (const std::string& st : table.status) ++counts[st];
-  s.status_counts.assign(counts.begin(), counts.end());
-  for (const std::string& m : table.metric_names) s.metrics.emplace_back(m, Summarize(table.OkValues(m)));
-  for (std::size_t d = 0; d < table.drawn_keys.size(); ++d) {
-    std::vector<double> values;
-    bool numeric = true;
-    for (const std::string& v : table.drawn[d]) {
-      if (v.empty()) continue;
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (end != v.c_str() + v.size()) {
-        numeric = false;
-        break;
-      }
-      values.push_back(x);
-    }
-    if (numeric) s.drawn.emplace_back(table.drawn_keys[d], Summarize(values));
-  }
-  return s;
-}
 
-std::string SummaryJson(const BatchSummary& summary, std::uint64_t master_seed) {
-  nlohmann::ordered_json j;
-  j["episodes"] = summary.episodes;
-  j["master_seed"] = master_seed;
-  nlohmann::ordered_json counts = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : summary.status_counts) counts[k] = v;
-  j["status_counts"] = counts;
-  j["failures"] = summary.failures;
-  j["failure_rate"] = summary.episodes > 0 ? static_cast<double>(summary.failures) /
-                                                 static_cast<double>(summary.episodes)
-                                           : 0.0;
-  j["failure_rate_ci95"] = {summary.failure_ci.lo, summary.failure_ci.hi};
-  j["failure_ci_method"] = "wilson";
-  j["metrics_over"] = "episodes with status ok";
-  nlohmann::ordered_json metrics;
-  for (const auto& [name, s] : summary.metrics) {
-    nlohmann::ordered_json m;
-    m["unit"] = MetricUnit(name);
-    m.update(SummaryToJson(s));
-    metrics[name] = m;
-  }
-  j["metrics"] = metrics;
-  nlohmann::ordered_json drawn = nlohmann::ordered_json::object();
-  for (const auto& [name, s] : summary.drawn) drawn[name] = SummaryToJson(s);
-  j["drawn"] = drawn;
-  return j.dump(2) + "\n";
-}
 
-void WriteBatchSummary(const std::string& dir, const BatchSummary& summary,
-                       std::uint64_t master_seed, const std::string& name,
-                       const std::string& controller,
-                       const std::vector<std::pair<std::string, std::string>>& labels) {
-  WriteFileAtomic(dir + "/summary.json", SummaryJson(summary, master_seed));
-  std::string title = name + ", controller " + controller;
-  for (const auto& [k, v] : labels) title += ", " + k + " = " + v;
-  WriteFileAtomic(dir + "/summary.md", SummaryMarkdown(summary, title));
-}
 
-std::string SummaryMarkdown(const BatchSummary& summary, const std::string& title) {
-  std::ostringstream md;
-  md << "# " << title << "\n\n";
-  const double rate = summary.episodes > 0 ? static_cast<double>(summary.failures) /
-                                                 static_cast<double>(summary.episodes)
-                                           : 0.0;
-  md << summary.episodes << " episodes, " << summary.failures << " failed: failure rate "
-     << FormatMeanCI(100.0 * rate,
-                     {100.0 * summary.failure_ci.lo, 100.0 * summary.failure_ci.hi, 0.95}, 3)
-     << " % (95 % Wilson interval). Statuses:";
-  for (const auto& [k, v] : summary.status_counts) md << " " << k << " " << v << ";";
-  md << "\n\nMetrics over the ok episodes: mean [95 % confidence interval of the mean, Student t], "
-        "standard deviation and percentiles.\n\n";
-  md << "| metric | unit | mean [95 % CI] | std | min | p5 | p50 | p95 | max |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
-  auto row = [&md](const std::string& name, const std::string& unit_in, const Summary& s) {
-    std::string unit = unit_in;
-    double scale = 1.0;
-    if (unit == "m") {
-      unit = "mm";
-      scale = 1e3;
-    } else if (unit == "rad") {
-      unit = "deg";
-      scale = 180.0 / M_PI;
-    }
-    const auto f = [scale](double v) { return FormatSignificant(v * scale, 4); };
-    md << "| " << name << " | " << unit << " | "
-       << FormatMeanCI(s.mean * scale, {s.mean_ci.lo * scale, s.mean_ci.hi * scale, 0.95}, 4)
-       << " | " << f(s.stddev) << " | " << f(s.min) << " | " << f(s.p5) << " | " << f(s.p50)
-       << " | " << f(s.p95) << " | " << f(s.max) << " |\n";
-  };
-  for (const auto& [name, s] : summary.metrics) row(name, MetricUnit(name), s);
-  if (!summary.drawn.empty()) {
-    md << "\nDrawn parameters (all episodes):\n\n"
-          "| parameter | unit | mean [95 % CI] | std | min | p5 | p50 | p95 | max |\n"
-          "|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& [name, s] : summary.drawn) {
-      const Param* p = ParamTable::Scenario().Find(name);
-      row(name, p != nullptr ? p->unit : std::string(), s);
-    }
-  }
-  return md.str();
-}
 
 BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& options) {
   if (options.episodes < 1) {
@@ -903,7 +427,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   std::vector<CellState> states;
   states.reserve(cells.size());
   for (BatchCell& c : cells) states.push_back(PrepareCell(&c, options));
-  std::deque<Task> tasks;
+  std::vector<BatchTask> tasks;
   for (std::size_t c = 0; c < states.size(); ++c) {
     for (std::int64_t i = 0; i < options.episodes; ++i) {
       if (!states[c].done[static_cast<std::size_t>(i)] && InShard(options, i)) tasks.push_back({c, i});
@@ -913,36 +437,36 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
                                              static_cast<int>(std::min<std::size_t>(tasks.size(), 1u << 20))));
   for (CellState& s : states) OpenCell(&s, options, jobs);
 
-  // a worker that dies must not kill the parent with SIGPIPE
-  struct sigaction ignore {};
-  struct sigaction previous {};
-  ignore.sa_handler = SIG_IGN;
-  sigemptyset(&ignore.sa_mask);
-  ::sigaction(SIGPIPE, &ignore, &previous);
+  const TaskRun run = [&](const BatchTask& t) { return RunBatchTask(cells, options, t); };
+  const TaskRecord record = [&](const BatchTask& t, const std::string& row) {
+    CellState& s = states[t.cell];
+    WriteAll(s.fd, row + "\n");  // one write per row: a kill never leaves half a row mid-file
+    s.done[static_cast<std::size_t>(t.index)] = true;
+    ++s.report.ran;
+  };
   try {
     if (options.executor) {
-      std::vector<BatchTask> list;
-      for (const Task& t : tasks) list.push_back({t.cell, t.index});
-      options.executor(
-          list, [&](const BatchTask& t) { return RunBatchTask(cells, options, t); },
-          [&](const BatchTask& t, const std::string& row) {
-            CellState& s = states[t.cell];
-            WriteAll(s.fd, row + "\n");
-            s.done[static_cast<std::size_t>(t.index)] = true;
-            ++s.report.ran;
-          });
+      options.executor(tasks, run, record);
     } else {
-      Pool pool(states, options, std::move(tasks), jobs);
-      pool.Run();
+      WorkerPoolOptions pool;
+      pool.jobs = jobs;
+      pool.progress = options.progress;
+      for (const CellState& s : states) pool.parent_only_fds.push_back(s.fd);
+      pool.crashed = [&](const BatchTask& t, const std::string& reason) {
+        return CrashedRow(states[t.cell], t.index, options, reason);
+      };
+      pool.failed = [](const std::string& row) {
+        const std::vector<std::string> cells = CsvSplit(row);
+        return cells[cells.size() - 2] != "ok";
+      };
+      RunOnWorkers(tasks, pool, run, record);
     }
   } catch (...) {
-    ::sigaction(SIGPIPE, &previous, nullptr);
     for (CellState& s : states) {
       if (s.fd >= 0) ::close(s.fd);
     }
     throw;
   }
-  ::sigaction(SIGPIPE, &previous, nullptr);
 
   BatchReport report;
   report.jobs = jobs;

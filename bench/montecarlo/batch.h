@@ -9,7 +9,10 @@
 
 #include "bench/io/csv.h"
 #include "bench/montecarlo/randomize.h"
+#include "bench/montecarlo/batch_summary.h"
+#include "bench/montecarlo/episode_table.h"
 #include "bench/montecarlo/stats.h"
+#include "bench/montecarlo/worker_pool.h"
 
 /// Monte Carlo batches: N seeded episodes of a scenario on J worker processes.
 ///
@@ -51,18 +54,11 @@ struct BatchCell {
   std::vector<std::pair<std::string, std::string>> labels;
 };
 
-/// One episode of one cell of a batch.
-struct BatchTask {
-  std::size_t cell{0};
-  std::int64_t index{0};
-};
-
 /// Runs `tasks` (in any order, anywhere): `run` computes a task's CSV row in the calling
 /// process (never throws), `record` stores a finished row; call `record` from the thread
 /// that called the executor, once per task.
-using BatchExecutor = std::function<void(
-    const std::vector<BatchTask>& tasks, const std::function<std::string(const BatchTask&)>& run,
-    const std::function<void(const BatchTask&, const std::string& row)>& record)>;
+using BatchExecutor = std::function<void(const std::vector<BatchTask>& tasks, const TaskRun& run,
+                                         const TaskRecord& record)>;
 
 struct BatchOptions {
   std::int64_t episodes{0};  ///< episodes per cell, >= 1
@@ -113,57 +109,6 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
 /// failure is an "error" row.
 std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions& options,
                          const BatchTask& task);
-
-/// The number of cores this process may run on (at least 1).
-int AvailableCores();
-
-/// The statuses an episode row can carry: StatusName() of each EpisodeStatus, plus
-/// "crashed" (the worker died) and "error" (the episode could not be built).
-inline constexpr const char* kStatusCrashed = "crashed";
-inline constexpr const char* kStatusError = "error";
-
-
-/// The per-episode table of a finished batch, read back from its episodes.csv.
-struct EpisodeTable {
-  std::vector<std::string> drawn_keys;
-  std::vector<std::string> metric_names;
-  std::vector<std::int64_t> index;
-  std::vector<std::uint64_t> seed;
-  std::vector<std::string> status;
-  std::vector<std::string> reason;
-  std::vector<std::vector<std::string>> drawn;  ///< [key][row], text as drawn
-  std::vector<std::vector<double>> metrics;     ///< [metric][row], NaN where empty
-  /// Values of `metric` for the ok episodes, NaN for the others (row order): what
-  /// summaries and paired comparisons use (a failed flight is in the failure rate).
-  [[nodiscard]] std::vector<double> OkValues(const std::string& metric) const;
-  [[nodiscard]] std::int64_t failures() const;
-};
-
-/// Reads an episodes.csv. Throws std::runtime_error for a missing or malformed file.
-EpisodeTable ReadEpisodeTable(const std::string& path);
-
-/// Statistics of one batch (what summary.json holds).
-struct BatchSummary {
-  std::int64_t episodes{0};
-  std::int64_t failures{0};
-  Interval failure_ci;  ///< Wilson 95 %
-  std::vector<std::pair<std::string, std::int64_t>> status_counts;  ///< sorted by status
-  std::vector<std::pair<std::string, Summary>> metrics;  ///< over the ok episodes
-  std::vector<std::pair<std::string, Summary>> drawn;    ///< numeric drawn keys, all episodes
-};
-
-BatchSummary SummarizeTable(const EpisodeTable& table);
-
-/// summary.json / summary.md texts of a batch.
-std::string SummaryJson(const BatchSummary& summary, std::uint64_t master_seed);
-std::string SummaryMarkdown(const BatchSummary& summary, const std::string& title);
-/// Writes DIR/summary.json and DIR/summary.md of a batch of scenario `name` flown by
-/// `controller` (display name) in the sweep cell `labels` (empty for a plain batch): the
-/// same bytes whether the batch ran whole or its shards were merged.
-void WriteBatchSummary(const std::string& dir, const BatchSummary& summary,
-                       std::uint64_t master_seed, const std::string& name,
-                       const std::string& controller,
-                       const std::vector<std::pair<std::string, std::string>>& labels);
 
 
 }  // namespace deltabench::bench

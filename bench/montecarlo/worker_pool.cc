@@ -1,0 +1,295 @@
+#include "bench/montecarlo/worker_pool.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sched.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+
+namespace deltabench::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Worker {
+  pid_t pid{-1};
+  int task_fd{-1};    // parent writes task lines
+  int result_fd{-1};  // parent reads result lines
+  std::string buffer;
+  std::optional<BatchTask> in_flight;
+};
+
+[[noreturn]] void WorkerMain(int task_fd, int result_fd, pid_t parent, const TaskRun& run) {
+  // die with the parent (a killed batch leaves no orphan workers behind)
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(1);
+  std::signal(SIGPIPE, SIG_DFL);
+  std::string buffer;
+  char chunk[256];
+  while (true) {
+    const std::size_t nl = buffer.find('\n');
+    if (nl == std::string::npos) {
+      const ssize_t n = ::read(task_fd, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) ::_exit(0);  // no more tasks
+      buffer.append(chunk, static_cast<std::size_t>(n));
+      continue;
+    }
+    const std::string line = buffer.substr(0, nl);
+    buffer.erase(0, nl + 1);
+    BatchTask task;
+    long long index = 0;
+    if (std::sscanf(line.c_str(), "%zu %lld", &task.cell, &index) != 2) ::_exit(3);
+    task.index = index;
+    const std::string result = run(task);
+    try {
+      WriteAll(result_fd, result + "\n");
+    } catch (const std::exception&) {
+      ::_exit(4);
+    }
+  }
+}
+
+std::string DescribeExit(int status) {
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = ::strsignal(sig);
+    return "worker process killed by signal " + std::to_string(sig) + " (" +
+           (name ? name : "unknown") + ") during the episode";
+  }
+  if (WIFEXITED(status)) {
+    return "worker process exited with status " + std::to_string(WEXITSTATUS(status)) +
+           " during the episode";
+  }
+  return "worker process ended during the episode";
+}
+
+class Pool {
+ public:
+  Pool(const std::vector<BatchTask>& tasks, const WorkerPoolOptions& options, const TaskRun& run,
+       const TaskRecord& record)
+      : options_(options), run_(run), record_(record), pending_(tasks.begin(), tasks.end()) {}
+
+  void Run() {
+    total_ = static_cast<std::int64_t>(pending_.size());
+    start_ = Clock::now();
+    for (int w = 0; w < std::max(1, options_.jobs) && !pending_.empty(); ++w) Spawn();
+    while (Alive() > 0) {
+      std::vector<pollfd> fds;
+      std::vector<std::size_t> who;
+      for (std::size_t w = 0; w < workers_.size(); ++w) {
+        if (workers_[w].result_fd >= 0) {
+          fds.push_back({workers_[w].result_fd, POLLIN, 0});
+          who.push_back(w);
+        }
+      }
+      const int ready = ::poll(fds.data(), fds.size(), 250);
+      if (ready < 0 && errno != EINTR) throw std::runtime_error("poll failed");
+      for (std::size_t k = 0; ready > 0 && k < fds.size(); ++k) {
+        if (fds[k].revents != 0) Service(who[k]);
+      }
+      Progress(false);
+    }
+    Progress(true);
+  }
+
+ private:
+  std::size_t Alive() const {
+    return static_cast<std::size_t>(std::count_if(workers_.begin(), workers_.end(),
+                                                  [](const Worker& w) { return w.result_fd >= 0; }));
+  }
+
+  void Spawn() {
+    int task_pipe[2];
+    int result_pipe[2];
+    if (::pipe(task_pipe) != 0) throw std::runtime_error("pipe failed");
+    if (::pipe(result_pipe) != 0) {
+      ::close(task_pipe[0]);
+      ::close(task_pipe[1]);
+      throw std::runtime_error("pipe failed");
+    }
+    std::fflush(nullptr);
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      for (int fd : {task_pipe[0], task_pipe[1], result_pipe[0], result_pipe[1]}) ::close(fd);
+      throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(errno));
+    }
+    if (pid == 0) {
+      // the child keeps only its own two pipe ends
+      for (const Worker& w : workers_) {
+        if (w.task_fd >= 0) ::close(w.task_fd);
+        if (w.result_fd >= 0) ::close(w.result_fd);
+      }
+      for (int fd : options_.parent_only_fds) {
+        if (fd >= 0) ::close(fd);
+      }
+      ::close(task_pipe[1]);
+      ::close(result_pipe[0]);
+      WorkerMain(task_pipe[0], result_pipe[1], parent, run_);
+    }
+    ::close(task_pipe[0]);
+    ::close(result_pipe[1]);
+    ::fcntl(task_pipe[1], F_SETFD, FD_CLOEXEC);
+    ::fcntl(result_pipe[0], F_SETFD, FD_CLOEXEC);
+    Worker w;
+    w.pid = pid;
+    w.task_fd = task_pipe[1];
+    w.result_fd = result_pipe[0];
+    workers_.push_back(std::move(w));
+    Feed(workers_.size() - 1);
+  }
+
+  // gives worker w its next task, or closes its task pipe when there is none
+  void Feed(std::size_t w) {
+    Worker& worker = workers_[w];
+    if (worker.task_fd < 0) return;
+    if (pending_.empty()) {
+      ::close(worker.task_fd);
+      worker.task_fd = -1;
+      return;
+    }
+    const BatchTask t = pending_.front();
+    try {
+      WriteAll(worker.task_fd, std::to_string(t.cell) + " " + std::to_string(t.index) + "\n");
+    } catch (const std::exception&) {
+      // the worker is gone; the task stays pending and its EOF is handled in Service
+      ::close(worker.task_fd);
+      worker.task_fd = -1;
+      return;
+    }
+    pending_.pop_front();
+    worker.in_flight = t;
+  }
+
+  void Service(std::size_t w) {
+    char chunk[65536];
+    const ssize_t n = ::read(workers_[w].result_fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) return;
+    if (n > 0) {
+      workers_[w].buffer.append(chunk, static_cast<std::size_t>(n));
+      std::size_t nl;
+      while ((nl = workers_[w].buffer.find('\n')) != std::string::npos) {
+        const std::string line = workers_[w].buffer.substr(0, nl);
+        workers_[w].buffer.erase(0, nl + 1);
+        if (workers_[w].in_flight) Record(*workers_[w].in_flight, line);
+        workers_[w].in_flight.reset();
+        Feed(w);
+      }
+      return;
+    }
+    // end of file: the worker has exited
+    Worker& worker = workers_[w];
+    ::close(worker.result_fd);
+    worker.result_fd = -1;
+    if (worker.task_fd >= 0) {
+      ::close(worker.task_fd);
+      worker.task_fd = -1;
+    }
+    int status = 0;
+    while (::waitpid(worker.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (worker.in_flight) {
+      const BatchTask t = *worker.in_flight;
+      worker.in_flight.reset();
+      Record(t, options_.crashed(t, DescribeExit(status)));
+    }
+    if (!pending_.empty()) Spawn();
+  }
+
+  void Record(const BatchTask& t, const std::string& result) {
+    record_(t, result);
+    ++done_;
+    if (options_.failed && options_.failed(result)) ++failed_;
+  }
+
+  void Progress(bool final) {
+    if (options_.progress == nullptr || total_ == 0) return;
+    const auto now = Clock::now();
+    if (!final && now - last_progress_ < std::chrono::milliseconds(250)) return;
+    last_progress_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0.0 ? static_cast<double>(done_) / elapsed : 0.0;
+    char buf[200];
+    if (final) {
+      std::snprintf(buf, sizeof buf, "\r%lld/%lld episodes, %.2f episodes/s, %.1f s, %lld failed\x1b[K\n",
+                    static_cast<long long>(done_), static_cast<long long>(total_), rate, elapsed,
+                    static_cast<long long>(failed_));
+    } else {
+      const double eta = rate > 0.0 ? static_cast<double>(total_ - done_) / rate : 0.0;
+      std::snprintf(buf, sizeof buf,
+                    "\r%lld/%lld episodes (%.0f %%), %.2f episodes/s, ETA %d min %02d s, %lld failed\x1b[K",
+                    static_cast<long long>(done_), static_cast<long long>(total_),
+                    100.0 * static_cast<double>(done_) / static_cast<double>(total_), rate,
+                    static_cast<int>(eta) / 60, static_cast<int>(eta) % 60,
+                    static_cast<long long>(failed_));
+    }
+    *options_.progress << buf << std::flush;
+  }
+
+  const WorkerPoolOptions& options_;
+  const TaskRun& run_;
+  const TaskRecord& record_;
+  std::deque<BatchTask> pending_;
+  std::vector<Worker> workers_;
+  std::int64_t total_{0};
+  std::int64_t done_{0};
+  std::int64_t failed_{0};
+  Clock::time_point start_;
+  Clock::time_point last_progress_;
+};
+
+}  // namespace
+
+void WriteAll(int fd, const std::string& text) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("write: ") + std::strerror(errno));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+void RunOnWorkers(const std::vector<BatchTask>& tasks, const WorkerPoolOptions& options,
+                  const TaskRun& run, const TaskRecord& record) {
+  // a worker that dies must not kill the parent with SIGPIPE
+  struct sigaction ignore {};
+  struct sigaction previous {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGPIPE, &ignore, &previous);
+  try {
+    Pool(tasks, options, run, record).Run();
+  } catch (...) {
+    ::sigaction(SIGPIPE, &previous, nullptr);
+    throw;
+  }
+  ::sigaction(SIGPIPE, &previous, nullptr);
+}
+
+int AvailableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+/// Worker processes for the tasks of a batch. Workers are forked copies of the current
+/// process (Bullet keeps process-wide globals, so never threads); the parent hands out one
+/// task at a time over a pipe and reads each result (one line of text) back over another,
+/// so a fast worker takes more tasks than a slow one. A worker that dies during a task (a
+/// signal such as SIGSEGV, an exit) gives that task the result `crashed(task, reason)`, and
+/// a replacement worker takes over the remaining tasks. Workers die with the parent
+/// (PR_SET_PDEATHSIG), so a killed batch leaves no orphans.
+namespace deltabench::bench {
+
+/// One episode of one cell of a batch.
+struct BatchTask {
+  std::size_t cell{0};
+  std::int64_t index{0};
+};
+
+/// The result of a task as one line (no '\n'); computed in the worker, never throws.
+using TaskRun = std::function<std::string(const BatchTask&)>;
+/// Stores a finished task's result; called in the parent, once per task, in the order the
+/// results arrive.
+using TaskRecord = std::function<void(const BatchTask&, const std::string& result)>;
+
+struct WorkerPoolOptions {
+  int jobs{1};                       ///< worker processes (at least 1)
+  std::ostream* progress{nullptr};   ///< done/total, rate, ETA and failures (or null)
+  /// Descriptors of the parent's that a worker closes right after the fork (e.g. its
+  /// output files).
+  std::vector<int> parent_only_fds;
+  /// The result of a task whose worker died, with `reason` saying how.
+  std::function<std::string(const BatchTask&, const std::string& reason)> crashed;
+  /// Whether a result is a failed flight (counted in the progress line); null: none is.
+  std::function<bool(const std::string& result)> failed;
+};
+
+/// Runs `tasks` on the workers: `run` in a worker, `record` in the parent. Returns when
+/// every task has a result. Throws std::runtime_error when a worker cannot be started.
+void RunOnWorkers(const std::vector<BatchTask>& tasks, const WorkerPoolOptions& options,
+                  const TaskRun& run, const TaskRecord& record);
+
+/// Writes all of `text` to `fd` (retrying short writes and EINTR). Throws
+/// std::runtime_error on an error.
+void WriteAll(int fd, const std::string& text);
+
+/// The number of cores this process may run on (at least 1).
+int AvailableCores();
+
+}  // namespace deltabench::bench
