@@ -12,9 +12,6 @@
 namespace deltabench::viewer {
 namespace {
 
-// thrown from on_tick to end RunEpisode early (Stop / Restart); caught in Fly
-struct StopRequest {};
-
 template <typename T>
 void PushCapped(std::vector<T>* v, const T& value) {
   if (v->size() >= Session::kMaxSamples) v->erase(v->begin(), v->begin() + Session::kMaxSamples / 4);
@@ -155,6 +152,9 @@ void Session::Fly() {
       out->push_back(std::move(e));
     }
   };
+  // after every tick: the frame the UI draws, then a wait until the UI allows the next tick
+  // (or stops the flight)
+  bool stopped = false;
   options.on_tick = [&](const bench::TickView& v) {
     const physics::TruthState& s = v.sim.state();
     std::unique_lock<std::mutex> lock(mutex_);
@@ -178,14 +178,16 @@ void Session::Fly() {
     }
     wake_.notify_all();  // the UI may wait for a tick
     wake_.wait(lock, [&] { return stop_ || s.tick < allowed_tick_; });
-    if (stop_) throw StopRequest{};
+    stopped = stop_;
   };
   std::string status;
   try {
-    const bench::EpisodeResult r = bench::RunEpisode(config_, options);
-    status = bench::StatusName(r.status) + (r.reason.empty() ? "" : ": " + r.reason);
-  } catch (const StopRequest&) {
-    status = "stopped";
+    bench::Episode episode(config_, options);
+    while (!stopped && episode.Step()) {
+    }
+    const bench::EpisodeResult r = episode.Finish();
+    status = stopped ? std::string("stopped")
+                     : bench::StatusName(r.status) + (r.reason.empty() ? "" : ": " + r.reason);
   } catch (const std::exception& e) {
     status = std::string("error: ") + e.what();
   }
