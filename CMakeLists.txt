@@ -27,6 +27,7 @@ endif()
 
 add_subdirectory(wind)
 add_subdirectory(payloads)
+add_subdirectory(estimator)
 add_subdirectory(control)
 add_subdirectory(physics)
 add_subdirectory(bench)
