@@ -9,3 +9,20 @@ deltabench_module(estimator
     raw_estimator.cc
     estimator_factory.cc
   PUBLIC_DEPS Eigen3::Eigen)
+
+# synthetic truth and sensors (Eigen and the random stream only), for the tests and perf
+if(DELTABENCH_BUILD_TESTS OR DELTABENCH_BUILD_BENCHMARKS)
+  add_library(deltabench_estimator_sim STATIC test/truth_trajectory.cc test/sensor_simulator.cc)
+  target_link_libraries(deltabench_estimator_sim
+    PUBLIC deltabench::estimator PRIVATE deltabench::options)
+endif()
+
+deltabench_test(estimator_test
+  SOURCES
+    test/truth_trajectory_test.cc
+    test/estimator_config_test.cc
+    test/ekf_estimator_test.cc
+    test/complementary_estimator_test.cc
+    test/raw_estimator_test.cc
+  DEPS deltabench::estimator deltabench_estimator_sim
+  LABELS unit)
