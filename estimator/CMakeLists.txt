@@ -26,3 +26,11 @@ deltabench_test(estimator_test
     test/raw_estimator_test.cc
   DEPS deltabench::estimator deltabench_estimator_sim
   LABELS unit)
+
+if(DELTABENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(estimator_perf perf/estimator_perf.cc)
+  target_link_libraries(estimator_perf
+    PRIVATE deltabench::estimator deltabench_estimator_sim deltabench::options
+      benchmark::benchmark)
+endif()
