@@ -8,6 +8,10 @@ namespace {
 
 // rad, yaw std when the first pose has no attitude (yaw starts at 0)
 constexpr double kUnknownYawStd = 1.0;
+// rad: below this attitude correction the reset Jacobian I - [dtheta / 2]x differs from
+// I by less than 5e-4, far below what the covariance's own approximations allow; it is
+// skipped (it would be a tenth of the fusion's cost at every pose)
+constexpr double kResetJacobianAngle = 1e-3;
 
 std::size_t HistoryCapacity(const EstimatorConfig& config) {
   Validate(config);
@@ -80,6 +84,7 @@ void EkfEstimator::OnImu(const ImuInput& imu) {
       // a faster IMU than nominal: advance to the oldest sample to make room
       ++diagnostics_.forced_advances;
       AdvanceDelayed(history_.front().stamp);
+      PublishFilterState();
     }
     if (history_.full()) {
       history_.PopFront();
@@ -92,12 +97,15 @@ void EkfEstimator::OnImu(const ImuInput& imu) {
   if (initialised_) {
     StrapdownStep(imu, config_.gravity, &output_);
     // no pose for longer than the horizon: the delayed filter coasts on the IMU
-    while (imu.stamp - delayed_.t > config_.fusion_horizon) {
-      const double before = delayed_.t;
-      AdvanceDelayed(std::min(delayed_.t + config_.prediction_period, imu.stamp));
-      if (!(delayed_.t > before)) {
-        break;
+    if (imu.stamp - delayed_.t > config_.fusion_horizon) {
+      while (imu.stamp - delayed_.t > config_.fusion_horizon) {
+        const double before = delayed_.t;
+        AdvanceDelayed(std::min(delayed_.t + config_.prediction_period, imu.stamp));
+        if (!(delayed_.t > before)) {
+          break;
+        }
       }
+      PublishFilterState();
     }
   }
   if (have_pending_pose_ && pending_pose_.stamp <= imu.stamp + kStampTolerance) {
@@ -128,6 +136,7 @@ void EkfEstimator::OnPose(const PoseInput& pose) {
 void EkfEstimator::ProcessPose(const PoseInput& pose) {
   if (!initialised_) {
     Initialise(pose);
+    PublishFilterState();
     return;
   }
   if (pose.stamp < delayed_.t - kStampTolerance ||
@@ -142,6 +151,7 @@ void EkfEstimator::ProcessPose(const PoseInput& pose) {
     return;  // the fusion found the filter unhealthy
   }
   Repropagate();
+  PublishFilterState();
 }
 
 void EkfEstimator::Initialise(const PoseInput& pose) {
@@ -221,7 +231,9 @@ void EkfEstimator::Fuse(const PoseInput& pose) {
   delayed_.gyro_bias_B += dx.segment<3>(ErrorCovariance::kGyroBias);
   delayed_.accel_bias_B += dx.segment<3>(ErrorCovariance::kAccelBias);
   UpdateWorldAcceleration(config_.gravity, &delayed_);
-  P_.ResetAttitude(dtheta);
+  if (dtheta.squaredNorm() > kResetJacobianAngle * kResetJacobianAngle) {
+    P_.ResetAttitude(dtheta);
+  }
   if (!P_.Healthy() || !Finite(delayed_)) {
     Restart();
   }
@@ -243,10 +255,13 @@ void EkfEstimator::PublishEstimate() {
   estimate_.v_WB = output_.v_WB;
   estimate_.q_WB = output_.q_WB;
   estimate_.omega_B = newest_imu_.omega_B - output_.gyro_bias_B;
-  estimate_.accel_bias_B = output_.accel_bias_B;
-  estimate_.gyro_bias_B = output_.gyro_bias_B;
-  estimate_.covariance_diag = P_.diagonal();
   estimate_.valid = true;
+}
+
+void EkfEstimator::PublishFilterState() {
+  estimate_.accel_bias_B = delayed_.accel_bias_B;
+  estimate_.gyro_bias_B = delayed_.gyro_bias_B;
+  estimate_.covariance_diag = P_.diagonal();
 }
 
 StateEstimate EkfEstimator::DelayedEstimate() const {

@@ -35,10 +35,11 @@ namespace deltabench::estimator {
 /// constant): re-propagation makes the output exactly the filter's mean predicted to now,
 /// with no correction time constant to tune, no lag after a large correction and no
 /// output buffer to keep. Its cost is one strapdown step per buffered sample per pose:
-/// latency x IMU rate steps (5 at 10 ms and 500 Hz, 25 at 50 ms), a few tens of
-/// nanoseconds each (estimator/perf/estimator_perf.cc measures it), well inside the
-/// budget at motion-capture latencies; the output predictor's advantage, a cost
-/// independent of the latency, matters only for latencies of hundreds of milliseconds.
+/// latency x IMU rate steps (5 at 10 ms and 500 Hz, 25 at 50 ms) of about 45 ns each
+/// (estimator/perf/estimator_perf.cc: OnPose takes ~1.2 us at 10 ms latency, ~2.1 us at
+/// 50 ms, against ~0.06 us per OnImu), which keeps the estimator near 0.15 us per 1 kHz
+/// tick at 10 ms and 0.23 us at 50 ms; the output predictor's advantage, a cost
+/// independent of the latency, would matter at latencies of a few hundred milliseconds.
 ///
 /// Estimate().covariance_diag is the delayed filter's, at t_d (the newest fused stamp):
 /// it lags the estimate by the latency. DelayedEstimate() gives the delayed state itself.
@@ -86,7 +87,10 @@ class EkfEstimator final : public StateEstimator {
   void AdvanceDelayed(double t);
   void Fuse(const PoseInput& pose);
   void Repropagate();
+  /// The output state into estimate_ (at every input).
   void PublishEstimate();
+  /// Biases and covariance into estimate_ (when the delayed filter moved).
+  void PublishFilterState();
   void Restart();
 
   EstimatorConfig config_;

@@ -34,8 +34,9 @@ class ErrorCovariance {
   /// P <- F P F^T + Q over the strapdown step from `start` to `end` (one step of the
   /// delayed filter, up to prediction_period long). F is first order in the step, formed
   /// from the two end states (the velocity change gives the mean specific force, the
-  /// attitude change the mean rate), and applied block-sparse: F = I plus eleven 3x3
-  /// blocks, so F P costs seven 3x3-by-3x15 products instead of a dense 15x15 product.
+  /// attitude change the mean rotation), and applied block-sparse: F = I plus five 3x3
+  /// blocks, two of them scalar, so F P F^T costs six 3x3-by-3x15 products and four
+  /// scaled additions instead of two dense 15x15 products.
   void Predict(const NavState& start, const NavState& end, const ProcessNoise& noise,
                double gravity);
 
@@ -56,7 +57,8 @@ class ErrorCovariance {
   [[nodiscard]] Vector15 diagonal() const { return P_.diagonal(); }
 
  private:
-  void Symmetrize();
+  // upper triangle := lower triangle (exact symmetry after rounding)
+  void MirrorLower();
 
   Matrix15 P_{Matrix15::Identity()};
 };

@@ -57,7 +57,11 @@ void UpdateWorldAcceleration(double gravity, NavState* state) {
 void StrapdownStep(const ImuInput& next, double gravity, NavState* state) {
   const double dt = next.stamp - state->t;
   const Eigen::Vector3d omega_B = 0.5 * (state->imu.omega_B + next.omega_B) - state->gyro_bias_B;
-  state->q_WB = (state->q_WB * QuaternionExp(dt * omega_B)).normalized();
+  state->q_WB = state->q_WB * QuaternionExp(dt * omega_B);
+  // back onto the unit sphere to first order (|q|^2 = 1 + e: scale by 1 - e / 2), which
+  // keeps |q| within rounding of 1 without a square root
+  const double scale = 1.5 - 0.5 * state->q_WB.squaredNorm();
+  state->q_WB.coeffs() *= scale;
   const Eigen::Vector3d a0_WB = state->a_WB;
   state->imu = next;
   state->t = next.stamp;

@@ -4,11 +4,14 @@
 //   estimator_perf --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
 // per_tick is the time per 1 kHz physics tick averaged over 2 s of ticks (the headline
-// figure: the bench's budget is well under 0.4 us per tick); per_imu in EkfImuOnly is the
-// IMU path alone (buffer push and one strapdown step, no pose, horizon long enough that
-// the delayed filter never moves).
+// figure: the bench's budget is well under 0.4 us per tick); per_pose is the mean OnPose
+// (delayed filter advanced to the stamp, fusion, re-propagation to the newest sample) and
+// per_imu the rest divided by the IMU samples. EkfImuOnly's per_imu is the IMU path alone
+// (buffer push and one strapdown step; the horizon is long enough that the delayed
+// filter never moves).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +23,7 @@ namespace deltabench::estimator {
 namespace {
 
 constexpr double kDuration = 2.0;  // s of inputs per iteration
+using Clock = std::chrono::steady_clock;
 
 std::vector<test::SensorTick> Record(double imu_rate_hz, int latency_ticks) {
   static const test::TruthTrajectory truth(test::TrajectoryShape::Moving());
@@ -43,21 +47,38 @@ void Tick(benchmark::State& state, const char* type) {
   config.imu_rate_hz = imu_rate;
   config.pose_latency = 1e-3 * latency_ms;
   const auto estimator = MakeStateEstimator(type, config);
+  std::int64_t poses = 0;
+  std::int64_t imus = 0;
+  for (const test::SensorTick& tick : ticks) {
+    poses += tick.has_pose;
+    imus += tick.has_imu;
+  }
+  // the OnPose calls timed apart (the clock reads add ~20-40 ns to each)
+  double pose_seconds = 0.0;
+  double all_seconds = 0.0;
   for (auto _ : state) {
+    const auto begin = Clock::now();
     estimator->Reset();
     for (const test::SensorTick& tick : ticks) {
       if (tick.has_imu) {
         estimator->OnImu(tick.imu);
       }
       if (tick.has_pose) {
+        const auto pose_begin = Clock::now();
         estimator->OnPose(tick.pose);
+        pose_seconds += std::chrono::duration<double>(Clock::now() - pose_begin).count();
       }
     }
     benchmark::DoNotOptimize(estimator->Estimate());
+    all_seconds += std::chrono::duration<double>(Clock::now() - begin).count();
   }
+  const auto iterations = static_cast<double>(state.iterations());
   state.counters["per_tick"] = benchmark::Counter(
       static_cast<double>(ticks.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_pose"] = pose_seconds / (iterations * static_cast<double>(poses));
+  state.counters["per_imu"] =
+      (all_seconds - pose_seconds) / (iterations * static_cast<double>(imus));
 }
 
 void EkfTick(benchmark::State& state) { Tick(state, "ekf"); }
