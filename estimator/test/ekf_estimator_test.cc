@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "estimator/estimator_factory.h"
+#include "estimator/nav_state.h"
 #include "estimator/test/sensor_simulator.h"
 #include "estimator/test/truth_trajectory.h"
 
@@ -470,6 +472,93 @@ TEST(EkfEstimatorTest, PoseAheadOfTheImuWaitsAndStalePoseIsDropped) {
   EXPECT_EQ(ekf.diagnostics().late_poses, 0);
   ekf.OnPose(old_pose);  // a second of latency: behind the delayed filter
   EXPECT_EQ(ekf.diagnostics().late_poses, 1);
+}
+
+TEST(EkfEstimatorTest, CovarianceStaysSymmetricPositiveDefinite) {
+  const TruthTrajectory truth(TrajectoryShape::Moving());
+  SensorSimConfig sensors;
+  sensors.mocap_latency_ticks = 30;
+  sensors.dropout_begin = 2.0;
+  sensors.dropout_end = 2.5;
+  EkfEstimator ekf(FilterConfig(sensors));
+  SensorSimulator sim(truth, sensors, 8);
+  int checked = 0;
+  double min_eigenvalue = 1e300;
+  Feed(&ekf, &sim, 4.0, [&](const SensorTick& tick, const SensorSimulator&) {
+    if (!ekf.Estimate().valid || (!tick.has_pose && tick.tick % 50 != 0)) {
+      return;
+    }
+    const auto& P = ekf.covariance();
+    ASSERT_TRUE(P == P.transpose()) << tick.t;  // exactly, bit for bit
+    const Eigen::SelfAdjointEigenSolver<ErrorCovariance::Matrix15> eigen(P);
+    min_eigenvalue = std::min(min_eigenvalue, eigen.eigenvalues().minCoeff());
+    ++checked;
+  });
+  std::cout << "covariance: " << checked << " checks, smallest eigenvalue " << min_eigenvalue
+            << "\n";
+  EXPECT_GT(checked, 300);
+  EXPECT_GT(min_eigenvalue, 0.0);
+  EXPECT_EQ(ekf.diagnostics().restarts, 0);
+}
+
+TEST(EkfEstimatorTest, PositionOnlyPosesConvergeOnAMovingFigure) {
+  // no attitude from the poses: tilt from the accelerometer at the first pose (wrong by
+  // the acceleration, here ~0.25 rad), the rest from the motion
+  const TruthTrajectory truth(TrajectoryShape::Moving());
+  SensorSimConfig sensors;
+  EstimatorConfig config = FilterConfig(sensors);
+  config.fuse_attitude = false;
+  EkfEstimator ekf(config);
+  SensorSimulator sim(truth, sensors, 13);
+  double first_attitude = 0.0;
+  double worst_late_attitude = 0.0;
+  double late_sq = 0.0;
+  int late_n = 0;
+  Feed(&ekf, &sim, 8.0, [&](const SensorTick& tick, const SensorSimulator& s) {
+    if (!tick.has_imu || !ekf.Estimate().valid) {
+      return;
+    }
+    const double attitude = QuaternionLog(s.truth().q_WB.conjugate() * ekf.Estimate().q_WB).norm();
+    if (first_attitude == 0.0) {
+      first_attitude = attitude;
+    }
+    if (tick.t >= 5.0) {
+      worst_late_attitude = std::max(worst_late_attitude, attitude);
+      late_sq += (ekf.Estimate().p_WB - s.truth().p_WB).squaredNorm();
+      ++late_n;
+    }
+  });
+  const double late_rms = std::sqrt(late_sq / late_n);
+  std::cout << "position-only poses: attitude error " << first_attitude * 1e3
+            << " mrad at the start, worst " << worst_late_attitude * 1e3
+            << " mrad after 5 s; position RMS " << late_rms * 1e3 << " mm\n";
+  EXPECT_GT(first_attitude, 0.1);
+  EXPECT_LT(worst_late_attitude, 8e-3);
+  EXPECT_LT(late_rms, 0.5e-3);
+  EXPECT_EQ(ekf.diagnostics().restarts, 0);
+}
+
+TEST(EkfEstimatorTest, IgnoresRepeatedAndNonFiniteInputs) {
+  EkfEstimator ekf{EstimatorConfig()};
+  ImuInput imu;
+  imu.stamp = 0.0;
+  ekf.OnImu(imu);
+  ekf.OnImu(imu);  // same stamp
+  imu.stamp = -0.01;
+  ekf.OnImu(imu);  // back in time
+  imu.stamp = 0.0025;
+  imu.omega_B.x() = NAN;
+  ekf.OnImu(imu);
+  PoseInput pose;
+  pose.stamp = 0.0;
+  pose.p_WB.y() = INFINITY;
+  ekf.OnPose(pose);
+  EXPECT_EQ(ekf.diagnostics().rejected_inputs, 4);
+  EXPECT_FALSE(ekf.Estimate().valid);
+  pose.p_WB.y() = 1.0;
+  ekf.OnPose(pose);
+  EXPECT_TRUE(ekf.Estimate().valid);
+  EXPECT_TRUE(ekf.Estimate().p_WB.allFinite());
 }
 
 }  // namespace
