@@ -18,20 +18,21 @@
 #include "estimator/test/truth_trajectory.h"
 
 // Heap allocations of this test executable, counted to show that the estimators allocate
-// nothing after construction.
+// nothing after construction. Not inlined, so that the compiler pairs every delete with
+// this new (inlined, GCC 12 takes the free() for a mismatch of the library's new).
 namespace {
 std::int64_t g_allocations = 0;
 }  // namespace
 
-void* operator new(std::size_t size) {
+[[gnu::noinline]] void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) {
     return p;
   }
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace deltabench::estimator::test {
 namespace {
