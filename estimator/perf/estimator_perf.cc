@@ -32,6 +32,7 @@ std::vector<test::SensorTick> Record(double imu_rate_hz, int latency_ticks) {
   sensors.mocap_latency_ticks = latency_ticks;
   test::SensorSimulator sim(truth, sensors, 1);
   std::vector<test::SensorTick> ticks;
+  ticks.reserve(static_cast<std::size_t>(kDuration / sensors.physics_dt));
   for (int k = 0; k < static_cast<int>(kDuration / sensors.physics_dt); ++k) {
     ticks.push_back(sim.Step());
   }

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <iostream>
 #include <new>
+#include <utility>
 #include <vector>
 
 #include "estimator/estimator_factory.h"
@@ -228,7 +229,8 @@ TEST(EkfEstimatorTest, CompensatesTheMocapLatency) {
   const DelayFigures at10 = MeasureDelay(10, 7);
   const DelayFigures at30 = MeasureDelay(30, 7);
   const DelayFigures at50 = MeasureDelay(50, 7);
-  for (const auto& [ms, f] : {std::pair{10, at10}, std::pair{30, at30}, std::pair{50, at50}}) {
+  for (const auto& [ms, f] :
+       std::vector<std::pair<int, DelayFigures>>{{10, at10}, {30, at30}, {50, at50}}) {
     std::cout << "latency " << ms << " ms: RMS error of the current position, ekf "
               << f.ekf_rms * 1e3 << " mm, raw " << f.raw_rms * 1e3 << " mm, ratio "
               << f.raw_rms / f.ekf_rms << "\n";
@@ -380,6 +382,7 @@ TEST(EkfEstimatorTest, AllocatesNothingAfterConstruction) {
   sensors.dropout_end = 1.5;
   // the inputs, recorded first (the recording allocates)
   std::vector<SensorTick> ticks;
+  ticks.reserve(3000);
   SensorSimulator sim(truth, sensors, 3);
   for (int k = 0; k < 3000; ++k) {
     ticks.push_back(sim.Step());
