@@ -7,7 +7,8 @@
 namespace deltabench::estimator {
 
 /// No estimation: today's behaviour. The estimate is the newest pose as it arrived
-/// (p_WB, q_WB unchanged, stamp = the pose's stamp), its velocity the pose's own v_WB
+/// (p_WB, q_WB unchanged, stamp = the pose's stamp; a pose without attitude leaves the
+/// previous q_WB, identity at first), its velocity the pose's own v_WB
 /// when it has one (has_velocity: the motion-capture system's differenced, optionally
 /// filtered velocity, passed through bit for bit), else the backward difference of the
 /// last two pose positions over their stamps (0 for the first pose); omega_B is the
