@@ -8,13 +8,13 @@ deltabench_module(estimator
     complementary_estimator.cc
     raw_estimator.cc
     estimator_factory.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS deltabench::common Eigen3::Eigen)
 
 # synthetic truth and sensors (Eigen and the random stream only), for the tests and perf
 if(DELTABENCH_BUILD_TESTS OR DELTABENCH_BUILD_BENCHMARKS)
   add_library(deltabench_estimator_sim STATIC test/truth_trajectory.cc test/sensor_simulator.cc)
   target_link_libraries(deltabench_estimator_sim
-    PUBLIC deltabench::estimator PRIVATE deltabench::options)
+    PUBLIC deltabench::estimator deltabench::common PRIVATE deltabench::options)
 endif()
 
 deltabench_test(estimator_test

@@ -6,7 +6,7 @@
 
 #include "estimator/state_estimator.h"
 #include "estimator/test/truth_trajectory.h"
-#include "wind/random_stream.h"
+#include "common/random_stream.h"
 
 namespace deltabench::estimator::test {
 
