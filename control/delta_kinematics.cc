@@ -81,10 +81,10 @@ std::string JointBoundViolation(const DeltaGeometry& g, const Eigen::Vector3d& q
     std::string arm;
     if (q(i) < g.q_min) {
       arm = ArmName(i) + ": q = " + Num(q(i), "%.6f") + " rad is " + Num(g.q_min - q(i), "%.3g") +
-            " rad below q_min = " + Num(g.q_min) + " rad";
+            " rad below arm.q_min = " + Num(g.q_min) + " rad";
     } else if (q(i) > g.q_max) {
       arm = ArmName(i) + ": q = " + Num(q(i), "%.6f") + " rad is " + Num(q(i) - g.q_max, "%.3g") +
-            " rad above q_max = " + Num(g.q_max) + " rad";
+            " rad above arm.q_max = " + Num(g.q_max) + " rad";
     }
     if (!arm.empty()) why += (why.empty() ? "" : "; ") + arm;
   }
@@ -248,11 +248,11 @@ bool SolveInverse(const DeltaGeometry& g, const Eigen::Vector3d& p, Eigen::Vecto
       if ((*q)(i) < g.q_min) {
         reasons += (reasons.empty() ? "" : "; ") + ArmName(i) +
                    ": needs q = " + Num((*q)(i), "%.6f") + " rad, " +
-                   Num(g.q_min - (*q)(i), "%.3g") + " rad below q_min = " + Num(g.q_min) + " rad";
+                   Num(g.q_min - (*q)(i), "%.3g") + " rad below arm.q_min = " + Num(g.q_min) + " rad";
       } else if ((*q)(i) > g.q_max) {
         reasons += (reasons.empty() ? "" : "; ") + ArmName(i) +
                    ": needs q = " + Num((*q)(i), "%.6f") + " rad, " + Num((*q)(i)-g.q_max, "%.3g") +
-                   " rad above q_max = " + Num(g.q_max) + " rad";
+                   " rad above arm.q_max = " + Num(g.q_max) + " rad";
       }
     }
   }
@@ -261,7 +261,7 @@ bool SolveInverse(const DeltaGeometry& g, const Eigen::Vector3d& p, Eigen::Vecto
 }
 
 void Require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("DeltaGeometry: " + what);
+  if (!ok) throw std::invalid_argument("arm geometry: " + what);
 }
 
 }  // namespace
@@ -269,24 +269,24 @@ void Require(bool ok, const std::string& what) {
 DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geometry) {
   const DeltaGeometry& g = geometry_;
   Require(std::isfinite(g.base_radius) && g.base_radius > 0.0,
-          "base_radius must be > 0 m (got " + Num(g.base_radius) + ")");
+          "arm.base_radius must be > 0 m (got " + Num(g.base_radius) + ")");
   Require(std::isfinite(g.effector_radius) && g.effector_radius >= 0.0,
-          "effector_radius must be >= 0 m (got " + Num(g.effector_radius) + ")");
+          "arm.effector_radius must be >= 0 m (got " + Num(g.effector_radius) + ")");
   Require(std::isfinite(g.upper_arm) && g.upper_arm > 0.0,
-          "upper_arm must be > 0 m (got " + Num(g.upper_arm) + ")");
+          "arm.upper_arm must be > 0 m (got " + Num(g.upper_arm) + ")");
   Require(std::isfinite(g.lower_arm) && g.lower_arm > 0.0,
-          "lower_arm must be > 0 m (got " + Num(g.lower_arm) + ")");
+          "arm.lower_arm must be > 0 m (got " + Num(g.lower_arm) + ")");
   Require(g.effector_radius < g.base_radius + g.upper_arm + g.lower_arm,
-          "effector_radius (" + Num(g.effector_radius) +
-              " m) must be below base_radius + upper_arm + lower_arm (" +
+          "arm.effector_radius (" + Num(g.effector_radius) +
+              " m) must be below arm.base_radius + arm.upper_arm + arm.lower_arm (" +
               Num(g.base_radius + g.upper_arm + g.lower_arm) + " m)");
   Require(std::isfinite(g.q_min) && std::isfinite(g.q_max) && g.q_min < g.q_max,
-          "q_min (" + Num(g.q_min) + " rad) must be below q_max (" + Num(g.q_max) + " rad)");
-  Require(g.q_min >= -kPi && g.q_max <= kPi, "q_min and q_max must lie in [-pi, pi] rad (got [" +
+          "arm.q_min (" + Num(g.q_min) + " rad) must be below arm.q_max (" + Num(g.q_max) + " rad)");
+  Require(g.q_min >= -kPi && g.q_max <= kPi, "arm.q_min and arm.q_max must lie in [-pi, pi] rad (got [" +
                                                  Num(g.q_min) + ", " + Num(g.q_max) + "])");
   Require(std::isfinite(g.singularity_tolerance) && g.singularity_tolerance > 0.0 &&
               g.singularity_tolerance < 1.0,
-          "singularity_tolerance must be in (0, 1) (got " + Num(g.singularity_tolerance) + ")");
+          "arm.singularity_tolerance must be in (0, 1) (got " + Num(g.singularity_tolerance) + ")");
   // the symmetric pose (platform on the z axis, equal q) must close for some q in the
   // bounds: |R - r + L_u cos q| <= L_l, with cos q over [q_min, q_max]
   const double c_hi =
@@ -297,9 +297,9 @@ DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geom
   const double hi = offset + g.upper_arm * c_hi;
   const double min_gap = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
   Require(min_gap <= g.lower_arm,
-          "no arm can close: lower_arm (" + Num(g.lower_arm) +
+          "no arm can close: arm.lower_arm (" + Num(g.lower_arm) +
               " m) is shorter than the smallest horizontal elbow-to-joint distance " +
-              Num(min_gap) + " m over [q_min, q_max]");
+              Num(min_gap) + " m over [arm.q_min, arm.q_max]");
 }
 
 double DeltaKinematics::Azimuth(int i) {

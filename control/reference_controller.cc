@@ -96,7 +96,7 @@ void ValidateReferenceControllerConfig(const ReferenceControllerConfig& c, doubl
   Require(c.tilt_max > 0.0 && c.tilt_max < M_PI / 2.0, key, "tilt_max", c.tilt_max,
           "in (0, pi/2) rad");
   Require(NonNegative(c.thrust_min) && c.thrust_min < c.thrust_max, key, "thrust_min",
-          c.thrust_min, ">= 0 and < thrust_max");
+          c.thrust_min, ">= 0 and < reference_method.thrust_max");
   Require(c.thrust_max > 0.0 && c.thrust_max <= 1.0, key, "thrust_max", c.thrust_max,
           "in (0, 1]");
   Require(NonNegative(c.compensation_max), key, "compensation_max", c.compensation_max,
@@ -109,15 +109,15 @@ void ValidateReferenceControllerConfig(const ReferenceControllerConfig& c, doubl
   Require(c.rate_max.allFinite() && c.rate_max.minCoeff() > 0.0, key, "rate_max",
           c.rate_max.minCoeff(), "> 0 rad/s on every axis");
   Require(Positive(c.ndob_gain) && c.ndob_gain < 2.0 * rate, key, "ndob_gain", c.ndob_gain,
-          "> 0 kg/s (and (gain/mass)/outer_loop_rate < 2)");
+          "> 0 kg/s (and (gain / vehicle mass) / controller.outer_loop_rate < 2)");
   Require(Positive(c.ndob_cutoff_hz) && c.ndob_cutoff_hz < 0.5 * rate, key, "ndob_cutoff_hz",
-          c.ndob_cutoff_hz, "in (0, outer_loop_rate / 2) Hz");
+          c.ndob_cutoff_hz, "in (0, controller.outer_loop_rate / 2) Hz");
   Require(Positive(c.eso_bandwidth) && c.eso_bandwidth < M_PI * rate, key, "eso_bandwidth",
-          c.eso_bandwidth, "in (0, pi outer_loop_rate) rad/s");
+          c.eso_bandwidth, "in (0, pi controller.outer_loop_rate) rad/s");
   Require(Positive(c.effector_acc_cutoff_hz) && c.effector_acc_cutoff_hz < 0.5 * rate, key,
-          "effector_acc_cutoff_hz", c.effector_acc_cutoff_hz, "in (0, outer_loop_rate / 2) Hz");
+          "effector_acc_cutoff_hz", c.effector_acc_cutoff_hz, "in (0, controller.outer_loop_rate / 2) Hz");
   Require(Positive(c.effector_high_pass_hz) && c.effector_high_pass_hz < 0.5 * rate, key,
-          "effector_high_pass_hz", c.effector_high_pass_hz, "in (0, outer_loop_rate / 2) Hz");
+          "effector_high_pass_hz", c.effector_high_pass_hz, "in (0, controller.outer_loop_rate / 2) Hz");
   Require(NonNegative(c.effector_moving_mass), key, "effector_moving_mass",
           c.effector_moving_mass, ">= 0 kg");
   Require(c.effector_sign == 1.0 || c.effector_sign == -1.0, key, "effector_sign",

@@ -385,7 +385,14 @@ void ValidateTrajectoryConfig(const TrajectoryConfig& c, const std::string& key)
     }
     return;
   }
-  check.Fail("type", "must be one of hold, waypoints, circle, figure8 (got '" + c.type + "')");
+  std::string names;
+  for (const std::string& n : TrajectoryTypes()) names += (names.empty() ? "" : ", ") + n;
+  check.Fail("type", "must be one of " + names + " (got '" + c.type + "')");
+}
+
+const std::vector<std::string>& TrajectoryTypes() {
+  static const std::vector<std::string> types = {"hold", "waypoints", "circle", "figure8"};
+  return types;
 }
 
 std::unique_ptr<Trajectory> MakeTrajectory(const TrajectoryConfig& c, const std::string& key) {

@@ -201,6 +201,9 @@ struct TrajectoryConfig {
 
 /// Throws std::invalid_argument naming the offending field as `<key>.<field>` (for example
 /// "trajectory.speed must be > 0 (got -1)").
+/// The trajectory types a TrajectoryConfig names: hold, waypoints, circle, figure8.
+const std::vector<std::string>& TrajectoryTypes();
+
 void ValidateTrajectoryConfig(const TrajectoryConfig& config,
                               const std::string& key = "trajectory");
 

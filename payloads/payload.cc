@@ -1,5 +1,8 @@
 #include "payloads/payload.h"
 
+#include <array>
+#include <utility>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -66,45 +69,52 @@ void Validate(const PayloadSpec& spec) {
   }
 }
 
-Attachment ParseAttachment(const std::string& name) {
-  if (name == "rigid") return Attachment::kRigid;
-  if (name == "cable") return Attachment::kCable;
-  throw std::invalid_argument("unknown payload attachment '" + name +
-                              "' (expected rigid or cable)");
+namespace {
+
+// every enum value with its name, once
+template <typename E, std::size_t N>
+using NameTable = std::array<std::pair<E, const char*>, N>;
+
+constexpr NameTable<Attachment, 2> kAttachments{
+    {{Attachment::kRigid, "rigid"}, {Attachment::kCable, "cable"}}};
+constexpr NameTable<CableModel, 2> kCableModels{
+    {{CableModel::kRigidLink, "rigid_link"}, {CableModel::kSpringDamper, "spring_damper"}}};
+constexpr NameTable<Shape, 4> kShapes{{{Shape::kSphere, "sphere"},
+                                       {Shape::kBox, "box"},
+                                       {Shape::kCylinder, "cylinder"},
+                                       {Shape::kGiven, "given"}}};
+
+template <typename E, std::size_t N>
+E ParseName(const NameTable<E, N>& table, const std::string& name, const std::string& what) {
+  std::string expected;
+  for (const auto& [value, text] : table) {
+    if (name == text) return value;
+    expected += (expected.empty() ? "" : ", ") + std::string(text);
+  }
+  throw std::invalid_argument("unknown " + what + " '" + name + "' (expected " + expected + ")");
 }
 
-std::string AttachmentName(Attachment attachment) {
-  return attachment == Attachment::kCable ? "cable" : "rigid";
+template <typename E, std::size_t N>
+std::string NameOf(const NameTable<E, N>& table, E value) {
+  for (const auto& [v, text] : table) {
+    if (v == value) return text;
+  }
+  return "invalid(" + std::to_string(static_cast<int>(value)) + ")";
 }
+
+}  // namespace
+
+Attachment ParseAttachment(const std::string& name) {
+  return ParseName(kAttachments, name, "payload attachment");
+}
+std::string AttachmentName(Attachment attachment) { return NameOf(kAttachments, attachment); }
 
 CableModel ParseCableModel(const std::string& name) {
-  if (name == "rigid_link") return CableModel::kRigidLink;
-  if (name == "spring_damper") return CableModel::kSpringDamper;
-  throw std::invalid_argument("unknown cable model '" + name +
-                              "' (expected rigid_link or spring_damper)");
+  return ParseName(kCableModels, name, "cable model");
 }
+std::string CableModelName(CableModel model) { return NameOf(kCableModels, model); }
 
-std::string CableModelName(CableModel model) {
-  return model == CableModel::kSpringDamper ? "spring_damper" : "rigid_link";
-}
-
-Shape ParseShape(const std::string& name) {
-  if (name == "sphere") return Shape::kSphere;
-  if (name == "box") return Shape::kBox;
-  if (name == "cylinder") return Shape::kCylinder;
-  if (name == "given") return Shape::kGiven;
-  throw std::invalid_argument("unknown payload shape '" + name +
-                              "' (expected sphere, box, cylinder or given)");
-}
-
-std::string ShapeName(Shape shape) {
-  switch (shape) {
-    case Shape::kSphere: return "sphere";
-    case Shape::kBox: return "box";
-    case Shape::kCylinder: return "cylinder";
-    case Shape::kGiven: return "given";
-  }
-  return "given";
-}
+Shape ParseShape(const std::string& name) { return ParseName(kShapes, name, "payload shape"); }
+std::string ShapeName(Shape shape) { return NameOf(kShapes, shape); }
 
 }  // namespace deltabench::payloads

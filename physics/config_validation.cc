@@ -10,7 +10,7 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& field, double value, const std::string& expected) {
   std::ostringstream os;
-  os << "vehicle config: " << field << " = " << value << " is invalid (expected " << expected
+  os << field << " = " << value << " is invalid (expected " << expected
      << ")";
   throw std::invalid_argument(os.str());
 }
@@ -25,12 +25,12 @@ void NonNegative(const std::string& field, double value, const std::string& unit
 
 void Finite(const std::string& field, const Eigen::Vector3d& v) {
   for (int k = 0; k < 3; ++k) {
-    if (!std::isfinite(v[k])) Fail(field + "[" + std::to_string(k) + "]", v[k], "finite");
+    if (!std::isfinite(v[k])) Fail(field + "." + std::string(1, "xyz"[k]), v[k], "finite");
   }
 }
 
 void ValidateInertia(const std::string& field, const Eigen::Vector3d& i) {
-  for (int k = 0; k < 3; ++k) Positive(field + "[" + std::to_string(k) + "]", i[k], "kg m^2");
+  for (int k = 0; k < 3; ++k) Positive(field + "." + std::string(1, "xyz"[k]), i[k], "kg m^2");
   const double tol = 1e-12 * i.sum();
   if (i.x() + i.y() < i.z() - tol || i.y() + i.z() < i.x() - tol || i.x() + i.z() < i.y() - tol) {
     Fail(field + " (triangle inequality)", i.maxCoeff(), "each moment <= the sum of the other two");
@@ -42,7 +42,7 @@ void ValidateInertia(const std::string& field, const Eigen::Vector3d& i) {
 void ValidateVehicleConfig(const VehicleConfig& config) {
   const QuadrotorConfig& q = config.quad;
   Positive("quad.mass", q.mass, "kg");
-  ValidateInertia("quad.inertia_diag", q.inertia_diag);
+  ValidateInertia("quad.inertia", q.inertia_diag);
   Positive("quad.arm_length", q.arm_length, "m");
   if (!std::isfinite(q.rotor_height)) Fail("quad.rotor_height", q.rotor_height, "finite, m");
   Positive("quad.k_f", q.k_f, "N/(rad/s)^2");
@@ -53,25 +53,25 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
     Fail("quad.omega_max", q.omega_max, "> quad.omega_min, rad/s");
   }
   for (int k = 0; k < 3; ++k) {
-    NonNegative("quad.rotor_drag[" + std::to_string(k) + "]", q.rotor_drag[k], "1/s");
+    NonNegative("quad.rotor_drag." + std::string(1, "xyz"[k]), q.rotor_drag[k], "1/s");
   }
   NonNegative("quad.body_drag", q.body_drag, "N/(m/s)^2");
   for (int k = 0; k < 3; ++k) {
-    Positive("quad.collision_box[" + std::to_string(k) + "]", q.collision_box[k], "m");
+    Positive("quad.collision_box." + std::string(1, "xyz"[k]), q.collision_box[k], "m");
   }
 
   const ArmConfig& a = config.arm;
   if (a.enabled) {
     const control::DeltaGeometry& g = a.geometry;
-    Positive("arm.geometry.base_radius", g.base_radius, "m");
-    Positive("arm.geometry.effector_radius", g.effector_radius, "m");
-    Positive("arm.geometry.upper_arm", g.upper_arm, "m");
-    Positive("arm.geometry.lower_arm", g.lower_arm, "m");
-    if (!(g.q_max > g.q_min)) Fail("arm.geometry.q_max", g.q_max, "> arm.geometry.q_min");
+    Positive("arm.base_radius", g.base_radius, "m");
+    Positive("arm.effector_radius", g.effector_radius, "m");
+    Positive("arm.upper_arm", g.upper_arm, "m");
+    Positive("arm.lower_arm", g.lower_arm, "m");
+    if (!(g.q_max > g.q_min)) Fail("arm.q_max", g.q_max, "> arm.q_min");
     if (!(g.q_min > -M_PI) || !(g.q_max < M_PI)) {
-      Fail("arm.geometry.q_min/q_max", g.q_min, "inside (-pi, pi) rad");
+      Fail("arm.q_min", g.q_min, "with arm.q_max inside (-pi, pi) rad");
     }
-    Finite("arm.mount_B", a.mount_B);
+    Finite("arm.mount", a.mount_B);
     NonNegative("arm.servo_mass", a.servo_mass, "kg");
     Positive("arm.upper_arm_mass", a.upper_arm_mass, "kg");
     Positive("arm.rod_mass", a.rod_mass, "kg");
@@ -79,15 +79,15 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
     Positive("arm.parallelogram_width", a.parallelogram_width, "m");
     if (!(a.parallelogram_width < 2.0 * g.effector_radius * std::sqrt(3.0))) {
       Fail("arm.parallelogram_width", a.parallelogram_width,
-           "< sqrt(3) * 2 r (rods of neighbouring arms must not cross)");
+           "< sqrt(3) * 2 * arm.effector_radius (rods of neighbouring arms must not cross)");
     }
     Positive("arm.link_diameter", a.link_diameter, "m");
     Positive("arm.platform_thickness", a.platform_thickness, "m");
     for (int k = 0; k < 3; ++k) {
       const double qk = a.q_initial[k];
       if (!(qk >= g.q_min && qk <= g.q_max)) {
-        Fail("arm.q_initial[" + std::to_string(k) + "]", qk,
-             "inside [" + std::to_string(g.q_min) + ", " + std::to_string(g.q_max) + "] rad");
+        Fail("arm.q_initial." + std::to_string(k), qk,
+             "inside [arm.q_min, arm.q_max] rad");
       }
     }
     try {
@@ -97,19 +97,15 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
       }
     } catch (const control::KinematicsError& e) {
       throw std::invalid_argument(std::string("vehicle config: arm.q_initial: ") + e.what());
-    } catch (const std::invalid_argument& e) {
-      const std::string what = e.what();
-      if (what.rfind("vehicle config:", 0) == 0) throw;
-      throw std::invalid_argument("vehicle config: arm.geometry: " + what);
     }
     const ServoConfig& s = a.servo;
-    Positive("arm.servo.velocity_limit", s.velocity_limit, "rad/s");
-    Positive("arm.servo.profile_acceleration", s.profile_acceleration, "rad/s^2");
-    Positive("arm.servo.torque_limit", s.torque_limit, "N m");
+    Positive("servo.velocity_limit", s.velocity_limit, "rad/s");
+    Positive("servo.profile_acceleration", s.profile_acceleration, "rad/s^2");
+    Positive("servo.torque_limit", s.torque_limit, "N m");
     if (s.counts_per_turn <= 0) {
-      Fail("arm.servo.counts_per_turn", s.counts_per_turn, "> 0 counts");
+      Fail("servo.counts_per_turn", s.counts_per_turn, "> 0 counts");
     }
-    Positive("arm.servo.velocity_unit", s.velocity_unit, "rad/s per count");
+    Positive("servo.velocity_unit", s.velocity_unit, "rad/s per count");
   }
 
   NonNegative("payload.mass", config.payload.mass, "kg");
@@ -120,7 +116,7 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
   }
   Finite("payload.com_offset", config.payload.com_offset);
   if (config.payload.mass > 0.0) {
-    ValidateInertia("payload inertia (from its shape)", payloads::PrincipalInertia(config.payload));
+    ValidateInertia("payload inertia (from payload.shape)", payloads::PrincipalInertia(config.payload));
   }
 
   const AeroConfig& aero = config.aero;
@@ -130,7 +126,7 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
   NonNegative("aero.payload_cd", aero.payload_cd, "");
 
   const WorldConfig& w = config.world;
-  if (!(w.dt > 0.0 && w.dt <= 0.01)) Fail("world.dt", w.dt, "in (0, 0.01] s");
+  Positive("world.dt", w.dt, "s");
   NonNegative("world.gravity", w.gravity, "m/s^2");
   Finite("world.initial_position", w.initial_position);
   if (!std::isfinite(w.initial_yaw)) Fail("world.initial_yaw", w.initial_yaw, "finite, rad");

@@ -8,7 +8,7 @@ namespace deltabench::physics {
 namespace {
 
 [[noreturn]] void Fail(const std::string& field, const std::string& what) {
-  throw std::invalid_argument("sensors: " + field + " " + what);
+  throw std::invalid_argument(field + " " + what);
 }
 
 std::string Str(double value) {
@@ -20,7 +20,7 @@ std::string Str(double value) {
 
 void CheckDt(double physics_dt) {
   if (!std::isfinite(physics_dt) || physics_dt <= 0.0) {
-    Fail("physics_dt", "= " + Str(physics_dt) + " s must be positive and finite");
+    Fail("world.dt", "= " + Str(physics_dt) + " s must be positive and finite");
   }
 }
 
@@ -68,7 +68,7 @@ std::int64_t SamplePeriodTicks(double rate_hz, double physics_dt, const char* fi
   const double whole = std::round(ratio);
   if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * whole || whole > 1e15) {
     Fail(field, "= " + Str(rate_hz) + " Hz does not divide the physics rate " +
-                    Str(1.0 / physics_dt) + " Hz (dt = " + Str(physics_dt) +
+                    Str(1.0 / physics_dt) + " Hz (world.dt = " + Str(physics_dt) +
                     " s): the sample period must be a whole number of physics ticks");
   }
   return static_cast<std::int64_t>(whole);
@@ -84,7 +84,7 @@ Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
       stream_(stream) {
   CheckDt(physics_dt);
   if (!std::isfinite(config.rate_hz) || config.rate_hz <= 0.0 || samples_per_tick_ > 1.0 + 1e-12) {
-    Fail("imu.rate_hz", "= " + Str(config.rate_hz) + " Hz must be positive and at most the physics rate " +
+    Fail("imu.rate", "= " + Str(config.rate_hz) + " Hz must be positive and at most the physics rate (1 / world.dt) " +
                             Str(1.0 / physics_dt) + " Hz");
   }
   if (!std::isfinite(config.gravity) || config.gravity < 0.0) {
@@ -94,8 +94,8 @@ Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
   CheckNonNegative(config.gyro_noise_density, "imu.gyro_noise_density", "rad/s/sqrt(Hz)");
   CheckNonNegative(config.accel_bias_random_walk, "imu.accel_bias_random_walk", "m/s^3/sqrt(Hz)");
   CheckNonNegative(config.gyro_bias_random_walk, "imu.gyro_bias_random_walk", "rad/s^2/sqrt(Hz)");
-  CheckNonNegative(config.accel_bias_initial_std, "imu.accel_bias_initial_std", "m/s^2");
-  CheckNonNegative(config.gyro_bias_initial_std, "imu.gyro_bias_initial_std", "rad/s");
+  CheckNonNegative(config.accel_bias_initial_std, "imu.accel_bias_initial", "m/s^2");
+  CheckNonNegative(config.gyro_bias_initial_std, "imu.gyro_bias_initial", "rad/s");
   // the mean sample period
   const double period_s = 1.0 / config.rate_hz;
   accel_white_std_ = config.accel_noise_density / std::sqrt(period_s);
@@ -156,13 +156,13 @@ bool Imu::Sample(const TruthState& truth) {
 MotionCapture::MotionCapture(const MotionCaptureConfig& config, double physics_dt,
                              RandomStream stream)
     : config_(config),
-      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "mocap.rate_hz")),
+      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "mocap.rate")),
       initial_stream_(stream),
       stream_(stream) {
   CheckNonNegative(config.latency, "mocap.latency", "s");
-  CheckNonNegative(config.position_noise_std, "mocap.position_noise_std", "m");
-  CheckNonNegative(config.attitude_noise_std, "mocap.attitude_noise_std", "rad");
-  CheckNonNegative(config.velocity_cutoff_hz, "mocap.velocity_cutoff_hz", "Hz");
+  CheckNonNegative(config.position_noise_std, "mocap.position_noise", "m");
+  CheckNonNegative(config.attitude_noise_std, "mocap.attitude_noise", "rad");
+  CheckNonNegative(config.velocity_cutoff_hz, "mocap.velocity_cutoff", "Hz");
   const double latency_ticks = std::round(config.latency / physics_dt);
   if (latency_ticks > 1e15) {
     Fail("mocap.latency", "= " + Str(config.latency) + " s is too large");
@@ -229,7 +229,7 @@ bool MotionCapture::Sample(const TruthState& truth) {
 
 ServoEncoders::ServoEncoders(const EncoderConfig& config, double physics_dt, RandomStream stream)
     : config_(config),
-      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "encoders.rate_hz")),
+      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "encoders.rate")),
       resolution_(0.0),
       initial_stream_(stream),
       stream_(stream) {

@@ -29,7 +29,7 @@ FrozenTurbulence::FrozenTurbulence(const std::array<RationalShape, 3>& shapes,
   const double cells = std::ceil(options.history / grid_step_) + 2.0;
   if (cells > static_cast<double>(kMaxSamples)) {
     throw std::invalid_argument(
-        "wind.turbulence.history: " + std::to_string(options.history) + " m at a grid step of " +
+        "wind.history: " + std::to_string(options.history) + " m at a grid step of " +
         std::to_string(grid_step_) + " m needs " + std::to_string(cells) + " samples (at most " +
         std::to_string(kMaxSamples) + "); shorten the history or raise the physics dt");
   }

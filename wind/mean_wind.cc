@@ -32,7 +32,7 @@ double MeanWindProfile::SpeedAt(double height) const {
 
 void MeanWind::set_speed(double speed) {
   if (!(speed >= 0.0) || !std::isfinite(speed)) {
-    throw std::invalid_argument("wind.mean_speed must be finite and >= 0 m/s");
+    throw std::invalid_argument("wind.speed must be finite and >= 0 m/s");
   }
   MeanWindConfig c = profile_.config();
   c.speed = speed;

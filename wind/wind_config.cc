@@ -116,50 +116,50 @@ void RequireEnum(const Names<E, N>& names, E value, const std::string& field) {
 }
 
 void ValidateMean(const MeanWindConfig& m) {
-  RequireAtLeast("wind.mean.speed", m.speed, 0.0, "m/s");
-  RequireAbove("wind.mean.reference_height", m.reference_height, 0.0, "m");
-  RequireFinite("wind.mean.direction_deg", m.direction_deg, "deg");
-  RequireEnum(kShear, m.shear, "wind.mean.shear");
+  RequireAtLeast("wind.speed", m.speed, 0.0, "m/s");
+  RequireAbove("wind.reference_height", m.reference_height, 0.0, "m");
+  RequireFinite("wind.direction", m.direction_deg, "deg");
+  RequireEnum(kShear, m.shear, "wind.shear");
   if (m.shear == ShearModel::kLog) {
-    RequireAbove("wind.mean.roughness_length", m.roughness_length, 0.0, "m");
+    RequireAbove("wind.roughness", m.roughness_length, 0.0, "m");
     if (!(m.roughness_length < 3.0 * kFoot)) {
-      Fail("wind.mean.roughness_length",
+      Fail("wind.roughness",
            Num(m.roughness_length) + " m must be < 0.9144 m (3 ft, the log law's lower clamp)");
     }
     if (!(m.reference_height >= 3.0 * kFoot)) {
-      Fail("wind.mean.reference_height",
+      Fail("wind.reference_height",
            Num(m.reference_height) + " m must be >= 0.9144 m (3 ft) with the log shear");
     }
   }
   if (m.shear == ShearModel::kPower) {
-    RequireAtLeast("wind.mean.power_exponent", m.power_exponent, 0.0, "");
+    RequireAtLeast("wind.power_exponent", m.power_exponent, 0.0, "");
   }
 }
 
 void ValidateTurbulence(const TurbulenceConfig& t) {
-  RequireEnum(kModel, t.model, "wind.turbulence.model");
+  RequireEnum(kModel, t.model, "wind.turbulence_model");
   if (t.model == TurbulenceModel::kNone) return;
-  RequireEnum(kForm, t.form, "wind.turbulence.form");
-  RequireEnum(kIntensity, t.intensity, "wind.turbulence.intensity");
-  RequireEnum(kConvection, t.v_eff, "wind.turbulence.v_eff");
-  RequireAbove("wind.turbulence.v_min", t.v_min, 0.0, "m/s");
-  RequireAbove("wind.turbulence.history", t.history, 0.0, "m");
-  RequireAbove("wind.turbulence.height", t.height, 0.0, "m");
+  RequireEnum(kForm, t.form, "wind.turbulence_form");
+  RequireEnum(kIntensity, t.intensity, "wind.turbulence");
+  RequireEnum(kConvection, t.v_eff, "wind.v_eff");
+  RequireAbove("wind.v_min", t.v_min, 0.0, "m/s");
+  RequireAbove("wind.history", t.history, 0.0, "m");
+  RequireAbove("wind.turbulence_height", t.height, 0.0, "m");
   if (t.intensity == TurbulenceIntensity::kDirect) {
     const char* axes[3] = {"u", "v", "w"};
     for (int i = 0; i < 3; ++i) {
-      RequireAtLeast(std::string("wind.turbulence.sigma_") + axes[i], t.sigma(i), 0.0, "m/s");
-      RequireAbove(std::string("wind.turbulence.length_") + axes[i], t.length(i), 0.0, "m");
+      RequireAtLeast(std::string("wind.turbulence_sigma.") + axes[i], t.sigma(i), 0.0, "m/s");
+      RequireAbove(std::string("wind.turbulence_length.") + axes[i], t.length(i), 0.0, "m");
     }
   } else {
     if (t.height > 1000.0 * kFoot) {
-      Fail("wind.turbulence.height",
+      Fail("wind.turbulence_height",
            Num(t.height) +
                " m is above the low-altitude model's 304.8 m (1000 ft); give "
                "sigma and length directly (intensity direct)");
     }
     if (t.intensity == TurbulenceIntensity::kW20) {
-      RequireAtLeast("wind.turbulence.w20", t.w20, 0.0, "m/s");
+      RequireAtLeast("wind.turbulence_w20", t.w20, 0.0, "m/s");
     }
   }
 }
@@ -167,7 +167,7 @@ void ValidateTurbulence(const TurbulenceConfig& t) {
 void ValidateGusts(const GustConfig& g) {
   for (size_t i = 0; i < g.scheduled.size(); ++i) {
     const ScheduledGust& s = g.scheduled[i];
-    const std::string f = "wind.gusts.scheduled[" + std::to_string(i) + "].";
+    const std::string f = "wind.gusts (gust " + std::to_string(i + 1) + ") ";
     RequireFinite(f + "start", s.start, "s");
     for (int k = 0; k < 3; ++k) RequireFinite(f + "amplitude", s.amplitude(k), "m/s");
     RequireAtLeast(f + "rise", s.rise, 0.0, "s");
@@ -175,26 +175,26 @@ void ValidateGusts(const GustConfig& g) {
     RequireAtLeast(f + "fall", s.fall, 0.0, "s");
   }
   const RandomGustConfig& r = g.random;
-  RequireAtLeast("wind.gusts.random.rate", r.rate, 0.0, "1/s");
+  RequireAtLeast("wind.gust_rate", r.rate, 0.0, "1/s");
   if (r.rate == 0.0) return;
-  RequireFinite("wind.gusts.random.begin", r.begin, "s");
+  RequireFinite("wind.gust_begin", r.begin, "s");
   if (!(r.end > r.begin)) {
-    Fail("wind.gusts.random.end", Num(r.end) + " s must be > begin " + Num(r.begin) + " s");
+    Fail("wind.gust_begin", Num(r.begin) + " s must be < the end of random gusts " + Num(r.end) + " s");
   }
-  RequireEnum(kAmplitude, r.amplitude_distribution, "wind.gusts.random.amplitude_distribution");
+  RequireEnum(kAmplitude, r.amplitude_distribution, "wind.gust_amplitude");
   if (r.amplitude_distribution == GustAmplitudeDistribution::kUniform) {
-    RequireFinite("wind.gusts.random.amplitude_min", r.amplitude_min, "m/s");
-    RequireFinite("wind.gusts.random.amplitude_max", r.amplitude_max, "m/s");
+    RequireFinite("wind.gust_amplitude_min", r.amplitude_min, "m/s");
+    RequireFinite("wind.gust_amplitude_max", r.amplitude_max, "m/s");
     if (r.amplitude_min > r.amplitude_max) {
-      Fail("wind.gusts.random.amplitude_min",
-           Num(r.amplitude_min) + " m/s must be <= amplitude_max " + Num(r.amplitude_max) + " m/s");
+      Fail("wind.gust_amplitude_min",
+           Num(r.amplitude_min) + " m/s must be <= wind.gust_amplitude_max " + Num(r.amplitude_max) + " m/s");
     }
   } else {
-    RequireFinite("wind.gusts.random.amplitude_mean", r.amplitude_mean, "m/s");
-    RequireAtLeast("wind.gusts.random.amplitude_std", r.amplitude_std, 0.0, "m/s");
+    RequireFinite("wind.gust_amplitude_mean", r.amplitude_mean, "m/s");
+    RequireAtLeast("wind.gust_amplitude_std", r.amplitude_std, 0.0, "m/s");
   }
-  RequireEnum(kDirection, r.direction, "wind.gusts.random.direction");
-  RequireAtLeast("wind.gusts.random.direction_spread_deg", r.direction_spread_deg, 0.0, "deg");
+  RequireEnum(kDirection, r.direction, "wind.gust_direction");
+  RequireAtLeast("wind.gust_direction_spread", r.direction_spread_deg, 0.0, "deg");
   RequireFinite("wind.gusts.random.elevation_min_deg", r.elevation_min_deg, "deg");
   RequireFinite("wind.gusts.random.elevation_max_deg", r.elevation_max_deg, "deg");
   if (!(r.elevation_min_deg >= -90.0 && r.elevation_max_deg <= 90.0 &&
@@ -203,9 +203,9 @@ void ValidateGusts(const GustConfig& g) {
          "[" + Num(r.elevation_min_deg) + ", " + Num(r.elevation_max_deg) +
              "] deg must be an ordered range within [-90, 90]");
   }
-  RequireRange("wind.gusts.random.rise", r.rise_min, r.rise_max, "s");
-  RequireRange("wind.gusts.random.hold", r.hold_min, r.hold_max, "s");
-  RequireRange("wind.gusts.random.fall", r.fall_min, r.fall_max, "s");
+  RequireRange("wind.gust_rise", r.rise_min, r.rise_max, "s");
+  RequireRange("wind.gust_hold", r.hold_min, r.hold_max, "s");
+  RequireRange("wind.gust_fall", r.fall_min, r.fall_max, "s");
 }
 
 }  // namespace

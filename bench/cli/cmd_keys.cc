@@ -21,7 +21,8 @@ int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::os
   const po::variables_map vm = ParseArgs("keys", args, desc, pos);
   if (vm.count("help")) {
     PrintHelp(out, "keys [CONFIG] [--set key=value ...]",
-              "Every configuration key with its resolved value, unit, accepted values and meaning.",
+              "Every configuration key with its resolved value, unit, the values it accepts (its range)\n"
+              "and its meaning.",
               desc);
     return kExitOk;
   }
@@ -29,7 +30,7 @@ int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::os
   for (const Param& p : ParamTable::Scenario().params()) {
     out << p.key << " = " << p.format(config);
     if (!p.unit.empty()) out << "  [" << p.unit << "]";
-    out << "\n    " << p.help << "; " << p.expected << "\n";
+    out << "  accepts " << p.expected << "\n    " << p.help << "\n";
   }
   return kExitOk;
 }

@@ -85,7 +85,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
               "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
               "says why), 2 for bad input.\n"
               "Events (--event, after the config's [events]): payload.release, payload.attach\n"
-              "[mass= shape= ... belief=update], payload.belief mass=M, wind.mean_speed=V,\n"
+              "[mass= shape= ... belief=update], payload.belief mass=M, wind.speed=V,\n"
               "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
               "controller.switch NAME; each applies at tick ceil(T / world.dt).",
               desc);

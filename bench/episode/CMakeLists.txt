@@ -16,3 +16,5 @@ deltabench_test(episode_plugin_test SOURCES test/plugin_test.cc
   DEPS deltabench::cli LABELS cli)
 target_compile_definitions(episode_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
 add_dependencies(episode_plugin_test ${DELTABENCH_TEST_PLUGINS})
+deltabench_test(episode_key_ranges_test SOURCES test/key_ranges_test.cc DEPS deltabench::episode
+  LABELS cli)

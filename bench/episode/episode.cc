@@ -198,7 +198,7 @@ Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
       kin(c.vehicle.arm.geometry),
       wind(AsInputError(
           [&] { return wind::MakeWindField(ResolveWindConfig(c), dt, c.episode.seed); })),
-      sim(c.vehicle, wind.get()),
+      sim(AsInputError([&] { return physics::AerialManipulator(c.vehicle, wind.get()); })),
       metrics(c.episode.settle_time, dt, c.vehicle.arm.servo.velocity_limit, c.vehicle.arm.enabled) {
   sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
   sensors.Sample(sim.state());

@@ -17,10 +17,11 @@
 namespace deltabench::bench {
 namespace {
 
-// bounds of the event arguments
-constexpr double kMaxWindSpeed = 100.0;     // m/s
-constexpr double kMaxGustDuration = 1e4;    // s
-constexpr double kMaxPayloadBelief = 10.0;  // kg, as belief.payload_mass
+// the range of an event argument: that of the key it stands for (one range per quantity)
+const Range& KeyRange(const std::string& key) {
+  const Param* p = ParamTable::Scenario().Find(key);
+  return *p->range;
+}
 
 std::vector<std::string> Tokens(const std::string& text) {
   std::istringstream in(text);
@@ -91,15 +92,17 @@ class EventParser {
     } else if (name == "payload.belief") {
       event_.kind = EventKind::kPayloadBelief;
       Only({"mass"}, 0, false);
-      event_.value = Number("mass", Required("mass"), 0.0, kMaxPayloadBelief);
-    } else if (name == "wind.mean_speed") {
+      event_.value = Number("mass", Required("mass"), KeyRange("belief.payload_mass"));
+    } else if (name == "wind.speed" || name == "wind.mean_speed") {
+      // wind.mean_speed: the earlier name, read as wind.speed (and recorded so)
       event_.kind = EventKind::kWindMeanSpeed;
       Only({}, 0, true);
-      event_.value = Number(name, inline_value_, 0.0, kMaxWindSpeed);
+      event_.value = Number("wind.speed", inline_value_, KeyRange("wind.speed"));
+      event_.body = "wind.speed=" + inline_value_;
     } else if (name == "wind.direction") {
       event_.kind = EventKind::kWindDirection;
       Only({}, 0, true);
-      event_.value = Number(name, inline_value_, -360.0, 360.0);
+      event_.value = Number(name, inline_value_, KeyRange("wind.direction"));
     } else if (name == "wind.gust") {
       ParseGust();
     } else if (name == "controller.switch") {
@@ -114,7 +117,7 @@ class EventParser {
       }
     } else {
       Fail("unknown event '" + name +
-           "' (expected payload.release, payload.attach, payload.belief, wind.mean_speed=V, "
+           "' (expected payload.release, payload.attach, payload.belief, wind.speed=V, "
            "wind.direction=DEG, wind.gust or controller.switch NAME)");
     }
     return event_;
@@ -157,14 +160,14 @@ class EventParser {
     return *v;
   }
 
-  double Number(const std::string& key, const std::string& value, double lo, double hi) const {
+  double Number(const std::string& key, const std::string& value, const Range& range) const {
     double v = 0.0;
     try {
       v = ParseNumber(value);
     } catch (const std::invalid_argument&) {
       Fail(key + " '" + value + "' is not a number");
     }
-    if (v < lo || v > hi) Fail(key + " " + value + " is outside " + RangeText(lo, hi));
+    if (!range.Contains(v)) Fail(key + " " + value + " is outside " + range.Text());
     return v;
   }
 
@@ -217,16 +220,20 @@ class EventParser {
     } catch (const std::invalid_argument&) {
       Fail("amplitude '" + a + "': expected x,y,z [m/s] (no spaces)");
     }
-    if (event_.gust.amplitude.cwiseAbs().maxCoeff() > kMaxWindSpeed) {
-      Fail("amplitude '" + a + "' is outside " + RangeText(-kMaxWindSpeed, kMaxWindSpeed) + " m/s");
+    // the ranges of the random gusts' amplitude and shape keys
+    const Range& amplitude = KeyRange("wind.gust_amplitude_mean");
+    for (int k = 0; k < 3; ++k) {
+      if (!amplitude.Contains(event_.gust.amplitude(k))) {
+        Fail("amplitude '" + a + "': each component must be in " + amplitude.Text() + " m/s");
+      }
     }
-    const auto duration = [&](const char* key, double fallback) {
+    const auto duration = [&](const char* key, const char* range_key, double fallback) {
       const std::string* v = Find(key);
-      return v == nullptr ? fallback : Number(key, *v, 0.0, kMaxGustDuration);
+      return v == nullptr ? fallback : Number(key, *v, KeyRange(range_key));
     };
-    event_.gust.rise = duration("rise", 1.0);
-    event_.gust.hold = duration("hold", 0.0);
-    event_.gust.fall = duration("fall", event_.gust.rise);
+    event_.gust.rise = duration("rise", "wind.gust_rise_max", 1.0);
+    event_.gust.hold = duration("hold", "wind.gust_hold_max", 0.0);
+    event_.gust.fall = duration("fall", "wind.gust_fall_max", event_.gust.rise);
     event_.gust.start = static_cast<double>(event_.tick) * config_.vehicle.world.dt;
   }
 
@@ -250,7 +257,7 @@ std::string EventKindName(EventKind kind) {
     case EventKind::kPayloadBelief:
       return "payload.belief";
     case EventKind::kWindMeanSpeed:
-      return "wind.mean_speed";
+      return "wind.speed";
     case EventKind::kWindDirection:
       return "wind.direction";
     case EventKind::kWindGust:

@@ -15,7 +15,7 @@ enum class EventKind {
   kPayloadRelease,    ///< "payload.release [belief=update]"
   kPayloadAttach,     ///< "payload.attach [mass=..] [shape=..] ... [belief=update]"
   kPayloadBelief,     ///< "payload.belief mass=M"
-  kWindMeanSpeed,     ///< "wind.mean_speed=V"
+  kWindMeanSpeed,     ///< "wind.speed=V" (also read as "wind.mean_speed=V")
   kWindDirection,     ///< "wind.direction=DEG"
   kWindGust,          ///< "wind.gust amplitude=x,y,z [rise=..] [hold=..] [fall=..]"
   kControllerSwitch,  ///< "controller.switch NAME"
@@ -42,7 +42,9 @@ std::string EventKindName(EventKind kind);
 ///       mass; keep (the default) leaves its belief as it was.
 ///   payload.belief mass=M
 ///       the controller's belief of the payload mass becomes M kg (nothing physical).
-///   wind.mean_speed=V      mean wind speed [m/s] from now on (shear and direction stay)
+///   wind.speed=V           mean wind speed [m/s, wind.speed's range] from now on (shear and
+///                          direction stay); the earlier spelling wind.mean_speed=V is read
+///                          and recorded as wind.speed=V
 ///   wind.direction=DEG     mean wind direction [deg, wind.direction convention] from now on
 ///   wind.gust amplitude=x,y,z [rise=R] [hold=H] [fall=F]
 ///       a 1 - cosine gust [m/s, world] starting at the event's tick; R default 1 s, H 0 s,

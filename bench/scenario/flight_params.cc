@@ -189,32 +189,32 @@ void RegisterController(ParamTable* t) {
   struct Gain {
     const char* key;
     double control::Px4Config::*field;
-    double lo, hi;
+    Range range;
     const char* unit;
     const char* help;
   };
   static const Gain gains[] = {
-      {"xy_p", &control::Px4Config::xy_p, 0.0, 50.0, "1/s", "MPC_XY_P"},
-      {"z_p", &control::Px4Config::z_p, 0.0, 50.0, "1/s", "MPC_Z_P"},
-      {"xy_vel_p", &control::Px4Config::xy_vel_p, 0.0, 50.0, "1/s", "MPC_XY_VEL_P_ACC"},
-      {"xy_vel_i", &control::Px4Config::xy_vel_i, 0.0, 50.0, "1/s^2", "MPC_XY_VEL_I_ACC"},
-      {"xy_vel_d", &control::Px4Config::xy_vel_d, 0.0, 10.0, "", "MPC_XY_VEL_D_ACC"},
-      {"z_vel_p", &control::Px4Config::z_vel_p, 0.0, 50.0, "1/s", "MPC_Z_VEL_P_ACC"},
-      {"z_vel_i", &control::Px4Config::z_vel_i, 0.0, 50.0, "1/s^2", "MPC_Z_VEL_I_ACC"},
-      {"z_vel_d", &control::Px4Config::z_vel_d, 0.0, 10.0, "", "MPC_Z_VEL_D_ACC"},
-      {"xy_vel_max", &control::Px4Config::xy_vel_max, 0.01, 50.0, "m/s", "MPC_XY_VEL_MAX"},
-      {"z_vel_max_up", &control::Px4Config::z_vel_max_up, 0.01, 50.0, "m/s", "MPC_Z_VEL_MAX_UP"},
-      {"z_vel_max_down", &control::Px4Config::z_vel_max_down, 0.01, 50.0, "m/s",
+      {"xy_p", &control::Px4Config::xy_p, {0.0, 50.0}, "1/s", "MPC_XY_P"},
+      {"z_p", &control::Px4Config::z_p, {0.0, 50.0}, "1/s", "MPC_Z_P"},
+      {"xy_vel_p", &control::Px4Config::xy_vel_p, Above(0.0, 50.0), "1/s", "MPC_XY_VEL_P_ACC"},
+      {"xy_vel_i", &control::Px4Config::xy_vel_i, {0.0, 50.0}, "1/s^2", "MPC_XY_VEL_I_ACC"},
+      {"xy_vel_d", &control::Px4Config::xy_vel_d, {0.0, 10.0}, "", "MPC_XY_VEL_D_ACC"},
+      {"z_vel_p", &control::Px4Config::z_vel_p, {0.0, 50.0}, "1/s", "MPC_Z_VEL_P_ACC"},
+      {"z_vel_i", &control::Px4Config::z_vel_i, {0.0, 50.0}, "1/s^2", "MPC_Z_VEL_I_ACC"},
+      {"z_vel_d", &control::Px4Config::z_vel_d, {0.0, 10.0}, "", "MPC_Z_VEL_D_ACC"},
+      {"xy_vel_max", &control::Px4Config::xy_vel_max, {0.01, 50.0}, "m/s", "MPC_XY_VEL_MAX"},
+      {"z_vel_max_up", &control::Px4Config::z_vel_max_up, {0.01, 50.0}, "m/s", "MPC_Z_VEL_MAX_UP"},
+      {"z_vel_max_down", &control::Px4Config::z_vel_max_down, {0.01, 50.0}, "m/s",
        "MPC_Z_VEL_MAX_DN"},
-      {"tilt_max", &control::Px4Config::tilt_max, 0.05, 1.5, "rad", "MPC_TILTMAX_AIR"},
-      {"roll_p", &control::Px4Config::roll_p, 0.0, 50.0, "1/s", "MC_ROLL_P"},
-      {"pitch_p", &control::Px4Config::pitch_p, 0.0, 50.0, "1/s", "MC_PITCH_P"},
-      {"yaw_p", &control::Px4Config::yaw_p, 0.0, 50.0, "1/s", "MC_YAW_P"},
+      {"tilt_max", &control::Px4Config::tilt_max, {0.05, 1.5}, "rad", "MPC_TILTMAX_AIR"},
+      {"roll_p", &control::Px4Config::roll_p, {0.0, 50.0}, "1/s", "MC_ROLL_P"},
+      {"pitch_p", &control::Px4Config::pitch_p, {0.0, 50.0}, "1/s", "MC_PITCH_P"},
+      {"yaw_p", &control::Px4Config::yaw_p, {0.0, 50.0}, "1/s", "MC_YAW_P"},
   };
   for (const Gain& g : gains) {
     const auto field = g.field;
     t->Add(DoubleParam(std::string("px4.") + g.key,
-                       [field](auto& c) -> auto& { return c.control.px4.*field; }, g.lo, g.hi,
+                       [field](auto& c) -> auto& { return c.control.px4.*field; }, g.range,
                        g.unit, std::string("px4 cascade gain ") + g.help));
   }
 

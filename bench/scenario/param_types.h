@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <charconv>
+#include <initializer_list>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -17,26 +18,31 @@
 
 namespace deltabench::bench {
 
-inline std::string RangeText(double lo, double hi) {
-  return "[" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]";
-}
+inline std::string RangeText(double lo, double hi) { return Range{lo, hi}.Text(); }
 
 template <typename F>
-Param DoubleParam(std::string key, F acc, double lo, double hi, std::string unit,
-                  std::string help) {
+Param DoubleParam(std::string key, F acc, Range range, std::string unit, std::string help) {
   Param p;
   p.key = std::move(key);
   p.unit = std::move(unit);
   p.help = std::move(help);
-  p.expected = "a number in " + RangeText(lo, hi);
-  p.parse = [acc, lo, hi](ScenarioConfig& c, const std::string& s) {
+  p.expected = "a number in " + range.Text();
+  p.range = range;
+  p.parse = [acc, range](ScenarioConfig& c, const std::string& s) {
     const double v = ParseNumber(s);
-    if (v < lo || v > hi) throw std::invalid_argument("out of range");
+    if (!range.Contains(v)) throw std::invalid_argument("out of range");
     acc(c) = v;
   };
   p.format = [acc](const ScenarioConfig& c) { return FormatDouble(acc(c)); };
   p.scalar = [acc](ScenarioConfig& c) -> double* { return &acc(c); };
   return p;
+}
+
+/// A number in the closed range [lo, hi].
+template <typename F>
+Param DoubleParam(std::string key, F acc, double lo, double hi, std::string unit,
+                  std::string help) {
+  return DoubleParam(std::move(key), acc, Range{lo, hi}, std::move(unit), std::move(help));
 }
 
 template <typename F>
@@ -122,20 +128,29 @@ inline std::string FormatVec3(const Eigen::Vector3d& v) {
 }
 
 template <typename F>
-Param Vec3Param(std::string key, F acc, double lo, double hi, std::string unit,
-                std::string help) {
+Param Vec3Param(std::string key, F acc, Range range, std::string unit, std::string help) {
   Param p;
   p.key = std::move(key);
   p.unit = std::move(unit);
   p.help = std::move(help);
-  p.expected = "three comma-separated numbers x,y,z, each in " + RangeText(lo, hi);
-  p.parse = [acc, lo, hi](ScenarioConfig& c, const std::string& s) {
+  p.expected = "three comma-separated numbers x,y,z, each in " + range.Text();
+  p.range = range;
+  p.parse = [acc, range](ScenarioConfig& c, const std::string& s) {
     const Eigen::Vector3d v = ParseVec3(s);
-    if (v.minCoeff() < lo || v.maxCoeff() > hi) throw std::invalid_argument("out of range");
+    for (int k = 0; k < 3; ++k) {
+      if (!range.Contains(v(k))) throw std::invalid_argument("out of range");
+    }
     acc(c) = v;
   };
   p.format = [acc](const ScenarioConfig& c) { return FormatVec3(acc(c)); };
   return p;
+}
+
+/// Three numbers, each in the closed range [lo, hi].
+template <typename F>
+Param Vec3Param(std::string key, F acc, double lo, double hi, std::string unit,
+                std::string help) {
+  return Vec3Param(std::move(key), acc, Range{lo, hi}, std::move(unit), std::move(help));
 }
 
 /// A text choice mapped to a value of any type (enum, string).
@@ -165,6 +180,16 @@ Param ChoiceParam(std::string key, F acc, std::vector<std::pair<std::string, T>>
     return std::string("?");
   };
   return p;
+}
+
+/// A choice among enum values named by the module that defines them (`name(value)`), so
+/// that the names are written once.
+template <typename T, typename F, typename N>
+Param EnumParam(std::string key, F acc, std::initializer_list<T> values, N name,
+                std::string help) {
+  std::vector<std::pair<std::string, T>> choices;
+  for (const T& v : values) choices.emplace_back(name(v), v);
+  return ChoiceParam<T>(std::move(key), acc, std::move(choices), std::move(help));
 }
 
 /// Free text (names, paths); `allow_empty` false rejects "".

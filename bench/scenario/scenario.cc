@@ -1,5 +1,6 @@
 #include "bench/scenario/scenario.h"
 
+#include <optional>
 #include <stdexcept>
 
 #include "bench/io/errors.h"
@@ -9,6 +10,7 @@
 #include "bench/scenario/plugin_library.h"
 #include "control/delta_kinematics.h"
 #include "payloads/payload.h"
+#include "physics/config_validation.h"
 
 namespace deltabench::bench {
 
@@ -67,11 +69,16 @@ void ValidateScenario(const ScenarioConfig& config) {
       throw InputError("arm.q_min (" + FormatDouble(g.q_min) + ") must be below arm.q_max (" +
                        FormatDouble(g.q_max) + ")");
     }
+    std::optional<control::DeltaKinematics> kin;
     try {
-      const control::DeltaKinematics kin(g);
-      (void)kin.Forward(v.arm.q_initial);
+      kin.emplace(g);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());  // names the arm.* keys
+    }
+    try {
+      (void)kin->Forward(v.arm.q_initial);
     } catch (const std::exception& e) {
-      throw InputError(std::string("arm geometry / arm.q_initial: ") + e.what());
+      throw InputError(std::string("arm.q_initial: ") + e.what());
     }
   }
   try {
@@ -87,6 +94,7 @@ void ValidateScenario(const ScenarioConfig& config) {
   }
   try {
     payloads::Validate(v.payload);
+    physics::ValidateVehicleConfig(v);  // the physical checks (each names its keys)
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }

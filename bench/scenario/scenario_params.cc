@@ -22,7 +22,7 @@ void RegisterWorld(ParamTable* t) {
   t->Add(DoubleParam("world.dt", [](auto& c) -> auto& { return c.vehicle.world.dt; }, 1e-5,
                      0.01, "s", "physics step"));
   t->Add(DoubleParam("world.gravity", [](auto& c) -> auto& { return c.vehicle.world.gravity; },
-                     0.0, 30.0, "m/s^2", "gravitational acceleration (along -z)"));
+                     Above(0.0, 30.0), "m/s^2", "gravitational acceleration (along -z)"));
   t->Add(BoolParam("world.ground", [](auto& c) -> auto& { return c.vehicle.world.ground; },
                    "ground plane at z = 0"));
   t->Add(Vec3Param("world.initial_position",
@@ -46,7 +46,7 @@ void RegisterQuad(ParamTable* t) {
   t->Add(DoubleParam("quad.k_f", [](auto& c) -> auto& { return c.vehicle.quad.k_f; }, 1e-9, 1e-2,
                      "N/(rad/s)^2", "thrust coefficient"));
   t->Add(DoubleParam("quad.km_over_kf", [](auto& c) -> auto& { return c.vehicle.quad.km_over_kf; },
-                     0.0, 1.0, "m", "yaw moment per unit thrust"));
+                     Above(0.0, 1.0), "m", "yaw moment per unit thrust"));
   t->Add(DoubleParam("quad.motor_time_constant",
                      [](auto& c) -> auto& { return c.vehicle.quad.motor_time_constant; }, 1e-4, 1.0,
                      "s", "first-order lag of the rotor speed"));
@@ -79,9 +79,9 @@ void RegisterArm(ParamTable* t) {
                      [](auto& c) -> auto& { return c.vehicle.arm.geometry.lower_arm; }, 1e-3, 2.0,
                      "m", "lower-arm (parallelogram) length L_l"));
   t->Add(DoubleParam("arm.q_min", [](auto& c) -> auto& { return c.vehicle.arm.geometry.q_min; },
-                     -M_PI, M_PI, "rad", "lowest servo angle (below horizontal positive)"));
+                     Between(-M_PI, M_PI), "rad", "lowest servo angle (below horizontal positive)"));
   t->Add(DoubleParam("arm.q_max", [](auto& c) -> auto& { return c.vehicle.arm.geometry.q_max; },
-                     -M_PI, M_PI, "rad", "highest servo angle"));
+                     Between(-M_PI, M_PI), "rad", "highest servo angle"));
   t->Add(DoubleParam("arm.singularity_tolerance",
                      [](auto& c) -> auto& { return c.vehicle.arm.geometry.singularity_tolerance; },
                      1e-9, 0.5, "", "normalised conditioning bound for singularities"));
@@ -153,12 +153,9 @@ void RegisterPayload(ParamTable* t) {
   t->Add(Vec3Param("payload.com_offset",
                    [](auto& c) -> auto& { return c.vehicle.payload.com_offset; }, -1.0, 1.0, "m",
                    "payload centre of mass from the platform centre (frame A)"));
-  t->Add(ChoiceParam<Shape>("payload.shape", [](auto& c) -> auto& { return c.vehicle.payload.shape; },
-                            {{"sphere", Shape::kSphere},
-                             {"box", Shape::kBox},
-                             {"cylinder", Shape::kCylinder},
-                             {"given", Shape::kGiven}},
-                            "shape the inertia is derived from"));
+  t->Add(EnumParam("payload.shape", [](auto& c) -> auto& { return c.vehicle.payload.shape; },
+                   {Shape::kSphere, Shape::kBox, Shape::kCylinder, Shape::kGiven},
+                   payloads::ShapeName, "shape the inertia is derived from"));
   t->Add(DoubleParam("payload.radius", [](auto& c) -> auto& { return c.vehicle.payload.radius; },
                      1e-4, 1.0, "m", "sphere / cylinder radius"));
   t->Add(Vec3Param("payload.box_size", [](auto& c) -> auto& { return c.vehicle.payload.box_size; },
@@ -170,9 +167,9 @@ void RegisterPayload(ParamTable* t) {
                    "kg m^2", "principal inertia for shape = given"));
   using payloads::Attachment;
   using payloads::CableModel;
-  t->Add(ChoiceParam<Attachment>(
+  t->Add(EnumParam(
       "payload.attachment", [](auto& c) -> auto& { return c.vehicle.payload.attachment; },
-      {{"rigid", Attachment::kRigid}, {"cable", Attachment::kCable}},
+      {Attachment::kRigid, Attachment::kCable}, payloads::AttachmentName,
       "rigid: fixed at com_offset; cable: hanging cable_length below cable_anchor"));
   t->Add(Vec3Param(
       "payload.cable_anchor", [](auto& c) -> auto& { return c.vehicle.payload.cable_anchor; }, -1.0,
@@ -180,9 +177,9 @@ void RegisterPayload(ParamTable* t) {
   t->Add(DoubleParam(
       "payload.cable_length", [](auto& c) -> auto& { return c.vehicle.payload.cable_length; }, 1e-3,
       10.0, "m", "cable anchor to payload centre of mass (spring: rest length)"));
-  t->Add(ChoiceParam<CableModel>(
+  t->Add(EnumParam(
       "payload.cable_model", [](auto& c) -> auto& { return c.vehicle.payload.cable_model; },
-      {{"rigid_link", CableModel::kRigidLink}, {"spring_damper", CableModel::kSpringDamper}},
+      {CableModel::kRigidLink, CableModel::kSpringDamper}, payloads::CableModelName,
       "cable as a massless rigid rod (ball joint at the anchor) or a pull-only spring-damper"));
   t->Add(DoubleParam(
       "payload.cable_stiffness", [](auto& c) -> auto& { return c.vehicle.payload.cable_stiffness; },
@@ -197,9 +194,10 @@ void RegisterPayload(ParamTable* t) {
 template <typename G>
 void RegisterTrajectory(ParamTable* t, const std::string& section, G get, const std::string& what) {
   const std::string s = section + ".";
+  std::vector<std::pair<std::string, std::string>> types;
+  for (const std::string& n : control::TrajectoryTypes()) types.emplace_back(n, n);
   t->Add(ChoiceParam<std::string>(
-      s + "type", [get](auto& c) -> auto& { return get(c).type; },
-      {{"hold", "hold"}, {"waypoints", "waypoints"}, {"circle", "circle"}, {"figure8", "figure8"}},
+      s + "type", [get](auto& c) -> auto& { return get(c).type; }, types,
       what + ": trajectory type"));
   t->Add(Vec3Param(s + "centre", [get](auto& c) -> auto& { return get(c).centre; }, -1e4, 1e4, "m",
                    what + ": held point (hold) or centre (circle, figure8)"));

@@ -6,7 +6,13 @@
 namespace deltabench::bench {
 namespace {
 
-using namespace wind;  // NOLINT: enum names read better unqualified here
+using namespace wind;
+
+// the wind module's name of an enum value (the names are written there, once)
+template <typename E>
+std::string Name(E value) {
+  return ToString(value);
+}  // NOLINT: enum names read better unqualified here
 
 // "start,ax,ay,az,rise,hold,fall; ..." -> scheduled gusts
 Param ScheduledGustsParam() {
@@ -60,9 +66,9 @@ void RegisterWindParams(ParamTable* t) {
   t->Add(DoubleParam("wind.direction", [](auto& c) -> auto& { return c.wind.mean.direction_deg; },
                      -360.0, 360.0, "deg",
                      "azimuth the wind blows toward, counter-clockwise from east (x)"));
-  t->Add(ChoiceParam<ShearModel>(
+  t->Add(EnumParam(
       "wind.shear", [](auto& c) -> auto& { return c.wind.mean.shear; },
-      {{"none", ShearModel::kNone}, {"log", ShearModel::kLog}, {"power", ShearModel::kPower}},
+      {ShearModel::kNone, ShearModel::kLog, ShearModel::kPower}, Name<ShearModel>,
       "wind shear with height: none, MIL-F-8785C log law, or power law"));
   t->Add(DoubleParam("wind.roughness", [](auto& c) -> auto& { return c.wind.mean.roughness_length; },
                      1e-4, 0.9, "m", "log-law roughness z0 (0.0457 m = 0.15 ft, terminal phases)"));
@@ -72,17 +78,14 @@ void RegisterWindParams(ParamTable* t) {
 
   // turbulence: the level switches it on or off, the model picks the spectrum
   {
-    Param p = ChoiceParam<TurbulenceIntensity>(
+    Param p = EnumParam(
         "wind.turbulence", [](auto& c) -> auto& { return c.wind.turbulence.intensity; },
-        {{"light", TurbulenceIntensity::kLight},
-         {"moderate", TurbulenceIntensity::kModerate},
-         {"severe", TurbulenceIntensity::kSevere},
-         {"w20", TurbulenceIntensity::kW20},
-         {"mean_wind", TurbulenceIntensity::kMeanWind},
-         {"direct", TurbulenceIntensity::kDirect}},
+        {TurbulenceIntensity::kLight, TurbulenceIntensity::kModerate, TurbulenceIntensity::kSevere,
+         TurbulenceIntensity::kW20, TurbulenceIntensity::kMeanWind, TurbulenceIntensity::kDirect},
+        Name<TurbulenceIntensity>,
         "turbulence level: none, MIL-spec light/moderate/severe (W20 15/30/45 kt), w20 "
         "(wind.turbulence_w20), mean_wind (W20 from the mean wind) or direct (sigma, length)");
-    p.expected = "one of: none, light, moderate, severe, w20, mean_wind, direct";
+    p.expected.replace(0, std::string("one of: ").size(), "one of: none, ");
     auto level = p.parse;
     p.parse = [level](ScenarioConfig& c, const std::string& s) {
       if (s == "none") {
@@ -98,13 +101,13 @@ void RegisterWindParams(ParamTable* t) {
     };
     t->Add(std::move(p));
   }
-  t->Add(ChoiceParam<TurbulenceModel>(
+  t->Add(EnumParam(
       "wind.turbulence_model", [](auto& c) -> auto& { return c.turbulence_model; },
-      {{"dryden", TurbulenceModel::kDryden}, {"von_karman", TurbulenceModel::kVonKarman}},
+      {TurbulenceModel::kDryden, TurbulenceModel::kVonKarman}, Name<TurbulenceModel>,
       "turbulence spectrum"));
-  t->Add(ChoiceParam<TurbulenceForm>(
+  t->Add(EnumParam(
       "wind.turbulence_form", [](auto& c) -> auto& { return c.wind.turbulence.form; },
-      {{"mil_f_8785c", TurbulenceForm::kMilF8785c}, {"mil_hdbk_1797", TurbulenceForm::kMilHdbk1797}},
+      {TurbulenceForm::kMilF8785c, TurbulenceForm::kMilHdbk1797}, Name<TurbulenceForm>,
       "specification the spectra and scale lengths follow"));
   t->Add(DoubleParam("wind.turbulence_w20", [](auto& c) -> auto& { return c.wind.turbulence.w20; },
                      0.0, 100.0, "m/s", "W20 for wind.turbulence = w20"));
@@ -118,9 +121,9 @@ void RegisterWindParams(ParamTable* t) {
                    "L_u,v,w for wind.turbulence = direct (in wind.turbulence_form's convention)"));
   t->Add(DoubleParam("wind.v_min", [](auto& c) -> auto& { return c.wind.turbulence.v_min; }, 0.01,
                      50.0, "m/s", "lower bound of the convection speed"));
-  t->Add(ChoiceParam<ConvectionSpeed>(
+  t->Add(EnumParam(
       "wind.v_eff", [](auto& c) -> auto& { return c.wind.turbulence.v_eff; },
-      {{"mean", ConvectionSpeed::kMean}, {"vehicle", ConvectionSpeed::kVehicle}},
+      {ConvectionSpeed::kMean, ConvectionSpeed::kVehicle}, Name<ConvectionSpeed>,
       "frozen field convected at the mean wind (same series for every controller) or at the "
       "vehicle's air-relative speed"));
   t->Add(DoubleParam("wind.history", [](auto& c) -> auto& { return c.wind.turbulence.history; },
@@ -131,12 +134,11 @@ void RegisterWindParams(ParamTable* t) {
                      0.0, 100.0, "1/s", "mean arrival rate of random gusts (Poisson; 0: none)"));
   t->Add(DoubleParam("wind.gust_begin", [](auto& c) -> auto& { return c.wind.gusts.random.begin; },
                      0.0, 1e6, "s", "first time a random gust may start"));
-  t->Add(ChoiceParam<GustAmplitudeDistribution>(
+  t->Add(EnumParam(
       "wind.gust_amplitude",
       [](auto& c) -> auto& { return c.wind.gusts.random.amplitude_distribution; },
-      {{"uniform", GustAmplitudeDistribution::kUniform},
-       {"normal", GustAmplitudeDistribution::kNormal}},
-      "distribution of random gust amplitudes"));
+      {GustAmplitudeDistribution::kUniform, GustAmplitudeDistribution::kNormal},
+      Name<GustAmplitudeDistribution>, "distribution of random gust amplitudes"));
   t->Add(DoubleParam("wind.gust_amplitude_min",
                      [](auto& c) -> auto& { return c.wind.gusts.random.amplitude_min; }, 0.0, 100.0,
                      "m/s", "uniform amplitude lower bound"));
@@ -149,9 +151,9 @@ void RegisterWindParams(ParamTable* t) {
   t->Add(DoubleParam("wind.gust_amplitude_std",
                      [](auto& c) -> auto& { return c.wind.gusts.random.amplitude_std; }, 0.0, 100.0,
                      "m/s", "normal amplitude standard deviation"));
-  t->Add(ChoiceParam<GustDirection>(
+  t->Add(EnumParam(
       "wind.gust_direction", [](auto& c) -> auto& { return c.wind.gusts.random.direction; },
-      {{"uniform", GustDirection::kUniform}, {"around_mean", GustDirection::kAroundMean}},
+      {GustDirection::kUniform, GustDirection::kAroundMean}, Name<GustDirection>,
       "azimuth of random gusts: uniform, or normal around the mean wind"));
   t->Add(DoubleParam("wind.gust_direction_spread",
                      [](auto& c) -> auto& { return c.wind.gusts.random.direction_spread_deg; }, 0.0,

@@ -297,7 +297,7 @@ int RunViewer(const bench::ScenarioConfig& config, const ViewerOptions& options,
     ImGui::Separator();
     ImGui::TextUnformatted("wind");
     ImGui::SliderFloat("mean [m/s]", &c.wind_speed, 0.0f, 20.0f, "%.1f");
-    if (ImGui::IsItemDeactivatedAfterEdit()) submit("wind.mean_speed=" + Num(c.wind_speed));
+    if (ImGui::IsItemDeactivatedAfterEdit()) submit("wind.speed=" + Num(c.wind_speed));
     ImGui::SliderFloat("toward [deg]", &c.wind_direction, 0.0f, 360.0f, "%.0f");
     if (ImGui::IsItemDeactivatedAfterEdit()) submit("wind.direction=" + Num(c.wind_direction));
     ImGui::SliderFloat("gust [m/s]", &c.gust_amplitude, 0.0f, 10.0f, "%.1f");

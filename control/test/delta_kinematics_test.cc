@@ -315,13 +315,13 @@ TEST(DeltaKinematicsTest, OutOfWorkspaceNamesTheArm) {
   // reachable on the axis but beyond q_max
   const Eigen::Vector3d low(0.0, 0.0, -0.25);
   why = ErrorOf([&] { (void)kin.Inverse(low); });
-  EXPECT_TRUE(Contains(why, "arm 0") && Contains(why, "above q_max")) << why;
-  EXPECT_TRUE(Contains(kin.WorkspaceViolation(low), "above q_max"));
+  EXPECT_TRUE(Contains(why, "arm 0") && Contains(why, "above arm.q_max")) << why;
+  EXPECT_TRUE(Contains(kin.WorkspaceViolation(low), "above arm.q_max"));
   EXPECT_THROW((void)kin.Inverse(Eigen::Vector3d(std::nan(""), 0, -0.1)), KinematicsError);
   EXPECT_TRUE(kin.WorkspaceViolation(Eigen::Vector3d(0.0, 0.0, -0.12)).empty());
   // forward: q outside the bounds names the arm and the amount
   why = ErrorOf([&] { (void)kin.Forward(Eigen::Vector3d(0.35, 1.5, 0.35)); });
-  EXPECT_TRUE(Contains(why, "arm 1") && Contains(why, "0.1 rad above q_max")) << why;
+  EXPECT_TRUE(Contains(why, "arm 1") && Contains(why, "0.1 rad above arm.q_max")) << why;
   EXPECT_FALSE(kin.TryForward(Eigen::Vector3d(0.35, 0.35, -0.7)).has_value());
   // forward: lower arms too short to close
   DeltaGeometry g;

@@ -126,7 +126,7 @@ TEST(SensorsTest, ImuAt400HzOnAOneKilohertzTick) {
   EXPECT_EQ(fine.imu().sample_count(), 400);
   // faster than the physics is an error
   config.imu.rate_hz = 2000.0;
-  EXPECT_NE(ThrowMessage(config, kDt).find("imu.rate_hz"), std::string::npos);
+  EXPECT_NE(ThrowMessage(config, kDt).find("imu.rate"), std::string::npos);
 }
 
 TEST(SensorsTest, ZeroOrderHoldBetweenSamples) {
@@ -592,20 +592,20 @@ TEST(SensorsTest, BadConfigNamesTheField) {
     void (*edit)(SensorConfig*);
   };
   const Case cases[] = {
-      {"imu.rate_hz", [](SensorConfig* c) { c->imu.rate_hz = 2000.0; }},
-      {"imu.rate_hz", [](SensorConfig* c) { c->imu.rate_hz = -500.0; }},
-      {"mocap.rate_hz", [](SensorConfig* c) { c->mocap.rate_hz = 120.0; }},
-      {"encoders.rate_hz", [](SensorConfig* c) { c->encoders.rate_hz = 0.0; }},
+      {"imu.rate", [](SensorConfig* c) { c->imu.rate_hz = 2000.0; }},
+      {"imu.rate", [](SensorConfig* c) { c->imu.rate_hz = -500.0; }},
+      {"mocap.rate", [](SensorConfig* c) { c->mocap.rate_hz = 120.0; }},
+      {"encoders.rate", [](SensorConfig* c) { c->encoders.rate_hz = 0.0; }},
       {"imu.accel_noise_density", [](SensorConfig* c) { c->imu.accel_noise_density = -1.0; }},
       {"imu.gyro_noise_density", [](SensorConfig* c) { c->imu.gyro_noise_density = NAN; }},
       {"imu.accel_bias_random_walk",
        [](SensorConfig* c) { c->imu.accel_bias_random_walk = -1e-3; }},
-      {"imu.gyro_bias_initial_std", [](SensorConfig* c) { c->imu.gyro_bias_initial_std = -1.0; }},
+      {"imu.gyro_bias_initial", [](SensorConfig* c) { c->imu.gyro_bias_initial_std = -1.0; }},
       {"imu.gravity", [](SensorConfig* c) { c->imu.gravity = -9.81; }},
       {"mocap.latency", [](SensorConfig* c) { c->mocap.latency = -0.01; }},
-      {"mocap.position_noise_std", [](SensorConfig* c) { c->mocap.position_noise_std = -1.0; }},
-      {"mocap.attitude_noise_std", [](SensorConfig* c) { c->mocap.attitude_noise_std = INFINITY; }},
-      {"mocap.velocity_cutoff_hz", [](SensorConfig* c) { c->mocap.velocity_cutoff_hz = -5.0; }},
+      {"mocap.position_noise", [](SensorConfig* c) { c->mocap.position_noise_std = -1.0; }},
+      {"mocap.attitude_noise", [](SensorConfig* c) { c->mocap.attitude_noise_std = INFINITY; }},
+      {"mocap.velocity_cutoff", [](SensorConfig* c) { c->mocap.velocity_cutoff_hz = -5.0; }},
       {"encoders.counts_per_turn", [](SensorConfig* c) { c->encoders.counts_per_turn = 0; }},
       {"encoders.velocity_unit", [](SensorConfig* c) { c->encoders.velocity_unit = 0.0; }},
       {"encoders.position_noise_std",
@@ -618,8 +618,8 @@ TEST(SensorsTest, BadConfigNamesTheField) {
     EXPECT_NE(message.find(test_case.field), std::string::npos)
         << test_case.field << ": '" << message << "'";
   }
-  EXPECT_NE(ThrowMessage(SensorConfig{}, 0.0).find("physics_dt"), std::string::npos);
-  EXPECT_NE(ThrowMessage(SensorConfig{}, 0.0007).find("rate_hz"), std::string::npos);
+  EXPECT_NE(ThrowMessage(SensorConfig{}, 0.0).find("world.dt"), std::string::npos);
+  EXPECT_NE(ThrowMessage(SensorConfig{}, 0.0007).find("rate"), std::string::npos);
   EXPECT_EQ(ThrowMessage(SensorConfig{}, kDt), "");
 }
 

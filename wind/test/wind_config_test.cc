@@ -80,64 +80,64 @@ TEST(WindConfig, ValidateNamesTheBadField) {
 
   WindConfig c;
   c.mean.speed = -1.0;
-  EXPECT_EQ(ErrorOf(c), "wind.mean.speed: -1 m/s must be >= 0");
+  EXPECT_EQ(ErrorOf(c), "wind.speed: -1 m/s must be >= 0");
   c = WindConfig{};
   c.mean.shear = ShearModel::kLog;
   c.mean.roughness_length = 1.0;
-  EXPECT_NE(ErrorOf(c).find("wind.mean.roughness_length"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.roughness"), std::string::npos);
   c.mean.roughness_length = kRoughnessOther;
   c.mean.reference_height = 0.5;
-  EXPECT_NE(ErrorOf(c).find("wind.mean.reference_height"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.reference_height"), std::string::npos);
   c = WindConfig{};
   c.mean.direction_deg = std::nan("");
-  EXPECT_NE(ErrorOf(c).find("wind.mean.direction_deg"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.direction"), std::string::npos);
 
   c = Dryden();
   c.turbulence.v_min = 0.0;
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence.v_min: 0 m/s must be > 0");
+  EXPECT_EQ(ErrorOf(c), "wind.v_min: 0 m/s must be > 0");
   c = Dryden();
   c.turbulence.height = 400.0;
-  EXPECT_NE(ErrorOf(c).find("wind.turbulence.height: 400 m is above"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.turbulence_height: 400 m is above"), std::string::npos);
   c.turbulence.intensity = TurbulenceIntensity::kDirect;  // direct: any height
   EXPECT_EQ(ErrorOf(c), "");
   c.turbulence.sigma.y() = -0.1;
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence.sigma_v: -0.1 m/s must be >= 0");
+  EXPECT_EQ(ErrorOf(c), "wind.turbulence_sigma.v: -0.1 m/s must be >= 0");
   c.turbulence.sigma.y() = 0.1;
   c.turbulence.length.z() = 0.0;
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence.length_w: 0 m must be > 0");
+  EXPECT_EQ(ErrorOf(c), "wind.turbulence_length.w: 0 m must be > 0");
   c = Dryden();
   c.turbulence.model = static_cast<TurbulenceModel>(7);
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence.model: invalid model invalid(7)");
+  EXPECT_EQ(ErrorOf(c), "wind.turbulence_model: invalid model invalid(7)");
   c = Dryden();
   c.turbulence.intensity = TurbulenceIntensity::kW20;
   c.turbulence.w20 = -3.0;
-  EXPECT_NE(ErrorOf(c).find("wind.turbulence.w20"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.turbulence_w20"), std::string::npos);
   c = Dryden();
   c.turbulence.history = 0.0;
-  EXPECT_NE(ErrorOf(c).find("wind.turbulence.history"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.history"), std::string::npos);
 
   c = WindConfig{};
   c.gusts.scheduled.resize(2);
   c.gusts.scheduled[1].rise = -1.0;
-  EXPECT_EQ(ErrorOf(c), "wind.gusts.scheduled[1].rise: -1 s must be >= 0");
+  EXPECT_EQ(ErrorOf(c), "wind.gusts (gust 2) rise: -1 s must be >= 0");
   c = WindConfig{};
   c.gusts.random.rate = 0.1;
   EXPECT_EQ(ErrorOf(c), "");
   c.gusts.random.amplitude_min = 3.0;
   c.gusts.random.amplitude_max = 2.0;
-  EXPECT_NE(ErrorOf(c).find("wind.gusts.random.amplitude_min"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.gust_amplitude_min"), std::string::npos);
   c.gusts.random.amplitude_min = 1.0;
   c.gusts.random.rise_max = 0.1;
-  EXPECT_NE(ErrorOf(c).find("wind.gusts.random.rise_min"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.gust_rise_min"), std::string::npos);
   c.gusts.random.rise_max = 3.0;
   c.gusts.random.elevation_max_deg = 95.0;
   EXPECT_NE(ErrorOf(c).find("wind.gusts.random.elevation"), std::string::npos);
   c.gusts.random.elevation_max_deg = 10.0;
   c.gusts.random.end = 0.0;
-  EXPECT_NE(ErrorOf(c).find("wind.gusts.random.end"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.gust_begin"), std::string::npos);
   c = WindConfig{};
   c.gusts.random.rate = -0.1;
-  EXPECT_NE(ErrorOf(c).find("wind.gusts.random.rate"), std::string::npos);
+  EXPECT_NE(ErrorOf(c).find("wind.gust_rate"), std::string::npos);
 }
 
 TEST(WindConfig, MeteorologicalDirection) {

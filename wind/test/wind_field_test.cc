@@ -333,7 +333,7 @@ TEST(WindFactory, ComposesTheConfiguredComponents) {
     MakeWindField(huge, 1e-4, 1);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("wind.turbulence.history"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("wind.history"), std::string::npos);
   }
 }
 

@@ -132,7 +132,7 @@ TEST(RunCliTest, QuadrotorAt240HzWritesItsTelemetryRate) {
   r = Cli(Args({"run", "configs/quadrotor_240hz.ini", "--set", "mocap.rate=50", "--out",
                 bad.string()}));
   EXPECT_EQ(r.code, kExitBadInput);
-  EXPECT_NE(r.err.find("mocap.rate_hz = 50 Hz does not divide the physics rate"),
+  EXPECT_NE(r.err.find("mocap.rate = 50 Hz does not divide the physics rate"),
             std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(bad));

@@ -72,9 +72,14 @@ TEST(EventsTest, ParsesTheDocumentedForms) {
   EXPECT_EQ(e.payload.attachment, payloads::Attachment::kCable);
   EXPECT_EQ(e.payload.cable_model, payloads::CableModel::kSpringDamper);
   EXPECT_EQ(e.payload.cable_length, 0.5);
+  e = ParseEvent("4.0 wind.speed=6", "--event", c);
+  EXPECT_EQ(e.kind, EventKind::kWindMeanSpeed);
+  EXPECT_EQ(e.value, 6.0);
+  // the earlier spelling is read, and recorded under the one name
   e = ParseEvent("4.0 wind.mean_speed=6", "--event", c);
   EXPECT_EQ(e.kind, EventKind::kWindMeanSpeed);
   EXPECT_EQ(e.value, 6.0);
+  EXPECT_EQ(RecordedText(e, c.vehicle.world.dt), "4 wind.speed=6");
   e = ParseEvent("4.5 wind.direction=-90", "--event", c);
   EXPECT_EQ(e.value, -90.0);
   e = ParseEvent("5.0 wind.gust amplitude=3,0,0 rise=0.5", "--event", c);
@@ -120,12 +125,12 @@ TEST(EventsTest, InvalidEventsAreClearErrorsNamingTheEvent) {
       {{"1 payload.attach mass=0.2"},
        "event '1 payload.attach mass=0.2': a payload is already attached at t = 1 s"},
       {{"11 payload.release"}, "time 11 s is at or after the end of the episode"},
-      {{"10 wind.mean_speed=3"}, "at or after the end of the episode (episode.duration = 10 s)"},
-      {{"1 wind.mean_speed=fast"},
-       "event '1 wind.mean_speed=fast': wind.mean_speed 'fast' is "
+      {{"10 wind.speed=3"}, "at or after the end of the episode (episode.duration = 10 s)"},
+      {{"1 wind.speed=fast"},
+       "event '1 wind.speed=fast': wind.speed 'fast' is "
        "not a number"},
-      {{"1 wind.mean_speed=-2"}, "wind.mean_speed -2 is outside [0, 100]"},
-      {{"1 wind.mean_speed"}, "expected wind.mean_speed=VALUE"},
+      {{"1 wind.speed=-2"}, "wind.speed -2 is outside [0, 100]"},
+      {{"1 wind.speed"}, "expected wind.speed=VALUE"},
       {{"1 wind.gust rise=1"}, "missing argument amplitude="},
       {{"1 wind.gust amplitude=1,2"}, "amplitude '1,2': expected x,y,z"},
       {{"1 payload.release now"}, "unexpected argument 'now'"},
@@ -177,7 +182,7 @@ TEST(EventsTest, IniSectionOverridesAndCliErrors) {
          "grab = 4 payload.attach mass=0.1\n";
   }
   const ScenarioConfig c =
-      LoadScenario((d / "top.ini").string(), {"events.speed=5 wind.mean_speed=2"});
+      LoadScenario((d / "top.ini").string(), {"events.speed=5 wind.speed=2"});
   ASSERT_EQ(c.events.size(), 4u);
   EXPECT_EQ(c.events[0].name, "release");
   EXPECT_EQ(c.events[0].text, "3 payload.release");  // replaced in place by the including file
@@ -247,13 +252,13 @@ TEST(EventsTest, ScriptedSequenceGivesIdenticalTelemetry) {
       "run",     "configs/payload_release.ini",
       "--set",   "episode.duration=3",
       "--set",   "events.release=1.2345 payload.release",
-      "--event", "0.3 wind.mean_speed=4",
+      "--event", "0.3 wind.speed=4",
       "--event", "0.5 wind.gust amplitude=2,1,0 rise=0.2 hold=0.1",
       "--event", "0.8 wind.direction=45",
       "--event", "1.6 payload.attach mass=0.1 attachment=cable cable_length=0.2",
       "--event", "2.0005 payload.belief mass=0.1",
       "--event", "2.5 controller.switch px4",
-      "--event", "0 wind.mean_speed=1"};
+      "--event", "0 wind.speed=1"};
   std::string telemetry[2], manifest;
   for (int run = 0; run < 2; ++run) {
     const fs::path d = Dir("scripted_" + std::to_string(run));
@@ -281,8 +286,8 @@ TEST(EventsTest, ScriptedSequenceGivesIdenticalTelemetry) {
     if (!c.back().empty()) rows.emplace_back(std::stod(c[0]), c.back());
   }
   const std::vector<std::pair<double, std::string>> expected = {
-      {0.0, "0 wind.mean_speed=1"},
-      {0.3, "0.3 wind.mean_speed=4"},
+      {0.0, "0 wind.speed=1"},
+      {0.3, "0.3 wind.speed=4"},
       {0.5, "0.5 wind.gust amplitude=2,1,0 rise=0.2 hold=0.1"},
       {0.8, "0.8 wind.direction=45"},
       {1.24, "1.235 payload.release"},  // tick 1235, between rows

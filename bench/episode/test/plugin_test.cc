@@ -117,7 +117,7 @@ TEST(PluginCliTest, ReferenceMethodKeysAreCheckedNamingTheKey) {
       Cli({"run", "configs/vehicle.ini", "--set", "reference_method.ndob_cutoff_hz=60"});
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("reference_method.ndob_cutoff_hz = 60, expected in (0, "
-                         "outer_loop_rate / 2) Hz"),
+                         "controller.outer_loop_rate / 2) Hz"),
             std::string::npos)
       << bad.err;
   const CliResult choice =

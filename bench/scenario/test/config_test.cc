@@ -125,9 +125,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bounds_order", "[arm]\nq_min = 1.0\nq_max = 0.5\n",
                 "arm.q_min (1) must be below arm.q_max (0.5)"},
         BadCase{"arm_does_not_close", "[arm]\nlower_arm = 0.01\n",
-                "arm geometry / arm.q_initial: DeltaGeometry: no arm can close: lower_arm "
-                "(0.01 m) is shorter than the smallest horizontal elbow-to-joint distance "
-                "0.0599967 m over [q_min, q_max]"}),
+                "arm geometry: no arm can close: arm.lower_arm (0.01 m) is shorter than the "
+                "smallest horizontal elbow-to-joint distance 0.0599967 m over [arm.q_min, "
+                "arm.q_max]"}),
     [](const testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 TEST(ConfigTest, MissingFileIsAnError) {

@@ -62,7 +62,7 @@ TEST(ViewerSessionTest, LiveEventsApplyAtTheTickReachedAndReplayExactly) {
 
   session.SetAllowedTick(437);
   EXPECT_EQ(WaitForTick(session, 437).tick, 437);
-  EXPECT_EQ(session.Submit("wind.mean_speed=5"), "");
+  EXPECT_EQ(session.Submit("wind.speed=5"), "");
   EXPECT_NE(session.Submit("payload.attach mass=0.1").find("already attached"), std::string::npos);
   EXPECT_EQ(session.Submit("payload.release"), "");
   EXPECT_NE(session.Submit("payload.release").find("no payload"), std::string::npos);
@@ -77,7 +77,7 @@ TEST(ViewerSessionTest, LiveEventsApplyAtTheTickReachedAndReplayExactly) {
   EXPECT_EQ(end.tick, 1500);
   EXPECT_TRUE(end.payload_attached);
   const std::vector<std::string> recorded = session.Recorded();
-  EXPECT_EQ(recorded, (std::vector<std::string>{"0.437 wind.mean_speed=5", "0.437 payload.release",
+  EXPECT_EQ(recorded, (std::vector<std::string>{"0.437 wind.speed=5", "0.437 payload.release",
                                                 "0.9 payload.attach mass=0.12"}));
   session.Stop();
 
@@ -100,12 +100,12 @@ TEST(ViewerSessionTest, ScriptEventsApplyAtTheirTicksAndResetForgetsLiveOnes) {
   session.Restart();
   session.SetAllowedTick(100);
   EXPECT_EQ(WaitForTick(session, 100).tick, 100);
-  EXPECT_EQ(session.Submit("wind.mean_speed=2"), "");
+  EXPECT_EQ(session.Submit("wind.speed=2"), "");
   session.SetAllowedTick(INT64_MAX);
   ASSERT_TRUE(WaitForTick(session, INT64_MAX).finished);
   // 0.2004 s applies at tick ceil(200.4) = 201
   EXPECT_EQ(session.Recorded(),
-            (std::vector<std::string>{"0.1 wind.mean_speed=2", "0.201 wind.direction=90"}));
+            (std::vector<std::string>{"0.1 wind.speed=2", "0.201 wind.direction=90"}));
   session.Restart();  // reset: the live change is gone, the script stays
   session.SetAllowedTick(INT64_MAX);
   ASSERT_TRUE(WaitForTick(session, INT64_MAX).finished);
@@ -132,7 +132,7 @@ TEST(ViewerCliTest, ScriptedSessionScreenshotAndSavedEventsReplayHeadless) {
   }
   const fs::path dir = test::FreshDir("viewer_test", "viewer_cli");
   fs::create_directories(dir);
-  const std::vector<std::string> script = {"0.5 wind.mean_speed=4", "1 payload.release",
+  const std::vector<std::string> script = {"0.5 wind.speed=4", "1 payload.release",
                                            "1.8 payload.attach mass=0.15",
                                            "2.2 wind.gust amplitude=2,0,0 rise=0.3"};
   {
