@@ -5,6 +5,10 @@ PRESET ?= release
 BUILD_DIR := build/$(PRESET)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_QUIET := -DCMAKE_RULE_MESSAGES=OFF
+# WERROR=1: compiler warnings in the project's own code are errors (what CI builds with)
+ifeq ($(WERROR),1)
+CMAKE_QUIET += -DDELTABENCH_WERROR=ON
+endif
 
 .PHONY: all deps configure build demo test test-asan bench images format clean
 

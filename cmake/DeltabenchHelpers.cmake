@@ -6,6 +6,11 @@ target_compile_features(deltabench_options INTERFACE cxx_std_17)
 target_compile_options(deltabench_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion -Wno-sign-conversion>)
+# warnings are errors for the project's own code where DELTABENCH_WERROR is on (CI sets it)
+option(DELTABENCH_WERROR "treat compiler warnings in the project's own code as errors" OFF)
+if(DELTABENCH_WERROR)
+  target_compile_options(deltabench_options INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
+endif()
 set(DELTABENCH_ROOT ${CMAKE_CURRENT_LIST_DIR}/..)
 
 # deltabench_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])

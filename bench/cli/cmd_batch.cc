@@ -6,58 +6,54 @@
 #include <filesystem>
 #include <ostream>
 
-#include "bench/montecarlo/batch.h"
-#include "bench/io/atomic_file.h"
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
-#include "bench/cli/options.h"
 #include "bench/cli/mc_options.h"
+#include "bench/cli/options.h"
+#include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/montecarlo/batch.h"
 #include "bench/montecarlo/mpi_batch.h"
-#include "bench/montecarlo/shard.h"
 #include "bench/montecarlo/randomize.h"
+#include "bench/montecarlo/shard.h"
 #include "bench/snapshot/snapshots.h"
 
 namespace deltabench::bench {
 
 int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  po::options_description desc("options");
+  CommandLine cl("batch");
   MonteCarloArgs a;
-  desc.add_options()("help,h", "this text");
-  AddMonteCarloOptions(desc, &a);
+  AddMonteCarloOptions(cl.options(), &a);
   SnapshotArgs snapshot_args;  // --snapshot-at: first and worst episode, re-run after the batch
-  AddSnapshotOptions(desc, &snapshot_args);
+  AddSnapshotOptions(cl.options(), &snapshot_args);
   std::string shard_text;
   bool verbose = false;
-  desc.add_options()("shard", po::value(&shard_text),
-                     "K/N: run only the episodes with index % N == K-1 (a scheduler array task; "
-                     "combine the N directories with deltabench merge)")(
-      "verbose", po::bool_switch(&verbose), "under mpirun: per-rank episodes and busy time on stderr");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("batch", args, desc, pos);
+  cl.options().add_options()(
+      "shard", po::value(&shard_text),
+      "K/N: run only the episodes with index % N == K-1 (a scheduler array task; "
+      "combine the N directories with deltabench merge)")(
+      "verbose", po::bool_switch(&verbose),
+      "under mpirun: per-rank episodes and busy time on stderr");
+  cl.positional().add("config", 1);
   const char* usage =
       "batch CONFIG --episodes N [--jobs J] [--seed S] [--set key=value ...]\n"
       "                 [--randomize key=dist ...] [--telemetry none|failed|all|first:K]\n"
       "                 [--controller-plugin PATH] [--resume] [--quiet] --out DIR";
-  if (vm.count("help")) {
-    PrintHelp(out, usage,
-              "Runs N seeded episodes on J worker processes. Parameters listed in the config's\n"
-              "[randomize] section (key = dist) or with --randomize are drawn per episode.\n"
-              "Writes DIR/episodes.csv (one row per episode: index, seed, drawn parameters,\n"
-              "metrics, status, reason; appended as episodes finish, sorted by index at the\n"
-              "end), DIR/summary.json and DIR/summary.md (per metric mean, std, min, p5, p50,\n"
-              "p95, max, 95 % CI of the mean; failure rate with its Wilson interval) and\n"
-              "DIR/manifest.json. The same seed gives the same bytes whatever J. A killed\n"
-              "batch continues with --resume. Exit 0 when the batch is complete (failed\n"
-              "episodes are results), 2 for bad input. --shard K/N runs one shard of a\n"
-              "scheduler array (deltabench merge combines them); under mpirun the episodes\n"
-              "are spread over the ranks, rank 0 writing the same files (docs/cluster.md).",
-              desc);
+  if (!cl.Parse(args, out, usage,
+                "Runs N seeded episodes on J worker processes. Parameters listed in the config's\n"
+                "[randomize] section (key = dist) or with --randomize are drawn per episode.\n"
+                "Writes DIR/episodes.csv (one row per episode: index, seed, drawn parameters,\n"
+                "metrics, status, reason; appended as episodes finish, sorted by index at the\n"
+                "end), DIR/summary.json and DIR/summary.md (per metric mean, std, min, p5, p50,\n"
+                "p95, max, 95 % CI of the mean; failure rate with its Wilson interval) and\n"
+                "DIR/manifest.json. The same seed gives the same bytes whatever J. A killed\n"
+                "batch continues with --resume. Exit 0 when the batch is complete (failed\n"
+                "episodes are results), 2 for bad input. --shard K/N runs one shard of a\n"
+                "scheduler array (deltabench merge combines them); under mpirun the episodes\n"
+                "are spread over the ranks, rank 0 writing the same files (docs/cluster.md)."))
     return kExitOk;
-  }
-  a.seed_given = vm.count("seed") > 0;
+  a.seed_given = cl.Given("seed");
   ApplyControllerPluginOption(&a);
-  if (a.config_path.empty()) throw InputError("deltabench batch: missing CONFIG (see deltabench batch --help)");
+  if (a.config_path.empty()) cl.Fail("missing CONFIG");
   BatchCell cell;
   cell.scenario = LoadBatchScenario(a.config_path, a.sets, a.randomize);
   cell.config_path = a.config_path;

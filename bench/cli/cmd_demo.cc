@@ -36,14 +36,22 @@ int DemoCommand(const std::vector<std::string>& args, std::ostream& out, std::os
     }
   }
   std::vector<std::string> sweep = {"configs/hover_arm_payload.ini",
-                                    "--sweep", "payload.mass=0:0.2:0.4",
-                                    "--sweep", "controller=px4,ndob,ndob_hpf",
-                                    "--set", "episode.duration=10",
-                                    "--randomize", "wind.speed=uniform(0, 2)",
-                                    "--randomize", "wind.direction=uniform(0, 360)",
-                                    "--metrics", "base_rmse,base_max_error",
-                                    "--episodes", episodes,
-                                    "--out", out_dir};
+                                    "--sweep",
+                                    "payload.mass=0:0.2:0.4",
+                                    "--sweep",
+                                    "controller=px4,ndob,ndob_hpf",
+                                    "--set",
+                                    "episode.duration=10",
+                                    "--randomize",
+                                    "wind.speed=uniform(0, 2)",
+                                    "--randomize",
+                                    "wind.direction=uniform(0, 360)",
+                                    "--metrics",
+                                    "base_rmse,base_max_error",
+                                    "--episodes",
+                                    episodes,
+                                    "--out",
+                                    out_dir};
   if (!jobs.empty()) {
     sweep.push_back("--jobs");
     sweep.push_back(jobs);

@@ -11,21 +11,17 @@
 namespace deltabench::bench {
 
 int KeysCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
-  po::options_description desc("options");
+  CommandLine cl("keys");
   std::string config_path;
   std::vector<std::string> sets;
-  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "set", po::value(&sets)->composing(), "override a key");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("keys", args, desc, pos);
-  if (vm.count("help")) {
-    PrintHelp(out, "keys [CONFIG] [--set key=value ...]",
-              "Every configuration key with its resolved value, unit, the values it accepts (its range)\n"
-              "and its meaning.",
-              desc);
+  cl.positional().add("config", 1);
+  if (!cl.Parse(args, out, "keys [CONFIG] [--set key=value ...]",
+                "Every configuration key with its resolved value, unit, the values it accepts (its "
+                "range)\n"
+                "and its meaning."))
     return kExitOk;
-  }
   const ScenarioConfig config = LoadScenario(config_path, sets);
   for (const Param& p : ParamTable::Scenario().params()) {
     out << p.key << " = " << p.format(config);

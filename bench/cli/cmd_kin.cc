@@ -7,8 +7,8 @@
 #include <ostream>
 
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
 #include "bench/cli/options.h"
+#include "bench/io/errors.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
 #include "control/delta_kinematics.h"
@@ -59,45 +59,39 @@ void PrintDetails(std::ostream& out, const control::DeltaKinematics& kin, const 
     for (int r = 0; r < 3; ++r) out << "#   " << Row(J->row(r).transpose(), 6) << "\n";
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(*J);
     const Eigen::Vector3d s = svd.singularValues();
-    out << "# condition number: " << Fixed(s(0) / s(2), 3) << "  (singular values "
-        << Row(s, 6) << " m/rad)\n";
+    out << "# condition number: " << Fixed(s(0) / s(2), 3) << "  (singular values " << Row(s, 6)
+        << " m/rad)\n";
   } else {
     out << "# Jacobian: singular configuration\n";
   }
   out << "# joint margin: " << Fixed(kin.JointMargin(q), 6) << " rad to the nearest servo bound ["
       << Fixed(kin.geometry().q_min, 3) << ", " << Fixed(kin.geometry().q_max, 3) << "]\n";
-  out << "# distance to the workspace boundary: " << Fixed(BoundaryDistance(kin, p), 5)
-      << " m\n";
+  out << "# distance to the workspace boundary: " << Fixed(BoundaryDistance(kin, p), 5) << " m\n";
 }
 
 }  // namespace
 
 int KinCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
-  po::options_description desc("options");
+  CommandLine cl("kin");
   std::string config_path;
   std::vector<std::string> sets;
   std::string fk;
   std::string ik;
-  desc.add_options()("help,h", "this text")(
-      "config", po::value(&config_path), "scenario or vehicle file (default: built-in vehicle)")(
+  cl.options().add_options()("config", po::value(&config_path),
+                             "scenario or vehicle file (default: built-in vehicle)")(
       "fk", po::value(&fk), "forward kinematics of servo angles q1,q2,q3 [rad]")(
       "ik", po::value(&ik), "inverse kinematics of platform position x,y,z [m] in frame A")(
       "set", po::value(&sets)->composing(), "override a key: --set arm.upper_arm=0.11");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("kin", args, desc, pos);
+  cl.positional().add("config", 1);
   const char* usage = "kin [CONFIG] (--fk q1,q2,q3 | --ik x,y,z) [--set key=value ...]";
-  if (vm.count("help")) {
-    PrintHelp(out, usage,
-              "Kinematics of the configured delta arm. The first output line is the answer as\n"
-              "three numbers (p_AE in metres for --fk, q in radians for --ik); lines after it\n"
-              "start with '#': the Jacobian, its condition number, the joint margin and the\n"
-              "distance to the workspace boundary. q is the upper arm's angle below the\n"
-              "horizontal; frame A has its origin at the arm base, z up.",
-              desc);
+  if (!cl.Parse(args, out, usage,
+                "Kinematics of the configured delta arm. The first output line is the answer as\n"
+                "three numbers (p_AE in metres for --fk, q in radians for --ik); lines after it\n"
+                "start with '#': the Jacobian, its condition number, the joint margin and the\n"
+                "distance to the workspace boundary. q is the upper arm's angle below the\n"
+                "horizontal; frame A has its origin at the arm base, z up."))
     return kExitOk;
-  }
-  if (fk.empty() == ik.empty()) throw InputError("deltabench kin: give exactly one of --fk or --ik");
+  if (fk.empty() == ik.empty()) cl.Fail("give exactly one of --fk or --ik");
 
   const ScenarioConfig config = LoadScenario(config_path, sets);
   const control::DeltaKinematics kin(config.vehicle.arm.geometry);

@@ -3,36 +3,32 @@
 #include <ostream>
 
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
 #include "bench/cli/options.h"
+#include "bench/io/errors.h"
 #include "bench/montecarlo/shard.h"
 
 namespace deltabench::bench {
 
 int MergeCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
-  po::options_description desc("options");
+  CommandLine cl("merge");
   std::vector<std::string> dirs;
   std::string out_dir;
-  desc.add_options()("help,h", "this text")(
-      "shards", po::value(&dirs)->composing(), "shard directories (DIR_1 ... DIR_N, any order)")(
+  cl.options().add_options()("shards", po::value(&dirs)->composing(),
+                             "shard directories (DIR_1 ... DIR_N, any order)")(
       "out", po::value(&out_dir), "output directory of the merged batch");
-  po::positional_options_description pos;
-  pos.add("shards", -1);
-  const po::variables_map vm = ParseArgs("merge", args, desc, pos);
-  if (vm.count("help")) {
-    PrintHelp(out, "merge DIR_1 ... DIR_N --out DIR",
-              "Merges the output directories of `deltabench batch ... --shard K/N` (K = 1..N)\n"
-              "into DIR: episodes.csv, summary.json and summary.md byte-identical to a single\n"
-              "run of the batch, manifest.json (that of shard 1 without batch.shard; batch.jobs\n"
-              "is the sum over the shards, batch.merged_from lists the shard directories) and\n"
-              "the telemetry kept by the shards. Checks first that every shard belongs to the\n"
-              "same batch (manifest hash), is complete, and that none is missing or given twice;\n"
-              "exit 2 naming the problem, nothing written.",
-              desc);
+  cl.positional().add("shards", -1);
+  if (!cl.Parse(
+          args, out, "merge DIR_1 ... DIR_N --out DIR",
+          "Merges the output directories of `deltabench batch ... --shard K/N` (K = 1..N)\n"
+          "into DIR: episodes.csv, summary.json and summary.md byte-identical to a single\n"
+          "run of the batch, manifest.json (that of shard 1 without batch.shard; batch.jobs\n"
+          "is the sum over the shards, batch.merged_from lists the shard directories) and\n"
+          "the telemetry kept by the shards. Checks first that every shard belongs to the\n"
+          "same batch (manifest hash), is complete, and that none is missing or given twice;\n"
+          "exit 2 naming the problem, nothing written."))
     return kExitOk;
-  }
-  if (dirs.empty()) throw InputError("deltabench merge: no shard directories (see deltabench merge --help)");
-  if (out_dir.empty()) throw InputError("deltabench merge: missing --out DIR");
+  if (dirs.empty()) cl.Fail("no shard directories");
+  if (out_dir.empty()) cl.Fail("missing --out DIR");
   const MergeReport r = MergeShards(dirs, out_dir);
   out << "merged " << dirs.size() << " shards: " << r.episodes << " episodes, " << r.failed
       << " failed";

@@ -3,41 +3,37 @@
 #include <ostream>
 
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
 #include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
-#include "bench/scenario/param_types.h"
+#include "bench/io/errors.h"
 #include "bench/montecarlo/reproduce.h"
+#include "bench/scenario/param_types.h"
 
 namespace deltabench::bench {
 
 int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  po::options_description desc("options");
+  CommandLine cl("reproduce");
   MonteCarloArgs a;
   a.episodes = 20;
   std::string only;
-  desc.add_options()("help,h", "this text")(
-      "episodes,n", po::value(&a.episodes)->default_value(20), "episodes per cell, >= 1")(
-      "jobs,j", po::value(&a.jobs), "worker processes (default: every core)")(
+  cl.options().add_options()("episodes,n", po::value(&a.episodes)->default_value(20),
+                             "episodes per cell, >= 1")("jobs,j", po::value(&a.jobs),
+                                                        "worker processes (default: every core)")(
       "seed", po::value(&a.seed)->default_value(1), "master seed")(
       "only", po::value(&only), "run only these experiments, e.g. --only 1,3")(
       "set", po::value(&a.sets)->composing(),
       "override a key in every experiment (e.g. --set episode.duration=5 for a quick look)")(
-      "out", po::value(&a.out_dir), "output directory")(
-      "resume", po::bool_switch(&a.resume), "continue the experiments found in --out")(
+      "out", po::value(&a.out_dir), "output directory")("resume", po::bool_switch(&a.resume),
+                                                        "continue the experiments found in --out")(
       "quiet,q", po::bool_switch(&a.quiet), "no progress display");
-  const po::variables_map vm = ParseArgs("reproduce", args, desc, {});
-  if (vm.count("help")) {
-    PrintHelp(out, "reproduce --out DIR [--episodes N] [--jobs J] [--only 1,2,3]",
-              "Runs the three experiments of the reference study (model.md §7) as Monte Carlo\n"
-              "sweeps of cases x controllers on the same episodes and prints each result\n"
-              "table in the study's layout: rows = controllers, column groups = cases\n"
-              "(base RMSE / max error; vehicle / end-effector RMSE; end-effector RMSE / std),\n"
-              "as mean [95 % CI]. Writes DIR/reproduce.md, DIR/<experiment>_<metric>.png and\n"
-              "every cell's batch output under DIR/<experiment>/cells/.",
-              desc);
+  if (!cl.Parse(args, out, "reproduce --out DIR [--episodes N] [--jobs J] [--only 1,2,3]",
+                "Runs the three experiments of the reference study (model.md §7) as Monte Carlo\n"
+                "sweeps of cases x controllers on the same episodes and prints each result\n"
+                "table in the study's layout: rows = controllers, column groups = cases\n"
+                "(base RMSE / max error; vehicle / end-effector RMSE; end-effector RMSE / std),\n"
+                "as mean [95 % CI]. Writes DIR/reproduce.md, DIR/<experiment>_<metric>.png and\n"
+                "every cell's batch output under DIR/<experiment>/cells/."))
     return kExitOk;
-  }
   a.seed_given = true;
   a.config_path = "(reference experiments)";
   ReproduceOptions ro;

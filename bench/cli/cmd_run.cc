@@ -6,20 +6,20 @@
 #include <ostream>
 
 #include "bench/cli/commands.h"
+#include "bench/cli/options.h"
 #include "bench/episode/episode.h"
+#include "bench/episode/plugin_controller.h"
+#include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "bench/scenario/events.h"
-#include "bench/cli/options.h"
-#include "bench/io/atomic_file.h"
 #include "bench/scenario/manifest.h"
-#include "bench/episode/plugin_controller.h"
 #include "bench/scenario/scenario.h"
 #include "bench/snapshot/snapshots.h"
 
 namespace deltabench::bench {
 
-void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
-                         const EpisodeResult& r, double wall_s) {
+void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const EpisodeResult& r,
+                         double wall_s) {
   const EpisodeMetrics& m = r.metrics;
   char arm[256] = "  end-effector      none (arm.enabled = false)\n";
   if (config.vehicle.arm.enabled) {
@@ -41,8 +41,8 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
                 "  max tilt          %.2f deg\n"
                 "  saturation        motors %.3f s   servos %.3f s\n"
                 "  wall time         %.2f s (%.0fx real time)\n",
-                ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed), m.duration,
-                config.episode.settle_time, StatusName(r.status).c_str(),
+                ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed),
+                m.duration, config.episode.settle_time, StatusName(r.status).c_str(),
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
                 m.base_max_error * 1e3, arm, m.max_tilt * 180.0 / M_PI, m.motor_saturation_time,
                 m.servo_saturation_time, wall_s, m.duration / std::max(wall_s, 1e-9));
@@ -50,7 +50,7 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config,
 }
 
 int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
-  po::options_description desc("options");
+  CommandLine cl("run");
   std::string config_path;
   std::vector<std::string> sets;
   std::vector<std::string> event_texts;
@@ -59,7 +59,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::string plugin;
   std::uint64_t seed = 0;
   double duration = 0.0;
-  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
       "event", po::value(&event_texts)->composing(),
       "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
@@ -70,34 +70,29 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
       "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
       "out", po::value(&out_dir), "output directory: telemetry.csv, summary.json, manifest.json");
   SnapshotArgs snapshot_args;
-  AddSnapshotOptions(desc, &snapshot_args);
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("run", args, desc, pos);
+  AddSnapshotOptions(cl.options(), &snapshot_args);
+  cl.positional().add("config", 1);
   const char* usage =
       "run CONFIG [--set key=value ...] [--event 'T NAME ...' ...] [--seed N] [--controller NAME]"
       " [--controller-plugin PATH] [--out DIR]";
-  if (vm.count("help")) {
-    PrintHelp(out, usage,
-              "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
-              "(rows at episode.telemetry_rate, 100 Hz by default; units in the header),\n"
-              "DIR/summary.json and DIR/manifest.json.\n"
-              "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
-              "says why), 2 for bad input.\n"
-              "Events (--event, after the config's [events]): payload.release, payload.attach\n"
-              "[mass= shape= ... belief=update], payload.belief mass=M, wind.speed=V,\n"
-              "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
-              "controller.switch NAME; each applies at tick ceil(T / world.dt).",
-              desc);
+  if (!cl.Parse(args, out, usage,
+                "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
+                "(rows at episode.telemetry_rate, 100 Hz by default; units in the header),\n"
+                "DIR/summary.json and DIR/manifest.json.\n"
+                "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
+                "says why), 2 for bad input.\n"
+                "Events (--event, after the config's [events]): payload.release, payload.attach\n"
+                "[mass= shape= ... belief=update], payload.belief mass=M, wind.speed=V,\n"
+                "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
+                "controller.switch NAME; each applies at tick ceil(T / world.dt)."))
     return kExitOk;
-  }
-  if (config_path.empty()) throw InputError("deltabench run: missing CONFIG (see deltabench run --help)");
-  if (vm.count("controller-plugin")) {
+  if (config_path.empty()) cl.Fail("missing CONFIG");
+  if (cl.Given("controller-plugin")) {
     sets.insert(sets.begin(), {"controller.plugin=" + plugin, "controller.name=plugin"});
   }
-  if (vm.count("controller")) sets.push_back("controller.name=" + controller);
-  if (vm.count("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
-  if (vm.count("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
+  if (cl.Given("controller")) sets.push_back("controller.name=" + controller);
+  if (cl.Given("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
+  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
   ScenarioConfig config = LoadScenario(config_path, sets);
   for (std::size_t i = 0; i < event_texts.size(); ++i) {
     config.events.push_back(
@@ -116,7 +111,8 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   const auto start = std::chrono::steady_clock::now();
   const EpisodeResult result = RunEpisode(config, options);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PrintEpisodeSummary(out, config, result, wall);
   if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
 
@@ -125,7 +121,8 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
     cmdline.insert(cmdline.end(), args.begin(), args.end());
     std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
     WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
-    WriteFileAtomic(out_dir + "/manifest.json", Manifest(config, config_path, cmdline).dump(2) + "\n");
+    WriteFileAtomic(out_dir + "/manifest.json",
+                    Manifest(config, config_path, cmdline).dump(2) + "\n");
     out << "  wrote             " << out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
   }
   return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;

@@ -5,14 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <system_error>
 #include <vector>
-#include <ostream>
 
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
 #include "bench/cli/options.h"
+#include "bench/io/errors.h"
 #include "bench/scenario/scenario.h"
 #include "physics/aerial_manipulator.h"
 
@@ -20,10 +20,10 @@ namespace deltabench::bench {
 namespace {
 
 struct PassiveResult {
-  double drift{0.0};          // m, base displacement at the end
-  double max_closure{0.0};    // m
-  double max_tilt{0.0};       // rad
-  double thrust_error{0.0};   // relative, total thrust vs total weight at the end
+  double drift{0.0};         // m, base displacement at the end
+  double max_closure{0.0};   // m
+  double max_tilt{0.0};      // rad
+  double thrust_error{0.0};  // relative, total thrust vs total weight at the end
   long fallbacks{0};
   double wall_s{0.0};
   long ticks{0};
@@ -72,23 +72,19 @@ void PrintPassive(std::ostream& out, const ScenarioConfig& config, const Passive
 }  // namespace
 
 int SimCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
-  po::options_description desc("options");
+  CommandLine cl("sim");
   std::string config_path;
   std::vector<std::string> sets;
   double duration = 1.0;
-  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "duration", po::value(&duration)->default_value(1.0), "simulated time [s]")(
       "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.2");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("sim", args, desc, pos);
-  if (vm.count("help")) {
-    PrintHelp(out, "sim [CONFIG] [--duration S] [--set key=value ...]",
-              "Passive simulation with no controller: rotors at the analytic hover speed, servos\n"
-              "holding. Prints the base drift, thrust balance, loop-closure error and speed.",
-              desc);
+  cl.positional().add("config", 1);
+  if (!cl.Parse(
+          args, out, "sim [CONFIG] [--duration S] [--set key=value ...]",
+          "Passive simulation with no controller: rotors at the analytic hover speed, servos\n"
+          "holding. Prints the base drift, thrust balance, loop-closure error and speed."))
     return kExitOk;
-  }
   if (!(duration > 0.0 && duration <= 3600.0)) {
     throw InputError("deltabench sim --duration " + std::to_string(duration) +
                      ": expected a number in (0, 3600] s");

@@ -5,24 +5,24 @@
 #include <ostream>
 
 #include "bench/cli/commands.h"
-#include "bench/episode/episode.h"
-#include "bench/io/errors.h"
 #include "bench/cli/options.h"
+#include "bench/episode/episode.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/io/subprocess.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
 #include "bench/snapshot/snapshots.h"
-#include "bench/io/subprocess.h"
 
 namespace deltabench::bench {
 
 int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  po::options_description desc("options");
+  CommandLine cl("snapshot");
   std::string config_path, at, camera = "chase", size = "1280x720", out_dir, video;
   std::vector<std::string> sets;
   double every = 0.0;
   double fps = 0.0;
-  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "at", po::value(&at), "times [s], comma-separated: --at 1.0,2.5,4.0")(
       "snapshot-every", po::value(&every),
       "a frame every DT seconds from t = 0 (frame sequence DIR/frame_00000.png, ...)")(
@@ -33,36 +33,33 @@ int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std
       "size", po::value(&size), "image size WIDTHxHEIGHT (default 1280x720)")(
       "set", po::value(&sets)->composing(), "override a key")("out", po::value(&out_dir),
                                                               "output directory for the PNG files");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("snapshot", args, desc, pos);
-  if (vm.count("help")) {
-    PrintHelp(out,
-              "snapshot CONFIG (--at T1,T2,... | --snapshot-every DT [--video OUT.mp4]) "
-              "[--camera chase] [--size 1280x720] --out DIR",
-              "Flies the episode and renders PNG frames at the given times, headless (EGL:\n"
-              "an NVIDIA device when present, else Mesa's software renderer). Frames are\n"
-              "DIR/snapshot_tSSS.sss.png for --at, DIR/frame_NNNNN.png (frame N at N * DT)\n"
-              "for --snapshot-every. Exit 2 with what is missing when EGL does not work.",
-              desc);
+  cl.positional().add("config", 1);
+  if (!cl.Parse(args, out,
+                "snapshot CONFIG (--at T1,T2,... | --snapshot-every DT [--video OUT.mp4]) "
+                "[--camera chase] [--size 1280x720] --out DIR",
+                "Flies the episode and renders PNG frames at the given times, headless (EGL:\n"
+                "an NVIDIA device when present, else Mesa's software renderer). Frames are\n"
+                "DIR/snapshot_tSSS.sss.png for --at, DIR/frame_NNNNN.png (frame N at N * DT)\n"
+                "for --snapshot-every. Exit 2 with what is missing when EGL does not work."))
     return kExitOk;
-  }
-  if (config_path.empty()) throw InputError("deltabench snapshot: missing CONFIG");
-  if (out_dir.empty()) throw InputError("deltabench snapshot: missing --out DIR");
+  if (config_path.empty()) cl.Fail("missing CONFIG");
+  if (out_dir.empty()) cl.Fail("missing --out DIR");
   if (at.empty() == (every <= 0.0)) {
-    throw InputError("deltabench snapshot: give --at T1,T2,... or --snapshot-every DT (> 0)");
+    cl.Fail("give --at T1,T2,... or --snapshot-every DT (> 0)");
   }
   if (!video.empty() && every <= 0.0) {
     throw InputError("--video needs --snapshot-every DT (a frame sequence)");
   }
-  if (vm.count("fps") && !(fps > 0.0 && fps <= 1000.0)) {
+  if (cl.Given("fps") && !(fps > 0.0 && fps <= 1000.0)) {
     throw InputError("--fps " + FormatDouble(fps) + ": expected a frame rate in (0, 1000]");
   }
   const ScenarioConfig config = LoadScenario(config_path, sets);
   const double dt = config.vehicle.world.dt;
   SnapshotSpec spec;
   spec.camera = camera;
-  ParseSnapshotSize(size, "--size", &spec);
+  const ImageSize image = ParseImageSize(size, "--size");
+  spec.width = image.width;
+  spec.height = image.height;
   const std::string frame_prefix = "frame_";
   if (!at.empty()) {
     AddSnapshotTimes(at, "--at", config.episode.duration, dt, "snapshot_", &spec);

@@ -4,9 +4,10 @@
 #include <ostream>
 
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
 #include "bench/cli/options.h"
+#include "bench/io/errors.h"
 #include "bench/scenario/scenario.h"
+#include "bench/snapshot/snapshots.h"
 
 #ifdef DELTABENCH_HAVE_VIEWER
 #include "bench/viewer/viewer.h"
@@ -15,11 +16,11 @@
 namespace deltabench::bench {
 
 int ViewCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  po::options_description desc("options");
+  CommandLine cl("view");
   std::string config_path, script, screenshot, save_events, telemetry, size = "1280x720";
   std::vector<std::string> sets;
   double exit_after = -1.0;
-  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "set", po::value(&sets)->composing(), "override a key")(
       "script", po::value(&script), "event script: lines 'T NAME [k=v ...]' applied at T")(
       "screenshot", po::value(&screenshot), "write the window as PNG at exit")(
@@ -28,35 +29,24 @@ int ViewCommand(const std::vector<std::string>& args, std::ostream& out, std::os
       "save-events", po::value(&save_events), "write the session's event script at exit")(
       "telemetry", po::value(&telemetry), "write the flight's telemetry CSV (as `run`)")(
       "size", po::value(&size), "window size WIDTHxHEIGHT (default 1280x720)");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("view", args, desc, pos);
-  if (vm.count("help")) {
-    PrintHelp(out,
-              "view CONFIG [--set k=v ...] [--script FILE] [--screenshot out.png] "
-              "[--exit-after S] [--save-events FILE] [--telemetry FILE] [--size WxH]",
-              "Flies the episode live in a window: pause, step, speed, reset; change the wind,\n"
-              "fire gusts, release / attach the payload, switch the controller while it flies.\n"
-              "Every change is a timed event; --save-events writes them so that\n"
-              "`deltabench run CONFIG --event \"LINE\" ...` replays the session exactly.",
-              desc);
+  cl.positional().add("config", 1);
+  if (!cl.Parse(args, out,
+                "view CONFIG [--set k=v ...] [--script FILE] [--screenshot out.png] "
+                "[--exit-after S] [--save-events FILE] [--telemetry FILE] [--size WxH]",
+                "Flies the episode live in a window: pause, step, speed, reset; change the wind,\n"
+                "fire gusts, release / attach the payload, switch the controller while it flies.\n"
+                "Every change is a timed event; --save-events writes them so that\n"
+                "`deltabench run CONFIG --event \"LINE\" ...` replays the session exactly."))
     return kExitOk;
-  }
-  if (config_path.empty()) throw InputError("deltabench view: missing CONFIG");
-  int w = 0;
-  int h = 0;
-  char x = 0;
-  char rest = 0;
-  if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
-      w < 64 || h < 64 || w > 8192 || h > 8192) {
-    throw InputError("--size '" + size + "': expected WIDTHxHEIGHT, each in [64, 8192]");
-  }
+  if (config_path.empty()) cl.Fail("missing CONFIG");
+  const ImageSize window = ParseImageSize(size, "--size");
   const ScenarioConfig config = LoadScenario(config_path, sets);
 #ifndef DELTABENCH_HAVE_VIEWER
   (void)err;
   (void)exit_after;
-  throw InputError("deltabench view: this build has no viewer (needs libglfw3-dev and "
-                   "libimgui-dev, and the renderer's libepoxy-dev and libpng-dev, at build time)");
+  throw InputError(
+      "deltabench view: this build has no viewer (needs libglfw3-dev and "
+      "libimgui-dev, and the renderer's libepoxy-dev and libpng-dev, at build time)");
 #else
   viewer::ViewerOptions options;
   options.config_path = config_path;
@@ -66,8 +56,8 @@ int ViewCommand(const std::vector<std::string>& args, std::ostream& out, std::os
   options.save_events_path = save_events;
   options.telemetry_path = telemetry;
   options.exit_after = exit_after;
-  options.width = w;
-  options.height = h;
+  options.width = window.width;
+  options.height = window.height;
   return viewer::RunViewer(config, options, out, err);
 #endif
 }

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "bench/cli/commands.h"
-#include "bench/io/errors.h"
 #include "bench/cli/options.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
 #include "control/trajectory.h"
@@ -20,41 +20,36 @@
 namespace deltabench::bench {
 
 int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
-  po::options_description desc("options");
+  CommandLine cl("wind");
   std::string config_path, at, out_path;
   std::vector<std::string> sets;
   double duration = 0.0;
   double dt = 0.0;
   std::uint64_t seed = 0;
-  desc.add_options()("help,h", "this text")("config", po::value(&config_path), "scenario file")(
+  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "duration", po::value(&duration), "length of the realisation [s]")(
       "dt", po::value(&dt), "sample step [s] (default: world.dt)")(
       "at", po::value(&at), "fixed probe point x,y,z [m] (default: world.initial_position)")(
       "follow", "probe follows the base reference trajectory")(
       "seed", po::value(&seed), "episode seed (default: episode.seed)")(
-      "set", po::value(&sets)->composing(), "override a key")(
-      "out", po::value(&out_path), "output CSV file");
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  const po::variables_map vm = ParseArgs("wind", args, desc, pos);
-  if (vm.count("help")) {
-    PrintHelp(out,
-              "wind CONFIG --duration S [--dt DT] [--at x,y,z | --follow] [--seed N] --out "
-              "wind.csv",
-              "Writes one realisation of the [wind] section as CSV (t, probe position, wind\n"
-              "velocity in the world frame), with the seed and every wind key in '#' header\n"
-              "lines (pandas: read_csv(path, comment='#')). The series is the one an episode\n"
-              "with the same seed meets at that point.",
-              desc);
+      "set", po::value(&sets)->composing(), "override a key")("out", po::value(&out_path),
+                                                              "output CSV file");
+  cl.positional().add("config", 1);
+  if (!cl.Parse(args, out,
+                "wind CONFIG --duration S [--dt DT] [--at x,y,z | --follow] [--seed N] --out "
+                "wind.csv",
+                "Writes one realisation of the [wind] section as CSV (t, probe position, wind\n"
+                "velocity in the world frame), with the seed and every wind key in '#' header\n"
+                "lines (pandas: read_csv(path, comment='#')). The series is the one an episode\n"
+                "with the same seed meets at that point."))
     return kExitOk;
-  }
-  if (config_path.empty()) throw InputError("deltabench wind: missing CONFIG");
-  if (out_path.empty()) throw InputError("deltabench wind: missing --out FILE");
+  if (config_path.empty()) cl.Fail("missing CONFIG");
+  if (out_path.empty()) cl.Fail("missing --out FILE");
   if (!(duration > 0.0 && duration <= 1e6)) {
     throw InputError("deltabench wind --duration: expected a number in (0, 1e6] s");
   }
-  if (!at.empty() && vm.count("follow")) throw InputError("deltabench wind: give --at or --follow, not both");
-  if (vm.count("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
+  if (!at.empty() && cl.Given("follow")) cl.Fail("give --at or --follow, not both");
+  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
   const ScenarioConfig config = LoadScenario(config_path, sets);
   const double physics_dt = config.vehicle.world.dt;
   if (dt == 0.0) dt = physics_dt;
@@ -62,12 +57,13 @@ int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::os
   const auto every = static_cast<std::int64_t>(std::llround(every_f));
   if (every < 1 || std::abs(every_f - static_cast<double>(every)) > 1e-9 * every_f) {
     throw InputError("deltabench wind --dt " + FormatDouble(dt) +
-                     ": expected a whole multiple of world.dt = " + FormatDouble(physics_dt) + " s");
+                     ": expected a whole multiple of world.dt = " + FormatDouble(physics_dt) +
+                     " s");
   }
 
   wind::ProbePath path;
   std::shared_ptr<control::Trajectory> trajectory;
-  if (vm.count("follow")) {
+  if (cl.Given("follow")) {
     trajectory = control::MakeTrajectory(config.reference.base, "base_trajectory");
     path = [trajectory](double t) {
       const control::TrajectorySample s = trajectory->Sample(t);
@@ -79,7 +75,8 @@ int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::os
       try {
         p = ParseVec3(at);
       } catch (const std::invalid_argument&) {
-        throw InputError("deltabench wind --at '" + at + "': expected three comma-separated numbers");
+        throw InputError("deltabench wind --at '" + at +
+                         "': expected three comma-separated numbers");
       }
     }
     path = wind::FixedPoint(p);
@@ -91,13 +88,14 @@ int WindCommand(const std::vector<std::string>& args, std::ostream& out, std::os
     throw InputError(e.what());
   }
   const auto steps = static_cast<std::int64_t>(std::llround(duration / physics_dt));
-  const std::vector<wind::WindSample> series = wind::RecordWind(*field, physics_dt, steps, path, every);
+  const std::vector<wind::WindSample> series =
+      wind::RecordWind(*field, physics_dt, steps, path, every);
 
   std::ostringstream text;
   text << "# deltabench wind realisation: config " << config_path << ", seed "
        << config.episode.seed << ", dt " << FormatDouble(dt) << " s, duration "
-       << FormatDouble(duration) << " s, probe " << (vm.count("follow") ? "base_trajectory" : "fixed")
-       << "\n";
+       << FormatDouble(duration) << " s, probe "
+       << (cl.Given("follow") ? "base_trajectory" : "fixed") << "\n";
   for (const auto& [key, value] : ParamTable::Scenario().Dump(config)) {
     if (key.rfind("wind.", 0) == 0) text << "# " << key << " = " << value << "\n";
   }

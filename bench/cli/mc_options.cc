@@ -12,13 +12,13 @@ void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a) {
       "jobs,j", po::value(&a->jobs), "worker processes (default: every core)")(
       "seed", po::value(&a->seed),
       "master seed (default: episode.seed of the config); episode i has seed "
-      "RandomStream(seed, i).NextU64()")(
-      "set", po::value(&a->sets)->composing(), "override a key: --set payload.mass=0.4")(
+      "RandomStream(seed, i).NextU64()")("set", po::value(&a->sets)->composing(),
+                                         "override a key: --set payload.mass=0.4")(
       "randomize", po::value(&a->randomize)->composing(),
       "draw a key per episode: --randomize 'payload.mass=uniform(0,0.4)'; also normal(mu,sigma), "
       "lognormal(mu,sigma) with optional min=, max=, and choice(a,b,...)")(
-      "out", po::value(&a->out_dir), "output directory")(
-      "resume", po::bool_switch(&a->resume), "continue the batch found in --out")(
+      "out", po::value(&a->out_dir), "output directory")("resume", po::bool_switch(&a->resume),
+                                                         "continue the batch found in --out")(
       "telemetry", po::value(&a->telemetry)->default_value("none"),
       "time series kept per episode: none, failed, all or first:K")(
       "quiet,q", po::bool_switch(&a->quiet), "no progress display")(
@@ -37,7 +37,8 @@ BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& 
                                     const std::vector<std::string>& args, std::ostream& err,
                                     std::uint64_t config_seed) {
   if (a.config_path.empty()) {
-    throw InputError("deltabench " + command + ": missing CONFIG (see deltabench " + command + " --help)");
+    throw InputError("deltabench " + command + ": missing CONFIG (see deltabench " + command +
+                     " --help)");
   }
   if (a.out_dir.empty()) throw InputError("deltabench " + command + ": missing --out DIR");
   // --episodes and --jobs are checked by RunBatches, before anything is written

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/montecarlo/batch.h"
 #include "bench/cli/options.h"
+#include "bench/montecarlo/batch.h"
 
 namespace deltabench::bench {
 

@@ -6,23 +6,26 @@
 
 namespace deltabench::bench {
 
-po::variables_map ParseArgs(const std::string& command, const std::vector<std::string>& args,
-                            const po::options_description& desc,
-                            const po::positional_options_description& positional) {
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    throw InputError("deltabench " + command + ": " + e.what() + " (see deltabench " + command +
-                     " --help)");
-  }
-  return vm;
+CommandLine::CommandLine(std::string name) : name_(std::move(name)) {
+  options_.add_options()("help,h", "this text");
 }
 
-void PrintHelp(std::ostream& out, const std::string& usage, const std::string& summary,
-               const po::options_description& desc) {
-  out << "usage: deltabench " << usage << "\n\n" << summary << "\n\n" << desc << "\n";
+bool CommandLine::Parse(const std::vector<std::string>& args, std::ostream& out,
+                        const std::string& usage, const std::string& summary) {
+  try {
+    po::store(po::command_line_parser(args).options(options_).positional(positional_).run(),
+              values_);
+    po::notify(values_);
+  } catch (const po::error& e) {
+    Fail(e.what());
+  }
+  if (!Given("help")) return true;
+  out << "usage: deltabench " << usage << "\n\n" << summary << "\n\n" << options_ << "\n";
+  return false;
+}
+
+void CommandLine::Fail(const std::string& what) const {
+  throw InputError("deltabench " + name_ + ": " + what + " (see deltabench " + name_ + " --help)");
 }
 
 }  // namespace deltabench::bench

@@ -456,8 +456,8 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
         return CrashedRow(states[t.cell], t.index, options, reason);
       };
       pool.failed = [](const std::string& row) {
-        const std::vector<std::string> cells = CsvSplit(row);
-        return cells[cells.size() - 2] != "ok";
+        const std::vector<std::string> cols = CsvSplit(row);
+        return cols[cols.size() - 2] != "ok";
       };
       RunOnWorkers(tasks, pool, run, record);
     }

@@ -54,7 +54,7 @@ render::Camera::Preset CameraPreset(const std::string& name) {
 
 }  // namespace
 
-void ParseSnapshotSize(const std::string& text, const std::string& option, SnapshotSpec* spec) {
+ImageSize ParseImageSize(const std::string& text, const std::string& option) {
   int w = 0;
   int h = 0;
   char x = 0;
@@ -64,8 +64,7 @@ void ParseSnapshotSize(const std::string& text, const std::string& option, Snaps
     throw InputError(option + " '" + text +
                      "': expected WIDTHxHEIGHT, each in [16, 8192] (e.g. 1280x720)");
   }
-  spec->width = w;
-  spec->height = h;
+  return {w, h};
 }
 
 void AddSnapshotTimes(const std::string& text, const std::string& option, double duration,
@@ -314,7 +313,9 @@ SnapshotSpec SpecFromArgs(const SnapshotArgs& a, const ScenarioConfig& config,
                           const std::string& prefix) {
   SnapshotSpec spec;
   spec.camera = a.camera;
-  ParseSnapshotSize(a.size, "--size", &spec);
+  const ImageSize size = ParseImageSize(a.size, "--size");
+  spec.width = size.width;
+  spec.height = size.height;
   AddSnapshotTimes(a.at, "--snapshot-at", config.episode.duration, config.vehicle.world.dt, prefix,
                    &spec);
 #ifdef DELTABENCH_HAVE_RENDER

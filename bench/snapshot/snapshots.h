@@ -26,8 +26,15 @@ struct SnapshotSpec {
   int height{720};              ///< px
 };
 
-/// Parses "WIDTHxHEIGHT" (each in [16, 8192]). Throws InputError naming `option`.
-void ParseSnapshotSize(const std::string& text, const std::string& option, SnapshotSpec* spec);
+/// An image or window size in pixels.
+struct ImageSize {
+  int width{0};
+  int height{0};
+};
+
+/// Parses "WIDTHxHEIGHT" (each in [16, 8192]): snapshot images and the viewer's window.
+/// Throws InputError naming `option`.
+ImageSize ParseImageSize(const std::string& text, const std::string& option);
 
 /// Adds frames at the times "T1,T2,..." [s] (each in [0, duration]), named
 /// "<prefix>t<SSS.sss>.png". Throws InputError naming `option` and the bad item.

@@ -83,7 +83,7 @@ TEST(CliTest, KinOutsideWorkspaceIsAClearError) {
   EXPECT_EQ(r.err, "error: deltabench kin --fk '1,2': expected three comma-separated numbers\n");
   r = Cli({"kin"});
   EXPECT_EQ(r.code, kExitBadInput);
-  EXPECT_EQ(r.err, "error: deltabench kin: give exactly one of --fk or --ik\n");
+  EXPECT_EQ(r.err, "error: deltabench kin: give exactly one of --fk or --ik (see deltabench kin --help)\n");
 }
 
 TEST(CliTest, KinUsesTheConfiguredGeometry) {

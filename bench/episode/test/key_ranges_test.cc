@@ -102,8 +102,8 @@ TEST_P(KeyRanges, EveryValueOutsideARangeIsRejectedWithTheKeyAndTheRange) {
 
 INSTANTIATE_TEST_SUITE_P(ShippedScenarios, KeyRanges,
                          testing::Values("configs/vehicle.ini", "configs/hover_arm_payload.ini"),
-                         [](const testing::TestParamInfo<const char*>& info) {
-                           std::string name = info.param;
+                         [](const testing::TestParamInfo<const char*>& scenario) {
+                           std::string name = scenario.param;
                            name = name.substr(name.find('/') + 1);
                            return name.substr(0, name.find('.'));
                          });
