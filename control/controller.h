@@ -60,6 +60,27 @@ struct Command {
   Eigen::Vector3d servo_velocity{Eigen::Vector3d::Zero()};  ///< rad/s
 };
 
+/// A steady flight condition held before the first Update (Controller::Trim): what a flight
+/// computer that has been flying there for a while would know. Frames as Observation.
+/// Built by the bench from the trim solver (physics/trim.h) and the reference at t.
+struct TrimPoint {
+  double t{0.0};                                            ///< s, time of the first Update
+  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};            ///< m, base position (W)
+  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};            ///< m/s, base velocity (W), 0 at a trim
+  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};  ///< trim attitude, body -> world
+  double thrust{0.0};                                       ///< N, collective along +z_B
+  /// rad/s, rotor speeds at the trim (= the flight computer's last motor commands)
+  Eigen::Vector4d motor_omega{Eigen::Vector4d::Zero()};
+  /// N, W: steady external force on the vehicle besides thrust and weight (mean-wind drag
+  /// on rotors, base, arm and payload)
+  Eigen::Vector3d force_W{Eigen::Vector3d::Zero()};
+  /// N m, B: steady external moment about the base origin besides the rotors' (drag
+  /// moments and the weight moments of the arm and payload about the base origin)
+  Eigen::Vector3d torque_B{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d servo_q{Eigen::Vector3d::Zero()};  ///< rad, arm joint angles at the trim
+  Reference reference;                               ///< the planner's reference at t
+};
+
 /// The controller under test: flight and arm, one object.
 class Controller {
  public:
@@ -77,6 +98,16 @@ class Controller {
   /// bench then rejects such events. Never called with a negative or non-finite mass.
   virtual bool SetPayloadBelief(double mass_kg) {
     (void)mass_kg;
+    return false;
+  }
+  /// Called at most once, after construction or Reset and before the first Update: the
+  /// vehicle starts at `trim`, so integrators, disturbance estimates and filters start at
+  /// the values that steady flight there implies (computed from the controller's own
+  /// belief and the motor speeds, as it would have estimated them), and the first Update
+  /// at that point returns the trim thrust and attitude. Returns false when the controller
+  /// starts cold (the default); it is then unchanged.
+  virtual bool Trim(const TrimPoint& trim) {
+    (void)trim;
     return false;
   }
 };

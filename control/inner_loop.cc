@@ -14,6 +14,12 @@ const MixerResult& InnerLoop::Update(const Command& command, const Eigen::Vector
   return last_;
 }
 
+void InnerLoop::Trim(const TrimPoint& trim, const Eigen::Vector3d& torque_ff_B) {
+  Reset();
+  const Eigen::Vector4d wrench = mixer_.Wrench(trim.motor_omega);
+  rate_.Trim(wrench.tail<3>() - torque_ff_B);
+}
+
 void InnerLoop::Reset() {
   rate_.Reset();
   last_ = MixerResult{};

@@ -23,7 +23,13 @@ class InnerLoop {
   const MixerResult& Update(const Command& command, const Eigen::Vector3d& omega_B, double dt);
 
   void Reset();
+  /// Starts at the trim: the rate integrator holds the body torque the trim's rotor speeds
+  /// produce (the believed mixer's forward map of trim.motor_omega) less the controller's
+  /// torque feed-forward `torque_ff_B` [N m] (its first command's), so the first step at the
+  /// trim (zero rate error) gives the trim's rotor speeds back. Call before the first Update.
+  void Trim(const TrimPoint& trim, const Eigen::Vector3d& torque_ff_B = Eigen::Vector3d::Zero());
   [[nodiscard]] const MixerResult& last() const { return last_; }
+  [[nodiscard]] const RateController& rate() const { return rate_; }
 
  private:
   RateController rate_;

@@ -64,6 +64,14 @@ Eigen::Vector3d RateController::Update(const Eigen::Vector3d& rate_setpoint_B,
   return torque;
 }
 
+void RateController::Trim(const Eigen::Vector3d& integral_B) {
+  Reset();
+  for (int a = 0; a < 3; ++a) {
+    const double limit = config_.integral_limit(a) * config_.k(a) * torque_scale_(a);
+    integral_(a) = std::isfinite(integral_B(a)) ? std::clamp(integral_B(a), -limit, limit) : 0.0;
+  }
+}
+
 void RateController::Reset() {
   integral_.setZero();
   omega_prev_.setZero();

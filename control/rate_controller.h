@@ -59,6 +59,9 @@ class RateController {
 
   /// Back to the state after construction.
   void Reset();
+  /// Reset, then the integrator at `integral_B` [N m, B] (clamped to its limits): the torque
+  /// a vehicle held at a trim needs from the integrator (zero rate error there).
+  void Trim(const Eigen::Vector3d& integral_B);
 
   /// Integrator state [N m, B].
   [[nodiscard]] const Eigen::Vector3d& integral() const { return integral_; }
