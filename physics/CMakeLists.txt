@@ -6,6 +6,7 @@ deltabench_module(physics
     rotor_model.cc
     sensors.cc
     servo_profile.cc
+    trim.cc
   PUBLIC_DEPS deltabench::wind deltabench::payloads deltabench::control Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)
 
@@ -29,6 +30,10 @@ deltabench_test(physics_payload_events_test
   LABELS physics)
 deltabench_test(physics_payload_cable_test
   SOURCES test/payload_cable_test.cc
+  DEPS deltabench::physics
+  LABELS physics)
+deltabench_test(physics_trim_test
+  SOURCES test/trim_test.cc
   DEPS deltabench::physics
   LABELS physics)
 deltabench_test(physics_linkage_models_test

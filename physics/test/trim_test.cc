@@ -1,0 +1,100 @@
+// The trim solver (physics/trim.h): the still-air hover, the balance in a steady wind, and
+// the moment balance against the Bullet world for an off-centre arm.
+
+#include "physics/trim.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "physics/test/physics_test_support.h"
+
+namespace deltabench::physics {
+namespace {
+
+using testing::DefaultConfig;
+using testing::Measured;
+
+double Yaw(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+double Tilt(const Eigen::Quaterniond& q) {
+  return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
+TEST(TrimTest, NoWindGivesTheHoverSolution) {
+  const VehicleConfig config = DefaultConfig(0.2);
+  const TrimSolution s = SolveTrim(config, Eigen::Vector3d::Zero(), config.world.gravity);
+  ASSERT_TRUE(s.converged);
+  const AerialManipulator sim(config, nullptr);
+  EXPECT_NEAR(s.total_mass, sim.TotalMass(), 1e-12);
+  EXPECT_LT(Tilt(s.q_WB), 1e-12);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.motor_omega(i), sim.HoverOmega(), 1e-9);
+  EXPECT_NEAR(s.thrust, sim.TotalMass() * config.world.gravity, 1e-9);
+  EXPECT_LT(s.force_residual_W.norm(), 1e-9);
+  EXPECT_LT(s.torque_residual_B.norm(), 1e-9);
+  EXPECT_EQ(s.aero_force_W.norm(), 0.0);
+}
+
+TEST(TrimTest, BalancesASteadyWind) {
+  VehicleConfig config = DefaultConfig(0.2);
+  config.world.initial_yaw = 0.7;
+  for (const Eigen::Vector3d& wind :
+       {Eigen::Vector3d(3.0, 0.0, 0.0), Eigen::Vector3d(2.0, -4.0, 0.5),
+        Eigen::Vector3d(0.0, 6.0, 0.0)}) {
+    const TrimSolution s = SolveTrim(config, wind, config.world.gravity);
+    ASSERT_TRUE(s.converged) << wind.transpose();
+    EXPECT_LT(s.force_residual_W.norm(), 1e-9);
+    EXPECT_LT(s.torque_residual_B.norm(), 1e-9);
+    EXPECT_NEAR(Yaw(s.q_WB), 0.7, 1e-12);  // yaw held
+    // the packaged figures close the force balance: thrust + drag + weight = 0
+    const Eigen::Vector3d z_B = s.q_WB * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d sum =
+        s.thrust * z_B + s.aero_force_W - s.total_mass * config.world.gravity * Eigen::Vector3d::UnitZ();
+    EXPECT_LT(sum.norm(), 1e-9);
+    // the drag pushes downwind, the thrust leans upwind
+    EXPECT_GT(s.aero_force_W.head<2>().dot(wind.head<2>()), 0.0);
+    EXPECT_LT(z_B.head<2>().dot(wind.head<2>()), 0.0);
+    EXPECT_LE(s.iterations, 10);
+    Measured("trim tilt at |wind| = " + std::to_string(wind.norm()) + " m/s",
+             Tilt(s.q_WB) * 180.0 / M_PI, "deg");
+  }
+  // 3 m/s along x: drag about 2.3 N (the bench's steady flight in this wind: 2.30 N)
+  const TrimSolution s3 = SolveTrim(config, {3.0, 0.0, 0.0}, config.world.gravity);
+  EXPECT_NEAR(s3.aero_force_W.x(), 2.3, 0.3);
+}
+
+// An off-centre arm pose and payload in still air: the trim's unequal rotor speeds hold
+// the Bullet vehicle still, equal speeds let it roll and pitch.
+TEST(TrimTest, HoldsTheBulletVehicleWithAnOffCentreArm) {
+  VehicleConfig config = DefaultConfig(0.3);
+  config.arm.q_initial = Eigen::Vector3d(0.15, 0.6, 0.35);
+  const TrimSolution s = SolveTrim(config, Eigen::Vector3d::Zero(), config.world.gravity);
+  ASSERT_TRUE(s.converged);
+  EXPECT_LT(Tilt(s.q_WB), 1e-12);  // still air: level, the rotors carry the moment
+  EXPECT_GT((s.motor_omega.array() - s.motor_omega.mean()).abs().maxCoeff(), 1.0);
+
+  auto fly = [&config](const Eigen::Vector4d& omega) {
+    AerialManipulator sim(config, nullptr);
+    sim.SetMotorSpeeds(omega);
+    for (int k = 0; k < 200; ++k) sim.Step();  // 0.2 s, servos holding
+    return sim.state();
+  };
+  const TruthState trimmed = fly(s.motor_omega);
+  const TruthState equal = fly(Eigen::Vector4d::Constant(s.motor_omega.mean()));
+  Measured("body rate after 0.2 s, trim speeds", trimmed.omega_B.norm(), "rad/s");
+  Measured("body rate after 0.2 s, equal speeds", equal.omega_B.norm(), "rad/s");
+  EXPECT_LT(trimmed.omega_B.norm(), 0.05 * equal.omega_B.norm());
+  EXPECT_LT(trimmed.v_WB.norm(), 1e-3);
+}
+
+TEST(TrimTest, RejectsBadInput) {
+  const VehicleConfig config = DefaultConfig(0.2);
+  EXPECT_THROW((void)SolveTrim(config, Eigen::Vector3d(NAN, 0, 0), 9.81), std::invalid_argument);
+  EXPECT_THROW((void)SolveTrim(config, Eigen::Vector3d::Zero(), 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace deltabench::physics
