@@ -13,6 +13,7 @@ deltabench_module(control
     controller_factory.cc
     inner_loop.cc
     mixer.cc
+    hover_thrust_estimator.cc
     px4_controller.cc
     rate_controller.cc
   PUBLIC_DEPS Eigen3::Eigen)

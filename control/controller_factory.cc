@@ -38,6 +38,9 @@ void ValidateControllerConfig(const ControllerConfig& config) {
           "> 0 rad/s");
   Require(config.px4.tilt_max > 0.0 && config.px4.tilt_max < M_PI / 2.0, "px4.tilt_max",
           config.px4.tilt_max, "in (0, pi/2) rad");
+  Require(config.px4.hover_thrust < 1.0, "px4.hover_thrust", config.px4.hover_thrust,
+          "< 1 (fraction of the max thrust; <= 0: from the vehicle mass)");
+  ValidateHoverThrustEstimatorConfig(config.px4.hte, "px4.hte");
 }
 
 std::vector<std::string> ControllerNames() { return {"px4", "ndob", "ndob_hpf", "eso"}; }

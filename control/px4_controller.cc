@@ -23,6 +23,12 @@ Eigen::Vector2d ConstrainXY(const Eigen::Vector2d& v0, const Eigen::Vector2d& v1
   return v0 + s * v1;
 }
 
+double InitialHoverThrust(const Px4Config& config, const VehicleModel& vehicle) {
+  if (config.hover_thrust > 0.0) return config.hover_thrust;
+  const double full = vehicle.MaxCollectiveThrust();
+  return full > 0.0 ? vehicle.mass * vehicle.gravity / full : 0.5;
+}
+
 }  // namespace
 
 Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig& arm_config,
@@ -30,13 +36,20 @@ Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig&
     : config_(config),
       vehicle_(vehicle),
       schedule_(outer_loop_rate > 0.0 ? 1.0 / outer_loop_rate : 0.0),
-      arm_(arm_config, vehicle) {
+      arm_(arm_config, vehicle),
+      hover_thrust_initial_(InitialHoverThrust(config, vehicle)),
+      hte_(config.hte, std::clamp(hover_thrust_initial_, 1e-3, 0.999),
+           vehicle.gravity > 0.0 ? vehicle.gravity : 9.81) {
   if (!(outer_loop_rate > 0.0)) {
     throw std::invalid_argument("Px4Controller: outer_loop_rate must be > 0 Hz");
   }
-  if (!(vehicle.TotalMass() > 0.0) || !(vehicle.gravity > 0.0) ||
+  if (!(vehicle.mass > 0.0) || !(vehicle.gravity > 0.0) ||
       !(vehicle.MaxCollectiveThrust() > 0.0)) {
     throw std::invalid_argument("Px4Controller: mass, gravity and thrust must be positive");
+  }
+  if (!(hover_thrust_initial_ > 0.0 && hover_thrust_initial_ < 1.0)) {
+    throw std::invalid_argument(
+        "Px4Controller: hover_thrust (or m_B g / T_max) must be in (0, 1) of the max thrust");
   }
   if (!(config.xy_vel_p > 0.0) || !(config.z_vel_p >= 0.0) || !(config.xy_p >= 0.0) ||
       !(config.z_p >= 0.0) || !(config.xy_vel_i >= 0.0) || !(config.z_vel_i >= 0.0) ||
@@ -66,8 +79,12 @@ Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig&
 
 void Px4Controller::Reset() {
   arm_.Reset();
+  hte_.Reset();
   started_ = false;
   schedule_.Reset();
+  hover_thrust_ = hover_thrust_initial_;
+  last_imu_stamp_ = -1.0;
+  acc_sp_.setZero();
   vel_int_.setZero();
   acc_filtered_.setZero();
   v_sp_W_.setZero();
@@ -89,19 +106,86 @@ Command Px4Controller::Update(const Observation& observation, const Reference& r
   return command;
 }
 
+double Px4Controller::HoverMass() const {
+  return hover_thrust_ * vehicle_.MaxCollectiveThrust() / vehicle_.gravity;
+}
+
+void Px4Controller::UpdateHoverThrust(double h_new) {
+  // keep the vertical thrust h (g + a_z) of the last setpoint: the integrator takes the
+  // difference, a_z' = (g + a_z) h / h' - g
+  const double g = vehicle_.gravity;
+  const double a_z = acc_sp_.z();
+  vel_int_.z() += (g + a_z) * hover_thrust_ / h_new - g - a_z;
+  vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
+  hover_thrust_ = h_new;
+}
+
+bool Px4Controller::Trim(const TrimPoint& trim) {
+  Reset();
+  const double g = vehicle_.gravity;
+  const double thrust_full = vehicle_.MaxCollectiveThrust();
+  const Eigen::Quaterniond q = trim.q_WB.normalized();
+  // the thrust the flight computer commanded, along the trim attitude
+  const double thrust = vehicle_.k_f * trim.motor_omega.squaredNorm();
+  const Eigen::Vector3d thrust_W = thrust * (q * Eigen::Vector3d::UnitZ());
+  if (!(thrust_W.z() > 0.0)) return false;
+  if (config_.hover_thrust_estimator) {
+    hte_.ResetConverged(thrust_W.z() / thrust_full, schedule_.period());
+    hover_thrust_ = hte_.hover_thrust();
+  }
+  // the acceleration setpoint that gives this thrust vector (PX4's thrust law inverted)
+  Eigen::Vector3d a_trim;
+  a_trim.head<2>() = g * thrust_W.head<2>() / thrust_W.z();
+  a_trim.z() = thrust_W.z() / HoverMass() - g;
+  // the velocity PID at the trim's state: a_sp = a_d + K_vp (v_sp - v) + I (no acceleration)
+  const Eigen::Vector3d kp(config_.xy_p, config_.xy_p, config_.z_p);
+  const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
+  const Reference& ref = trim.reference;
+  const Eigen::Vector3d v_sp_position = kp.cwiseProduct(ref.p_WB - trim.p_WB);
+  Eigen::Vector3d v_sp;
+  v_sp.head<2>() = ConstrainXY(v_sp_position.head<2>(), ref.v_WB.head<2>(), config_.xy_vel_max);
+  v_sp.z() = std::clamp(v_sp_position.z() + ref.v_WB.z(), -config_.z_vel_max_down,
+                        config_.z_vel_max_up);
+  vel_int_ = a_trim - ref.a_WB - kvp.cwiseProduct(v_sp - trim.v_WB);
+  vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
+  acc_filtered_.setZero();
+  acc_sp_ = a_trim;
+  v_sp_W_ = v_sp;
+  thrust_W_ = thrust_W;
+  q_WB_sp_ = BodyZToAttitude(thrust_W.normalized(), ref.yaw);
+  started_ = true;
+  return true;
+}
+
 void Px4Controller::OuterLoop(const Observation& observation, const Reference& reference,
                               double dt) {
-  const double m = vehicle_.TotalMass();
   const double g = vehicle_.gravity;
   const double thrust_full = vehicle_.MaxCollectiveThrust();
   const double thrust_min = config_.thrust_min * thrust_full;
   const double thrust_max = config_.thrust_max * thrust_full;
   const Eigen::Vector3d& p = observation.p_WB;
   const Eigen::Vector3d& v = observation.v_WB;
+  const Eigen::Matrix3d R_WB = observation.q_WB.normalized().toRotationMatrix();
 
-  // measured acceleration (world) from the IMU, low-passed
-  const Eigen::Vector3d acc_W =
-      observation.q_WB.normalized() * observation.specific_force_B - g * Eigen::Vector3d::UnitZ();
+  // measured acceleration (world) from the IMU
+  const Eigen::Vector3d acc_W = R_WB * observation.specific_force_B - g * Eigen::Vector3d::UnitZ();
+
+  // hover-thrust estimate on each new IMU sample: the vertical acceleration against the
+  // vertical thrust the motors were commanded
+  if (config_.hover_thrust_estimator && observation.imu_stamp >= 0.0 &&
+      observation.imu_stamp != last_imu_stamp_) {
+    const double dt_sample = last_imu_stamp_ >= 0.0 && observation.imu_stamp > last_imu_stamp_
+                                 ? observation.imu_stamp - last_imu_stamp_
+                                 : dt;
+    last_imu_stamp_ = observation.imu_stamp;
+    const double thrust_allocated = vehicle_.k_f * observation.motor_command.squaredNorm();
+    const double thrust_z = thrust_allocated * R_WB(2, 2) / thrust_full;
+    hte_.Update(acc_W.z(), thrust_z, v.head<2>().norm(), v.z(), dt_sample);
+    if (hte_.valid() && hte_.hover_thrust() != hover_thrust_) UpdateHoverThrust(hte_.hover_thrust());
+  }
+  const double m = HoverMass();
+
+  // the measured acceleration low-passed (the D term)
   if (!started_ || config_.vel_derivative_cutoff <= 0.0) {
     acc_filtered_ = acc_W;
   } else {
@@ -127,6 +211,7 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
   Eigen::Vector3d vel_error = v_sp - v;
   const Eigen::Vector3d acc_sp =
       reference.a_WB + kvp.cwiseProduct(vel_error) + vel_int_ - kvd.cwiseProduct(acc_filtered_);
+  acc_sp_ = acc_sp;
 
   // acceleration limits
   Eigen::Vector3d acc_limited = acc_sp;
@@ -172,7 +257,8 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
     thrust.head<2>() *= thrust_xy_max / thrust_xy_norm;
   }
 
-  // horizontal tracking anti-windup on what the limits cut off
+  // horizontal tracking anti-windup on what the produced acceleration lacks (PX4: the
+  // thrust's horizontal part times g / h; run only while the setpoint is the longer)
   const Eigen::Vector2d acc_produced_xy = thrust.head<2>() / m;
   const Eigen::Vector2d acc_sp_xy = acc_sp.head<2>();
   const Eigen::Vector2d acc_kept_xy =

@@ -7,6 +7,7 @@
 
 #include "control/arm_controller.h"
 #include "control/controller.h"
+#include "control/hover_thrust_estimator.h"
 #include "control/outer_loop_schedule.h"
 #include "control/vehicle_model.h"
 
@@ -45,6 +46,14 @@ struct Px4Config {
   double yaw_weight{0.4};  ///< -, MC_YAW_WEIGHT (tilt priority)
   Eigen::Vector3d rate_max{220.0 * M_PI / 180.0, 220.0 * M_PI / 180.0,
                            200.0 * M_PI / 180.0};  ///< rad/s, MC_{ROLL,PITCH,YAW}RATE_MAX
+  // hover thrust and its estimator
+  /// fraction of the max collective thrust, MPC_THR_HOVER, in (0, 1); <= 0 (the default):
+  /// m_B g / (4 k_f ω_max²) from the believed vehicle mass (base + arm, no payload), as
+  /// identification of the vehicle would set it (0.500 for model.md's vehicle; PX4's
+  /// default is 0.5)
+  double hover_thrust{0.0};
+  bool hover_thrust_estimator{true};  ///< MPC_USE_HTE: estimate the hover thrust in flight
+  HoverThrustEstimatorConfig hte;     ///< HTE_* parameters (PX4's defaults)
 };
 
 /// The "px4" baseline: PX4's multicopter cascade with no disturbance estimate.
@@ -54,13 +63,26 @@ struct Px4Config {
 ///          term, vertical clamped to [−z_vel_max_down, z_vel_max_up];
 ///   a_sp = a_d + K_vp (v_sp − v) + ∫K_vi (v_sp − v) − K_vd v̇,
 ///          v̇ = R_WB f_B − g z_W from the IMU, low-passed at vel_derivative_cutoff;
-///   z_B,d = normalize(a_x, a_y, g) tilted at most tilt_max, T = m (a_z + g) / z_B,d·z_W
-///          (altitude priority: the vertical thrust is kept when the tilt is limited),
-///          then T >= T_min and the thrust vector limited with vertical priority keeping a
-///          horizontal margin (PX4); m is the believed total mass (mass + payload_mass).
+///   z_B,d = normalize(a_x, a_y, g) tilted at most tilt_max, T = h T_max (1 + a_z/g) / z_B,d·z_W
+///          (PX4's thrust law with the hover thrust h, normalised; altitude priority: the
+///          vertical thrust is kept when the tilt is limited), then T >= T_min and the
+///          thrust vector limited with vertical priority keeping a horizontal margin (PX4).
+///          h starts at hover_thrust (default m_B g / T_max, m_B = VehicleModel::mass: the
+///          vehicle without payload) and follows the hover-thrust estimator (below).
 ///   Anti-windup: vertical integrator frozen at the thrust (or acceleration) limits and
-///   clamped to ±g; horizontal tracking anti-windup with gain 2/K_vp on the part of a_sp
-///   the thrust limits cut off.
+///   clamped to ±g; horizontal tracking anti-windup with gain 2/K_vp on what the produced
+///   horizontal acceleration a_xy,prod = T_xy g / (h T_max) lacks of a_sp,xy (run only while
+///   |a_sp,xy| > |a_xy,prod|, PX4). a_xy,prod = a_sp,xy (1 + a_z/g) even without any limit,
+///   so a vertical setpoint a_z < 0 held at steady state (h below the thrust that holds
+///   altitude, e.g. in wind, whose rotor drag lifts) biases the velocity error by
+///   (2/K_vp) |a_z|/g a_sp,xy; PX4 removes that cause with its hover-thrust estimator.
+/// Hover-thrust estimator (hover_thrust_estimator, on by default): HoverThrustEstimator on
+///   each new IMU sample with a_z = (R_WB f_B)_z − g and T_z = k_f Σ ω_cmd² (R_WB)_zz / T_max
+///   (the motor commands of Observation::motor_command, the believed k_f); while its
+///   estimate is valid, h follows it and the vertical integrator absorbs the change so the
+///   vertical thrust is unchanged (bumpless): a_z' = (g + a_z) h / h' − g. At steady state
+///   the vertical integrator returns to 0 and h T_max is the vertical thrust that holds
+///   altitude (payload, wind lift and thrust-coefficient errors included).
 /// Attitude loop (every Update): setpoint from the thrust direction and the reference yaw
 /// (x_B,d = normalize(y_C × z_B,d)); PX4's tilt-priority quaternion P controller (yaw
 /// error weighted by yaw_weight, yaw gain compensated), plus the yaw-rate feed-forward
@@ -76,12 +98,20 @@ class Px4Controller : public Controller {
   void Reset() override;
   Command Update(const Observation& observation, const Reference& reference) override;
   [[nodiscard]] std::string name() const override { return "px4"; }
-  /// Sets VehicleModel::payload_mass (the believed total mass m of the thrust law); the
-  /// integrators keep their state.
+  /// Records VehicleModel::payload_mass. PX4 has no payload parameter: the thrust law keeps
+  /// the hover thrust (the estimator and the integrators meet the payload), so the belief
+  /// changes nothing in flight.
   bool SetPayloadBelief(double mass_kg) override {
     vehicle_.payload_mass = mass_kg;
     return true;
   }
+  /// Starts at the trim: h = the trim's vertical thrust (k_f Σ ω² along the trim attitude,
+  /// normalised) with the estimator converged there (hover_thrust_estimator; otherwise h
+  /// keeps its initial value and the vertical integrator holds the difference), the
+  /// velocity integrator at the acceleration setpoint that thrust vector implies
+  /// (a_xy = g T_xy / T_z, a_z = T_z / (h T_max / g) − g, less the reference feed-forward
+  /// and the P term at the trim's state), the acceleration filter at zero.
+  bool Trim(const TrimPoint& trim) override;
 
   /// Attitude setpoint of the last outer-loop step (body -> world).
   [[nodiscard]] const Eigen::Quaterniond& attitude_setpoint() const { return q_WB_sp_; }
@@ -91,18 +121,30 @@ class Px4Controller : public Controller {
   [[nodiscard]] const Eigen::Vector3d& velocity_setpoint_W() const { return v_sp_W_; }
   /// Velocity-loop integrator [m/s^2, W].
   [[nodiscard]] const Eigen::Vector3d& velocity_integral() const { return vel_int_; }
+  /// Hover thrust the thrust law uses (normalised: fraction of the max collective thrust).
+  [[nodiscard]] double hover_thrust() const { return hover_thrust_; }
+  [[nodiscard]] const HoverThrustEstimator& hover_thrust_estimator() const { return hte_; }
   [[nodiscard]] const ArmController& arm() const { return arm_; }
 
  private:
   void OuterLoop(const Observation& observation, const Reference& reference, double dt);
+  /// h -> h_new with the vertical integrator moved so the last vertical thrust is kept.
+  void UpdateHoverThrust(double h_new);
+  /// The vehicle mass the hover thrust implies [kg]: h T_max / g.
+  [[nodiscard]] double HoverMass() const;
   [[nodiscard]] Eigen::Vector3d AttitudeLoop(const Eigen::Quaterniond& q_WB, double yaw_rate) const;
 
   Px4Config config_;
   VehicleModel vehicle_;
   OuterLoopSchedule schedule_;
   ArmController arm_;
+  double hover_thrust_initial_;  // normalised, h at Reset
+  HoverThrustEstimator hte_;
   // state (all reset by Reset)
   bool started_{false};  // an outer step has run (filters and estimates initialised)
+  double hover_thrust_{0.5};
+  double last_imu_stamp_{-1.0};
+  Eigen::Vector3d acc_sp_{Eigen::Vector3d::Zero()};  // last acceleration setpoint (W)
   Eigen::Vector3d vel_int_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d acc_filtered_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d v_sp_W_{Eigen::Vector3d::Zero()};

@@ -33,6 +33,7 @@ class IdealQuad {
   Eigen::Quaterniond q{Eigen::Quaterniond::Identity()};
   Eigen::Vector3d omega{Eigen::Vector3d::Zero()};
   Eigen::Vector3d f_ext{Eigen::Vector3d::Zero()};
+  double mass{0.0};  // kg, true mass; 0: the controller's belief m_B
   Reference reference;
   std::vector<Command> commands;  // every controller output, for replay checks
   bool finite{true};
@@ -60,7 +61,7 @@ class IdealQuad {
   void Run(double duration, const std::function<void(double)>& probe) {
     const int steps = static_cast<int>(std::lround(duration / kPhysicsDt));
     const VehicleModel& vm = config_.vehicle;
-    const double m = vm.TotalMass();
+    const double m = mass > 0.0 ? mass : vm.mass;
     for (int i = 0; i < steps; ++i, ++k_) {
       const double t = k_ * kPhysicsDt;
       if (k_ % kControlEvery == 0) {
@@ -73,6 +74,7 @@ class IdealQuad {
         obs.omega_B = omega;
         obs.specific_force_B = q.conjugate() * (acc_ + vm.gravity * Eigen::Vector3d::UnitZ());
         obs.servo_q = Eigen::Vector3d::Constant(0.35);
+        obs.motor_command = mix_.omega;
         command_ = controller_.Update(obs, reference);
         commands.push_back(command_);
         finite = finite && std::isfinite(command_.thrust) && command_.body_rates.allFinite() &&
@@ -204,9 +206,13 @@ TEST(Px4ControllerTest, FarStepRespectsVelocityLimit) {
   RecordProperty("max_climb", std::to_string(max_climb));
 }
 
+// PX4 without its hover-thrust estimator (MPC_USE_HTE = 0): the integrators take a constant
+// force, the vertical one holding the difference to the hover thrust.
 TEST(Px4ControllerTest, VelocityIntegratorRemovesConstantForce) {
   const ControllerConfig config;
-  IdealQuad quad(config, config.px4);
+  Px4Config px4 = config.px4;
+  px4.hover_thrust_estimator = false;
+  IdealQuad quad(config, px4);
   quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
   quad.reference.p_WB = quad.p;
   quad.f_ext = Eigen::Vector3d(0.8, -0.5, -1.0);  // N
@@ -222,13 +228,106 @@ TEST(Px4ControllerTest, VelocityIntegratorRemovesConstantForce) {
   EXPECT_LT(late_error, 2e-3);
   // PX4 tilts from (a_x, a_y, g) and keeps the vertical thrust, so the horizontal
   // integrator settles at -f_xy g / (m g - f_z), the vertical one at -f_z / m
-  const double m = config.vehicle.TotalMass();
+  const double m = config.vehicle.mass;
   const double g = config.vehicle.gravity;
   Eigen::Vector3d expected = -quad.f_ext / m;
   expected.head<2>() = -quad.f_ext.head<2>() * g / (m * g - quad.f_ext.z());
   EXPECT_LT((quad.controller().velocity_integral() - expected).norm(), 1e-3 * expected.norm());
+  EXPECT_EQ(quad.controller().hover_thrust(), m * g / config.vehicle.MaxCollectiveThrust());
   RecordProperty("late_error_m", std::to_string(late_error));
   RecordProperty("peak_error_m", std::to_string(peak_error));
+}
+
+// With the estimator (PX4's default) the hover thrust takes the vertical force over from the
+// vertical integrator, which returns to zero.
+TEST(Px4ControllerTest, HoverThrustEstimatorAbsorbsTheVerticalIntegrator) {
+  const ControllerConfig config;
+  IdealQuad quad(config, config.px4);
+  quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
+  quad.reference.p_WB = quad.p;
+  quad.f_ext = Eigen::Vector3d(0.8, -0.5, -1.0);  // N
+  double late_error = 0.0;
+  quad.Run(60.0, [&](double t) {
+    if (t > 50.0) late_error = std::max(late_error, (quad.p - quad.reference.p_WB).norm());
+  });
+  ASSERT_TRUE(quad.finite);
+  const double m = config.vehicle.mass;
+  const double g = config.vehicle.gravity;
+  const double h_true = (m * g - quad.f_ext.z()) / config.vehicle.MaxCollectiveThrust();
+  std::cout << "measured: hover thrust " << quad.controller().hover_thrust() << " (true "
+            << h_true << "), vertical integrator " << quad.controller().velocity_integral().z()
+            << " m/s^2, late error " << late_error * 1e3 << " mm\n";
+  EXPECT_TRUE(quad.controller().hover_thrust_estimator().valid());
+  EXPECT_NEAR(quad.controller().hover_thrust(), h_true, 1e-3 * h_true);
+  EXPECT_LT(std::abs(quad.controller().velocity_integral().z()), 0.02);
+  EXPECT_LT(late_error, 1e-3);
+}
+
+// An unknown payload (the truth 1.782 kg, the belief m_B = 1.382 kg, as model.md §3): the
+// hover-thrust estimate converges to the true hover thrust.
+TEST(Px4ControllerTest, HoverThrustEstimatorConvergesToTheTrueHoverThrust) {
+  const ControllerConfig config;
+  IdealQuad quad(config, config.px4);
+  quad.mass = config.vehicle.mass + 0.4;
+  quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
+  quad.reference.p_WB = quad.p;
+  const double h_true = quad.mass * config.vehicle.gravity / config.vehicle.MaxCollectiveThrust();
+  EXPECT_NEAR(quad.controller().hover_thrust(), 0.5002, 1e-4);  // m_B g / T_max
+  double at_5s = 0.0;
+  double min_z = 1.0;
+  quad.Run(30.0, [&](double t) {
+    if (std::abs(t - 5.0) < 1e-9) at_5s = quad.controller().hover_thrust();
+    min_z = std::min(min_z, quad.p.z());
+  });
+  ASSERT_TRUE(quad.finite);
+  std::cout << "measured: hover thrust at 5 s " << at_5s << ", at 30 s "
+            << quad.controller().hover_thrust() << ", true " << h_true << "; sag "
+            << (1.0 - min_z) * 1e3 << " mm\n";
+  EXPECT_NEAR(at_5s, h_true, 0.01);
+  EXPECT_NEAR(quad.controller().hover_thrust(), h_true, 1e-3);
+  EXPECT_LT(std::abs(quad.controller().velocity_integral().z()), 0.05);
+  EXPECT_LT(std::abs(quad.p.z() - 1.0), 1e-3);
+}
+
+// A constant horizontal force with a vertical part (rotor drag in a 3 m/s wind: 2.3 N
+// downwind, 0.35 N up): no steady position error with the estimator. Without it the
+// vertical integrator keeps a_z = -f_z / m < 0, the produced horizontal acceleration is
+// a_xy (1 + a_z / g) < a_xy, and the anti-windup biases the velocity error by
+// (2 / K_vp) (|a_z| / g) |a_xy|: a steady error of that over K_p (51 mm here).
+TEST(Px4ControllerTest, NoSteadyErrorInAConstantHorizontalDisturbance) {
+  const ControllerConfig config;
+  const Eigen::Vector3d f_ext(2.3, 0.0, 0.35);
+  const double m = config.vehicle.mass;
+  const double g = config.vehicle.gravity;
+  auto steady_error = [&](bool hte) {
+    Px4Config px4 = config.px4;
+    px4.hover_thrust_estimator = hte;
+    IdealQuad quad(config, px4);
+    quad.p = Eigen::Vector3d(0.0, 0.0, 1.0);
+    quad.reference.p_WB = quad.p;
+    quad.f_ext = f_ext;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    quad.Run(60.0, [&](double t) {
+      if (t > 50.0) {
+        sum += quad.p - quad.reference.p_WB;
+        ++n;
+      }
+    });
+    EXPECT_TRUE(quad.finite);
+    return Eigen::Vector3d(sum / n);
+  };
+  const Eigen::Vector3d with = steady_error(true);
+  const Eigen::Vector3d without = steady_error(false);
+  const double a_z = -f_ext.z() / m;
+  const double a_xy = f_ext.x() * g / (m * g - f_ext.z());
+  const double bias =
+      (2.0 / config.px4.xy_vel_p) * (-a_z / g) * a_xy / config.px4.xy_p;  // m, downwind
+  std::cout << "measured: steady error with the estimator " << with.transpose() * 1e3
+            << " mm, without " << without.transpose() * 1e3 << " mm (predicted " << bias * 1e3
+            << " mm)\n";
+  EXPECT_LT(with.norm(), 1e-4);
+  EXPECT_NEAR(without.x(), bias, 0.02 * bias);
 }
 
 TEST(Px4ControllerTest, ResetRestoresIdenticalOutputs) {
@@ -296,7 +395,7 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   Reference ref;
   ref.p_WB = obs.p_WB;
   const Command c = controller.Update(obs, ref);
-  EXPECT_NEAR(c.thrust, config.vehicle.TotalMass() * config.vehicle.gravity, 1e-12);
+  EXPECT_NEAR(c.thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
   EXPECT_NEAR(c.body_rates.norm(), 0.0, 1e-12);
   // a position error east (+x_W) tilts toward +x: positive pitch rate in FLU
   ref.p_WB.x() += 0.5;
@@ -304,6 +403,13 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   const Command d = controller.Update(obs, ref);
   EXPECT_GT(d.body_rates.y(), 0.1);
   EXPECT_NEAR(d.body_rates.x(), 0.0, 1e-9);
+  // the payload belief is not PX4's: its thrust law is the vehicle's m_B (model.md §3)
+  ControllerConfig with_payload = config;
+  with_payload.vehicle.payload_mass = 0.4;
+  Px4Controller loaded(with_payload.px4, with_payload.arm, with_payload.vehicle);
+  obs.t = 0.0;
+  ref.p_WB = obs.p_WB;
+  EXPECT_NEAR(loaded.Update(obs, ref).thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
 }
 
 TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
