@@ -57,6 +57,7 @@ FlatnessOutput FlatnessMap::Compute(const FlatnessInput& in) {
   const Eigen::Vector3d& a = in.acceleration;
   const Eigen::Vector3d& j = in.jerk;
   const Eigen::Vector3d& v = in.velocity;
+  const Eigen::Vector3d v_dot = in.velocity_rate ? *in.velocity_rate : a;
   const Eigen::Vector3d thrust_dir = a + config_.gravity * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d alpha = thrust_dir + dx * v;
   const Eigen::Vector3d beta = thrust_dir + dy * v;
@@ -99,7 +100,7 @@ FlatnessOutput FlatnessMap::Compute(const FlatnessInput& in) {
   // body rates from the differentiated constraints (1), (3), then (2)
   const double a11 = -z_B.dot(alpha);
   const double a12 = y_B.dot(alpha);
-  const double r1 = -x_B.dot(j + dx * a);
+  const double r1 = -x_B.dot(j + dx * v_dot);
   const double a31 = -z_B.dot(y_C);
   const double a32 = y_B.dot(y_C);
   const double r3 = in.yaw_rate * x_B.dot(x_C);
@@ -109,13 +110,13 @@ FlatnessOutput FlatnessMap::Compute(const FlatnessInput& in) {
   if (regular && std::abs(det) >= eps && std::abs(zb_beta) >= eps) {
     w.y() = (r1 * a32 - a12 * r3) / det;
     w.z() = (a11 * r3 - a31 * r1) / det;
-    w.x() = (-y_B.dot(j + dy * a) + x_B.dot(beta) * w.z()) / zb_beta;
+    w.x() = (-y_B.dot(j + dy * v_dot) + x_B.dot(beta) * w.z()) / zb_beta;
   } else {
     out.degenerate = true;
     w.z() = std::abs(a32) >= eps ? r3 / a32 : in.yaw_rate;
   }
   out.body_rates = w;
-  out.collective_rate = z_B.dot(j + dz * a) + w.y() * x_B.dot(gamma) - w.x() * y_B.dot(gamma);
+  out.collective_rate = z_B.dot(j + dz * v_dot) + w.y() * x_B.dot(gamma) - w.x() * y_B.dot(gamma);
 
   if (!out.degenerate) {
     last_R_WB_ = out.R_WB;

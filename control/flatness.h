@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 namespace deltabench::control {
@@ -26,6 +27,12 @@ struct FlatnessInput {
   Eigen::Vector3d velocity{Eigen::Vector3d::Zero()};      ///< m/s, v (the drag acts on it)
   double yaw{0.0};                                        ///< rad, psi
   double yaw_rate{0.0};                                   ///< rad/s, psi_dot
+  /// m/s^2, the rate of the velocity the drag acts on, for the drag's rate of change D v_dot
+  /// in the body rates and c_dot; unset: `acceleration` (a consistent flat trajectory). A
+  /// controller whose `acceleration` carries a disturbance compensation sets it to the
+  /// acceleration the vehicle actually follows (the reference's): at a steady disturbance
+  /// the commanded a is not v_dot, and D a would command a spurious constant rate.
+  std::optional<Eigen::Vector3d> velocity_rate;
 };
 
 /// Thrust, attitude and body rates that realise a FlatnessInput.
