@@ -61,3 +61,15 @@ deltabench_test(control_effector_estimator_test
 deltabench_test(control_flatness_test
   SOURCES test/flatness_test.cc
   DEPS deltabench::control)
+
+deltabench_test(control_reference_controller_test
+  SOURCES test/reference_controller_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_controller_trim_test
+  SOURCES test/controller_trim_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_hover_thrust_estimator_test
+  SOURCES test/hover_thrust_estimator_test.cc
+  DEPS deltabench::control)

@@ -43,7 +43,9 @@ void ValidateControllerConfig(const ControllerConfig& config) {
   ValidateHoverThrustEstimatorConfig(config.px4.hte, "px4.hte");
 }
 
-std::vector<std::string> ControllerNames() { return {"px4", "ndob", "ndob_hpf", "eso"}; }
+std::vector<std::string> ControllerNames() {
+  return {"px4", "ndob", "ndob_hpf", "eso", "reference_outer", "ndob_hpf_plus"};
+}
 
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const ControllerConfig& config) {
@@ -52,15 +54,11 @@ std::unique_ptr<Controller> MakeController(const std::string& name,
     return std::make_unique<Px4Controller>(config.px4, config.arm, config.vehicle,
                                            config.outer_loop_rate);
   }
-  const struct {
-    const char* name;
-    DisturbanceMode mode;
-  } reference_modes[] = {{"ndob", DisturbanceMode::kNdob},
-                         {"ndob_hpf", DisturbanceMode::kNdobHpf},
-                         {"eso", DisturbanceMode::kEso}};
-  for (const auto& r : reference_modes) {
-    if (name == r.name) {
-      return std::make_unique<ReferenceController>(r.mode, config.reference_method, config.arm,
+  for (const DisturbanceMode mode :
+       {DisturbanceMode::kNone, DisturbanceMode::kNdob, DisturbanceMode::kNdobHpf,
+        DisturbanceMode::kNdobHpfPlus, DisturbanceMode::kEso}) {
+    if (name == DisturbanceModeName(mode)) {
+      return std::make_unique<ReferenceController>(mode, config.reference_method, config.arm,
                                                    config.vehicle, config.outer_loop_rate);
     }
   }

@@ -19,8 +19,9 @@ namespace deltabench::control {
 struct ControllerConfig {
   VehicleModel vehicle;           ///< the controllers' belief of the vehicle
   Px4Config px4;                  ///< "px4" position/attitude gains and limits
-  /// "ndob", "ndob_hpf", "eso": the reference method's gains, observers and cut-offs (one
-  /// struct for the three, so that they differ only in the disturbance estimate)
+  /// "reference_outer", "ndob", "ndob_hpf", "ndob_hpf_plus", "eso": the reference method's
+  /// gains, observers and cut-offs (one struct for all, so that they differ only in the
+  /// disturbance estimate)
   ReferenceControllerConfig reference_method;
   RateControllerConfig rate;      ///< shared body-rate loop (the bench runs it)
   MixerConfig mixer;              ///< shared mixer (the bench runs it)
@@ -35,8 +36,9 @@ void ValidateControllerConfig(const ControllerConfig& config);
 /// Names MakeController accepts, in a fixed order.
 [[nodiscard]] std::vector<std::string> ControllerNames();
 
-/// Builds the controller called `name` ("px4", "ndob", "ndob_hpf", "eso"). Throws std::invalid_argument for an
-/// unknown name (the message lists the valid ones) or a bad configuration.
+/// Builds the controller called `name` ("px4", "ndob", "ndob_hpf", "eso", "reference_outer",
+/// "ndob_hpf_plus"). Throws std::invalid_argument for an unknown name (the message lists the
+/// valid ones) or a bad configuration.
 [[nodiscard]] std::unique_ptr<Controller> MakeController(const std::string& name,
                                                          const ControllerConfig& config);
 

@@ -45,7 +45,8 @@ void ValidateEffectorEstimatorConfig(const EffectorEstimatorConfig& config,
 /// The sign: the platform pushes the payload with f_end, so the base feels -f_end; only the
 /// part above high_pass_cutoff_hz is kept (the NDOB sees the slow part). The rotation of
 /// frame A and the base's own acceleration are not part of p_ddot_AE (relative motion
-/// only, as model.md §4: the vehicle's mass is taken as the total mass).
+/// only, as model.md §4; the payload's weight and the slow part of its reaction are the
+/// NDOB's, the controllers' mass being m_B without the payload).
 ///
 /// At a singular or unreadable configuration (Jacobian or forward kinematics fail) the last
 /// valid velocity and position are held and valid() is false; outputs stay finite.
@@ -72,6 +73,11 @@ class EffectorEstimator {
   /// Whether the last sample gave a valid velocity and position (false: held values).
   [[nodiscard]] bool valid() const { return valid_; }
   [[nodiscard]] const EffectorEstimatorConfig& config() const { return config_; }
+  /// A new payload-mass belief [kg, >= 0, finite; otherwise ignored], used from the next
+  /// Update; the filters keep their state.
+  void set_payload_mass(double mass_kg) {
+    if (mass_kg >= 0.0 && mass_kg < 1e6) config_.payload_mass = mass_kg;
+  }
 
   /// Gain of the acceleration chain (backward difference, then LP) relative to the true
   /// acceleration, for a velocity sinusoid of frequency f [Hz] sampled exactly:

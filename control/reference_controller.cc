@@ -24,7 +24,7 @@ NdobConfig MakeNdobConfig(const ReferenceControllerConfig& c, const VehicleModel
                           double rate) {
   NdobConfig n;
   n.gain = c.ndob_gain;
-  n.mass = v.TotalMass();
+  n.mass = v.mass;  // m_B: the payload's weight is a disturbance to estimate
   n.cutoff_hz = c.ndob_cutoff_hz;
   n.rate_hz = rate;
   n.gravity = v.gravity;
@@ -53,7 +53,7 @@ EffectorEstimatorConfig MakeEffectorConfig(const ReferenceControllerConfig& c,
 
 FlatnessConfig MakeFlatnessConfig(const VehicleModel& v) {
   FlatnessConfig f;
-  f.mass = v.TotalMass();
+  f.mass = v.mass;  // m_B
   f.rotor_drag = v.rotor_drag;
   f.gravity = v.gravity;
   return f;
@@ -64,7 +64,7 @@ const VehicleModel& Checked(const VehicleModel& v, const ReferenceControllerConf
   if (!(rate > 0.0) || !std::isfinite(rate)) {
     throw std::invalid_argument("ReferenceController: outer_loop_rate must be > 0 Hz");
   }
-  if (!(v.TotalMass() > 0.0) || !(v.gravity > 0.0) || !(v.MaxCollectiveThrust() > 0.0)) {
+  if (!(v.mass > 0.0) || !(v.gravity > 0.0) || !(v.MaxCollectiveThrust() > 0.0)) {
     throw std::invalid_argument(
         "ReferenceController: mass, gravity and thrust must be positive");
   }
@@ -73,6 +73,17 @@ const VehicleModel& Checked(const VehicleModel& v, const ReferenceControllerConf
 }
 
 }  // namespace
+
+const char* DisturbanceModeName(DisturbanceMode mode) {
+  switch (mode) {
+    case DisturbanceMode::kNone: return "reference_outer";
+    case DisturbanceMode::kNdob: return "ndob";
+    case DisturbanceMode::kNdobHpf: return "ndob_hpf";
+    case DisturbanceMode::kNdobHpfPlus: return "ndob_hpf_plus";
+    case DisturbanceMode::kEso: return "eso";
+  }
+  return "reference";
+}
 
 void ValidateReferenceControllerConfig(const ReferenceControllerConfig& c, double rate,
                                        const std::string& key) {
@@ -140,13 +151,21 @@ ReferenceController::ReferenceController(DisturbanceMode mode,
   Reset();
 }
 
-std::string ReferenceController::name() const {
-  switch (mode_) {
-    case DisturbanceMode::kNdob: return "ndob";
-    case DisturbanceMode::kNdobHpf: return "ndob_hpf";
-    case DisturbanceMode::kEso: return "eso";
-  }
-  return "reference";
+std::string ReferenceController::name() const { return DisturbanceModeName(mode_); }
+
+bool ReferenceController::UsesNdob() const {
+  return mode_ == DisturbanceMode::kNdob || mode_ == DisturbanceMode::kNdobHpf ||
+         mode_ == DisturbanceMode::kNdobHpfPlus;
+}
+
+bool ReferenceController::UsesEffector() const {
+  return mode_ == DisturbanceMode::kNdobHpf || mode_ == DisturbanceMode::kNdobHpfPlus;
+}
+
+bool ReferenceController::SetPayloadBelief(double mass_kg) {
+  vehicle_.payload_mass = mass_kg;
+  effector_.set_payload_mass(mass_kg);
+  return true;
 }
 
 void ReferenceController::Reset() {
@@ -197,22 +216,11 @@ Command ReferenceController::Update(const Observation& observation, const Refere
 
 void ReferenceController::UpdateEstimators(const Observation& observation,
                                            const Eigen::Matrix3d& R_WB, double dt) {
+  if (mode_ == DisturbanceMode::kNone) return;
   const Eigen::Vector3d& p = observation.p_WB;
   const Eigen::Vector3d& v = observation.v_WB;
 
-  if (mode_ == DisturbanceMode::kEso) {
-    // start the observer on the first mocap frame (before it the pose is a placeholder)
-    if (observation.mocap_stamp < 0.0) return;
-    if (!eso_started_) {
-      eso_.Reset(p, v, Eigen::Vector3d::Zero());
-      eso_started_ = true;
-    } else {
-      eso_.Update(p, a_c_);
-    }
-    return;
-  }
-
-  // NDOB: the believed thrust, the last motor commands through the believed motor lag
+  // the believed thrust: the last motor commands through the believed motor lag
   const Eigen::Vector4d& omega_cmd = observation.motor_command;
   const double tau = vehicle_.motor_time_constant;
   if (!started_ || !config_.ndob_motor_lag || !(tau > 0.0)) {
@@ -221,13 +229,28 @@ void ReferenceController::UpdateEstimators(const Observation& observation,
     omega_hat_ += (1.0 - std::exp(-dt / tau)) * (omega_cmd - omega_hat_);
   }
   const double thrust_applied = vehicle_.k_f * omega_hat_.squaredNorm();
+  // believed rotor drag (mass-normalised, B): the flatness thrust already pays for it
+  const Eigen::Vector3d drag_B = vehicle_.rotor_drag.cwiseProduct(R_WB.transpose() * v);
+
+  if (mode_ == DisturbanceMode::kEso) {
+    // start the observer on the first mocap frame (before it the pose is a placeholder)
+    if (observation.mocap_stamp < 0.0) return;
+    if (!eso_started_) {
+      eso_.Reset(p, v, Eigen::Vector3d::Zero());
+      eso_started_ = true;
+    } else {
+      // input: the acceleration of the believed thrust along the measured attitude, with
+      // weight and believed drag (not the commanded a_c: see the class comment)
+      const Eigen::Vector3d u = thrust_applied / vehicle_.mass * R_WB.col(2) -
+                                vehicle_.gravity * Eigen::Vector3d::UnitZ() - R_WB * drag_B;
+      eso_.Update(p, u);
+    }
+    return;
+  }
 
   // NDOB on each new IMU sample; the specific force is corrected by the believed rotor drag
-  // (the flatness thrust already pays for it)
   if (observation.imu_stamp >= 0.0 && observation.imu_stamp != last_imu_stamp_) {
     last_imu_stamp_ = observation.imu_stamp;
-    const Eigen::Vector3d drag_B =
-        vehicle_.rotor_drag.cwiseProduct(R_WB.transpose() * v);  // D R^T v
     const Eigen::Vector3d f_B = observation.specific_force_B + drag_B;
     if (config_.ndob_attitude == NdobAttitude::kCommanded && started_) {
       // thrust along the commanded axis: rotate the measurement into the setpoint frame
@@ -238,29 +261,93 @@ void ReferenceController::UpdateEstimators(const Observation& observation,
     }
   }
 
-  if (mode_ == DisturbanceMode::kNdobHpf && observation.servo_stamp >= 0.0 &&
+  if (UsesEffector() && observation.servo_stamp >= 0.0 &&
       observation.servo_stamp != last_servo_stamp_) {
     last_servo_stamp_ = observation.servo_stamp;
     effector_.Update(observation.servo_q, observation.servo_q_dot, R_WB);
     f_high_ = config_.effector_sign * effector_.f_high();
-    // moments about the body origin [B], cancelled by the rate loop's feed-forward
-    const Eigen::Vector3d lever_B = vehicle_.arm_mount_B + effector_.p_AE();
-    Eigen::Vector3d moment_B = Eigen::Vector3d::Zero();
-    if (config_.torque_feedforward) moment_B += lever_B.cross(R_WB.transpose() * f_high_);
-    if (config_.weight_moment_feedforward) {
-      // the payload's apparent weight: it is carried at the vehicle's specific force,
-      // about (T / m) along -z_B (in free flight the world weight alone exerts no moment)
-      const double specific = started_ ? thrust_ / vehicle_.TotalMass() : vehicle_.gravity;
-      const Eigen::Vector3d apparent_weight_B(0.0, 0.0, -vehicle_.payload_mass * specific);
-      moment_B += lever_B.cross(apparent_weight_B);
+    if (mode_ == DisturbanceMode::kNdobHpfPlus) {
+      // moments about the body origin [B], cancelled by the rate loop's feed-forward
+      const Eigen::Vector3d lever_B = vehicle_.arm_mount_B + effector_.p_AE();
+      Eigen::Vector3d moment_B = Eigen::Vector3d::Zero();
+      if (config_.torque_feedforward) moment_B += lever_B.cross(R_WB.transpose() * f_high_);
+      if (config_.weight_moment_feedforward) {
+        // the payload's apparent weight: it is carried at the vehicle's specific force,
+        // about (T / M) along -z_B with M the believed total mass (in free flight the world
+        // weight alone exerts no moment)
+        const double specific = started_ ? thrust_ / vehicle_.TotalMass() : vehicle_.gravity;
+        const Eigen::Vector3d apparent_weight_B(0.0, 0.0, -vehicle_.payload_mass * specific);
+        moment_B += lever_B.cross(apparent_weight_B);
+      }
+      torque_ff_B_ = -moment_B;
     }
-    torque_ff_B_ = -moment_B;
   }
+}
+
+Eigen::Vector3d ReferenceController::Compensation() const {
+  const double m = vehicle_.mass;
+  Eigen::Vector3d comp = Eigen::Vector3d::Zero();
+  switch (mode_) {
+    case DisturbanceMode::kNone: break;
+    case DisturbanceMode::kNdob: comp = ndob_.estimate() / m; break;
+    case DisturbanceMode::kNdobHpf:
+    case DisturbanceMode::kNdobHpfPlus:
+      comp = ndob_.estimate() / m;
+      if (config_.force_feedforward) comp += f_high_ / m;
+      break;
+    case DisturbanceMode::kEso: comp = eso_.disturbance(); break;
+  }
+  if (comp.norm() > config_.compensation_max) comp *= config_.compensation_max / comp.norm();
+  return comp;
+}
+
+bool ReferenceController::Trim(const TrimPoint& trim) {
+  Reset();
+  const double m = vehicle_.mass;
+  const double g = vehicle_.gravity;
+  const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
+  const Eigen::Quaterniond q = trim.q_WB.normalized();
+  const Eigen::Matrix3d R_WB = q.toRotationMatrix();
+  const Eigen::Vector3d& v = trim.v_WB;
+  // the acceleration the trim's believed thrust, weight and believed drag give; held at the
+  // trim, the vehicle meets an external force of -m a
+  omega_hat_ = trim.motor_omega;
+  const double thrust = vehicle_.k_f * omega_hat_.squaredNorm();
+  const Eigen::Vector3d drag_W = R_WB * vehicle_.rotor_drag.cwiseProduct(R_WB.transpose() * v);
+  const Eigen::Vector3d a = thrust / m * R_WB.col(2) - g * z_W - drag_W;
+  if (!a.allFinite()) return false;
+  if (UsesNdob()) ndob_.Reset(-m * a);
+  if (mode_ == DisturbanceMode::kEso) {
+    eso_.Reset(trim.p_WB, v, -a);
+    eso_started_ = true;
+  }
+  const Eigen::Vector3d comp = Compensation();
+
+  // the velocity PID at the trim's state (no acceleration): a_c = a_d + K_vp e_v + I +
+  // K_vd a_d - comp = a
+  const Reference& ref = trim.reference;
+  const Eigen::Vector3d kpp(config_.xy_pos_p, config_.xy_pos_p, config_.z_pos_p);
+  Eigen::Vector3d v_cmd = ref.v_WB + kpp.cwiseProduct(ref.p_WB - trim.p_WB);
+  const double v_xy = v_cmd.head<2>().norm();
+  if (v_xy > config_.xy_vel_max) v_cmd.head<2>() *= config_.xy_vel_max / v_xy;
+  v_cmd.z() = std::clamp(v_cmd.z(), -config_.z_vel_max, config_.z_vel_max);
+  const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
+  const Eigen::Vector3d kvd(config_.xy_vel_d, config_.xy_vel_d, config_.z_vel_d);
+  vel_int_ = a - ref.a_WB - kvp.cwiseProduct(v_cmd - v) - kvd.cwiseProduct(ref.a_WB) + comp;
+  for (int i = 0; i < 3; ++i) {
+    vel_int_(i) = std::clamp(vel_int_(i), -config_.integral_limit, config_.integral_limit);
+  }
+  acc_filtered_.setZero();
+  compensation_ = comp;
+  a_c_ = a;
+  thrust_ = thrust;
+  q_sp_ = q;
+  started_ = true;
+  return true;
 }
 
 void ReferenceController::OuterLoop(const Observation& observation, const Reference& reference,
                                     double dt) {
-  const double m = vehicle_.TotalMass();
   const double g = vehicle_.gravity;
   const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
   const Eigen::Matrix3d R_WB = observation.q_WB.normalized().toRotationMatrix();
@@ -279,16 +366,7 @@ void ReferenceController::OuterLoop(const Observation& observation, const Refere
   UpdateEstimators(observation, R_WB, dt);
 
   // disturbance compensation [m/s^2]
-  Eigen::Vector3d comp = Eigen::Vector3d::Zero();
-  switch (mode_) {
-    case DisturbanceMode::kNdob: comp = ndob_.estimate() / m; break;
-    case DisturbanceMode::kNdobHpf:
-      comp = ndob_.estimate() / m;
-      if (config_.force_feedforward) comp += f_high_ / m;
-      break;
-    case DisturbanceMode::kEso: comp = eso_.disturbance(); break;
-  }
-  if (comp.norm() > config_.compensation_max) comp *= config_.compensation_max / comp.norm();
+  const Eigen::Vector3d comp = Compensation();
   compensation_ = comp;
 
   // position P -> velocity command (limited)
@@ -323,6 +401,9 @@ void ReferenceController::OuterLoop(const Observation& observation, const Refere
   in.velocity = v;
   in.yaw = reference.yaw;
   in.yaw_rate = reference.yaw_rate;
+  // the drag's rate of change from the acceleration the vehicle follows, not from a_c (which
+  // carries the compensation of a steady force)
+  in.velocity_rate = reference.a_WB;
   const FlatnessOutput out = flatness_.Compute(in);
   const double thrust_full = vehicle_.MaxCollectiveThrust();
   const double thrust =

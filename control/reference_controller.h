@@ -17,12 +17,20 @@
 
 namespace deltabench::control {
 
-/// Which disturbance estimate the reference controller feeds forward (model.md §5).
+/// Which disturbance estimate the reference controller feeds forward (model.md §5). The
+/// first four are an ablation: each adds exactly one component to the one before.
 enum class DisturbanceMode {
-  kNdob,     ///< "ndob": f̂_low from the NDOB only
-  kNdobHpf,  ///< "ndob_hpf": f̂_low + f_high (end-effector reaction, high-passed), + τ_high
-  kEso,      ///< "eso": the total disturbance of a linear ESO per axis
+  kNone,        ///< "reference_outer": the outer loop and flatness map, no estimate
+  kNdob,        ///< "ndob": + f̂_low from the NDOB
+  kNdobHpf,     ///< "ndob_hpf": + f_high (end-effector reaction, high-passed): the study's method
+  kNdobHpfPlus, ///< "ndob_hpf_plus": + the terms beyond the study (torque_feedforward,
+                ///< weight_moment_feedforward)
+  kEso,         ///< "eso": a linear ESO per axis in place of the NDOB
 };
+
+/// The controller name of a mode ("reference_outer", "ndob", "ndob_hpf", "ndob_hpf_plus",
+/// "eso").
+[[nodiscard]] const char* DisturbanceModeName(DisturbanceMode mode);
 
 /// What attitude the NDOB's thrust model uses: m a_meas − T R e₃ − m g.
 enum class NdobAttitude {
@@ -34,9 +42,12 @@ enum class NdobAttitude {
   kCommanded,
 };
 
-/// Gains, cut-offs and limits of the reference method's flight controllers ("ndob",
-/// "ndob_hpf", "eso"). One struct shared by the three so that they differ only in the
-/// disturbance estimate. Vertical and horizontal gains are separate, as in PX4.
+/// Gains, cut-offs and limits of the reference method's flight controllers
+/// ("reference_outer", "ndob", "ndob_hpf", "ndob_hpf_plus", "eso"). One struct shared by all
+/// so that they differ only in the disturbance estimate. Vertical and horizontal gains are
+/// separate, as in PX4. The mass of the outer loop, the NDOB, the ESO's input and the
+/// flatness map is m_B = VehicleModel::mass (base + arm, model.md §3-5); the payload mass
+/// enters only f_end (and the weight-moment feed-forward of ndob_hpf_plus).
 ///
 /// How the defaults were chosen (for this vehicle, model.md §1, 1.78 kg with 0.4 kg payload):
 /// the position/velocity cascade is PX4's structure with gains raised by about 2x (position
@@ -96,10 +107,13 @@ struct ReferenceControllerConfig {
   /// +1: f_high as model.md §4 (the reaction −HP(f_end)); −1 flips it (the sign trap, for
   /// tests only)
   double effector_sign{1.0};
-  bool force_feedforward{true};   ///< subtract f_high / m in a_c (ndob_hpf)
-  bool torque_feedforward{true};  ///< send −τ_high (about the body origin) as torque_ff
-  /// also cancel the moment of the believed payload weight about the body origin (lever
-  /// from the encoders); beyond model.md §4, which has no slow torque estimate
+  bool force_feedforward{true};  ///< subtract f_high / m_B in a_c (ndob_hpf, ndob_hpf_plus)
+  /// ndob_hpf_plus only (beyond model.md §5, whose outer loop feeds forward the force only):
+  /// send −τ_high (the moment of f_high about the body origin) as torque_ff
+  bool torque_feedforward{true};
+  /// ndob_hpf_plus only (beyond model.md §4, which has no slow torque estimate): also
+  /// cancel the moment of the believed payload weight about the body origin (lever from
+  /// the encoders)
   bool weight_moment_feedforward{true};
 };
 
@@ -108,19 +122,24 @@ void ValidateReferenceControllerConfig(const ReferenceControllerConfig& config,
                                        double outer_loop_rate,
                                        const std::string& key = "reference_method");
 
-/// The reference method's flight controller (model.md §5) with one of three disturbance
-/// estimates (DisturbanceMode); the arm part is the shared ArmController.
+/// The reference method's flight controller (model.md §5) with one of the disturbance
+/// estimates of DisturbanceMode; the arm part is the shared ArmController. m = m_B
+/// (VehicleModel::mass, no payload) throughout.
 ///
 /// Outer loop, at outer_loop_rate, scheduled from observation.t (as Px4Controller):
 ///   v_cmd = v_d + K_pp (p_d − p)                      (norm-limited)
 ///   a_fb  = K_vp (v_cmd − v) + K_vi ∫(v_cmd − v) + K_vd (v̇_d − v̇),  v̇ = LP(R f_B − g z_W)
-///   a_c   = p̈_d + a_fb − d̂,   d̂ = (f̂_low + f_high) / m  (ndob, ndob_hpf) or the ESO's d̂
+///   a_c   = p̈_d + a_fb − d̂,   d̂ = 0 (reference_outer), f̂_low / m (ndob),
+///           (f̂_low + f_high) / m (ndob_hpf, ndob_hpf_plus) or the ESO's d̂ (eso)
 ///   a_c limited (tilt, horizontal / vertical acceleration); the integrator stops while
 ///   a limit or the thrust limit is active.
 /// Thrust and attitude: FlatnessMap with the believed rotor drag, input (a_c, j_d, v, ψ_d,
-/// ψ̇_d): T, R_sp and the feed-forward rates ω_ff. The jerk is the *reference* jerk (the
-/// feedback's derivative is not differentiated), so ω_ff is pure feed-forward and the
-/// attitude error is closed by PX4's quaternion P (AttitudeRates) on R_sp, every Update:
+/// ψ̇_d, v̇ = p̈_d): T, R_sp and the feed-forward rates ω_ff. The jerk is the *reference* jerk
+/// (the feedback's derivative is not differentiated) and the drag's rate of change is taken
+/// at the reference acceleration p̈_d, not at a_c (at a steady disturbance a_c = −d̂ ≠ v̇,
+/// and D a_c would command a constant spurious rate, about d |a_c| / c: 0.09 rad/s for the
+/// 1.7 m/s² of a 3 m/s wind), so ω_ff is pure feed-forward and the attitude error is
+/// closed by PX4's quaternion P (AttitudeRates) on R_sp, every Update:
 ///   ω_cmd = P(q_WB → R_sp) + R_WBᵀ R_sp ω_ff,  clamped to rate_max.
 /// The flatness thrust accounts for the believed drag, so the NDOB is fed the specific force
 /// plus the believed drag D R_WBᵀ v (it estimates what thrust, weight *and* believed drag do
@@ -133,14 +152,21 @@ void ValidateReferenceControllerConfig(const ReferenceControllerConfig& config,
 /// limitation: the accelerometer noise is sub-sampled, not averaged). The thrust it uses is
 /// k_f Σ ω̂_i², ω̂ the last motor commands (Observation::motor_command) through the believed
 /// first-order motor lag.
-/// ESO: per axis, y = mocap position, u = the previous step's a_c (after limits), b0 = 1,
-/// so d̂ is the acceleration the commanded a_c does not explain; it starts at the first
-/// mocap frame (stamp >= 0) with the measured position and velocity and d̂ = 0.
-/// End-effector band (ndob_hpf): EffectorEstimator (payload mass from the vehicle belief) on
-/// each new servo sample, R_WA = R_WB (mocap); f_high = effector_sign · (−HP(f_end)); with
-/// torque_feedforward, Command.torque_ff = −R_WBᵀ (r × f_high), r = R_WB (arm_mount_B +
-/// p_AE) the lever from the body origin (the estimator's τ_high is about the arm base; the
-/// mount offset is added here).
+/// ESO: per axis, y = mocap position and u = the acceleration the believed thrust gives along
+/// the *measured* attitude, u = T̂ R_WB e₃ / m − g e₃ − R_WB D R_WBᵀ v (T̂ as the NDOB's),
+/// b0 = 1, so d̂ is the acceleration that thrust, weight and believed drag do not explain:
+/// the NDOB's f̂_low / m, estimated from the position instead of the accelerometer. (With
+/// u = the commanded a_c the attitude loop's tracking error would be lumped into d̂ and
+/// compensated as a force: a loop around the attitude dynamics, unstable under the moving
+/// weight moment of a payload held at a world point, as ndob_attitude = commanded is.) It
+/// starts at the first mocap frame (stamp >= 0) with the measured position and velocity
+/// and d̂ = 0.
+/// End-effector band (ndob_hpf, ndob_hpf_plus): EffectorEstimator (payload mass from the
+/// vehicle belief) on each new servo sample, R_WA = R_WB (mocap); f_high = effector_sign ·
+/// (−HP(f_end)). ndob_hpf_plus only: with torque_feedforward, Command.torque_ff =
+/// −R_WBᵀ (r × f_high), r = R_WB (arm_mount_B + p_AE) the lever from the body origin (the
+/// estimator's τ_high is about the arm base; the mount offset is added here); with
+/// weight_moment_feedforward also minus the moment of the payload's apparent weight.
 class ReferenceController : public Controller {
  public:
   /// Throws std::invalid_argument for a bad config (ValidateReferenceControllerConfig), a
@@ -152,12 +178,23 @@ class ReferenceController : public Controller {
   void Reset() override;
   Command Update(const Observation& observation, const Reference& reference) override;
   [[nodiscard]] std::string name() const override;
+  /// Sets VehicleModel::payload_mass: f_end's mass (and the weight-moment feed-forward's);
+  /// the outer loop's mass m_B is unchanged. Filters and integrators keep their state.
+  bool SetPayloadBelief(double mass_kg) override;
+  /// Starts at the trim. With a = T̂ R e₃ / m − g e₃ − R D Rᵀ v the acceleration the trim's
+  /// believed thrust (k_f Σ ω², trim.motor_omega), weight and believed drag give, a vehicle
+  /// held there has an external force −m a: the NDOB (raw and filtered) starts at −m a, the
+  /// ESO at (p, v, −a), reference_outer has none; the velocity integrator holds the rest,
+  /// so that a_c = a (clamped to integral_limit), the motor-lag state at the trim speeds,
+  /// the acceleration filter at zero. The first Update at the trim then returns its thrust
+  /// and attitude.
+  bool Trim(const TrimPoint& trim) override;
 
   /// Disturbance compensation of the last outer step [m/s^2, W] (what a_c subtracts).
   [[nodiscard]] const Eigen::Vector3d& compensation() const { return compensation_; }
   /// NDOB estimate f̂_low [N, W] (zero for "eso").
   [[nodiscard]] const Eigen::Vector3d& f_low() const { return ndob_.estimate(); }
-  /// f_high [N, W] as applied (sign included; zero unless ndob_hpf).
+  /// f_high [N, W] as applied (sign included; zero unless ndob_hpf or ndob_hpf_plus).
   [[nodiscard]] const Eigen::Vector3d& f_high() const { return f_high_; }
   /// Acceleration command a_c after limits [m/s^2, W].
   [[nodiscard]] const Eigen::Vector3d& acceleration_command() const { return a_c_; }
@@ -170,6 +207,10 @@ class ReferenceController : public Controller {
  private:
   void OuterLoop(const Observation& observation, const Reference& reference, double dt);
   void UpdateEstimators(const Observation& observation, const Eigen::Matrix3d& R_WB, double dt);
+  /// The compensation d̂ [m/s^2, W] the estimates give now, clamped to compensation_max.
+  [[nodiscard]] Eigen::Vector3d Compensation() const;
+  [[nodiscard]] bool UsesNdob() const;
+  [[nodiscard]] bool UsesEffector() const;
 
   DisturbanceMode mode_;
   ReferenceControllerConfig config_;

@@ -417,7 +417,8 @@ TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
   const auto controller = MakeController("px4", config);
   ASSERT_NE(controller, nullptr);
   EXPECT_EQ(controller->name(), "px4");
-  EXPECT_EQ(ControllerNames(), (std::vector<std::string>{"px4", "ndob", "ndob_hpf", "eso"}));
+  EXPECT_EQ(ControllerNames(), (std::vector<std::string>{"px4", "ndob", "ndob_hpf", "eso",
+                                                         "reference_outer", "ndob_hpf_plus"}));
   for (const std::string& name : ControllerNames()) EXPECT_EQ(MakeController(name, config)->name(), name);
   try {
     (void)MakeController("lqr", config);

@@ -1,0 +1,173 @@
+// The reference controllers as an ablation (reference_outer -> ndob -> ndob_hpf ->
+// ndob_hpf_plus), their mass model (m_B in the outer loop) and the ESO's input.
+
+#include "control/reference_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "control/controller_factory.h"
+
+namespace deltabench::control {
+namespace {
+
+struct Step {
+  Observation observation;
+  Reference reference;
+};
+
+// 3 s of sensor readings at 100 Hz near the hover point, the arm moving about its rest pose
+// (so the end-effector estimate has something to high-pass), motors near hover.
+std::vector<Step> RecordedInputs(const VehicleModel& vehicle) {
+  const double hover_omega = std::sqrt(vehicle.mass * vehicle.gravity / (4.0 * vehicle.k_f));
+  std::vector<Step> steps;
+  for (int k = 0; k < 300; ++k) {
+    const double t = 0.01 * k;
+    Step s;
+    Observation& o = s.observation;
+    o.t = t;
+    o.mocap_stamp = t - 0.01;
+    o.p_WB = {0.05 * std::sin(t), -0.03 * std::cos(2.0 * t), 1.0 + 0.02 * std::sin(3.0 * t)};
+    o.v_WB = {0.05 * std::cos(t), 0.06 * std::sin(2.0 * t), 0.06 * std::cos(3.0 * t)};
+    o.q_WB = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.03 * std::sin(1.5 * t), Eigen::Vector3d(1.0, 0.5, 0.1).normalized()));
+    o.imu_stamp = t;
+    o.specific_force_B = {0.2 * std::sin(t), -0.1 * std::cos(t), 9.81 + 0.3 * std::sin(2.0 * t)};
+    o.omega_B = {0.02 * std::cos(1.5 * t), -0.01 * std::sin(t), 0.005};
+    o.servo_stamp = t;
+    o.servo_q = Eigen::Vector3d::Constant(0.35) + Eigen::Vector3d(0.2, -0.15, 0.1) * std::sin(4.0 * t);
+    o.servo_q_dot = Eigen::Vector3d(0.2, -0.15, 0.1) * 4.0 * std::cos(4.0 * t);
+    o.motor_command = Eigen::Vector4d::Constant(hover_omega) +
+                      Eigen::Vector4d(1.0, -1.0, 2.0, -2.0) * 5.0 * std::sin(t);
+    s.reference.p_WB = {0.0, 0.0, 1.0};
+    s.reference.p_E = {0.0, 0.0, -0.117};
+    steps.push_back(s);
+  }
+  return steps;
+}
+
+std::vector<Command> Fly(Controller& c, const std::vector<Step>& steps) {
+  std::vector<Command> out;
+  for (const Step& s : steps) out.push_back(c.Update(s.observation, s.reference));
+  return out;
+}
+
+// bit for bit
+void ExpectSame(const std::vector<Command>& a, const std::vector<Command>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].thrust, b[k].thrust) << "step " << k;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(a[k].body_rates(i), b[k].body_rates(i)) << "step " << k;
+      ASSERT_EQ(a[k].torque_ff(i), b[k].torque_ff(i)) << "step " << k;
+      ASSERT_EQ(a[k].servo_velocity(i), b[k].servo_velocity(i)) << "step " << k;
+    }
+  }
+}
+
+bool Differ(const std::vector<Command>& a, const std::vector<Command>& b) {
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].thrust != b[k].thrust || a[k].body_rates != b[k].body_rates ||
+        a[k].torque_ff != b[k].torque_ff) {
+      return true;
+    }
+  }
+  return false;
+}
+
+ControllerConfig ConfigWithPayload() {
+  ControllerConfig c;
+  c.vehicle.payload_mass = 0.4;  // believed: f_end's mass (and ndob_hpf_plus's weight moment)
+  return c;
+}
+
+std::vector<Command> FlyNamed(const std::string& name, const ControllerConfig& config) {
+  const std::unique_ptr<Controller> c = MakeController(name, config);
+  return Fly(*c, RecordedInputs(config.vehicle));
+}
+
+TEST(AblationTest, NdobWithItsEstimateOffIsTheReferenceOuterLoop) {
+  const ControllerConfig config = ConfigWithPayload();
+  ControllerConfig off = config;
+  off.reference_method.compensation_max = 0.0;  // nothing fed forward
+  const std::vector<Command> outer = FlyNamed("reference_outer", config);
+  ExpectSame(FlyNamed("ndob", off), outer);
+  // and the estimate is what makes ndob differ
+  EXPECT_TRUE(Differ(FlyNamed("ndob", config), outer));
+}
+
+TEST(AblationTest, NdobHpfWithFHighZeroedIsNdob) {
+  const ControllerConfig config = ConfigWithPayload();
+  ControllerConfig zeroed = config;
+  zeroed.reference_method.force_feedforward = false;
+  const std::vector<Command> ndob = FlyNamed("ndob", config);
+  ExpectSame(FlyNamed("ndob_hpf", zeroed), ndob);
+  // a zero payload belief zeroes f_end, hence f_high, too
+  ControllerConfig no_payload = config;
+  no_payload.vehicle.payload_mass = 0.0;
+  ExpectSame(FlyNamed("ndob_hpf", no_payload), FlyNamed("ndob", no_payload));
+  // the extras are not in ndob_hpf: no torque feed-forward
+  for (const Command& c : FlyNamed("ndob_hpf", config)) EXPECT_EQ(c.torque_ff.norm(), 0.0);
+  EXPECT_TRUE(Differ(FlyNamed("ndob_hpf", config), ndob));
+}
+
+TEST(AblationTest, NdobHpfPlusWithoutItsExtrasIsNdobHpf) {
+  const ControllerConfig config = ConfigWithPayload();
+  ControllerConfig bare = config;
+  bare.reference_method.torque_feedforward = false;
+  bare.reference_method.weight_moment_feedforward = false;
+  const std::vector<Command> hpf = FlyNamed("ndob_hpf", config);
+  ExpectSame(FlyNamed("ndob_hpf_plus", bare), hpf);
+  const std::vector<Command> plus = FlyNamed("ndob_hpf_plus", config);
+  EXPECT_TRUE(Differ(plus, hpf));
+  double peak = 0.0;
+  for (const Command& c : plus) peak = std::max(peak, c.torque_ff.norm());
+  EXPECT_GT(peak, 0.01);  // the weight moment of 0.4 kg about 1 cm off the axis
+}
+
+// model.md §3-5: the outer loop's mass is m_B (base + arm), whatever the payload belief; at
+// rest with no estimate the thrust is m_B g.
+TEST(MassModelTest, OuterLoopUsesTheVehicleMassWithoutThePayload) {
+  for (const char* name : {"reference_outer", "ndob", "ndob_hpf", "eso", "px4"}) {
+    ControllerConfig config = ConfigWithPayload();
+    const std::unique_ptr<Controller> c = MakeController(name, config);
+    Observation o;
+    o.p_WB = {0.0, 0.0, 1.0};
+    o.servo_q = Eigen::Vector3d::Constant(0.35);
+    Reference ref;
+    ref.p_WB = o.p_WB;
+    const Command cmd = c->Update(o, ref);
+    EXPECT_NEAR(cmd.thrust, config.vehicle.mass * config.vehicle.gravity, 1e-9) << name;
+  }
+}
+
+// The ESO's input is the acceleration of the believed thrust along the measured attitude: a
+// vehicle held still while its motors give 3 N less than m_B g shows d̂ = 3 N / m_B upward,
+// the force the NDOB would estimate, whatever the controller commanded.
+TEST(EsoInputTest, EstimatesTheForceTheThrustDoesNotExplain) {
+  const ControllerConfig config;
+  const VehicleModel& v = config.vehicle;
+  ReferenceController eso(DisturbanceMode::kEso, config.reference_method, config.arm, v);
+  const double f = 3.0;
+  Observation o;
+  o.p_WB = {0.0, 0.0, 1.0};
+  o.specific_force_B = {0.0, 0.0, v.gravity};
+  o.servo_q = Eigen::Vector3d::Constant(0.35);
+  o.motor_command = Eigen::Vector4d::Constant(std::sqrt((v.mass * v.gravity - f) / (4.0 * v.k_f)));
+  Reference ref;
+  ref.p_WB = {0.3, 0.0, 1.2};  // far away: the commanded a_c is large and not what happens
+  for (int k = 0; k < 600; ++k) {
+    o.t = 0.01 * k;
+    o.mocap_stamp = o.imu_stamp = o.servo_stamp = o.t;
+    (void)eso.Update(o, ref);
+  }
+  EXPECT_GT(eso.acceleration_command().norm(), 1.0);
+  EXPECT_NEAR(eso.eso().disturbance().z(), f / v.mass, 1e-6);
+  EXPECT_NEAR(eso.eso().disturbance().head<2>().norm(), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace deltabench::control
