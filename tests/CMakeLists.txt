@@ -10,6 +10,9 @@ add_dependencies(cli_test deltabench)
 deltabench_test(closed_loop_test SOURCES closed_loop_test.cc DEPS deltabench::bench
   LABELS closed_loop)
 
+deltabench_test(constant_wind_test SOURCES constant_wind_test.cc DEPS deltabench::bench
+  LABELS closed_loop)
+
 deltabench_test(run_cli_test SOURCES run_cli_test.cc DEPS deltabench::bench LABELS cli)
 
 if(TARGET deltabench_render)
