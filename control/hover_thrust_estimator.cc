@@ -88,6 +88,10 @@ void HoverThrustEstimator::ResetConverged(double hover_thrust, double dt) {
   valid_ = p_ < kValidVariance;
 }
 
+void HoverThrustEstimator::SetEstimate(double hover_thrust) {
+  if (std::isfinite(hover_thrust)) h_ = std::clamp(hover_thrust, h_min_, h_max_);
+}
+
 void HoverThrustEstimator::Update(double acc_z, double thrust_z, double speed_xy, double speed_z,
                                   double dt) {
   if (!(dt > 0.0) || !std::isfinite(acc_z) || !std::isfinite(thrust_z)) return;

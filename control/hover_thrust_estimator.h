@@ -57,6 +57,10 @@ class HoverThrustEstimator {
   /// hovering there).
   void ResetConverged(double hover_thrust, double dt);
 
+  /// Moves the estimate to `hover_thrust` (clamped into the range), keeping the variance and
+  /// the validity: the flight computer was told the hover thrust changed (a payload belief).
+  void SetEstimate(double hover_thrust);
+
   /// One sample: measured vertical acceleration [m/s², up, world], vertical thrust T_z
   /// (normalised), horizontal and vertical speed [m/s] (noise scaling), dt [s] since the
   /// last sample (> 0; a non-positive dt skips the sample).

@@ -120,6 +120,15 @@ void Px4Controller::UpdateHoverThrust(double h_new) {
   hover_thrust_ = h_new;
 }
 
+bool Px4Controller::SetPayloadBelief(double mass_kg) {
+  const double change = mass_kg - vehicle_.payload_mass;
+  vehicle_.payload_mass = mass_kg;
+  const double h = hover_thrust_ + change * vehicle_.gravity / vehicle_.MaxCollectiveThrust();
+  hte_.SetEstimate(h);
+  hover_thrust_ = config_.hover_thrust_estimator ? hte_.hover_thrust() : std::clamp(h, 0.01, 0.99);
+  return true;
+}
+
 bool Px4Controller::Trim(const TrimPoint& trim) {
   Reset();
   const double g = vehicle_.gravity;

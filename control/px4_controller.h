@@ -98,13 +98,11 @@ class Px4Controller : public Controller {
   void Reset() override;
   Command Update(const Observation& observation, const Reference& reference) override;
   [[nodiscard]] std::string name() const override { return "px4"; }
-  /// Records VehicleModel::payload_mass. PX4 has no payload parameter: the thrust law keeps
-  /// the hover thrust (the estimator and the integrators meet the payload), so the belief
-  /// changes nothing in flight.
-  bool SetPayloadBelief(double mass_kg) override {
-    vehicle_.payload_mass = mass_kg;
-    return true;
-  }
+  /// The flight computer is told the payload changed: PX4 has no payload parameter, so the
+  /// change Δm = mass_kg − the previous belief moves the hover thrust (MPC_THR_HOVER, and
+  /// the estimate) by Δm g / T_max at once, the integrators keeping their state (the thrust
+  /// steps). The belief at construction is not used: the thrust law starts from m_B.
+  bool SetPayloadBelief(double mass_kg) override;
   /// Starts at the trim: h = the trim's vertical thrust (k_f Σ ω² along the trim attitude,
   /// normalised) with the estimator converged there (hover_thrust_estimator; otherwise h
   /// keeps its initial value and the vertical integrator holds the difference), the
