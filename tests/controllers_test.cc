@@ -1,6 +1,7 @@
-// Every controller under test (the built-ins px4, ndob, ndob_hpf, eso and the example
-// plug-in) against the same contract, the NDOB's force estimate and its closed-loop
-// effect, and the reference study's ordering on the hover-with-moving-payload scenario.
+// Every controller under test (the built-ins px4, ndob, ndob_hpf, eso, reference_outer,
+// ndob_hpf_plus and the example plug-in) against the same contract, the NDOB's force
+// estimate and its closed-loop effect, and the reference study's ordering on the
+// hover-with-moving-payload scenario.
 
 #include <gtest/gtest.h>
 
@@ -151,22 +152,32 @@ TEST_P(EveryControllerTest, SameInputsGiveTheSameOutputs) {
 TEST_P(EveryControllerTest, HoverConverges) {
   std::vector<std::string> sets = {"payload.mass=0.2", "world.initial_position=0.1,-0.05,0.95",
                                    "episode.duration=6", "episode.settle_time=4"};
+  // the controllers without a disturbance estimate do not know the payload (their thrust
+  // law is the vehicle's m_B, model.md §3): their velocity integrators (and px4's
+  // hover-thrust estimator) take the 0.2 kg over the first seconds, at the vertical loop's
+  // slowest pole (px4: about 0.46 1/s): a longer wait
+  if (GetParam() == "px4" || GetParam() == "reference_outer") {
+    sets[2] = "episode.duration=16";
+    sets[3] = "episode.settle_time=12";
+  }
   // the plug-in is told the mass by its own key (the built-ins by their vehicle belief)
   if (GetParam() == kPlugin) sets.push_back("plugin.mass=1.582");
   const ScenarioConfig config = Scenario(GetParam(), sets);
   const EpisodeResult r = RunEpisode(config);
   ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
-  std::cout << "measured: " << GetParam() << " hover after 4 s: base RMSE "
+  std::cout << "measured: " << GetParam() << " hover after " << config.episode.settle_time
+            << " s: base RMSE "
             << r.metrics.base_rmse * 1e3 << " mm, max " << r.metrics.base_max_error * 1e3
             << " mm\n";
-  // measured: 0.8 (example_pd) to 5.1 mm (px4) RMS
+  // measured: 0.8 (example_pd) to 9.1 mm (eso) RMS
   EXPECT_LT(r.metrics.base_rmse, 0.01);
   EXPECT_LT(r.metrics.base_max_error, 0.02);
   EXPECT_LT(r.metrics.max_tilt, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Controllers, EveryControllerTest,
-                         testing::Values("px4", "ndob", "ndob_hpf", "eso", kPlugin),
+                         testing::Values("px4", "ndob", "ndob_hpf", "eso", "reference_outer",
+                                         "ndob_hpf_plus", kPlugin),
                          [](const testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // NDOB: at rest under a constant external force (the motors give 3 N less than the weight,
@@ -230,12 +241,15 @@ TEST(NdobTest, CompensationRemovesTheSteadyErrorOfAConstantForce) {
 
 // The reference study's ordering (model.md §7, experiment 1, 400 g at 10 cm/s): base RMSE
 // px4 > ndob > ndob_hpf, on each of a few seeds (10 s episodes; the statistics are the
-// Monte Carlo sweep's, `deltabench reproduce`).
+// Monte Carlo sweep's, `deltabench reproduce`). With the study's mass model (m_B in every
+// outer loop) and the clean ablation, ndob_hpf's gain over ndob is small (about 4 %): the
+// base error here is the payload weight's moment, a torque that neither the NDOB nor f_high
+// (forces) estimates; the weight-moment feed-forward of ndob_hpf_plus removes most of it.
 TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
   for (const int seed : {1, 2}) {
-    double rmse[3] = {0.0, 0.0, 0.0};
-    const char* const names[3] = {"px4", "ndob", "ndob_hpf"};
-    for (int i = 0; i < 3; ++i) {
+    double rmse[4] = {0.0, 0.0, 0.0, 0.0};
+    const char* const names[4] = {"px4", "ndob", "ndob_hpf", "ndob_hpf_plus"};
+    for (int i = 0; i < 4; ++i) {
       const ScenarioConfig config =
           LoadScenario("configs/hover_arm_payload.ini",
                        {std::string("controller.name=") + names[i], "payload.mass=0.4",
@@ -246,10 +260,12 @@ TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
       rmse[i] = r.metrics.base_rmse;
     }
     std::cout << "measured: seed " << seed << " base RMSE px4 " << rmse[0] * 1e3 << " mm, ndob "
-              << rmse[1] * 1e3 << " mm, ndob_hpf " << rmse[2] * 1e3 << " mm\n";
-    // measured (10 s): about 143, 94 and 12 mm
+              << rmse[1] * 1e3 << " mm, ndob_hpf " << rmse[2] * 1e3 << " mm, ndob_hpf_plus "
+              << rmse[3] * 1e3 << " mm\n";
+    // measured (10 s): about 204, 145, 140 and 18 mm
     EXPECT_GT(rmse[0], 1.25 * rmse[1]) << "seed " << seed;
-    EXPECT_GT(rmse[1], 3.0 * rmse[2]) << "seed " << seed;
+    EXPECT_GT(rmse[1], rmse[2]) << "seed " << seed;
+    EXPECT_GT(rmse[2], 3.0 * rmse[3]) << "seed " << seed;
   }
 }
 

@@ -361,19 +361,23 @@ struct Transient {
   double final_error{0.0};     // m
 };
 
-// Flies configs/payload_release.ini (0.3 kg released at 5 s, 20 s) and follows the base z
-// error (truth) after the release.
+// Flies configs/payload_release.ini with the 0.3 kg released at 15 s (30 s) and follows the
+// base z error (truth) after the release. px4 starts without knowing the payload (its thrust
+// law is the vehicle's m_B, model.md §3): its integrators and hover-thrust estimator take
+// the payload's weight over the first seconds (a 0.32 m sag, recovering at the vertical
+// loop's slowest pole, about 0.46 1/s), so the release comes once that start has settled.
 Transient FlyRelease(const std::string& release, double bound) {
-  const ScenarioConfig c = LoadScenario("configs/payload_release.ini",
-                                        {"events.release=" + release, "sensors.ideal=true"});
-  constexpr double kRelease = 5.0;
+  const ScenarioConfig c = LoadScenario(
+      "configs/payload_release.ini",
+      {"events.release=" + release, "sensors.ideal=true", "episode.duration=30"});
+  constexpr double kRelease = 15.0;
   Transient tr;
   double last_outside = kRelease;
   EpisodeOptions o;
   o.on_tick = [&](const TickView& v) {
     const physics::TruthState& s = v.sim.state();
     if (s.t < kRelease + 1e-9) return;
-    if (s.tick == 5001) {
+    if (s.tick == 15001) {
       tr.accel_after = s.a_WB.z();
       tr.expected_accel = 0.3 * c.vehicle.world.gravity / v.sim.TotalMass();
     }
@@ -392,8 +396,8 @@ Transient FlyRelease(const std::string& release, double bound) {
 
 TEST(EventsTest, StaleBeliefAfterReleaseTransientAndRecovery) {
   const double bound = 5e-3;  // m
-  const Transient stale = FlyRelease("5 payload.release", bound);
-  const Transient told = FlyRelease("5 payload.release belief=update", bound);
+  const Transient stale = FlyRelease("15 payload.release", bound);
+  const Transient told = FlyRelease("15 payload.release belief=update", bound);
   std::cout << "measured: acceleration right after release " << stale.accel_after
             << " m/s^2, expected m g / M = " << stale.expected_accel << " m/s^2\n";
   std::cout << "measured: stale belief: peak z error +" << stale.peak_up * 1e3 << " / -"
@@ -406,7 +410,8 @@ TEST(EventsTest, StaleBeliefAfterReleaseTransientAndRecovery) {
   // m g / M the instant the payload is gone
   EXPECT_NEAR(stale.accel_after, stale.expected_accel, 0.02 * stale.expected_accel);
   // the stale belief (0.3 kg too much) keeps the thrust too high: a climb of decimetres,
-  // far larger than with the belief updated, and no overshoot below the reference ...
+  // far larger than with the belief updated (px4's hover thrust then drops by 0.3 kg g / T_max
+  // at once), and no overshoot below the reference ...
   EXPECT_GT(stale.peak_up, 0.1);
   EXPECT_LT(stale.peak_up, 0.5);
   EXPECT_GT(stale.peak_up, 10.0 * told.peak_up);
