@@ -412,6 +412,27 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   EXPECT_NEAR(loaded.Update(obs, ref).thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
 }
 
+// Told of a payload change, px4 moves its hover thrust by the mass change: the thrust steps
+// by Δm g at once (the integrators keep their state).
+TEST(Px4ControllerTest, PayloadBeliefUpdateStepsTheHoverThrust) {
+  const ControllerConfig config;
+  Px4Controller controller(config.px4, config.arm, config.vehicle);
+  Observation obs;
+  obs.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
+  obs.servo_q = Eigen::Vector3d::Constant(0.35);
+  Reference ref;
+  ref.p_WB = obs.p_WB;
+  const double before = controller.Update(obs, ref).thrust;
+  ASSERT_TRUE(controller.SetPayloadBelief(0.3));
+  obs.t = 0.01;
+  const double after = controller.Update(obs, ref).thrust;
+  EXPECT_NEAR(after - before, 0.3 * config.vehicle.gravity, 1e-9);
+  EXPECT_NEAR(controller.hover_thrust(),
+              (config.vehicle.mass + 0.3) * config.vehicle.gravity /
+                  config.vehicle.MaxCollectiveThrust(),
+              1e-12);
+}
+
 TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
   const ControllerConfig config;
   const auto controller = MakeController("px4", config);
