@@ -14,8 +14,11 @@ namespace deltabench::control {
 /// at distance arm_length (0 front-left, 1 rear-left, 2 rear-right, 3 front-right), thrust
 /// k_f ω_i² along +z_B, yaw moment s_i km_over_kf k_f ω_i² about +z_B, s = (+1, -1, +1, -1).
 struct VehicleModel {
-  double mass{1.382};                                 ///< kg, base + arm, no payload
-  double payload_mass{0.0};                           ///< kg, believed payload mass
+  /// kg, m_B: base + arm, no payload; the mass of every built-in outer loop (model.md §3-5)
+  double mass{1.382};
+  /// kg, believed payload mass: only the end-effector force f_end (ndob_hpf, ndob_hpf_plus)
+  /// and ndob_hpf_plus's weight-moment term use it; changes of it move px4's hover thrust
+  double payload_mass{0.0};
   Eigen::Vector3d inertia_diag{0.013, 0.013, 0.025};  ///< kg m^2, body frame B
   double arm_length{0.18};                            ///< m, centre to rotor
   double k_f{5.6e-6};                                 ///< N/(rad/s)^2
@@ -28,7 +31,7 @@ struct VehicleModel {
   DeltaGeometry arm_geometry;                         ///< believed delta-arm geometry
   Eigen::Vector3d arm_mount_B{0.0, 0.0, -0.04};       ///< m, arm base (frame A origin) in B
 
-  /// Believed total mass [kg]: vehicle plus payload.
+  /// Believed total mass [kg]: vehicle plus payload (not an outer-loop mass).
   [[nodiscard]] double TotalMass() const { return mass + payload_mass; }
   /// Largest thrust of one rotor [N] (k_f ω_max²).
   [[nodiscard]] double MaxRotorThrust() const { return k_f * omega_max * omega_max; }
