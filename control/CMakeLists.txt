@@ -13,6 +13,7 @@ deltabench_module(control
     controller_factory.cc
     inner_loop.cc
     mixer.cc
+    hover_thrust_estimator.cc
     px4_controller.cc
     rate_controller.cc
   PUBLIC_DEPS deltabench::common Eigen3::Eigen)
@@ -59,4 +60,16 @@ deltabench_test(control_effector_estimator_test
 
 deltabench_test(control_flatness_test
   SOURCES test/flatness_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_reference_controller_test
+  SOURCES test/reference_controller_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_controller_trim_test
+  SOURCES test/controller_trim_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_hover_thrust_estimator_test
+  SOURCES test/hover_thrust_estimator_test.cc
   DEPS deltabench::control)

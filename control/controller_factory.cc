@@ -37,9 +37,14 @@ void ValidateControllerConfig(const ControllerConfig& config) {
           "> 0 rad/s");
   Require(config.px4.tilt_max > 0.0 && config.px4.tilt_max < M_PI / 2.0, "px4.tilt_max",
           config.px4.tilt_max, "in (0, pi/2) rad");
+  Require(config.px4.hover_thrust < 1.0, "px4.hover_thrust", config.px4.hover_thrust,
+          "< 1 (fraction of the max thrust; <= 0: from the vehicle mass)");
+  ValidateHoverThrustEstimatorConfig(config.px4.hte, "px4.hte");
 }
 
-std::vector<std::string> ControllerNames() { return {"px4", "ndob", "ndob_hpf", "eso"}; }
+std::vector<std::string> ControllerNames() {
+  return {"px4", "ndob", "ndob_hpf", "eso", "reference_outer", "ndob_hpf_plus"};
+}
 
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const ControllerConfig& config) {
@@ -48,15 +53,11 @@ std::unique_ptr<Controller> MakeController(const std::string& name,
     return std::make_unique<Px4Controller>(config.px4, config.arm, config.vehicle,
                                            config.outer_loop_rate);
   }
-  const struct {
-    const char* name;
-    DisturbanceMode mode;
-  } reference_modes[] = {{"ndob", DisturbanceMode::kNdob},
-                         {"ndob_hpf", DisturbanceMode::kNdobHpf},
-                         {"eso", DisturbanceMode::kEso}};
-  for (const auto& r : reference_modes) {
-    if (name == r.name) {
-      return std::make_unique<ReferenceController>(r.mode, config.reference_method, config.arm,
+  for (const DisturbanceMode mode :
+       {DisturbanceMode::kNone, DisturbanceMode::kNdob, DisturbanceMode::kNdobHpf,
+        DisturbanceMode::kNdobHpfPlus, DisturbanceMode::kEso}) {
+    if (name == DisturbanceModeName(mode)) {
+      return std::make_unique<ReferenceController>(mode, config.reference_method, config.arm,
                                                    config.vehicle, config.outer_loop_rate);
     }
   }

@@ -4,6 +4,9 @@
 deltabench_test(closed_loop_test SOURCES closed_loop_test.cc DEPS deltabench::episode
   LABELS closed_loop)
 
+deltabench_test(constant_wind_test SOURCES constant_wind_test.cc DEPS deltabench::episode
+  LABELS closed_loop)
+
 deltabench_test(controllers_test SOURCES controllers_test.cc DEPS deltabench::cli
   LABELS closed_loop)
 target_compile_definitions(controllers_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
