@@ -12,7 +12,8 @@ deltabench_module(montecarlo
     stats.cc
     sweep.cc
     worker_pool.cc
-  PUBLIC_DEPS deltabench::episode)
+  PUBLIC_DEPS deltabench::episode
+  PRIVATE_DEPS Boost::headers)
 
 # optional MPI component: `mpirun -np N deltabench batch ...` (mpi_batch.cc)
 find_package(MPI COMPONENTS CXX QUIET)
