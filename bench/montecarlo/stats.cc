@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
 #include "common/random_stream.h"
 
 namespace deltabench::bench {
@@ -16,8 +19,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = 3.14159265358979323846;
 
 void CheckLevel(double level) {
   if (!(level > 0.0 && level < 1.0)) {
@@ -83,170 +84,31 @@ Interval TInterval(double mean, double variance, std::int64_t n, double level) {
   return ci;
 }
 
-// Stirling series of ln Gamma(z) minus its leading terms, for z >= 20 (first omitted
-// term < 2e-17)
-double StirlingTail(double z) {
-  const double r = 1.0 / z;
-  const double r2 = r * r;
-  return r * (1.0 / 12.0 +
-              r2 * (-1.0 / 360.0 + r2 * (1.0 / 1260.0 + r2 * (-1.0 / 1680.0 + r2 / 1188.0))));
-}
+// The distributions are Boost.Math's, evaluated in long double (a 64-bit significand on
+// x86-64) and rounded once to double. In double, Boost 1.74 rounds intermediate results:
+// its normal quantile is off by up to 2 ulp, its t quantile by up to 60 ulp at df = 6.
+// The public functions check their arguments themselves, so Boost raises nothing: an
+// overflow gives +-inf (the quantiles at p = 0 and 1), a domain error NaN.
+namespace policies = boost::math::policies;
+using Policy = policies::policy<policies::domain_error<policies::ignore_error>,
+                                policies::overflow_error<policies::ignore_error>,
+                                policies::evaluation_error<policies::ignore_error>>;
+using Wide = long double;
+using Normal = boost::math::normal_distribution<Wide, Policy>;
+using StudentT = boost::math::students_t_distribution<Wide, Policy>;
 
-// ln B(a, b) = ln Gamma(a) + ln Gamma(b) - ln Gamma(a + b); for a large argument the
-// difference ln Gamma(a) - ln Gamma(a + b) is formed from the Stirling series so that
-// it does not lose digits to the cancellation of two large lgamma values
-double LogBeta(double a, double b) {
-  if (a < b) std::swap(a, b);
-  if (a < 20.0) return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b);
-  const double diff = -b * std::log(a) - (a + b - 0.5) * std::log1p(b / a) + b + StirlingTail(a) -
-                      StirlingTail(a + b);
-  return std::lgamma(b) + diff;
-}
-
-// I_x(a, b) given x, y = 1 - x and their logarithms (so that callers can pass them
-// without cancellation).
-//
-// The continued fraction I = front / (1 + d1/(1 + d2/(1 + ...))) (DLMF 8.17.22) is
-// evaluated in its even-contracted form, I = front (1 + W) / (e1 + W) with
-// W = d2 - d2 d3/(e3 + d4 - d4 d5/(e5 + d6 - ...)), where e_m = 1 + d_m for odd m is
-// computed as y + [a(2k+1-b) + k(3k+2-b)] x / ((a+2k)(a+2k+1)), m = 2k+1. For b <= 1
-// every term of e_m is non-negative, so nothing cancels even when a is huge (the plain
-// fraction loses about log10(a) digits near x = a/(a+b), e.g. the Student-t tail at
-// large df). The side (a, b, x) or (b, a, y) is chosen so that the fraction converges
-// fast and, where one of a, b is <= 1, so that the stable side is used.
-double IncompleteBeta(double a, double b, double x, double y, double log_x, double log_y) {
-  if (x <= 0.0) return 0.0;
-  if (y <= 0.0) return 1.0;
-  bool flip = x > (a + 1.0) / (a + b + 2.0);
-  if (b <= 1.0 && x <= a / (a + b)) flip = false;
-  if (a <= 1.0 && x >= a / (a + b)) flip = true;
-  if (flip) {
-    std::swap(a, b);
-    std::swap(x, y);
-    std::swap(log_x, log_y);
+// x rounded to double; +-inf beyond the double range, NaN stays NaN
+double ToDouble(Wide x) {
+  if (std::fabs(x) > static_cast<Wide>(std::numeric_limits<double>::max())) {
+    return x > 0 ? kInf : -kInf;
   }
-  const double front = std::exp(a * log_x + b * log_y - LogBeta(a, b)) / a;
-  // d_m for even m = 2k and e_m = 1 + d_m for odd m = 2k + 1
-  const auto d_even = [&](double k) {
-    return k * (b - k) * x / ((a + 2.0 * k - 1.0) * (a + 2.0 * k));
-  };
-  const auto d_odd = [&](double k) {
-    return -(a + k) * (a + b + k) * x / ((a + 2.0 * k) * (a + 2.0 * k + 1.0));
-  };
-  const auto e_odd = [&](double k) {
-    return y + (a * (2.0 * k + 1.0 - b) + k * (3.0 * k + 2.0 - b)) * x /
-                   ((a + 2.0 * k) * (a + 2.0 * k + 1.0));
-  };
-  // modified Lentz evaluation of W
-  constexpr double kTiny = 1e-300;
-  double w = d_even(1.0);
-  if (std::fabs(w) < kTiny) w = kTiny;
-  double c = w;
-  double dd = 0.0;
-  const int max_terms = 1000 + static_cast<int>(10.0 * std::sqrt(a + b));
-  for (int k = 2; k <= max_terms; ++k) {
-    const double kk = static_cast<double>(k);
-    const double alpha = -d_even(kk - 1.0) * d_odd(kk - 1.0);
-    const double beta = e_odd(kk - 1.0) + d_even(kk);
-    dd = beta + alpha * dd;
-    if (std::fabs(dd) < kTiny) dd = kTiny;
-    c = beta + alpha / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    dd = 1.0 / dd;
-    const double delta = c * dd;
-    w *= delta;
-    if (std::fabs(delta - 1.0) < 0.5 * kEps) break;
+  return static_cast<double>(x);
+}
+
+void CheckDf(double df) {
+  if (!(df > 0.0)) {
+    throw std::invalid_argument("Student t needs df > 0, got " + std::to_string(df));
   }
-  const double value = front * (1.0 + w) / (e_odd(0.0) + w);
-  return flip ? 1.0 - value : value;
-}
-
-// ln of the Student-t density constant Gamma((v+1)/2) / (sqrt(v pi) Gamma(v/2))
-double LogTDensityConstant(double df) { return -LogBeta(0.5 * df, 0.5) - 0.5 * std::log(df); }
-
-// ln of the power-law bound c v^((v-1)/2) t^-v of P(T > t) (the density is below
-// c (t^2/v)^(-(v+1)/2)); it is also the asymptotic tail for t^2 >> v
-double LogTTailBound(double log_t, double df) {
-  return LogTDensityConstant(df) + 0.5 * (df - 1.0) * std::log(df) - df * log_t;
-}
-
-// P(T > t) for t >= 0, computed from the tail (no cancellation)
-double TUpperTail(double t, double df) {
-  if (t == 0.0) return 0.5;
-  if (std::isinf(t)) return 0.0;
-  const double r = t / std::sqrt(df);
-  // relative error of the asymptotic tail is of order v^2 / t^2 < 1e-190
-  if (r > 1e100) return std::exp(LogTTailBound(std::log(t), df));
-  const double s = r * r;  // t^2 / v
-  const double x = 1.0 / (1.0 + s);
-  const double y = s / (1.0 + s);
-  const double log_x = -std::log1p(s);
-  const double log_y = std::log(s) - std::log1p(s);
-  return 0.5 * IncompleteBeta(0.5 * df, 0.5, x, y, log_x, log_y);
-}
-
-// ln P(T > t) for t > 0, without underflow in the far tail
-double LogTUpperTail(double t, double df) {
-  if (t / std::sqrt(df) > 1e100) return LogTTailBound(std::log(t), df);
-  return std::log(TUpperTail(t, df));
-}
-
-// ln of the Student-t density at t > 0, without overflow of t^2
-double LogTDensity(double t, double df) {
-  const double r = t / std::sqrt(df);
-  const double log1p_s = r < 1e100 ? std::log1p(r * r) : 2.0 * std::log(r);
-  return LogTDensityConstant(df) - 0.5 * (df + 1.0) * log1p_s;
-}
-
-// t > 0 with P(T > t) = q, for q in (0, 0.5); +inf when that t exceeds the double range
-double TUpperQuantile(double q, double df) {
-  if (df == 1.0) return 1.0 / std::tan(kPi * q);
-  if (df == 2.0) return (1.0 - 2.0 * q) / std::sqrt(2.0 * q * (1.0 - q));
-  const double z = -NormalQuantile(q);
-  // Cornish-Fisher expansion (Abramowitz & Stegun 26.7.5)
-  const double z2 = z * z;
-  const double g1 = (z2 + 1.0) * z / 4.0;
-  const double g2 = ((5.0 * z2 + 16.0) * z2 + 3.0) * z / 96.0;
-  const double g3 = (((3.0 * z2 + 19.0) * z2 + 17.0) * z2 - 15.0) * z / 384.0;
-  const double g4 =
-      ((((79.0 * z2 + 776.0) * z2 + 1482.0) * z2 - 1920.0) * z2 - 945.0) * z / 92160.0;
-  const double cf = z + (g1 + (g2 + (g3 + g4 / df) / df) / df) / df;
-  if (df >= 1e8) return cf;
-
-  // bracket [lo, hi]: S(1e-300) rounds to 1/2 > q; the tail bound equals q at a t above
-  // the root
-  const double log_q = std::log(q);
-  const double log_max = std::log(std::numeric_limits<double>::max());
-  double lo = 1e-300;
-  const double log_hi = (LogTDensityConstant(df) + 0.5 * (df - 1.0) * std::log(df) - log_q) / df;
-  double hi;
-  if (log_hi < log_max) {
-    hi = std::exp(log_hi);
-  } else {
-    hi = std::numeric_limits<double>::max();
-    if (LogTUpperTail(hi, df) > log_q) return kInf;
-  }
-  double t = (cf > lo && cf < hi) ? cf : std::exp(0.5 * (std::log(lo) + std::log(hi)));
-  for (int it = 0; it < 500; ++it) {
-    const double ls = LogTUpperTail(t, df);
-    if (ls > log_q) {
-      lo = t;
-    } else if (ls < log_q) {
-      hi = t;
-    } else {
-      return t;
-    }
-    // newton step in u = ln t on g(u) = ln S - ln q, dg/du = -t f(t) / S(t); the update
-    // is multiplicative so that t keeps full precision
-    const double du = (ls - log_q) * std::exp(ls - LogTDensity(t, df) - std::log(t));
-    double next = t * std::exp(du);
-    if (!(next > lo && next < hi)) {
-      next = std::exp(0.5 * (std::log(lo) + std::log(hi)));  // bisect in ln t
-    }
-    if (std::fabs(next - t) <= 2.0 * kEps * t || hi - lo <= 2.0 * kEps * hi) return next;
-    t = next;
-  }
-  return t;
 }
 
 // uniform index in [0, n) without modulo bias
@@ -334,84 +196,31 @@ double PowerOfTwo(int n) { return std::ldexp(1.0, n); }
 
 }  // namespace
 
-double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+double NormalCdf(double x) { return ToDouble(boost::math::cdf(Normal(), Wide{x})); }
 
 double NormalQuantile(double p) {
   if (std::isnan(p)) return kNaN;
   if (p < 0.0 || p > 1.0) {
     throw std::invalid_argument("normal quantile needs p in [0, 1], got " + std::to_string(p));
   }
-  if (p == 0.0) return -kInf;
-  if (p == 1.0) return kInf;
-  if (p == 0.5) return 0.0;
-  // work in the lower half, where p is exact; 1 - p is exact for p >= 0.5
-  if (p > 0.5) return -NormalQuantile(1.0 - p);
-
-  // Acklam's rational approximation
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
-                                 -2.759285104469687e+02, 1.383577518672690e+02,
-                                 -3.066479806614716e+01, 2.506628277459239e+00};
-  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
-                                 -1.556989798598866e+02, 6.680131188771972e+01,
-                                 -1.328068155288572e+01};
-  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
-                                 -2.400758277161838e+00, -2.549732539343734e+00,
-                                 4.374664141464968e+00,  2.938163982698783e+00};
-  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
-                                 2.445134137142996e+00, 3.754408661907416e+00};
-  double x;
-  if (p < 0.02425) {
-    const double q = std::sqrt(-2.0 * std::log(p));
-    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  } else {
-    const double q = p - 0.5;
-    const double r = q * q;
-    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
-        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
-  }
-  // halley refinement on Phi(x) - p (x < 0 here, so Phi comes from the small tail)
-  for (int it = 0; it < 3; ++it) {
-    const double e = NormalCdf(x) - p;
-    const double u = e * std::sqrt(2.0 * kPi) * std::exp(0.5 * x * x);
-    const double next = x - u / (1.0 + 0.5 * x * u);
-    const bool done = std::fabs(next - x) <= 4.0 * kEps * std::fabs(x);
-    x = next;
-    if (done) break;
-  }
-  return x;
-}
-
-double RegularizedIncompleteBeta(double a, double b, double x) {
-  if (!(a > 0.0) || !(b > 0.0) || !(x >= 0.0 && x <= 1.0)) {
-    throw std::invalid_argument("incomplete beta needs a > 0, b > 0, x in [0, 1]");
-  }
-  const double y = 1.0 - x;
-  return IncompleteBeta(a, b, x, y, std::log(x), std::log1p(-x));
+  return ToDouble(boost::math::quantile(Normal(), Wide{p}));
 }
 
 double StudentTCdf(double t, double df) {
-  if (!(df > 0.0)) {
-    throw std::invalid_argument("Student t needs df > 0, got " + std::to_string(df));
-  }
+  CheckDf(df);
   if (std::isnan(t)) return kNaN;
-  if (t >= 0.0) return 1.0 - TUpperTail(t, df);
-  return TUpperTail(-t, df);
+  return ToDouble(boost::math::cdf(StudentT(df), Wide{t}));
 }
 
 double StudentTQuantile(double p, double df) {
-  if (!(df > 0.0)) {
-    throw std::invalid_argument("Student t needs df > 0, got " + std::to_string(df));
-  }
+  CheckDf(df);
   if (std::isnan(p)) return kNaN;
   if (p < 0.0 || p > 1.0) {
     throw std::invalid_argument("Student t quantile needs p in [0, 1], got " + std::to_string(p));
   }
-  if (p == 0.0) return -kInf;
-  if (p == 1.0) return kInf;
-  if (p == 0.5) return 0.0;
-  if (p < 0.5) return -TUpperQuantile(p, df);
-  return TUpperQuantile(1.0 - p, df);
+  // the normal limit: Boost's long double quantile has no branch for infinite df
+  if (std::isinf(df)) return NormalQuantile(p);
+  return ToDouble(boost::math::quantile(StudentT(df), Wide{p}));
 }
 
 double Quantile(const std::vector<double>& sorted, double q) {

@@ -52,39 +52,32 @@ struct Summary {
   Interval mean_ci;  // Student-t interval of the mean; undefined if n < 2
 };
 
-/// Standard normal cumulative distribution Phi(x) = P(Z <= x), via std::erfc (accurate
-/// in both tails).
+/// Standard normal cumulative distribution Phi(x) = P(Z <= x), from Boost.Math's erfc
+/// evaluated in long double: within 1 ulp in both tails. NaN gives NaN, -inf 0, +inf 1.
 double NormalCdf(double x);
 
 /// Standard normal quantile Phi^-1(p) for p in [0, 1] (p = 0 gives -inf, p = 1 gives
-/// +inf, NaN gives NaN). Acklam's rational approximation (relative error < 1.2e-9)
-/// refined by Halley steps on std::erfc; the result matches the exact quantile to a few
-/// units in the last place. Throws std::invalid_argument if p is outside [0, 1].
+/// +inf, NaN gives NaN), from Boost.Math's inverse erfc evaluated in long double and
+/// rounded once: correctly rounded to double except within 1e-3 ulp of a rounding tie
+/// (checked against 50-digit references for p from 1e-323 to 1 - 1e-16). Throws
+/// std::invalid_argument if p is outside [0, 1].
 double NormalQuantile(double p);
 
-/// Regularised incomplete beta function I_x(a, b) for a > 0, b > 0, x in [0, 1], by the
-/// continued fraction of DLMF 8.17.22 in its even-contracted form (modified Lentz), using
-/// the symmetry I_x(a, b) = 1 - I_{1-x}(b, a) on the side where the fraction converges
-/// fast and, when a or b is <= 1, where it has no cancellation (so the Student-t tail
-/// stays accurate at any df). Measured against 40-digit references: relative error
-/// below 1e-13 for min(a, b) <= 1 or a + b <= 1000; when both a and b are large it
-/// degrades near the mode (1e-12 at a = 5e4, b = 500). Throws std::invalid_argument on
-/// arguments out of range.
-double RegularizedIncompleteBeta(double a, double b, double x);
-
 /// Student-t cumulative distribution P(T <= t) for `df` > 0 degrees of freedom (not
-/// necessarily an integer), via I_x(df/2, 1/2) with x = df / (df + t^2); each tail is
-/// computed directly, so small tail probabilities keep their relative accuracy.
-/// Throws std::invalid_argument if df <= 0 or is NaN.
+/// necessarily an integer; above 1/epsilon, +inf included, it is the normal), from
+/// Boost.Math's regularised incomplete beta function I_x(df/2, 1/2), x = df / (df + t^2),
+/// evaluated in long double. Each tail is computed directly, so small tail probabilities
+/// keep their relative accuracy (within about 1 ulp). NaN t gives NaN. Throws
+/// std::invalid_argument if df <= 0 or is NaN.
 double StudentTCdf(double t, double df);
 
-/// Student-t quantile: the t with P(T <= t) = p, for p in [0, 1] and df > 0. Closed forms
-/// for df = 1 and 2; a Cornish-Fisher expansion (4 terms) for df >= 1e8; otherwise the
-/// tail equation P(T > t) = q is solved by Newton steps on ln P(T > t) in ln t, kept
-/// inside a bracket whose upper end comes from the power-law tail bound, to a few ulp
-/// (checked against 40-digit references from df 1 to 1e9 and p down to 1e-12). Returns
-/// +-inf where the quantile exceeds the double range (df < 1, tiny p). Throws
-/// std::invalid_argument if p is outside [0, 1] or df <= 0.
+/// Student-t quantile: the t with P(T <= t) = p, for p in [0, 1] and df > 0 (not
+/// necessarily an integer; +inf gives the normal quantile), from Boost.Math's inverse
+/// incomplete beta function evaluated in long double and rounded once: correctly
+/// rounded to double except near rounding ties (checked against 50-digit references for
+/// df from 0.2 to 1e9 and p down to 1e-30). p = 0 gives -inf, p = 1 +inf, NaN gives NaN;
+/// +-inf also where the quantile exceeds the double range (df < 1, tiny p). Throws
+/// std::invalid_argument if p is outside [0, 1] or df <= 0 or is NaN.
 double StudentTQuantile(double p, double df);
 
 /// Sample quantile of `sorted` (ascending, finite, non-empty) at probability q in

@@ -212,18 +212,12 @@ TEST(StatsDistributionTest, NormalQuantileIsAccurate) {
   EXPECT_THROW(NormalQuantile(-0.1), std::invalid_argument);
 }
 
-TEST(StatsDistributionTest, IncompleteBetaMatchesReferenceValues) {
-  // mpmath betainc, 30 digits
-  EXPECT_NEAR(RegularizedIncompleteBeta(2, 3, 0.3), 0.3483, 1e-15);
-  EXPECT_NEAR(RegularizedIncompleteBeta(0.5, 0.5, 0.4), 0.43590578315102508282, 1e-15);
-  EXPECT_NEAR(RegularizedIncompleteBeta(10, 0.5, 0.7), 0.0083225048624642059353, 1e-16);
-  EXPECT_NEAR(RegularizedIncompleteBeta(3, 1, 0.5), 0.125, 1e-16);
-  // huge a near the mode: the plain continued fraction would lose ~7 digits here
-  EXPECT_NEAR(RegularizedIncompleteBeta(5e6, 0.5, 1.0 / (1.0 + 4.0 / 1e7)), 0.045500290884203111405,
-              1e-15);
-  EXPECT_DOUBLE_EQ(RegularizedIncompleteBeta(2, 3, 0.0), 0.0);
-  EXPECT_DOUBLE_EQ(RegularizedIncompleteBeta(2, 3, 1.0), 1.0);
-  EXPECT_THROW(RegularizedIncompleteBeta(-1, 3, 0.5), std::invalid_argument);
+TEST(StatsDistributionTest, StudentTCdfMatchesReferenceTails) {
+  // 40-digit references (mpmath, 0.5 betainc(df/2, 1/2, 0, df/(df + t^2))): huge df near
+  // the mode, where a plain continued fraction loses ~7 digits; a non-integer df below 1
+  EXPECT_NEAR(StudentTCdf(-2.0, 1e7), 0.022750145445921476639790414120223, 5e-16);
+  EXPECT_NEAR(StudentTCdf(2.0, 1e7), 1.0 - 0.022750145445921476639790414120223, 1e-15);
+  EXPECT_NEAR(StudentTCdf(-3.0, 0.5), 0.18365407799297172409924286433064, 1e-15);
 }
 
 // ---------------------------------------------------------------- coverage
