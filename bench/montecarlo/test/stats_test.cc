@@ -220,6 +220,36 @@ TEST(StatsDistributionTest, StudentTCdfMatchesReferenceTails) {
   EXPECT_NEAR(StudentTCdf(-3.0, 0.5), 0.18365407799297172409924286433064, 1e-15);
 }
 
+TEST(StatsDistributionTest, StudentTEdgeCases) {
+  // df beyond 1/epsilon and infinite df are the normal
+  EXPECT_DOUBLE_EQ(StudentTCdf(-2.0, kInf), NormalCdf(-2.0));
+  EXPECT_DOUBLE_EQ(StudentTCdf(-2.0, 1e300), NormalCdf(-2.0));
+  EXPECT_DOUBLE_EQ(StudentTQuantile(0.975, kInf), NormalQuantile(0.975));
+  EXPECT_DOUBLE_EQ(StudentTQuantile(0.975, 1e300), NormalQuantile(0.975));
+  EXPECT_EQ(StudentTQuantile(0.0, 7), -kInf);
+  EXPECT_EQ(StudentTQuantile(0.0, 0.5), -kInf);
+  EXPECT_EQ(StudentTQuantile(1.0, 0.5), kInf);
+  EXPECT_EQ(StudentTCdf(-kInf, 3), 0.0);
+  EXPECT_EQ(StudentTCdf(kInf, 3), 1.0);
+  EXPECT_DOUBLE_EQ(StudentTCdf(0.0, 3), 0.5);
+  EXPECT_TRUE(std::isnan(StudentTQuantile(kNaN, 3)));
+  EXPECT_TRUE(std::isnan(StudentTCdf(kNaN, 3)));
+  EXPECT_THROW(StudentTCdf(1.0, kNaN), std::invalid_argument);
+  EXPECT_THROW(StudentTCdf(1.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(StudentTQuantile(0.5, kNaN), std::invalid_argument);
+  EXPECT_THROW(StudentTQuantile(-0.1, 5.0), std::invalid_argument);
+}
+
+TEST(StatsDistributionTest, NormalEdgeCases) {
+  EXPECT_EQ(NormalQuantile(1.0), kInf);
+  EXPECT_TRUE(std::isnan(NormalQuantile(kNaN)));
+  EXPECT_THROW(NormalQuantile(1.1), std::invalid_argument);
+  EXPECT_NEAR(NormalCdf(-2.0), 0.022750131948179207200282637166533, 1e-17);
+  EXPECT_EQ(NormalCdf(-kInf), 0.0);
+  EXPECT_EQ(NormalCdf(kInf), 1.0);
+  EXPECT_TRUE(std::isnan(NormalCdf(kNaN)));
+}
+
 // ---------------------------------------------------------------- coverage
 
 TEST(StatsCoverageTest, TIntervalCoversTheMeanAtNominalRate) {
