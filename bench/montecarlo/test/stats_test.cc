@@ -212,18 +212,42 @@ TEST(StatsDistributionTest, NormalQuantileIsAccurate) {
   EXPECT_THROW(NormalQuantile(-0.1), std::invalid_argument);
 }
 
-TEST(StatsDistributionTest, IncompleteBetaMatchesReferenceValues) {
-  // mpmath betainc, 30 digits
-  EXPECT_NEAR(RegularizedIncompleteBeta(2, 3, 0.3), 0.3483, 1e-15);
-  EXPECT_NEAR(RegularizedIncompleteBeta(0.5, 0.5, 0.4), 0.43590578315102508282, 1e-15);
-  EXPECT_NEAR(RegularizedIncompleteBeta(10, 0.5, 0.7), 0.0083225048624642059353, 1e-16);
-  EXPECT_NEAR(RegularizedIncompleteBeta(3, 1, 0.5), 0.125, 1e-16);
-  // huge a near the mode: the plain continued fraction would lose ~7 digits here
-  EXPECT_NEAR(RegularizedIncompleteBeta(5e6, 0.5, 1.0 / (1.0 + 4.0 / 1e7)), 0.045500290884203111405,
-              1e-15);
-  EXPECT_DOUBLE_EQ(RegularizedIncompleteBeta(2, 3, 0.0), 0.0);
-  EXPECT_DOUBLE_EQ(RegularizedIncompleteBeta(2, 3, 1.0), 1.0);
-  EXPECT_THROW(RegularizedIncompleteBeta(-1, 3, 0.5), std::invalid_argument);
+TEST(StatsDistributionTest, StudentTCdfMatchesReferenceTails) {
+  // 40-digit references (mpmath, 0.5 betainc(df/2, 1/2, 0, df/(df + t^2))): huge df near
+  // the mode, where a plain continued fraction loses ~7 digits; a non-integer df below 1
+  EXPECT_NEAR(StudentTCdf(-2.0, 1e7), 0.022750145445921476639790414120223, 5e-16);
+  EXPECT_NEAR(StudentTCdf(2.0, 1e7), 1.0 - 0.022750145445921476639790414120223, 1e-15);
+  EXPECT_NEAR(StudentTCdf(-3.0, 0.5), 0.18365407799297172409924286433064, 1e-15);
+}
+
+TEST(StatsDistributionTest, StudentTEdgeCases) {
+  // df beyond 1/epsilon and infinite df are the normal
+  EXPECT_DOUBLE_EQ(StudentTCdf(-2.0, kInf), NormalCdf(-2.0));
+  EXPECT_DOUBLE_EQ(StudentTCdf(-2.0, 1e300), NormalCdf(-2.0));
+  EXPECT_DOUBLE_EQ(StudentTQuantile(0.975, kInf), NormalQuantile(0.975));
+  EXPECT_DOUBLE_EQ(StudentTQuantile(0.975, 1e300), NormalQuantile(0.975));
+  EXPECT_EQ(StudentTQuantile(0.0, 7), -kInf);
+  EXPECT_EQ(StudentTQuantile(0.0, 0.5), -kInf);
+  EXPECT_EQ(StudentTQuantile(1.0, 0.5), kInf);
+  EXPECT_EQ(StudentTCdf(-kInf, 3), 0.0);
+  EXPECT_EQ(StudentTCdf(kInf, 3), 1.0);
+  EXPECT_DOUBLE_EQ(StudentTCdf(0.0, 3), 0.5);
+  EXPECT_TRUE(std::isnan(StudentTQuantile(kNaN, 3)));
+  EXPECT_TRUE(std::isnan(StudentTCdf(kNaN, 3)));
+  EXPECT_THROW(StudentTCdf(1.0, kNaN), std::invalid_argument);
+  EXPECT_THROW(StudentTCdf(1.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(StudentTQuantile(0.5, kNaN), std::invalid_argument);
+  EXPECT_THROW(StudentTQuantile(-0.1, 5.0), std::invalid_argument);
+}
+
+TEST(StatsDistributionTest, NormalEdgeCases) {
+  EXPECT_EQ(NormalQuantile(1.0), kInf);
+  EXPECT_TRUE(std::isnan(NormalQuantile(kNaN)));
+  EXPECT_THROW(NormalQuantile(1.1), std::invalid_argument);
+  EXPECT_NEAR(NormalCdf(-2.0), 0.022750131948179207200282637166533, 1e-17);
+  EXPECT_EQ(NormalCdf(-kInf), 0.0);
+  EXPECT_EQ(NormalCdf(kInf), 1.0);
+  EXPECT_TRUE(std::isnan(NormalCdf(kNaN)));
 }
 
 // ---------------------------------------------------------------- coverage
