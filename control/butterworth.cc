@@ -4,20 +4,10 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include "common/constants.h"
+#include "common/number_text.h"
 
 namespace deltabench::control {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-}  // namespace
-
 std::complex<double> BiquadCoefficients::Response(double frequency_hz,
                                                   double sample_rate_hz) const {
   const std::complex<double> z1 = std::polar(1.0, -2.0 * kPi * frequency_hz / sample_rate_hz);
@@ -28,12 +18,13 @@ std::complex<double> BiquadCoefficients::Response(double frequency_hz,
 BiquadCoefficients DesignButterworth2(FilterKind kind, double cutoff_hz, double sample_rate_hz) {
   if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
     throw std::invalid_argument("butterworth: sample rate must be > 0 Hz (got " +
-                                Num(sample_rate_hz) + ")");
+                                FormatShort(sample_rate_hz) + ")");
   }
   if (!(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 && cutoff_hz < 0.5 * sample_rate_hz)) {
-    throw std::invalid_argument("butterworth: cut-off must be in (0, " + Num(0.5 * sample_rate_hz) +
-                                ") Hz, below the Nyquist rate of " + Num(sample_rate_hz) +
-                                " Hz (got " + Num(cutoff_hz) + ")");
+    throw std::invalid_argument("butterworth: cut-off must be in (0, " +
+                                FormatShort(0.5 * sample_rate_hz) +
+                                ") Hz, below the Nyquist rate of " + FormatShort(sample_rate_hz) +
+                                " Hz (got " + FormatShort(cutoff_hz) + ")");
   }
   // prewarped bilinear transform of the second-order Butterworth prototype
   const double k = std::tan(kPi * cutoff_hz / sample_rate_hz);

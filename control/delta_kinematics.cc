@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include "common/constants.h"
 
 // Conventions (see the header): frame A, z up; arm i at azimuth phi_i = i * 2 pi / 3 with
 // radial unit vector u_i = (cos phi_i, sin phi_i, 0). q_i is the upper arm's angle below
@@ -23,8 +24,6 @@
 
 namespace deltabench::control {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string Num(double v, const char* format = "%.6g") {
   char buf[64];
@@ -248,7 +247,8 @@ bool SolveInverse(const DeltaGeometry& g, const Eigen::Vector3d& p, Eigen::Vecto
       if ((*q)(i) < g.q_min) {
         reasons += (reasons.empty() ? "" : "; ") + ArmName(i) +
                    ": needs q = " + Num((*q)(i), "%.6f") + " rad, " +
-                   Num(g.q_min - (*q)(i), "%.3g") + " rad below arm.q_min = " + Num(g.q_min) + " rad";
+                   Num(g.q_min - (*q)(i), "%.3g") + " rad below arm.q_min = " + Num(g.q_min) +
+                   " rad";
       } else if ((*q)(i) > g.q_max) {
         reasons += (reasons.empty() ? "" : "; ") + ArmName(i) +
                    ": needs q = " + Num((*q)(i), "%.6f") + " rad, " + Num((*q)(i)-g.q_max, "%.3g") +
@@ -280,10 +280,12 @@ DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geom
           "arm.effector_radius (" + Num(g.effector_radius) +
               " m) must be below arm.base_radius + arm.upper_arm + arm.lower_arm (" +
               Num(g.base_radius + g.upper_arm + g.lower_arm) + " m)");
-  Require(std::isfinite(g.q_min) && std::isfinite(g.q_max) && g.q_min < g.q_max,
-          "arm.q_min (" + Num(g.q_min) + " rad) must be below arm.q_max (" + Num(g.q_max) + " rad)");
-  Require(g.q_min >= -kPi && g.q_max <= kPi, "arm.q_min and arm.q_max must lie in [-pi, pi] rad (got [" +
-                                                 Num(g.q_min) + ", " + Num(g.q_max) + "])");
+  Require(
+      std::isfinite(g.q_min) && std::isfinite(g.q_max) && g.q_min < g.q_max,
+      "arm.q_min (" + Num(g.q_min) + " rad) must be below arm.q_max (" + Num(g.q_max) + " rad)");
+  Require(g.q_min >= -kPi && g.q_max <= kPi,
+          "arm.q_min and arm.q_max must lie in [-pi, pi] rad (got [" + Num(g.q_min) + ", " +
+              Num(g.q_max) + "])");
   Require(std::isfinite(g.singularity_tolerance) && g.singularity_tolerance > 0.0 &&
               g.singularity_tolerance < 1.0,
           "arm.singularity_tolerance must be in (0, 1) (got " + Num(g.singularity_tolerance) + ")");

@@ -5,29 +5,25 @@
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
+#include "common/constants.h"
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 void RequireMass(double value, const std::string& key, const char* field) {
   if (!(std::isfinite(value) && value >= 0.0)) {
-    throw std::invalid_argument(key + "." + field + " must be >= 0 kg (got " + Num(value) + ")");
+    throw std::invalid_argument(key + "." + field + " must be >= 0 kg (got " + FormatShort(value) +
+                                ")");
   }
 }
 
 void RequireCutoff(double value, double rate_hz, const std::string& key, const char* field) {
   if (!(std::isfinite(value) && value > 0.0 && value < 0.5 * rate_hz)) {
-    throw std::invalid_argument(key + "." + field + " must be in (0, " + Num(0.5 * rate_hz) +
-                                ") Hz, below the Nyquist rate of rate_hz = " + Num(rate_hz) +
-                                " Hz (got " + Num(value) + ")");
+    throw std::invalid_argument(
+        key + "." + field + " must be in (0, " + FormatShort(0.5 * rate_hz) +
+        ") Hz, below the Nyquist rate of rate_hz = " + FormatShort(rate_hz) + " Hz (got " +
+        FormatShort(value) + ")");
   }
 }
 
@@ -43,7 +39,8 @@ void ValidateEffectorEstimatorConfig(const EffectorEstimatorConfig& config,
   RequireMass(config.payload_mass, key, "payload_mass");
   RequireMass(config.moving_mass, key, "moving_mass");
   if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0)) {
-    throw std::invalid_argument(key + ".rate_hz must be > 0 Hz (got " + Num(config.rate_hz) + ")");
+    throw std::invalid_argument(key + ".rate_hz must be > 0 Hz (got " +
+                                FormatShort(config.rate_hz) + ")");
   }
   RequireCutoff(config.acceleration_cutoff_hz, config.rate_hz, key, "acceleration_cutoff_hz");
   RequireCutoff(config.high_pass_cutoff_hz, config.rate_hz, key, "high_pass_cutoff_hz");

@@ -4,17 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include "common/constants.h"
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 const EsoConfig& Validated(const EsoConfig& config) {
   ValidateEsoConfig(config);
@@ -37,20 +31,21 @@ Eigen::Matrix3d CurrentErrorDynamics(const Eigen::Matrix3d& phi, const Eigen::Ve
 
 void ValidateEsoConfig(const EsoConfig& config, const std::string& key) {
   if (!(std::isfinite(config.bandwidth) && config.bandwidth > 0.0)) {
-    throw std::invalid_argument(key + ".bandwidth must be > 0 rad/s (got " + Num(config.bandwidth) +
-                                ")");
+    throw std::invalid_argument(key + ".bandwidth must be > 0 rad/s (got " +
+                                FormatShort(config.bandwidth) + ")");
   }
   if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0)) {
-    throw std::invalid_argument(key + ".rate_hz must be > 0 Hz (got " + Num(config.rate_hz) + ")");
+    throw std::invalid_argument(key + ".rate_hz must be > 0 Hz (got " +
+                                FormatShort(config.rate_hz) + ")");
   }
   if (!(std::isfinite(config.b0) && config.b0 != 0.0)) {
-    throw std::invalid_argument(key + ".b0 must be finite and non-zero (got " + Num(config.b0) +
-                                ")");
+    throw std::invalid_argument(key + ".b0 must be finite and non-zero (got " +
+                                FormatShort(config.b0) + ")");
   }
   if (!(config.bandwidth < kPi * config.rate_hz)) {
-    throw std::invalid_argument(key + ".bandwidth = " + Num(config.bandwidth) +
-                                " rad/s must be below pi * rate_hz = " + Num(kPi * config.rate_hz) +
-                                " rad/s (the Nyquist rate)");
+    throw std::invalid_argument(key + ".bandwidth = " + FormatShort(config.bandwidth) +
+                                " rad/s must be below pi * rate_hz = " +
+                                FormatShort(kPi * config.rate_hz) + " rad/s (the Nyquist rate)");
   }
 }
 

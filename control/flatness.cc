@@ -4,15 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 const FlatnessConfig& Validated(const FlatnessConfig& config) {
   ValidateFlatnessConfig(config);
@@ -23,22 +18,23 @@ const FlatnessConfig& Validated(const FlatnessConfig& config) {
 
 void ValidateFlatnessConfig(const FlatnessConfig& config, const std::string& key) {
   if (!(std::isfinite(config.mass) && config.mass > 0.0)) {
-    throw std::invalid_argument(key + ".mass must be > 0 kg (got " + Num(config.mass) + ")");
+    throw std::invalid_argument(key + ".mass must be > 0 kg (got " + FormatShort(config.mass) +
+                                ")");
   }
   if (!(std::isfinite(config.gravity) && config.gravity >= 0.0)) {
-    throw std::invalid_argument(key + ".gravity must be >= 0 m/s^2 (got " + Num(config.gravity) +
-                                ")");
+    throw std::invalid_argument(key + ".gravity must be >= 0 m/s^2 (got " +
+                                FormatShort(config.gravity) + ")");
   }
   for (int i = 0; i < 3; ++i) {
     const double d = config.rotor_drag(i);
     if (!(std::isfinite(d) && d >= 0.0)) {
       throw std::invalid_argument(key + ".rotor_drag[" + std::to_string(i) +
-                                  "] must be >= 0 1/s (got " + Num(d) + ")");
+                                  "] must be >= 0 1/s (got " + FormatShort(d) + ")");
     }
   }
   if (!(std::isfinite(config.degenerate_threshold) && config.degenerate_threshold > 0.0)) {
     throw std::invalid_argument(key + ".degenerate_threshold must be > 0 m/s^2 (got " +
-                                Num(config.degenerate_threshold) + ")");
+                                FormatShort(config.degenerate_threshold) + ")");
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
@@ -19,20 +20,14 @@ constexpr double kValidVariance = 1e-3;              // normalised thrust^2
 constexpr double kValidHoldTime = 2.0;               // s
 constexpr double kMinVariance = 1e-10;
 constexpr double kMaxVariance = 1.0;
-constexpr double kAbsoluteMin = 0.1;                 // normalised thrust
+constexpr double kAbsoluteMin = 0.1;  // normalised thrust
 constexpr double kAbsoluteMax = 0.9;
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 void RequireIn(double v, double lo, double hi, const std::string& key, const char* field,
                const char* unit) {
   if (!(std::isfinite(v) && v >= lo && v <= hi)) {
-    throw std::invalid_argument(key + "." + field + " = " + Num(v) + ", expected in [" + Num(lo) +
-                                ", " + Num(hi) + "] " + unit);
+    throw std::invalid_argument(key + "." + field + " = " + FormatShort(v) + ", expected in [" +
+                                FormatShort(lo) + ", " + FormatShort(hi) + "] " + unit);
   }
 }
 
@@ -53,7 +48,7 @@ HoverThrustEstimator::HoverThrustEstimator(const HoverThrustEstimatorConfig& con
     : config_(config), h0_(hover_thrust), g_(gravity) {
   ValidateHoverThrustEstimatorConfig(config);
   if (!(std::isfinite(hover_thrust) && hover_thrust > 0.0 && hover_thrust < 1.0)) {
-    throw std::invalid_argument("HoverThrustEstimator: hover thrust " + Num(hover_thrust) +
+    throw std::invalid_argument("HoverThrustEstimator: hover thrust " + FormatShort(hover_thrust) +
                                 ", expected in (0, 1) (normalised)");
   }
   if (!(std::isfinite(gravity) && gravity > 0.0)) {

@@ -3,20 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
 
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 void RequirePositive(double value, const std::string& key, const char* field, const char* unit) {
   if (!(std::isfinite(value) && value > 0.0)) {
-    throw std::invalid_argument(key + "." + field + " must be > 0 " + unit + " (got " + Num(value) +
-                                ")");
+    throw std::invalid_argument(key + "." + field + " must be > 0 " + unit + " (got " +
+                                FormatShort(value) + ")");
   }
 }
 
@@ -32,20 +27,21 @@ void ValidateNdobConfig(const NdobConfig& config, const std::string& key) {
   RequirePositive(config.mass, key, "mass", "kg");
   RequirePositive(config.rate_hz, key, "rate_hz", "Hz");
   if (!(std::isfinite(config.gravity) && config.gravity >= 0.0)) {
-    throw std::invalid_argument(key + ".gravity must be >= 0 m/s^2 (got " + Num(config.gravity) +
-                                ")");
+    throw std::invalid_argument(key + ".gravity must be >= 0 m/s^2 (got " +
+                                FormatShort(config.gravity) + ")");
   }
   if (!(std::isfinite(config.cutoff_hz) && config.cutoff_hz > 0.0 &&
         config.cutoff_hz < 0.5 * config.rate_hz)) {
-    throw std::invalid_argument(key + ".cutoff_hz must be in (0, " + Num(0.5 * config.rate_hz) +
-                                ") Hz, below the Nyquist rate of rate_hz = " + Num(config.rate_hz) +
-                                " Hz (got " + Num(config.cutoff_hz) + ")");
+    throw std::invalid_argument(
+        key + ".cutoff_hz must be in (0, " + FormatShort(0.5 * config.rate_hz) +
+        ") Hz, below the Nyquist rate of rate_hz = " + FormatShort(config.rate_hz) + " Hz (got " +
+        FormatShort(config.cutoff_hz) + ")");
   }
   const double lambda = config.gain / config.mass / config.rate_hz;
   if (!(lambda < 2.0)) {
-    throw std::invalid_argument(key + ".gain: (gain / mass) / rate_hz = " + Num(lambda) +
+    throw std::invalid_argument(key + ".gain: (gain / mass) / rate_hz = " + FormatShort(lambda) +
                                 " must be < 2 for a stable discrete update (gain < " +
-                                Num(2.0 * config.mass * config.rate_hz) + " kg/s)");
+                                FormatShort(2.0 * config.mass * config.rate_hz) + " kg/s)");
   }
 }
 

@@ -7,18 +7,13 @@
 #include <stdexcept>
 #include <tuple>
 #include <utility>
+#include "common/constants.h"
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // first and second in-plane axes for a plane with normal n (any length > 0)
 std::pair<Eigen::Vector3d, Eigen::Vector3d> PlaneAxes(const Eigen::Vector3d& normal) {
@@ -32,7 +27,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> PlaneAxes(const Eigen::Vector3d& nor
 void RequirePositive(double value, const char* what, const char* type) {
   if (!(std::isfinite(value) && value > 0.0)) {
     throw std::invalid_argument(std::string(type) + ": " + what + " must be > 0 (got " +
-                                Num(value) + ")");
+                                FormatShort(value) + ")");
   }
 }
 
@@ -43,7 +38,7 @@ void CheckPlane(const Eigen::Vector3d& normal, double phase, double ramp_time, c
   if (!std::isfinite(phase)) throw std::invalid_argument(std::string(type) + ": bad phase");
   if (!(std::isfinite(ramp_time) && ramp_time >= 0.0)) {
     throw std::invalid_argument(std::string(type) + ": ramp_time must be >= 0 (got " +
-                                Num(ramp_time) + ")");
+                                FormatShort(ramp_time) + ")");
   }
 }
 
@@ -86,10 +81,10 @@ PointToPoint::PointToPoint(std::vector<Eigen::Vector3d> waypoints, double v_max,
   RequirePositive(v_max, "v_max", "waypoints");
   RequirePositive(a_max, "a_max", "waypoints");
   if (!(j_max > 0.0)) {
-    throw std::invalid_argument("waypoints: j_max must be > 0 (got " + Num(j_max) + ")");
+    throw std::invalid_argument("waypoints: j_max must be > 0 (got " + FormatShort(j_max) + ")");
   }
   if (!(std::isfinite(dwell) && dwell >= 0.0)) {
-    throw std::invalid_argument("waypoints: dwell must be >= 0 (got " + Num(dwell) + ")");
+    throw std::invalid_argument("waypoints: dwell must be >= 0 (got " + FormatShort(dwell) + ")");
   }
   if (!std::isfinite(yaw)) throw std::invalid_argument("waypoints: yaw must be finite");
 
@@ -268,7 +263,8 @@ FigureEight::FigureEight(const Eigen::Vector3d& centre, double amplitude, double
   }
   RequirePositive(amplitude, "amplitude", "figure8");
   if (!(std::isfinite(amplitude_y) && amplitude_y >= 0.0)) {
-    throw std::invalid_argument("figure8: amplitude_y must be >= 0 (got " + Num(amplitude_y) + ")");
+    throw std::invalid_argument("figure8: amplitude_y must be >= 0 (got " +
+                                FormatShort(amplitude_y) + ")");
   }
   RequirePositive(max_speed, "max_speed", "figure8");
   CheckPlane(normal, phase, ramp_time, "figure8");
@@ -298,7 +294,8 @@ Delayed::Delayed(std::unique_ptr<Trajectory> inner, double start_time,
     : inner_(std::move(inner)), start_time_(start_time), offset_(offset) {
   if (!inner_) throw std::invalid_argument("delayed: no trajectory");
   if (!(std::isfinite(start_time) && start_time >= 0.0)) {
-    throw std::invalid_argument("delayed: start_time must be >= 0 (got " + Num(start_time) + ")");
+    throw std::invalid_argument("delayed: start_time must be >= 0 (got " + FormatShort(start_time) +
+                                ")");
   }
   if (!offset.allFinite()) throw std::invalid_argument("delayed: offset must be finite");
 }
@@ -321,16 +318,16 @@ class ConfigChecker {
     throw std::invalid_argument(key_ + "." + field + " " + what);
   }
   void Finite(const std::string& field, double v) const {
-    if (!std::isfinite(v)) Fail(field, "must be finite (got " + Num(v) + ")");
+    if (!std::isfinite(v)) Fail(field, "must be finite (got " + FormatShort(v) + ")");
   }
   void Finite(const std::string& field, const Eigen::Vector3d& v) const {
     if (!v.allFinite()) Fail(field, "must be finite");
   }
   void Positive(const std::string& field, double v) const {
-    if (!(std::isfinite(v) && v > 0.0)) Fail(field, "must be > 0 (got " + Num(v) + ")");
+    if (!(std::isfinite(v) && v > 0.0)) Fail(field, "must be > 0 (got " + FormatShort(v) + ")");
   }
   void NonNegative(const std::string& field, double v) const {
-    if (!(std::isfinite(v) && v >= 0.0)) Fail(field, "must be >= 0 (got " + Num(v) + ")");
+    if (!(std::isfinite(v) && v >= 0.0)) Fail(field, "must be >= 0 (got " + FormatShort(v) + ")");
   }
   // exactly one of speed / period
   void SpeedOrPeriod(const TrajectoryConfig& c) const {
@@ -340,7 +337,8 @@ class ConfigChecker {
       Fail("speed", "and " + key_ + ".period are both set: give one of them");
     }
     if (!(c.speed > 0.0) && !(c.period > 0.0)) {
-      Fail("speed", "must be > 0 (got " + Num(c.speed) + "; or set " + key_ + ".period > 0)");
+      Fail("speed",
+           "must be > 0 (got " + FormatShort(c.speed) + "; or set " + key_ + ".period > 0)");
     }
   }
   void Plane(const TrajectoryConfig& c) const {

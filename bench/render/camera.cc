@@ -5,12 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include "common/constants.h"
 
 namespace deltabench::render {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d Heading(double yaw) { return {std::cos(yaw), std::sin(yaw), 0.0}; }
 

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/constants.h"
 #include "control/delta_kinematics.h"
 
 namespace deltabench::render {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // rotations that turn a capsule's / cylinder's z axis onto a body's x or y axis
 Eigen::Quaterniond ZToX() {

@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/constants.h"
 #include "common/random_stream.h"
 
 namespace deltabench::control {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Complex = std::complex<double>;
 
 // H(e^{jwT}) evaluated by hand from the five coefficients

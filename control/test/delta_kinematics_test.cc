@@ -9,12 +9,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/constants.h"
 #include "common/random_stream.h"
 
 namespace deltabench::control {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d Radial(int i) {
   const double phi = DeltaKinematics::Azimuth(i);

@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
+#include "common/constants.h"
 
 namespace deltabench::control {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Complex = std::complex<double>;
 
 const Eigen::Vector3d kCentre(0.0, 0.0, -0.14);  // m, frame A, inside the workspace

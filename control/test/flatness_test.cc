@@ -8,13 +8,13 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/constants.h"
 #include "control/trajectory.h"
 
 namespace deltabench::control {
 namespace {
 
 constexpr double kG = 9.81;
-constexpr double kPi = 3.14159265358979323846;
 
 // a 3-D figure eight (tilted plane) with a varying yaw
 class EightReference {

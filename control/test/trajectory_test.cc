@@ -12,13 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "control/delta_kinematics.h"
+#include "common/constants.h"
 #include "common/random_stream.h"
+#include "control/delta_kinematics.h"
 
 namespace deltabench::control {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Peaks {
   double v{0}, a{0}, j{0};

@@ -15,13 +15,12 @@
 #include "bench/render/image.h"
 #include "bench/render/offscreen_renderer.h"
 #include "bench/render/scene_builder.h"
+#include "common/constants.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/vehicle_config.h"
 
 namespace deltabench::render {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::array<int, 3> Pixel(const Image& image, int x, int y) {
   const std::size_t i = (static_cast<std::size_t>(y) * image.width + x) * 3;
@@ -247,7 +246,8 @@ TEST(SceneBuilderTest, CableIsDrawnFromTheAnchorToThePayload) {
   cable.name = "cable";
   cable.p_W = {0.1, 0.2, 0.5};
   cable.length = 0.3;
-  cable.q_W = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ());
+  cable.q_W =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ());
   EXPECT_EQ(builder.AddVehicle({cable}), 0);
   ASSERT_EQ(builder.scene().bodies.size(), 1u);
   const SceneBody& body = builder.scene().bodies[0];
