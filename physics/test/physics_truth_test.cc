@@ -18,10 +18,34 @@ using testing::DefaultConfig;
 using testing::Measured;
 using testing::SinusoidRates;
 
-double HoverDrift(const VehicleConfig& config, double* thrust_error) {
+/// The total mass [kg] the config describes, summed here from its parts (not from the
+/// model): base + 3 (servo + upper arm + 2 rods) + platform + payload.
+double PartsMass(const VehicleConfig& config) {
+  double m = config.quad.mass;
+  if (config.arm.enabled) {
+    const ArmConfig& a = config.arm;
+    m += 3.0 * (a.servo_mass + a.upper_arm_mass + 2.0 * a.rod_mass) + a.platform_mass +
+         config.payload.mass;
+  }
+  return m;
+}
+
+/// Motors at the model's hover speed: the total thrust's error relative to the weight of
+/// the parts (*thrust_error), the force a hold constraint needs to keep the base still at
+/// that speed relative to the weight (*hold_error, largest over 100 ticks), and the drift of
+/// the free vehicle over 1 s (returned, m).
+double HoverDrift(const VehicleConfig& config, double* thrust_error, double* hold_error) {
+  const double weight = PartsMass(config) * config.world.gravity;
+  AerialManipulator held(config, nullptr);
+  held.SetMotorSpeeds(Eigen::Vector4d::Constant(held.HoverOmega()));
+  held.HoldBase(true);
+  *hold_error = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    held.Step();
+    *hold_error = std::max(*hold_error, held.BaseHoldForce().norm() / weight);
+  }
   AerialManipulator sim(config, nullptr);
   sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
-  const double weight = sim.TotalMass() * config.world.gravity;
   *thrust_error = std::abs(sim.state().rotor_thrust.sum() - weight) / weight;
   const Eigen::Vector3d p0 = sim.state().p_WB;
   double drift = 0.0;
@@ -35,18 +59,22 @@ double HoverDrift(const VehicleConfig& config, double* thrust_error) {
 TEST(PhysicsTruth, HoverEquilibrium) {
   const VehicleConfig config = DefaultConfig(0.2);
   AerialManipulator sim(config, nullptr);
-  // the masses the model reports add up over its bodies
+  // the masses the model reports add up over its bodies, to the sum of the config's parts
   double body_mass = 0.0;
   for (const BodyPose& b : sim.BodyPoses()) body_mass += b.mass;
-  EXPECT_NEAR(sim.TotalMass(), 1.382 + 0.2, 1e-12);
-  EXPECT_NEAR(body_mass, sim.TotalMass(), 1e-12);
+  EXPECT_NEAR(PartsMass(config), 1.382 + 0.2, 1e-12);  // model.md: 1.382 kg with the arm
+  EXPECT_NEAR(sim.TotalMass(), PartsMass(config), 1e-12);
+  EXPECT_NEAR(body_mass, PartsMass(config), 1e-12);
   EXPECT_EQ(sim.BodyPoses().size(), 12u);
 
   double thrust_error = 0.0;
-  const double drift = HoverDrift(config, &thrust_error);
+  double hold_error = 0.0;
+  const double drift = HoverDrift(config, &thrust_error, &hold_error);
   Measured("hover_thrust_vs_weight_rel_error", thrust_error, "");
+  Measured("hover_hold_force_vs_weight", hold_error, "");
   Measured("hover_drift_1s", drift, "m");
-  EXPECT_LT(thrust_error, 1e-3);
+  EXPECT_LT(thrust_error, 1e-3);  // validation.md: thrust = weight within 0.1 %
+  EXPECT_LT(hold_error, 1e-3);    // and so nothing else holds the vehicle up
   EXPECT_LT(drift, 1e-3);
 }
 
@@ -54,12 +82,16 @@ TEST(PhysicsTruth, ArmDisabledHover) {
   VehicleConfig config = DefaultConfig(0.0);
   config.arm.enabled = false;
   AerialManipulator sim(config, nullptr);
-  EXPECT_NEAR(sim.TotalMass(), config.quad.mass, 1e-12);
+  EXPECT_NEAR(sim.TotalMass(), PartsMass(config), 1e-12);
   EXPECT_EQ(sim.BodyPoses().size(), 1u);
   double thrust_error = 0.0;
-  const double drift = HoverDrift(config, &thrust_error);
+  double hold_error = 0.0;
+  const double drift = HoverDrift(config, &thrust_error, &hold_error);
+  Measured("arm_disabled_hover_thrust_vs_weight_rel_error", thrust_error, "");
+  Measured("arm_disabled_hover_hold_force_vs_weight", hold_error, "");
   Measured("arm_disabled_hover_drift_1s", drift, "m");
   EXPECT_LT(thrust_error, 1e-3);
+  EXPECT_LT(hold_error, 1e-3);
   EXPECT_LT(drift, 1e-3);
 
   // and it flies: more thrust lifts it (body drag off to compare with T - m g exactly)
