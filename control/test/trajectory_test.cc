@@ -136,13 +136,28 @@ TEST(TrajectoryTest, WaypointLimitsAreRespected) {
     const double tight = std::max(
         {peaks.v / k.v_max, peaks.a / k.a_max, std::isfinite(k.j_max) ? peaks.j / k.j_max : 0.0});
     EXPECT_GT(tight, 0.999);
-    // compared with the time-optimal trapezoid (no jerk limit) for the same limits
+    // Durations against closed forms. The time-optimal profile under |v| <= v_max and
+    // |a| <= a_max is the trapezoid: T* = D / v_p + v_p / a_max, v_p = min(v_max,
+    // sqrt(a_max D)); no profile within the limits is faster. The sin^2 acceleration of peak
+    // A has mean A / 2 over each ramp, so without a jerk limit this family's fastest profile
+    // is the trapezoid of acceleration a_max / 2: T = D / v_s + 2 v_s / a_max, v_s =
+    // min(v_max, sqrt(a_max D / 2)) (1 to 2 times T*; sqrt 2 times when it does not cruise).
+    // A jerk limit can only lengthen it.
     const double vp = std::min(k.v_max, std::sqrt(k.a_max * k.length));
     const double trapezoid = k.length / vp + vp / k.a_max;
+    const double vs = std::min(k.v_max, std::sqrt(0.5 * k.a_max * k.length));
+    const double sin2_trapezoid = k.length / vs + 2.0 * vs / k.a_max;
     std::printf(
-        "D %.3f m: peak v %.4f (max %.2f), a %.4f (max %.2f), j %.1f; T %.4f s, "
-        "trapezoid %.4f s\n",
-        k.length, peaks.v, k.v_max, peaks.a, k.a_max, peaks.j, traj.duration(), trapezoid);
+        "D %.3f m: peak v %.4f (max %.2f), a %.4f (max %.2f), j %.1f; T %.6f s, "
+        "sin^2 trapezoid %.6f s, time-optimal trapezoid %.6f s\n",
+        k.length, peaks.v, k.v_max, peaks.a, k.a_max, peaks.j, traj.duration(), sin2_trapezoid,
+        trapezoid);
+    EXPECT_GE(traj.duration(), trapezoid * (1.0 - 1e-12));
+    if (std::isfinite(k.j_max)) {
+      EXPECT_GT(traj.duration(), sin2_trapezoid * (1.0 - 1e-12));
+    } else {
+      EXPECT_NEAR(traj.duration(), sin2_trapezoid, 1e-12 * sin2_trapezoid);
+    }
   }
 }
 
