@@ -97,6 +97,32 @@ double Rational(const RationalShape& s, double x) {  // c |R(j x)|^2
   return s.c * std::norm(poly(s.numerator) / poly(s.denominator));
 }
 
+// (1 / pi) int_0^inf c |R(jx)|^2 dx, the variance of a unit-sigma filter of shape s: with
+// x = tan(theta) the integrand c |R|^2 sec^2(theta) on [0, pi/2] is smooth and finite at both
+// ends (|R|^2 falls as x^-2 or faster), so composite Simpson on 20000 panels is accurate to
+// far below 1e-9.
+double SpectrumArea(const RationalShape& s) {
+  const int n = 20000;  // even
+  const double h = 0.5 * M_PI / n;
+  auto f = [&s](double theta) {
+    if (theta >= 0.5 * M_PI) {
+      // the limit x^2 |R(jx)|^2 as x -> inf: (leading numerator coefficient)^2 for a
+      // denominator one degree higher with leading coefficient 1 after normalising, else 0
+      const std::size_t dn = s.denominator.size() - 1;
+      const std::size_t nn = s.numerator.size() - 1;
+      if (dn != nn + 1) return 0.0;
+      const double r = s.numerator.back() / s.denominator.back();
+      return s.c * r * r;
+    }
+    const double x = std::tan(theta);
+    const double sec = 1.0 / std::cos(theta);
+    return Rational(s, x) * sec * sec;
+  };
+  double sum = f(0.0) + f(0.5 * M_PI);
+  for (int i = 1; i < n; ++i) sum += (i % 2 == 1 ? 4.0 : 2.0) * f(i * h);
+  return sum * h / 3.0 / M_PI;
+}
+
 TEST(ShapingFilter, VonKarmanRationalApproximation) {
   double lo[2] = {1e9, 1e9}, hi[2] = {0, 0};
   for (int i = 0; i <= 2000; ++i) {
@@ -120,8 +146,20 @@ TEST(ShapingFilter, VonKarmanRationalApproximation) {
     EXPECT_GE(lo[c], 0.95);
     EXPECT_LE(hi[c], 1.03);
   }
-  EXPECT_NEAR(fu.variance(), 0.9687, 0.0005);
-  EXPECT_NEAR(fv.variance(), 0.9623, 0.0005);
+  // the filters' variance (from the Lyapunov equation) is the area under their spectrum:
+  // sigma^2 (c / pi) int_0^inf |R(jx)|^2 dx (Parseval)
+  const double area_u = SpectrumArea(VonKarmanShapeU());
+  const double area_vw = SpectrumArea(VonKarmanShapeVW());
+  std::printf("[von_karman] spectrum area: u %.10f, v/w %.10f\n", area_u, area_vw);
+  EXPECT_NEAR(fu.variance(), area_u, 1e-9);
+  EXPECT_NEAR(fv.variance(), area_vw, 1e-9);
+}
+
+// the same identity for the Dryden shapes, whose area is exactly 1 (c = 2: 2/pi * pi/2; c = 1:
+// int (1 + 3x^2)/(1 + x^2)^2 = pi)
+TEST(ShapingFilter, DrydenVarianceIsTheAreaUnderItsSpectrum) {
+  EXPECT_NEAR(SpectrumArea(DrydenShapeU()), 1.0, 1e-9);
+  EXPECT_NEAR(SpectrumArea(DrydenShapeVW()), 1.0, 1e-9);
 }
 
 TEST(ShapingFilter, RejectsUnsupportedShapes) {
