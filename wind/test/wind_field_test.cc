@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -257,7 +258,43 @@ TEST_F(FrozenField, HistoryLimitsAndInvalidCoordinates) {
   // a jump far ahead restarts from the stationary distribution instead of generating it all
   const Eigen::Vector3d far = f->VelocityAt(1e9, Eigen::Vector3d::Zero());
   EXPECT_TRUE(far.allFinite());
-  EXPECT_LT(far.norm(), 10.0);
+}
+
+// Across seeds, the value just after a far jump has the stationary variance sigma^2 per
+// component (a restart from rest would give about 0; carrying on from the old state would
+// still pass, so the old value is also checked to be forgotten). With n independent zero-mean
+// normal samples, sum(x^2) / sigma^2 is chi-square with n degrees of freedom: mean n, standard
+// deviation sqrt(2 n); the bound is 4 of those (two-sided, p ~ 6e-5 per component), i.e. a
+// ratio within 1 +- 4 sqrt(2 / n) (+-0.126 for n = 2000). The correlation with the value
+// before the jump must be within 4 / sqrt(n) (its standard error) of 0.
+TEST_F(FrozenField, FarJumpRestartsFromTheStationaryDistribution) {
+  config_.turbulence.history = 2.0;
+  const Eigen::Vector3d along = MeanWindProfile(config_.mean).along_W();
+  const Eigen::Vector3d across = MeanWindProfile(config_.mean).across_W();
+  const int n = 2000;
+  Eigen::Vector3d s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d cross = Eigen::Vector3d::Zero();
+  Eigen::Vector3d before2 = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    auto f = Make(0.01, 500 + static_cast<std::uint64_t>(i));
+    f->Advance(0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    const Eigen::Vector3d w0 = f->VelocityAt(0.0, Eigen::Vector3d::Zero());
+    const Eigen::Vector3d w = f->VelocityAt(1e9, Eigen::Vector3d::Zero());
+    const Eigen::Vector3d uvw(w.dot(along), w.dot(across), w.z());
+    const Eigen::Vector3d uvw0(w0.dot(along), w0.dot(across), w0.z());
+    s2 += uvw.cwiseProduct(uvw);
+    cross += uvw.cwiseProduct(uvw0);
+    before2 += uvw0.cwiseProduct(uvw0);
+  }
+  for (int c = 0; c < 3; ++c) {
+    const double sigma = config_.turbulence.sigma(c);
+    const double ratio = s2(c) / n / (sigma * sigma);
+    const double correlation = cross(c) / std::sqrt(s2(c) * before2(c));
+    std::printf("after the jump, component %d: var/sigma^2 %.4f, correlation with before %.4f\n", c,
+                ratio, correlation);
+    EXPECT_NEAR(ratio, 1.0, 4.0 * std::sqrt(2.0 / n)) << c;
+    EXPECT_NEAR(correlation, 0.0, 4.0 / std::sqrt(n)) << c;
+  }
 }
 
 // the many-point query gives VelocityAt's values bit for bit, for every model and both
