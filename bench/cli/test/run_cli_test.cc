@@ -75,8 +75,8 @@ TEST(RunCliTest, SameSeedSameBytesDifferentSeedDifferentNoise) {
   ASSERT_EQ(Cli(Args({"run", "configs/hover_arm_payload.ini", "--seed", "7", "--out", a.string()})).code, 0);
   ASSERT_EQ(Cli(Args({"run", "configs/hover_arm_payload.ini", "--seed", "7", "--out", b.string()})).code, 0);
   ASSERT_EQ(Cli(Args({"run", "configs/hover_arm_payload.ini", "--seed", "8", "--out", c.string()})).code, 0);
-  EXPECT_EQ(Slurp(a / "telemetry.csv"), Slurp(b / "telemetry.csv"));
-  EXPECT_EQ(Slurp(a / "summary.json"), Slurp(b / "summary.json"));
+  EXPECT_TRUE(test::SameFileBytes(a / "telemetry.csv", b / "telemetry.csv"));
+  EXPECT_TRUE(test::SameFileBytes(a / "summary.json", b / "summary.json"));
   EXPECT_NE(Slurp(a / "telemetry.csv"), Slurp(c / "telemetry.csv"));
 }
 

@@ -332,7 +332,7 @@ TEST(EventsTest, LiveSessionReplaysExactly) {
   ASSERT_EQ(b.status, EpisodeStatus::kOk) << b.reason;
   ASSERT_EQ(b.events.size(), a.events.size());
   for (std::size_t i = 0; i < a.events.size(); ++i) EXPECT_EQ(b.events[i].text, a.events[i].text);
-  EXPECT_EQ(Slurp(d / "live.csv"), Slurp(d / "scripted.csv"));
+  EXPECT_TRUE(test::SameFileBytes(d / "live.csv", d / "scripted.csv"));
   EXPECT_EQ(a.metrics.base_rmse, b.metrics.base_rmse);
 
   // a live event that does not fit the state is an input error naming it

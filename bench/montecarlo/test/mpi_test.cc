@@ -54,7 +54,7 @@ class Mpi : public ::testing::Test {
 
 void ExpectSameBytes(const std::string& a, const std::string& b) {
   for (const char* f : {"episodes.csv", "summary.json", "summary.md"}) {
-    EXPECT_EQ(Slurp(a + "/" + f), Slurp(b + "/" + f)) << f;
+    EXPECT_TRUE(test::SameFileBytes(a + "/" + f, b + "/" + f)) << f;
   }
 }
 
@@ -119,13 +119,13 @@ TEST_F(Mpi, SweepOverTwoRanksWritesTheBytesOfASingleProcessSweep) {
       << Slurp(two + ".log");
   for (const char* file : {"sweep.csv", "sweep.md", "paired.csv"}) {
     ASSERT_TRUE(fs::exists(two + "/" + file)) << file;
-    EXPECT_EQ(Slurp(one + "/" + file), Slurp(two + "/" + file)) << file;
+    EXPECT_TRUE(test::SameFileBytes(one + "/" + file, two + "/" + file)) << file;
   }
   for (const auto& entry : fs::directory_iterator(one + "/cells")) {
     const std::string name = entry.path().filename().string();
     for (const char* file : {"episodes.csv", "summary.json"}) {
-      EXPECT_EQ(Slurp(entry.path().string() + "/" + file),
-                Slurp(two + "/cells/" + name + "/" + file))
+      EXPECT_TRUE(test::SameFileBytes(entry.path().string() + "/" + file,
+                                      two + "/cells/" + name + "/" + file))
           << name << "/" << file;
     }
   }

@@ -99,7 +99,7 @@ TEST(Merge, ThreeShardsGiveTheBytesOfASingleRun) {
   std::string err;
   ASSERT_EQ(Cli({"merge", S(2), S(3), S(1), "--out", out}, &err), 0) << err;
   for (const char* f : {"episodes.csv", "summary.json", "summary.md"}) {
-    EXPECT_EQ(Slurp(out + "/" + f), Slurp(SingleDir() + "/" + f)) << f;
+    EXPECT_TRUE(test::SameFileBytes(out + "/" + f, SingleDir() + "/" + f)) << f;
   }
   const auto single = nlohmann::json::parse(Slurp(SingleDir() + "/manifest.json"));
   const auto merged = nlohmann::json::parse(Slurp(out + "/manifest.json"));
@@ -173,7 +173,7 @@ TEST(Shard, ResumeFinishesAShardAndRefusesAnotherShardsDirectory) {
   csv.erase(csv.rfind('\n', csv.size() - 2) + 1);
   std::ofstream(dir + "/episodes.csv") << csv;
   ASSERT_EQ(Cli(Batch(dir, {"--jobs", "1", "--shard", "1/3", "--resume"})).code, 0);
-  EXPECT_EQ(Slurp(dir + "/episodes.csv"), Slurp(S(1) + "/episodes.csv"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/episodes.csv", S(1) + "/episodes.csv"));
   std::string err;
   EXPECT_EQ(Cli(Batch(dir, {"--jobs", "1", "--shard", "2/3", "--resume"}), &err), 2);
   EXPECT_NE(err.find("holds shard 1/3"), std::string::npos) << err;
