@@ -12,19 +12,21 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "bench/cli/cli.h"
 #include "bench/episode/episode.h"
 #include "bench/io/errors.h"
 #include "bench/montecarlo/stats.h"
-#include "control/controller_factory.h"
 #include "common/random_stream.h"
-#include "wind/wind_factory.h"
+#include "control/controller_factory.h"
 #include "tests/test_support.h"
 
 namespace deltabench::bench {
@@ -124,23 +126,54 @@ TEST(BatchSummary, PercentilesAndCountsAreExactOnASmallTable) {
   EXPECT_NE(json.find("\"failure_rate\": 0.16666666666666666"), std::string::npos) << json;
 }
 
+// A synthetic episode table of `rows` episodes: each fails with probability `p_fail`
+// (status "diverged", its metrics a large 1.0, which must not enter the means); the ok ones
+// have base_rmse ~ N(mean, sd^2) and every other metric 0.
+EpisodeTable SyntheticTable(RandomStream& rng, int rows, double p_fail, double mean, double sd) {
+  EpisodeTable t;
+  t.drawn_keys = {"payload.mass"};
+  t.metric_names = MetricNames();
+  t.drawn.assign(1, {});
+  t.metrics.assign(t.metric_names.size(), {});
+  for (int i = 0; i < rows; ++i) {
+    const bool failed = rng.Uniform() < p_fail;
+    const double rmse = mean + sd * rng.Normal();
+    t.index.push_back(i);
+    t.seed.push_back(static_cast<std::uint64_t>(i));
+    t.status.push_back(failed ? "diverged" : "ok");
+    t.reason.push_back(failed ? "base error 2.1 m, past 2" : "");
+    t.drawn[0].push_back("0.2");
+    for (std::size_t m = 0; m < t.metric_names.size(); ++m) {
+      t.metrics[m].push_back(failed ? 1.0 : m == 0 ? rmse : 0.0);
+    }
+  }
+  return t;
+}
+
+// The intervals of summary.json, through SummarizeTable on 2000 synthetic batches of 40
+// episodes (Bernoulli(0.1) failures; base_rmse normal over the ok ones, so the Student-t
+// interval is exact): the mean's 95 % interval covers the true mean, the failure rate's
+// Wilson interval the true rate, at their level. The binomial standard error of a 95 %
+// coverage over 2000 trials is 0.49 %: the mean's bound is 3 of those (+-1.5 %). Wilson's
+// coverage at n = 40, p = 0.1 is not exactly 95 % (it oscillates with n), hence its wider
+// band [92 %, 98.5 %].
 TEST(BatchSummary, ConfidenceIntervalsCoverAtTheirLevel) {
-  // 2000 synthetic batches of 12 lognormal-ish episodes and 40 Bernoulli(0.1) failures
   RandomStream rng(5, 77);
   int mean_hits = 0;
   int rate_hits = 0;
   const int trials = 2000;
+  ASSERT_EQ(MetricNames()[0], "base_rmse");
   for (int t = 0; t < trials; ++t) {
-    std::vector<double> x;
-    for (int i = 0; i < 12; ++i) x.push_back(0.02 + 0.005 * rng.Normal());
-    mean_hits += Summarize(x).mean_ci.Contains(0.02);
-    int failures = 0;
-    for (int i = 0; i < 40; ++i) failures += rng.Uniform() < 0.1;
-    rate_hits += WilsonInterval(failures, 40).Contains(0.1);
+    const BatchSummary s = SummarizeTable(SyntheticTable(rng, 40, 0.1, 0.02, 0.005));
+    ASSERT_EQ(s.metrics[0].first, "base_rmse");
+    ASSERT_EQ(s.metrics[0].second.count, 40 - s.failures);  // over the ok episodes only
+    mean_hits += s.metrics[0].second.mean_ci.Contains(0.02);
+    rate_hits += s.failure_ci.Contains(0.1);
   }
   const double mean_cov = static_cast<double>(mean_hits) / trials;
   const double rate_cov = static_cast<double>(rate_hits) / trials;
-  // binomial standard error of a 95 % coverage over 2000 trials: 0.5 %
+  std::printf("coverage through SummarizeTable: mean %.4f, failure rate %.4f\n", mean_cov,
+              rate_cov);
   EXPECT_NEAR(mean_cov, 0.95, 0.015) << mean_cov;
   EXPECT_GT(rate_cov, 0.92) << rate_cov;
   EXPECT_LT(rate_cov, 0.985) << rate_cov;
@@ -164,9 +197,9 @@ TEST(Batch, BytesDoNotDependOnTheNumberOfWorkers) {
   EXPECT_EQ(r.jobs, 1);
   EXPECT_EQ(r.cells[0].ran, 8);
   EXPECT_EQ(Lines(dir + "/episodes.csv"), 9u);
-  EXPECT_EQ(Slurp(dir + "/episodes.csv"), Slurp(ref + "/episodes.csv"));
-  EXPECT_EQ(Slurp(dir + "/summary.json"), Slurp(ref + "/summary.json"));
-  EXPECT_EQ(Slurp(dir + "/summary.md"), Slurp(ref + "/summary.md"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/episodes.csv", ref + "/episodes.csv"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/summary.json", ref + "/summary.json"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/summary.md", ref + "/summary.md"));
   // every row carries its seed and its drawn payload mass in [0.1, 0.3)
   const EpisodeTable t = ReadEpisodeTable(dir + "/episodes.csv");
   for (std::size_t i = 0; i < t.index.size(); ++i) {
@@ -219,12 +252,12 @@ TEST(Batch, ResumesAfterSigkillWithIdenticalResults) {
   o.resume = true;
   const BatchReport r = RunOne(Cell(dir), o);
   EXPECT_EQ(r.cells[0].ran, static_cast<std::int64_t>(8 - rows_before));
-  EXPECT_EQ(Slurp(dir + "/episodes.csv"), Slurp(ref + "/episodes.csv"));
-  EXPECT_EQ(Slurp(dir + "/summary.json"), Slurp(ref + "/summary.json"));
-  EXPECT_EQ(Slurp(dir + "/summary.md"), Slurp(ref + "/summary.md"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/episodes.csv", ref + "/episodes.csv"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/summary.json", ref + "/summary.json"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/summary.md", ref + "/summary.md"));
   // resuming a complete batch changes nothing
   EXPECT_EQ(RunOne(Cell(dir), o).cells[0].ran, 0);
-  EXPECT_EQ(Slurp(dir + "/episodes.csv"), Slurp(ref + "/episodes.csv"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/episodes.csv", ref + "/episodes.csv"));
   // a different batch in the same directory is refused
   EXPECT_THROW(RunOne(Cell(dir, {"payload.radius=0.03"}), o), InputError);
   BatchOptions other_seed = o;
@@ -234,18 +267,50 @@ TEST(Batch, ResumesAfterSigkillWithIdenticalResults) {
 
 // ---------------------------------------------------------------- common random numbers
 
+// A CSV file as its header and its rows of cells.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  [[nodiscard]] std::size_t Column(const std::string& name) const {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  }
+};
+
+CsvTable ReadCsv(const std::string& path) {
+  CsvTable t;
+  std::istringstream in(Slurp(path));
+  std::string line;
+  if (std::getline(in, line)) t.header = CsvSplit(line);
+  while (std::getline(in, line)) t.rows.push_back(CsvSplit(line));
+  return t;
+}
+
+// Two controllers on the same seeds meet the same wind: compared where the episodes recorded
+// it, the telemetry's wind_W columns. Those hold the wind at the base's own position, and the
+// two vehicles fly differently, so the field must not vary in space for the comparison to be
+// exact: the mean wind without shear plus random gusts (uniform in space by construction).
+// Turbulence is left out on purpose: a frozen field convected at the mean wind (v_eff = mean)
+// is the same function of time and place for every controller, but it varies along the wind,
+// so the two bases, millimetres apart, sample different values of it (that property is
+// wind_field_test's TwoControllersMeetTheSameWindAtFixedPoints). What this test adds is that
+// each episode's seed and drawn wind (random speed and direction, gust arrivals and shapes)
+// reach both controllers' episodes: every row's wind is the same bytes, while the wind
+// varies within an episode, differs between episodes, and the bases are not at the same place.
 TEST(Batch, ControllersMeetTheSameWindAndDraws) {
   const std::vector<std::string> names = control::ControllerNames();
   const std::string other = names.size() > 1 ? names[1] : names[0];
   const std::string dir = FreshDir("crn");
-  const std::vector<std::string> wind = {"wind.speed=3", "wind.turbulence=moderate",
-                                         "wind.v_eff=mean", "wind.gust_rate=2"};
+  const std::vector<std::string> wind = {"wind.turbulence=none", "wind.shear=none",
+                                         "wind.v_eff=mean", "wind.gust_rate=5"};
+  const std::vector<std::string> draws = {"payload.mass=uniform(0.1, 0.3)",
+                                          "wind.speed=uniform(1, 4)",
+                                          "wind.direction=uniform(0, 360)"};
   std::vector<BatchCell> cells;
   for (const std::string& c : {std::string("px4"), other}) {
     std::vector<std::string> sets = wind;
     sets.push_back("controller.name=" + c);
     if (c == "px4" && other == "px4") sets.push_back("px4.xy_p=1.2");
-    cells.push_back(Cell(dir + "/" + c + (cells.empty() ? "_a" : "_b"), sets));
+    cells.push_back(Cell(dir + "/" + c + (cells.empty() ? "_a" : "_b"), sets, draws));
   }
   BatchOptions o = Options(2, 2);
   o.telemetry = ParseTelemetryPolicy("all");
@@ -255,54 +320,48 @@ TEST(Batch, ControllersMeetTheSameWindAndDraws) {
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.drawn, b.drawn);
   EXPECT_NE(a.metrics[0], b.metrics[0]);  // different controllers fly differently
-  // The same wind field realisation: rebuilt from each cell's episode configuration (its
-  // draws applied, its seed), the two fields agree bit for bit at fixed probe points over
-  // the whole episode. (The telemetry column samples the field where each vehicle is, and
-  // the vehicles fly differently, so only its first row — both at the start point — agrees.)
-  for (std::size_t row = 0; row < a.seed.size(); ++row) {
-    std::vector<std::unique_ptr<wind::EpisodeWind>> fields;
-    for (const BatchCell& cell : cells) {
-      ScenarioConfig config = cell.scenario.config;
-      config.episode.seed = a.seed[row];
-      cell.scenario.randomizer.Apply(config, a.seed[row]);
-      fields.push_back(
-          wind::MakeWindField(ResolveWindConfig(config), config.vehicle.world.dt, a.seed[row]));
-    }
-    const double dt = cells[0].scenario.config.vehicle.world.dt;
-    double spread = 0.0;
-    const Eigen::Vector3d probe(0.0, 0.0, 1.0);
-    Eigen::Vector3d first = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 1000; ++k) {
-      const double t = k * dt;
-      for (auto& f : fields) f->Advance(t, probe, Eigen::Vector3d::Zero());
-      for (const Eigen::Vector3d& p :
-           {probe, Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-1.0, 0.5, 0.8)}) {
-        const Eigen::Vector3d wa = fields[0]->VelocityAt(t, p);
-        const Eigen::Vector3d wb = fields[1]->VelocityAt(t, p);
-        ASSERT_EQ(wa, wb) << "episode " << row << " t " << t;
-      }
-      const Eigen::Vector3d w = fields[0]->VelocityAt(t, probe);
-      if (k == 0) first = w;
-      spread = std::max(spread, (w - first).norm());
-    }
-    EXPECT_GT(spread, 0.01);  // the wind does vary (turbulence and gusts)
-  }
+  std::vector<std::vector<Eigen::Vector3d>> episode_wind;
   for (const char* episode : {"000000.csv", "000001.csv"}) {
-    std::ifstream fa(cells[0].out_dir + "/telemetry/" + episode);
-    std::ifstream fb(cells[1].out_dir + "/telemetry/" + episode);
-    std::string la;
-    std::string lb;
-    std::getline(fa, la);
-    std::getline(fb, lb);
-    const std::vector<std::string> header = CsvSplit(la);
-    const auto col = static_cast<std::size_t>(
-        std::find(header.begin(), header.end(), "wind_W.x[m/s]") - header.begin());
-    ASSERT_LT(col + 2, header.size());
-    ASSERT_TRUE(std::getline(fa, la) && std::getline(fb, lb));
-    const std::vector<std::string> ca = CsvSplit(la);
-    const std::vector<std::string> cb = CsvSplit(lb);
-    for (std::size_t k = col; k < col + 3; ++k) EXPECT_EQ(ca[k], cb[k]) << episode;
+    const CsvTable ta = ReadCsv(cells[0].out_dir + "/telemetry/" + episode);
+    const CsvTable tb = ReadCsv(cells[1].out_dir + "/telemetry/" + episode);
+    ASSERT_EQ(ta.header, tb.header);
+    ASSERT_GT(ta.rows.size(), 90u) << episode;  // 1 s at 100 Hz
+    ASSERT_EQ(ta.rows.size(), tb.rows.size()) << episode;
+    const std::size_t t_col = ta.Column("t[s]");
+    const std::size_t w_col = ta.Column("wind_W.x[m/s]");
+    const std::size_t p_col = ta.Column("p_WB.x[m]");
+    ASSERT_LT(w_col + 2, ta.header.size());
+    ASSERT_LT(p_col + 2, ta.header.size());
+    double base_apart = 0.0;
+    double wind_change = 0.0;
+    std::vector<Eigen::Vector3d> w;
+    for (std::size_t r = 0; r < ta.rows.size(); ++r) {
+      ASSERT_EQ(ta.rows[r][t_col], tb.rows[r][t_col]) << episode << " row " << r;
+      for (std::size_t k = w_col; k < w_col + 3; ++k) {
+        ASSERT_EQ(ta.rows[r][k], tb.rows[r][k]) << episode << " row " << r << " " << ta.header[k];
+      }
+      Eigen::Vector3d pa, pb, wr;
+      for (int i = 0; i < 3; ++i) {
+        pa(i) = std::stod(ta.rows[r][p_col + static_cast<std::size_t>(i)]);
+        pb(i) = std::stod(tb.rows[r][p_col + static_cast<std::size_t>(i)]);
+        wr(i) = std::stod(ta.rows[r][w_col + static_cast<std::size_t>(i)]);
+      }
+      w.push_back(wr);
+      base_apart = std::max(base_apart, (pa - pb).norm());
+      // (row 0 is written before the first tick samples the wind: zero)
+      if (r >= 1) wind_change = std::max(wind_change, (wr - w[1]).norm());
+    }
+    std::printf(
+        "%s: bases up to %.2f mm apart; wind %.3f m/s after the first tick, changes by "
+        "up to %.3f m/s\n",
+        episode, base_apart * 1e3, w[1].norm(), wind_change);
+    // the bases flew apart (a wind that depended on the place would show), the wind varies
+    EXPECT_GT(base_apart, 1e-4) << episode;
+    EXPECT_GT(wind_change, 0.05) << episode;
+    episode_wind.push_back(w);
   }
+  // and each episode has its own draws (the seed reaches the wind)
+  EXPECT_GT((episode_wind[0][1] - episode_wind[1][1]).norm(), 0.1);
 }
 
 // ---------------------------------------------------------------- failures
