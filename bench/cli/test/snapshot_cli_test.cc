@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,10 +16,11 @@
 
 #include "bench/cli/cli.h"
 #include "bench/io/errors.h"
+#include "bench/io/subprocess.h"
+#include "bench/montecarlo/episode_table.h"
 #include "bench/render/image.h"
 #include "bench/render/offscreen_renderer.h"
 #include "bench/snapshot/snapshots.h"
-#include "bench/io/subprocess.h"
 #include "tests/test_support.h"
 
 namespace deltabench::bench {
@@ -80,6 +83,52 @@ TEST(SnapshotCliTest, NoEglIsAClearErrorWithExitTwo) {
 bool HaveEgl() {
   std::string why;
   return render::OffscreenRenderer::Create(&why) != nullptr;
+}
+
+/// Exit code and output (stdout and stderr) of a shell command.
+struct Process {
+  int code;
+  std::string output;
+};
+
+Process Shell(const std::string& command) {
+  Process p{-1, {}};
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return p;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) p.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  p.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return p;
+}
+
+/// Big-endian 32-bit integer at `at` of `bytes`.
+std::uint32_t Be32(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+/// Number of samples in the first 'stsz' (sample size) box of an MP4, found by walking the
+/// box tree moov / trak / mdia / minf / stbl (ISO/IEC 14496-12: a box is a 32-bit size, a
+/// 4-character type, then its payload; stsz's payload is version/flags, sample_size,
+/// sample_count). -1 when there is none.
+int Mp4SampleCount(const std::string& bytes, std::size_t begin = 0,
+                   std::size_t end = std::string::npos) {
+  end = std::min(end, bytes.size());
+  for (std::size_t at = begin; at + 8 <= end;) {
+    const std::size_t size = Be32(bytes, at);
+    const std::string type = bytes.substr(at + 4, 4);
+    if (size < 8 || at + size > end) return -1;
+    if (type == "stsz" && size >= 20) return static_cast<int>(Be32(bytes, at + 16));
+    if (type == "moov" || type == "trak" || type == "mdia" || type == "minf" || type == "stbl") {
+      const int n = Mp4SampleCount(bytes, at + 8, at + size);
+      if (n >= 0) return n;
+    }
+    at += size;
+  }
+  return -1;
 }
 
 std::set<std::string> Files(const fs::path& dir) {
@@ -157,7 +206,24 @@ TEST(SnapshotCliTest, VideoIsAssembledWhenFfmpegIsInstalled) {
                 &out, &err),
             kExitOk)
       << err;
-  EXPECT_GT(fs::file_size(dir / "episode.mp4"), 0u);
+  // the frames at 0, 0.1, 0.2 and 0.3 s (both ends of the episode)
+  int frames = 0;
+  for (const std::string& name : Files(dir)) frames += name.rfind("frame_", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(frames, 4);
+  // an MP4 (ISO base media file): its first box is 'ftyp'; and it holds every frame as one
+  // video sample, counted from the file's own sample table (stsz: the sample sizes of the
+  // track) and by ffprobe decoding it
+  const std::string mp4 = test::Slurp(dir / "episode.mp4");
+  ASSERT_GE(mp4.size(), 12u);
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp");
+  EXPECT_EQ(Mp4SampleCount(mp4), frames);
+  if (FindOnPath("ffprobe").empty()) GTEST_SKIP() << "ffprobe is not installed";
+  Process probe = Shell(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_type,nb_read_frames,width,height -of csv=p=0 '" +
+      (dir / "episode.mp4").string() + "'");
+  EXPECT_EQ(probe.code, 0) << probe.output;
+  EXPECT_EQ(probe.output, "video,64,48," + std::to_string(frames) + "\n");
 }
 
 TEST(SnapshotCliTest, RunSnapshotAtWritesFramesIntoTheRunDirectory) {
@@ -215,21 +281,35 @@ TEST(SnapshotCliTest, BatchSnapshotAtRendersTheFirstAndTheWorstEpisode) {
   if (!HaveEgl()) GTEST_SKIP() << "no EGL here";
   const fs::path dir = test::FreshDir("snapshot_cli_test", "batch_snapshot");
   std::string out, err;
-  ASSERT_EQ(Cli({"batch", "configs/hover_arm_payload.ini", "--episodes", "3", "--jobs", "2",
-                 "--quiet", "--set", "episode.duration=0.5", "--set", "episode.settle_time=0.1",
-                 "--randomize", "payload.mass=uniform(0,0.4)", "--snapshot-at", "0.3", "--size",
-                 "64x48", "--out", dir.string()},
+  // master seed 3: the worst episode is not the first (checked below), so the two picks differ
+  ASSERT_EQ(Cli({"batch", "configs/hover_arm_payload.ini", "--episodes=3", "--seed=3", "--jobs",
+                 "2", "--quiet", "--set", "episode.duration=0.5", "--set",
+                 "episode.settle_time=0.1", "--randomize", "payload.mass=uniform(0,0.4)",
+                 "--snapshot-at", "0.3", "--size", "64x48", "--out", dir.string()},
                 &out, &err),
             kExitOk)
       << err;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;  // re-runs reproduce their rows
   EXPECT_NE(out.find("episode 0 (first"), std::string::npos) << out;
   EXPECT_NE(out.find("worst base RMSE"), std::string::npos) << out;
-  const std::set<std::string> frames = Files(dir / "snapshots");
-  EXPECT_TRUE(frames.count("episode000000_t000.300.png")) << out;
-  EXPECT_GE(frames.size(), 1u);
-  EXPECT_LE(frames.size(), 2u);
-  for (const std::string& name : frames) ExpectSize(dir / "snapshots" / name, 64, 48);
+  // the worst episode is the one with the highest base RMSE in episodes.csv
+  const EpisodeTable table = ReadEpisodeTable((dir / "episodes.csv").string());
+  ASSERT_EQ(table.index.size(), 3u);
+  ASSERT_EQ(table.metric_names[0], "base_rmse");
+  const std::vector<double>& rmse = table.metrics[0];
+  const auto worst =
+      static_cast<std::size_t>(std::max_element(rmse.begin(), rmse.end()) - rmse.begin());
+  ASSERT_NE(table.index[worst], 0) << "worst = first: the test could not tell them apart";
+  char worst_name[64];
+  std::snprintf(worst_name, sizeof(worst_name), "episode%06lld_t000.300.png",
+                static_cast<long long>(table.index[worst]));
+  std::printf("worst base RMSE: episode %lld, %.3f mm\n",
+              static_cast<long long>(table.index[worst]), rmse[worst] * 1e3);
+  std::set<std::string> expected = {"episode000000_t000.300.png", worst_name};
+  EXPECT_EQ(Files(dir / "snapshots"), expected) << out;
+  for (const std::string& name : Files(dir / "snapshots")) {
+    ExpectSize(dir / "snapshots" / name, 64, 48);
+  }
 }
 
 TEST(SnapshotCliTest, BatchSnapshotAtWithoutEglExitsTwoBeforeTheBatch) {
@@ -249,23 +329,6 @@ TEST(SnapshotCliTest, BatchSnapshotAtWithoutEglExitsTwoBeforeTheBatch) {
 // The binary as a user runs it, in a fresh process (the EGL context is per process), on
 // a machine whose EGL is broken in two ways: a bad platform choice, and no vendor driver
 // at all (libglvnd finds no ICD). Either way: what is missing, exit 2, nothing written.
-struct Process {
-  int code;
-  std::string output;
-};
-
-Process Shell(const std::string& command) {
-  Process p{-1, {}};
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return p;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) p.output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  p.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return p;
-}
-
 TEST(SnapshotCliTest, BrokenEglInAFreshProcessIsAClearErrorWithExitTwo) {
   const fs::path dir = test::FreshDir("snapshot_cli_test", "snapshot_broken_egl");
   const std::string args =
