@@ -151,9 +151,22 @@ TEST(ArmControllerTest, UnreachableOrSingularTargetHolds) {
   EXPECT_EQ(singular.Update(obs, ref), Eigen::Vector3d::Zero());
   EXPECT_EQ(singular.status().hold, ArmHold::kSingular);
 
-  // back in reach: tracking resumes, toward the target
-  EXPECT_GT(arm.Update(obs, ref).norm(), 0.0);
+  // back in reach: tracking resumes, toward the target. At rest (q_dot = 0, v_d = 0) the
+  // law is v_c = K_p (p_d - p), and q_dot = J^-1 v_c, so the effector velocity the command
+  // asks for, J q_dot, points along p_d - p: the angle between them is round-off (bound
+  // 1e-9 rad; a 3x3 solve of condition number ~10 loses a few digits of 1e-16), and its size
+  // is K_p |p_d - p| (not velocity-limited here).
+  const Eigen::Vector3d cmd = arm.Update(obs, ref);
   EXPECT_EQ(arm.status().hold, ArmHold::kNone);
+  ASSERT_FALSE(arm.status().velocity_limited);
+  const Eigen::Vector3d toward = ref.p_E - arm.kinematics().Forward(obs.servo_q);
+  const Eigen::Vector3d asked = arm.kinematics().Jacobian(obs.servo_q) * cmd;
+  ASSERT_GT(toward.norm(), 1e-3);  // the target is really elsewhere
+  EXPECT_GT(asked.dot(toward), 0.0);
+  const double angle = std::atan2(asked.cross(toward).norm(), asked.dot(toward));
+  RecordProperty("resume_direction_error_rad", std::to_string(angle));
+  EXPECT_LT(angle, 1e-9);
+  EXPECT_NEAR(asked.norm(), ArmControllerConfig{}.kp * toward.norm(), 1e-9 * asked.norm());
 }
 
 TEST(ArmControllerTest, CommandIsScaledToTheVelocityLimit) {
