@@ -120,9 +120,13 @@ TEST(PhysicsServo, JointRangeLimitStopsTheArm) {
     stopped = stopped || sim.state().servo_at_stop[0];
   }
   Measured("servo_stop_overshoot", config.arm.geometry.q_min - q_low, "rad");
+  Measured("servo_stop_final_error", sim.state().servo_q[0] - config.arm.geometry.q_min, "rad");
   EXPECT_TRUE(stopped);
-  EXPECT_GT(q_low, config.arm.geometry.q_min - 0.01);
-  EXPECT_NEAR(sim.state().servo_q[0], config.arm.geometry.q_min, 0.01);
+  // the stop is a one-sided row of the exact (Dantzig) MLCP solve, not a spring: the joint
+  // reaches the bound and stays on it to round-off (measured ~1e-16 rad); 1e-6 rad is 0.1 um
+  // at the 0.1 m upper arm, far below anything a penetrating stop would show
+  EXPECT_GT(q_low, config.arm.geometry.q_min - 1e-6);
+  EXPECT_NEAR(sim.state().servo_q[0], config.arm.geometry.q_min, 1e-6);
 }
 
 }  // namespace
