@@ -130,18 +130,70 @@ TEST(CameraTest, VerticalFieldOfViewSpansTheImageHeight) {
   EXPECT_NEAR(p.x(), 400.0, 1e-9);
 }
 
+// What each preset intends (camera.cc): its aim point (the subject moved by `aim`), the
+// eye's distance from it, its elevation above the horizontal and its azimuth from the heading.
+struct PresetIntent {
+  const char* name;
+  bool effector;        // subject: the end-effector (else the base)
+  Eigen::Vector3d aim;  // m, aim point - subject (W)
+  double distance;      // m, |eye - aim point|
+  double elevation;     // rad, of the eye seen from the aim point
+  double azimuth;       // rad, of the eye from the aim point, counter-clockwise from the heading
+};
+
 TEST(CameraTest, PresetsParseAndLookAtTheirSubject) {
   const Eigen::Vector3d p_WB{1.0, -0.5, 1.2};
   const Eigen::Vector3d p_WE{1.0, -0.5, 0.95};
-  for (const char* name : {"chase", "side", "top", "effector"}) {
-    const Camera::Preset preset = Camera::ParsePreset(name);
-    EXPECT_EQ(Camera::PresetName(preset), name);
-    const Camera camera = Camera::FromPreset(preset, p_WB, 0.7, p_WE);
-    const Eigen::Vector2d c =
-        camera.Project(preset == Camera::Preset::kEffector ? p_WE : p_WB, 1280, 720);
-    EXPECT_NEAR(c.x(), 640.0, 1.0) << name;
-    EXPECT_NEAR(c.y(), 360.0, 120.0) << name;
+  const double yaw = 0.7;
+  const PresetIntent intents[] = {
+      // chase: behind, a little to the right and above, aimed 9 cm below the base
+      {"chase", false, {0.0, 0.0, -0.09}, 1.0, 0.36, kPi + 0.5},
+      // side: from the right-hand side, nearly level (5 cm up at 1 m), aimed 12 cm below
+      {"side", false, {0.0, 0.0, -0.12}, std::hypot(1.0, 0.05), std::atan2(0.05, 1.0), -0.5 * kPi},
+      // top: straight down on the base from 2.5 m, the heading up in the image
+      {"top", false, {0.0, 0.0, 0.0}, 2.5, 0.5 * kPi, 0.0},
+      // effector: close-up from the front-right, aimed 4 cm above the effector
+      {"effector", true, {0.0, 0.0, 0.04}, 0.45, 0.25, -0.6},
+  };
+  const double fov = 40.0 * kPi / 180.0;  // the default vertical field of view
+  for (const PresetIntent& intent : intents) {
+    const Camera::Preset preset = Camera::ParsePreset(intent.name);
+    EXPECT_EQ(Camera::PresetName(preset), intent.name);
+    const Camera camera = Camera::FromPreset(preset, p_WB, yaw, p_WE);
+    const Eigen::Vector3d subject = intent.effector ? p_WE : p_WB;
+    const Eigen::Vector3d aim = subject + intent.aim;
+    // the aim point is the image centre and the target; the eye where intended
+    EXPECT_LT((camera.target() - aim).norm(), 1e-12) << intent.name;
+    const Eigen::Vector2d c_aim = camera.Project(aim, 1280, 720);
+    EXPECT_NEAR(c_aim.x(), 640.0, 1e-9) << intent.name;
+    EXPECT_NEAR(c_aim.y(), 360.0, 1e-9) << intent.name;
+    const Eigen::Vector3d eye = camera.eye() - aim;
+    EXPECT_NEAR(eye.norm(), intent.distance, 1e-12) << intent.name;
+    EXPECT_NEAR(std::asin(eye.z() / eye.norm()), intent.elevation, 1e-6) << intent.name;
+    if (intent.elevation < 0.5 * kPi) {
+      const double azimuth = std::atan2(eye.y(), eye.x()) - yaw;
+      EXPECT_NEAR(std::remainder(azimuth - intent.azimuth, 2.0 * kPi), 0.0, 1e-12) << intent.name;
+    }
+    // so the subject, h above the aim point, lands straight above the centre (below for
+    // h < 0) by f h cos(el) / (d - h sin(el)) pixels: f = 360 / tan(fov / 2) is the focal
+    // length in pixels, h cos(el) the offset across the view and d - h sin(el) its depth
+    // along it (the view looks down by el). This is the preset's intended framing.
+    const double h = -intent.aim.z();
+    const double f = 360.0 / std::tan(0.5 * fov);
+    const double rows_up =
+        f * h * std::cos(intent.elevation) / (intent.distance - h * std::sin(intent.elevation));
+    const Eigen::Vector2d c = camera.Project(subject, 1280, 720);
+    std::printf("%s: subject at (%.3f, %.3f) px, intended (640, %.3f)\n", intent.name, c.x(), c.y(),
+                360.0 - rows_up);
+    EXPECT_NEAR(c.x(), 640.0, 1e-6) << intent.name;
+    EXPECT_NEAR(c.y(), 360.0 - rows_up, 1e-6) << intent.name;
   }
+  // top: the heading points up in the image
+  const Camera top = Camera::FromPreset(Camera::Preset::kTop, p_WB, yaw, p_WE);
+  const Eigen::Vector2d ahead =
+      top.Project(p_WB + 0.1 * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0), 1280, 720);
+  EXPECT_NEAR(ahead.x(), 640.0, 1e-6);
+  EXPECT_LT(ahead.y(), 360.0 - 10.0);
   EXPECT_THROW(Camera::ParsePreset("front"), std::invalid_argument);
   EXPECT_THROW(Camera({0, 0, 0}, {0, 0, 0}), std::invalid_argument);
   EXPECT_THROW(Camera({0, 0, 0}, {0, 0, -1}), std::invalid_argument);
