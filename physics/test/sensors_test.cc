@@ -144,31 +144,41 @@ TEST(SensorsTest, ZeroOrderHoldBetweenSamples) {
 
 // --- latency ---------------------------------------------------------------------------
 
-TEST(SensorsTest, MocapDeliversThePoseFromLatencyAgo) {
+// Mocap at 100 Hz (every 10 ticks) with `latency` [s]: nothing before `ticks`, then at
+// every tick the frame exposed at the last multiple of 10 ticks that is at least `ticks` old,
+// equal to the truth of then.
+void ExpectMocapLatency(double latency, std::int64_t ticks) {
   SensorConfig config;
   config.ideal = true;
-  config.mocap.latency = 0.0123;  // rounds to 12 ticks
+  config.mocap.latency = latency;
   SensorSuite suite(config, kDt, 11);
-  EXPECT_EQ(suite.mocap().latency_ticks(), 12);
+  EXPECT_EQ(suite.mocap().latency_ticks(), ticks);
   control::Observation obs;
   int deliveries = 0;
   for (std::int64_t k = 0; k <= 500; ++k) {
     suite.Sample(MovingTruth(k));
     suite.Fill(&obs);
-    if (k < 12) {
+    if (k < ticks) {
       EXPECT_EQ(obs.mocap_stamp, -1.0);
       continue;
     }
-    // between deliveries the held frame is the one exposed at the last multiple of 10
-    // ticks that is at least 12 ticks old
-    const std::int64_t exposed = ((k - 12) / 10) * 10;
+    const std::int64_t exposed = ((k - ticks) / 10) * 10;
     const TruthState then = MovingTruth(exposed);
     ASSERT_EQ(obs.mocap_stamp, then.t) << "tick " << k;
     EXPECT_EQ(obs.p_WB, then.p_WB);
     EXPECT_NEAR(obs.q_WB.angularDistance(then.q_WB), 0.0, 1e-12);
-    if ((k - 12) % 10 == 0) ++deliveries;
+    if ((k - ticks) % 10 == 0) ++deliveries;
   }
-  EXPECT_EQ(deliveries, 49);  // frames exposed at 0, 10, ..., 480
+  // frames exposed at 0, 10, ..., up to tick 500 - ticks
+  EXPECT_EQ(deliveries, (500 - ticks) / 10 + 1);
+}
+
+TEST(SensorsTest, MocapDeliversThePoseFromLatencyAgo) {
+  // the configured 10 ms (sensors.h's default, the marker set of the study): 10 ticks
+  EXPECT_EQ(SensorConfig{}.mocap.latency, 0.01);
+  ExpectMocapLatency(SensorConfig{}.mocap.latency, 10);
+  // a latency that is not a whole number of ticks rounds to the nearest: 12.3 ms, 12 ticks
+  ExpectMocapLatency(0.0123, 12);
 }
 
 TEST(SensorsTest, MocapVelocityIsTheDifferenceOfItsPositions) {
