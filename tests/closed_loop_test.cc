@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "bench/episode/episode.h"
 #include "bench/scenario/scenario.h"
+#include "control/controller_factory.h"
 
 namespace deltabench::bench {
 namespace {
@@ -16,22 +19,29 @@ EpisodeResult Fly(const std::string& config, const std::vector<std::string>& set
 
 class HoverTest : public testing::TestWithParam<std::string> {};
 
-// Hover without disturbance: arm still, 0.2 kg payload, default (noisy) sensors, from a
-// 5 cm offset. After settling the base error is < 2 mm RMS.
-TEST_P(HoverTest, ConvergesToTheHoverPoint) {
+// Every controller closes the loop (validation.md): hover without disturbance (no wind, arm
+// still, 0.2 kg payload, default noisy sensors), started at the hover point; after 8 s of
+// settling (the start transient of the hanging arm and the integrators), the base error is
+// < 2 mm RMS over the next 6 s and nothing is NaN. The noise-driven wander measures 0.5 to
+// 1.8 mm RMS over seeds 1-3 (px4 the largest), so the 2 mm of the row is also its margin.
+TEST_P(HoverTest, HoldsTheHoverPoint) {
   const EpisodeResult r =
       Fly("configs/vehicle.ini", {"controller.name=" + GetParam(), "payload.mass=0.2",
-                                  "world.initial_position=0.05,-0.03,0.97",
-                                  "episode.duration=25", "episode.settle_time=15"});
+                                  "episode.duration=14", "episode.settle_time=8"});
   ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
+  for (const auto& [name, value] : MetricList(r.metrics)) {
+    EXPECT_TRUE(std::isfinite(value)) << name;
+  }
   std::cout << "measured: " << GetParam() << " hover base RMSE " << r.metrics.base_rmse * 1e3
             << " mm, max " << r.metrics.base_max_error * 1e3 << " mm\n";
   EXPECT_LT(r.metrics.base_rmse, 2e-3);
   EXPECT_LT(r.metrics.base_max_error, 5e-3);
   EXPECT_LT(r.metrics.max_tilt, 0.02);
+  EXPECT_NEAR(r.metrics.duration, 14.0, 1e-9);  // flew to the end
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryController, HoverTest, testing::Values("px4"));
+INSTANTIATE_TEST_SUITE_P(EveryController, HoverTest, testing::ValuesIn(control::ControllerNames()),
+                         [](const testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // The arm tracks a slow circle (2 cm radius, 1 cm/s) in its workspace while the vehicle
 // hovers: the end-effector error, relative to the arm base, stays below 1 mm with the

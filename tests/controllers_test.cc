@@ -1,10 +1,15 @@
-// Every controller under test (the built-ins px4, ndob, ndob_hpf, eso and the example
-// plug-in) against the same contract, the NDOB's force estimate and its closed-loop
-// effect, and the reference study's ordering on the hover-with-moving-payload scenario.
+// Every controller under test (each name of control::ControllerNames(), so a new built-in
+// is tested without editing this file, and the example plug-in) against the same contract:
+// finite commands, Reset restores the state bit for bit, independent instances, same seed
+// same bytes in closed loop, and recovery from an offset. Then the NDOB's force estimate and
+// its closed-loop effect, and the reference study's ordering on the
+// hover-with-moving-payload scenario. (Hover holding, validation.md's "controllers close the
+// loop", is tests/closed_loop_test.cc's HoverTest over the same names.)
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,13 +18,22 @@
 #include "bench/episode/episode.h"
 #include "bench/episode/plugin_controller.h"
 #include "bench/scenario/scenario.h"
+#include "control/controller_factory.h"
 #include "control/reference_controller.h"
+#include "tests/test_support.h"
 
 namespace deltabench::bench {
 namespace {
 
 // The example plug-in (examples/controller_plugin) under its dbc_name()
 const char* const kPlugin = "example_pd";
+
+// every controller the factory builds, in its order, then the example plug-in
+std::vector<std::string> EveryController() {
+  std::vector<std::string> names = control::ControllerNames();
+  names.emplace_back(kPlugin);
+  return names;
+}
 
 std::vector<std::string> ControllerSets(const std::string& name) {
   if (name == kPlugin) {
@@ -146,6 +160,28 @@ TEST_P(EveryControllerTest, SameInputsGiveTheSameOutputs) {
   ExpectSame(out_a, out_b);
 }
 
+// Closed loop, the whole stack (noisy sensors, payload, physics): the same seed flies the
+// same bytes of telemetry, and another seed (other sensor noise) does not. 1 s episodes.
+TEST_P(EveryControllerTest, SameSeedSameBytesInClosedLoop) {
+  std::vector<std::string> sets = {"payload.mass=0.2", "episode.duration=1",
+                                   "episode.settle_time=0.5"};
+  if (GetParam() == kPlugin) sets.push_back("plugin.mass=1.582");
+  const std::string root = test::FreshDir("controllers_test", "same_seed_" + GetParam());
+  std::filesystem::create_directories(root);
+  std::vector<std::string> paths;
+  for (const char* seed : {"7", "7", "8"}) {
+    std::vector<std::string> run = sets;
+    run.push_back(std::string("episode.seed=") + seed);
+    EpisodeOptions options;
+    options.telemetry_path = root + "/" + std::to_string(paths.size()) + ".csv";
+    const EpisodeResult r = RunEpisode(Scenario(GetParam(), run), options);
+    ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
+    paths.push_back(options.telemetry_path);
+  }
+  EXPECT_TRUE(test::SameFileBytes(paths[0], paths[1]));
+  EXPECT_NE(test::Slurp(paths[0]), test::Slurp(paths[2]));  // the seed reaches the loop
+}
+
 // Closed loop: from a (10, -5, -5) cm offset, 0.2 kg payload, noisy sensors; after 4 s the
 // base is back at the hover point.
 TEST_P(EveryControllerTest, HoverConverges) {
@@ -165,8 +201,7 @@ TEST_P(EveryControllerTest, HoverConverges) {
   EXPECT_LT(r.metrics.max_tilt, 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(Controllers, EveryControllerTest,
-                         testing::Values("px4", "ndob", "ndob_hpf", "eso", kPlugin),
+INSTANTIATE_TEST_SUITE_P(Controllers, EveryControllerTest, testing::ValuesIn(EveryController()),
                          [](const testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // NDOB: at rest under a constant external force (the motors give 3 N less than the weight,
