@@ -22,6 +22,7 @@ deltabench_test(wind_unit_test
     test/gust_test.cc
     test/shaping_filter_test.cc
     test/wind_field_test.cc
+    test/wind_models_test.cc
   DEPS deltabench::wind
   LABELS unit)
 

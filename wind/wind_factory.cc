@@ -1,6 +1,7 @@
 #include "wind/wind_factory.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -48,6 +49,33 @@ std::unique_ptr<EpisodeWind> MakeWindField(const WindConfig& config, double phys
                                                       root.Derive(wind_streams::kGusts)));
   }
   return std::make_unique<EpisodeWind>(std::move(wind), config, root);
+}
+
+std::vector<std::string> ModelNames() {
+  return {"mean", "dryden", "von_karman", "gusts", "composite"};
+}
+
+WindConfig ModelConfig(const std::string& name, const WindConfig& settings) {
+  WindConfig c = settings;
+  if (name == "mean") {
+    c.turbulence.model = TurbulenceModel::kNone;
+    c.gusts = GustConfig{};
+  } else if (name == "dryden" || name == "von_karman") {
+    c.turbulence.model = name == "dryden" ? TurbulenceModel::kDryden : TurbulenceModel::kVonKarman;
+    c.gusts = GustConfig{};
+  } else if (name == "gusts") {
+    c.mean.speed = 0.0;
+    c.turbulence.model = TurbulenceModel::kNone;
+  } else if (name == "composite") {
+    if (c.turbulence.model == TurbulenceModel::kNone) c.turbulence.model = TurbulenceModel::kDryden;
+  } else {
+    std::ostringstream message;
+    message << "wind: unknown model '" << name << "' (expected";
+    for (const std::string& valid : ModelNames()) message << ' ' << valid;
+    message << ')';
+    throw std::invalid_argument(message.str());
+  }
+  return c;
 }
 
 }  // namespace deltabench::wind

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "wind/composite_wind.h"
 #include "wind/episode_wind.h"
@@ -27,5 +29,19 @@ inline constexpr std::uint64_t kGusts = 2;       ///< then Derive(0) arrivals, D
 /// throws std::invalid_argument naming the bad field.
 std::unique_ptr<EpisodeWind> MakeWindField(const WindConfig& config, double physics_dt,
                                              std::uint64_t episode_seed);
+
+/// The wind models MakeWindField builds, by name, in a fixed order: "mean" (the mean wind
+/// and its shear alone), "dryden" and "von_karman" (the mean wind and that turbulence, which
+/// the mean wind convects), "gusts" (the discrete gusts alone) and "composite" (mean wind,
+/// turbulence and gusts summed). A suite run over these names covers every component the
+/// factory can add.
+[[nodiscard]] std::vector<std::string> ModelNames();
+
+/// `settings` reduced to the model `name` of ModelNames(): the components that model does
+/// not have are switched off (mean speed 0, turbulence model none, no gusts), the others keep
+/// their settings; "dryden" and "von_karman" set the turbulence model, "composite" keeps
+/// settings' turbulence model (Dryden when it is none). Throws std::invalid_argument for an
+/// unknown name (the message lists the valid ones).
+[[nodiscard]] WindConfig ModelConfig(const std::string& name, const WindConfig& settings);
 
 }  // namespace deltabench::wind
