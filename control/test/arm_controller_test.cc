@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace deltabench::control {
 namespace {
@@ -164,7 +165,7 @@ TEST(ArmControllerTest, UnreachableOrSingularTargetHolds) {
   ASSERT_GT(toward.norm(), 1e-3);  // the target is really elsewhere
   EXPECT_GT(asked.dot(toward), 0.0);
   const double angle = std::atan2(asked.cross(toward).norm(), asked.dot(toward));
-  RecordProperty("resume_direction_error_rad", std::to_string(angle));
+  std::printf("resumed command: angle to the target direction %.3g rad\n", angle);
   EXPECT_LT(angle, 1e-9);
   EXPECT_NEAR(asked.norm(), ArmControllerConfig{}.kp * toward.norm(), 1e-9 * asked.norm());
 }
