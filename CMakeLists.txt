@@ -43,3 +43,14 @@ if(DELTABENCH_BUILD_TESTS)
   get_property(unit_physics_tests GLOBAL PROPERTY DELTABENCH_UNIT_PHYSICS_TESTS)
   add_custom_target(unit_physics_tests DEPENDS ${unit_physics_tests})
 endif()
+
+if(DELTABENCH_BUILD_TESTS)
+  # the layout: each room links only rooms below it, Bullet only in physics/
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME LayoutTest.RoomsLinkOnlyDownwards
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-layout
+        ${CMAKE_BINARY_DIR})
+    set_tests_properties(LayoutTest.RoomsLinkOnlyDownwards PROPERTIES LABELS unit)
+  endif()
+endif()

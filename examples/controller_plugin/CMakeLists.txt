@@ -5,7 +5,7 @@
 #   cmake -S examples/controller_plugin -B build/plugin -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build/plugin
 #   deltabench run configs/vehicle.ini --controller-plugin build/plugin/libpd_controller.so
-# The deltabench test suite also builds it (tests/CMakeLists.txt adds this directory).
+# The deltabench test suite also builds it (tests/plugins/plugins.cmake adds this directory).
 cmake_minimum_required(VERSION 3.16)
 project(deltabench_example_controller LANGUAGES C)
 
