@@ -19,11 +19,11 @@ Eigen::Vector3d ArmController::Update(const Observation& observation, const Refe
 
   // reference in frame A
   if (reference.effector_frame == Reference::EffectorFrame::kWorld) {
-    const Eigen::Matrix3d R_WA = observation.q_WB.normalized().toRotationMatrix();
-    const Eigen::Vector3d omega_W = R_WA * observation.omega_B;
+    const Eigen::Matrix3d R_WA = observation.estimate.q_WB.normalized().toRotationMatrix();
+    const Eigen::Vector3d omega_W = R_WA * observation.estimate.omega_B;
     const Eigen::Vector3d mount_W = R_WA * mount_B_;
-    const Eigen::Vector3d p_WA = observation.p_WB + mount_W;
-    const Eigen::Vector3d v_WA = observation.v_WB + omega_W.cross(mount_W);
+    const Eigen::Vector3d p_WA = observation.estimate.p_WB + mount_W;
+    const Eigen::Vector3d v_WA = observation.estimate.v_WB + omega_W.cross(mount_W);
     status.p_AE_d = R_WA.transpose() * (reference.p_E - p_WA);
     status.v_AE_d = R_WA.transpose() * (reference.v_E - v_WA - omega_W.cross(R_WA * status.p_AE_d));
   } else {

@@ -4,16 +4,26 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "estimator/state_estimator.h"
+
 namespace deltabench::control {
 
-/// What the controller under test may know: sensor outputs and nothing else. Frames:
-/// W world (ENU), B body (FLU), A arm base (parallel to B). Every `*_valid`/stamp field
-/// says when that sensor last produced a sample; values hold their last sample between
-/// samples (a zero-order hold, as on a real flight computer).
+/// What the controller under test may know: the flight computer's state estimate and the
+/// sensor outputs it comes from, nothing else. Frames: W world (ENU), B body (FLU), A arm
+/// base (parallel to B). Every stamp says when that sensor last produced a sample; values
+/// hold their last sample between samples (a zero-order hold, as on a real flight
+/// computer).
 struct Observation {
   double t{0.0};  ///< s, controller time (the tick at which Update is called)
 
-  // motion capture (pose with latency; velocity by the mocap system's differentiation)
+  /// The base state as the flight computer's estimator (`estimator.type`) gives it: the
+  /// IMU propagated and the delayed motion capture fused at its stamp (ekf, complementary),
+  /// or the latest mocap sample and gyro as they arrive (raw). What the built-in
+  /// controllers fly on: position, velocity, attitude and the bias-corrected body rates.
+  estimator::StateEstimate estimate;
+
+  // motion capture as delivered (pose with latency; velocity by the mocap system's
+  // differentiation)
   double mocap_stamp{-1.0};                                      ///< s, time of the pose
   Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};                 ///< m
   Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};       ///< body -> world
@@ -21,8 +31,8 @@ struct Observation {
 
   // IMU (body frame)
   double imu_stamp{-1.0};                                  ///< s
-  Eigen::Vector3d specific_force_B{0.0, 0.0, 9.81};        ///< m/s^2, a - g in B
-  Eigen::Vector3d omega_B{Eigen::Vector3d::Zero()};        ///< rad/s
+  Eigen::Vector3d specific_force_B{0.0, 0.0, 9.81};        ///< m/s^2, a - g in B (with bias)
+  Eigen::Vector3d omega_B{Eigen::Vector3d::Zero()};        ///< rad/s, gyro (with bias)
 
   // servo encoders
   double servo_stamp{-1.0};                                ///< s

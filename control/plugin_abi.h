@@ -30,7 +30,10 @@
  *  - A non-finite command ends the episode with status non_finite; a non-zero return of
  *    dbc_update ends it with status controller_error and the message.
  *
- * Version history: 1 = this layout.
+ * Version history: 1 = the sensors only; 2 = dbc_observation ends with the flight
+ * computer's state estimate (dbc_estimate). A version-1 plug-in keeps working unchanged: the
+ * bench accepts both, and version 2 only appends fields, so a version-1 plug-in reads the
+ * same first fields it always did (and never sees the estimate).
  */
 #ifndef DELTABENCH_CONTROL_PLUGIN_ABI_H_
 #define DELTABENCH_CONTROL_PLUGIN_ABI_H_
@@ -38,7 +41,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define DELTABENCH_CONTROLLER_ABI_VERSION 1
+#define DELTABENCH_CONTROLLER_ABI_VERSION 2
 
 #if defined(__GNUC__) || defined(__clang__)
 #define DBC_EXPORT __attribute__((visibility("default")))
@@ -50,9 +53,26 @@
 extern "C" {
 #endif
 
-/* What the controller may know: sensor outputs only (never the simulator's truth). Each
- * sensor's *_stamp is the time [s] of its last sample (-1 before the first); values hold
- * their last sample between samples. */
+/* The flight computer's state estimate of the base (estimator.type = ekf | complementary |
+ * raw; docs/controllers.md): the IMU propagated and the delayed motion capture fused at its
+ * stamp, predicted to the newest IMU sample. What the built-in controllers fly on. */
+typedef struct dbc_estimate {
+  double stamp;        /* s, time the estimate holds for; -1 before anything arrived */
+  double valid;        /* 1 once the first pose arrived, 0 before (then p, v, q are not estimated) */
+  double p_WB[3];      /* m, base position, W */
+  double v_WB[3];      /* m/s, base velocity, W */
+  double q_WB[4];      /* -, (w, x, y, z), body -> world */
+  double omega_B[3];   /* rad/s, body rates with the gyro bias estimate removed, B */
+  double accel_bias_B[3]; /* m/s^2, estimated accelerometer bias, B */
+  double gyro_bias_B[3];  /* rad/s, estimated gyro bias, B */
+  /* variances: position [m^2, W], velocity [(m/s)^2, W], attitude error [rad^2, B], gyro
+   * bias [(rad/s)^2], accelerometer bias [(m/s^2)^2], 3 each in that order (0 for raw) */
+  double covariance_diag[15];
+} dbc_estimate;
+
+/* What the controller may know: sensor outputs and the state estimate (never the
+ * simulator's truth). Each sensor's *_stamp is the time [s] of its last sample (-1 before
+ * the first); values hold their last sample between samples. */
 typedef struct dbc_observation {
   double t; /* s, controller time of this call */
 
@@ -74,6 +94,9 @@ typedef struct dbc_observation {
 
   /* the flight computer's own last motor commands (rotor i at azimuth 45 + 90 i deg) */
   double motor_command[4]; /* rad/s */
+
+  /* version 2: the state estimate (a version-1 plug-in's struct ends before it) */
+  dbc_estimate estimate;
 } dbc_observation;
 
 /* References from the planner for the base (world) and the end-effector. */
@@ -106,7 +129,8 @@ typedef struct dbc_kv {
   const char* value;
 } dbc_kv;
 
-/* Required. Must return DELTABENCH_CONTROLLER_ABI_VERSION of the header it was built with. */
+/* Required. Must return DELTABENCH_CONTROLLER_ABI_VERSION of the header it was built with
+ * (the bench takes 1 and 2). */
 DBC_EXPORT uint32_t dbc_abi_version(void);
 
 /* Required. Creates one controller from n key/value pairs. Returns an opaque handle, or NULL

@@ -105,7 +105,7 @@ Command Px4Controller::Update(const Observation& observation, const Reference& r
 
   Command command;
   command.thrust = thrust_W_.norm();
-  command.body_rates = AttitudeLoop(observation.q_WB.normalized(), reference.yaw_rate);
+  command.body_rates = AttitudeLoop(observation.estimate.q_WB.normalized(), reference.yaw_rate);
   command.servo_velocity = arm_.Update(observation, reference);
   return command;
 }
@@ -176,12 +176,12 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
   const double thrust_full = vehicle_.MaxCollectiveThrust();
   const double thrust_min = config_.thrust_min * thrust_full;
   const double thrust_max = config_.thrust_max * thrust_full;
-  const Eigen::Vector3d& p = observation.p_WB;
-  const Eigen::Vector3d& v = observation.v_WB;
-  const Eigen::Matrix3d R_WB = observation.q_WB.normalized().toRotationMatrix();
+  const Eigen::Vector3d& p = observation.estimate.p_WB;
+  const Eigen::Vector3d& v = observation.estimate.v_WB;
+  const Eigen::Matrix3d R_WB = observation.estimate.q_WB.normalized().toRotationMatrix();
 
   // measured acceleration (world) from the IMU
-  const Eigen::Vector3d acc_W = R_WB * observation.specific_force_B - g * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d acc_W = R_WB * (observation.specific_force_B - observation.estimate.accel_bias_B) - g * Eigen::Vector3d::UnitZ();
 
   // hover-thrust estimate on each new IMU sample: the vertical acceleration against the
   // vertical thrust the motors were commanded

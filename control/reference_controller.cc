@@ -198,7 +198,7 @@ Command ReferenceController::Update(const Observation& observation, const Refere
     started_ = true;
   }
 
-  const Eigen::Quaterniond q_WB = observation.q_WB.normalized();
+  const Eigen::Quaterniond q_WB = observation.estimate.q_WB.normalized();
   Eigen::Vector3d rates = AttitudeRates(q_WB, q_sp_, config_.attitude);
   // flatness rates are in the setpoint body frame: move them into the current one
   if (config_.rate_feedforward) rates += q_WB.conjugate() * (q_sp_ * rates_ff_);
@@ -217,8 +217,8 @@ Command ReferenceController::Update(const Observation& observation, const Refere
 void ReferenceController::UpdateEstimators(const Observation& observation,
                                            const Eigen::Matrix3d& R_WB, double dt) {
   if (mode_ == DisturbanceMode::kNone) return;
-  const Eigen::Vector3d& p = observation.p_WB;
-  const Eigen::Vector3d& v = observation.v_WB;
+  const Eigen::Vector3d& p = observation.estimate.p_WB;
+  const Eigen::Vector3d& v = observation.estimate.v_WB;
 
   // the believed thrust: the last motor commands through the believed motor lag
   const Eigen::Vector4d& omega_cmd = observation.motor_command;
@@ -234,7 +234,7 @@ void ReferenceController::UpdateEstimators(const Observation& observation,
 
   if (mode_ == DisturbanceMode::kEso) {
     // start the observer on the first mocap frame (before it the pose is a placeholder)
-    if (observation.mocap_stamp < 0.0) return;
+    if (!observation.estimate.valid) return;
     if (!eso_started_) {
       eso_.Reset(p, v, Eigen::Vector3d::Zero());
       eso_started_ = true;
@@ -251,7 +251,7 @@ void ReferenceController::UpdateEstimators(const Observation& observation,
   // NDOB on each new IMU sample; the specific force is corrected by the believed rotor drag
   if (observation.imu_stamp >= 0.0 && observation.imu_stamp != last_imu_stamp_) {
     last_imu_stamp_ = observation.imu_stamp;
-    const Eigen::Vector3d f_B = observation.specific_force_B + drag_B;
+    const Eigen::Vector3d f_B = (observation.specific_force_B - observation.estimate.accel_bias_B) + drag_B;
     if (config_.ndob_attitude == NdobAttitude::kCommanded && started_) {
       // thrust along the commanded axis: rotate the measurement into the setpoint frame
       const Eigen::Matrix3d R_sp = q_sp_.toRotationMatrix();
@@ -350,12 +350,12 @@ void ReferenceController::OuterLoop(const Observation& observation, const Refere
                                     double dt) {
   const double g = vehicle_.gravity;
   const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
-  const Eigen::Matrix3d R_WB = observation.q_WB.normalized().toRotationMatrix();
-  const Eigen::Vector3d& p = observation.p_WB;
-  const Eigen::Vector3d& v = observation.v_WB;
+  const Eigen::Matrix3d R_WB = observation.estimate.q_WB.normalized().toRotationMatrix();
+  const Eigen::Vector3d& p = observation.estimate.p_WB;
+  const Eigen::Vector3d& v = observation.estimate.v_WB;
 
   // measured acceleration (world) from the IMU, low-passed, for the K_vd term
-  const Eigen::Vector3d acc_W = R_WB * observation.specific_force_B - g * z_W;
+  const Eigen::Vector3d acc_W = R_WB * (observation.specific_force_B - observation.estimate.accel_bias_B) - g * z_W;
   if (!started_ || config_.acc_cutoff_hz <= 0.0) {
     acc_filtered_ = acc_W;
   } else {

@@ -184,6 +184,8 @@ void MotionCapture::Reset() {
   velocity_state_.setZero();
   last_ = MocapSample();
   sample_count_ = 0;
+  dropout_from_ = 0;
+  dropout_until_ = 0;
 }
 
 bool MotionCapture::Sample(const TruthState& truth) {
@@ -197,6 +199,13 @@ bool MotionCapture::Sample(const TruthState& truth) {
     dtheta.x() = stream_.Normal();
     dtheta.y() = stream_.Normal();
     dtheta.z() = stream_.Normal();
+    if (truth.tick >= dropout_from_ && truth.tick < dropout_until_) {
+      // no frame (markers lost): the draws are made all the same, so the stream's position
+      // depends on the frame count only; the velocity restarts after the gap
+      have_previous_ = false;
+      have_velocity_ = false;
+      return DeliverDue(truth.tick);
+    }
     Frame frame{truth.tick, MocapSample()};
     frame.sample.stamp = truth.t;
     frame.sample.p_WB = truth.p_WB + config_.position_noise_std * dp;
@@ -214,8 +223,17 @@ bool MotionCapture::Sample(const TruthState& truth) {
     have_previous_ = true;
     in_flight_.push_back(frame);
   }
+  return DeliverDue(truth.tick);
+}
+
+void MotionCapture::Drop(std::int64_t from_tick, std::int64_t until_tick) {
+  dropout_from_ = from_tick;
+  dropout_until_ = until_tick;
+}
+
+bool MotionCapture::DeliverDue(std::int64_t tick) {
   bool delivered = false;
-  while (!in_flight_.empty() && in_flight_.front().tick + latency_ticks_ <= truth.tick) {
+  while (!in_flight_.empty() && in_flight_.front().tick + latency_ticks_ <= tick) {
     last_ = in_flight_.front().sample;
     in_flight_.pop_front();
     ++sample_count_;
@@ -285,15 +303,17 @@ SensorSuite::SensorSuite(const SensorConfig& config, double physics_dt, std::uin
       encoders_(Effective(config).encoders, physics_dt,
                 RandomStream(episode_seed, streams::kEncoders)) {}
 
-void SensorSuite::Sample(const TruthState& truth) {
+SensorSamples SensorSuite::Sample(const TruthState& truth) {
   if (truth.tick <= last_tick_) {
     throw std::logic_error("SensorSuite::Sample: tick " + std::to_string(truth.tick) +
                            " is not after the previous tick " + std::to_string(last_tick_));
   }
   last_tick_ = truth.tick;
-  imu_.Sample(truth);
-  mocap_.Sample(truth);
-  encoders_.Sample(truth);
+  SensorSamples s;
+  s.imu = imu_.Sample(truth);
+  s.mocap = mocap_.Sample(truth);
+  s.encoders = encoders_.Sample(truth);
+  return s;
 }
 
 void SensorSuite::Fill(control::Observation* observation) const {

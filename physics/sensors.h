@@ -171,6 +171,9 @@ class MotionCapture {
   /// returns whether a frame was delivered at this tick.
   bool Sample(const TruthState& truth);
   void Reset();
+  /// A drop-out: the frames exposed at ticks in [from_tick, until_tick) are lost (their
+  /// noise is drawn all the same); the differenced velocity restarts after the gap.
+  void Drop(std::int64_t from_tick, std::int64_t until_tick);
 
   [[nodiscard]] const MocapSample& last() const { return last_; }
   [[nodiscard]] std::int64_t period_ticks() const { return period_ticks_; }
@@ -190,7 +193,11 @@ class MotionCapture {
   double filter_alpha_;  // 1 when unfiltered
   RandomStream initial_stream_;
   RandomStream stream_;
+  bool DeliverDue(std::int64_t tick);
+
   std::deque<Frame> in_flight_;  // exposed, not yet delivered
+  std::int64_t dropout_from_{0};
+  std::int64_t dropout_until_{0};
   bool have_previous_{false};
   bool have_velocity_{false};
   Eigen::Vector3d previous_p_WB_{Eigen::Vector3d::Zero()};
@@ -235,6 +242,13 @@ class ServoEncoders {
   std::int64_t sample_count_{0};
 };
 
+/// Which sensors produced a sample at a tick (SensorSuite::Sample).
+struct SensorSamples {
+  bool imu{false};       ///< a new IMU sample
+  bool mocap{false};     ///< a motion-capture frame was delivered
+  bool encoders{false};  ///< a new encoder reading
+};
+
 /// The vehicle's sensors, one per episode. Streams derive from the episode seed with fixed
 /// ids (streams::kImu, kMocap, kEncoders), so the IMU's numbers do not depend on the
 /// mocap's settings and so on.
@@ -246,8 +260,8 @@ class SensorSuite {
 
   /// Called after every physics tick (ticks strictly increasing, none skipped; throws
   /// std::logic_error if a tick is not greater than the previous one). Samples the sensors
-  /// whose tick it is.
-  void Sample(const TruthState& truth);
+  /// whose tick it is and says which did.
+  SensorSamples Sample(const TruthState& truth);
   /// Writes the latest outputs and their stamps (zero-order hold) into the sensor fields of
   /// `observation`; leaves `t` and `motor_command` alone.
   void Fill(control::Observation* observation) const;
@@ -256,6 +270,8 @@ class SensorSuite {
 
   [[nodiscard]] const Imu& imu() const { return imu_; }
   [[nodiscard]] const MotionCapture& mocap() const { return mocap_; }
+  /// A motion-capture drop-out (MotionCapture::Drop), for timed events.
+  void DropMocap(std::int64_t from_tick, std::int64_t until_tick) { mocap_.Drop(from_tick, until_tick); }
   [[nodiscard]] const ServoEncoders& encoders() const { return encoders_; }
 
  private:

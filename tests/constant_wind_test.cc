@@ -50,11 +50,14 @@ Bound DeriveBound(const ScenarioConfig& config, const std::string& controller, d
   Bound b;
   const double g = config.vehicle.world.gravity;
   const physics::SensorConfig& s = config.sensors;
-  // The window mean of the noise-driven motion: the position noise reaches it averaged over
-  // the window's samples (sigma_p / sqrt(N), 0.01 mm), the velocity noise (a difference of
-  // positions) and the accelerometer's noise and bias through paths with zero gain at zero
-  // frequency (differencing, integral action): an allowance of 0.5 mm covers them.
-  b.noise = 0.5e-3;
+  // The window mean of the noise-driven motion. The controllers fly on the estimate, which
+  // at low frequency follows the motion capture's mean: its error, averaged over the
+  // window, has a standard deviation of at most the pose noise sigma_p per axis (the
+  // estimator's slow error modes, bias and attitude, correlate over seconds, so the mean
+  // does not average down as 1/sqrt(N)); the IMU noise and bias reach it through paths with
+  // zero gain at zero frequency. Four standard deviations of the norm of three axes:
+  // 4 sqrt(3) sigma_p (2.1 mm with the default 0.3 mm).
+  b.noise = 4.0 * std::sqrt(3.0) * config.sensors.mocap.position_noise_std;
   if (controller == "px4") {
     const control::Px4Config& p = config.control.px4;
     // PX4's horizontal anti-windup runs only while |a_sp,xy| > |a_xy,prod| = |a_sp,xy| (1 +

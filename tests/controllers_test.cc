@@ -21,6 +21,7 @@
 #include "control/controller_factory.h"
 #include "control/reference_controller.h"
 #include "tests/test_support.h"
+#include "control/test/raw_estimate.h"
 
 namespace deltabench::bench {
 namespace {
@@ -97,7 +98,7 @@ std::vector<control::Command> Fly(control::Controller* c, const std::vector<Step
   std::vector<control::Command> out;
   const std::size_t count = n == 0 ? steps.size() : n;
   for (std::size_t k = 0; k < count; ++k)
-    out.push_back(c->Update(steps[k].observation, steps[k].reference));
+    out.push_back(c->Update(control::test::WithRawEstimate(steps[k].observation), steps[k].reference));
   return out;
 }
 
@@ -154,8 +155,8 @@ TEST_P(EveryControllerTest, SameInputsGiveTheSameOutputs) {
   const std::unique_ptr<control::Controller> b = Make(config);
   std::vector<control::Command> out_a, out_b;
   for (const Step& s : steps) {
-    out_a.push_back(a->Update(s.observation, s.reference));
-    out_b.push_back(b->Update(s.observation, s.reference));
+    out_a.push_back(a->Update(control::test::WithRawEstimate(s.observation), s.reference));
+    out_b.push_back(b->Update(control::test::WithRawEstimate(s.observation), s.reference));
   }
   ExpectSame(out_a, out_b);
 }
@@ -236,7 +237,7 @@ TEST(NdobTest, EstimateConvergesWithTimeConstantMassOverGain) {
   for (int k = 0; k <= 200 * static_cast<int>(std::ceil(tau)); ++k) {
     o.t = k / cc.outer_loop_rate;
     o.mocap_stamp = o.imu_stamp = o.servo_stamp = o.t;
-    (void)c.Update(o, ref);
+    (void)c.Update(control::test::WithRawEstimate(o), ref);
     const double ratio = c.f_low().z() / f;
     if (crossing < 0.0 && ratio >= 1.0 - std::exp(-1.0)) crossing = o.t;
     if (std::abs(o.t - tau) < 0.5 / cc.outer_loop_rate) at_tau = ratio;

@@ -18,3 +18,5 @@ target_compile_definitions(episode_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFIN
 add_dependencies(episode_plugin_test ${DELTABENCH_TEST_PLUGINS})
 deltabench_test(episode_key_ranges_test SOURCES test/key_ranges_test.cc DEPS deltabench::episode
   LABELS cli)
+deltabench_test(episode_estimator_test SOURCES test/estimator_episode_test.cc
+  DEPS deltabench::episode Boost::headers LABELS closed_loop)

@@ -13,6 +13,7 @@
 #include "control/delta_kinematics.h"
 #include "control/inner_loop.h"
 #include "control/trajectory.h"
+#include "estimator/estimator_factory.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
 #include "wind/wind_factory.h"
@@ -141,6 +142,7 @@ struct Episode::State {
   std::unique_ptr<control::Controller> controller;
   control::InnerLoop inner;
   physics::SensorSuite sensors;
+  std::unique_ptr<estimator::StateEstimator> estimator;
   std::unique_ptr<control::Trajectory> base_traj;
   std::unique_ptr<control::Trajectory> ee_traj;
   bool arm;
@@ -163,6 +165,7 @@ struct Episode::State {
   std::size_t next_event{0};
   std::string pending_events;  // applied since the last telemetry row
 
+  void Sense(const physics::TruthState& s);
   void UpdateReference(double t);
   void DesiredEffector(const physics::TruthState& s);
   void ApplyEvents(std::int64_t tick);
@@ -171,7 +174,7 @@ struct Episode::State {
     result.status = status;
     result.reason = std::move(why);
   }
-  [[nodiscard]] TickView View() const { return TickView{sim, ref, p_WE_des}; }
+  [[nodiscard]] TickView View() const { return TickView{sim, ref, p_WE_des, estimator->Estimate(), sensors}; }
 };
 
 Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
@@ -192,6 +195,8 @@ Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
       sensors(AsInputError([&] {
         return physics::SensorSuite(EpisodeSensors(c), dt, c.episode.seed);
       })),
+      estimator(AsInputError(
+          [&] { return estimator::MakeStateEstimator(c.estimator.type, ResolveEstimatorConfig(c)); })),
       base_traj(control::MakeTrajectory(c.reference.base, "base_trajectory")),
       ee_traj(control::MakeTrajectory(c.reference.effector, "effector_trajectory")),
       arm(c.vehicle.arm.enabled),
@@ -201,10 +206,29 @@ Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
       sim(AsInputError([&] { return physics::AerialManipulator(c.vehicle, wind.get()); })),
       metrics(c.episode.settle_time, dt, c.vehicle.arm.servo.velocity_limit, c.vehicle.arm.enabled) {
   sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
-  sensors.Sample(sim.state());
+  Sense(sim.state());
   p_WE_des = sim.state().p_WE;
   ticks = std::llround(c.episode.duration / dt);
   result.seed = c.episode.seed;
+}
+
+// the sensors sample the truth after a tick; the estimator takes what they delivered
+void Episode::State::Sense(const physics::TruthState& s) {
+  const physics::SensorSamples new_samples = sensors.Sample(s);
+  if (new_samples.imu) {
+    const physics::ImuSample& imu = sensors.imu().last();
+    estimator->OnImu({imu.stamp, imu.specific_force_B, imu.omega_B});
+  }
+  if (new_samples.mocap) {
+    const physics::MocapSample& mocap = sensors.mocap().last();
+    estimator::PoseInput pose;
+    pose.stamp = mocap.stamp;
+    pose.p_WB = mocap.p_WB;
+    pose.q_WB = mocap.q_WB;
+    pose.v_WB = mocap.v_WB;
+    pose.has_velocity = true;
+    estimator->OnPose(pose);
+  }
 }
 
 // the reference at time t
@@ -252,7 +276,7 @@ void Episode::State::ApplyEvents(std::int64_t tick) {
       now.push_back(std::move(e));
     }
   }
-  const EventTargets targets{sim, *wind, controller, ccfg};
+  const EventTargets targets{sim, sensors, *wind, controller, ccfg};
   for (const Event& e : now) {
     ApplyEvent(e, targets);
     const AppliedEvent applied{tick, static_cast<double>(tick) * dt, RecordedText(e, dt)};
@@ -262,8 +286,9 @@ void Episode::State::ApplyEvents(std::int64_t tick) {
 }
 
 void Episode::State::WriteRow(const physics::TruthState& s, const std::string& status) {
-  telemetry->Row(s, {ref, p_WE_des, p_AE_des, obs.servo_q, cmd, inner.last().saturated}, status,
-                 pending_events);
+  telemetry->Row(s, {ref, p_WE_des, p_AE_des, obs.servo_q, cmd, estimator->Estimate(),
+                     inner.last().saturated},
+                 status, pending_events);
   pending_events.clear();
 }
 
@@ -300,8 +325,18 @@ bool Episode::Step() {
   const double t = static_cast<double>(k) * e.dt;
   const bool control_tick = k % e.control_period == 0;
   const bool rate_tick = k % e.rate_period == 0;
-  if (control_tick || rate_tick) e.sensors.Fill(&e.obs);  // the latest samples, for both loops
+  if (control_tick || rate_tick) {  // the latest samples and the estimate, for both loops
+    e.sensors.Fill(&e.obs);
+    e.obs.estimate = e.estimator->Estimate();
+  }
   if (control_tick) {
+    // the estimate the controller flies on against the truth at that time
+    const physics::TruthState& now = e.sim.state();
+    const estimator::StateEstimate& est = e.obs.estimate;
+    if (est.valid) {
+      e.metrics.AddEstimate(t, est.p_WB - now.p_WB, est.v_WB - now.v_WB,
+                            now.q_WB.angularDistance(est.q_WB.normalized()));
+    }
     e.UpdateReference(t);
     e.obs.t = t;
     e.obs.motor_command = e.sim.state().motor_command;
@@ -323,13 +358,13 @@ bool Episode::Step() {
     if (e.arm) e.sim.SetServoVelocityCommands(e.cmd.servo_velocity);
   }
   if (rate_tick) {
-    const control::MixerResult& mix = e.inner.Update(e.cmd, e.obs.omega_B, e.rate_dt);
+    const control::MixerResult& mix = e.inner.Update(e.cmd, e.obs.estimate.omega_B, e.rate_dt);
     e.sim.SetMotorCommands(mix.omega);
   }
 
   e.sim.Step();
   const physics::TruthState& s = e.sim.state();
-  e.sensors.Sample(s);
+  e.Sense(s);
   const double tilt = Tilt(s.q_WB);
   if (const std::optional<Termination> end =
           CheckTermination(s, tilt, e.ref.p_WB, e.config.episode, e.arm ? &e.kin : nullptr)) {

@@ -13,6 +13,7 @@
 #include "bench/scenario/events.h"
 #include "bench/scenario/scenario_config.h"
 #include "physics/aerial_manipulator.h"
+#include "physics/sensors.h"
 
 namespace deltabench::bench {
 
@@ -41,6 +42,8 @@ struct TickView {
   const physics::AerialManipulator& sim;
   const control::Reference& reference;   ///< the reference of the last control step
   const Eigen::Vector3d& p_WE_des;       ///< m, desired end-effector position, world
+  const estimator::StateEstimate& estimate;  ///< the flight computer's state estimate
+  const physics::SensorSuite& sensors;       ///< the sensors (their true biases, for tests)
 };
 
 struct EpisodeOptions {

@@ -49,6 +49,11 @@ void ApplyEvent(const Event& e, const EventTargets& t) {
     case EventKind::kWindGust:
       t.wind.AddGust(e.gust);
       break;
+    case EventKind::kMocapDropout: {
+      const double dt = t.sim.config().world.dt;
+      t.sensors.DropMocap(e.tick, e.tick + std::llround(e.value / dt));
+      break;
+    }
     case EventKind::kControllerSwitch:
       try {
         t.controller = control::MakeController(e.controller, t.controller_config);

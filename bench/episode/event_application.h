@@ -7,6 +7,7 @@
 #include "control/controller.h"
 #include "control/controller_factory.h"
 #include "physics/aerial_manipulator.h"
+#include "physics/sensors.h"
 #include "wind/episode_wind.h"
 
 namespace deltabench::bench {
@@ -16,6 +17,7 @@ namespace deltabench::bench {
 /// a `controller.switch` builds the new controller with the belief in force).
 struct EventTargets {
   physics::AerialManipulator& sim;
+  physics::SensorSuite& sensors;
   wind::EpisodeWind& wind;
   std::unique_ptr<control::Controller>& controller;
   control::ControllerConfig& controller_config;

@@ -1,7 +1,6 @@
 #include "bench/episode/metrics.h"
 
 #include <algorithm>
-#include <map>
 
 namespace deltabench::bench {
 
@@ -19,28 +18,58 @@ std::string StatusName(EpisodeStatus status) {
   return "unknown";
 }
 
-std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& m) {
-  return {{"base_rmse", m.base_rmse},
-          {"base_max_error", m.base_max_error},
-          {"ee_rmse", m.ee_rmse},
-          {"ee_std", m.ee_std},
-          {"ee_max_error", m.ee_max_error},
-          {"max_tilt", m.max_tilt},
-          {"motor_saturation_time", m.motor_saturation_time},
-          {"servo_saturation_time", m.servo_saturation_time},
-          {"closure_error_max", m.closure_error_max},
-          {"duration", m.duration}};
+namespace {
+
+// every metric once: its name in the output files, its unit and what it is
+struct MetricInfo {
+  const char* name;
+  const char* unit;
+  const char* label;
+  double EpisodeMetrics::*value;
+};
+
+constexpr MetricInfo kMetrics[] = {
+    {"base_rmse", "m", "base position RMSE", &EpisodeMetrics::base_rmse},
+    {"base_max_error", "m", "base max position error", &EpisodeMetrics::base_max_error},
+    {"ee_rmse", "m", "end-effector RMSE (world)", &EpisodeMetrics::ee_rmse},
+    {"ee_std", "m", "end-effector error std (world)", &EpisodeMetrics::ee_std},
+    {"ee_max_error", "m", "end-effector max error (world)", &EpisodeMetrics::ee_max_error},
+    {"max_tilt", "rad", "max tilt", &EpisodeMetrics::max_tilt},
+    {"motor_saturation_time", "s", "motor saturation time", &EpisodeMetrics::motor_saturation_time},
+    {"servo_saturation_time", "s", "servo saturation time", &EpisodeMetrics::servo_saturation_time},
+    {"closure_error_max", "m", "max loop-closure error", &EpisodeMetrics::closure_error_max},
+    {"estimate_position_rmse", "m", "estimated position RMSE",
+     &EpisodeMetrics::estimate_position_rmse},
+    {"estimate_velocity_rmse", "m/s", "estimated velocity RMSE",
+     &EpisodeMetrics::estimate_velocity_rmse},
+    {"estimate_attitude_rmse", "rad", "estimated attitude RMSE",
+     &EpisodeMetrics::estimate_attitude_rmse},
+    {"duration", "s", "flown duration", &EpisodeMetrics::duration},
+};
+
+const MetricInfo* Find(const std::string& metric) {
+  for (const MetricInfo& m : kMetrics) {
+    if (metric == m.name) return &m;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& metrics) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const MetricInfo& m : kMetrics) out.emplace_back(m.name, metrics.*m.value);
+  return out;
 }
 
 std::string MetricUnit(const std::string& metric) {
-  static const std::map<std::string, std::string> units = {
-      {"base_rmse", "m"},          {"base_max_error", "m"},
-      {"ee_rmse", "m"},            {"ee_std", "m"},
-      {"ee_max_error", "m"},       {"max_tilt", "rad"},
-      {"motor_saturation_time", "s"}, {"servo_saturation_time", "s"},
-      {"closure_error_max", "m"},  {"duration", "s"}};
-  const auto it = units.find(metric);
-  return it == units.end() ? std::string() : it->second;
+  const MetricInfo* m = Find(metric);
+  return m == nullptr ? std::string() : m->unit;
+}
+
+std::string MetricLabel(const std::string& metric) {
+  const MetricInfo* m = Find(metric);
+  return m == nullptr ? metric : m->label;
 }
 
 MetricsRecorder::MetricsRecorder(double settle_time, double dt, double servo_limit, bool arm)
@@ -60,6 +89,14 @@ void MetricsRecorder::Add(const MetricSample& s) {
   m_.duration = s.t;
 }
 
+void MetricsRecorder::AddEstimate(double t, const Eigen::Vector3d& position_error,
+                                  const Eigen::Vector3d& velocity_error, double attitude_error) {
+  if (!Counts(t)) return;
+  est_p_err_.Add(position_error.norm());
+  est_v_err_.Add(velocity_error.norm());
+  est_att_err_.Add(attitude_error);
+}
+
 EpisodeMetrics MetricsRecorder::Finish() const {
   EpisodeMetrics m = m_;
   m.base_rmse = base_err_.rms();
@@ -67,6 +104,9 @@ EpisodeMetrics MetricsRecorder::Finish() const {
   m.ee_rmse = ee_err_.rms();
   m.ee_std = ee_err_.stddev();
   m.ee_max_error = ee_err_.max();
+  m.estimate_position_rmse = est_p_err_.rms();
+  m.estimate_velocity_rmse = est_v_err_.rms();
+  m.estimate_attitude_rmse = est_att_err_.rms();
   return m;
 }
 

@@ -38,6 +38,11 @@ struct EpisodeMetrics {
   double motor_saturation_time{0.0};  ///< s, time the mixer could not meet the demand
   double servo_saturation_time{0.0};  ///< s, time a servo command was at its velocity limit
   double closure_error_max{0.0};      ///< m, largest ball-joint gap of the linkage
+  /// m, RMS of |p_WB,est - p_WB|: the flight computer's state estimate at each controller
+  /// step against the truth at that time (from the estimate's start)
+  double estimate_position_rmse{0.0};
+  double estimate_velocity_rmse{0.0};  ///< m/s, RMS of |v_WB,est - v_WB|
+  double estimate_attitude_rmse{0.0};  ///< rad, RMS of the angle between q_WB,est and q_WB
   double duration{0.0};               ///< s, simulated time until the end
 };
 
@@ -46,6 +51,9 @@ std::vector<std::pair<std::string, double>> MetricList(const EpisodeMetrics& met
 
 /// Unit of a metric of MetricList ("m", "rad", "s"; "" when unknown).
 std::string MetricUnit(const std::string& metric);
+/// What a metric of MetricList is, for tables and plots ("base position RMSE"); the name
+/// itself when unknown.
+std::string MetricLabel(const std::string& metric);
 
 /// One physics tick as the metrics see it (ground truth).
 struct MetricSample {
@@ -69,6 +77,10 @@ class MetricsRecorder {
   /// Whether a sample at time t [s] counts toward the errors (t >= settle_time).
   [[nodiscard]] bool Counts(double t) const { return t >= settle_time_ - 1e-12; }
   void Add(const MetricSample& sample);
+  /// The state estimate a controller step flew on at time t [s], against the truth then:
+  /// position [m] and velocity [m/s] errors (estimate - truth), attitude error [rad].
+  void AddEstimate(double t, const Eigen::Vector3d& position_error,
+                   const Eigen::Vector3d& velocity_error, double attitude_error);
   [[nodiscard]] EpisodeMetrics Finish() const;
 
  private:
@@ -78,6 +90,9 @@ class MetricsRecorder {
   bool arm_;
   RunningStats base_err_;
   RunningStats ee_err_;
+  RunningStats est_p_err_;
+  RunningStats est_v_err_;
+  RunningStats est_att_err_;
   EpisodeMetrics m_;
 };
 

@@ -45,6 +45,22 @@ control::Command PluginController::Update(const control::Observation& o,
   Copy3(o.servo_q, obs.servo_q);
   Copy3(o.servo_q_dot, obs.servo_q_dot);
   for (int i = 0; i < 4; ++i) obs.motor_command[i] = o.motor_command(i);
+  if (library_->abi >= 2) {
+    const estimator::StateEstimate& e = o.estimate;
+    dbc_estimate& d = obs.estimate;
+    d.stamp = e.stamp;
+    d.valid = e.valid ? 1.0 : 0.0;
+    Copy3(e.p_WB, d.p_WB);
+    Copy3(e.v_WB, d.v_WB);
+    d.q_WB[0] = e.q_WB.w();
+    d.q_WB[1] = e.q_WB.x();
+    d.q_WB[2] = e.q_WB.y();
+    d.q_WB[3] = e.q_WB.z();
+    Copy3(e.omega_B, d.omega_B);
+    Copy3(e.accel_bias_B, d.accel_bias_B);
+    Copy3(e.gyro_bias_B, d.gyro_bias_B);
+    for (int i = 0; i < 15; ++i) d.covariance_diag[i] = e.covariance_diag(i);
+  }
 
   dbc_reference ref{};
   Copy3(r.p_WB, ref.p_WB);

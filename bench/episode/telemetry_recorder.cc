@@ -15,6 +15,9 @@ std::vector<std::string> TelemetryRecorder::Columns() {
   add3("omega_B", "rad/s");
   add3("p_ref", "m");
   add3("v_ref", "m/s");
+  add3("p_WB_est", "m");
+  add3("v_WB_est", "m/s");
+  add3("attitude_error_B", "rad");
   add3("p_WE", "m");
   add3("p_WE_des", "m");
   for (int i = 0; i < 3; ++i) c.push_back("q_cmd." + std::to_string(i) + "[rad]");
@@ -52,6 +55,12 @@ void TelemetryRecorder::Row(const physics::TruthState& s, const TelemetryInputs&
   add3(s.omega_B);
   add3(in.reference.p_WB);
   add3(in.reference.v_WB);
+  // the flight computer's estimate beside the truth; the attitude error as the rotation vector
+  // of q_WB^-1 q_WB,est (B)
+  add3(in.estimate.p_WB);
+  add3(in.estimate.v_WB);
+  const Eigen::AngleAxisd error(s.q_WB.conjugate() * in.estimate.q_WB.normalized());
+  add3(error.angle() * error.axis());
   add3(s.p_WE);
   add3(in.p_WE_des);
   // the desired end-effector's joint angles, solved only for the rows written

@@ -8,6 +8,7 @@
 #include "bench/io/csv.h"
 #include "control/controller.h"
 #include "control/delta_kinematics.h"
+#include "estimator/state_estimator.h"
 #include "physics/truth_state.h"
 
 namespace deltabench::bench {
@@ -19,6 +20,7 @@ struct TelemetryInputs {
   const Eigen::Vector3d& p_AE_des;         ///< m, the same in frame A (q_cmd solved from it)
   const Eigen::Vector3d& servo_q_measured; ///< rad, encoders as the controller saw them
   const control::Command& command;         ///< of the last control step
+  const estimator::StateEstimate& estimate;  ///< the flight computer's, now
   bool motor_saturated;
 };
 

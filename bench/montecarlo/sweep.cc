@@ -173,20 +173,8 @@ std::vector<CellSpec> GridCells(const std::vector<SweepAxis>& axes) {
 }
 
 MetricDisplay DisplayOf(const std::string& metric) {
-  static const std::map<std::string, std::string> labels = {
-      {"base_rmse", "base position RMSE"},
-      {"base_max_error", "base max position error"},
-      {"ee_rmse", "end-effector RMSE (world)"},
-      {"ee_std", "end-effector error std (world)"},
-      {"ee_max_error", "end-effector max error (world)"},
-      {"max_tilt", "max tilt"},
-      {"motor_saturation_time", "motor saturation time"},
-      {"servo_saturation_time", "servo saturation time"},
-      {"closure_error_max", "max loop-closure error"},
-      {"duration", "flown duration"}};
   MetricDisplay d;
-  const auto it = labels.find(metric);
-  d.label = it != labels.end() ? it->second : metric;
+  d.label = MetricLabel(metric);
   d.unit = MetricUnit(metric);
   if (d.unit == "m") {
     d.unit = "mm";

@@ -51,6 +51,26 @@ void SceneBuilder::AddPart(SceneBody::Kind kind, const Eigen::Vector3d& size,
   scene_.bodies.push_back(body);
 }
 
+void SceneBuilder::AddGhost(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_W) {
+  using Kind = SceneBody::Kind;
+  const Eigen::Quaterniond q = q_W.normalized();
+  const double l = config_.quad.arm_length;
+  const double k = l / 0.18;
+  const double z_arm = config_.quad.rotor_height - 0.028 * k;
+  const Eigen::Vector3f cyan{0.2f, 0.85f, 0.95f};
+  constexpr float kOpacity = 0.35f;
+  AddPart(Kind::kBox, {0.11 * k, 0.085 * k, 0.030 * k}, cyan, p_W + q * Eigen::Vector3d(0, 0, z_arm),
+          q, 0.1f, kOpacity);
+  for (int i = 0; i < 4; ++i) {
+    const double a = 0.25 * kPi + 0.5 * kPi * i;
+    const Eigen::Vector3d radial{std::cos(a), std::sin(a), 0.0};
+    const Eigen::Quaterniond q_arm =
+        q * Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
+    AddPart(Kind::kBox, {l, 0.016 * k, 0.012 * k}, cyan,
+            p_W + q * (0.5 * l * radial + Eigen::Vector3d(0.0, 0.0, z_arm)), q_arm, 0.1f, kOpacity);
+  }
+}
+
 void SceneBuilder::AddBase(const physics::BodyPose& pose) {
   using Kind = SceneBody::Kind;
   const physics::QuadrotorConfig& quad = config_.quad;

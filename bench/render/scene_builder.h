@@ -50,6 +50,9 @@ class SceneBuilder {
   void AddTrajectory(const std::vector<Eigen::Vector3d>& points_W, TrajectoryKind kind);
   /// A suspended payload's cable from `top_W` to `bottom_W` [m].
   void AddCable(const Eigen::Vector3d& top_W, const Eigen::Vector3d& bottom_W);
+  /// A translucent outline of the base at the pose p_W [m], q_W (the flight computer's state
+  /// estimate beside the true vehicle).
+  void AddGhost(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_W);
   /// The wind arrow at `origin_W` [m] for the local wind `wind_W` [m/s].
   void SetWind(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& wind_W);
   /// One frame of an episode (snapshots and the viewer): the vehicle at `poses`, the base's

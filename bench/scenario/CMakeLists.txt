@@ -3,6 +3,7 @@
 deltabench_module(scenario
   SOURCES
     events.cc
+    estimator_params.cc
     flight_params.cc
     ini.cc
     manifest.cc
@@ -11,7 +12,7 @@ deltabench_module(scenario
     scenario.cc
     scenario_params.cc
     wind_params.cc
-  PUBLIC_DEPS deltabench::io deltabench::physics deltabench::control deltabench::wind
+  PUBLIC_DEPS deltabench::io deltabench::physics deltabench::control deltabench::estimator deltabench::wind
     deltabench::payloads nlohmann_json::nlohmann_json
   PRIVATE_DEPS Boost::program_options ${CMAKE_DL_LIBS})
 

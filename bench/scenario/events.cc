@@ -105,6 +105,10 @@ class EventParser {
       event_.value = Number(name, inline_value_, KeyRange("wind.direction"));
     } else if (name == "wind.gust") {
       ParseGust();
+    } else if (name == "mocap.dropout") {
+      event_.kind = EventKind::kMocapDropout;
+      Only({"duration"}, 0, false);
+      event_.value = Number("duration", Required("duration"), KeyRange("episode.duration"));
     } else if (name == "controller.switch") {
       event_.kind = EventKind::kControllerSwitch;
       Only({}, 1, false);
@@ -118,7 +122,7 @@ class EventParser {
     } else {
       Fail("unknown event '" + name +
            "' (expected payload.release, payload.attach, payload.belief, wind.speed=V, "
-           "wind.direction=DEG, wind.gust or controller.switch NAME)");
+           "wind.direction=DEG, wind.gust, mocap.dropout or controller.switch NAME)");
     }
     return event_;
   }
@@ -264,6 +268,8 @@ std::string EventKindName(EventKind kind) {
       return "wind.gust";
     case EventKind::kControllerSwitch:
       return "controller.switch";
+    case EventKind::kMocapDropout:
+      return "mocap.dropout";
   }
   return "unknown";
 }

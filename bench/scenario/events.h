@@ -19,6 +19,7 @@ enum class EventKind {
   kWindDirection,     ///< "wind.direction=DEG"
   kWindGust,          ///< "wind.gust amplitude=x,y,z [rise=..] [hold=..] [fall=..]"
   kControllerSwitch,  ///< "controller.switch NAME"
+  kMocapDropout,      ///< "mocap.dropout duration=D"
 };
 
 /// "payload.release", "payload.attach", ... (the event's name as written).
@@ -49,6 +50,10 @@ std::string EventKindName(EventKind kind);
 ///   wind.gust amplitude=x,y,z [rise=R] [hold=H] [fall=F]
 ///       a 1 - cosine gust [m/s, world] starting at the event's tick; R default 1 s, H 0 s,
 ///       F default R.
+///   mocap.dropout duration=D
+///       the motion capture loses the vehicle for D s [episode.duration's range]: no frame
+///       exposed from the event's tick until D later is delivered (the estimator coasts on
+///       the IMU); the differenced velocity restarts after the gap.
 ///   controller.switch NAME
 ///       a new controller NAME built from the same configuration (with the payload belief
 ///       in force at that time); its state starts fresh (integrators, filters and the arm
@@ -65,7 +70,7 @@ struct Event {
   std::string origin;             ///< "configs/x.ini:12 [events] release" or "--event"
   payloads::PayloadSpec payload;  ///< kPayloadAttach: the spec to attach
   bool update_belief{false};      ///< kPayloadAttach / kPayloadRelease: belief=update
-  /// kPayloadBelief: kg; kWindMeanSpeed: m/s; kWindDirection: deg
+  /// kPayloadBelief: kg; kWindMeanSpeed: m/s; kWindDirection: deg; kMocapDropout: s
   double value{0.0};
   wind::ScheduledGust gust;  ///< kWindGust, start = tick * dt
   std::string controller;    ///< kControllerSwitch

@@ -67,12 +67,13 @@ std::shared_ptr<const PluginLibrary> LoadPluginLibrary(const std::string& path,
   function(&name_fn, "dbc_name", false);
 
   const std::uint32_t version = library->abi_version();
-  if (version != DELTABENCH_CONTROLLER_ABI_VERSION) {
+  if (version < 1 || version > DELTABENCH_CONTROLLER_ABI_VERSION) {
     ::dlclose(handle);
-    throw InputError(where + ": plug-in ABI version " + std::to_string(version) + ", expected " +
-                     std::to_string(DELTABENCH_CONTROLLER_ABI_VERSION) +
+    throw InputError(where + ": plug-in ABI version " + std::to_string(version) +
+                     ", expected 1 to " + std::to_string(DELTABENCH_CONTROLLER_ABI_VERSION) +
                      " (rebuild it against this deltabench's control/plugin_abi.h)");
   }
+  library->abi = version;
   const char* name = name_fn != nullptr ? name_fn() : nullptr;
   library->name =
       (name != nullptr && name[0] != '\0') ? std::string(name) : fs::path(path).stem().string();

@@ -22,6 +22,7 @@ namespace deltabench::bench {
 struct PluginLibrary {
   std::string path;  ///< as given
   std::string name;  ///< dbc_name() when exported and non-empty, else the file stem
+  std::uint32_t abi{0};  ///< its DELTABENCH_CONTROLLER_ABI_VERSION (1 or 2)
   std::uint32_t (*abi_version)() = nullptr;
   void* (*create)(const dbc_kv* config, std::size_t n, char* error,
                   std::size_t error_size) = nullptr;

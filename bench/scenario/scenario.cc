@@ -98,6 +98,13 @@ void ValidateScenario(const ScenarioConfig& config) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+  try {
+    estimator::Validate(ResolveEstimatorConfig(config));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string(e.what()) +
+                     " (unset, estimator.pose_latency is mocap.latency and the noises are the "
+                     "sensors')");
+  }
   (void)ResolveEvents(config);  // the [events] section: syntax and sequence
   ValidateControllerKeys(config);  // reference_method.*, controller.plugin and [plugin]
 }

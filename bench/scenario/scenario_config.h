@@ -9,6 +9,7 @@
 #include "control/controller.h"
 #include "control/controller_factory.h"
 #include "control/trajectory.h"
+#include "estimator/estimator_config.h"
 #include "physics/sensors.h"
 #include "physics/vehicle_config.h"
 #include "wind/wind_config.h"
@@ -52,6 +53,23 @@ struct ReferenceConfig {
   control::Reference::EffectorFrame effector_frame{control::Reference::EffectorFrame::kArm};
 };
 
+/// The flight computer's state estimator (`[estimator]`). The sensor-model fields of
+/// `config` (noise densities, bias walks and initial biases, pose noise, pose latency) are
+/// NaN unless set: then the estimator is told the sensor configuration's values
+/// (ResolveEstimatorConfig); rates and gravity always come from the sensors and the world.
+struct EstimatorSettings {
+  std::string type{"ekf"};  ///< "ekf" | "complementary" | "raw" (the latest samples as they arrive)
+  estimator::EstimatorConfig config{[] {
+    estimator::EstimatorConfig c;
+    const double unset = std::nan("");
+    c.accel_noise_density = c.gyro_noise_density = unset;
+    c.accel_bias_random_walk = c.gyro_bias_random_walk = unset;
+    c.accel_bias_initial_std = c.gyro_bias_initial_std = unset;
+    c.position_noise_std = c.attitude_noise_std = c.pose_latency = unset;
+    return c;
+  }()};
+};
+
 /// One timed event as configured (syntax and rules in bench/events.h).
 struct EventEntry {
   std::string name;    ///< its `[events]` key ("release"), or "--event N"
@@ -76,6 +94,7 @@ struct ScenarioConfig {
   control::ControllerConfig control;    ///< gains, rate loop, mixer, arm (belief filled in)
   BeliefConfig belief;
   physics::SensorConfig sensors;
+  EstimatorSettings estimator;
   /// The wind. turbulence.model is derived: none when `turbulence_on` is false, else
   /// `turbulence_model` (see ResolveWindConfig).
   wind::WindConfig wind;
@@ -85,6 +104,15 @@ struct ScenarioConfig {
   /// order, ties in this order.
   std::vector<EventEntry> events;
 };
+
+/// The estimator configuration an episode uses: the settings, with every unset sensor-model
+/// field taken from the sensors (ideal sensors: each noise at least kIdealNoiseFloor of its
+/// unit, so that the filter stays well posed) and the rates and gravity from the sensors.
+estimator::EstimatorConfig ResolveEstimatorConfig(const ScenarioConfig& config);
+
+/// The smallest noise (in each noise field's unit) the estimator is told of, with ideal
+/// sensors.
+inline constexpr double kIdealNoiseFloor = 1e-6;
 
 /// The wind configuration an episode uses (turbulence model resolved).
 inline wind::WindConfig ResolveWindConfig(const ScenarioConfig& config) {

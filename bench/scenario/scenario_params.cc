@@ -258,6 +258,7 @@ void RegisterScenarioParams(ParamTable* table) {
   RegisterPayload(table);
   RegisterReferences(table);
   RegisterFlightParams(table);
+  RegisterEstimatorParams(table);
   RegisterWindParams(table);
 }
 

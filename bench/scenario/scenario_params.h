@@ -11,6 +11,9 @@ void RegisterScenarioParams(ParamTable* table);
 /// Controller, belief, sensor and termination keys (part of the scenario table).
 void RegisterFlightParams(ParamTable* table);
 
+/// [estimator] keys (part of the scenario table).
+void RegisterEstimatorParams(ParamTable* table);
+
 /// [wind] keys (part of the scenario table).
 void RegisterWindParams(ParamTable* table);
 

@@ -88,6 +88,7 @@ struct Controls {
   float gust_rise{0.5f};       // s
   float payload_mass{0.2f};    // kg
   bool tell_controller{false};
+  bool show_estimate{true};  // the estimated pose as a ghost beside the true one
   int controller{0};
   int camera{0};  // 0..3 presets, 4 orbit
   double orbit_yaw{0.0};
@@ -130,10 +131,11 @@ void FollowEvent(const bench::Event& e, const std::vector<std::string>& controll
   }
 }
 
-render::Scene BuildScene(const bench::ScenarioConfig& config, const Frame& f) {
+render::Scene BuildScene(const bench::ScenarioConfig& config, const Frame& f, bool ghost) {
   render::SceneBuilder builder(config.vehicle);
   builder.AddEpisodeFrame(f.poses, f.base_ref, f.base_path, f.ee_ref, f.ee_path, f.p_WB,
                           f.wind_W);
+  if (ghost && f.estimate_valid) builder.AddGhost(f.p_WB_est, f.q_WB_est);
   return builder.scene();
 }
 
@@ -340,6 +342,7 @@ int RunViewer(const bench::ScenarioConfig& config, const ViewerOptions& options,
     }
     const char* cameras[] = {"chase", "side", "top", "effector", "orbit (drag / wheel)"};
     ImGui::Combo("camera", &c.camera, cameras, 5);
+    ImGui::Checkbox("estimated pose (ghost)", &c.show_estimate);
 
     ImGui::Separator();
     const std::vector<std::string> recorded = session.Recorded();
@@ -392,7 +395,7 @@ int RunViewer(const bench::ScenarioConfig& config, const ViewerOptions& options,
     glDisable(GL_SCISSOR_TEST);
     glDisable(GL_BLEND);
     if (fbw > 0 && fbh > 0 && f.tick >= 0) {
-      renderer->Draw(BuildScene(config, f), ViewCamera(c, f), 0, fbw, fbh);
+      renderer->Draw(BuildScene(config, f, c.show_estimate), ViewCamera(c, f), 0, fbw, fbh);
     } else {
       glClearColor(0.95f, 0.96f, 0.97f, 1.0f);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

@@ -167,6 +167,9 @@ void Session::Fly() {
     f.p_WE = s.p_WE;
     f.p_WE_des = v.p_WE_des;
     f.wind_W = s.wind_W;
+    f.estimate_valid = v.estimate.valid;
+    f.p_WB_est = v.estimate.p_WB;
+    f.q_WB_est = v.estimate.q_WB;
     f.payload_attached = v.sim.payload_attached();
     if (s.tick % kTrailPeriod == 0) {
       PushCapped(&f.base_path, s.p_WB);

@@ -26,6 +26,10 @@ struct Frame {
   Eigen::Vector3d p_WE{Eigen::Vector3d::Zero()};      ///< m, end-effector
   Eigen::Vector3d p_WE_des{Eigen::Vector3d::Zero()};  ///< m, desired end-effector
   Eigen::Vector3d wind_W{Eigen::Vector3d::Zero()};    ///< m/s, wind at the base
+  /// the flight computer's state estimate of the base pose (valid once it started)
+  bool estimate_valid{false};
+  Eigen::Vector3d p_WB_est{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond q_WB_est{Eigen::Quaterniond::Identity()};
   bool payload_attached{false};
   std::string controller;  ///< the controller flying now
   /// trajectories [m], one point every Session::kTrailPeriod ticks

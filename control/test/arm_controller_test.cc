@@ -1,4 +1,5 @@
 #include "control/arm_controller.h"
+#include "control/test/raw_estimate.h"
 
 #include <gtest/gtest.h>
 
@@ -47,7 +48,7 @@ TEST(ArmControllerTest, TracksSlowCircleInArmFrame) {
     const double error = (kin.Forward(servos.q) - ref.p_E).norm();
     if (t < 0.05) early_error = std::max(early_error, error);
     if (t > 1.5) late_error = std::max(late_error, error);
-    const Eigen::Vector3d command = arm.Update(obs, ref);
+    const Eigen::Vector3d command = arm.Update(control::test::WithRawEstimate(obs), ref);
     ASSERT_EQ(arm.status().hold, ArmHold::kNone) << t;
     ASSERT_TRUE(command.allFinite());
     servos.Step(command, kDt);
@@ -110,7 +111,7 @@ TEST(ArmControllerTest, WorldReferenceHoldsEffectorStillOnMovingBase) {
     world_error = std::max(world_error, (effector_W(t, servos.q) - target_W).norm());
     arm_motion = std::max(
         arm_motion, (kin.Forward(servos.q) - kin.Forward(Eigen::Vector3d::Constant(0.35))).norm());
-    const Eigen::Vector3d command = arm.Update(obs, ref);
+    const Eigen::Vector3d command = arm.Update(control::test::WithRawEstimate(obs), ref);
     ASSERT_EQ(arm.status().hold, ArmHold::kNone) << t;
     servos.Step(command, kDt);
   }
@@ -126,18 +127,18 @@ TEST(ArmControllerTest, UnreachableOrSingularTargetHolds) {
   obs.servo_q = Eigen::Vector3d::Constant(0.35);
   Reference ref;
   ref.p_E = Eigen::Vector3d(0.0, 0.0, -0.40);  // beyond L_u + L_l
-  EXPECT_EQ(arm.Update(obs, ref), Eigen::Vector3d::Zero());
+  EXPECT_EQ(arm.Update(control::test::WithRawEstimate(obs), ref), Eigen::Vector3d::Zero());
   EXPECT_EQ(arm.status().hold, ArmHold::kTargetOutOfReach);
 
   // measured angles outside the joint bounds
   ref.p_E = Eigen::Vector3d(0.0, 0.0, -0.12);
   obs.servo_q = Eigen::Vector3d(0.35, 0.35, 2.0);
-  EXPECT_EQ(arm.Update(obs, ref), Eigen::Vector3d::Zero());
+  EXPECT_EQ(arm.Update(control::test::WithRawEstimate(obs), ref), Eigen::Vector3d::Zero());
   EXPECT_EQ(arm.status().hold, ArmHold::kForwardFailed);
 
   // slightly past a bound (quantisation): clamped onto it, tracking goes on
   obs.servo_q = Eigen::Vector3d(0.35, 0.35, arm.kinematics().geometry().q_max + 0.01);
-  (void)arm.Update(obs, ref);
+  (void)arm.Update(control::test::WithRawEstimate(obs), ref);
   EXPECT_EQ(arm.status().hold, ArmHold::kNone);
   EXPECT_NEAR((arm.status().p_AE - arm.kinematics().Forward(Eigen::Vector3d(
                                        0.35, 0.35, arm.kinematics().geometry().q_max)))
@@ -149,7 +150,7 @@ TEST(ArmControllerTest, UnreachableOrSingularTargetHolds) {
   strict.arm_geometry.singularity_tolerance = 0.99;
   ArmController singular({}, strict);
   obs.servo_q = Eigen::Vector3d::Constant(0.35);
-  EXPECT_EQ(singular.Update(obs, ref), Eigen::Vector3d::Zero());
+  EXPECT_EQ(singular.Update(control::test::WithRawEstimate(obs), ref), Eigen::Vector3d::Zero());
   EXPECT_EQ(singular.status().hold, ArmHold::kSingular);
 
   // back in reach: tracking resumes, toward the target. At rest (q_dot = 0, v_d = 0) the
@@ -157,7 +158,7 @@ TEST(ArmControllerTest, UnreachableOrSingularTargetHolds) {
   // asks for, J q_dot, points along p_d - p: the angle between them is round-off (bound
   // 1e-9 rad; a 3x3 solve of condition number ~10 loses a few digits of 1e-16), and its size
   // is K_p |p_d - p| (not velocity-limited here).
-  const Eigen::Vector3d cmd = arm.Update(obs, ref);
+  const Eigen::Vector3d cmd = arm.Update(control::test::WithRawEstimate(obs), ref);
   EXPECT_EQ(arm.status().hold, ArmHold::kNone);
   ASSERT_FALSE(arm.status().velocity_limited);
   const Eigen::Vector3d toward = ref.p_E - arm.kinematics().Forward(obs.servo_q);
@@ -180,12 +181,12 @@ TEST(ArmControllerTest, CommandIsScaledToTheVelocityLimit) {
   Reference ref;
   ref.p_E = arm.kinematics().Forward(obs.servo_q) + Eigen::Vector3d(0.03, 0.0, -0.02);
   ref.v_E = Eigen::Vector3d(0.5, 0.0, 0.0);
-  const Eigen::Vector3d command = arm.Update(obs, ref);
+  const Eigen::Vector3d command = arm.Update(control::test::WithRawEstimate(obs), ref);
   EXPECT_TRUE(arm.status().velocity_limited);
   EXPECT_NEAR(command.cwiseAbs().maxCoeff(), 1.0, 1e-12);
   // same direction as the unlimited command
   ArmController free_arm({}, vehicle);
-  const Eigen::Vector3d unlimited = free_arm.Update(obs, ref);
+  const Eigen::Vector3d unlimited = free_arm.Update(control::test::WithRawEstimate(obs), ref);
   EXPECT_NEAR(command.normalized().dot(unlimited.normalized()), 1.0, 1e-12);
   EXPECT_THROW(ArmController(ArmControllerConfig{8.0, 0.1, 0.0, 0.05}, vehicle),
                std::invalid_argument);

@@ -11,6 +11,7 @@
 #include "control/attitude_control.h"
 #include "control/controller_factory.h"
 #include "control/inner_loop.h"
+#include "control/test/raw_estimate.h"
 
 namespace deltabench::control {
 namespace {
@@ -59,14 +60,14 @@ TEST_P(TrimEveryControllerTest, FirstUpdateAtTheTrimGivesItsThrustAndAttitude) {
   const Scene scene = SteadyScene(config.vehicle);
   const std::unique_ptr<Controller> c = MakeController(GetParam(), config);
   ASSERT_TRUE(c->Trim(scene.trim));
-  const Command cmd = c->Update(scene.observation, scene.trim.reference);
+  const Command cmd = c->Update(control::test::WithRawEstimate(scene.observation), scene.trim.reference);
   EXPECT_NEAR(cmd.thrust, scene.trim.thrust, 1e-9 * scene.trim.thrust);
   EXPECT_LT(cmd.body_rates.norm(), 1e-9);  // the attitude is the setpoint already
   // and it stays there: a few more steps at the same point
   Observation o = scene.observation;
   for (int k = 1; k <= 20; ++k) {
     o.t = o.mocap_stamp = o.imu_stamp = o.servo_stamp = 0.01 * k;
-    const Command next = c->Update(o, scene.trim.reference);
+    const Command next = c->Update(control::test::WithRawEstimate(o), scene.trim.reference);
     EXPECT_NEAR(next.thrust, scene.trim.thrust, 1e-6 * scene.trim.thrust) << k;
     EXPECT_LT(next.body_rates.norm(), 1e-6) << k;
   }
@@ -88,7 +89,7 @@ TEST(TrimTest, Px4WithoutTheEstimatorKeepsItsHoverThrustAndTheVerticalIntegrator
   EXPECT_NEAR(c.hover_thrust(), config.vehicle.mass * config.vehicle.gravity /
                                     config.vehicle.MaxCollectiveThrust(), 1e-12);
   EXPECT_GT(c.velocity_integral().z(), 1.0);  // 25 % more than m_B g
-  const Command cmd = c.Update(scene.observation, scene.trim.reference);
+  const Command cmd = c.Update(control::test::WithRawEstimate(scene.observation), scene.trim.reference);
   EXPECT_NEAR(cmd.thrust, scene.trim.thrust, 1e-9 * scene.trim.thrust);
   EXPECT_LT(cmd.body_rates.norm(), 1e-9);
 }

@@ -10,6 +10,7 @@
 #include "control/controller_factory.h"
 #include "control/mixer.h"
 #include "control/rate_controller.h"
+#include "control/test/raw_estimate.h"
 
 namespace deltabench::control {
 namespace {
@@ -75,7 +76,7 @@ class IdealQuad {
         obs.specific_force_B = q.conjugate() * (acc_ + vm.gravity * Eigen::Vector3d::UnitZ());
         obs.servo_q = Eigen::Vector3d::Constant(0.35);
         obs.motor_command = mix_.omega;
-        command_ = controller_.Update(obs, reference);
+        command_ = controller_.Update(control::test::WithRawEstimate(obs), reference);
         commands.push_back(command_);
         finite = finite && std::isfinite(command_.thrust) && command_.body_rates.allFinite() &&
                  command_.servo_velocity.allFinite();
@@ -375,8 +376,8 @@ TEST(Px4ControllerTest, ResetRestoresIdenticalOutputs) {
         Eigen::AngleAxisd(0.001 * k, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()));
     obs.omega_B = Eigen::Vector3d(0.01, -0.02, 0.03) * std::sin(0.1 * k);
     obs.specific_force_B = Eigen::Vector3d(0.1, 0.0, 9.81);
-    const Command a = fresh.Update(obs, ref);
-    const Command b = reset.Update(obs, ref);
+    const Command a = fresh.Update(control::test::WithRawEstimate(obs), ref);
+    const Command b = reset.Update(control::test::WithRawEstimate(obs), ref);
     ASSERT_TRUE(std::isfinite(a.thrust) && a.body_rates.allFinite());
     ASSERT_EQ(a.thrust, b.thrust);
     ASSERT_EQ(a.body_rates, b.body_rates);
@@ -394,13 +395,13 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   obs.servo_q = Eigen::Vector3d::Constant(0.35);
   Reference ref;
   ref.p_WB = obs.p_WB;
-  const Command c = controller.Update(obs, ref);
+  const Command c = controller.Update(control::test::WithRawEstimate(obs), ref);
   EXPECT_NEAR(c.thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
   EXPECT_NEAR(c.body_rates.norm(), 0.0, 1e-12);
   // a position error east (+x_W) tilts toward +x: positive pitch rate in FLU
   ref.p_WB.x() += 0.5;
   obs.t = 0.01;
-  const Command d = controller.Update(obs, ref);
+  const Command d = controller.Update(control::test::WithRawEstimate(obs), ref);
   EXPECT_GT(d.body_rates.y(), 0.1);
   EXPECT_NEAR(d.body_rates.x(), 0.0, 1e-9);
   // the payload belief is not PX4's: its thrust law is the vehicle's m_B (model.md §3)
@@ -409,7 +410,7 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   Px4Controller loaded(with_payload.px4, with_payload.arm, with_payload.vehicle);
   obs.t = 0.0;
   ref.p_WB = obs.p_WB;
-  EXPECT_NEAR(loaded.Update(obs, ref).thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
+  EXPECT_NEAR(loaded.Update(control::test::WithRawEstimate(obs), ref).thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
 }
 
 // Told of a payload change, px4 moves its hover thrust by the mass change: the thrust steps
@@ -422,10 +423,10 @@ TEST(Px4ControllerTest, PayloadBeliefUpdateStepsTheHoverThrust) {
   obs.servo_q = Eigen::Vector3d::Constant(0.35);
   Reference ref;
   ref.p_WB = obs.p_WB;
-  const double before = controller.Update(obs, ref).thrust;
+  const double before = controller.Update(control::test::WithRawEstimate(obs), ref).thrust;
   ASSERT_TRUE(controller.SetPayloadBelief(0.3));
   obs.t = 0.01;
-  const double after = controller.Update(obs, ref).thrust;
+  const double after = controller.Update(control::test::WithRawEstimate(obs), ref).thrust;
   EXPECT_NEAR(after - before, 0.3 * config.vehicle.gravity, 1e-9);
   EXPECT_NEAR(controller.hover_thrust(),
               (config.vehicle.mass + 0.3) * config.vehicle.gravity /

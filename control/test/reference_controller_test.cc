@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "control/controller_factory.h"
+#include "control/test/raw_estimate.h"
 
 namespace deltabench::control {
 namespace {
@@ -51,7 +52,7 @@ std::vector<Step> RecordedInputs(const VehicleModel& vehicle) {
 
 std::vector<Command> Fly(Controller& c, const std::vector<Step>& steps) {
   std::vector<Command> out;
-  for (const Step& s : steps) out.push_back(c.Update(s.observation, s.reference));
+  for (const Step& s : steps) out.push_back(c.Update(control::test::WithRawEstimate(s.observation), s.reference));
   return out;
 }
 
@@ -139,7 +140,7 @@ TEST(MassModelTest, OuterLoopUsesTheVehicleMassWithoutThePayload) {
     o.servo_q = Eigen::Vector3d::Constant(0.35);
     Reference ref;
     ref.p_WB = o.p_WB;
-    const Command cmd = c->Update(o, ref);
+    const Command cmd = c->Update(control::test::WithRawEstimate(o), ref);
     EXPECT_NEAR(cmd.thrust, config.vehicle.mass * config.vehicle.gravity, 1e-9) << name;
   }
 }
@@ -162,7 +163,7 @@ TEST(EsoInputTest, EstimatesTheForceTheThrustDoesNotExplain) {
   for (int k = 0; k < 600; ++k) {
     o.t = 0.01 * k;
     o.mocap_stamp = o.imu_stamp = o.servo_stamp = o.t;
-    (void)eso.Update(o, ref);
+    (void)eso.Update(control::test::WithRawEstimate(o), ref);
   }
   EXPECT_GT(eso.acceleration_command().norm(), 1.0);
   EXPECT_NEAR(eso.eso().disturbance().z(), f / v.mass, 1e-6);

@@ -116,7 +116,13 @@ static void rotation(const double q[4], double R[3][3]) {
   R[2][2] = 1 - 2 * (x * x + y * y);
 }
 
+#ifdef PD_CONTROLLER_ABI_V1
+/* built as a version-1 plug-in (the test suite's check that those keep working): it reports
+ * version 1 and flies on the motion-capture fields, which is all version 1 had */
+DBC_EXPORT uint32_t dbc_abi_version(void) { return 1; }
+#else
 DBC_EXPORT uint32_t dbc_abi_version(void) { return DELTABENCH_CONTROLLER_ABI_VERSION; }
+#endif
 
 DBC_EXPORT const char* dbc_name(void) { return "example_pd"; }
 
@@ -171,6 +177,7 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
   const pd_config* c = &p->config;
   double dt = 0.0, a[3], F[3], R[3][3], Rd[3][3], zd[3], xc[3], yd[3], xd[3], e[3];
   double f_xy, f_xy_max, fn;
+  const double *p_WB, *v_WB, *q_WB;
   int i, j, k;
   if (p == NULL) {
     snprintf(error, error_size, "dbc_update called without an instance");
@@ -179,13 +186,23 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
   if (p->started) dt = clamp(o->t - p->t_prev, 0.0, 0.1);
   p->started = 1;
   p->t_prev = o->t;
+#ifdef PD_CONTROLLER_ABI_V1
+  p_WB = o->p_WB;
+  v_WB = o->v_WB;
+  q_WB = o->q_WB;
+#else
+  /* the flight computer's state estimate once it has started, the mocap sample before */
+  p_WB = o->estimate.valid > 0.0 ? o->estimate.p_WB : o->p_WB;
+  v_WB = o->estimate.valid > 0.0 ? o->estimate.v_WB : o->v_WB;
+  q_WB = o->estimate.valid > 0.0 ? o->estimate.q_WB : o->q_WB;
+#endif
 
   /* position PID -> desired acceleration -> desired force (world) */
   for (i = 0; i < 3; ++i) {
-    const double e_p = r->p_WB[i] - o->p_WB[i];
+    const double e_p = r->p_WB[i] - p_WB[i];
     p->integral[i] = clamp(p->integral[i] + c->ki * e_p * dt, -c->integral_limit,
                            c->integral_limit);
-    a[i] = r->a_WB[i] + c->kp * e_p + c->kd * (r->v_WB[i] - o->v_WB[i]) + p->integral[i];
+    a[i] = r->a_WB[i] + c->kp * e_p + c->kd * (r->v_WB[i] - v_WB[i]) + p->integral[i];
     F[i] = c->mass * a[i];
   }
   F[2] += c->mass * c->gravity;
@@ -198,7 +215,7 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
   }
 
   /* thrust: the desired force along the current body z */
-  rotation(o->q_WB, R);
+  rotation(q_WB, R);
   cmd->thrust = clamp(F[0] * R[0][2] + F[1] * R[1][2] + F[2] * R[2][2], 0.0, c->thrust_max);
 
   /* desired attitude: z along F, heading yaw_d */

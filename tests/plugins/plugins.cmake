@@ -7,7 +7,13 @@ enable_language(C)
 add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin
   ${CMAKE_BINARY_DIR}/examples/controller_plugin)
 set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR)
-set(DELTABENCH_TEST_PLUGINS pd_controller)
+# the example built as a version-1 plug-in (it reports ABI 1 and reads the version-1 fields)
+add_library(pd_controller_v1 MODULE ${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin/pd_controller.c)
+target_include_directories(pd_controller_v1 PRIVATE ${DELTABENCH_ROOT})
+target_compile_definitions(pd_controller_v1 PRIVATE PD_CONTROLLER_ABI_V1=1)
+set_target_properties(pd_controller_v1 PROPERTIES C_STANDARD 99 PREFIX "lib" C_VISIBILITY_PRESET hidden)
+target_link_libraries(pd_controller_v1 PRIVATE m)
+set(DELTABENCH_TEST_PLUGINS pd_controller pd_controller_v1)
 foreach(kind IN LISTS DELTABENCH_BROKEN_PLUGINS)
   string(TOLOWER ${kind} lower)
   add_library(broken_${lower} MODULE ${CMAKE_CURRENT_LIST_DIR}/broken_plugin.c)
@@ -21,6 +27,7 @@ foreach(kind IN LISTS DELTABENCH_BROKEN_PLUGINS)
 endforeach()
 set(DELTABENCH_PLUGIN_DEFINITIONS
   DELTABENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:pd_controller>"
+  DELTABENCH_EXAMPLE_PLUGIN_V1="$<TARGET_FILE:pd_controller_v1>"
   DELTABENCH_BROKEN_MISSING_UPDATE="$<TARGET_FILE:broken_missing_update>"
   DELTABENCH_BROKEN_ABI_VERSION="$<TARGET_FILE:broken_abi_version>"
   DELTABENCH_BROKEN_NAN="$<TARGET_FILE:broken_nan>"

@@ -52,7 +52,7 @@ TEST(PluginLoadTest, MissingSymbolIsNamed) {
 
 TEST(PluginLoadTest, WrongAbiVersionShowsFoundAndExpected) {
   const std::string msg = LoadError(DELTABENCH_BROKEN_ABI_VERSION);
-  EXPECT_NE(msg.find("plug-in ABI version 999, expected 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("plug-in ABI version 999, expected 1 to 2"), std::string::npos) << msg;
 }
 
 TEST(PluginLoadTest, NameIsDbcNameOrTheFileStem) {
@@ -68,7 +68,7 @@ TEST(PluginCliTest, BadPluginsExitTwoWithTheReason) {
   } cases[] = {
       {"no/such/libctrl.so", "no such file"},
       {DELTABENCH_BROKEN_MISSING_UPDATE, "does not export dbc_update()"},
-      {DELTABENCH_BROKEN_ABI_VERSION, "plug-in ABI version 999, expected 1"},
+      {DELTABENCH_BROKEN_ABI_VERSION, "plug-in ABI version 999, expected 1 to 2"},
   };
   for (const auto& c : cases) {
     for (const char* command : {"run", "batch"}) {
@@ -196,6 +196,32 @@ TEST(PluginCliTest, ExamplePluginFliesInRunAndBatch) {
   for (const char* failed : {"non_finite", "controller_error", "position_bound"}) {
     EXPECT_EQ(csv.find(failed), std::string::npos) << csv;
   }
+}
+
+// ABI version 2 appends the state estimate to dbc_observation; a version-1 plug-in keeps
+// working unchanged. The example built as version 1 flies on the mocap fields, the example
+// (version 2) on the estimate: with estimator.type = raw the estimate is the mocap sample, so
+// the two fly the same episode to the same bytes; with the EKF they differ (the version-2
+// plug-in sees the estimate).
+TEST(PluginEpisodeTest, VersionOnePluginsKeepWorkingAndVersionTwoSeesTheEstimate) {
+  EXPECT_EQ(LoadPluginLibrary(DELTABENCH_EXAMPLE_PLUGIN_V1)->abi, 1u);
+  EXPECT_EQ(LoadPluginLibrary(DELTABENCH_EXAMPLE_PLUGIN)->abi, 2u);
+  std::string telemetry[2][2];
+  const char* types[2] = {"raw", "ekf"};
+  const char* plugins[2] = {DELTABENCH_EXAMPLE_PLUGIN_V1, DELTABENCH_EXAMPLE_PLUGIN};
+  for (int e = 0; e < 2; ++e) {
+    for (int v = 0; v < 2; ++v) {
+      const fs::path out = Dir(std::string("abi_") + types[e] + std::to_string(v));
+      const CliResult r = Cli({"run", "configs/vehicle.ini", "--controller-plugin", plugins[v],
+                               "--set", std::string("estimator.type=") + types[e], "--set",
+                               "plugin.mass=1.382", "--duration", "2", "--out", out.string()});
+      ASSERT_EQ(r.code, 0) << r.err;
+      telemetry[e][v] = Slurp(out / "telemetry.csv");
+      ASSERT_FALSE(telemetry[e][v].empty());
+    }
+  }
+  EXPECT_EQ(telemetry[0][0], telemetry[0][1]);  // raw: the same episode
+  EXPECT_NE(telemetry[1][0], telemetry[1][1]);  // ekf: the version-2 plug-in flies on it
 }
 
 }  // namespace
