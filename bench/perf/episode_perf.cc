@@ -98,7 +98,10 @@ void BM_Targets(benchmark::State& state) {
   const std::vector<std::string> full_keys = {"episode.duration=10", "controller.name=ndob_hpf",
                                               "wind.speed=3", "wind.turbulence=moderate",
                                               "wind.turbulence_model=dryden"};
-  const ScenarioConfig full = LoadScenario(file, full_keys);
+  const ScenarioConfig full = LoadScenario(file, full_keys);  // estimator.type = ekf
+  std::vector<std::string> raw_keys = full_keys;
+  raw_keys.push_back("estimator.type=raw");  // without the estimator: the latest samples
+  const ScenarioConfig full_raw = LoadScenario(file, raw_keys);
   std::vector<std::string> startup_keys = full_keys;
   startup_keys.push_back("episode.duration=0.001");
   const ScenarioConfig startup = LoadScenario(file, startup_keys);
@@ -117,16 +120,19 @@ void BM_Targets(benchmark::State& state) {
 
   for (auto _ : state) {
     std::vector<double> full_tick, physics_tick, startup_s, ratio_physics, ratio_startup,
-        ratio_telemetry, quad_tick;
+        ratio_telemetry, quad_tick, raw_tick, ratio_raw_physics;
     double closure = 0.0;
     double unused = 0.0;
     for (int r = 0; r < kRounds; ++r) {
       const double f = EpisodeSeconds(full, {}, &closure);
+      const double fr = EpisodeSeconds(full_raw, {}, &unused);
       const double p = PhysicsSecondsPerTick(full, ticks);
       const double tel = EpisodeSeconds(full, with_telemetry, &unused);
       const double st = EpisodeSeconds(startup, {}, &unused);
       const double q = EpisodeSeconds(quad, {}, &unused) / quad_ticks;
       full_tick.push_back(f / static_cast<double>(ticks));
+      raw_tick.push_back(fr / static_cast<double>(ticks));
+      ratio_raw_physics.push_back(fr / static_cast<double>(ticks) / p);
       physics_tick.push_back(p);
       startup_s.push_back(st);
       ratio_physics.push_back(f / static_cast<double>(ticks) / p);
@@ -138,6 +144,8 @@ void BM_Targets(benchmark::State& state) {
     const double quad_med = Median(quad_tick);
     state.counters["1_full_rtf"] = dt / full_med;
     state.counters["1_full_us_per_tick"] = full_med * 1e6;
+    state.counters["1_full_raw_rtf"] = dt / Median(raw_tick);
+    state.counters["2_allin_raw_over_physics"] = Median(ratio_raw_physics);
     state.counters["1_closure_max_mm"] = closure * 1e3;
     state.counters["2_physics_us_per_step"] = Median(physics_tick) * 1e6;
     state.counters["2_allin_over_physics"] = Median(ratio_physics);
@@ -149,13 +157,16 @@ void BM_Targets(benchmark::State& state) {
 
     std::printf(
         "targets (CPU time, medians of %d interleaved rounds):\n"
-        "  1 full model 1 kHz: %.2f us/tick, %.1fx real time (target >= 40), closure max %.4f mm\n"
-        "  2 all-in / physics step: %.2f / %.2f us, ratio %.3f (target <= 1.10)\n"
+        "  1 full model 1 kHz, EKF: %.2f us/tick, %.1fx real time (target >= 55), closure max "
+        "%.4f mm\n"
+        "    without the estimator (raw): %.2f us/tick, %.1fx real time\n"
+        "  2 all-in / physics step: %.2f / %.2f us, ratio %.3f (target <= 1.10); raw %.3f\n"
         "  3 vehicle only 240 Hz px4: %.2f us/tick, %.0fx real time (target >= 450)\n"
         "  4 start-up: %.3f ms = %.2f %% of a 10 s episode (target <= 5 %%)\n"
         "  5 telemetry on / off: %.3f (target <= 1.10)\n",
-        kRounds, full_med * 1e6, dt / full_med, closure * 1e3, full_med * 1e6,
-        Median(physics_tick) * 1e6, Median(ratio_physics), quad_med * 1e6, quad_dt / quad_med,
+        kRounds, full_med * 1e6, dt / full_med, closure * 1e3, Median(raw_tick) * 1e6,
+        dt / Median(raw_tick), full_med * 1e6, Median(physics_tick) * 1e6, Median(ratio_physics),
+        Median(ratio_raw_physics), quad_med * 1e6, quad_dt / quad_med,
         Median(startup_s) * 1e3, 100.0 * Median(ratio_startup), Median(ratio_telemetry));
   }
   std::filesystem::remove(csv);
