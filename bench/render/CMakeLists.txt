@@ -12,6 +12,7 @@ deltabench_module(render
   SOURCES
     bitmap_font.cc
     camera.cc
+    gl_check.cc
     image.cc
     mesh_data.cc
     offscreen_renderer.cc

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/render/gl_check.h"
 #include "bench/render/scene_renderer.h"
 
 namespace deltabench::render {
@@ -74,20 +75,54 @@ struct DisplayCandidate {
   std::string label;
 };
 
-void CheckGl(const char* where) {
-  const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) {
-    std::ostringstream s;
-    s << "render: OpenGL error 0x" << std::hex << e << " in " << where;
-    throw std::runtime_error(s.str());
-  }
-}
-
-
 bool EnvSet(const char* name) {
   const char* v = std::getenv(name);
   return v != nullptr && v[0] != '\0' && std::strcmp(v, "0") != 0;
 }
+
+// A new renderbuffer of `format`, width x height px with `samples` samples per pixel (1: not
+// multisampled), attached at `attachment` of the bound framebuffer.
+GLuint AttachRenderbuffer(int samples, GLenum format, GLenum attachment, int width, int height) {
+  GLuint renderbuffer = 0;
+  glGenRenderbuffers(1, &renderbuffer);
+  glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer);
+  if (samples > 1) {
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, width, height);
+  } else {
+    glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+  }
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, renderbuffer);
+  return renderbuffer;
+}
+
+// A framebuffer with an RGBA8 colour and a 24-bit depth renderbuffer.
+struct RenderTarget {
+  GLuint fbo{0};
+  GLuint colour{0};
+  GLuint depth{0};
+
+  // Creates the GL objects at width x height px, `samples` samples per pixel, and leaves the
+  // framebuffer bound. Throws std::runtime_error if the framebuffer is incomplete.
+  void Create(int samples, int width, int height) {
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    colour = AttachRenderbuffer(samples, GL_RGBA8, GL_COLOR_ATTACHMENT0, width, height);
+    depth = AttachRenderbuffer(samples, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT, width, height);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("render: framebuffer incomplete (" + std::to_string(width) + "x" +
+                               std::to_string(height) + ", " + std::to_string(samples) +
+                               " samples)");
+    }
+  }
+  // Deletes the GL objects, if there are any.
+  void Delete() {
+    if (fbo == 0) return;
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteRenderbuffers(1, &colour);
+    glDeleteRenderbuffers(1, &depth);
+    fbo = colour = depth = 0;
+  }
+};
 
 }  // namespace
 
@@ -105,12 +140,8 @@ struct OffscreenRenderer::Context {
 
   int width{0};
   int height{0};
-  GLuint msaa_fbo{0};
-  GLuint msaa_colour{0};
-  GLuint msaa_depth{0};
-  GLuint resolve_fbo{0};
-  GLuint resolve_colour{0};
-  GLuint resolve_depth{0};
+  RenderTarget msaa;
+  RenderTarget resolve;
   std::vector<std::uint8_t> rgba;
 
   void MakeCurrent() {
@@ -305,44 +336,10 @@ void OffscreenRenderer::Context::InitGl() {
 
 void OffscreenRenderer::Context::EnsureTargets(int w, int h) {
   if (w == width && h == height) return;
-  if (msaa_fbo != 0) {
-    glDeleteFramebuffers(1, &msaa_fbo);
-    glDeleteRenderbuffers(1, &msaa_colour);
-    glDeleteRenderbuffers(1, &msaa_depth);
-    msaa_fbo = msaa_colour = msaa_depth = 0;
-  }
-  if (resolve_fbo != 0) {
-    glDeleteFramebuffers(1, &resolve_fbo);
-    glDeleteRenderbuffers(1, &resolve_colour);
-    glDeleteRenderbuffers(1, &resolve_depth);
-    resolve_fbo = resolve_colour = resolve_depth = 0;
-  }
-  const auto make = [](int n, GLuint* fbo, GLuint* colour, GLuint* depth, int fw, int fh) {
-    glGenFramebuffers(1, fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
-    glGenRenderbuffers(1, colour);
-    glBindRenderbuffer(GL_RENDERBUFFER, *colour);
-    if (n > 1) {
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, fw, fh);
-    } else {
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, fw, fh);
-    }
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *colour);
-    glGenRenderbuffers(1, depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, *depth);
-    if (n > 1) {
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT24, fw, fh);
-    } else {
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, fw, fh);
-    }
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, *depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw std::runtime_error("render: framebuffer incomplete (" + std::to_string(fw) + "x" +
-                               std::to_string(fh) + ", " + std::to_string(n) + " samples)");
-    }
-  };
-  if (samples > 1) make(samples, &msaa_fbo, &msaa_colour, &msaa_depth, w, h);
-  make(1, &resolve_fbo, &resolve_colour, &resolve_depth, w, h);
+  msaa.Delete();
+  resolve.Delete();
+  if (samples > 1) msaa.Create(samples, w, h);
+  resolve.Create(1, w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   width = w;
   height = h;
@@ -351,15 +348,15 @@ void OffscreenRenderer::Context::EnsureTargets(int w, int h) {
 
 Image OffscreenRenderer::Context::Render(const Scene& scene, const Camera& camera, int w, int h) {
   EnsureTargets(w, h);
-  scene_renderer->Draw(scene, camera, samples > 1 ? msaa_fbo : resolve_fbo, w, h);
+  scene_renderer->Draw(scene, camera, samples > 1 ? msaa.fbo : resolve.fbo, w, h);
 
   // resolve and read back
   if (samples > 1) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve.fbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve.fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   const std::size_t pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bench/render/bitmap_font.h"
+#include "bench/render/gl_check.h"
 #include "bench/render/mesh_data.h"
 
 namespace deltabench::render {
@@ -31,12 +31,25 @@ struct GpuMesh {
   GLsizei count{0};
 };
 
+// A vertex array over one new buffer of interleaved floats: attribute 0 of size0 floats,
+// then attribute 1 of size1. Leaves both bound.
+void MakeVertexArray(GLint size0, GLint size1, GLuint* vao, GLuint* vbo) {
+  glGenVertexArrays(1, vao);
+  glBindVertexArray(*vao);
+  glGenBuffers(1, vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, *vbo);
+  const auto stride = static_cast<GLsizei>(static_cast<std::size_t>(size0 + size1) * sizeof(float));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, size0, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(
+      1, size1, GL_FLOAT, GL_FALSE, stride,
+      reinterpret_cast<const void*>(static_cast<std::size_t>(size0) * sizeof(float)));
+}
+
 GpuMesh Upload(const MeshData& data) {
   GpuMesh m;
-  glGenVertexArrays(1, &m.vao);
-  glBindVertexArray(m.vao);
-  glGenBuffers(1, &m.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  MakeVertexArray(3, 3, &m.vao, &m.vbo);  // position, normal
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.vertices.size() * sizeof(float)),
                data.vertices.data(), GL_STATIC_DRAW);
   glGenBuffers(1, &m.ebo);
@@ -44,15 +57,24 @@ GpuMesh Upload(const MeshData& data) {
   glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(data.indices.size() * sizeof(std::uint32_t)),
                data.indices.data(), GL_STATIC_DRAW);
-  const auto stride = static_cast<GLsizei>(6 * sizeof(float));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(3 * sizeof(float)));
   glBindVertexArray(0);
   m.count = static_cast<GLsizei>(data.indices.size());
   return m;
+}
+
+// A 2D texture of width x height texels from `pixels` (nullptr: left undefined), sampled
+// with `filter` both ways and clamped at the edges. Leaves it bound.
+GLuint MakeTexture(GLint internal_format, GLsizei width, GLsizei height, GLenum format, GLenum type,
+                   const void* pixels, GLint filter) {
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, internal_format, width, height, 0, format, type, pixels);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
 }
 
 void DrawMesh(const GpuMesh& m) {
@@ -60,20 +82,35 @@ void DrawMesh(const GpuMesh& m) {
   glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
 }
 
+// Throws, with the info log, where the compile of shader `object` (program false) or the
+// link of program `object` failed, deleting the object first.
+void CheckBuilt(GLuint object, bool program, const char* name) {
+  GLint ok = 0;
+  if (program) {
+    glGetProgramiv(object, GL_LINK_STATUS, &ok);
+  } else {
+    glGetShaderiv(object, GL_COMPILE_STATUS, &ok);
+  }
+  if (ok != 0) return;
+  std::array<char, 4096> log{};
+  const auto size = static_cast<GLsizei>(log.size());
+  if (program) {
+    glGetProgramInfoLog(object, size, nullptr, log.data());
+    glDeleteProgram(object);
+  } else {
+    glGetShaderInfoLog(object, size, nullptr, log.data());
+    glDeleteShader(object);
+  }
+  throw std::runtime_error(std::string("render: ") + (program ? "program '" : "shader '") + name +
+                           (program ? "' does not link: " : "' does not compile: ") + log.data());
+}
+
 GLuint CompileShader(GLenum type, const std::string& source, const char* name) {
   const GLuint shader = glCreateShader(type);
   const char* text = source.c_str();
   glShaderSource(shader, 1, &text, nullptr);
   glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok == 0) {
-    std::array<char, 4096> log{};
-    glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    glDeleteShader(shader);
-    throw std::runtime_error(std::string("render: shader '") + name +
-                             "' does not compile: " + log.data());
-  }
+  CheckBuilt(shader, false, name);
   return shader;
 }
 
@@ -86,15 +123,7 @@ GLuint LinkProgram(const std::string& vs, const std::string& gs, const std::stri
   for (GLuint s : shaders) glAttachShader(program, s);
   glLinkProgram(program);
   for (GLuint s : shaders) glDeleteShader(s);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (ok == 0) {
-    std::array<char, 4096> log{};
-    glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    glDeleteProgram(program);
-    throw std::runtime_error(std::string("render: program '") + name +
-                             "' does not link: " + log.data());
-  }
+  CheckBuilt(program, true, name);
   return program;
 }
 
@@ -116,15 +145,6 @@ void SetFloat(GLuint p, const char* name, double v) {
   glUniform1f(Loc(p, name), static_cast<float>(v));
 }
 void SetInt(GLuint p, const char* name, int v) { glUniform1i(Loc(p, name), v); }
-
-void CheckGl(const char* where) {
-  const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) {
-    std::ostringstream s;
-    s << "render: OpenGL error 0x" << std::hex << e << " in " << where;
-    throw std::runtime_error(s.str());
-  }
-}
 
 // ---- shaders ------------------------------------------------------------------------
 
@@ -553,11 +573,10 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
       LinkProgram(kGroundVs, "", std::string(kGroundFsHead) + lit_head + kGroundFsMain, "ground");
   // software rasterisers run both sides of a branch, so the ground outside the shadow
   // map's footprint gets its own program without the 16-tap shadow lookup
-  gl.ground_unshadowed_program =
-      LinkProgram(kGroundVs, "",
-                  std::string(kGroundFsHead) + "#define DELTABENCH_UNSHADOWED 1\n" + lit_head +
-                      kGroundFsMain,
-                  "ground (unshadowed)");
+  gl.ground_unshadowed_program = LinkProgram(
+      kGroundVs, "",
+      std::string(kGroundFsHead) + "#define DELTABENCH_UNSHADOWED 1\n" + lit_head + kGroundFsMain,
+      "ground (unshadowed)");
   gl.sky_program = LinkProgram(kSkyVs, "", kSkyFs, "sky");
   gl.line_program = LinkProgram(kLineVs, kLineGs, kLineFs, "line");
   gl.text_program = LinkProgram(kTextVs, "", kTextFs, "text");
@@ -575,26 +594,8 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
   gl.quad = Upload(quad_data);
   glGenVertexArrays(1, &gl.empty_vao);
 
-  glGenVertexArrays(1, &gl.line_vao);
-  glBindVertexArray(gl.line_vao);
-  glGenBuffers(1, &gl.line_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, gl.line_vbo);
-  const auto line_stride = static_cast<GLsizei>(4 * sizeof(float));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, line_stride, nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, line_stride,
-                        reinterpret_cast<const void*>(3 * sizeof(float)));
-
-  glGenVertexArrays(1, &gl.text_vao);
-  glBindVertexArray(gl.text_vao);
-  glGenBuffers(1, &gl.text_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, gl.text_vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, line_stride, nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, line_stride,
-                        reinterpret_cast<const void*>(2 * sizeof(float)));
+  MakeVertexArray(3, 1, &gl.line_vao, &gl.line_vbo);  // position, arc length
+  MakeVertexArray(2, 2, &gl.text_vao, &gl.text_vbo);  // pixel position, atlas uv
   glBindVertexArray(0);
 
   // font atlas: 95 glyphs side by side, one texel per font pixel
@@ -609,25 +610,13 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
       }
     }
   }
-  glGenTextures(1, &gl.font_texture);
-  glBindTexture(GL_TEXTURE_2D, gl.font_texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, atlas_w, kGlyphHeight, 0, GL_RED, GL_UNSIGNED_BYTE,
-               atlas.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.font_texture =
+      MakeTexture(GL_R8, atlas_w, kGlyphHeight, GL_RED, GL_UNSIGNED_BYTE, atlas.data(), GL_NEAREST);
 
   // shadow map
-  glGenTextures(1, &gl.shadow_texture);
-  glBindTexture(GL_TEXTURE_2D, gl.shadow_texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowSize, kShadowSize, 0,
-               GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.shadow_texture = MakeTexture(GL_DEPTH_COMPONENT24, kShadowSize, kShadowSize,
+                                  GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glGenFramebuffers(1, &gl.shadow_fbo);
@@ -644,9 +633,9 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
 
 SceneRenderer::~SceneRenderer() {
   Gl& gl = *gl_;
-  for (GLuint p : {gl.body_program, gl.depth_program, gl.ground_program,
-                   gl.ground_unshadowed_program, gl.sky_program,
-                   gl.line_program, gl.text_program}) {
+  for (GLuint p :
+       {gl.body_program, gl.depth_program, gl.ground_program, gl.ground_unshadowed_program,
+        gl.sky_program, gl.line_program, gl.text_program}) {
     if (p != 0) glDeleteProgram(p);
   }
   std::vector<GpuMesh> all(gl.meshes.begin(), gl.meshes.end());
@@ -707,7 +696,8 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
     const double far_clip = 2.0 * r + height_above / kLightDir.z() + 1.0;
     const Eigen::Vector3d up =
         std::abs(kLightDir.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
-    light_view_proj = Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up).cast<float>();
+    light_view_proj =
+        Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up).cast<float>();
     shadow_texel = 1.0 / kShadowSize;
     // the light frustum's square cross-section, cast along the light onto the ground
     const Eigen::Vector3d f = -kLightDir;
@@ -808,8 +798,8 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
     const Eigen::Vector4d clip = view_proj_d * item.centre.homogeneous();
     const double radius_px =
         clip.w() > 1e-6 ? item.radius * focal_px / clip.w() : std::numeric_limits<double>::max();
-    DrawMesh(gl.meshes[static_cast<std::size_t>(radius_px < kDetailPx ? Coarse(item.mesh)
-                                                                       : item.mesh)]);
+    DrawMesh(
+        gl.meshes[static_cast<std::size_t>(radius_px < kDetailPx ? Coarse(item.mesh) : item.mesh)]);
   };
   std::vector<const DrawItem*> transparent;
   for (const DrawItem& item : items) {
@@ -956,4 +946,3 @@ void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int 
 }
 
 }  // namespace deltabench::render
-
