@@ -20,6 +20,7 @@
 #include "bench/scenario/scenario.h"
 #include "control/controller_factory.h"
 #include "control/reference_controller.h"
+#include "control/test/recorded_inputs.h"
 #include "tests/test_support.h"
 
 namespace deltabench::bench {
@@ -53,65 +54,18 @@ std::unique_ptr<control::Controller> Make(const ScenarioConfig& config) {
   return MakeScenarioController(config, config.controller, ResolveControllerConfig(config));
 }
 
-struct Step {
-  control::Observation observation;
-  control::Reference reference;
-};
+using control::test::ExpectSame;
+using control::test::Fly;
+using control::test::Step;
 
-// 3 s of sensor readings at 100 Hz near the hover point (offsets, a small tilt, rates,
-// the arm moving a little about its initial pose, motors near hover), with the sensors'
-// stamps advancing as the bench's do.
+// The recorded inputs (control/test/recorded_inputs.h) with the arm moving a little about
+// its initial pose and the motors near this scenario's hover speed.
 std::vector<Step> Inputs(const ScenarioConfig& config) {
   const control::ControllerConfig c = ResolveControllerConfig(config);
   const double hover_omega =
       std::sqrt(c.vehicle.TotalMass() * c.vehicle.gravity / (4.0 * c.vehicle.k_f));
-  const Eigen::Vector3d q0 = config.vehicle.arm.q_initial;
-  std::vector<Step> steps;
-  for (int k = 0; k < 300; ++k) {
-    const double t = 0.01 * k;
-    Step s;
-    control::Observation& o = s.observation;
-    o.t = t;
-    o.mocap_stamp = t - 0.01;
-    o.p_WB = {0.05 * std::sin(t), -0.03 * std::cos(2.0 * t), 1.0 + 0.02 * std::sin(3.0 * t)};
-    o.v_WB = {0.05 * std::cos(t), 0.06 * std::sin(2.0 * t), 0.06 * std::cos(3.0 * t)};
-    o.q_WB = Eigen::Quaterniond(
-        Eigen::AngleAxisd(0.03 * std::sin(1.5 * t), Eigen::Vector3d(1.0, 0.5, 0.1).normalized()));
-    o.imu_stamp = t;
-    o.specific_force_B = {0.2 * std::sin(t), -0.1 * std::cos(t), 9.81 + 0.3 * std::sin(2.0 * t)};
-    o.omega_B = {0.02 * std::cos(1.5 * t), -0.01 * std::sin(t), 0.005};
-    o.servo_stamp = t;
-    o.servo_q = q0 + Eigen::Vector3d(0.05, -0.03, 0.02) * std::sin(t);
-    o.servo_q_dot = Eigen::Vector3d(0.05, -0.03, 0.02) * std::cos(t);
-    o.motor_command = Eigen::Vector4d::Constant(hover_omega) +
-                      Eigen::Vector4d(1.0, -1.0, 2.0, -2.0) * 5.0 * std::sin(t);
-    s.reference.p_WB = {0.0, 0.0, 1.0};
-    s.reference.p_E = {0.0, 0.0, -0.117};
-    steps.push_back(s);
-  }
-  return steps;
-}
-
-std::vector<control::Command> Fly(control::Controller* c, const std::vector<Step>& steps,
-                                  std::size_t n = 0) {
-  std::vector<control::Command> out;
-  const std::size_t count = n == 0 ? steps.size() : n;
-  for (std::size_t k = 0; k < count; ++k)
-    out.push_back(c->Update(steps[k].observation, steps[k].reference));
-  return out;
-}
-
-// bit-for-bit
-void ExpectSame(const std::vector<control::Command>& a, const std::vector<control::Command>& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a[k].thrust, b[k].thrust) << "step " << k;
-    for (int i = 0; i < 3; ++i) {
-      ASSERT_EQ(a[k].body_rates(i), b[k].body_rates(i)) << "step " << k;
-      ASSERT_EQ(a[k].torque_ff(i), b[k].torque_ff(i)) << "step " << k;
-      ASSERT_EQ(a[k].servo_velocity(i), b[k].servo_velocity(i)) << "step " << k;
-    }
-  }
+  return control::test::RecordedInputs(
+      hover_omega, {config.vehicle.arm.q_initial, Eigen::Vector3d(0.05, -0.03, 0.02), 1.0});
 }
 
 class EveryControllerTest : public testing::TestWithParam<std::string> {};
@@ -201,9 +155,8 @@ TEST_P(EveryControllerTest, HoverConverges) {
   const EpisodeResult r = RunEpisode(config);
   ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
   std::cout << "measured: " << GetParam() << " hover after " << config.episode.settle_time
-            << " s: base RMSE "
-            << r.metrics.base_rmse * 1e3 << " mm, max " << r.metrics.base_max_error * 1e3
-            << " mm\n";
+            << " s: base RMSE " << r.metrics.base_rmse * 1e3 << " mm, max "
+            << r.metrics.base_max_error * 1e3 << " mm\n";
   // measured: 0.8 (example_pd) to 9.1 mm (eso) RMS
   EXPECT_LT(r.metrics.base_rmse, 0.01);
   EXPECT_LT(r.metrics.base_max_error, 0.02);

@@ -128,6 +128,21 @@ double Tilt(const Eigen::Quaterniond& q) {
   return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
 }
 
+struct Inputs {
+  Observation obs;
+  Reference ref;
+};
+
+// At rest at the hover point, (0, 0, 1) m, the arm at 0.35 rad on each joint, t = 0; the
+// reference holds that position.
+Inputs AtHover() {
+  Inputs in;
+  in.obs.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
+  in.obs.servo_q = Eigen::Vector3d::Constant(0.35);
+  in.ref.p_WB = in.obs.p_WB;
+  return in;
+}
+
 TEST(Px4ControllerTest, ConvergesFromOffset) {
   const ControllerConfig config;
   IdealQuad quad(config, config.px4);
@@ -254,8 +269,8 @@ TEST(Px4ControllerTest, HoverThrustEstimatorAbsorbsTheVerticalIntegrator) {
   const double m = config.vehicle.mass;
   const double g = config.vehicle.gravity;
   const double h_true = (m * g - quad.f_ext.z()) / config.vehicle.MaxCollectiveThrust();
-  std::cout << "measured: hover thrust " << quad.controller().hover_thrust() << " (true "
-            << h_true << "), vertical integrator " << quad.controller().velocity_integral().z()
+  std::cout << "measured: hover thrust " << quad.controller().hover_thrust() << " (true " << h_true
+            << "), vertical integrator " << quad.controller().velocity_integral().z()
             << " m/s^2, late error " << late_error * 1e3 << " mm\n";
   EXPECT_TRUE(quad.controller().hover_thrust_estimator().valid());
   EXPECT_NEAR(quad.controller().hover_thrust(), h_true, 1e-3 * h_true);
@@ -389,11 +404,7 @@ TEST(Px4ControllerTest, ResetRestoresIdenticalOutputs) {
 TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   const ControllerConfig config;
   Px4Controller controller(config.px4, config.arm, config.vehicle);
-  Observation obs;
-  obs.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
-  obs.servo_q = Eigen::Vector3d::Constant(0.35);
-  Reference ref;
-  ref.p_WB = obs.p_WB;
+  auto [obs, ref] = AtHover();
   const Command c = controller.Update(obs, ref);
   EXPECT_NEAR(c.thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
   EXPECT_NEAR(c.body_rates.norm(), 0.0, 1e-12);
@@ -417,20 +428,16 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
 TEST(Px4ControllerTest, PayloadBeliefUpdateStepsTheHoverThrust) {
   const ControllerConfig config;
   Px4Controller controller(config.px4, config.arm, config.vehicle);
-  Observation obs;
-  obs.p_WB = Eigen::Vector3d(0.0, 0.0, 1.0);
-  obs.servo_q = Eigen::Vector3d::Constant(0.35);
-  Reference ref;
-  ref.p_WB = obs.p_WB;
+  auto [obs, ref] = AtHover();
   const double before = controller.Update(obs, ref).thrust;
   ASSERT_TRUE(controller.SetPayloadBelief(0.3));
   obs.t = 0.01;
   const double after = controller.Update(obs, ref).thrust;
   EXPECT_NEAR(after - before, 0.3 * config.vehicle.gravity, 1e-9);
-  EXPECT_NEAR(controller.hover_thrust(),
-              (config.vehicle.mass + 0.3) * config.vehicle.gravity /
-                  config.vehicle.MaxCollectiveThrust(),
-              1e-12);
+  EXPECT_NEAR(
+      controller.hover_thrust(),
+      (config.vehicle.mass + 0.3) * config.vehicle.gravity / config.vehicle.MaxCollectiveThrust(),
+      1e-12);
 }
 
 TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
@@ -440,7 +447,8 @@ TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
   EXPECT_EQ(controller->name(), "px4");
   EXPECT_EQ(ControllerNames(), (std::vector<std::string>{"px4", "ndob", "ndob_hpf", "eso",
                                                          "reference_outer", "ndob_hpf_plus"}));
-  for (const std::string& name : ControllerNames()) EXPECT_EQ(MakeController(name, config)->name(), name);
+  for (const std::string& name : ControllerNames())
+    EXPECT_EQ(MakeController(name, config)->name(), name);
   try {
     (void)MakeController("lqr", config);
     FAIL() << "no throw";

@@ -10,62 +10,19 @@
 #include <vector>
 
 #include "control/controller_factory.h"
+#include "control/test/recorded_inputs.h"
 
 namespace deltabench::control {
 namespace {
 
-struct Step {
-  Observation observation;
-  Reference reference;
-};
+using test::ExpectSame;
 
-// 3 s of sensor readings at 100 Hz near the hover point, the arm moving about its rest pose
-// (so the end-effector estimate has something to high-pass), motors near hover.
-std::vector<Step> RecordedInputs(const VehicleModel& vehicle) {
+// The recorded inputs with the arm moving about its rest pose (so the end-effector estimate
+// has something to high-pass).
+std::vector<test::Step> Inputs(const VehicleModel& vehicle) {
   const double hover_omega = std::sqrt(vehicle.mass * vehicle.gravity / (4.0 * vehicle.k_f));
-  std::vector<Step> steps;
-  for (int k = 0; k < 300; ++k) {
-    const double t = 0.01 * k;
-    Step s;
-    Observation& o = s.observation;
-    o.t = t;
-    o.mocap_stamp = t - 0.01;
-    o.p_WB = {0.05 * std::sin(t), -0.03 * std::cos(2.0 * t), 1.0 + 0.02 * std::sin(3.0 * t)};
-    o.v_WB = {0.05 * std::cos(t), 0.06 * std::sin(2.0 * t), 0.06 * std::cos(3.0 * t)};
-    o.q_WB = Eigen::Quaterniond(
-        Eigen::AngleAxisd(0.03 * std::sin(1.5 * t), Eigen::Vector3d(1.0, 0.5, 0.1).normalized()));
-    o.imu_stamp = t;
-    o.specific_force_B = {0.2 * std::sin(t), -0.1 * std::cos(t), 9.81 + 0.3 * std::sin(2.0 * t)};
-    o.omega_B = {0.02 * std::cos(1.5 * t), -0.01 * std::sin(t), 0.005};
-    o.servo_stamp = t;
-    o.servo_q = Eigen::Vector3d::Constant(0.35) + Eigen::Vector3d(0.2, -0.15, 0.1) * std::sin(4.0 * t);
-    o.servo_q_dot = Eigen::Vector3d(0.2, -0.15, 0.1) * 4.0 * std::cos(4.0 * t);
-    o.motor_command = Eigen::Vector4d::Constant(hover_omega) +
-                      Eigen::Vector4d(1.0, -1.0, 2.0, -2.0) * 5.0 * std::sin(t);
-    s.reference.p_WB = {0.0, 0.0, 1.0};
-    s.reference.p_E = {0.0, 0.0, -0.117};
-    steps.push_back(s);
-  }
-  return steps;
-}
-
-std::vector<Command> Fly(Controller& c, const std::vector<Step>& steps) {
-  std::vector<Command> out;
-  for (const Step& s : steps) out.push_back(c.Update(s.observation, s.reference));
-  return out;
-}
-
-// bit for bit
-void ExpectSame(const std::vector<Command>& a, const std::vector<Command>& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ASSERT_EQ(a[k].thrust, b[k].thrust) << "step " << k;
-    for (int i = 0; i < 3; ++i) {
-      ASSERT_EQ(a[k].body_rates(i), b[k].body_rates(i)) << "step " << k;
-      ASSERT_EQ(a[k].torque_ff(i), b[k].torque_ff(i)) << "step " << k;
-      ASSERT_EQ(a[k].servo_velocity(i), b[k].servo_velocity(i)) << "step " << k;
-    }
-  }
+  return test::RecordedInputs(
+      hover_omega, {Eigen::Vector3d::Constant(0.35), Eigen::Vector3d(0.2, -0.15, 0.1), 4.0});
 }
 
 bool Differ(const std::vector<Command>& a, const std::vector<Command>& b) {
@@ -86,7 +43,7 @@ ControllerConfig ConfigWithPayload() {
 
 std::vector<Command> FlyNamed(const std::string& name, const ControllerConfig& config) {
   const std::unique_ptr<Controller> c = MakeController(name, config);
-  return Fly(*c, RecordedInputs(config.vehicle));
+  return test::Fly(c.get(), Inputs(config.vehicle));
 }
 
 TEST(AblationTest, NdobWithItsEstimateOffIsTheReferenceOuterLoop) {
