@@ -30,6 +30,18 @@ double PresetW20(TurbulenceIntensity intensity) {
   }
 }
 
+namespace {
+
+// `length` [m] with its v and w scale lengths multiplied by `factor`. MIL-HDBK-1797 states
+// L_v = L_u / 2 and L_w = h / 2, half the MIL-F-8785C lengths of the same spectra.
+Eigen::Vector3d ScaleLateralAndVertical(Eigen::Vector3d length, double factor) {
+  length(1) *= factor;
+  length(2) *= factor;
+  return length;
+}
+
+}  // namespace
+
 TurbulenceParameters ResolveTurbulence(const WindConfig& config) {
   const TurbulenceConfig& tc = config.turbulence;
   const MeanWindProfile profile(config.mean);
@@ -39,11 +51,7 @@ TurbulenceParameters ResolveTurbulence(const WindConfig& config) {
   if (tc.intensity == TurbulenceIntensity::kDirect) {
     p.sigma = tc.sigma;
     p.length = tc.length;
-    p.filter_length = tc.length;
-    if (hdbk) {
-      p.filter_length(1) *= 2.0;
-      p.filter_length(2) *= 2.0;
-    }
+    p.filter_length = hdbk ? ScaleLateralAndVertical(tc.length, 2.0) : tc.length;
   } else {
     switch (tc.intensity) {
       case TurbulenceIntensity::kW20:
@@ -59,12 +67,7 @@ TurbulenceParameters ResolveTurbulence(const WindConfig& config) {
     const LowAltitudeTurbulence low = LowAltitudeMilF8785c(tc.height, p.w20);
     p.sigma = low.sigma;
     p.filter_length = low.length;
-    p.length = low.length;
-    if (hdbk) {
-      // MIL-HDBK-1797 states L_v = L_u / 2 and L_w = h / 2
-      p.length(1) *= 0.5;
-      p.length(2) *= 0.5;
-    }
+    p.length = hdbk ? ScaleLateralAndVertical(low.length, 0.5) : low.length;
   }
   p.mean_speed = profile.SpeedAt(tc.height);
   p.convection_speed = std::max(p.mean_speed, tc.v_min);

@@ -14,6 +14,7 @@
 #include "wind/dryden_turbulence.h"
 #include "wind/frozen_turbulence.h"
 #include "wind/mean_wind.h"
+#include "wind/test/wind_test_support.h"
 #include "wind/turbulence_parameters.h"
 #include "wind/wind_factory.h"
 #include "wind/wind_series.h"
@@ -44,13 +45,7 @@ std::vector<Eigen::Vector3d> Series(const WindConfig& c, double dt, std::uint64_
   return w;
 }
 
-bool SameBytes(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (std::memcmp(a[i].data(), b[i].data(), 3 * sizeof(double)) != 0) return false;
-  }
-  return true;
-}
+using test::SameBytes;
 
 double MaxDiff(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   double m = 0.0;
@@ -305,30 +300,16 @@ TEST(WindField, ManyPointQueryMatchesPointQueries) {
       WindConfig c = Full();
       c.turbulence.model = model;
       c.turbulence.v_eff = mode;
-      const double dt = 0.001;
-      auto one = MakeWindField(c, dt, 7);
-      auto many = MakeWindField(c, dt, 7);
-      std::vector<Eigen::Vector3d> points(9);
-      double worst = 0.0;
-      for (int k = 0; k < 5000; ++k) {
-        const double t = k * dt;
-        const Eigen::Vector3d p_WB(0.5 * t, 0.1 * std::sin(t), 1.5);
-        const Eigen::Vector3d v_WB(0.5, 0.1 * std::cos(t), 0.0);
-        for (std::size_t i = 0; i < points.size(); ++i) {
-          const auto d = static_cast<double>(i);
-          points[i] = p_WB + Eigen::Vector3d(0.1 * d, -0.05, -0.02 * d);
-        }
-        one->Advance(t, p_WB, v_WB);
-        many->Advance(t, p_WB, v_WB);
-        std::vector<Eigen::Vector3d> at(points.size(), Eigen::Vector3d::Zero());
-        many->AddVelocitiesAt(t, points.data(), at.data(), points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) {
-          const Eigen::Vector3d w = one->VelocityAt(t, points[i]);
-          worst = std::max(worst, (w - at[i]).cwiseAbs().maxCoeff());
-          ASSERT_EQ(std::memcmp(w.data(), at[i].data(), sizeof(double) * 3), 0)
-              << "point " << i << " at t = " << t;
-        }
+      std::vector<Eigen::Vector3d> offsets(9);
+      for (std::size_t i = 0; i < offsets.size(); ++i) {
+        const auto d = static_cast<double>(i);
+        offsets[i] = Eigen::Vector3d(0.1 * d, -0.05, -0.02 * d);
       }
+      double worst = 0.0;
+      ASSERT_NO_FATAL_FAILURE(test::ExpectManyPointQueryMatches(
+          c, 0.001, 7, 5000,
+          [](double t) { return Eigen::Vector3d(0.5 * t, 0.1 * std::sin(t), 1.5); },
+          [](double t) { return Eigen::Vector3d(0.5, 0.1 * std::cos(t), 0.0); }, offsets, &worst));
       EXPECT_EQ(worst, 0.0);
     }
   }
@@ -346,8 +327,9 @@ TEST(WindFactory, ComposesTheConfiguredComponents) {
   EXPECT_NE(dynamic_cast<DrydenTurbulence*>(full->components().Find("turbulence")), nullptr);
   WindConfig vk = Full();
   vk.turbulence.model = TurbulenceModel::kVonKarman;
-  EXPECT_EQ(dynamic_cast<DrydenTurbulence*>(MakeWindField(vk, 0.001, 1)->components().Find("turbulence")),
-            nullptr);
+  EXPECT_EQ(
+      dynamic_cast<DrydenTurbulence*>(MakeWindField(vk, 0.001, 1)->components().Find("turbulence")),
+      nullptr);
   // the sum is the sum of the parts
   for (int k = 0; k < 5000; ++k) {
     const double t = 0.001 * k;
@@ -355,7 +337,8 @@ TEST(WindFactory, ComposesTheConfiguredComponents) {
   }
   const Eigen::Vector3d p(0.1, 0.2, 1.0);
   Eigen::Vector3d parts = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < full->components().size(); ++i) parts += full->components().component(i).VelocityAt(5.0, p);
+  for (size_t i = 0; i < full->components().size(); ++i)
+    parts += full->components().component(i).VelocityAt(5.0, p);
   EXPECT_LT((full->VelocityAt(5.0, p) - parts).norm(), 1e-14);
   EXPECT_NEAR(full->components().Find("mean")->VelocityAt(5.0, p).norm(),
               MeanWindProfile(Full().mean).SpeedAt(1.0), 1e-15);

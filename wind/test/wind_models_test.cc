@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wind/shaping_filter.h"
+#include "wind/test/wind_test_support.h"
 #include "wind/wind_config.h"
 #include "wind/wind_factory.h"
 
@@ -132,13 +133,7 @@ std::vector<Eigen::Vector3d> Series(const WindConfig& c, std::uint64_t seed, int
   return out;
 }
 
-bool SameBytes(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::memcmp(a[i].data(), b[i].data(), 3 * sizeof(double)) != 0) return false;
-  }
-  return true;
-}
+using test::SameBytes;
 
 class EveryWindModel : public ::testing::TestWithParam<std::string> {
  protected:
@@ -185,28 +180,16 @@ TEST_P(EveryWindModel, DifferentSeedDifferentValuesUnlessDeterministic) {
 }
 
 TEST_P(EveryWindModel, ManyPointQueryEqualsPointQueries) {
-  auto one = MakeWindField(Config(), kDt, 7);
-  auto many = MakeWindField(Config(), kDt, 7);
-  std::vector<Eigen::Vector3d> points(7);
-  for (int k = 0; k < 1000; ++k) {
-    const double t = k * kDt;
-    const Eigen::Vector3d p_WB(0.3 * t, -0.1 * t, 1.0 + 0.2 * std::sin(t));
-    const Eigen::Vector3d v_WB(0.3, -0.1, 0.2 * std::cos(t));
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const auto d = static_cast<double>(i);
-      // spread along, across and up: the sheared, frozen and uniform parts all vary
-      points[i] = p_WB + Eigen::Vector3d(0.4 * d - 1.0, 0.3 * d, 0.25 * d - 0.5);
-    }
-    one->Advance(t, p_WB, v_WB);
-    many->Advance(t, p_WB, v_WB);
-    std::vector<Eigen::Vector3d> at(points.size(), Eigen::Vector3d::Zero());
-    many->AddVelocitiesAt(t, points.data(), at.data(), points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const Eigen::Vector3d w = one->VelocityAt(t, points[i]);
-      ASSERT_EQ(std::memcmp(w.data(), at[i].data(), 3 * sizeof(double)), 0)
-          << "point " << i << " at t = " << t;
-    }
+  // spread along, across and up: the sheared, frozen and uniform parts all vary
+  std::vector<Eigen::Vector3d> offsets(7);
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    const auto d = static_cast<double>(i);
+    offsets[i] = Eigen::Vector3d(0.4 * d - 1.0, 0.3 * d, 0.25 * d - 0.5);
   }
+  test::ExpectManyPointQueryMatches(
+      Config(), kDt, 7, 1000,
+      [](double t) { return Eigen::Vector3d(0.3 * t, -0.1 * t, 1.0 + 0.2 * std::sin(t)); },
+      [](double t) { return Eigen::Vector3d(0.3, -0.1, 0.2 * std::cos(t)); }, offsets);
 }
 
 // One sample per seed (so the samples are independent) at a fixed point and a time at which
