@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "physics/aerial_manipulator.h"
 #include "physics/rotor_model.h"
@@ -159,36 +162,26 @@ TEST(PhysicsConfig, RejectsBadValuesNamingTheField) {
       EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos) << e.what();
     }
   };
-  VehicleConfig c = DefaultConfig(0.2);
-  c.quad.mass = -1.0;
-  expect_throw(c, "quad.mass");
-  c = DefaultConfig(0.2);
-  c.quad.k_f = 0.0;
-  expect_throw(c, "quad.k_f");
-  c = DefaultConfig(0.2);
-  c.quad.omega_max = -1.0;
-  expect_throw(c, "quad.omega_max");
-  c = DefaultConfig(0.2);
-  c.quad.inertia_diag = Eigen::Vector3d(0.01, 0.01, 0.05);
-  expect_throw(c, "quad.inertia");
-  c = DefaultConfig(0.2);
-  c.world.dt = 0.0;
-  expect_throw(c, "world.dt");
-  c = DefaultConfig(0.2);
-  c.arm.q_initial = Eigen::Vector3d(2.0, 0.3, 0.3);
-  expect_throw(c, "arm.q_initial.0");
-  c = DefaultConfig(0.2);
-  c.arm.servo.torque_limit = 0.0;
-  expect_throw(c, "servo.torque_limit");
-  c = DefaultConfig(0.2);
-  c.arm.parallelogram_width = 0.0;
-  expect_throw(c, "arm.parallelogram_width");
-  c = DefaultConfig(0.2);
-  c.aero.link_cd = -1.0;
-  expect_throw(c, "aero.link_cd");
-  c = DefaultConfig(0.2);
-  c.payload.mass = -0.1;
-  expect_throw(c, "payload.mass");
+  // one bad value at a time, on the defaults
+  const std::vector<std::pair<std::string, std::function<void(VehicleConfig&)>>> cases = {
+      {"quad.mass", [](VehicleConfig& c) { c.quad.mass = -1.0; }},
+      {"quad.k_f", [](VehicleConfig& c) { c.quad.k_f = 0.0; }},
+      {"quad.omega_max", [](VehicleConfig& c) { c.quad.omega_max = -1.0; }},
+      {"quad.inertia",
+       [](VehicleConfig& c) { c.quad.inertia_diag = Eigen::Vector3d(0.01, 0.01, 0.05); }},
+      {"world.dt", [](VehicleConfig& c) { c.world.dt = 0.0; }},
+      {"arm.q_initial.0",
+       [](VehicleConfig& c) { c.arm.q_initial = Eigen::Vector3d(2.0, 0.3, 0.3); }},
+      {"servo.torque_limit", [](VehicleConfig& c) { c.arm.servo.torque_limit = 0.0; }},
+      {"arm.parallelogram_width", [](VehicleConfig& c) { c.arm.parallelogram_width = 0.0; }},
+      {"aero.link_cd", [](VehicleConfig& c) { c.aero.link_cd = -1.0; }},
+      {"payload.mass", [](VehicleConfig& c) { c.payload.mass = -0.1; }},
+  };
+  for (const auto& [field, spoil] : cases) {
+    VehicleConfig c = DefaultConfig(0.2);
+    spoil(c);
+    expect_throw(c, field);
+  }
   // the defaults are valid
   EXPECT_NO_THROW(AerialManipulator(DefaultConfig(0.2), nullptr));
 }

@@ -4,12 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "common/random_stream.h"
 #include "control/delta_kinematics.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/test/physics_test_support.h"
-#include "common/random_stream.h"
 
 namespace deltabench::physics {
 namespace {
@@ -56,6 +57,21 @@ double HoverDrift(const VehicleConfig& config, double* thrust_error, double* hol
   return drift;
 }
 
+/// HoverDrift of `config`, its three measures printed with names that start with `prefix`,
+/// asserted (validation.md): thrust = weight within 0.1 %, so that nothing else holds the
+/// vehicle up (hold force below 0.1 % of the weight), and a drift below 1 mm over 1 s.
+void ExpectHover(const VehicleConfig& config, const std::string& prefix) {
+  double thrust_error = 0.0;
+  double hold_error = 0.0;
+  const double drift = HoverDrift(config, &thrust_error, &hold_error);
+  Measured(prefix + "hover_thrust_vs_weight_rel_error", thrust_error, "");
+  Measured(prefix + "hover_hold_force_vs_weight", hold_error, "");
+  Measured(prefix + "hover_drift_1s", drift, "m");
+  EXPECT_LT(thrust_error, 1e-3);
+  EXPECT_LT(hold_error, 1e-3);
+  EXPECT_LT(drift, 1e-3);
+}
+
 TEST(PhysicsTruth, HoverEquilibrium) {
   const VehicleConfig config = DefaultConfig(0.2);
   AerialManipulator sim(config, nullptr);
@@ -66,16 +82,7 @@ TEST(PhysicsTruth, HoverEquilibrium) {
   EXPECT_NEAR(sim.TotalMass(), PartsMass(config), 1e-12);
   EXPECT_NEAR(body_mass, PartsMass(config), 1e-12);
   EXPECT_EQ(sim.BodyPoses().size(), 12u);
-
-  double thrust_error = 0.0;
-  double hold_error = 0.0;
-  const double drift = HoverDrift(config, &thrust_error, &hold_error);
-  Measured("hover_thrust_vs_weight_rel_error", thrust_error, "");
-  Measured("hover_hold_force_vs_weight", hold_error, "");
-  Measured("hover_drift_1s", drift, "m");
-  EXPECT_LT(thrust_error, 1e-3);  // validation.md: thrust = weight within 0.1 %
-  EXPECT_LT(hold_error, 1e-3);    // and so nothing else holds the vehicle up
-  EXPECT_LT(drift, 1e-3);
+  ExpectHover(config, "");
 }
 
 TEST(PhysicsTruth, ArmDisabledHover) {
@@ -84,15 +91,7 @@ TEST(PhysicsTruth, ArmDisabledHover) {
   AerialManipulator sim(config, nullptr);
   EXPECT_NEAR(sim.TotalMass(), PartsMass(config), 1e-12);
   EXPECT_EQ(sim.BodyPoses().size(), 1u);
-  double thrust_error = 0.0;
-  double hold_error = 0.0;
-  const double drift = HoverDrift(config, &thrust_error, &hold_error);
-  Measured("arm_disabled_hover_thrust_vs_weight_rel_error", thrust_error, "");
-  Measured("arm_disabled_hover_hold_force_vs_weight", hold_error, "");
-  Measured("arm_disabled_hover_drift_1s", drift, "m");
-  EXPECT_LT(thrust_error, 1e-3);
-  EXPECT_LT(hold_error, 1e-3);
-  EXPECT_LT(drift, 1e-3);
+  ExpectHover(config, "arm_disabled_");
 
   // and it flies: more thrust lifts it (body drag off to compare with T - m g exactly)
   config.quad.body_drag = 0.0;

@@ -53,6 +53,21 @@ double MeanSquare(const std::vector<double>& x) {
   return s / static_cast<double>(x.size());
 }
 
+// A 500 Hz IMU whose errors are white noise of the given densities [m/s^2/sqrt(Hz),
+// rad/s/sqrt(Hz)] and bias random walks [m/s^3/sqrt(Hz), rad/s^2/sqrt(Hz)]; no turn-on bias.
+ImuConfig ImuWithoutTurnOnBias(double accel_noise_density, double gyro_noise_density,
+                               double accel_bias_random_walk, double gyro_bias_random_walk) {
+  ImuConfig config;
+  config.rate_hz = 500.0;
+  config.accel_noise_density = accel_noise_density;
+  config.gyro_noise_density = gyro_noise_density;
+  config.accel_bias_random_walk = accel_bias_random_walk;
+  config.gyro_bias_random_walk = gyro_bias_random_walk;
+  config.accel_bias_initial_std = 0.0;
+  config.gyro_bias_initial_std = 0.0;
+  return config;
+}
+
 std::string ThrowMessage(const SensorConfig& config, double dt) {
   try {
     SensorSuite suite(config, dt, 1);
@@ -295,12 +310,7 @@ TEST(SensorsTest, EncoderRoundModeAndIdeal) {
 // --- noise statistics ------------------------------------------------------------------
 
 TEST(SensorsTest, ImuWhiteNoiseStdIsDensityTimesRootRate) {
-  ImuConfig config;
-  config.rate_hz = 500.0;
-  config.accel_bias_random_walk = 0.0;
-  config.gyro_bias_random_walk = 0.0;
-  config.accel_bias_initial_std = 0.0;
-  config.gyro_bias_initial_std = 0.0;
+  const ImuConfig config = ImuWithoutTurnOnBias(0.002, 3.0e-4, 0.0, 0.0);
   Imu imu(config, kDt, RandomStream(42, streams::kImu));
   TruthState truth;
   truth.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
@@ -327,14 +337,7 @@ TEST(SensorsTest, ImuWhiteNoiseStdIsDensityTimesRootRate) {
 }
 
 TEST(SensorsTest, ImuBiasRandomWalkVarianceGrowsLinearly) {
-  ImuConfig config;
-  config.accel_noise_density = 0.0;
-  config.gyro_noise_density = 0.0;
-  config.accel_bias_initial_std = 0.0;
-  config.gyro_bias_initial_std = 0.0;
-  config.accel_bias_random_walk = 0.01;
-  config.gyro_bias_random_walk = 0.001;
-  config.rate_hz = 500.0;
+  const ImuConfig config = ImuWithoutTurnOnBias(0.0, 0.0, 0.01, 0.001);
   const int seeds = 1500;
   const std::vector<int> checkpoints = {100, 200, 400};  // samples taken before the reading
   std::vector<std::vector<double>> accel(checkpoints.size()), gyro(checkpoints.size());
