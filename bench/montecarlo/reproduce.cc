@@ -5,39 +5,41 @@
 #include <ostream>
 #include <sstream>
 
-#include "bench/io/errors.h"
-#include "bench/montecarlo/mpi_batch.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
 #include "bench/io/plot.h"
+#include "bench/montecarlo/mpi_batch.h"
 #include "bench/montecarlo/sweep.h"
 #include "control/controller_factory.h"
 
 namespace deltabench::bench {
 
 std::vector<Experiment> ReferenceExperiments() {
-  std::vector<Experiment> e(3);
-  e[0].id = "exp1_disturbance_rejection";
-  e[0].title = "Experiment 1: disturbance rejection (hover while the arm moves a payload)";
-  e[0].config = "configs/hover_arm_payload.ini";
-  e[0].controllers = {"px4", "ndob", "ndob_hpf"};
-  e[0].cases = {{"5 cm/s, 200 g", {"payload.mass=0.2", "effector_trajectory.v_max=0.05"}},
-                {"5 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.05"}},
-                {"10 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.1"}}};
-  e[0].metrics = {"base_rmse", "base_max_error"};
-  e[0].metric_labels = {"RMSE", "max"};
-
-  e[1].id = "exp2_trajectory_compensation";
-  e[1].title = "Experiment 2: trajectory compensation in wind (figure-eight, 200 g)";
-  e[1].config = "configs/figure_eight_wind.ini";
-  e[1].controllers = {"px4", "ndob", "ndob_hpf"};
-  e[1].cases = {{"figure-eight 1.5 m/s, 200 g, wind", {"payload.mass=0.2"}}};
-  e[1].metrics = {"base_rmse", "ee_rmse"};
-  e[1].metric_labels = {"vehicle RMSE", "end-effector RMSE"};
-
-  e[2].id = "exp3_ee_stabilisation";
-  e[2].title = "Experiment 3: end-effector stabilisation (base circles, end-effector holds)";
-  e[2].config = "configs/ee_stabilisation.ini";
-  e[2].controllers = {"px4", "eso", "ndob_hpf"};
+  // id, title, scenario, controllers, cases, the two metrics and their column labels
+  std::vector<Experiment> e = {
+      {"exp1_disturbance_rejection",
+       "Experiment 1: disturbance rejection (hover while the arm moves a payload)",
+       "configs/hover_arm_payload.ini",
+       {"px4", "ndob", "ndob_hpf"},
+       {{"5 cm/s, 200 g", {"payload.mass=0.2", "effector_trajectory.v_max=0.05"}},
+        {"5 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.05"}},
+        {"10 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.1"}}},
+       {"base_rmse", "base_max_error"},
+       {"RMSE", "max"}},
+      {"exp2_trajectory_compensation",
+       "Experiment 2: trajectory compensation in wind (figure-eight, 200 g)",
+       "configs/figure_eight_wind.ini",
+       {"px4", "ndob", "ndob_hpf"},
+       {{"figure-eight 1.5 m/s, 200 g, wind", {"payload.mass=0.2"}}},
+       {"base_rmse", "ee_rmse"},
+       {"vehicle RMSE", "end-effector RMSE"}},
+      {"exp3_ee_stabilisation",
+       "Experiment 3: end-effector stabilisation (base circles, end-effector holds)",
+       "configs/ee_stabilisation.ini",
+       {"px4", "eso", "ndob_hpf"},
+       {},
+       {"ee_rmse", "ee_std"},
+       {"RMSE", "std"}}};
   for (const double d : {0.08, 0.12}) {
     for (const double v : {0.01, 0.05}) {
       std::ostringstream label;
@@ -48,16 +50,15 @@ std::vector<Experiment> ReferenceExperiments() {
                              "base_trajectory.speed=" + FormatDouble(v)}});
     }
   }
-  e[2].metrics = {"ee_rmse", "ee_std"};
-  e[2].metric_labels = {"RMSE", "std"};
   return e;
 }
 
 int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
                  const BatchOptions& options, std::ostream& out) {
   if (MpiLaunchRanks() > 1) {  // one MPI pass per process; the experiments are three passes
-    throw InputError("deltabench reproduce does not run over MPI ranks: run it in one process "
-                     "per node, or each experiment's sweep under mpirun");
+    throw InputError(
+        "deltabench reproduce does not run over MPI ranks: run it in one process "
+        "per node, or each experiment's sweep under mpirun");
   }
   const std::vector<Experiment> all = ReferenceExperiments();
   for (const int k : reproduce.only) {
@@ -74,9 +75,8 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
         "the mean over the episodes that ran to their end, with its 95 % confidence interval "
         "(Student t); errors in mm.\n";
   for (std::size_t x = 0; x < all.size(); ++x) {
-    if (!reproduce.only.empty() &&
-        std::find(reproduce.only.begin(), reproduce.only.end(), static_cast<int>(x) + 1) ==
-            reproduce.only.end()) {
+    if (!reproduce.only.empty() && std::find(reproduce.only.begin(), reproduce.only.end(),
+                                             static_cast<int>(x) + 1) == reproduce.only.end()) {
       continue;
     }
     const Experiment& e = all[x];
