@@ -1,6 +1,7 @@
 deltabench_module(estimator
   SOURCES
     estimator_config.cc
+    estimator_support.cc
     nav_state.cc
     imu_history.cc
     error_covariance.cc

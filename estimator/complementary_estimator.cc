@@ -1,81 +1,49 @@
 #include "estimator/complementary_estimator.h"
 
 #include <algorithm>
-#include <cmath>
+
+#include "estimator/estimator_support.h"
 
 namespace deltabench::estimator {
-namespace {
-
-std::size_t HistoryCapacity(const EstimatorConfig& config) {
-  Validate(config);
-  return static_cast<std::size_t>(std::ceil(config.fusion_horizon * config.imu_rate_hz * 1.25)) + 4;
-}
-
-bool Finite(const ImuInput& imu) {
-  return std::isfinite(imu.stamp) && imu.specific_force_B.allFinite() && imu.omega_B.allFinite();
-}
-
-bool Finite(const PoseInput& pose) {
-  return std::isfinite(pose.stamp) && pose.p_WB.allFinite() &&
-         (!pose.has_attitude || pose.q_WB.coeffs().allFinite());
-}
-
-}  // namespace
 
 ComplementaryEstimator::ComplementaryEstimator(const EstimatorConfig& config)
-    : config_(config), history_(HistoryCapacity(config)) {
+    : config_(config), inputs_(config) {
   Reset();
 }
 
 void ComplementaryEstimator::Reset() {
-  history_.Clear();
+  inputs_.Clear();
   initialised_ = false;
   delayed_ = NavState();
   output_ = NavState();
-  newest_imu_ = ImuInput();
-  have_imu_ = false;
-  pending_pose_ = PoseInput();
-  have_pending_pose_ = false;
   last_pose_stamp_ = 0.0;
   estimate_ = StateEstimate();
 }
 
 void ComplementaryEstimator::OnImu(const ImuInput& imu) {
-  if (!Finite(imu) || (have_imu_ && imu.stamp <= newest_imu_.stamp + kStampTolerance)) {
+  if (!inputs_.Accepts(imu)) {
     return;
   }
-  if (history_.full()) {
-    if (initialised_) {
-      history_.AdvanceTo(history_.front().stamp, config_.gravity, &delayed_);
-    }
-    if (history_.full()) {
-      history_.PopFront();
-    }
+  ImuHistory& history = inputs_.history();
+  if (initialised_ && history.full()) {
+    history.AdvanceTo(history.front().stamp, config_.gravity, &delayed_);
   }
-  history_.Push(imu);
-  newest_imu_ = imu;
-  have_imu_ = true;
+  inputs_.Push(imu);
   if (initialised_) {
     StrapdownStep(imu, config_.gravity, &output_);
     if (imu.stamp - delayed_.t > config_.fusion_horizon) {
       // no pose for longer than the horizon: the delayed state coasts with the output
-      history_.AdvanceTo(imu.stamp - config_.fusion_horizon, config_.gravity, &delayed_);
+      history.AdvanceTo(imu.stamp - config_.fusion_horizon, config_.gravity, &delayed_);
     }
   }
-  if (have_pending_pose_ && pending_pose_.stamp <= imu.stamp + kStampTolerance) {
-    have_pending_pose_ = false;
-    ProcessPose(pending_pose_);
+  if (const PoseInput* due = inputs_.TakeDuePose()) {
+    ProcessPose(*due);
   }
   PublishEstimate();
 }
 
 void ComplementaryEstimator::OnPose(const PoseInput& pose) {
-  if (!Finite(pose)) {
-    return;
-  }
-  if (!have_imu_ || pose.stamp > newest_imu_.stamp + kStampTolerance) {
-    pending_pose_ = pose;
-    have_pending_pose_ = true;
+  if (!Finite(pose) || inputs_.Defer(pose)) {
     return;
   }
   ProcessPose(pose);
@@ -84,15 +52,7 @@ void ComplementaryEstimator::OnPose(const PoseInput& pose) {
 
 void ComplementaryEstimator::ProcessPose(const PoseInput& pose) {
   if (!initialised_) {
-    delayed_ = NavState();
-    delayed_.t = pose.stamp;
-    if (history_.empty()) {
-      delayed_.imu = newest_imu_;
-      delayed_.imu.stamp = pose.stamp;
-    } else {
-      delayed_.imu = history_.DropThrough(pose.stamp);
-    }
-    delayed_.p_WB = pose.p_WB;
+    delayed_ = inputs_.StateAtFirstPose(pose);
     if (pose.has_attitude) {
       delayed_.q_WB = pose.q_WB.normalized();
     } else {
@@ -108,11 +68,11 @@ void ComplementaryEstimator::ProcessPose(const PoseInput& pose) {
         pose.stamp <= last_pose_stamp_ + kStampTolerance) {
       return;  // too late, or already used
     }
-    history_.AdvanceTo(pose.stamp, config_.gravity, &delayed_);
+    inputs_.history().AdvanceTo(pose.stamp, config_.gravity, &delayed_);
     Correct(pose);
   }
   output_ = delayed_;
-  history_.PropagateToNewest(config_.gravity, &output_);
+  inputs_.history().PropagateToNewest(config_.gravity, &output_);
 }
 
 void ComplementaryEstimator::Correct(const PoseInput& pose) {
@@ -134,19 +94,11 @@ void ComplementaryEstimator::Correct(const PoseInput& pose) {
 }
 
 void ComplementaryEstimator::PublishEstimate() {
-  estimate_.stamp = have_imu_ ? newest_imu_.stamp : -1.0;
-  if (!initialised_) {
-    estimate_.valid = false;
-    estimate_.omega_B = newest_imu_.omega_B;
-    return;
+  PublishOutput(output_, inputs_, initialised_, &estimate_);
+  if (initialised_) {
+    estimate_.gyro_bias_B = output_.gyro_bias_B;
+    estimate_.accel_bias_B = output_.accel_bias_B;
   }
-  estimate_.p_WB = output_.p_WB;
-  estimate_.v_WB = output_.v_WB;
-  estimate_.q_WB = output_.q_WB;
-  estimate_.omega_B = newest_imu_.omega_B - output_.gyro_bias_B;
-  estimate_.gyro_bias_B = output_.gyro_bias_B;
-  estimate_.accel_bias_B = output_.accel_bias_B;
-  estimate_.valid = true;
 }
 
 }  // namespace deltabench::estimator

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "estimator/estimator_config.h"
-#include "estimator/imu_history.h"
+#include "estimator/estimator_support.h"
 #include "estimator/nav_state.h"
 #include "estimator/state_estimator.h"
 
@@ -43,14 +43,10 @@ class ComplementaryEstimator final : public StateEstimator {
   void PublishEstimate();
 
   EstimatorConfig config_;
-  ImuHistory history_;
+  FilterInputs inputs_;
   bool initialised_{false};
   NavState delayed_;
   NavState output_;
-  ImuInput newest_imu_;
-  bool have_imu_{false};
-  PoseInput pending_pose_;
-  bool have_pending_pose_{false};
   double last_pose_stamp_{0.0};
   StateEstimate estimate_;
 };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimator/estimator_support.h"
+
 namespace deltabench::estimator {
 namespace {
 
@@ -12,27 +14,6 @@ constexpr double kUnknownYawStd = 1.0;
 // I by less than 5e-4, far below what the covariance's own approximations allow; it is
 // skipped (it would be a tenth of the fusion's cost at every pose)
 constexpr double kResetJacobianAngle = 1e-3;
-
-std::size_t HistoryCapacity(const EstimatorConfig& config) {
-  Validate(config);
-  // samples within the horizon, plus the one that triggers an advance, plus slack for an
-  // IMU clock a little faster than nominal
-  return static_cast<std::size_t>(std::ceil(config.fusion_horizon * config.imu_rate_hz * 1.25)) + 4;
-}
-
-bool Finite(const ImuInput& imu) {
-  return std::isfinite(imu.stamp) && imu.specific_force_B.allFinite() && imu.omega_B.allFinite();
-}
-
-bool Finite(const PoseInput& pose) {
-  return std::isfinite(pose.stamp) && pose.p_WB.allFinite() &&
-         (!pose.has_attitude || pose.q_WB.coeffs().allFinite());
-}
-
-bool Finite(const NavState& s) {
-  return s.p_WB.allFinite() && s.v_WB.allFinite() && s.q_WB.coeffs().allFinite() &&
-         s.gyro_bias_B.allFinite() && s.accel_bias_B.allFinite();
-}
 
 // the tilt that turns the measured specific force onto z_W (vehicle at rest); no yaw
 Eigen::Quaterniond TiltFromAccelerometer(const Eigen::Vector3d& f_B) {
@@ -44,8 +25,7 @@ Eigen::Quaterniond TiltFromAccelerometer(const Eigen::Vector3d& f_B) {
 
 }  // namespace
 
-EkfEstimator::EkfEstimator(const EstimatorConfig& config)
-    : config_(config), history_(HistoryCapacity(config)) {
+EkfEstimator::EkfEstimator(const EstimatorConfig& config) : config_(config), inputs_(config) {
   noise_.accel = config.accel_noise_density * config.accel_noise_density;
   noise_.gyro = config.gyro_noise_density * config.gyro_noise_density;
   noise_.accel_bias = config.accel_bias_random_walk * config.accel_bias_random_walk;
@@ -54,15 +34,11 @@ EkfEstimator::EkfEstimator(const EstimatorConfig& config)
 }
 
 void EkfEstimator::Reset() {
-  history_.Clear();
+  inputs_.Clear();
   initialised_ = false;
   delayed_ = NavState();
   output_ = NavState();
   P_.SetDiagonal(ErrorCovariance::Vector15::Zero());
-  newest_imu_ = ImuInput();
-  have_imu_ = false;
-  pending_pose_ = PoseInput();
-  have_pending_pose_ = false;
   last_fused_stamp_ = 0.0;
   estimate_ = StateEstimate();
   diagnostics_ = Diagnostics();
@@ -75,24 +51,17 @@ void EkfEstimator::Restart() {
 }
 
 void EkfEstimator::OnImu(const ImuInput& imu) {
-  if (!Finite(imu) || (have_imu_ && imu.stamp <= newest_imu_.stamp + kStampTolerance)) {
+  if (!inputs_.Accepts(imu)) {
     ++diagnostics_.rejected_inputs;
     return;
   }
-  if (history_.full()) {
-    if (initialised_) {
-      // a faster IMU than nominal: advance to the oldest sample to make room
-      ++diagnostics_.forced_advances;
-      AdvanceDelayed(history_.front().stamp);
-      PublishFilterState();
-    }
-    if (history_.full()) {
-      history_.PopFront();
-    }
+  if (initialised_ && inputs_.history().full()) {
+    // a faster IMU than nominal: advance to the oldest sample to make room
+    ++diagnostics_.forced_advances;
+    AdvanceDelayed(inputs_.history().front().stamp);
+    PublishFilterState();
   }
-  history_.Push(imu);
-  newest_imu_ = imu;
-  have_imu_ = true;
+  inputs_.Push(imu);
 
   if (initialised_) {
     StrapdownStep(imu, config_.gravity, &output_);
@@ -108,9 +77,8 @@ void EkfEstimator::OnImu(const ImuInput& imu) {
       PublishFilterState();
     }
   }
-  if (have_pending_pose_ && pending_pose_.stamp <= imu.stamp + kStampTolerance) {
-    have_pending_pose_ = false;
-    ProcessPose(pending_pose_);
+  if (const PoseInput* due = inputs_.TakeDuePose()) {
+    ProcessPose(*due);
   }
   PublishEstimate();
 }
@@ -120,13 +88,12 @@ void EkfEstimator::OnPose(const PoseInput& pose) {
     ++diagnostics_.rejected_inputs;
     return;
   }
-  if (!have_imu_ || pose.stamp > newest_imu_.stamp + kStampTolerance) {
+  const bool another_waits = inputs_.pose_waiting();
+  if (inputs_.Defer(pose)) {
     // the IMU has not reached the pose's stamp yet
-    if (have_pending_pose_) {
+    if (another_waits) {
       ++diagnostics_.replaced_poses;
     }
-    pending_pose_ = pose;
-    have_pending_pose_ = true;
     return;
   }
   ProcessPose(pose);
@@ -155,15 +122,7 @@ void EkfEstimator::ProcessPose(const PoseInput& pose) {
 }
 
 void EkfEstimator::Initialise(const PoseInput& pose) {
-  delayed_ = NavState();
-  delayed_.t = pose.stamp;
-  if (history_.empty()) {
-    delayed_.imu = newest_imu_;
-    delayed_.imu.stamp = pose.stamp;
-  } else {
-    delayed_.imu = history_.DropThrough(pose.stamp);
-  }
-  delayed_.p_WB = pose.p_WB;
+  delayed_ = inputs_.StateAtFirstPose(pose);
   const bool with_attitude = pose.has_attitude && config_.fuse_attitude;
   delayed_.q_WB =
       with_attitude ? pose.q_WB.normalized() : TiltFromAccelerometer(delayed_.imu.specific_force_B);
@@ -205,7 +164,7 @@ void EkfEstimator::AdvanceDelayed(double t) {
   for (int i = 1; i <= n; ++i) {
     const double t_i = i == n ? t : t0 + span * (static_cast<double>(i) / steps);
     const NavState start = delayed_;
-    history_.AdvanceTo(t_i, config_.gravity, &delayed_);
+    inputs_.history().AdvanceTo(t_i, config_.gravity, &delayed_);
     if (delayed_.t > start.t) {
       P_.Predict(start, delayed_, noise_, config_.gravity);
     }
@@ -241,22 +200,10 @@ void EkfEstimator::Fuse(const PoseInput& pose) {
 
 void EkfEstimator::Repropagate() {
   output_ = delayed_;
-  history_.PropagateToNewest(config_.gravity, &output_);
+  inputs_.history().PropagateToNewest(config_.gravity, &output_);
 }
 
-void EkfEstimator::PublishEstimate() {
-  estimate_.stamp = have_imu_ ? newest_imu_.stamp : -1.0;
-  if (!initialised_) {
-    estimate_.valid = false;
-    estimate_.omega_B = newest_imu_.omega_B;
-    return;
-  }
-  estimate_.p_WB = output_.p_WB;
-  estimate_.v_WB = output_.v_WB;
-  estimate_.q_WB = output_.q_WB;
-  estimate_.omega_B = newest_imu_.omega_B - output_.gyro_bias_B;
-  estimate_.valid = true;
-}
+void EkfEstimator::PublishEstimate() { PublishOutput(output_, inputs_, initialised_, &estimate_); }
 
 void EkfEstimator::PublishFilterState() {
   estimate_.accel_bias_B = delayed_.accel_bias_B;

@@ -5,7 +5,7 @@
 
 #include "estimator/error_covariance.h"
 #include "estimator/estimator_config.h"
-#include "estimator/imu_history.h"
+#include "estimator/estimator_support.h"
 #include "estimator/nav_state.h"
 #include "estimator/state_estimator.h"
 
@@ -95,15 +95,11 @@ class EkfEstimator final : public StateEstimator {
 
   EstimatorConfig config_;
   ProcessNoise noise_;
-  ImuHistory history_;
+  FilterInputs inputs_;
   bool initialised_{false};
   NavState delayed_;
   NavState output_;
   ErrorCovariance P_;
-  ImuInput newest_imu_;
-  bool have_imu_{false};
-  PoseInput pending_pose_;
-  bool have_pending_pose_{false};
   double last_fused_stamp_{0.0};  // s, stamp of the newest pose fused (or initialised from)
   StateEstimate estimate_;
   Diagnostics diagnostics_;
