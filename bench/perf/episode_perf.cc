@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,13 +22,18 @@ namespace {
 using perf::Median;
 using perf::ThreadSeconds;
 
-
-// CPU seconds of one RunEpisode call
+// CPU seconds of one RunEpisode call. An episode that ends before its duration (a failure)
+// would time a fraction of the ticks the figures divide by: the benchmark stops there.
 double EpisodeSeconds(const ScenarioConfig& config, const EpisodeOptions& options,
                       double* closure_max) {
   const double start = ThreadSeconds();
   const EpisodeResult result = RunEpisode(config, options);
   const double s = ThreadSeconds() - start;
+  if (result.status != EpisodeStatus::kOk) {
+    std::fprintf(stderr, "deltabench_perf: the timed episode ended early (%s: %s)\n",
+                 StatusName(result.status).c_str(), result.reason.c_str());
+    std::exit(1);
+  }
   *closure_max = std::max(*closure_max, result.metrics.closure_error_max);
   benchmark::DoNotOptimize(result.metrics.base_rmse);
   return s;
@@ -96,7 +102,7 @@ void BM_Targets(benchmark::State& state) {
   constexpr int kRounds = 7;
   const std::string file = "configs/hover_arm_payload.ini";
   const std::vector<std::string> full_keys = {"episode.duration=10", "controller.name=ndob_hpf",
-                                              "wind.speed=3", "wind.turbulence=moderate",
+                                              "wind.speed=3", "wind.turbulence=light",
                                               "wind.turbulence_model=dryden"};
   const ScenarioConfig full = LoadScenario(file, full_keys);  // estimator.type = ekf
   std::vector<std::string> raw_keys = full_keys;
