@@ -28,6 +28,24 @@ function(deltabench_module name)
   set_target_properties(deltabench_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
+# One precompiled header of Eigen and GoogleTest for every test executable (each test file
+# would otherwise parse them again: about a third of its compile time). Off with
+# -DDELTABENCH_TEST_PCH=OFF.
+option(DELTABENCH_TEST_PCH "precompile Eigen and GoogleTest once for the tests" ON)
+function(deltabench_test_pch target)
+  if(NOT DELTABENCH_TEST_PCH)
+    return()
+  endif()
+  if(NOT TARGET deltabench_test_pch)
+    add_library(deltabench_test_pch OBJECT ${DELTABENCH_ROOT}/cmake/test_pch.cc)
+    target_link_libraries(deltabench_test_pch PRIVATE deltabench::options Eigen3::Eigen
+      GTest::gtest)
+    target_precompile_headers(deltabench_test_pch PRIVATE <Eigen/Dense> <Eigen/Geometry>
+      <gtest/gtest.h>)
+  endif()
+  target_precompile_headers(${target} REUSE_FROM deltabench_test_pch)
+endfunction()
+
 # deltabench_test(NAME SOURCES ... DEPS ... [LABELS ...])
 # A GoogleTest executable registered with CTest, one CTest test per gtest case.
 function(deltabench_test name)
@@ -37,6 +55,7 @@ function(deltabench_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE deltabench::options ${ARG_DEPS} GTest::gtest_main)
+  deltabench_test_pch(${name})
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()

@@ -63,12 +63,12 @@ TEST(ClosedLoopTest, ArmTracksASlowCircle) {
 // The arm's motion disturbs the base: with the px4 baseline, moving a 400 g payload at
 // 10 cm/s gives a base error clearly larger than moving no payload.
 TEST(ClosedLoopTest, ArmMotionDisturbsTheBase) {
-  const std::vector<std::string> fast = {"controller.name=px4", "effector_trajectory.v_max=0.1",
-                                         "episode.duration=15"};
-  std::vector<std::string> heavy = fast;
-  heavy.push_back("payload.mass=0.4");
-  std::vector<std::string> none = fast;
-  none.push_back("payload.mass=0");
+  const auto fast = [](const char* payload_mass) {
+    return std::vector<std::string>{"controller.name=px4", "effector_trajectory.v_max=0.1",
+                                    "episode.duration=15", payload_mass};
+  };
+  const std::vector<std::string> heavy = fast("payload.mass=0.4");
+  const std::vector<std::string> none = fast("payload.mass=0");
   const EpisodeResult h = Fly("configs/hover_arm_payload.ini", heavy);
   const EpisodeResult n = Fly("configs/hover_arm_payload.ini", none);
   ASSERT_EQ(StatusName(h.status), "ok") << h.reason;
