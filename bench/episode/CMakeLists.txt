@@ -1,9 +1,10 @@
 # One episode: set-up, event application, termination, metrics, the telemetry recorder and
-# the adapter that flies a controller plug-in.
+# the adapters that fly a controller plug-in and a controller commanded from outside.
 deltabench_module(episode
   SOURCES
     episode.cc
     event_application.cc
+    external_controller.cc
     metrics.cc
     plugin_controller.cc
     telemetry_recorder.cc

@@ -167,6 +167,8 @@ struct Episode::State {
 
   void Sense(const physics::TruthState& s);
   void UpdateReference(double t);
+  void ReferenceAt(double t, control::Reference* r) const;
+  void ObserveAt(std::int64_t tick, control::Observation* o) const;
   void DesiredEffector(const physics::TruthState& s);
   void ApplyEvents(std::int64_t tick);
   void WriteRow(const physics::TruthState& s, const std::string& status);
@@ -232,19 +234,29 @@ void Episode::State::Sense(const physics::TruthState& s) {
 }
 
 // the reference at time t
-void Episode::State::UpdateReference(double t) {
+void Episode::State::UpdateReference(double t) { ReferenceAt(t, &ref); }
+
+void Episode::State::ReferenceAt(double t, control::Reference* r) const {
   const control::TrajectorySample b = base_traj->Sample(t);
   const control::TrajectorySample e = ee_traj->Sample(t);
-  ref.p_WB = b.p;
-  ref.v_WB = b.v;
-  ref.a_WB = b.a;
-  ref.j_WB = b.j;
-  ref.yaw = b.yaw;
-  ref.yaw_rate = b.yaw_rate;
-  ref.effector_frame = config.reference.effector_frame;
-  ref.p_E = e.p;
-  ref.v_E = e.v;
-  ref.a_E = e.a;
+  r->p_WB = b.p;
+  r->v_WB = b.v;
+  r->a_WB = b.a;
+  r->j_WB = b.j;
+  r->yaw = b.yaw;
+  r->yaw_rate = b.yaw_rate;
+  r->effector_frame = config.reference.effector_frame;
+  r->p_E = e.p;
+  r->v_E = e.v;
+  r->a_E = e.a;
+}
+
+// the observation the controller gets at tick k (the samples, the estimate, t, the motors)
+void Episode::State::ObserveAt(std::int64_t tick, control::Observation* o) const {
+  sensors.Fill(o);
+  o->estimate = estimator->Estimate();
+  o->t = static_cast<double>(tick) * dt;
+  o->motor_command = sim.state().motor_command;
 }
 
 // the desired end-effector, in W and in A, for the truth state s
@@ -314,6 +326,17 @@ Episode::~Episode() = default;
 
 bool Episode::done() const { return s_->ended; }
 std::int64_t Episode::tick() const { return s_->k; }
+std::int64_t Episode::control_period() const { return s_->control_period; }
+
+bool Episode::ControlInputs(control::Observation* observation,
+                            control::Reference* reference) const {
+  const State& s = *s_;
+  if (s.ended || s.k % s.control_period != 0) return false;
+  *observation = s.obs;
+  s.ObserveAt(s.k, observation);
+  s.ReferenceAt(static_cast<double>(s.k) * s.dt, reference);
+  return true;
+}
 TickView Episode::view() const { return s_->View(); }
 
 // ---------------------------------------------------------------- one tick
@@ -338,11 +361,10 @@ bool Episode::Step() {
                             now.q_WB.angularDistance(est.q_WB.normalized()));
     }
     e.UpdateReference(t);
-    e.obs.t = t;
-    e.obs.motor_command = e.sim.state().motor_command;
+    e.ObserveAt(k, &e.obs);
     try {
       e.cmd = e.controller->Update(e.obs, e.ref);
-    } catch (const PluginFailure& ex) {
+    } catch (const ControllerFailure& ex) {
       e.Fail(EpisodeStatus::kControllerError, ex.what());
     } catch (const std::exception& ex) {
       e.Fail(EpisodeStatus::kControllerError, std::string("controller threw: ") + ex.what());

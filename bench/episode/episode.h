@@ -90,6 +90,15 @@ class Episode {
   [[nodiscard]] bool done() const;
   /// The physics tick the next Step() runs.
   [[nodiscard]] std::int64_t tick() const;
+  /// Physics ticks per outer-loop (controller) period: the controller's Update runs on the
+  /// ticks that are multiples of it.
+  [[nodiscard]] std::int64_t control_period() const;
+  /// When the next tick is a control tick: sets the observation and the reference that the
+  /// controller's Update will get there (computed as Step computes them; the episode does
+  /// not change) and returns true. Returns false, setting nothing, on other ticks and once
+  /// the episode has ended. What an external controller that decides between two control
+  /// ticks (the step API, bench/episode/external_controller.h) is shown.
+  bool ControlInputs(control::Observation* observation, control::Reference* reference) const;
   /// The state as an observer sees it (valid until the next Step()).
   [[nodiscard]] TickView view() const;
   /// The metrics so far and the status; flushes the telemetry file.

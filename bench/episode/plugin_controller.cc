@@ -111,6 +111,15 @@ std::unique_ptr<control::Controller> MakeScenarioController(
     return std::make_unique<PluginController>(LoadPluginLibrary(config.controller_plugin),
                                               config.plugin_config);
   }
+  if (name == "external") {
+    if (!config.external_controller) {
+      throw InputError(
+          "controller.name = external: the controller is supplied by the program that embeds "
+          "the bench (a Python controller object: deltabench.run(..., controller=obj)); none "
+          "is given here");
+    }
+    return config.external_controller->Make();
+  }
   try {
     return control::MakeController(name, controller_config);
   } catch (const std::invalid_argument& e) {

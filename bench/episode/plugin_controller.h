@@ -17,11 +17,19 @@
 
 namespace deltabench::bench {
 
-/// Thrown by PluginController::Update when the plug-in's dbc_update returns non-zero (or
-/// throws across the ABI); the episode ends with status controller_error and this reason.
-class PluginFailure : public std::runtime_error {
+/// Thrown by a controller's Update that failed in a way it reports itself (a plug-in's
+/// non-zero return, a Python controller's exception); the episode ends with status
+/// controller_error and this message as the reason.
+class ControllerFailure : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Thrown by PluginController::Update when the plug-in's dbc_update returns non-zero (or
+/// throws across the ABI); the episode ends with status controller_error and this reason.
+class PluginFailure : public ControllerFailure {
+ public:
+  using ControllerFailure::ControllerFailure;
 };
 
 /// control::Controller adapter around one instance of a plug-in.
@@ -47,9 +55,10 @@ class PluginController : public control::Controller {
   void* handle_{nullptr};
 };
 
-/// The controller an episode flies: the built-in `name` (control::MakeController), or, for
-/// "plugin", an instance of config.controller_plugin with config.plugin_config. Throws
-/// InputError for a bad configuration or plug-in.
+/// The controller an episode flies: the built-in `name` (control::MakeController), for
+/// "plugin" an instance of config.controller_plugin with config.plugin_config, for
+/// "external" one of config.external_controller. Throws InputError for a bad configuration
+/// or plug-in, or "external" without a supplied controller.
 std::unique_ptr<control::Controller> MakeScenarioController(
     const ScenarioConfig& config, const std::string& name,
     const control::ControllerConfig& controller_config);

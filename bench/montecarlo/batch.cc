@@ -92,6 +92,11 @@ std::uint64_t BatchHash(const CellState& s, const BatchOptions& options) {
   text += "master_seed=" + std::to_string(options.seed) + "\n";
   text += "episodes=" + std::to_string(options.episodes) + "\n";
   text += "header=" + s.header_line + "\n";
+  // a controller supplied by the embedding program is told apart by its name
+  const ScenarioConfig& config = s.cell->scenario.config;
+  if (config.controller == "external" && config.external_controller) {
+    text += "external_controller=" + config.external_controller->name() + "\n";
+  }
   return Fnv1a64(text);
 }
 
@@ -455,6 +460,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
       pool.crashed = [&](const BatchTask& t, const std::string& reason) {
         return CrashedRow(states[t.cell], t.index, options, reason);
       };
+      pool.fork_hooks = options.fork_hooks;
       pool.failed = [](const std::string& row) {
         const std::vector<std::string> cols = CsvSplit(row);
         return cols[cols.size() - 2] != "ok";

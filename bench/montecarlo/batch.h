@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -80,6 +81,11 @@ struct BatchOptions {
   /// Runs the pending tasks elsewhere than on forked workers (MPI ranks, bench/mpi_batch.h);
   /// empty: the worker processes.
   BatchExecutor executor;
+  /// Called around each fork of a worker process (bench/montecarlo/worker_pool.h).
+  ForkHooks fork_hooks;
+  /// The controller flown where a cell's controller.name is "external" (RunCells gives it
+  /// to every cell it builds; a cell built by the caller carries its own). Null: none.
+  std::shared_ptr<const ExternalControllerSource> external_controller;
 };
 
 /// Outcome of RunBatches, per cell.

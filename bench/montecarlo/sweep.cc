@@ -207,7 +207,8 @@ std::vector<CellResult> RunCells(const std::string& config_path, const std::vect
                                  const std::vector<std::string>& randomize,
                                  const std::vector<CellSpec>& cells, const std::string& out_dir,
                                  const BatchOptions& options) {
-  const BatchScenario base = LoadBatchScenario(config_path, sets, randomize);
+  BatchScenario base = LoadBatchScenario(config_path, sets, randomize);
+  base.config.external_controller = options.external_controller;
   std::vector<BatchCell> batch;
   for (const CellSpec& spec : cells) {
     BatchCell c;

@@ -122,7 +122,11 @@ class Pool {
     }
     std::fflush(nullptr);
     const pid_t parent = ::getpid();
+    const ForkHooks& hooks = options_.fork_hooks;
+    if (hooks.before) hooks.before();
     const pid_t pid = ::fork();
+    if (pid == 0 && hooks.child) hooks.child();
+    if (pid != 0 && hooks.parent) hooks.parent();
     if (pid < 0) {
       for (int fd : {task_pipe[0], task_pipe[1], result_pipe[0], result_pipe[1]}) ::close(fd);
       throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(errno));

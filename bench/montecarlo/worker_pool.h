@@ -28,6 +28,16 @@ using TaskRun = std::function<std::string(const BatchTask&)>;
 /// results arrive.
 using TaskRecord = std::function<void(const BatchTask&, const std::string& result)>;
 
+/// Called around each fork of a worker (all optional): `before` in the parent right before
+/// fork(), then `parent` in the parent or `child` in the new worker right after it. For a
+/// program that embeds the bench and keeps its own process-wide state (the Python module
+/// takes the interpreter's lock and runs its fork handlers there).
+struct ForkHooks {
+  std::function<void()> before;
+  std::function<void()> parent;
+  std::function<void()> child;
+};
+
 struct WorkerPoolOptions {
   int jobs{1};                       ///< worker processes (at least 1)
   std::ostream* progress{nullptr};   ///< done/total, rate, ETA and failures (or null)
@@ -38,6 +48,7 @@ struct WorkerPoolOptions {
   std::function<std::string(const BatchTask&, const std::string& reason)> crashed;
   /// Whether a result is a failed flight (counted in the progress line); null: none is.
   std::function<bool(const std::string& result)> failed;
+  ForkHooks fork_hooks;
 };
 
 /// Runs `tasks` on the workers: `run` in a worker, `record` in the parent. Returns when

@@ -171,9 +171,11 @@ void RegisterController(ParamTable* t) {
         std::vector<std::pair<std::string, std::string>> names;
         for (const std::string& n : control::ControllerNames()) names.emplace_back(n, n);
         names.emplace_back("plugin", "plugin");
+        names.emplace_back("external", "external");
         return names;
       }(),
-      "controller under test: a built-in one, or 'plugin' for the plug-in at controller.plugin"));
+      "controller under test: a built-in one, 'plugin' for the plug-in at controller.plugin, or "
+      "'external' for one the embedding program supplies (a Python controller object)"));
   t->Add(TextParam(
       "controller.plugin", [](auto& c) -> auto& { return c.controller_plugin; },
       "controller plug-in (.so, control/plugin_abi.h) flown when controller.name = plugin; "

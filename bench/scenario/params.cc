@@ -68,7 +68,7 @@ void ParamTable::Apply(ScenarioConfig& config, const IniEntry& entry) const {
       msg += "?)";
     }
     msg += "; `deltabench keys` lists every key";
-    throw InputError(msg);
+    throw InputError(msg, entry.key, entry.value, "a key of `deltabench keys`");
   }
   try {
     p->parse(config, entry.value);
@@ -78,7 +78,7 @@ void ParamTable::Apply(ScenarioConfig& config, const IniEntry& entry) const {
     if (!p->unit.empty()) msg += " [" + p->unit + "]";
     const std::string detail = e.what();
     if (!detail.empty() && detail != p->expected) msg += " (" + detail + ")";
-    throw InputError(msg);
+    throw InputError(msg, entry.key, entry.value, p->expected);
   }
 }
 

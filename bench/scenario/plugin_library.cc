@@ -131,6 +131,9 @@ void ValidateControllerKeys(const ScenarioConfig& config) {
 }
 
 std::string ControllerDisplayName(const ScenarioConfig& config) {
+  if (config.controller == "external" && config.external_controller) {
+    return config.external_controller->name();
+  }
   if (config.controller != "plugin" || config.controller_plugin.empty()) return config.controller;
   try {
     return LoadPluginLibrary(config.controller_plugin)->name;

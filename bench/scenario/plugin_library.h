@@ -52,8 +52,8 @@ void* CreatePluginInstance(const PluginLibrary& library,
 /// Throws InputError naming the key.
 void ValidateControllerKeys(const ScenarioConfig& config);
 
-/// The name of the controller under test for outputs: config.controller, or for "plugin"
-/// the plug-in's dbc_name() (else its file stem).
+/// The name of the controller under test for outputs: config.controller, for "plugin" the
+/// plug-in's dbc_name() (else its file stem), for "external" the supplied controller's name.
 std::string ControllerDisplayName(const ScenarioConfig& config);
 
 }  // namespace deltabench::bench

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -77,13 +78,27 @@ struct EventEntry {
   std::string origin;  ///< "configs/x.ini:12" or "--event"
 };
 
+/// A controller under test that the program embedding the bench supplies (the Python
+/// module's controllers, python/): flown where controller.name = external. It is not a key
+/// and has no text form; it travels with the configuration, into forked batch workers with
+/// the rest of the process.
+class ExternalControllerSource {
+ public:
+  virtual ~ExternalControllerSource() = default;
+  /// The controller's name in outputs (summaries, manifests, batch tables).
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// A controller for one episode (called once per episode, and for the checks before it).
+  /// Throws InputError when it cannot make one.
+  [[nodiscard]] virtual std::unique_ptr<control::Controller> Make() const = 0;
+};
+
 /// The whole resolved configuration of a scenario: immutable once loaded, shared by every
 /// episode built from it (model), each episode building its own world (data).
 struct ScenarioConfig {
   EpisodeConfig episode;
   physics::VehicleConfig vehicle;
   ReferenceConfig reference;
-  std::string controller{"px4"};        ///< built-in controller name, or "plugin"
+  std::string controller{"px4"};  ///< built-in controller name, "plugin" or "external"
   /// Path of the controller plug-in (control/plugin_abi.h) flown when controller is
   /// "plugin" (`controller.plugin`, `--controller-plugin`); "" = none.
   std::string controller_plugin;
@@ -91,6 +106,9 @@ struct ScenarioConfig {
   /// dbc_create as KEY=VALUE text, in the order first given (a later entry of the same KEY
   /// replaces the value in place).
   std::vector<std::pair<std::string, std::string>> plugin_config;
+  /// The controller flown when controller is "external" (null: none; the command line
+  /// never has one).
+  std::shared_ptr<const ExternalControllerSource> external_controller;
   control::ControllerConfig control;    ///< gains, rate loop, mixer, arm (belief filled in)
   BeliefConfig belief;
   physics::SensorConfig sensors;

@@ -1,0 +1,27 @@
+#include "bench/episode/external_controller.h"
+
+#include <utility>
+
+namespace deltabench::bench {
+
+HeldCommandController::HeldCommandController(std::string name, std::shared_ptr<HeldCommand> held)
+    : name_(std::move(name)), held_(std::move(held)) {}
+
+void HeldCommandController::Reset() { held_->command = control::Command{}; }
+
+control::Command HeldCommandController::Update(const control::Observation& observation,
+                                               const control::Reference& reference) {
+  held_->observation = observation;
+  held_->reference = reference;
+  ++held_->updates;
+  return held_->command;
+}
+
+HeldCommandSource::HeldCommandSource(std::string name)
+    : name_(std::move(name)), held_(std::make_shared<HeldCommand>()) {}
+
+std::unique_ptr<control::Controller> HeldCommandSource::Make() const {
+  return std::make_unique<HeldCommandController>(name_, held_);
+}
+
+}  // namespace deltabench::bench
