@@ -7,6 +7,13 @@ include(DeltabenchHelpers)
 
 option(DELTABENCH_BUILD_TESTS "build the test suite" ON)
 option(DELTABENCH_BUILD_BENCHMARKS "build bench/perf (Google Benchmark)" ON)
+option(DELTABENCH_BUILD_PYTHON "build the Python module (python/: pybind11, numpy)" ON)
+
+# the Debian interpreter (the one with Debian's numpy, pandas and pybind11), not another
+# one found earlier on PATH; -DPython3_EXECUTABLE=... picks another
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python of the module and the tests")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
@@ -36,6 +43,9 @@ if(DELTABENCH_BUILD_TESTS)
   include(tests/plugins/plugins.cmake)
 endif()
 add_subdirectory(bench)
+if(DELTABENCH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(DELTABENCH_BUILD_TESTS)
   add_subdirectory(tests)
   # `cmake --build ... --target unit_physics_tests` builds the core modules' unit and physics

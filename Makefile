@@ -38,8 +38,13 @@ test-asan: deps
 	@cmake --build build/asan-ubsan -j $(JOBS) --target unit_physics_tests -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
 	@cd build/asan-ubsan && ctest --output-on-failure -j $(JOBS) -L 'unit|physics'
 
+# the interpreter CMake built the Python module for (Debian's python3 by default)
+PYTHON = $(shell sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' $(BUILD_DIR)/CMakeCache.txt 2>/dev/null | head -1)
+
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf
+	@if [ -d $(BUILD_DIR)/python/deltabench ]; then \
+	  PYTHONPATH=$(BUILD_DIR)/python $(PYTHON) bench/perf/python_perf.py; fi
 
 # README images (docs/images/) made by the bench: a snapshot and a sweep plot
 images: build

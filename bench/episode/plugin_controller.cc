@@ -27,8 +27,7 @@ PluginController::~PluginController() { library_->destroy(handle_); }
 
 void PluginController::Reset() { library_->reset(handle_); }
 
-control::Command PluginController::Update(const control::Observation& o,
-                                          const control::Reference& r) {
+dbc_observation AbiObservation(const control::Observation& o, int abi) {
   dbc_observation obs{};
   obs.t = o.t;
   obs.mocap_stamp = o.mocap_stamp;
@@ -45,7 +44,7 @@ control::Command PluginController::Update(const control::Observation& o,
   Copy3(o.servo_q, obs.servo_q);
   Copy3(o.servo_q_dot, obs.servo_q_dot);
   for (int i = 0; i < 4; ++i) obs.motor_command[i] = o.motor_command(i);
-  if (library_->abi >= 2) {
+  if (abi >= 2) {
     const estimator::StateEstimate& e = o.estimate;
     dbc_estimate& d = obs.estimate;
     d.stamp = e.stamp;
@@ -61,7 +60,10 @@ control::Command PluginController::Update(const control::Observation& o,
     Copy3(e.gyro_bias_B, d.gyro_bias_B);
     for (int i = 0; i < 15; ++i) d.covariance_diag[i] = e.covariance_diag(i);
   }
+  return obs;
+}
 
+dbc_reference AbiReference(const control::Reference& r) {
   dbc_reference ref{};
   Copy3(r.p_WB, ref.p_WB);
   Copy3(r.v_WB, ref.v_WB);
@@ -73,7 +75,22 @@ control::Command PluginController::Update(const control::Observation& o,
   Copy3(r.p_E, ref.p_E);
   Copy3(r.v_E, ref.v_E);
   Copy3(r.a_E, ref.a_E);
+  return ref;
+}
 
+control::Command CommandFromAbi(const dbc_command& cmd) {
+  control::Command c;
+  c.thrust = cmd.thrust;
+  c.body_rates = Vec3(cmd.body_rates);
+  c.torque_ff = Vec3(cmd.torque_ff);
+  c.servo_velocity = Vec3(cmd.servo_velocity);
+  return c;
+}
+
+control::Command PluginController::Update(const control::Observation& o,
+                                          const control::Reference& r) {
+  const dbc_observation obs = AbiObservation(o, library_->abi);
+  const dbc_reference ref = AbiReference(r);
   dbc_command cmd{};
   char error[kErrorSize] = {0};
   int rc = 0;
@@ -91,12 +108,7 @@ control::Command PluginController::Update(const control::Observation& o,
                         std::to_string(rc) + " at t = " + FormatDouble(o.t) +
                         " s: " + (error[0] != '\0' ? error : "no message"));
   }
-  control::Command c;
-  c.thrust = cmd.thrust;
-  c.body_rates = Vec3(cmd.body_rates);
-  c.torque_ff = Vec3(cmd.torque_ff);
-  c.servo_velocity = Vec3(cmd.servo_velocity);
-  return c;
+  return CommandFromAbi(cmd);
 }
 
 std::unique_ptr<control::Controller> MakeScenarioController(

@@ -32,6 +32,14 @@ class PluginFailure : public ControllerFailure {
   using ControllerFailure::ControllerFailure;
 };
 
+/// The ABI's structs (control/plugin_abi.h) of what a controller is given and returns: the
+/// observation as a plug-in of ABI version `abi` sees it (version 1: the estimate left
+/// zero), the reference, and the command back. What the plug-ins and the Python
+/// controllers (python/) are shown.
+dbc_observation AbiObservation(const control::Observation& o, int abi);
+dbc_reference AbiReference(const control::Reference& r);
+control::Command CommandFromAbi(const dbc_command& cmd);
+
 /// control::Controller adapter around one instance of a plug-in.
 class PluginController : public control::Controller {
  public:

@@ -1,0 +1,418 @@
+"""deltabench from Python: scenarios, episodes, Monte Carlo batches and sweeps, a step API.
+
+Everything runs in the bench's C++ code (the same episode, batch engine and writers as the
+``deltabench`` command), so Python and the command line give the same bytes for the same
+configuration and seed. Controllers under test may be written in Python: any object with
+``reset()`` and ``update(observation, reference) -> command`` (see ``Observation``,
+``Reference``, ``Command``).
+
+    import deltabench
+    scenario = deltabench.Scenario("configs/hover_arm_payload.ini", set={"payload.mass": 0.4})
+    result = deltabench.run(scenario, seed=3)
+    result.summary["metrics"]["base_rmse"], result.telemetry_frame()
+"""
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+
+class InputError(ValueError):
+    """Bad input (a key, a value, a file): the bench's message, naming the key, the value and
+    what was expected, as the command line prints it. ``key``, ``value`` and ``expected``
+    hold those for errors of one key's value (empty otherwise)."""
+
+    def __init__(self, message, key="", value="", expected=""):
+        super().__init__(message)
+        self.key = key
+        self.value = value
+        self.expected = expected
+
+
+from ._deltabench import (  # noqa: E402  (InputError must exist first: the native part raises it)
+    ABI_VERSION,
+    VERSION,
+    Command,
+    Estimate,
+    Observation,
+    Reference,
+    Truth,
+)
+from . import _deltabench as _core  # noqa: E402
+
+__all__ = [
+    "InputError", "Scenario", "run", "batch", "sweep", "Simulator", "RunResult", "BatchResult",
+    "SweepResult", "Box", "Observation", "Estimate", "Reference", "Command", "Truth",
+    "OBSERVATION_FIELDS", "REFERENCE_FIELDS", "COMMAND_FIELDS", "ABI_VERSION", "VERSION",
+]
+
+
+def _fields(spec):
+    names = []
+    for name, n in spec:
+        names += [name] if n == 1 else [f"{name}[{i}]" for i in range(n)]
+    return tuple(names)
+
+
+#: the flat order of Observation.array() (dbc_observation of control/plugin_abi.h)
+OBSERVATION_FIELDS = _fields([
+    ("t", 1), ("mocap_stamp", 1), ("p_WB", 3), ("q_WB", 4), ("v_WB", 3), ("imu_stamp", 1),
+    ("specific_force_B", 3), ("omega_B", 3), ("servo_stamp", 1), ("servo_q", 3),
+    ("servo_q_dot", 3), ("motor_command", 4), ("estimate.stamp", 1), ("estimate.valid", 1),
+    ("estimate.p_WB", 3), ("estimate.v_WB", 3), ("estimate.q_WB", 4), ("estimate.omega_B", 3),
+    ("estimate.accel_bias_B", 3), ("estimate.gyro_bias_B", 3),
+    ("estimate.covariance_diag", 15)])
+#: the flat order of Reference.array() (dbc_reference)
+REFERENCE_FIELDS = _fields([
+    ("p_WB", 3), ("v_WB", 3), ("a_WB", 3), ("j_WB", 3), ("yaw", 1), ("yaw_rate", 1),
+    ("effector_frame", 1), ("p_E", 3), ("v_E", 3), ("a_E", 3)])
+#: the flat order of Command.array() and Command.from_array() (dbc_command)
+COMMAND_FIELDS = _fields([("thrust", 1), ("body_rates", 3), ("torque_ff", 3),
+                          ("servo_velocity", 3)])
+
+
+def _text(value):
+    """A Python value as the text of a key's value."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ",".join(_text(v) for v in value)
+    return str(value)
+
+
+def _overrides(values, what):
+    """{"key": value} or ["key=value", ...] as ["key=value", ...]."""
+    if values is None:
+        return []
+    if isinstance(values, dict):
+        return [f"{k}={_text(v)}" for k, v in values.items()]
+    if isinstance(values, str):
+        raise TypeError(f"{what}: expected a dict {{key: value}} or a list of 'key=value'")
+    return [str(v) for v in values]
+
+
+class Scenario:
+    """A scenario file with overrides, checked as the command line checks it.
+
+    ``set``: {key: value} (or ["key=value"]) applied after the file, as ``--set``;
+    ``randomize``: {key: "uniform(0, 0.4)"} (or ["key=dist"]) drawn per episode in batches and
+    sweeps, as ``--randomize``. Raises InputError naming the file, line, key, value and what
+    was expected."""
+
+    def __init__(self, path, set=None, randomize=None):  # noqa: A002 (the CLI's name)
+        self.path = os.fspath(path)
+        self.sets = _overrides(set, "set")
+        self.randomize = _overrides(randomize, "randomize")
+        info = _core.check_scenario(self.path, self.sets)
+        self.controller = info["controller"]
+        self.duration = info["duration"]
+        self.seed = info["seed"]
+        self.dt = info["dt"]
+        self.outer_loop_rate = info["outer_loop_rate"]
+
+    def updated(self, set=None, randomize=None):  # noqa: A002
+        """This scenario with more overrides (later ones win)."""
+        s = Scenario.__new__(Scenario)
+        s.__init__(self.path, self.sets + _overrides(set, "set"),
+                   self.randomize + _overrides(randomize, "randomize"))
+        return s
+
+    def __repr__(self):
+        return f"Scenario({self.path!r}, set={self.sets!r}, randomize={self.randomize!r})"
+
+
+def _scenario(scenario):
+    return scenario if isinstance(scenario, Scenario) else Scenario(scenario)
+
+
+def _controller(sets, controller):
+    """The overrides and the Python controller (or None) for `controller`: None (the
+    scenario's), a name of a built-in controller, or a Python controller / factory."""
+    if controller is None:
+        return sets, None
+    if isinstance(controller, str):
+        return sets + ["controller.name=" + controller], None
+    return sets + ["controller.name=external"], controller
+
+
+def _call_text(name, **kwargs):
+    shown = ", ".join(f"{k}={v!r}" for k, v in kwargs.items() if v is not None)
+    return [f"python: deltabench.{name}({shown})"]
+
+
+def _read_csv(path):
+    import pandas as pd
+    frame = pd.read_csv(path, float_precision="round_trip", keep_default_na=False,
+                        na_values=["nan", "-nan"])
+    for col in frame.columns:
+        if frame[col].dtype == object:
+            frame[col] = frame[col].astype(str)
+    return frame
+
+
+# ---------------------------------------------------------------- run
+
+@dataclass
+class RunResult:
+    """One episode: ``summary`` is summary.json as a dict (seed, status, reason, metrics in SI
+    units); ``telemetry`` the telemetry columns (named as in telemetry.csv's header) as numpy
+    arrays; ``out`` the directory the files were written to (None: none kept)."""
+
+    summary: Dict[str, Any]
+    telemetry: Dict[str, np.ndarray]
+    controller: str
+    wall_s: float
+    out: Optional[str] = None
+
+    @property
+    def status(self):
+        return self.summary["status"]
+
+    @property
+    def reason(self):
+        return self.summary["reason"]
+
+    @property
+    def metrics(self):
+        return self.summary["metrics"]
+
+    def telemetry_frame(self):
+        """The telemetry as a pandas DataFrame (the columns of telemetry.csv)."""
+        import pandas as pd
+        return pd.DataFrame(self.telemetry)
+
+
+def run(scenario, seed=None, events=(), controller=None, duration=None, out=None,
+        telemetry=True):
+    """Flies one episode, as ``deltabench run``: ``seed`` (default: episode.seed), ``events``
+    (["2.0 payload.release", ...], after the scenario's, as ``--event``), ``controller`` (a
+    built-in name or a Python controller), ``duration`` [s]. With ``out`` writes
+    telemetry.csv, summary.json and manifest.json there, byte for byte what the command
+    writes for the same configuration. ``telemetry=False`` (without ``out``) records no time
+    series: only the summary."""
+    scenario = _scenario(scenario)
+    sets, py_controller = _controller(list(scenario.sets), controller)
+    if duration is not None:
+        sets.append("episode.duration=" + _text(float(duration)))
+    if seed is not None:
+        sets.append("episode.seed=" + str(int(seed)))
+    events = [str(e) for e in events]
+    cmdline = _call_text("run", scenario=scenario.path, seed=seed, duration=duration)
+    if out is None and not telemetry:
+        r = _core.run(scenario.path, sets, events, py_controller, "", cmdline)
+        return RunResult(summary=r["summary"], telemetry={}, controller=r["controller"],
+                         wall_s=r["wall_s"])
+    with tempfile.TemporaryDirectory(prefix="deltabench-run-") as tmp:
+        directory = os.fspath(out) if out is not None else tmp
+        r = _core.run(scenario.path, sets, events, py_controller, directory, cmdline)
+        frame = _read_csv(os.path.join(directory, "telemetry.csv"))
+    series = {c: frame[c].to_numpy() for c in frame.columns}
+    return RunResult(summary=r["summary"], telemetry=series, controller=r["controller"],
+                     wall_s=r["wall_s"], out=os.fspath(out) if out is not None else None)
+
+
+# ---------------------------------------------------------------- batch and sweep
+
+@dataclass
+class BatchResult:
+    """A batch: ``episodes`` is episodes.csv as a DataFrame (one row per episode: index, seed,
+    drawn parameters, metrics, status, reason), ``summary`` summary.json as a dict."""
+
+    episodes: Any
+    summary: Dict[str, Any]
+    report: Dict[str, Any]
+    out: Optional[str] = None
+
+
+def _batch_args(scenario, controller, seed, episodes, jobs, telemetry):
+    scenario = _scenario(scenario)
+    sets, py_controller = _controller(list(scenario.sets), controller)
+    return (scenario, sets, py_controller, None if seed is None else int(seed), int(episodes),
+            int(jobs), str(telemetry))
+
+
+def batch(scenario, episodes, jobs=0, seed=None, controller=None, out=None, resume=False,
+          telemetry="none"):
+    """N seeded episodes on worker processes, as ``deltabench batch`` (the scenario's
+    ``randomize`` drawn per episode; ``jobs`` = 0: every core; ``seed``: the master seed,
+    default episode.seed). Writes episodes.csv, summary.json, summary.md and manifest.json to
+    ``out`` (a temporary directory when None), byte for byte the command's episodes.csv.
+    A Python controller flies on every worker; its exception is that episode's row."""
+    scenario, sets, py_controller, seed, episodes, jobs, telemetry = _batch_args(
+        scenario, controller, seed, episodes, jobs, telemetry)
+    cmdline = _call_text("batch", scenario=scenario.path, episodes=episodes, seed=seed)
+    with tempfile.TemporaryDirectory(prefix="deltabench-batch-") as tmp:
+        directory = os.fspath(out) if out is not None else os.path.join(tmp, "batch")
+        report = _core.batch(scenario.path, sets, scenario.randomize, py_controller, directory,
+                             episodes, jobs, seed, bool(resume), telemetry, cmdline)
+        frame = _read_csv(os.path.join(directory, "episodes.csv"))
+        summary_path = os.path.join(directory, "summary.json")
+        summary = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
+    return BatchResult(episodes=frame, summary=summary, report=report,
+                       out=os.fspath(out) if out is not None else None)
+
+
+@dataclass
+class SweepResult:
+    """A sweep: ``table`` is sweep.csv (one row per cell and metric: mean, std, percentiles,
+    CI, failure rate), ``episodes`` every cell's episodes.csv with the cell's coordinates as
+    columns, ``paired`` paired.csv, ``text`` the table the command prints."""
+
+    table: Any
+    episodes: Any
+    paired: Any
+    text: str
+    out: Optional[str] = None
+
+
+def _axis_text(key, values):
+    if isinstance(values, str):
+        return f"{key}={values}"
+    return f"{key}=" + ",".join(_text(v) for v in values)
+
+
+def sweep(scenario, axes, episodes, jobs=0, seed=None, metrics=("base_rmse", "base_max_error",
+          "ee_rmse"), compare=None, controller=None, out=None, resume=False, telemetry="none"):
+    """A grid of batches over the swept keys, as ``deltabench sweep``: ``axes`` is
+    {key: [values]} or {key: "a:step:b"}, first key slowest; every cell runs the same master
+    seed (common random numbers). A Python controller may be one of the values of the
+    "controller" axis (it flies as controller.name = external), or ``controller`` for every
+    cell. Writes OUT/cells/, sweep.csv, sweep.md, paired.csv, the plots (with gnuplot) and
+    manifest.json."""
+    import pandas as pd
+    scenario, sets, py_controller, seed, episodes, jobs, telemetry = _batch_args(
+        scenario, controller, seed, episodes, jobs, telemetry)
+    axis_texts = []
+    for key, values in dict(axes).items():
+        if key in ("controller", "controller.name") and not isinstance(values, str):
+            names = []
+            for v in values:
+                if isinstance(v, str):
+                    names.append(v)
+                    continue
+                if py_controller is not None and v is not py_controller:
+                    raise ValueError("sweep: one Python controller per sweep (it flies as "
+                                     "controller.name = external)")
+                py_controller = v
+                names.append("external")
+            values = names
+        axis_texts.append(_axis_text(key, values))
+    cmdline = _call_text("sweep", scenario=scenario.path, axes=axis_texts, episodes=episodes,
+                         seed=seed)
+    with tempfile.TemporaryDirectory(prefix="deltabench-sweep-") as tmp:
+        directory = os.fspath(out) if out is not None else os.path.join(tmp, "sweep")
+        r = _core.sweep(scenario.path, sets, scenario.randomize, axis_texts, list(metrics),
+                        compare or "", py_controller, directory, episodes, jobs, seed,
+                        bool(resume), telemetry, cmdline)
+        table = _read_csv(os.path.join(directory, "sweep.csv"))
+        paired_path = os.path.join(directory, "paired.csv")
+        paired = _read_csv(paired_path) if os.path.exists(paired_path) else pd.DataFrame()
+        frames = []
+        for dir_name, labels in r["cells"]:
+            f = _read_csv(os.path.join(directory, "cells", dir_name, "episodes.csv"))
+            for key, value in labels.items():
+                f.insert(0, key, _number_or_text(value))
+            frames.append(f)
+        episodes_frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    return SweepResult(table=table, episodes=episodes_frame, paired=paired, text=r["text"],
+                       out=os.fspath(out) if out is not None else None)
+
+
+def _number_or_text(value):
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
+# ---------------------------------------------------------------- the step API
+
+class Box:
+    """A box of real vectors (what Gymnasium calls spaces.Box): ``low``, ``high``, ``shape``,
+    ``dtype`` and the name of each entry in ``fields``."""
+
+    def __init__(self, low, high, fields):
+        self.fields = tuple(fields)
+        self.shape = (len(self.fields),)
+        self.dtype = np.float64
+        self.low = np.broadcast_to(np.asarray(low, dtype=np.float64), self.shape).copy()
+        self.high = np.broadcast_to(np.asarray(high, dtype=np.float64), self.shape).copy()
+
+    def contains(self, x):
+        x = np.asarray(x, dtype=np.float64)
+        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+
+    def sample(self, rng):
+        """A uniform draw where both bounds are finite, a standard normal elsewhere, from the
+        numpy Generator ``rng`` (no global generator)."""
+        finite = np.isfinite(self.low) & np.isfinite(self.high)
+        x = rng.standard_normal(self.shape)
+        x[finite] = rng.uniform(self.low[finite], self.high[finite])
+        return np.clip(x, self.low, self.high)
+
+    def __repr__(self):
+        return f"Box(shape={self.shape}, fields={self.fields[:3]}...)"
+
+
+class Simulator:
+    """The episode stepped from Python, one outer-loop (controller) period per step, in the
+    shape of a Gymnasium environment without depending on it::
+
+        sim = deltabench.Simulator(scenario)
+        obs = sim.reset(seed=1)
+        while True:
+            obs, info = sim.step(my_command(obs, sim.reference))
+            if info["done"]:
+                break
+
+    ``reset(seed)`` builds a fresh episode (world, wind, sensors, estimator) and returns the
+    observation of its first control tick; ``step(command)`` holds the command (a Command,
+    an object or dict with its fields, or an array in COMMAND_FIELDS order) for one
+    controller period of physics ticks through the shared rate loop and mixer, and returns
+    the next observation and ``info``: t, truth (Truth), reference (Reference for the next
+    observation), done, and once done the status, reason and summary (summary.json).
+    Observations are what the controllers see (sensors and the state estimate), never the
+    truth. ``observation_space`` and ``action_space`` are Boxes over the flat arrays
+    (Observation.array(), Command.array())."""
+
+    def __init__(self, scenario, events=()):
+        scenario = _scenario(scenario)
+        self.scenario = scenario
+        self._sim = _core.Simulator(scenario.path, list(scenario.sets), [str(e) for e in events])
+        self.observation_space = Box(-np.inf, np.inf, OBSERVATION_FIELDS)
+        high = np.full(len(COMMAND_FIELDS), np.inf)
+        low = -high
+        low[0], high[0] = 0.0, self._sim.thrust_max
+        self.action_space = Box(low, high, COMMAND_FIELDS)
+        self.dt = self._sim.dt
+        self.control_dt = self._sim.control_dt
+
+    def reset(self, seed=None):
+        return self._sim.reset(None if seed is None else int(seed))
+
+    def step(self, command):
+        if isinstance(command, np.ndarray):
+            command = Command.from_array(command)
+        return self._sim.step(command)
+
+    @property
+    def reference(self):
+        """The reference of the next control tick (what a controller's update gets)."""
+        return self._sim.reference
+
+    @property
+    def truth(self):
+        return self._sim.truth
+
+    @property
+    def done(self):
+        return self._sim.done

@@ -1,0 +1,495 @@
+// The deltabench Python module's native part (deltabench._deltabench): scenarios loaded and
+// checked by the bench's key table, episodes flown by bench::Episode / RunEpisode, batches
+// and sweeps by the batch engine (RunBatches, RunSweep) with their writers, so that Python
+// and the CLI give the same bytes. The Python package (python/deltabench/__init__.py) adds
+// the keyword interface, DataFrames and the spaces of the step API.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/episode/episode.h"
+#include "bench/episode/external_controller.h"
+#include "bench/episode/plugin_controller.h"
+#include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/io/version.h"
+#include "bench/montecarlo/batch.h"
+#include "bench/montecarlo/randomize.h"
+#include "bench/montecarlo/sweep.h"
+#include "bench/scenario/manifest.h"
+#include "bench/scenario/param_types.h"
+#include "bench/scenario/scenario.h"
+#include "python/py_controller.h"
+
+namespace deltabench::python {
+namespace {
+
+using bench::InputError;
+using bench::ScenarioConfig;
+
+py::array_t<double> Array(const double* p, std::size_t n) {
+  return py::array_t<double>(static_cast<py::ssize_t>(n), p);
+}
+
+template <std::size_t N>
+py::array_t<double> Array(const double (&a)[N]) {
+  return Array(a, N);
+}
+
+py::array_t<double> Array(const Eigen::Vector3d& v) { return Array(v.data(), 3); }
+py::array_t<double> Array(const Eigen::Vector4d& v) { return Array(v.data(), 4); }
+py::array_t<double> Array(const Eigen::Quaterniond& q) {
+  const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+  return Array(wxyz, 4);
+}
+
+template <typename T>
+py::array_t<double> Flat(const T& s) {
+  static_assert(sizeof(T) % sizeof(double) == 0, "the ABI structs hold doubles only");
+  return Array(reinterpret_cast<const double*>(&s), sizeof(T) / sizeof(double));
+}
+
+template <typename T>
+T FromFlat(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+           const char* what) {
+  T s{};
+  constexpr std::size_t n = sizeof(T) / sizeof(double);
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.size()) != n) {
+    throw py::value_error(std::string(what) + ": expected " + std::to_string(n) + " numbers, got " +
+                          std::to_string(a.size()));
+  }
+  std::memcpy(&s, a.data(), sizeof s);
+  return s;
+}
+
+void Set3(const py::handle& v, double out[3], const char* field) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+  if (!a || a.size() != 3) {
+    if (PyErr_Occurred()) PyErr_Clear();
+    throw py::value_error(std::string("Command.") + field + ": expected 3 numbers");
+  }
+  for (int i = 0; i < 3; ++i) out[i] = a.data()[i];
+}
+
+// the configuration of a scenario with the overrides, the events and the controller
+ScenarioConfig Load(const std::string& path, const std::vector<std::string>& sets,
+                    const std::vector<std::string>& events, const py::object& controller) {
+  ScenarioConfig config = bench::LoadScenario(path, sets);
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const std::string where = "events[" + std::to_string(i) + "]";
+    config.events.push_back({where, events[i], where});
+  }
+  if (!controller.is_none()) config.external_controller = std::make_shared<PySource>(controller);
+  return config;
+}
+
+py::object JsonToPython(const nlohmann::ordered_json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+// ---------------------------------------------------------------- run
+
+py::dict Run(const std::string& path, const std::vector<std::string>& sets,
+             const std::vector<std::string>& events, const py::object& controller,
+             const std::string& out_dir, const std::vector<std::string>& command_line) {
+  const ScenarioConfig config = Load(path, sets, events, controller);
+  const bool files = !out_dir.empty();  // "": fly only (no telemetry, no files)
+  bench::CheckEpisode(config, files);  // every input error before anything is written
+  bench::EpisodeOptions options;
+  if (files) {
+    bench::PrepareOutputDir(out_dir);
+    options.telemetry_path = out_dir + "/telemetry.csv.partial";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const bench::EpisodeResult result = bench::RunEpisode(config, options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const nlohmann::ordered_json summary = bench::ResultJson(result);
+  if (files) {
+    std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
+    bench::WriteFileAtomic(out_dir + "/summary.json", summary.dump(2) + "\n");
+    bench::WriteFileAtomic(out_dir + "/manifest.json",
+                           bench::Manifest(config, path, command_line).dump(2) + "\n");
+  }
+  py::dict d;
+  d["summary"] = JsonToPython(summary);
+  d["controller"] = bench::ControllerDisplayName(config);
+  d["wall_s"] = wall;
+  return d;
+}
+
+// ---------------------------------------------------------------- batch and sweep
+
+struct BatchArgs {
+  std::string path;
+  std::vector<std::string> sets;
+  std::vector<std::string> randomize;
+  py::object controller;
+  std::string out_dir;
+  std::int64_t episodes{0};
+  int jobs{0};
+  std::optional<std::uint64_t> seed;
+  bool resume{false};
+  std::string telemetry{"none"};
+  std::vector<std::string> command_line;
+};
+
+// BatchOptions as the CLI's batch and sweep make them (bench/cli/mc_options.cc)
+bench::BatchOptions Options(const BatchArgs& a, std::uint64_t config_seed,
+                            std::shared_ptr<const bench::ExternalControllerSource> source) {
+  if (a.out_dir.empty()) throw InputError("out: an output directory is needed");
+  bench::BatchOptions o;
+  o.episodes = a.episodes;
+  o.jobs = a.jobs;
+  o.seed = a.seed ? *a.seed : config_seed;
+  o.resume = a.resume;
+  o.telemetry = bench::ParseTelemetryPolicy(a.telemetry);
+  o.command_line = a.command_line;
+  o.fork_hooks = PythonForkHooks();
+  o.external_controller = std::move(source);
+  return o;
+}
+
+std::shared_ptr<const bench::ExternalControllerSource> Source(const py::object& controller) {
+  if (controller.is_none()) return nullptr;
+  return std::make_shared<PySource>(controller);
+}
+
+py::dict Batch(const BatchArgs& a) {
+  const auto source = Source(a.controller);
+  bench::BatchCell cell;
+  cell.scenario = bench::LoadBatchScenario(a.path, a.sets, a.randomize);
+  cell.scenario.config.external_controller = source;
+  cell.config_path = a.path;
+  cell.out_dir = a.out_dir;
+  const bench::BatchOptions options = Options(a, cell.scenario.config.episode.seed, source);
+  std::vector<bench::BatchCell> cells = {cell};
+  const bench::BatchReport report = bench::RunBatches(cells, options);
+  py::dict d;
+  d["episodes"] = report.cells[0].episodes;
+  d["ran"] = report.cells[0].ran;
+  d["failed"] = report.cells[0].failed;
+  d["jobs"] = report.jobs;
+  d["wall_s"] = report.wall_s;
+  return d;
+}
+
+py::dict Sweep(const BatchArgs& a, const std::vector<std::string>& axis_texts,
+               const std::vector<std::string>& metrics, const std::string& compare) {
+  if (axis_texts.empty()) throw InputError("sweep: give at least one swept key");
+  std::vector<bench::SweepAxis> axes;
+  for (const std::string& s : axis_texts) axes.push_back(bench::ParseSweepAxis(s));
+  bench::SweepOptions so;
+  so.metrics = metrics;
+  bench::ValidateMetricNames(so.metrics, "metrics");
+  if (!compare.empty()) {
+    so.compare_key = bench::ParamRef::Resolve(compare, "compare").key();
+  } else {
+    for (const bench::SweepAxis& axis : axes) {
+      if (axis.key == "controller.name" && axis.values.size() > 1) so.compare_key = axis.key;
+    }
+  }
+  const bench::BatchScenario base = bench::LoadBatchScenario(a.path, a.sets, a.randomize);
+  const bench::BatchOptions options = Options(a, base.config.episode.seed, Source(a.controller));
+  std::ostringstream text;
+  const int code = bench::RunSweep(a.path, a.sets, a.randomize, axes, so, a.out_dir, options, text);
+  py::dict d;
+  d["text"] = text.str();
+  d["exit_code"] = code;
+  py::list cells;
+  for (const bench::CellSpec& c : bench::GridCells(axes)) {
+    py::dict labels;
+    for (const auto& [key, value] : c.labels) labels[py::str(key)] = value;
+    cells.append(py::make_tuple(c.dir_name, labels));
+  }
+  d["cells"] = cells;
+  return d;
+}
+
+// ---------------------------------------------------------------- the step API
+
+struct PyTruth {
+  physics::TruthState s;
+};
+
+class Simulator {
+ public:
+  Simulator(const std::string& path, std::vector<std::string> sets,
+            const std::vector<std::string>& events)
+      : source_(std::make_shared<bench::HeldCommandSource>("python_step")) {
+    sets.push_back("controller.name=external");
+    config_ = Load(path, sets, events, py::none());
+    config_.external_controller = source_;
+    bench::CheckEpisode(config_, false);
+  }
+
+  PyObservation Reset(std::optional<std::uint64_t> seed) {
+    if (seed) config_.episode.seed = *seed;
+    episode_.reset();
+    summary_ = py::none();
+    episode_ = std::make_unique<bench::Episode>(config_, bench::EpisodeOptions{});
+    source_->held().command = control::Command{};
+    Observe();
+    return last_obs_;
+  }
+
+  py::tuple Step(const py::handle& command) {
+    if (!episode_) throw py::value_error("Simulator.step: call reset() first");
+    if (!episode_->done()) {
+      source_->held().command = ToCommand(command);
+      const std::int64_t period = episode_->control_period();
+      for (std::int64_t i = 0; i < period; ++i) {
+        if (!episode_->Step()) break;
+      }
+      Observe();
+    }
+    py::dict info;
+    const bench::TickView v = episode_->view();
+    info["t"] = v.sim.state().t;
+    info["truth"] = PyTruth{v.sim.state()};
+    info["reference"] = last_ref_;
+    const bool done = episode_->done();
+    info["done"] = done;
+    if (done) {
+      if (summary_.is_none()) summary_ = JsonToPython(bench::ResultJson(episode_->Finish()));
+      info["status"] = summary_["status"];
+      info["reason"] = summary_["reason"];
+      info["summary"] = summary_;
+    }
+    return py::make_tuple(last_obs_, info);
+  }
+
+  [[nodiscard]] bool done() const { return !episode_ || episode_->done(); }
+  [[nodiscard]] double dt() const { return config_.vehicle.world.dt; }
+  [[nodiscard]] double control_dt() const {
+    return dt() * static_cast<double>(episode_ ? episode_->control_period()
+                                               : std::llround(1.0 / (config_.control.outer_loop_rate * dt())));
+  }
+  [[nodiscard]] PyReference reference() const { return last_ref_; }
+  [[nodiscard]] PyTruth truth() const {
+    if (!episode_) throw py::value_error("Simulator: call reset() first");
+    return PyTruth{episode_->view().sim.state()};
+  }
+  [[nodiscard]] double thrust_max() const {
+    const auto& q = config_.vehicle.quad;
+    return 4.0 * q.k_f * q.omega_max * q.omega_max;
+  }
+
+ private:
+  void Observe() {
+    control::Observation o;
+    control::Reference r;
+    if (episode_->ControlInputs(&o, &r)) {
+      last_obs_ = PyObservation{bench::AbiObservation(o, DELTABENCH_CONTROLLER_ABI_VERSION)};
+      last_ref_ = PyReference{bench::AbiReference(r)};
+    }
+  }
+
+  ScenarioConfig config_;
+  std::shared_ptr<bench::HeldCommandSource> source_;
+  std::unique_ptr<bench::Episode> episode_;
+  PyObservation last_obs_;
+  PyReference last_ref_;
+  py::object summary_ = py::none();
+};
+
+// the InputError of the Python package (a ValueError carrying the key)
+void TranslateInputError(const InputError& e) {
+  const py::object cls = py::module_::import("deltabench").attr("InputError");
+  const py::object err = cls(e.what(), e.key(), e.value(), e.expected());
+  PyErr_SetObject(cls.ptr(), err.ptr());
+}
+
+#define DB_ARRAY(T, member, field) \
+  def_property_readonly(#field, [](const T& x) { return Array(x.member.field); })
+#define DB_SCALAR(T, member, field) \
+  def_property_readonly(#field, [](const T& x) { return x.member.field; })
+
+}  // namespace
+}  // namespace deltabench::python
+
+using namespace deltabench;          // NOLINT
+using namespace deltabench::python;  // NOLINT
+
+PYBIND11_MODULE(_deltabench, m) {
+  m.doc() = "deltabench's native part; use the deltabench package";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      TranslateInputError(e);
+    }
+  });
+
+  py::class_<PyEstimate>(m, "Estimate", "the flight computer's state estimate (dbc_estimate)")
+      .DB_SCALAR(PyEstimate, e, stamp)
+      .def_property_readonly("valid", [](const PyEstimate& x) { return x.e.valid > 0.0; })
+      .DB_ARRAY(PyEstimate, e, p_WB)
+      .DB_ARRAY(PyEstimate, e, v_WB)
+      .DB_ARRAY(PyEstimate, e, q_WB)
+      .DB_ARRAY(PyEstimate, e, omega_B)
+      .DB_ARRAY(PyEstimate, e, accel_bias_B)
+      .DB_ARRAY(PyEstimate, e, gyro_bias_B)
+      .DB_ARRAY(PyEstimate, e, covariance_diag)
+      .def("array", [](const PyEstimate& x) { return Flat(x.e); });
+
+  py::class_<PyObservation>(m, "Observation",
+                            "what a controller is shown (dbc_observation): the sensors and the "
+                            "state estimate, never the truth")
+      .DB_SCALAR(PyObservation, o, t)
+      .DB_SCALAR(PyObservation, o, mocap_stamp)
+      .DB_ARRAY(PyObservation, o, p_WB)
+      .DB_ARRAY(PyObservation, o, q_WB)
+      .DB_ARRAY(PyObservation, o, v_WB)
+      .DB_SCALAR(PyObservation, o, imu_stamp)
+      .DB_ARRAY(PyObservation, o, specific_force_B)
+      .DB_ARRAY(PyObservation, o, omega_B)
+      .DB_SCALAR(PyObservation, o, servo_stamp)
+      .DB_ARRAY(PyObservation, o, servo_q)
+      .DB_ARRAY(PyObservation, o, servo_q_dot)
+      .DB_ARRAY(PyObservation, o, motor_command)
+      .def_property_readonly("estimate", [](const PyObservation& x) { return PyEstimate{x.o.estimate}; })
+      .def("array", [](const PyObservation& x) { return Flat(x.o); },
+           "every field in the ABI's order (deltabench.OBSERVATION_FIELDS)")
+      .def_static("from_array",
+                  [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+                    return PyObservation{FromFlat<dbc_observation>(a, "Observation.from_array")};
+                  });
+
+  py::class_<PyReference>(m, "Reference", "the planner's references (dbc_reference)")
+      .DB_ARRAY(PyReference, r, p_WB)
+      .DB_ARRAY(PyReference, r, v_WB)
+      .DB_ARRAY(PyReference, r, a_WB)
+      .DB_ARRAY(PyReference, r, j_WB)
+      .DB_SCALAR(PyReference, r, yaw)
+      .DB_SCALAR(PyReference, r, yaw_rate)
+      .DB_SCALAR(PyReference, r, effector_frame)
+      .DB_ARRAY(PyReference, r, p_E)
+      .DB_ARRAY(PyReference, r, v_E)
+      .DB_ARRAY(PyReference, r, a_E)
+      .def("array", [](const PyReference& x) { return Flat(x.r); });
+
+  py::class_<PyCommand>(m, "Command",
+                        "what a controller returns (dbc_command): thrust [N], body rates "
+                        "[rad/s], torque feed-forward [N m], servo velocities [rad/s]")
+      .def(py::init([](double thrust, const py::object& body_rates, const py::object& torque_ff,
+                       const py::object& servo_velocity) {
+             PyCommand c;
+             c.c.thrust = thrust;
+             if (!body_rates.is_none()) Set3(body_rates, c.c.body_rates, "body_rates");
+             if (!torque_ff.is_none()) Set3(torque_ff, c.c.torque_ff, "torque_ff");
+             if (!servo_velocity.is_none()) Set3(servo_velocity, c.c.servo_velocity, "servo_velocity");
+             return c;
+           }),
+           py::arg("thrust") = 0.0, py::arg("body_rates") = py::none(),
+           py::arg("torque_ff") = py::none(), py::arg("servo_velocity") = py::none())
+      .def_property(
+          "thrust", [](const PyCommand& x) { return x.c.thrust; },
+          [](PyCommand& x, double v) { x.c.thrust = v; })
+      .def_property(
+          "body_rates", [](const PyCommand& x) { return Array(x.c.body_rates); },
+          [](PyCommand& x, const py::object& v) { Set3(v, x.c.body_rates, "body_rates"); })
+      .def_property(
+          "torque_ff", [](const PyCommand& x) { return Array(x.c.torque_ff); },
+          [](PyCommand& x, const py::object& v) { Set3(v, x.c.torque_ff, "torque_ff"); })
+      .def_property(
+          "servo_velocity", [](const PyCommand& x) { return Array(x.c.servo_velocity); },
+          [](PyCommand& x, const py::object& v) { Set3(v, x.c.servo_velocity, "servo_velocity"); })
+      .def("array", [](const PyCommand& x) { return Flat(x.c); })
+      .def_static("from_array",
+                  [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+                    return PyCommand{FromFlat<dbc_command>(a, "Command.from_array")};
+                  });
+
+  py::class_<PyTruth>(m, "Truth", "the simulator's true state (for analysis, never a controller)")
+      .def_property_readonly("t", [](const PyTruth& x) { return x.s.t; })
+      .def_property_readonly("p_WB", [](const PyTruth& x) { return Array(x.s.p_WB); })
+      .def_property_readonly("q_WB", [](const PyTruth& x) { return Array(x.s.q_WB); })
+      .def_property_readonly("v_WB", [](const PyTruth& x) { return Array(x.s.v_WB); })
+      .def_property_readonly("omega_B", [](const PyTruth& x) { return Array(x.s.omega_B); })
+      .def_property_readonly("motor_omega", [](const PyTruth& x) { return Array(x.s.motor_omega); })
+      .def_property_readonly("servo_q", [](const PyTruth& x) { return Array(x.s.servo_q); })
+      .def_property_readonly("servo_q_dot", [](const PyTruth& x) { return Array(x.s.servo_q_dot); })
+      .def_property_readonly("p_WE", [](const PyTruth& x) { return Array(x.s.p_WE); })
+      .def_property_readonly("v_WE", [](const PyTruth& x) { return Array(x.s.v_WE); })
+      .def_property_readonly("wind_W", [](const PyTruth& x) { return Array(x.s.wind_W); })
+      .def_property_readonly("payload_attached", [](const PyTruth& x) { return x.s.payload_attached; })
+      .def_property_readonly("payload_mass", [](const PyTruth& x) { return x.s.payload_mass; })
+      .def_property_readonly("p_WP", [](const PyTruth& x) { return Array(x.s.p_WP); });
+
+  m.def("check_scenario",
+        [](const std::string& path, const std::vector<std::string>& sets) {
+          const ScenarioConfig c = bench::LoadScenario(path, sets);
+          py::dict d;
+          d["controller"] = c.controller;
+          d["duration"] = c.episode.duration;
+          d["seed"] = c.episode.seed;
+          d["dt"] = c.vehicle.world.dt;
+          d["outer_loop_rate"] = c.control.outer_loop_rate;
+          d["arm"] = c.vehicle.arm.enabled;
+          return d;
+        },
+        py::arg("path"), py::arg("sets"));
+
+  m.def("run", &Run, py::arg("path"), py::arg("sets"), py::arg("events"), py::arg("controller"),
+        py::arg("out"), py::arg("command_line"));
+
+  m.def(
+      "batch",
+      [](const std::string& path, const std::vector<std::string>& sets,
+         const std::vector<std::string>& randomize, const py::object& controller,
+         const std::string& out, std::int64_t episodes, int jobs,
+         std::optional<std::uint64_t> seed, bool resume, const std::string& telemetry,
+         const std::vector<std::string>& command_line) {
+        return Batch({path, sets, randomize, controller, out, episodes, jobs, seed, resume,
+                      telemetry, command_line});
+      },
+      py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("controller"),
+      py::arg("out"), py::arg("episodes"), py::arg("jobs"), py::arg("seed"), py::arg("resume"),
+      py::arg("telemetry"), py::arg("command_line"));
+
+  m.def(
+      "sweep",
+      [](const std::string& path, const std::vector<std::string>& sets,
+         const std::vector<std::string>& randomize, const std::vector<std::string>& axes,
+         const std::vector<std::string>& metrics, const std::string& compare,
+         const py::object& controller, const std::string& out, std::int64_t episodes, int jobs,
+         std::optional<std::uint64_t> seed, bool resume, const std::string& telemetry,
+         const std::vector<std::string>& command_line) {
+        return Sweep({path, sets, randomize, controller, out, episodes, jobs, seed, resume,
+                      telemetry, command_line},
+                     axes, metrics, compare);
+      },
+      py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("axes"),
+      py::arg("metrics"), py::arg("compare"), py::arg("controller"), py::arg("out"),
+      py::arg("episodes"), py::arg("jobs"), py::arg("seed"), py::arg("resume"),
+      py::arg("telemetry"), py::arg("command_line"));
+
+  py::class_<Simulator>(m, "Simulator")
+      .def(py::init<const std::string&, std::vector<std::string>, const std::vector<std::string>&>(),
+           py::arg("path"), py::arg("sets"), py::arg("events"))
+      .def("reset", &Simulator::Reset, py::arg("seed") = py::none())
+      .def("step", &Simulator::Step, py::arg("command"))
+      .def_property_readonly("done", &Simulator::done)
+      .def_property_readonly("dt", &Simulator::dt)
+      .def_property_readonly("control_dt", &Simulator::control_dt)
+      .def_property_readonly("reference", &Simulator::reference)
+      .def_property_readonly("truth", &Simulator::truth)
+      .def_property_readonly("thrust_max", &Simulator::thrust_max);
+
+  m.attr("ABI_VERSION") = DELTABENCH_CONTROLLER_ABI_VERSION;
+  m.attr("VERSION") = deltabench::bench::Version();
+}
