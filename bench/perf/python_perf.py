@@ -12,7 +12,9 @@ episode.duration=10, wind.speed=3, moderate Dryden turbulence: base + closed-cha
      one outer-loop period of 10 physics ticks at 1 kHz;
   C  the same episode stepped from Python (deltabench.Simulator, one step per outer-loop
      period) with the Python PD computing each command: CPU time per step and its ratio to
-     B's period (target <= 2x); and the part of it spent in sim.step alone.
+     B's period (target <= 2x); and the part of it spent in sim.step alone;
+  D  C and B with controller.outer_loop_rate=1000: one step per physics tick at 1 kHz, the
+     step API against the C++ tick.
 
 Each figure is the median of ROUNDS rounds; in each round A, B and C run one after the
 other, and the ratios are taken per round, so that machine load hits both sides alike.
@@ -68,6 +70,7 @@ def main():
     os.chdir(ROOT)
     scenario = deltabench.Scenario("configs/hover_arm_payload.ini",
                                    set=dict(FULL_MODEL, **{"controller.plugin": args.plugin}))
+    tick_scenario = scenario.updated(set={"controller.outer_loop_rate": 1000})
     duration = scenario.duration
     rows = []
     for r in range(args.rounds):
@@ -80,6 +83,12 @@ def main():
         c_s, (steps, in_step, info) = cpu(lambda: fly_step_api(sim, PDController(), seed))
         assert a.status == b.status == info["status"] == "ok", (a.reason, b.reason, info["reason"])
         periods = round(duration * scenario.outer_loop_rate)
+        d_c_s, d_c = cpu(lambda: deltabench.run(tick_scenario, seed=seed, controller="plugin",
+                                                telemetry=False))
+        tick_sim = deltabench.Simulator(tick_scenario)
+        d_s, (ticks, d_in_step, d_info) = cpu(lambda: fly_step_api(tick_sim, PDController(), seed))
+        assert d_c.status == d_info["status"] == "ok", (d_c.reason, d_info["reason"])
+        tick_c = d_c_s / ticks
         rows.append({
             "rtf_py": duration / a_s,
             "rtf_c": duration / b_s,
@@ -90,6 +99,11 @@ def main():
             "step_over_c": (c_s / steps) / (b_s / periods),
             "step_only_over_c": (in_step / steps) / (b_s / periods),
             "controller_us": (a_s - b_s) / periods * 1e6,
+            "tick_c_us": tick_c * 1e6,
+            "tick_step_us": d_s / ticks * 1e6,
+            "tick_step_only_us": d_in_step / ticks * 1e6,
+            "tick_over_c": (d_s / ticks) / tick_c,
+            "tick_only_over_c": (d_in_step / ticks) / tick_c,
         })
         print(f"round {r + 1}: run(Python PD) {duration / a_s:.1f}x real time, "
               f"C plug-in {duration / b_s:.1f}x, step API {c_s / steps * 1e6:.0f} us/step "
@@ -111,6 +125,9 @@ def main():
           f"{'met' if med('step_over_c') <= 2 else 'NOT met'}")
     print(f"  of which sim.step alone         {med('step_only_us'):7.1f} us"
           f"   {med('step_only_over_c'):.2f}x the C++ period")
+    print(f"D 1 kHz outer loop: C++ tick (C plug-in) {med('tick_c_us'):7.1f} us; step API with "
+          f"the Python PD {med('tick_step_us'):.1f} us per step ({med('tick_over_c'):.2f}x), "
+          f"sim.step alone {med('tick_step_only_us'):.1f} us ({med('tick_only_over_c'):.2f}x)")
     return 0
 
 

@@ -53,12 +53,15 @@ def main():
     fig, ax = plt.subplots(figsize=(8, 5.3), dpi=150)
     names = list(dict.fromkeys(table["controller"]))
     step = float(table["payload.mass"].diff().abs().replace(0, float("nan")).min() or 0.1)
-    for i, (name, marker) in enumerate(zip(names, "s^oDv")):
+    # the gnuplot plot's markers and colours for the three, then matplotlib's
+    styles = {"ndob": ("s", "#1f77b4"), "ndob_hpf": ("o", "#d62728"), "eso": ("^", "#2ca02c")}
+    for i, name in enumerate(names):
+        marker, color = styles.get(name, ("D", None))
         rows = table[table["controller"] == name].sort_values("payload.mass")
         offset = (i - (len(names) - 1) / 2) * 0.05 * step  # side by side, as the gnuplot plot
         ax.errorbar(rows["payload.mass"] + offset, rows["mean_mm"],
                     yerr=[rows["mean_mm"] - rows["ci95_lo_mm"], rows["ci95_hi_mm"] - rows["mean_mm"]],
-                    marker=marker, capsize=4, linewidth=2, label=name)
+                    marker=marker, color=color, capsize=4, linewidth=2, label=name)
     ax.set_xlabel("payload.mass [kg]")
     ax.set_ylabel("base position RMSE [mm]")
     ax.set_ylim(bottom=0)

@@ -95,3 +95,18 @@ def test_sweep_with_a_python_controller_among_the_built_in_ones(tmp_path):
     # common random numbers: episode i has the same seed in every cell
     seeds = s.episodes.groupby("index")["seed"].nunique()
     assert (seeds == 1).all()
+
+
+def test_resume_finds_the_batch_done(tmp_path):
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.3})
+    first = deltabench.batch(scenario, episodes=3, jobs=2, seed=9, controller=PDController(),
+                             out=tmp_path / "b")
+    before = read_bytes(tmp_path / "b" / "episodes.csv")
+    again = deltabench.batch(scenario, episodes=3, jobs=2, seed=9, controller=PDController(),
+                             out=tmp_path / "b", resume=True)
+    assert first.report["ran"] == 3 and again.report["ran"] == 0
+    assert read_bytes(tmp_path / "b" / "episodes.csv") == before
+    # another controller is another batch: resume refuses it
+    with pytest.raises(deltabench.InputError, match="different batch"):
+        deltabench.batch(scenario, episodes=3, jobs=2, seed=9, controller=FailsOnYaw(),
+                         out=tmp_path / "b", resume=True)
