@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/controller.h"
+#include "control/test/raw_estimate.h"
 
 namespace deltabench::control::test {
 
@@ -66,7 +67,7 @@ inline std::vector<Command> Fly(Controller* controller, const std::vector<Step>&
   std::vector<Command> out;
   const std::size_t count = n == 0 ? steps.size() : n;
   for (std::size_t k = 0; k < count; ++k) {
-    out.push_back(controller->Update(steps[k].observation, steps[k].reference));
+    out.push_back(controller->Update(WithRawEstimate(steps[k].observation), steps[k].reference));
   }
   return out;
 }
