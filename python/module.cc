@@ -11,8 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -107,7 +107,7 @@ py::dict Run(const std::string& path, const std::vector<std::string>& sets,
              const std::string& out_dir, const std::vector<std::string>& command_line) {
   const ScenarioConfig config = Load(path, sets, events, controller);
   const bool files = !out_dir.empty();  // "": fly only (no telemetry, no files)
-  bench::CheckEpisode(config, files);  // every input error before anything is written
+  bench::CheckEpisode(config, files);   // every input error before anything is written
   bench::EpisodeOptions options;
   if (files) {
     bench::PrepareOutputDir(out_dir);
@@ -275,8 +275,9 @@ class Simulator {
   [[nodiscard]] bool done() const { return !episode_ || episode_->done(); }
   [[nodiscard]] double dt() const { return config_.vehicle.world.dt; }
   [[nodiscard]] double control_dt() const {
-    return dt() * static_cast<double>(episode_ ? episode_->control_period()
-                                               : std::llround(1.0 / (config_.control.outer_loop_rate * dt())));
+    return dt() * static_cast<double>(
+                      episode_ ? episode_->control_period()
+                               : std::llround(1.0 / (config_.control.outer_loop_rate * dt())));
   }
   [[nodiscard]] PyReference reference() const { return last_ref_; }
   [[nodiscard]] PyTruth truth() const {
@@ -361,9 +362,11 @@ PYBIND11_MODULE(_deltabench, m) {
       .DB_ARRAY(PyObservation, o, servo_q)
       .DB_ARRAY(PyObservation, o, servo_q_dot)
       .DB_ARRAY(PyObservation, o, motor_command)
-      .def_property_readonly("estimate", [](const PyObservation& x) { return PyEstimate{x.o.estimate}; })
-      .def("array", [](const PyObservation& x) { return Flat(x.o); },
-           "every field in the ABI's order (deltabench.OBSERVATION_FIELDS)")
+      .def_property_readonly("estimate",
+                             [](const PyObservation& x) { return PyEstimate{x.o.estimate}; })
+      .def(
+          "array", [](const PyObservation& x) { return Flat(x.o); },
+          "every field in the ABI's order (deltabench.OBSERVATION_FIELDS)")
       .def_static("from_array",
                   [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
                     return PyObservation{FromFlat<dbc_observation>(a, "Observation.from_array")};
@@ -391,7 +394,8 @@ PYBIND11_MODULE(_deltabench, m) {
              c.c.thrust = thrust;
              if (!body_rates.is_none()) Set3(body_rates, c.c.body_rates, "body_rates");
              if (!torque_ff.is_none()) Set3(torque_ff, c.c.torque_ff, "torque_ff");
-             if (!servo_velocity.is_none()) Set3(servo_velocity, c.c.servo_velocity, "servo_velocity");
+             if (!servo_velocity.is_none())
+               Set3(servo_velocity, c.c.servo_velocity, "servo_velocity");
              return c;
            }),
            py::arg("thrust") = 0.0, py::arg("body_rates") = py::none(),
@@ -426,23 +430,25 @@ PYBIND11_MODULE(_deltabench, m) {
       .def_property_readonly("p_WE", [](const PyTruth& x) { return Array(x.s.p_WE); })
       .def_property_readonly("v_WE", [](const PyTruth& x) { return Array(x.s.v_WE); })
       .def_property_readonly("wind_W", [](const PyTruth& x) { return Array(x.s.wind_W); })
-      .def_property_readonly("payload_attached", [](const PyTruth& x) { return x.s.payload_attached; })
+      .def_property_readonly("payload_attached",
+                             [](const PyTruth& x) { return x.s.payload_attached; })
       .def_property_readonly("payload_mass", [](const PyTruth& x) { return x.s.payload_mass; })
       .def_property_readonly("p_WP", [](const PyTruth& x) { return Array(x.s.p_WP); });
 
-  m.def("check_scenario",
-        [](const std::string& path, const std::vector<std::string>& sets) {
-          const ScenarioConfig c = bench::LoadScenario(path, sets);
-          py::dict d;
-          d["controller"] = c.controller;
-          d["duration"] = c.episode.duration;
-          d["seed"] = c.episode.seed;
-          d["dt"] = c.vehicle.world.dt;
-          d["outer_loop_rate"] = c.control.outer_loop_rate;
-          d["arm"] = c.vehicle.arm.enabled;
-          return d;
-        },
-        py::arg("path"), py::arg("sets"));
+  m.def(
+      "check_scenario",
+      [](const std::string& path, const std::vector<std::string>& sets) {
+        const ScenarioConfig c = bench::LoadScenario(path, sets);
+        py::dict d;
+        d["controller"] = c.controller;
+        d["duration"] = c.episode.duration;
+        d["seed"] = c.episode.seed;
+        d["dt"] = c.vehicle.world.dt;
+        d["outer_loop_rate"] = c.control.outer_loop_rate;
+        d["arm"] = c.vehicle.arm.enabled;
+        return d;
+      },
+      py::arg("path"), py::arg("sets"));
 
   m.def("run", &Run, py::arg("path"), py::arg("sets"), py::arg("events"), py::arg("controller"),
         py::arg("out"), py::arg("command_line"));
@@ -451,14 +457,13 @@ PYBIND11_MODULE(_deltabench, m) {
       "batch",
       [](const std::string& path, const std::vector<std::string>& sets,
          const std::vector<std::string>& randomize, const py::object& controller,
-         const std::string& out, std::int64_t episodes, int jobs,
-         std::optional<std::uint64_t> seed, bool resume, const std::string& telemetry,
-         const std::vector<std::string>& command_line) {
+         const std::string& out, std::int64_t episodes, int jobs, std::optional<std::uint64_t> seed,
+         bool resume, const std::string& telemetry, const std::vector<std::string>& command_line) {
         return Batch({path, sets, randomize, controller, out, episodes, jobs, seed, resume,
                       telemetry, command_line});
       },
-      py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("controller"),
-      py::arg("out"), py::arg("episodes"), py::arg("jobs"), py::arg("seed"), py::arg("resume"),
+      py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("controller"), py::arg("out"),
+      py::arg("episodes"), py::arg("jobs"), py::arg("seed"), py::arg("resume"),
       py::arg("telemetry"), py::arg("command_line"));
 
   m.def(
@@ -473,14 +478,15 @@ PYBIND11_MODULE(_deltabench, m) {
                       telemetry, command_line},
                      axes, metrics, compare);
       },
-      py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("axes"),
-      py::arg("metrics"), py::arg("compare"), py::arg("controller"), py::arg("out"),
-      py::arg("episodes"), py::arg("jobs"), py::arg("seed"), py::arg("resume"),
-      py::arg("telemetry"), py::arg("command_line"));
+      py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("axes"), py::arg("metrics"),
+      py::arg("compare"), py::arg("controller"), py::arg("out"), py::arg("episodes"),
+      py::arg("jobs"), py::arg("seed"), py::arg("resume"), py::arg("telemetry"),
+      py::arg("command_line"));
 
   py::class_<Simulator>(m, "Simulator")
-      .def(py::init<const std::string&, std::vector<std::string>, const std::vector<std::string>&>(),
-           py::arg("path"), py::arg("sets"), py::arg("events"))
+      .def(
+          py::init<const std::string&, std::vector<std::string>, const std::vector<std::string>&>(),
+          py::arg("path"), py::arg("sets"), py::arg("events"))
       .def("reset", &Simulator::Reset, py::arg("seed") = py::none())
       .def("step", &Simulator::Step, py::arg("command"))
       .def_property_readonly("done", &Simulator::done)

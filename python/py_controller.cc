@@ -95,8 +95,8 @@ void PyController::Reset() {
   try {
     if (py::hasattr(object_, "reset")) object_.attr("reset")();
   } catch (const py::error_already_set& e) {
-    throw bench::ControllerFailure("python controller " + name_ +
-                                   ": reset() raised " + PythonErrorText(e));
+    throw bench::ControllerFailure("python controller " + name_ + ": reset() raised " +
+                                   PythonErrorText(e));
   }
 }
 
@@ -110,11 +110,11 @@ control::Command PyController::Update(const control::Observation& observation,
     return ToCommand(command);
   } catch (const py::error_already_set& e) {
     throw bench::ControllerFailure("python controller " + name_ + ": update() raised " +
-                                   PythonErrorText(e) + " at t = " +
-                                   FormatDouble(observation.t) + " s");
+                                   PythonErrorText(e) + " at t = " + FormatDouble(observation.t) +
+                                   " s");
   } catch (const bench::ControllerFailure& e) {
-    throw bench::ControllerFailure(std::string(e.what()) + " at t = " +
-                                   FormatDouble(observation.t) + " s");
+    throw bench::ControllerFailure(std::string(e.what()) +
+                                   " at t = " + FormatDouble(observation.t) + " s");
   }
 }
 

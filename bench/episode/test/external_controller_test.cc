@@ -21,8 +21,9 @@
 namespace deltabench::bench {
 namespace {
 
-const std::vector<std::string> kSets = {"episode.duration=1.5", "payload.mass=0.3",
-                                        "wind.speed=2", "wind.turbulence=light"};
+const std::vector<std::string> kSets = {"episode.duration=1.5", "episode.settle_time=0.5",
+                                        "payload.mass=0.3", "wind.speed=2",
+                                        "wind.turbulence=light"};
 
 // px4 computed outside the episode from ControlInputs, its command held for each period,
 // flies bit for bit the episode px4 flies inside it.
