@@ -1,9 +1,10 @@
 # One episode: set-up, event application, termination, metrics, the telemetry recorder and
-# the adapter that flies a controller plug-in.
+# the adapters that fly a controller plug-in and a controller commanded from outside.
 deltabench_module(episode
   SOURCES
     episode.cc
     event_application.cc
+    external_controller.cc
     metrics.cc
     plugin_controller.cc
     telemetry_recorder.cc
@@ -20,3 +21,5 @@ deltabench_test(episode_key_ranges_test SOURCES test/key_ranges_test.cc DEPS del
   LABELS cli)
 deltabench_test(episode_estimator_test SOURCES test/estimator_episode_test.cc
   DEPS deltabench::episode Boost::headers LABELS closed_loop)
+deltabench_test(episode_external_controller_test SOURCES test/external_controller_test.cc
+  DEPS deltabench::episode LABELS closed_loop)
