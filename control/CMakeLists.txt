@@ -1,6 +1,7 @@
 deltabench_module(control
   SOURCES
     delta_kinematics.cc
+    delta_workspace.cc
     trajectory.cc
     butterworth.cc
     ndob.cc
@@ -20,6 +21,10 @@ deltabench_module(control
 
 deltabench_test(control_kinematics_test
   SOURCES test/delta_kinematics_test.cc
+  DEPS deltabench::control)
+
+deltabench_test(control_workspace_test
+  SOURCES test/delta_workspace_test.cc
   DEPS deltabench::control)
 
 deltabench_test(control_trajectory_test

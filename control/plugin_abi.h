@@ -33,7 +33,9 @@
  * Version history: 1 = the sensors only; 2 = dbc_observation ends with the flight
  * computer's state estimate (dbc_estimate). A version-1 plug-in keeps working unchanged: the
  * bench accepts both, and version 2 only appends fields, so a version-1 plug-in reads the
- * same first fields it always did (and never sees the estimate).
+ * same first fields it always did (and never sees the estimate). dbc_trim is optional and
+ * looked up by name: adding it changes no version (a plug-in of either version may export
+ * it; one without it starts cold).
  */
 #ifndef DELTABENCH_CONTROL_PLUGIN_ABI_H_
 #define DELTABENCH_CONTROL_PLUGIN_ABI_H_
@@ -123,6 +125,24 @@ typedef struct dbc_command {
   double servo_velocity[3]; /* rad/s, velocity commands of servos 0, 1, 2 */
 } dbc_command;
 
+/* A steady flight condition the vehicle starts at (episode.start = trimmed): the trim for
+ * the mean wind at the start point, what a flight computer that has been flying there for
+ * a while would know. Frames and units as dbc_observation. */
+typedef struct dbc_trim_point {
+  double t;              /* s, time of the first dbc_update */
+  double p_WB[3];        /* m, base position, W */
+  double v_WB[3];        /* m/s, base velocity, W (0 at a trim) */
+  double q_WB[4];        /* -, (w, x, y, z), trim attitude, body -> world */
+  double thrust;         /* N, collective thrust along +z_B at the trim */
+  double motor_omega[4]; /* rad/s, rotor speeds at the trim (= the last motor commands) */
+  double force_W[3];     /* N, W: steady external force besides thrust and weight (mean-wind
+                          * drag on rotors, base, arm and payload) */
+  double torque_B[3];    /* N m, B: steady external moment about the base origin besides
+                          * the rotors' (drag moments, the arm's and payload's weights) */
+  double servo_q[3];     /* rad, the arm's joint angles at the trim */
+  dbc_reference reference; /* the planner's reference at t */
+} dbc_trim_point;
+
 /* One configuration entry: the scenario's plug-in keys, as text. */
 typedef struct dbc_kv {
   const char* key;
@@ -152,6 +172,15 @@ DBC_EXPORT void dbc_destroy(void* controller);
 
 /* Optional. A short name for outputs ("my_pid"); the bench uses the file name otherwise. */
 DBC_EXPORT const char* dbc_name(void);
+
+/* Optional. Called at most once, after dbc_create (or dbc_reset) and before the first
+ * dbc_update, when the episode starts trimmed: set the integrators, disturbance estimates
+ * and filters to the values steady flight at `trim` implies (from the plug-in's own belief:
+ * it is not told the vehicle's masses), so that its first dbc_update there returns the
+ * trim's thrust and attitude. Return 1 when it starts at the trim, 0 to start cold (then
+ * leave the state unchanged). A plug-in without dbc_trim starts cold; the manifest records
+ * which ("start.controller"). No exception may leave it. */
+DBC_EXPORT int dbc_trim(void* controller, const dbc_trim_point* trim);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -115,6 +115,37 @@ void ComplementaryEstimator::ProcessPose(const PoseInput& pose) {
   history_.PropagateToNewest(config_.gravity, &output_);
 }
 
+bool ComplementaryEstimator::Start(const StartState& start) {
+  const bool finite = std::isfinite(start.stamp) && start.p_WB.allFinite() &&
+                      start.v_WB.allFinite() && start.q_WB.coeffs().allFinite() &&
+                      start.q_WB.norm() > 0.5 && start.gyro_bias_B.allFinite() &&
+                      start.accel_bias_B.allFinite();
+  if (!have_imu_ || initialised_ || !finite) {
+    return false;
+  }
+  delayed_ = NavState();
+  delayed_.t = start.stamp;
+  if (history_.empty()) {
+    delayed_.imu = newest_imu_;
+    delayed_.imu.stamp = start.stamp;
+  } else {
+    delayed_.imu = history_.DropThrough(start.stamp);
+  }
+  delayed_.p_WB = start.p_WB;
+  delayed_.v_WB = start.v_WB;
+  delayed_.q_WB = start.q_WB.normalized();
+  delayed_.gyro_bias_B = start.gyro_bias_B;
+  delayed_.accel_bias_B = start.accel_bias_B;
+  UpdateWorldAcceleration(config_.gravity, &delayed_);
+  // the first correction (the pose stamped at start.stamp) spans one nominal pose period
+  last_pose_stamp_ = start.stamp - 1.0 / config_.pose_rate_hz;
+  initialised_ = true;
+  output_ = delayed_;
+  history_.PropagateToNewest(config_.gravity, &output_);
+  PublishEstimate();
+  return true;
+}
+
 void ComplementaryEstimator::Correct(const PoseInput& pose) {
   const double dt = std::min(pose.stamp - last_pose_stamp_, 1.0 / config_.pose_rate_hz);
   last_pose_stamp_ = pose.stamp;

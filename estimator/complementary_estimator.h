@@ -36,6 +36,8 @@ class ComplementaryEstimator final : public StateEstimator {
   void OnPose(const PoseInput& pose) override;
   [[nodiscard]] const StateEstimate& Estimate() const override { return estimate_; }
   [[nodiscard]] std::string name() const override { return "complementary"; }
+  /// At `start`; the poses after it are corrections.
+  bool Start(const StartState& start) override;
 
  private:
   void ProcessPose(const PoseInput& pose);

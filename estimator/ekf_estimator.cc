@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace deltabench::estimator {
 namespace {
@@ -155,32 +156,65 @@ void EkfEstimator::ProcessPose(const PoseInput& pose) {
 }
 
 void EkfEstimator::Initialise(const PoseInput& pose) {
-  delayed_ = NavState();
-  delayed_.t = pose.stamp;
-  if (history_.empty()) {
-    delayed_.imu = newest_imu_;
-    delayed_.imu.stamp = pose.stamp;
-  } else {
-    delayed_.imu = history_.DropThrough(pose.stamp);
-  }
-  delayed_.p_WB = pose.p_WB;
+  NavState state;
+  state.t = pose.stamp;
+  state.p_WB = pose.p_WB;
   const bool with_attitude = pose.has_attitude && config_.fuse_attitude;
-  delayed_.q_WB =
-      with_attitude ? pose.q_WB.normalized() : TiltFromAccelerometer(delayed_.imu.specific_force_B);
-  UpdateWorldAcceleration(config_.gravity, &delayed_);
-
-  ErrorCovariance::Vector15 variances;
+  state.imu = SignalAt(pose.stamp);
+  state.q_WB =
+      with_attitude ? pose.q_WB.normalized() : TiltFromAccelerometer(state.imu.specific_force_B);
   // without attitude the tilt is as good as the accelerometer bias allows
   const double attitude_std =
       with_attitude ? config_.initial_attitude_std
                     : std::hypot(config_.initial_attitude_std,
                                  config_.accel_bias_initial_std / std::max(config_.gravity, 1.0));
+  StartFilter(state, attitude_std, with_attitude);
+  last_fused_stamp_ = pose.stamp;
+}
+
+bool EkfEstimator::Start(const StartState& start) {
+  const bool finite = std::isfinite(start.stamp) && start.p_WB.allFinite() &&
+                      start.v_WB.allFinite() && start.q_WB.coeffs().allFinite() &&
+                      start.q_WB.norm() > 0.5 && start.gyro_bias_B.allFinite() &&
+                      start.accel_bias_B.allFinite();
+  if (!have_imu_ || initialised_ || !finite) {
+    return false;
+  }
+  NavState state;
+  state.t = start.stamp;
+  state.imu = SignalAt(start.stamp);
+  state.p_WB = start.p_WB;
+  state.v_WB = start.v_WB;
+  state.q_WB = start.q_WB.normalized();
+  state.gyro_bias_B = start.gyro_bias_B;
+  state.accel_bias_B = start.accel_bias_B;
+  StartFilter(state, config_.initial_attitude_std, true);
+  // a prior, not a fused pose: the pose stamped at start.stamp is still fused
+  last_fused_stamp_ = -std::numeric_limits<double>::infinity();
+  PublishFilterState();
+  PublishEstimate();
+  return true;
+}
+
+ImuInput EkfEstimator::SignalAt(double stamp) {
+  if (history_.empty()) {
+    ImuInput imu = newest_imu_;
+    imu.stamp = stamp;
+    return imu;
+  }
+  return history_.DropThrough(stamp);
+}
+
+void EkfEstimator::StartFilter(const NavState& state, double attitude_std, bool yaw_known) {
+  delayed_ = state;
+  UpdateWorldAcceleration(config_.gravity, &delayed_);
+  ErrorCovariance::Vector15 variances;
   variances.segment<3>(ErrorCovariance::kPosition)
       .setConstant(config_.initial_position_std * config_.initial_position_std);
   variances.segment<3>(ErrorCovariance::kVelocity)
       .setConstant(config_.initial_velocity_std * config_.initial_velocity_std);
   variances.segment<3>(ErrorCovariance::kAttitude).setConstant(attitude_std * attitude_std);
-  if (!with_attitude) {
+  if (!yaw_known) {
     variances(ErrorCovariance::kAttitude + 2) = kUnknownYawStd * kUnknownYawStd;
   }
   variances.segment<3>(ErrorCovariance::kGyroBias)
@@ -188,7 +222,6 @@ void EkfEstimator::Initialise(const PoseInput& pose) {
   variances.segment<3>(ErrorCovariance::kAccelBias)
       .setConstant(config_.accel_bias_initial_std * config_.accel_bias_initial_std);
   P_.SetDiagonal(variances);
-  last_fused_stamp_ = pose.stamp;
   initialised_ = true;
   Repropagate();
 }

@@ -73,6 +73,9 @@ class EkfEstimator final : public StateEstimator {
   void OnPose(const PoseInput& pose) override;
   [[nodiscard]] const StateEstimate& Estimate() const override { return estimate_; }
   [[nodiscard]] std::string name() const override { return "ekf"; }
+  /// At `start` with the configured initial covariance (the yaw known); the first pose
+  /// after it is fused, not used to initialise.
+  bool Start(const StartState& start) override;
 
   /// The delayed filter's posterior at its time t_d (stamp), with its covariance.
   [[nodiscard]] StateEstimate DelayedEstimate() const;
@@ -83,6 +86,10 @@ class EkfEstimator final : public StateEstimator {
  private:
   void ProcessPose(const PoseInput& pose);
   void Initialise(const PoseInput& pose);
+  /// The IMU signal at `stamp` (the buffered samples at or before it dropped).
+  ImuInput SignalAt(double stamp);
+  /// The delayed filter at `state` with the initial covariance, and the output state.
+  void StartFilter(const NavState& state, double attitude_std, bool yaw_known);
   /// Mean and covariance of the delayed filter to `t` (<= the newest stamp).
   void AdvanceDelayed(double t);
   void Fuse(const PoseInput& pose);

@@ -1,10 +1,26 @@
 #include "estimator/raw_estimator.h"
 
+#include <cmath>
+
 namespace deltabench::estimator {
 
 void RawEstimator::Reset() {
   estimate_ = StateEstimate();
   have_pose_ = false;
+}
+
+bool RawEstimator::Start(const StartState& start) {
+  const bool finite = std::isfinite(start.stamp) && start.p_WB.allFinite() &&
+                      start.v_WB.allFinite() && start.q_WB.coeffs().allFinite();
+  if (have_pose_ || !finite) return false;
+  // as if a pose at start.stamp had arrived with the start's velocity
+  estimate_.stamp = start.stamp;
+  estimate_.p_WB = start.p_WB;
+  estimate_.v_WB = start.v_WB;
+  estimate_.q_WB = start.q_WB.normalized();
+  estimate_.valid = true;
+  have_pose_ = true;
+  return true;
 }
 
 void RawEstimator::OnImu(const ImuInput& imu) { estimate_.omega_B = imu.omega_B; }

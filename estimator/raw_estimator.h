@@ -23,6 +23,8 @@ class RawEstimator final : public StateEstimator {
   void OnPose(const PoseInput& pose) override;
   [[nodiscard]] const StateEstimate& Estimate() const override { return estimate_; }
   [[nodiscard]] std::string name() const override { return "raw"; }
+  /// As a pose at start.stamp with the start's velocity (biases stay zero: raw keeps none).
+  bool Start(const StartState& start) override;
 
  private:
   StateEstimate estimate_;

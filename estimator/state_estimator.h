@@ -53,6 +53,17 @@ struct StateEstimate {
   bool valid{false};
 };
 
+/// A known state to start from: the base at rest in steady flight (a trimmed start), as a
+/// flight computer that has been flying there for a while would have estimated it.
+struct StartState {
+  double stamp{0.0};                                        ///< s, when it holds
+  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};            ///< m, world
+  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};            ///< m/s, world
+  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};  ///< body -> world
+  Eigen::Vector3d gyro_bias_B{Eigen::Vector3d::Zero()};     ///< rad/s, B
+  Eigen::Vector3d accel_bias_B{Eigen::Vector3d::Zero()};    ///< m/s^2, B
+};
+
 /// A state estimator. Inputs come in time order per stream (IMU stamps strictly
 /// increasing; pose stamps increasing); poses arrive after their stamp. No member throws
 /// for finite inputs; non-finite inputs are ignored.
@@ -69,6 +80,13 @@ class StateEstimator {
   [[nodiscard]] virtual const StateEstimate& Estimate() const = 0;
   /// Short name ("ekf", "complementary", "raw").
   [[nodiscard]] virtual std::string name() const = 0;
+  /// Starts the filter at `start` instead of at the first pose: called once, after the IMU
+  /// sample stamped start.stamp arrived and before any pose. The estimate is valid at once
+  /// (predicted to the newest IMU sample); poses stamped at or after start.stamp are then
+  /// fused as usual. The filters keep their configured initial covariance. Returns false
+  /// (and changes nothing) when the estimator cannot: no IMU sample yet, or a non-finite
+  /// state.
+  virtual bool Start(const StartState& start) = 0;
 };
 
 }  // namespace deltabench::estimator

@@ -539,7 +539,9 @@ void AerialManipulator::Impl::Build() {
 
   // base
   const Eigen::Matrix3d R_WB0 =
-      Eigen::AngleAxisd(config.world.initial_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      config.world.initial_attitude
+          ? config.world.initial_attitude->normalized().toRotationMatrix()
+          : Eigen::AngleAxisd(config.world.initial_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d p_WB0 = config.world.initial_position;
   auto* box = new btBoxShape(ToBt(0.5 * quad.collision_box));
   box->setMargin(std::min(kBoxMargin, 0.25 * quad.collision_box.minCoeff()));

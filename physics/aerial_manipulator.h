@@ -64,7 +64,8 @@ struct BodyPose {
 class AerialManipulator {
  public:
   /// Builds the world with the arm at `config.arm.q_initial` (placed with the closed-form
-  /// kinematics), everything at rest. `wind` may be null (still air); it is not owned
+  /// kinematics), the base at world.initial_position with world.initial_attitude (level at
+  /// initial_yaw when unset) and the arm and payload rigidly with it, everything at rest. `wind` may be null (still air); it is not owned
   /// and must outlive this object. Throws std::invalid_argument for a bad config.
   AerialManipulator(const VehicleConfig& config, wind::WindField* wind);
   ~AerialManipulator();

@@ -130,6 +130,12 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
   NonNegative("world.gravity", w.gravity, "m/s^2");
   Finite("world.initial_position", w.initial_position);
   if (!std::isfinite(w.initial_yaw)) Fail("world.initial_yaw", w.initial_yaw, "finite, rad");
+  if (w.initial_attitude) {
+    const double n = w.initial_attitude->norm();
+    if (!(std::isfinite(n) && std::abs(n - 1.0) < 1e-6)) {
+      Fail("world.initial_attitude", n, "a unit quaternion (norm 1)");
+    }
+  }
 }
 
 }  // namespace deltabench::physics

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
 #include <cmath>
 
 #include "control/delta_kinematics.h"
@@ -91,6 +93,9 @@ struct WorldConfig {
   bool ground{true};                                ///< ground plane at z = 0 (vehicle contact)
   Eigen::Vector3d initial_position{0.0, 0.0, 1.0};  ///< m, base COM at t = 0
   double initial_yaw{0.0};                          ///< rad
+  /// Attitude of the base at t = 0 (body -> world), e.g. a trim's (physics/trim.h); unset:
+  /// level at initial_yaw. The arm and payload are placed rigidly with the base.
+  std::optional<Eigen::Quaterniond> initial_attitude;
 };
 
 /// Everything the physics needs to build one vehicle.

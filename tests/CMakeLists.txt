@@ -11,3 +11,6 @@ deltabench_test(controllers_test SOURCES controllers_test.cc DEPS deltabench::cl
   LABELS closed_loop)
 target_compile_definitions(controllers_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
 add_dependencies(controllers_test pd_controller)
+
+deltabench_test(shipped_scenarios_test SOURCES shipped_scenarios_test.cc DEPS deltabench::episode
+  LABELS closed_loop)

@@ -1,5 +1,6 @@
 // deltabench run: one episode, its summary, telemetry, summary.json and manifest.json.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -46,6 +47,18 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const 
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
                 m.base_max_error * 1e3, arm, m.max_tilt * 180.0 / M_PI, m.motor_saturation_time,
                 m.servo_saturation_time, wall_s, m.duration / std::max(wall_s, 1e-9));
+  out << buf;
+  const EpisodeStartRecord& start = r.start;
+  if (start.mode == StartMode::kTrimmed) {
+    const Eigen::Vector3d z_B = start.trim.q_WB * Eigen::Vector3d::UnitZ();
+    std::snprintf(buf, sizeof buf,
+                  "  start             trimmed in %.2f m/s mean wind (tilt %.2f deg, thrust "
+                  "%.3f N); controller %s\n",
+                  start.mean_wind_W.norm(), std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI,
+                  start.trim.thrust, start.controller_trimmed ? "trimmed" : "cold");
+  } else {
+    std::snprintf(buf, sizeof buf, "  start             still air (controller and estimator cold)\n");
+  }
   out << buf;
 }
 
@@ -121,8 +134,9 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
     cmdline.insert(cmdline.end(), args.begin(), args.end());
     std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
     WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
-    WriteFileAtomic(out_dir + "/manifest.json",
-                    Manifest(config, config_path, cmdline).dump(2) + "\n");
+    nlohmann::ordered_json manifest = Manifest(config, config_path, cmdline);
+    manifest["start"] = StartJson(result.start);
+    WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
     out << "  wrote             " << out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
   }
   return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;

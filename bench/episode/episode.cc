@@ -1,5 +1,6 @@
 #include "bench/episode/episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "estimator/estimator_factory.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
+#include "wind/mean_wind.h"
 #include "wind/wind_factory.h"
 
 namespace deltabench::bench {
@@ -89,7 +91,80 @@ physics::SensorConfig EpisodeSensors(const ScenarioConfig& config) {
   return scfg;
 }
 
+// The start of an episode of `config`: for a trimmed start, the trim for the mean wind at
+// the start point. Throws InputError when there is none.
+EpisodeStartRecord SolveStart(const ScenarioConfig& config) {
+  EpisodeStartRecord r;
+  r.mode = config.episode.start;
+  if (r.mode != StartMode::kTrimmed) {
+    r.controller_note = "cold (episode.start = still_air)";
+    return r;
+  }
+  const physics::VehicleConfig& v = config.vehicle;
+  r.mean_wind_W = AsInputError([&] {
+    return wind::MeanWindProfile(config.wind.mean).VelocityAt(v.world.initial_position.z());
+  });
+  r.trim = AsInputError([&] { return physics::SolveTrim(v, r.mean_wind_W, v.world.gravity); });
+  if (!r.trim.converged) {
+    throw InputError(
+        "episode.start = trimmed: no trim for the mean wind " + FormatDouble(r.mean_wind_W.norm()) +
+        " m/s (wind.speed = " + FormatDouble(config.wind.mean.speed) +
+        " at its reference height) at world.initial_position: after " +
+        std::to_string(r.trim.iterations) + " iterations the force residual is " +
+        FormatDouble(r.trim.force_residual_W.norm()) + " N, the moment residual " +
+        FormatDouble(r.trim.torque_residual_B.norm()) + " N m, rotor speeds " +
+        FormatDouble(r.trim.motor_omega.minCoeff()) + " to " +
+        FormatDouble(r.trim.motor_omega.maxCoeff()) + " rad/s against quad.omega_min = " +
+        FormatDouble(v.quad.omega_min) + " and quad.omega_max = " + FormatDouble(v.quad.omega_max) +
+        "; expected a wind and vehicle that can hover there (or episode.start = still_air)");
+  }
+  return r;
+}
+
+// The vehicle as the physics builds it: at the trim attitude for a trimmed start.
+physics::VehicleConfig StartVehicle(const ScenarioConfig& config, const EpisodeStartRecord& start) {
+  physics::VehicleConfig v = config.vehicle;
+  if (start.mode == StartMode::kTrimmed) v.world.initial_attitude = start.trim.q_WB;
+  return v;
+}
+
+nlohmann::ordered_json Vector(const Eigen::VectorXd& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
 }  // namespace
+
+nlohmann::ordered_json StartJson(const EpisodeStartRecord& start) {
+  nlohmann::ordered_json j;
+  j["mode"] = start.mode == StartMode::kTrimmed ? "trimmed" : "still_air";
+  if (start.mode == StartMode::kTrimmed) {
+    const physics::TrimSolution& t = start.trim;
+    j["mean_wind_W"] = Vector(start.mean_wind_W);
+    nlohmann::ordered_json trim;
+    const Eigen::Quaterniond& q = t.q_WB;
+    trim["q_WB"] = Vector(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()));
+    const Eigen::Vector3d z_B = q * Eigen::Vector3d::UnitZ();
+    trim["tilt_deg"] = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    trim["thrust_N"] = t.thrust;
+    trim["motor_omega"] = Vector(t.motor_omega);
+    trim["aero_force_W"] = Vector(t.aero_force_W);
+    trim["external_torque_B"] = Vector(t.external_torque_B);
+    trim["force_residual_N"] = t.force_residual_W.norm();
+    trim["torque_residual_Nm"] = t.torque_residual_B.norm();
+    trim["iterations"] = t.iterations;
+    j["trim"] = trim;
+  }
+  j["controller_trimmed"] = start.controller_trimmed;
+  j["controller"] = start.controller_note;
+  j["estimator"] = start.mode != StartMode::kTrimmed ? "cold: initialised at the first pose"
+                   : start.estimator_started
+                       ? "started at the trim state (position, zero velocity, attitude, the IMU's "
+                         "turn-on biases)"
+                       : "cold: initialised at the first pose (no IMU sample at t = 0)";
+  return j;
+}
 
 nlohmann::ordered_json ResultJson(const EpisodeResult& result) {
   nlohmann::ordered_json j;
@@ -148,6 +223,8 @@ struct Episode::State {
   bool arm;
   control::DeltaKinematics kin;
   std::unique_ptr<wind::EpisodeWind> wind;
+  EpisodeStartRecord start;         // the trim (trimmed start)
+  physics::VehicleConfig vehicle;   // as built: at the trim attitude when trimmed
   physics::AerialManipulator sim;
   std::unique_ptr<TelemetryRecorder> telemetry;
 
@@ -159,6 +236,7 @@ struct Episode::State {
   control::Command cmd;
   Eigen::Vector3d p_WE_des{Eigen::Vector3d::Zero()};
   Eigen::Vector3d p_AE_des{Eigen::Vector3d::Zero()};  // the desired end-effector in A
+  control::TrimPoint trim_point;  // what the controller and the inner loop start at
   std::int64_t ticks{0};
   std::int64_t k{0};  // the tick the next Step runs
   bool ended{false};
@@ -203,10 +281,26 @@ Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
       kin(c.vehicle.arm.geometry),
       wind(AsInputError(
           [&] { return wind::MakeWindField(ResolveWindConfig(c), dt, c.episode.seed); })),
-      sim(AsInputError([&] { return physics::AerialManipulator(c.vehicle, wind.get()); })),
+      start(SolveStart(c)),
+      vehicle(StartVehicle(c, start)),
+      sim(AsInputError([&] { return physics::AerialManipulator(vehicle, wind.get()); })),
       metrics(c.episode.settle_time, dt, c.vehicle.arm.servo.velocity_limit, c.vehicle.arm.enabled) {
-  sim.SetMotorSpeeds(Eigen::Vector4d::Constant(sim.HoverOmega()));
+  const bool trimmed = start.mode == StartMode::kTrimmed;
+  sim.SetMotorSpeeds(trimmed ? start.trim.motor_omega
+                             : Eigen::Vector4d::Constant(sim.HoverOmega()));
   Sense(sim.state());
+  if (trimmed) {
+    // the flight computer has been flying here: its filter has converged on this state and
+    // on the IMU's turn-on biases
+    estimator::StartState at;
+    at.stamp = sim.state().t;
+    at.p_WB = sim.state().p_WB;
+    at.v_WB = Eigen::Vector3d::Zero();
+    at.q_WB = sim.state().q_WB;
+    at.gyro_bias_B = sensors.imu().gyro_bias();
+    at.accel_bias_B = sensors.imu().accel_bias();
+    start.estimator_started = estimator->Start(at);
+  }
   p_WE_des = sim.state().p_WE;
   ticks = std::llround(c.episode.duration / dt);
   result.seed = c.episode.seed;
@@ -295,6 +389,31 @@ void Episode::State::WriteRow(const physics::TruthState& s, const std::string& s
 Episode::Episode(const ScenarioConfig& config, EpisodeOptions options)
     : s_(std::make_unique<State>(config, std::move(options))) {
   State& s = *s_;
+  s.UpdateReference(0.0);
+  if (s.start.mode == StartMode::kTrimmed) {
+    // the controller starts at the trim, before its first Update
+    const physics::TrimSolution& trim = s.start.trim;
+    control::TrimPoint& tp = s.trim_point;
+    tp.t = 0.0;
+    tp.p_WB = s.sim.state().p_WB;
+    tp.v_WB = Eigen::Vector3d::Zero();
+    tp.q_WB = trim.q_WB;
+    tp.thrust = trim.thrust;
+    tp.motor_omega = trim.motor_omega;
+    tp.force_W = trim.aero_force_W;
+    tp.torque_B = trim.external_torque_B;
+    tp.servo_q = config.vehicle.arm.q_initial;
+    tp.reference = s.ref;
+    s.start.controller_trimmed = s.controller->Trim(tp);
+    if (const auto* plugin = dynamic_cast<const PluginController*>(s.controller.get())) {
+      s.start.controller_note = plugin->trim_note();
+    } else {
+      s.start.controller_note = s.start.controller_trimmed
+                                    ? "trimmed (" + s.controller->name() + "::Trim)"
+                                    : "cold (" + s.controller->name() + " declined the trim)";
+    }
+  }
+  s.result.start = s.start;
   if (s.options.check_only) {
     s.ended = true;
     return;
@@ -302,7 +421,6 @@ Episode::Episode(const ScenarioConfig& config, EpisodeOptions options)
   if (s.telemetry_period > 0) {
     s.telemetry = std::make_unique<TelemetryRecorder>(s.options.telemetry_path, s.kin);
   }
-  s.UpdateReference(0.0);
   s.DesiredEffector(s.sim.state());
   s.ApplyEvents(0);
   if (s.telemetry) s.WriteRow(s.sim.state(), "ok");
@@ -315,6 +433,7 @@ Episode::~Episode() = default;
 bool Episode::done() const { return s_->ended; }
 std::int64_t Episode::tick() const { return s_->k; }
 TickView Episode::view() const { return s_->View(); }
+const EpisodeStartRecord& Episode::start() const { return s_->start; }
 
 // ---------------------------------------------------------------- one tick
 
@@ -356,6 +475,11 @@ bool Episode::Step() {
       return false;
     }
     if (e.arm) e.sim.SetServoVelocityCommands(e.cmd.servo_velocity);
+  }
+  if (k == 0 && e.start.mode == StartMode::kTrimmed) {
+    // the shared inner loop (the bench's, whatever the controller did with the trim) holds
+    // the trim's rotor torques less the first command's torque feed-forward
+    e.inner.Trim(e.trim_point, e.cmd.torque_ff);
   }
   if (rate_tick) {
     const control::MixerResult& mix = e.inner.Update(e.cmd, e.obs.estimate.omega_B, e.rate_dt);
@@ -405,17 +529,21 @@ EpisodeResult Episode::Finish() {
 
 EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& options) {
   Episode episode(config, options);
-  if (options.check_only) return EpisodeResult{};
+  if (options.check_only) {
+    EpisodeResult checked;
+    checked.start = episode.start();
+    return checked;
+  }
   while (episode.Step()) {
   }
   return episode.Finish();
 }
 
-void CheckEpisode(const ScenarioConfig& config, bool telemetry) {
+EpisodeStartRecord CheckEpisode(const ScenarioConfig& config, bool telemetry) {
   EpisodeOptions check;
   check.check_only = true;
   if (telemetry) check.telemetry_path = "(checked, never opened)";
-  (void)RunEpisode(config, check);
+  return RunEpisode(config, check).start;
 }
 
 }  // namespace deltabench::bench

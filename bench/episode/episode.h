@@ -14,6 +14,7 @@
 #include "bench/scenario/scenario_config.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
+#include "physics/trim.h"
 
 namespace deltabench::bench {
 
@@ -24,12 +25,29 @@ struct AppliedEvent {
   std::string text;      ///< RecordedText: "T NAME ..." with T = t; replays exactly
 };
 
+/// How an episode started (episode.start), for the manifest.
+struct EpisodeStartRecord {
+  StartMode mode{StartMode::kTrimmed};
+  /// m/s, W: the mean wind (with its shear) at world.initial_position, the trim's wind
+  Eigen::Vector3d mean_wind_W{Eigen::Vector3d::Zero()};
+  physics::TrimSolution trim;  ///< the trim the vehicle starts at (trimmed only)
+  /// The controller started at the trim (Controller::Trim / dbc_trim returned true).
+  bool controller_trimmed{false};
+  std::string controller_note;  ///< what the controller did with the trim, in words
+  bool estimator_started{false};  ///< the estimator started at the trim state
+};
+
+/// The start record as JSON: mode, mean wind, the trim (attitude, thrust, rotor speeds,
+/// aerodynamic force and moment, residuals) and what the controller and estimator did.
+nlohmann::ordered_json StartJson(const EpisodeStartRecord& start);
+
 struct EpisodeResult {
   std::uint64_t seed{0};
   EpisodeStatus status{EpisodeStatus::kOk};
   std::string reason;  ///< human-readable, empty when ok
   EpisodeMetrics metrics;
   std::vector<AppliedEvent> events;  ///< scripted and live, in the order applied
+  EpisodeStartRecord start;          ///< how it started
 };
 
 /// One episode's result as JSON (status, reason, seed, metrics in SI units): `run`'s
@@ -60,8 +78,9 @@ struct EpisodeOptions {
   /// does not fit the state (release with nothing attached, ...) throws InputError.
   std::function<void(std::int64_t tick, std::vector<Event>* events)> live_events;
   /// Build everything (world, sensors, controller, references, the telemetry rate when
-  /// telemetry_path is set) and return before the first tick, opening no file: every
-  /// InputError the episode can raise, raised before a command writes anything.
+  /// telemetry_path is set, the start at the trim) and return before the first tick,
+  /// opening no file: every InputError the episode can raise, raised before a command
+  /// writes anything.
   bool check_only{false};
 };
 
@@ -92,6 +111,8 @@ class Episode {
   [[nodiscard]] std::int64_t tick() const;
   /// The state as an observer sees it (valid until the next Step()).
   [[nodiscard]] TickView view() const;
+  /// How it started (the trim, whether the controller and the estimator took it).
+  [[nodiscard]] const EpisodeStartRecord& start() const;
   /// The metrics so far and the status; flushes the telemetry file.
   EpisodeResult Finish();
 
@@ -112,8 +133,9 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
 
 /// Throws the InputError RunEpisode would throw for `config` (with a telemetry file when
 /// `telemetry`), without flying or writing anything: for commands to call before they
-/// create their outputs.
-void CheckEpisode(const ScenarioConfig& config, bool telemetry);
+/// create their outputs. Returns how the episode would start (the trim, whether the
+/// controller takes it).
+EpisodeStartRecord CheckEpisode(const ScenarioConfig& config, bool telemetry);
 
 /// The controller configuration the episode uses: config.control with the vehicle belief
 /// filled from the truth and overridden by config.belief.

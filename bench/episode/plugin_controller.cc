@@ -17,6 +17,28 @@ void Copy3(const Eigen::Vector3d& v, double out[3]) {
 
 Eigen::Vector3d Vec3(const double in[3]) { return {in[0], in[1], in[2]}; }
 
+void CopyQuaternion(const Eigen::Quaterniond& q, double out[4]) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
+dbc_reference ToAbi(const control::Reference& r) {
+  dbc_reference ref{};
+  Copy3(r.p_WB, ref.p_WB);
+  Copy3(r.v_WB, ref.v_WB);
+  Copy3(r.a_WB, ref.a_WB);
+  Copy3(r.j_WB, ref.j_WB);
+  ref.yaw = r.yaw;
+  ref.yaw_rate = r.yaw_rate;
+  ref.effector_frame = r.effector_frame == control::Reference::EffectorFrame::kWorld ? 1.0 : 0.0;
+  Copy3(r.p_E, ref.p_E);
+  Copy3(r.v_E, ref.v_E);
+  Copy3(r.a_E, ref.a_E);
+  return ref;
+}
+
 }  // namespace
 
 PluginController::PluginController(std::shared_ptr<const PluginLibrary> library,
@@ -33,10 +55,7 @@ control::Command PluginController::Update(const control::Observation& o,
   obs.t = o.t;
   obs.mocap_stamp = o.mocap_stamp;
   Copy3(o.p_WB, obs.p_WB);
-  obs.q_WB[0] = o.q_WB.w();
-  obs.q_WB[1] = o.q_WB.x();
-  obs.q_WB[2] = o.q_WB.y();
-  obs.q_WB[3] = o.q_WB.z();
+  CopyQuaternion(o.q_WB, obs.q_WB);
   Copy3(o.v_WB, obs.v_WB);
   obs.imu_stamp = o.imu_stamp;
   Copy3(o.specific_force_B, obs.specific_force_B);
@@ -52,27 +71,14 @@ control::Command PluginController::Update(const control::Observation& o,
     d.valid = e.valid ? 1.0 : 0.0;
     Copy3(e.p_WB, d.p_WB);
     Copy3(e.v_WB, d.v_WB);
-    d.q_WB[0] = e.q_WB.w();
-    d.q_WB[1] = e.q_WB.x();
-    d.q_WB[2] = e.q_WB.y();
-    d.q_WB[3] = e.q_WB.z();
+    CopyQuaternion(e.q_WB, d.q_WB);
     Copy3(e.omega_B, d.omega_B);
     Copy3(e.accel_bias_B, d.accel_bias_B);
     Copy3(e.gyro_bias_B, d.gyro_bias_B);
     for (int i = 0; i < 15; ++i) d.covariance_diag[i] = e.covariance_diag(i);
   }
 
-  dbc_reference ref{};
-  Copy3(r.p_WB, ref.p_WB);
-  Copy3(r.v_WB, ref.v_WB);
-  Copy3(r.a_WB, ref.a_WB);
-  Copy3(r.j_WB, ref.j_WB);
-  ref.yaw = r.yaw;
-  ref.yaw_rate = r.yaw_rate;
-  ref.effector_frame = r.effector_frame == control::Reference::EffectorFrame::kWorld ? 1.0 : 0.0;
-  Copy3(r.p_E, ref.p_E);
-  Copy3(r.v_E, ref.v_E);
-  Copy3(r.a_E, ref.a_E);
+  dbc_reference ref = ToAbi(r);
 
   dbc_command cmd{};
   char error[kErrorSize] = {0};
@@ -97,6 +103,31 @@ control::Command PluginController::Update(const control::Observation& o,
   c.torque_ff = Vec3(cmd.torque_ff);
   c.servo_velocity = Vec3(cmd.servo_velocity);
   return c;
+}
+
+bool PluginController::Trim(const control::TrimPoint& trim) {
+  trim_note_ = "the plug-in does not export dbc_trim: it starts cold";
+  if (library_->trim == nullptr) return false;
+  dbc_trim_point point{};
+  point.t = trim.t;
+  Copy3(trim.p_WB, point.p_WB);
+  Copy3(trim.v_WB, point.v_WB);
+  CopyQuaternion(trim.q_WB, point.q_WB);
+  point.thrust = trim.thrust;
+  for (int i = 0; i < 4; ++i) point.motor_omega[i] = trim.motor_omega(i);
+  Copy3(trim.force_W, point.force_W);
+  Copy3(trim.torque_B, point.torque_B);
+  Copy3(trim.servo_q, point.servo_q);
+  point.reference = ToAbi(trim.reference);
+  int rc = 0;
+  try {
+    rc = library_->trim(handle_, &point);
+  } catch (...) {
+    trim_note_ = "dbc_trim threw an exception across the C ABI: it starts as it was left";
+    return false;
+  }
+  trim_note_ = rc != 0 ? "dbc_trim accepted the trim" : "dbc_trim returned 0: it starts cold";
+  return rc != 0;
 }
 
 std::unique_ptr<control::Controller> MakeScenarioController(

@@ -41,10 +41,16 @@ class PluginController : public control::Controller {
   control::Command Update(const control::Observation& observation,
                           const control::Reference& reference) override;
   [[nodiscard]] std::string name() const override { return library_->name; }
+  /// dbc_trim when the plug-in exports it (true when it returned non-zero); false, the
+  /// plug-in untouched, when it does not.
+  bool Trim(const control::TrimPoint& trim) override;
+  /// What the last Trim did, in words (for the manifest).
+  [[nodiscard]] const std::string& trim_note() const { return trim_note_; }
 
  private:
   std::shared_ptr<const PluginLibrary> library_;
   void* handle_{nullptr};
+  std::string trim_note_;
 };
 
 /// The controller an episode flies: the built-in `name` (control::MakeController), or, for

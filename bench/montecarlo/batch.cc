@@ -99,6 +99,9 @@ nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& opti
                                     bool complete) {
   nlohmann::ordered_json j =
       Manifest(s.cell->scenario.config, s.cell->config_path, options.command_line);
+  // the start of the cell's configuration (randomised keys at their configured values; an
+  // episode whose draws change the mean wind or the vehicle starts at its own trim)
+  j["start"] = StartJson(CheckEpisode(s.cell->scenario.config, false));
   nlohmann::ordered_json b;
   b["episodes"] = options.episodes;
   b["master_seed"] = options.seed;

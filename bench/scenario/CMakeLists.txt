@@ -12,6 +12,7 @@ deltabench_module(scenario
     scenario.cc
     scenario_params.cc
     wind_params.cc
+    arm_path.cc
   PUBLIC_DEPS deltabench::io deltabench::physics deltabench::control deltabench::estimator deltabench::wind
     deltabench::payloads nlohmann_json::nlohmann_json
   PRIVATE_DEPS Boost::program_options ${CMAKE_DL_LIBS})

@@ -34,6 +34,9 @@ Param BeliefParam(std::string key, F acc, double lo, double hi, std::string unit
 // ValidateReferenceControllerConfig name the key). Ranges here are the plausible ones; the
 // checks that depend on other keys (outer_loop_rate, thrust_min < thrust_max) are made by
 // ValidateScenario.
+// the controllers of the reference method's outer loop
+constexpr const char* kEveryReference = "reference_outer, ndob, ndob_hpf, ndob_hpf_plus, eso: ";
+
 void RegisterReferenceMethod(ParamTable* t) {
   using control::ReferenceControllerConfig;
   struct Number {
@@ -94,10 +97,10 @@ void RegisterReferenceMethod(ParamTable* t) {
   for (const Number& n : numbers) {
     const auto field = n.field;
     const std::string key = n.key;
-    const char* scope = key.rfind("ndob_", 0) == 0       ? "ndob, ndob_hpf: "
+    const char* scope = key.rfind("ndob_", 0) == 0       ? "ndob, ndob_hpf, ndob_hpf_plus: "
                         : key.rfind("eso_", 0) == 0      ? "eso: "
-                        : key.rfind("effector_", 0) == 0 ? "ndob_hpf: "
-                                                         : "ndob, ndob_hpf, eso: ";
+                        : key.rfind("effector_", 0) == 0 ? "ndob_hpf, ndob_hpf_plus: "
+                                                         : kEveryReference;
     t->Add(DoubleParam("reference_method." + key,
                        [field](auto& c) -> auto& { return c.control.reference_method.*field; },
                        n.lo, n.hi, n.unit, scope + std::string(n.help)));
@@ -122,46 +125,51 @@ void RegisterReferenceMethod(ParamTable* t) {
                        [field](auto& c) -> auto& {
                          return c.control.reference_method.attitude.*field;
                        },
-                       a.lo, a.hi, a.unit, std::string("ndob, ndob_hpf, eso: ") + a.help));
+                       a.lo, a.hi, a.unit, std::string(kEveryReference) + a.help));
   }
   t->Add(Vec3Param("reference_method.rate_max",
                    [](auto& c) -> auto& { return c.control.reference_method.rate_max; }, 0.01,
-                   100.0, "rad/s", "ndob, ndob_hpf, eso: body-rate command limits roll,pitch,yaw"));
+                   100.0, "rad/s",
+                   std::string(kEveryReference) + "body-rate command limits roll,pitch,yaw"));
   t->Add(BoolParam("reference_method.rate_feedforward",
                    [](auto& c) -> auto& { return c.control.reference_method.rate_feedforward; },
-                   "ndob, ndob_hpf, eso: add the flatness body rates (reference jerk)"));
+                   std::string(kEveryReference) + "add the flatness body rates (reference jerk)"));
   t->Add(ChoiceParam<control::NdobAttitude>(
       "reference_method.ndob_attitude",
       [](auto& c) -> auto& { return c.control.reference_method.ndob_attitude; },
       {{"measured", control::NdobAttitude::kMeasured},
        {"commanded", control::NdobAttitude::kCommanded}},
-      "ndob, ndob_hpf: attitude of the NDOB's thrust model (measured, or the previous "
+      "ndob, ndob_hpf, ndob_hpf_plus: attitude of the NDOB's thrust model (measured, or the previous "
       "commanded one: the attitude error is lumped into the force estimate)"));
   t->Add(BoolParam("reference_method.ndob_motor_lag",
                    [](auto& c) -> auto& { return c.control.reference_method.ndob_motor_lag; },
-                   "ndob, ndob_hpf: model the motor lag on the thrust the NDOB believes applied"));
+                   "ndob, ndob_hpf, ndob_hpf_plus, eso: model the motor lag on the thrust the NDOB (the "
+                   "ESO's input) believes applied"));
   t->Add(ChoiceParam<control::EffectorHighPass>(
       "reference_method.effector_high_pass",
       [](auto& c) -> auto& { return c.control.reference_method.effector_high_pass; },
       {{"complementary", control::EffectorHighPass::kComplementary},
        {"butterworth", control::EffectorHighPass::kButterworth}},
-      "ndob_hpf: high-pass of the end-effector force (complementary = 1 - the Butterworth "
+      "ndob_hpf, ndob_hpf_plus: high-pass of the end-effector force (complementary = 1 - the Butterworth "
       "low-pass, or a plain Butterworth high-pass)"));
   t->Add(ChoiceParam<double>(
       "reference_method.effector_sign",
       [](auto& c) -> auto& { return c.control.reference_method.effector_sign; },
       {{"1", 1.0}, {"-1", -1.0}},
-      "ndob_hpf: +1 applies the reaction -HP(f_end) (model.md), -1 flips it (tests only)"));
+      "ndob_hpf, ndob_hpf_plus: +1 applies the reaction -HP(f_end) (model.md), -1 flips it (tests only)"));
   t->Add(BoolParam("reference_method.force_feedforward",
                    [](auto& c) -> auto& { return c.control.reference_method.force_feedforward; },
-                   "ndob_hpf: subtract the end-effector high band f_high / m"));
+                   "ndob_hpf, ndob_hpf_plus: subtract the end-effector high band f_high / m_B (false: "
+                   "ndob_hpf is ndob)"));
   t->Add(BoolParam("reference_method.torque_feedforward",
                    [](auto& c) -> auto& { return c.control.reference_method.torque_feedforward; },
-                   "ndob_hpf: send the moment of f_high as rate-loop torque feed-forward"));
+                   "ndob_hpf_plus only (beyond the study; no effect on ndob_hpf): send the moment of "
+                   "f_high about the body origin as rate-loop torque feed-forward"));
   t->Add(BoolParam(
       "reference_method.weight_moment_feedforward",
       [](auto& c) -> auto& { return c.control.reference_method.weight_moment_feedforward; },
-      "ndob_hpf: also cancel the moment of the believed payload weight about the body origin"));
+      "ndob_hpf_plus only (beyond the study; no effect on ndob_hpf): cancel the moment of "
+      "the believed payload's apparent weight about the body origin (torque feed-forward)"));
 }
 
 void RegisterController(ParamTable* t) {
@@ -216,6 +224,47 @@ void RegisterController(ParamTable* t) {
     t->Add(DoubleParam(std::string("px4.") + g.key,
                        [field](auto& c) -> auto& { return c.control.px4.*field; }, g.range,
                        g.unit, std::string("px4 cascade gain ") + g.help));
+  }
+
+  // hover thrust and PX4's hover-thrust estimator
+  t->Add(DoubleParam(
+      "px4.hover_thrust", [](auto& c) -> auto& { return c.control.px4.hover_thrust; },
+      Range{0.0, 1.0, false, true}, "",
+      "MPC_THR_HOVER: hover thrust, fraction of the maximum collective thrust; 0: m_B g / "
+      "(4 k_f omega_max^2) from the believed vehicle mass (base + arm, no payload), as "
+      "identification would set it"));
+  t->Add(BoolParam("px4.hover_thrust_estimator",
+                   [](auto& c) -> auto& { return c.control.px4.hover_thrust_estimator; },
+                   "MPC_USE_HTE: estimate the hover thrust in flight (PX4's hover-thrust "
+                   "estimator; false: the thrust law keeps px4.hover_thrust and the vertical "
+                   "integrator takes the rest)"));
+  struct Hte {
+    const char* key;
+    double control::HoverThrustEstimatorConfig::*field;
+    Range range;
+    const char* unit;
+    const char* help;
+  };
+  static const Hte hte[] = {
+      {"process_noise", &control::HoverThrustEstimatorConfig::process_noise, {1e-4, 1.0},
+       "1/s", "HTE_HT_NOISE: hover-thrust process noise (1 sigma, normalised thrust per s)"},
+      {"acc_gate", &control::HoverThrustEstimatorConfig::acc_gate, {1.0, 10.0}, "SD",
+       "HTE_ACC_GATE: innovation gate of the vertical acceleration"},
+      {"initial_error", &control::HoverThrustEstimatorConfig::initial_error, {0.0, 1.0}, "",
+       "HTE_HT_ERR_INIT: initial hover-thrust error (1 sigma, normalised thrust)"},
+      {"thrust_range", &control::HoverThrustEstimatorConfig::thrust_range, {0.01, 0.4}, "",
+       "HTE_THR_RANGE: the estimate stays within this of the initial hover thrust "
+       "(normalised)"},
+      {"vxy_threshold", &control::HoverThrustEstimatorConfig::vxy_threshold, {1.0, 20.0},
+       "m/s", "HTE_VXY_THR: above this horizontal speed the measurement noise grows"},
+      {"vz_threshold", &control::HoverThrustEstimatorConfig::vz_threshold, {1.0, 10.0}, "m/s",
+       "HTE_VZ_THR: above this vertical speed the measurement noise grows"},
+  };
+  for (const Hte& h : hte) {
+    const auto field = h.field;
+    t->Add(DoubleParam(std::string("px4.hte.") + h.key,
+                       [field](auto& c) -> auto& { return c.control.px4.hte.*field; }, h.range,
+                       h.unit, std::string("px4 hover-thrust estimator, ") + h.help));
   }
 
   RegisterReferenceMethod(t);

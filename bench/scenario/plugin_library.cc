@@ -63,6 +63,7 @@ std::shared_ptr<const PluginLibrary> LoadPluginLibrary(const std::string& path,
   function(&library->reset, "dbc_reset", true);
   function(&library->update, "dbc_update", true);
   function(&library->destroy, "dbc_destroy", true);
+  function(&library->trim, "dbc_trim", false);
   const char* (*name_fn)() = nullptr;
   function(&name_fn, "dbc_name", false);
 

@@ -31,11 +31,13 @@ struct PluginLibrary {
                 const dbc_reference* reference, dbc_command* command, char* error,
                 std::size_t error_size) = nullptr;
   void (*destroy)(void* controller) = nullptr;
+  /// Optional: null when the plug-in does not export dbc_trim (it then starts cold).
+  int (*trim)(void* controller, const dbc_trim_point* trim) = nullptr;
 };
 
 /// Loads the plug-in at `path` and checks it: the file exists and loads, it exports
-/// dbc_abi_version, dbc_create, dbc_reset, dbc_update and dbc_destroy, and its ABI version
-/// is DELTABENCH_CONTROLLER_ABI_VERSION. Throws InputError naming `origin` (the key or
+/// dbc_abi_version, dbc_create, dbc_reset, dbc_update and dbc_destroy (dbc_name and dbc_trim
+/// are optional), and its ABI version is 1 to DELTABENCH_CONTROLLER_ABI_VERSION. Throws InputError naming `origin` (the key or
 /// option that gave the path), the file, and the missing symbol or the version found and
 /// expected.
 std::shared_ptr<const PluginLibrary> LoadPluginLibrary(

@@ -16,8 +16,21 @@
 
 namespace deltabench::bench {
 
+/// How an episode starts (`episode.start`).
+enum class StartMode {
+  /// At the trim for the mean wind at world.initial_position (physics::SolveTrim): the
+  /// base at the trim attitude, the rotors at the trim speeds, the estimator at that state
+  /// and the controller's integrators and estimates at what steady flight there implies
+  /// (Controller::Trim, dbc_trim). In still air without a payload this is the level hover.
+  kTrimmed,
+  /// Level, at rest, every rotor at the still-air hover speed of the total mass, the
+  /// controller and the estimator cold (the mean wind then arrives as a step at t = 0).
+  kStillAir,
+};
+
 /// Episode-level settings: how long, which seed, when to stop early.
 struct EpisodeConfig {
+  StartMode start{StartMode::kTrimmed};  ///< trimmed (default) | still_air
   double duration{10.0};           ///< s, simulated time
   std::uint64_t seed{1};           ///< episode seed (sub-streams for wind, noise, draws)
   std::string name{"episode"};     ///< scenario name, for outputs

@@ -16,6 +16,13 @@ void RegisterEpisode(ParamTable* t) {
                      "episode seed (wind, sensor noise and parameter draws derive from it)"));
   t->Add(TextParam("episode.name", [](auto& c) -> auto& { return c.episode.name; },
                    "scenario name used in outputs"));
+  t->Add(ChoiceParam<StartMode>(
+      "episode.start", [](auto& c) -> auto& { return c.episode.start; },
+      {{"trimmed", StartMode::kTrimmed}, {"still_air", StartMode::kStillAir}},
+      "trimmed: the vehicle starts at the trim for the mean wind at world.initial_position "
+      "(attitude, rotor speeds), the estimator and the controller started there (a plug-in "
+      "without dbc_trim starts cold); still_air: level still-air hover, controller and "
+      "estimator cold (the old start: the mean wind arrives as a step)"));
 }
 
 void RegisterWorld(ParamTable* t) {

@@ -267,4 +267,33 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
   return 0;
 }
 
+#ifndef PD_CONTROLLER_ABI_V1
+/* Starting trimmed (episode.start = trimmed): with the integral on (ki > 0) it starts at
+ * the acceleration the trim's thrust needs beyond the PD terms there, as steady flight
+ * would have wound it, a_I = T R e_3 / mass - g z_W - (a_d + kp e_p + kd e_v), clamped;
+ * the arm holds the trim's joint angles. (The version-1 build leaves dbc_trim out: it
+ * starts cold.) */
+DBC_EXPORT int dbc_trim(void* controller, const dbc_trim_point* trim) {
+  pd_controller* p = (pd_controller*)controller;
+  const pd_config* c;
+  const dbc_reference* r;
+  double R[3][3];
+  int i;
+  if (p == NULL || trim == NULL) return 0;
+  c = &p->config;
+  r = &trim->reference;
+  rotation(trim->q_WB, R);
+  for (i = 0; i < 3; ++i) {
+    const double a_trim = trim->thrust * R[i][2] / c->mass - (i == 2 ? c->gravity : 0.0);
+    const double a_pd = r->a_WB[i] + c->kp * (r->p_WB[i] - trim->p_WB[i]) +
+                        c->kd * (r->v_WB[i] - trim->v_WB[i]);
+    p->integral[i] =
+        c->ki > 0.0 ? clamp(a_trim - a_pd, -c->integral_limit, c->integral_limit) : 0.0;
+    p->q_hold[i] = trim->servo_q[i];
+  }
+  p->hold_set = 1;
+  return 1;
+}
+#endif
+
 DBC_EXPORT void dbc_destroy(void* controller) { free(controller); }

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "physics/test/physics_test_support.h"
+#include "wind/wind_field.h"
 
 namespace deltabench::physics {
 namespace {
@@ -88,6 +89,34 @@ TEST(TrimTest, HoldsTheBulletVehicleWithAnOffCentreArm) {
   Measured("body rate after 0.2 s, equal speeds", equal.omega_B.norm(), "rad/s");
   EXPECT_LT(trimmed.omega_B.norm(), 0.05 * equal.omega_B.norm());
   EXPECT_LT(trimmed.v_WB.norm(), 1e-3);
+}
+
+// The Bullet vehicle built at the trim's attitude (world.initial_attitude) with the trim's
+// rotor speeds in that wind hangs still: no step from a level start.
+TEST(TrimTest, TheBulletVehicleStartsStillAtTheTrimAttitudeInWind) {
+  VehicleConfig config = DefaultConfig(0.2);
+  config.world.initial_yaw = 0.4;
+  const Eigen::Vector3d wind_W(3.0, 1.0, 0.0);
+  const TrimSolution s = SolveTrim(config, wind_W, config.world.gravity);
+  ASSERT_TRUE(s.converged);
+  wind::ConstantWind wind(wind_W);
+  auto fly = [&](bool trimmed) {
+    VehicleConfig c = config;
+    if (trimmed) c.world.initial_attitude = s.q_WB;
+    AerialManipulator sim(c, &wind);
+    EXPECT_LT(sim.state().q_WB.angularDistance(trimmed ? s.q_WB : Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()))), 1e-12);
+    sim.SetMotorSpeeds(s.motor_omega);
+    for (int k = 0; k < 200; ++k) sim.Step();  // 0.2 s
+    return sim.state();
+  };
+  const TruthState trimmed = fly(true);
+  const TruthState level = fly(false);
+  Measured("speed after 0.2 s from the trim attitude", trimmed.v_WB.norm(), "m/s");
+  Measured("speed after 0.2 s from level", level.v_WB.norm(), "m/s");
+  EXPECT_LT(trimmed.v_WB.norm(), 2e-3);
+  EXPECT_LT(trimmed.omega_B.norm(), 0.02);
+  EXPECT_GT(level.v_WB.norm(), 20.0 * trimmed.v_WB.norm());
 }
 
 TEST(TrimTest, RejectsBadInput) {

@@ -16,6 +16,7 @@
 #include "bench/episode/plugin_controller.h"
 #include "bench/scenario/scenario.h"
 #include "tests/test_support.h"
+#include <nlohmann/json.hpp>
 
 namespace deltabench::bench {
 namespace {
@@ -202,7 +203,8 @@ TEST(PluginCliTest, ExamplePluginFliesInRunAndBatch) {
 // working unchanged. The example built as version 1 flies on the mocap fields, the example
 // (version 2) on the estimate: with estimator.type = raw the estimate is the mocap sample, so
 // the two fly the same episode to the same bytes; with the EKF they differ (the version-2
-// plug-in sees the estimate).
+// plug-in sees the estimate). Both start cold (episode.start = still_air): the version-1
+// build has no dbc_trim, so a trimmed start would set the two apart for that reason.
 TEST(PluginEpisodeTest, VersionOnePluginsKeepWorkingAndVersionTwoSeesTheEstimate) {
   EXPECT_EQ(LoadPluginLibrary(DELTABENCH_EXAMPLE_PLUGIN_V1)->abi, 1u);
   EXPECT_EQ(LoadPluginLibrary(DELTABENCH_EXAMPLE_PLUGIN)->abi, 2u);
@@ -214,7 +216,8 @@ TEST(PluginEpisodeTest, VersionOnePluginsKeepWorkingAndVersionTwoSeesTheEstimate
       const fs::path out = Dir(std::string("abi_") + types[e] + std::to_string(v));
       const CliResult r = Cli({"run", "configs/vehicle.ini", "--controller-plugin", plugins[v],
                                "--set", std::string("estimator.type=") + types[e], "--set",
-                               "plugin.mass=1.382", "--duration", "2", "--out", out.string()});
+                               "plugin.mass=1.382", "--set", "episode.start=still_air",
+                               "--duration", "2", "--out", out.string()});
       ASSERT_EQ(r.code, 0) << r.err;
       telemetry[e][v] = Slurp(out / "telemetry.csv");
       ASSERT_FALSE(telemetry[e][v].empty());
@@ -222,6 +225,29 @@ TEST(PluginEpisodeTest, VersionOnePluginsKeepWorkingAndVersionTwoSeesTheEstimate
   }
   EXPECT_EQ(telemetry[0][0], telemetry[0][1]);  // raw: the same episode
   EXPECT_NE(telemetry[1][0], telemetry[1][1]);  // ekf: the version-2 plug-in flies on it
+}
+
+// dbc_trim is optional: the example exports it and starts at the trim; the version-1 build
+// does not and starts cold; the manifest says which.
+TEST(PluginEpisodeTest, ManifestSaysWhetherThePluginStartedTrimmed) {
+  const char* plugins[2] = {DELTABENCH_EXAMPLE_PLUGIN_V1, DELTABENCH_EXAMPLE_PLUGIN};
+  for (int v = 0; v < 2; ++v) {
+    const fs::path out = Dir("trim_manifest" + std::to_string(v));
+    const CliResult r = Cli({"run", "configs/vehicle.ini", "--controller-plugin", plugins[v],
+                             "--set", "plugin.mass=1.382", "--set", "plugin.ki=1", "--set",
+                             "wind.speed=3", "--set", "wind.turbulence=none", "--duration", "1",
+                             "--out", out.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json m = nlohmann::json::parse(Slurp(out / "manifest.json"));
+    EXPECT_EQ(m["start"]["mode"], "trimmed");
+    EXPECT_EQ(m["start"]["controller_trimmed"], v == 1) << m["start"].dump();
+    const std::string note = m["start"]["controller"];
+    EXPECT_NE(note.find(v == 1 ? "dbc_trim accepted" : "does not export dbc_trim"),
+              std::string::npos)
+        << note;
+    EXPECT_NE(r.out.find(v == 1 ? "controller trimmed" : "controller cold"), std::string::npos)
+        << r.out;
+  }
 }
 
 }  // namespace
