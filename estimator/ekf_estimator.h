@@ -5,7 +5,7 @@
 
 #include "estimator/error_covariance.h"
 #include "estimator/estimator_config.h"
-#include "estimator/imu_history.h"
+#include "estimator/estimator_support.h"
 #include "estimator/nav_state.h"
 #include "estimator/state_estimator.h"
 
@@ -86,8 +86,6 @@ class EkfEstimator final : public StateEstimator {
  private:
   void ProcessPose(const PoseInput& pose);
   void Initialise(const PoseInput& pose);
-  /// The IMU signal at `stamp` (the buffered samples at or before it dropped).
-  ImuInput SignalAt(double stamp);
   /// The delayed filter at `state` with the initial covariance, and the output state.
   void StartFilter(const NavState& state, double attitude_std, bool yaw_known);
   /// Mean and covariance of the delayed filter to `t` (<= the newest stamp).
@@ -102,15 +100,11 @@ class EkfEstimator final : public StateEstimator {
 
   EstimatorConfig config_;
   ProcessNoise noise_;
-  ImuHistory history_;
+  FilterInputs inputs_;
   bool initialised_{false};
   NavState delayed_;
   NavState output_;
   ErrorCovariance P_;
-  ImuInput newest_imu_;
-  bool have_imu_{false};
-  PoseInput pending_pose_;
-  bool have_pending_pose_{false};
   double last_fused_stamp_{0.0};  // s, stamp of the newest pose fused (or initialised from)
   StateEstimate estimate_;
   Diagnostics diagnostics_;

@@ -14,3 +14,6 @@ add_dependencies(controllers_test pd_controller)
 
 deltabench_test(shipped_scenarios_test SOURCES shipped_scenarios_test.cc DEPS deltabench::episode
   LABELS closed_loop)
+
+deltabench_test(trimmed_start_test SOURCES trimmed_start_test.cc DEPS deltabench::episode
+  LABELS closed_loop)

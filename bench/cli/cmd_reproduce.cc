@@ -27,7 +27,7 @@ int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, st
                                                         "continue the experiments found in --out")(
       "quiet,q", po::bool_switch(&a.quiet), "no progress display");
   if (!cl.Parse(args, out, "reproduce --out DIR [--episodes N] [--jobs J] [--only 1,2,3]",
-                "Runs the three experiments of the reference study (model.md §7) as Monte Carlo\n"
+                "Runs the three experiments of the reference study (docs/model.md §7) as Monte Carlo\n"
                 "sweeps of cases x controllers on the same episodes and prints each result\n"
                 "table in the study's layout: rows = controllers, column groups = cases\n"
                 "(base RMSE / max error; vehicle / end-effector RMSE; end-effector RMSE / std),\n"

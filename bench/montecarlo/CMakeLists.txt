@@ -25,6 +25,8 @@ else()
   message(STATUS "deltabench: MPI component off (no MPI found; install libopenmpi-dev)")
 endif()
 
+deltabench_test(montecarlo_reproduce_reach_test SOURCES test/reproduce_reach_test.cc
+  DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_stats_test SOURCES test/stats_test.cc DEPS deltabench::montecarlo
   LABELS unit)
 deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc

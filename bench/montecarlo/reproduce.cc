@@ -1,63 +1,136 @@
 #include "bench/montecarlo/reproduce.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <ostream>
 #include <sstream>
 
-#include "bench/io/errors.h"
-#include "bench/montecarlo/mpi_batch.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
 #include "bench/io/plot.h"
+#include "bench/montecarlo/mpi_batch.h"
+#include "bench/montecarlo/stats.h"
 #include "bench/montecarlo/sweep.h"
 #include "control/controller_factory.h"
 
 namespace deltabench::bench {
 
 std::vector<Experiment> ReferenceExperiments() {
-  std::vector<Experiment> e(3);
-  e[0].id = "exp1_disturbance_rejection";
-  e[0].title = "Experiment 1: disturbance rejection (hover while the arm moves a payload)";
-  e[0].config = "configs/hover_arm_payload.ini";
-  e[0].controllers = {"px4", "ndob", "ndob_hpf"};
-  e[0].cases = {{"5 cm/s, 200 g", {"payload.mass=0.2", "effector_trajectory.v_max=0.05"}},
-                {"5 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.05"}},
-                {"10 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.1"}}};
-  e[0].metrics = {"base_rmse", "base_max_error"};
-  e[0].metric_labels = {"RMSE", "max"};
-
-  e[1].id = "exp2_trajectory_compensation";
-  e[1].title = "Experiment 2: trajectory compensation in wind (figure-eight, 200 g)";
-  e[1].config = "configs/figure_eight_wind.ini";
-  e[1].controllers = {"px4", "ndob", "ndob_hpf"};
-  e[1].cases = {{"figure-eight 1.5 m/s, 200 g, wind", {"payload.mass=0.2"}}};
-  e[1].metrics = {"base_rmse", "ee_rmse"};
-  e[1].metric_labels = {"vehicle RMSE", "end-effector RMSE"};
-
-  e[2].id = "exp3_ee_stabilisation";
-  e[2].title = "Experiment 3: end-effector stabilisation (base circles, end-effector holds)";
-  e[2].config = "configs/ee_stabilisation.ini";
-  e[2].controllers = {"px4", "eso", "ndob_hpf"};
+  // id, title, scenario, controllers, cases, the two metrics and their column labels
+  std::vector<Experiment> e = {
+      {"exp1_disturbance_rejection",
+       "Experiment 1: disturbance rejection (hover while the arm moves a payload)",
+       "configs/hover_arm_payload.ini",
+       {"px4", "reference_outer", "ndob", "ndob_hpf", "ndob_hpf_plus, torque ff only", "ndob_hpf_plus"},
+       {{"5 cm/s, 200 g", {"payload.mass=0.2", "effector_trajectory.v_max=0.05"}},
+        {"5 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.05"}},
+        {"10 cm/s, 400 g", {"payload.mass=0.4", "effector_trajectory.v_max=0.1"}}},
+       {"base_rmse", "base_max_error"},
+       {"RMSE", "max"},
+       {{"ndob_hpf_plus, torque ff only", "ndob_hpf_plus",
+         {"reference_method.weight_moment_feedforward=false"}}},
+       {"px4: PX4's cascade and hover-thrust estimator (the baseline)",
+        "the reference outer loop and flatness map, no estimate",
+        "+ the NDOB (f_low)",
+        "+ the high-passed end-effector force (f_high): the study's method",
+        "+ the torque feed-forward of f_high's moment (extra)",
+        "+ the weight-moment feed-forward (extra)"}},
+      {"exp2_trajectory_compensation",
+       "Experiment 2: trajectory compensation in wind (figure-eight, 200 g)",
+       "configs/figure_eight_wind.ini",
+       {"px4", "ndob", "ndob_hpf"},
+       {{"figure-eight 1.5 m/s, 200 g, wind", {"payload.mass=0.2"}}},
+       {"base_rmse", "ee_rmse"},
+       {"vehicle RMSE", "end-effector RMSE"},
+       {},
+       {}},
+      {"exp3_ee_stabilisation",
+       "Experiment 3: end-effector stabilisation (base circles, end-effector holds)",
+       "configs/ee_stabilisation.ini",
+       {"px4", "eso", "ndob_hpf"},
+       {},
+       {"ee_rmse", "ee_std"},
+       {"RMSE", "std"},
+       {},
+       {}}};
   for (const double d : {0.08, 0.12}) {
     for (const double v : {0.01, 0.05}) {
       std::ostringstream label;
       label << d << " m, " << v * 100.0 << " cm/s";
       const std::string r = FormatDouble(d / 2.0);
+      // the hold point below the circle's centre at z_A = -0.116 m, the arm starting there
+      // (configs/ee_stabilisation.ini; q from deltabench kin --ik -r,0,-0.116)
+      const std::string q = d < 0.1 ? "0.788173764,0.178189933,0.178189933"
+                                    : "1.002448194,0.142663877,0.142663877";
       e[2].cases.push_back({label.str(),
                             {"base_trajectory.radius=" + r, "base_trajectory.centre=-" + r + ",0,1",
-                             "base_trajectory.speed=" + FormatDouble(v)}});
+                             "base_trajectory.speed=" + FormatDouble(v),
+                             "effector_trajectory.centre=-" + r + ",0,0.844",
+                             "arm.q_initial=" + q}});
     }
   }
-  e[2].metrics = {"ee_rmse", "ee_std"};
-  e[2].metric_labels = {"RMSE", "std"};
   return e;
 }
+
+namespace {
+
+// The attribution table: for each case, each row of e.controllers paired with the one
+// before it on the same episodes (the first metric), the error and the change with CIs.
+std::string AttributionTable(const Experiment& e, const std::vector<CellResult>& results,
+                             std::size_t rows_per_case, std::uint64_t seed) {
+  const std::string& metric = e.metrics[0];
+  const MetricDisplay d = DisplayOf(metric);
+  std::vector<std::vector<std::string>> rows;
+  CompareOptions co;
+  co.seed = seed;
+  for (std::size_t c = 0; c < e.cases.size(); ++c) {
+    for (std::size_t k = 0; k < rows_per_case; ++k) {
+      const CellResult& cell = results[c * rows_per_case + k];
+      std::string error;
+      for (const auto& [name, s] : cell.summary.metrics) {
+        if (name == metric) error = FormatMetric(s, d);
+      }
+      std::vector<std::string> row = {k == 0 ? e.cases[c].label : "", e.controllers[k],
+                                      k < e.attribution.size() ? e.attribution[k] : "", error};
+      if (k == 0) {
+        row.insert(row.end(), {"", "", ""});
+      } else {
+        const CellResult& before = results[c * rows_per_case + k - 1];
+        const PairedComparison p =
+            Compare(before.table.OkValues(metric), cell.table.OkValues(metric), co);
+        // change = after - before: the negated mean(a - b) and its interval
+        row.push_back(FormatMeanCI(-p.mean_difference * d.scale,
+                                   {-p.difference_ci.hi * d.scale, -p.difference_ci.lo * d.scale,
+                                    p.difference_ci.level},
+                                   3));
+        row.push_back(FormatPercentCI(-p.relative_improvement,
+                                      {-p.relative_ci.hi, -p.relative_ci.lo, p.relative_ci.level}));
+        row.push_back(FormatP(p.wilcoxon.p_value));
+      }
+      rows.push_back(row);
+    }
+  }
+  std::ostringstream s;
+  s << "\nAttribution (" << d.label << " [" << d.unit
+    << "]): each row adds one component to the row above it and is paired with it on the same "
+       "episodes; change = mean(row) - mean(row above) [95 % paired Student-t CI], relative "
+       "change = mean(row)/mean(row above) - 1 [95 % paired-bootstrap CI], Wilcoxon "
+       "signed-rank p.\n\n"
+    << TextTable({"case", "row", "adds", d.label + " [" + d.unit + "]", "change [" + d.unit + "]",
+                  "relative change [%]", "Wilcoxon p"},
+                 rows);
+  return s.str();
+}
+
+}  // namespace
 
 int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
                  const BatchOptions& options, std::ostream& out) {
   if (MpiLaunchRanks() > 1) {  // one MPI pass per process; the experiments are three passes
-    throw InputError("deltabench reproduce does not run over MPI ranks: run it in one process "
-                     "per node, or each experiment's sweep under mpirun");
+    throw InputError(
+        "deltabench reproduce does not run over MPI ranks: run it in one process "
+        "per node, or each experiment's sweep under mpirun");
   }
   const std::vector<Experiment> all = ReferenceExperiments();
   for (const int k : reproduce.only) {
@@ -68,22 +141,30 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
   }
   const std::vector<std::string> available = control::ControllerNames();
   std::ostringstream md;
-  md << "# The reference study's experiments (model.md §7), regenerated\n\n"
+  md << "# The reference study's experiments (docs/model.md §7), regenerated\n\n"
      << options.episodes << " episodes per cell, master seed " << options.seed
      << "; the same episodes (wind, noise, draws) for every controller and case. Each value is "
         "the mean over the episodes that ran to their end, with its 95 % confidence interval "
         "(Student t); errors in mm.\n";
   for (std::size_t x = 0; x < all.size(); ++x) {
-    if (!reproduce.only.empty() &&
-        std::find(reproduce.only.begin(), reproduce.only.end(), static_cast<int>(x) + 1) ==
-            reproduce.only.end()) {
+    if (!reproduce.only.empty() && std::find(reproduce.only.begin(), reproduce.only.end(),
+                                             static_cast<int>(x) + 1) == reproduce.only.end()) {
       continue;
     }
     const Experiment& e = all[x];
+    // a row's controller and overrides: a variant's, or the controller of that name
+    auto row_of = [&](const std::string& label) {
+      for (const ControllerVariant& v : e.variants) {
+        if (v.label == label) return v;
+      }
+      return ControllerVariant{label, label, {}};
+    };
     std::vector<std::string> controllers;
     std::vector<std::string> missing;
     for (const std::string& c : e.controllers) {
-      (std::find(available.begin(), available.end(), c) != available.end() ? controllers : missing)
+      const std::string name = row_of(c).controller;
+      (std::find(available.begin(), available.end(), name) != available.end() ? controllers
+                                                                              : missing)
           .push_back(c);
     }
     std::ostringstream section;
@@ -103,9 +184,15 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
       for (const std::string& ctrl : controllers) {
         CellSpec s;
         s.labels = {{"case", e.cases[c].label}, {"controller.name", ctrl}};
+        const ControllerVariant row = row_of(ctrl);
         s.sets = e.cases[c].sets;
-        s.sets.push_back("controller.name=" + ctrl);
-        s.dir_name = "case" + std::to_string(c + 1) + "_" + ctrl;
+        s.sets.push_back("controller.name=" + row.controller);
+        s.sets.insert(s.sets.end(), row.sets.begin(), row.sets.end());
+        std::string dir = ctrl;
+        for (char& ch : dir) {
+          if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
+        }
+        s.dir_name = "case" + std::to_string(c + 1) + "_" + dir;
         cells.push_back(s);
       }
     }
@@ -170,6 +257,14 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
       section << "\nPaired on the same episodes: improvement = 1 - mean(candidate)/mean(baseline) "
                  "[95 % bootstrap CI], Wilcoxon signed-rank p.\n\n"
               << TextTable({"case", "comparison", "metric", "improvement [%]", "Wilcoxon p"}, prow);
+    }
+    if (!e.attribution.empty() && controllers.size() == e.controllers.size()) {
+      section << AttributionTable(e, results, controllers.size(), options.seed);
+    }
+    for (const ControllerVariant& v : e.variants) {
+      section << "\n" << v.label << " = " << v.controller;
+      for (const std::string& set : v.sets) section << " with " << set;
+      section << "\n";
     }
     out << section.str() << std::flush;
     md << section.str();

@@ -17,14 +17,28 @@ struct ExperimentCase {
   std::vector<std::string> sets;  ///< "key=value" on top of the experiment's config
 };
 
+/// A table row that is not a built-in controller as it ships: a controller with overrides
+/// (an ablation step, e.g. ndob_hpf_plus with one extra off).
+struct ControllerVariant {
+  std::string label;              ///< the row's name
+  std::string controller;         ///< controller.name
+  std::vector<std::string> sets;  ///< "key=value" on top of the case's
+};
+
 struct Experiment {
   std::string id;      ///< "exp1_disturbance_rejection" (directory name)
   std::string title;   ///< "Experiment 1: disturbance rejection"
   std::string config;  ///< scenario file
+  /// The rows: controller names, or labels of `variants`
   std::vector<std::string> controllers;
   std::vector<ExperimentCase> cases;
   std::vector<std::string> metrics;        ///< two metrics of MetricList
   std::vector<std::string> metric_labels;  ///< their column names ("RMSE", "max")
+  std::vector<ControllerVariant> variants;  ///< rows of `controllers` that are variants
+  /// Non-empty: an attribution table of the first metric, one step per row of
+  /// `controllers` (this text names what the row adds to the one before), each row paired
+  /// with the previous one on the same episodes.
+  std::vector<std::string> attribution;
 };
 
 /// The experiments of model.md §7, in order.

@@ -156,7 +156,7 @@ void RegisterReferenceMethod(ParamTable* t) {
       "reference_method.effector_sign",
       [](auto& c) -> auto& { return c.control.reference_method.effector_sign; },
       {{"1", 1.0}, {"-1", -1.0}},
-      "ndob_hpf, ndob_hpf_plus: +1 applies the reaction -HP(f_end) (model.md), -1 flips it (tests only)"));
+      "ndob_hpf, ndob_hpf_plus: +1 applies the reaction -HP(f_end) (docs/model.md §6.2), -1 flips it (tests only)"));
   t->Add(BoolParam("reference_method.force_feedforward",
                    [](auto& c) -> auto& { return c.control.reference_method.force_feedforward; },
                    "ndob_hpf, ndob_hpf_plus: subtract the end-effector high band f_high / m_B (false: "
