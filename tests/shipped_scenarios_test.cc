@@ -2,7 +2,7 @@
 // configs/*.ini (as shipped, its own duration, wind and payload) on three seeds, ends without
 // a failure and keeps its tilt bounded. The bound is a property of the task, not a measured
 // figure: none of the shipped scenarios asks for more than a few degrees of steady tilt (the
-// 1.5 m/s figure-eight in wind the most, about 10°), so a base past 30° is a controller that
+// 1.5 m/s figure-eight in gusty wind the most: up to 17° at its turns), so a base past 30° is a controller that
 // has lost the vehicle; the measured maximum is printed beside it.
 
 #include <gtest/gtest.h>
