@@ -151,16 +151,22 @@ bool Px4Controller::Trim(const TrimPoint& trim) {
   a_trim.head<2>() = g * thrust_W.head<2>() / thrust_W.z();
   a_trim.z() = thrust_W.z() / HoverMass() - g;
   // the velocity PID at the trim's state: a_sp = a_d + K_vp (v_sp - v) + I (no acceleration)
-  const Eigen::Vector3d kp(config_.xy_p, config_.xy_p, config_.z_p);
   const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
   const Reference& ref = trim.reference;
-  const Eigen::Vector3d v_sp_position = kp.cwiseProduct(ref.p_WB - trim.p_WB);
+  // the integrator holds what the steady force needs, not the position error of a start away
+  // from the reference (on the reference the two agree)
+  const Eigen::Vector3d v_sp_position = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_sp;
   v_sp.head<2>() = ConstrainXY(v_sp_position.head<2>(), ref.v_WB.head<2>(), config_.xy_vel_max);
   v_sp.z() = std::clamp(v_sp_position.z() + ref.v_WB.z(), -config_.z_vel_max_down,
                         config_.z_vel_max_up);
   vel_int_ = a_trim - ref.a_WB - kvp.cwiseProduct(v_sp - trim.v_WB);
   vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
+  // an axis without integral action has no integrator to wind
+  const Eigen::Vector3d kvi(config_.xy_vel_i, config_.xy_vel_i, config_.z_vel_i);
+  for (int i = 0; i < 3; ++i) {
+    if (!(kvi(i) > 0.0)) vel_int_(i) = 0.0;
+  }
   acc_filtered_.setZero();
   acc_sp_ = a_trim;
   v_sp_W_ = v_sp;

@@ -324,18 +324,24 @@ bool ReferenceController::Trim(const TrimPoint& trim) {
   const Eigen::Vector3d comp = Compensation();
 
   // the velocity PID at the trim's state (no acceleration): a_c = a_d + K_vp e_v + I +
-  // K_vd a_d - comp = a
+  // K_vd a_d - comp = a. The integrator holds what the steady force needs, not the position
+  // error of a start away from the reference: v_cmd without its position term (on the
+  // reference the two agree; off it the first command steers toward the reference at once
+  // instead of an integrator wound against its own P term)
   const Reference& ref = trim.reference;
-  const Eigen::Vector3d kpp(config_.xy_pos_p, config_.xy_pos_p, config_.z_pos_p);
-  Eigen::Vector3d v_cmd = ref.v_WB + kpp.cwiseProduct(ref.p_WB - trim.p_WB);
+  Eigen::Vector3d v_cmd = ref.v_WB;
   const double v_xy = v_cmd.head<2>().norm();
   if (v_xy > config_.xy_vel_max) v_cmd.head<2>() *= config_.xy_vel_max / v_xy;
   v_cmd.z() = std::clamp(v_cmd.z(), -config_.z_vel_max, config_.z_vel_max);
   const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
   const Eigen::Vector3d kvd(config_.xy_vel_d, config_.xy_vel_d, config_.z_vel_d);
   vel_int_ = a - ref.a_WB - kvp.cwiseProduct(v_cmd - v) - kvd.cwiseProduct(ref.a_WB) + comp;
+  const Eigen::Vector3d kvi(config_.xy_vel_i, config_.xy_vel_i, config_.z_vel_i);
   for (int i = 0; i < 3; ++i) {
-    vel_int_(i) = std::clamp(vel_int_(i), -config_.integral_limit, config_.integral_limit);
+    // an axis without integral action has no integrator to wind
+    vel_int_(i) = kvi(i) > 0.0
+                      ? std::clamp(vel_int_(i), -config_.integral_limit, config_.integral_limit)
+                      : 0.0;
   }
   acc_filtered_.setZero();
   compensation_ = comp;

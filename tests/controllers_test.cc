@@ -232,6 +232,11 @@ TEST(NdobTest, CompensationRemovesTheSteadyErrorOfAConstantForce) {
 // outer loop) and the clean ablation, ndob_hpf's gain over ndob is small (about 4 %): the
 // base error here is the payload weight's moment, a torque that neither the NDOB nor f_high
 // (forces) estimates; the weight-moment feed-forward of ndob_hpf_plus removes most of it.
+// From a still-air start (episode.start = still_air, the start these figures were measured
+// with): the payload's weight arrives as a step, which the NDOB takes within a second and
+// px4's integrators over several. From the default trimmed start, where every controller
+// already holds the weight, px4 and ndob are within 3 % of each other at this speed
+// (docs/validation.md, the reference experiments).
 TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
   for (const int seed : {1, 2}) {
     double rmse[4] = {0.0, 0.0, 0.0, 0.0};
@@ -241,7 +246,7 @@ TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
           LoadScenario("configs/hover_arm_payload.ini",
                        {std::string("controller.name=") + names[i], "payload.mass=0.4",
                         "effector_trajectory.v_max=0.1", "episode.duration=10",
-                        "episode.seed=" + std::to_string(seed)});
+                        "episode.start=still_air", "episode.seed=" + std::to_string(seed)});
       const EpisodeResult r = RunEpisode(config);
       ASSERT_EQ(StatusName(r.status), "ok") << names[i] << ": " << r.reason;
       rmse[i] = r.metrics.base_rmse;

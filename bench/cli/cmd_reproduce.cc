@@ -31,7 +31,9 @@ int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, st
                 "sweeps of cases x controllers on the same episodes and prints each result\n"
                 "table in the study's layout: rows = controllers, column groups = cases\n"
                 "(base RMSE / max error; vehicle / end-effector RMSE; end-effector RMSE / std),\n"
-                "as mean [95 % CI]. Writes DIR/reproduce.md, DIR/<experiment>_<metric>.png and\n"
+                "as mean [95 % CI], each row paired against the first; for experiment 1 also an\n"
+                "attribution table (px4 -> reference_outer -> +NDOB -> +HPF -> each extra, each\n"
+                "step paired with the one before, with its CI). Writes DIR/reproduce.md, DIR/<experiment>_<metric>.png and\n"
                 "every cell's batch output under DIR/<experiment>/cells/."))
     return kExitOk;
   a.seed_given = true;

@@ -33,6 +33,8 @@ deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc
   DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_batch_test SOURCES test/batch_test.cc DEPS deltabench::cli
   LABELS cli)
+deltabench_test(montecarlo_reproduce_cli_test SOURCES test/reproduce_cli_test.cc
+  DEPS deltabench::cli LABELS cli)
 deltabench_test(montecarlo_sweep_test SOURCES test/sweep_test.cc DEPS deltabench::cli
   LABELS cli)
 # beyond one machine: scheduler array shards and MPI ranks (skipped without mpirun / MPI)

@@ -270,7 +270,7 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
 #ifndef PD_CONTROLLER_ABI_V1
 /* Starting trimmed (episode.start = trimmed): with the integral on (ki > 0) it starts at
  * the acceleration the trim's thrust needs beyond the PD terms there, as steady flight
- * would have wound it, a_I = T R e_3 / mass - g z_W - (a_d + kp e_p + kd e_v), clamped;
+ * would have wound it, a_I = T R e_3 / mass - g z_W - (a_d + kd e_v), clamped;
  * the arm holds the trim's joint angles. (The version-1 build leaves dbc_trim out: it
  * starts cold.) */
 DBC_EXPORT int dbc_trim(void* controller, const dbc_trim_point* trim) {
@@ -285,8 +285,9 @@ DBC_EXPORT int dbc_trim(void* controller, const dbc_trim_point* trim) {
   rotation(trim->q_WB, R);
   for (i = 0; i < 3; ++i) {
     const double a_trim = trim->thrust * R[i][2] / c->mass - (i == 2 ? c->gravity : 0.0);
-    const double a_pd = r->a_WB[i] + c->kp * (r->p_WB[i] - trim->p_WB[i]) +
-                        c->kd * (r->v_WB[i] - trim->v_WB[i]);
+    /* the steady force only: a start away from the reference leaves its position error to
+     * the P term (on the reference the two agree) */
+    const double a_pd = r->a_WB[i] + c->kd * (r->v_WB[i] - trim->v_WB[i]);
     p->integral[i] =
         c->ki > 0.0 ? clamp(a_trim - a_pd, -c->integral_limit, c->integral_limit) : 0.0;
     p->q_hold[i] = trim->servo_q[i];

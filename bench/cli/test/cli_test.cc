@@ -83,7 +83,28 @@ TEST(CliTest, KinOutsideWorkspaceIsAClearError) {
   EXPECT_EQ(r.err, "error: deltabench kin --fk '1,2': expected three comma-separated numbers\n");
   r = Cli({"kin"});
   EXPECT_EQ(r.code, kExitBadInput);
-  EXPECT_EQ(r.err, "error: deltabench kin: give exactly one of --fk or --ik (see deltabench kin --help)\n");
+  EXPECT_EQ(r.err,
+            "error: deltabench kin: give exactly one of --fk, --ik or --workspace (see deltabench "
+            "kin --help)\n");
+}
+
+// --workspace: the table of the lateral reach against height, the widest height, and the
+// margin at a point as the inverse kinematics gives it (the rest pose: q = 0.3497 rad, 0.9497
+// rad from q_min = -0.6 over a range of 2 rad).
+TEST(CliTest, KinWorkspacePrintsTheReachAndTheMarginAtAPoint) {
+  test::CliResult r = Cli({"kin", "--workspace", "--at", "0,0,-0.117"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_NE(r.out.find("z_m radius_m radius_reserve_m axis_reserve\n"), std::string::npos);
+  EXPECT_NE(r.out.find("# widest with 15 % reserve: radius 0.069"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("joint-limit margin 0.9497 rad = 47.5 % of the range"), std::string::npos)
+      << r.out;
+  r = Cli({"kin", "--workspace", "--reserve", "0.6"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("--reserve 0.6: expected a fraction of the joint range in [0, 0.5)"),
+            std::string::npos)
+      << r.err;
+  r = Cli({"kin", "--fk", "0.35,0.35,0.35", "--at", "0,0,-0.1"});
+  EXPECT_EQ(r.code, kExitBadInput);
 }
 
 TEST(CliTest, KinUsesTheConfiguredGeometry) {

@@ -368,8 +368,10 @@ TEST(Batch, ControllersMeetTheSameWindAndDraws) {
 
 TEST(Batch, RecordsDivergedAndCrashedEpisodesAndCompletes) {
   const std::string dir = FreshDir("failures");
-  // a 5 kg payload the vehicle cannot lift: every episode ends early
-  BatchCell heavy = Cell(dir + "/heavy", {"episode.duration=2"}, {"payload.mass=uniform(4, 5)"});
+  // a 5 kg payload the vehicle cannot lift: every episode ends early (started in still air:
+  // there is no trim to start it at)
+  BatchCell heavy = Cell(dir + "/heavy", {"episode.duration=2", "episode.start=still_air"},
+                         {"payload.mass=uniform(4, 5)"});
   BatchCell crash = Cell(dir + "/crash");
   std::vector<BatchCell> cells = {heavy, crash};
   BatchOptions o = Options(3, 2);
