@@ -158,7 +158,7 @@ TEST_P(EveryControllerTest, HoverConverges) {
   std::cout << "measured: " << GetParam() << " hover after " << config.episode.settle_time
             << " s: base RMSE " << r.metrics.base_rmse * 1e3 << " mm, max "
             << r.metrics.base_max_error * 1e3 << " mm\n";
-  // measured: 0.8 (example_pd) to 9.1 mm (eso) RMS
+  // measured (trimmed start at the offset): 0.8 (reference_outer) to 1.6 mm (px4, ndob) RMS
   EXPECT_LT(r.metrics.base_rmse, 0.01);
   EXPECT_LT(r.metrics.base_max_error, 0.02);
   EXPECT_LT(r.metrics.max_tilt, 0.05);
