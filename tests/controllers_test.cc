@@ -254,7 +254,7 @@ TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
     std::cout << "measured: seed " << seed << " base RMSE px4 " << rmse[0] * 1e3 << " mm, ndob "
               << rmse[1] * 1e3 << " mm, ndob_hpf " << rmse[2] * 1e3 << " mm, ndob_hpf_plus "
               << rmse[3] * 1e3 << " mm\n";
-    // measured (10 s): about 204, 145, 140 and 18 mm
+    // measured (10 s, from still air): about 204, 145, 140 and 18 mm
     EXPECT_GT(rmse[0], 1.25 * rmse[1]) << "seed " << seed;
     EXPECT_GT(rmse[1], rmse[2]) << "seed " << seed;
     EXPECT_GT(rmse[2], 3.0 * rmse[3]) << "seed " << seed;
