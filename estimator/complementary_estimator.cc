@@ -75,6 +75,20 @@ void ComplementaryEstimator::ProcessPose(const PoseInput& pose) {
   inputs_.history().PropagateToNewest(config_.gravity, &output_);
 }
 
+bool ComplementaryEstimator::Start(const StartState& start) {
+  if (!inputs_.has_imu() || initialised_ || !Finite(start)) {
+    return false;
+  }
+  delayed_ = inputs_.StateAtStart(start, config_.gravity);
+  // the first correction (the pose stamped at start.stamp) spans one nominal pose period
+  last_pose_stamp_ = start.stamp - 1.0 / config_.pose_rate_hz;
+  initialised_ = true;
+  output_ = delayed_;
+  inputs_.history().PropagateToNewest(config_.gravity, &output_);
+  PublishEstimate();
+  return true;
+}
+
 void ComplementaryEstimator::Correct(const PoseInput& pose) {
   const double dt = std::min(pose.stamp - last_pose_stamp_, 1.0 / config_.pose_rate_hz);
   last_pose_stamp_ = pose.stamp;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "estimator/estimator_support.h"
 
@@ -122,24 +123,41 @@ void EkfEstimator::ProcessPose(const PoseInput& pose) {
 }
 
 void EkfEstimator::Initialise(const PoseInput& pose) {
-  delayed_ = inputs_.StateAtFirstPose(pose);
+  NavState state = inputs_.StateAtFirstPose(pose);
   const bool with_attitude = pose.has_attitude && config_.fuse_attitude;
-  delayed_.q_WB =
-      with_attitude ? pose.q_WB.normalized() : TiltFromAccelerometer(delayed_.imu.specific_force_B);
-  UpdateWorldAcceleration(config_.gravity, &delayed_);
-
-  ErrorCovariance::Vector15 variances;
+  state.q_WB =
+      with_attitude ? pose.q_WB.normalized() : TiltFromAccelerometer(state.imu.specific_force_B);
+  UpdateWorldAcceleration(config_.gravity, &state);
   // without attitude the tilt is as good as the accelerometer bias allows
   const double attitude_std =
       with_attitude ? config_.initial_attitude_std
                     : std::hypot(config_.initial_attitude_std,
                                  config_.accel_bias_initial_std / std::max(config_.gravity, 1.0));
+  StartFilter(state, attitude_std, with_attitude);
+  last_fused_stamp_ = pose.stamp;
+}
+
+bool EkfEstimator::Start(const StartState& start) {
+  if (!inputs_.has_imu() || initialised_ || !Finite(start)) {
+    return false;
+  }
+  StartFilter(inputs_.StateAtStart(start, config_.gravity), config_.initial_attitude_std, true);
+  // a prior, not a fused pose: the pose stamped at start.stamp is still fused
+  last_fused_stamp_ = -std::numeric_limits<double>::infinity();
+  PublishFilterState();
+  PublishEstimate();
+  return true;
+}
+
+void EkfEstimator::StartFilter(const NavState& state, double attitude_std, bool yaw_known) {
+  delayed_ = state;
+  ErrorCovariance::Vector15 variances;
   variances.segment<3>(ErrorCovariance::kPosition)
       .setConstant(config_.initial_position_std * config_.initial_position_std);
   variances.segment<3>(ErrorCovariance::kVelocity)
       .setConstant(config_.initial_velocity_std * config_.initial_velocity_std);
   variances.segment<3>(ErrorCovariance::kAttitude).setConstant(attitude_std * attitude_std);
-  if (!with_attitude) {
+  if (!yaw_known) {
     variances(ErrorCovariance::kAttitude + 2) = kUnknownYawStd * kUnknownYawStd;
   }
   variances.segment<3>(ErrorCovariance::kGyroBias)
@@ -147,7 +165,6 @@ void EkfEstimator::Initialise(const PoseInput& pose) {
   variances.segment<3>(ErrorCovariance::kAccelBias)
       .setConstant(config_.accel_bias_initial_std * config_.accel_bias_initial_std);
   P_.SetDiagonal(variances);
-  last_fused_stamp_ = pose.stamp;
   initialised_ = true;
   Repropagate();
 }

@@ -23,6 +23,12 @@ bool Finite(const NavState& state) {
          state.gyro_bias_B.allFinite() && state.accel_bias_B.allFinite();
 }
 
+bool Finite(const StartState& start) {
+  return std::isfinite(start.stamp) && start.p_WB.allFinite() && start.v_WB.allFinite() &&
+         start.q_WB.coeffs().allFinite() && start.q_WB.norm() > 0.5 &&
+         start.gyro_bias_B.allFinite() && start.accel_bias_B.allFinite();
+}
+
 FilterInputs::FilterInputs(const EstimatorConfig& config) : history_(HistoryCapacity(config)) {}
 
 void FilterInputs::Clear() {
@@ -73,6 +79,19 @@ NavState FilterInputs::StateAtFirstPose(const PoseInput& pose) {
     state.imu = history_.DropThrough(pose.stamp);
   }
   state.p_WB = pose.p_WB;
+  return state;
+}
+
+NavState FilterInputs::StateAtStart(const StartState& start, double gravity) {
+  PoseInput at;
+  at.stamp = start.stamp;
+  at.p_WB = start.p_WB;
+  NavState state = StateAtFirstPose(at);
+  state.v_WB = start.v_WB;
+  state.q_WB = start.q_WB.normalized();
+  state.gyro_bias_B = start.gyro_bias_B;
+  state.accel_bias_B = start.accel_bias_B;
+  UpdateWorldAcceleration(gravity, &state);
   return state;
 }
 

@@ -26,6 +26,8 @@ namespace deltabench::estimator {
 [[nodiscard]] bool Finite(const PoseInput& pose);
 /// Whether position [m], velocity [m/s], attitude and biases are finite.
 [[nodiscard]] bool Finite(const NavState& state);
+/// Whether the stamp, position, velocity, biases and a non-degenerate attitude are finite.
+[[nodiscard]] bool Finite(const StartState& start);
 
 /// The inputs a delayed-horizon filter holds between calls: the IMU samples its delayed
 /// state has not consumed yet, the newest sample, and one pose that waits for the IMU to
@@ -58,6 +60,10 @@ class FilterInputs {
   /// it, then the world acceleration). The buffer drops the samples stamped up to the pose
   /// (ImuHistory::DropThrough); with none buffered the newest sample is held.
   [[nodiscard]] NavState StateAtFirstPose(const PoseInput& pose);
+  /// The nominal state at a known start (StateEstimator::Start): as StateAtFirstPose at
+  /// start.stamp, with the start's position, velocity, attitude and biases and its world
+  /// acceleration.
+  [[nodiscard]] NavState StateAtStart(const StartState& start, double gravity);
 
   [[nodiscard]] ImuHistory& history() { return history_; }
   [[nodiscard]] const ImuHistory& history() const { return history_; }

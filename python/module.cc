@@ -280,6 +280,14 @@ class Simulator {
                                : std::llround(1.0 / (config_.control.outer_loop_rate * dt())));
   }
   [[nodiscard]] PyReference reference() const { return last_ref_; }
+  /// The trim a trimmed start begins in (None for a still-air start): what the episode's
+  /// own controllers are given by Trim, for the caller's controller to start from.
+  [[nodiscard]] py::object trim_point() const {
+    if (!episode_) throw py::value_error("Simulator: call reset() first");
+    const control::TrimPoint* t = episode_->trim_point();
+    if (t == nullptr) return py::none();
+    return py::cast(PyTrimPoint{bench::AbiTrimPoint(*t)});
+  }
   [[nodiscard]] PyTruth truth() const {
     if (!episode_) throw py::value_error("Simulator: call reset() first");
     return PyTruth{episode_->view().sim.state()};
@@ -384,6 +392,21 @@ PYBIND11_MODULE(_deltabench, m) {
       .DB_ARRAY(PyReference, r, v_E)
       .DB_ARRAY(PyReference, r, a_E)
       .def("array", [](const PyReference& x) { return Flat(x.r); });
+
+  py::class_<PyTrimPoint>(m, "TrimPoint",
+                          "the steady flight a trimmed start begins in (dbc_trim_point): what "
+                          "trim(point) is given")
+      .DB_SCALAR(PyTrimPoint, p, t)
+      .DB_ARRAY(PyTrimPoint, p, p_WB)
+      .DB_ARRAY(PyTrimPoint, p, v_WB)
+      .DB_ARRAY(PyTrimPoint, p, q_WB)
+      .DB_SCALAR(PyTrimPoint, p, thrust)
+      .DB_ARRAY(PyTrimPoint, p, motor_omega)
+      .DB_ARRAY(PyTrimPoint, p, force_W)
+      .DB_ARRAY(PyTrimPoint, p, torque_B)
+      .DB_ARRAY(PyTrimPoint, p, servo_q)
+      .def_property_readonly("reference",
+                             [](const PyTrimPoint& x) { return PyReference{x.p.reference}; });
 
   py::class_<PyCommand>(m, "Command",
                         "what a controller returns (dbc_command): thrust [N], body rates "
@@ -493,6 +516,7 @@ PYBIND11_MODULE(_deltabench, m) {
       .def_property_readonly("dt", &Simulator::dt)
       .def_property_readonly("control_dt", &Simulator::control_dt)
       .def_property_readonly("reference", &Simulator::reference)
+      .def_property_readonly("trim_point", &Simulator::trim_point)
       .def_property_readonly("truth", &Simulator::truth)
       .def_property_readonly("thrust_max", &Simulator::thrust_max);
 

@@ -91,6 +91,7 @@ PyController::~PyController() {
 }
 
 void PyController::Reset() {
+  trim_error_.clear();
   py::gil_scoped_acquire gil;
   try {
     if (py::hasattr(object_, "reset")) object_.attr("reset")();
@@ -100,8 +101,20 @@ void PyController::Reset() {
   }
 }
 
+bool PyController::Trim(const control::TrimPoint& trim) {
+  py::gil_scoped_acquire gil;
+  if (!py::hasattr(object_, "trim")) return false;
+  try {
+    return py::bool_(object_.attr("trim")(py::cast(PyTrimPoint{bench::AbiTrimPoint(trim)})));
+  } catch (const py::error_already_set& e) {
+    trim_error_ = "python controller " + name_ + ": trim() raised " + PythonErrorText(e);
+    return false;
+  }
+}
+
 control::Command PyController::Update(const control::Observation& observation,
                                       const control::Reference& reference) {
+  if (!trim_error_.empty()) throw bench::ControllerFailure(trim_error_);
   py::gil_scoped_acquire gil;
   PyObservation o{bench::AbiObservation(observation, DELTABENCH_CONTROLLER_ABI_VERSION)};
   PyReference r{bench::AbiReference(reference)};

@@ -29,6 +29,10 @@ struct PyObservation {
 struct PyReference {
   dbc_reference r{};
 };
+/// What trim() is given on a trimmed start (dbc_trim_point).
+struct PyTrimPoint {
+  dbc_trim_point p{};
+};
 /// What update() returns (or any object / dict with the same fields).
 struct PyCommand {
   dbc_command c{};
@@ -50,12 +54,17 @@ class PyController : public control::Controller {
   void Reset() override;
   control::Command Update(const control::Observation& observation,
                           const control::Reference& reference) override;
+  /// The object's optional trim(point) on a trimmed start, as the plug-ins' dbc_trim: true
+  /// when it returned a true value; without trim() the controller starts cold. An exception
+  /// from trim() ends the episode at its first update (status controller_error).
+  bool Trim(const control::TrimPoint& trim) override;
   [[nodiscard]] std::string name() const override { return name_; }
 
  private:
   py::object object_;
   py::object update_;
   std::string name_;
+  std::string trim_error_;  // what trim() raised, reported by the first Update
 };
 
 /// The source of one Python controller: `object` is either a controller (an object with

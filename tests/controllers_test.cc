@@ -158,7 +158,7 @@ TEST_P(EveryControllerTest, HoverConverges) {
   std::cout << "measured: " << GetParam() << " hover after " << config.episode.settle_time
             << " s: base RMSE " << r.metrics.base_rmse * 1e3 << " mm, max "
             << r.metrics.base_max_error * 1e3 << " mm\n";
-  // measured: 0.8 (example_pd) to 9.1 mm (eso) RMS
+  // measured (trimmed start at the offset): 0.8 (reference_outer) to 1.6 mm (px4, ndob) RMS
   EXPECT_LT(r.metrics.base_rmse, 0.01);
   EXPECT_LT(r.metrics.base_max_error, 0.02);
   EXPECT_LT(r.metrics.max_tilt, 0.05);
@@ -226,33 +226,42 @@ TEST(NdobTest, CompensationRemovesTheSteadyErrorOfAConstantForce) {
   EXPECT_LT(with.metrics.base_rmse, 0.05 * without.metrics.base_rmse);
 }
 
-// The reference study's ordering (model.md §7, experiment 1, 400 g at 10 cm/s): base RMSE
-// px4 > ndob > ndob_hpf, on each of a few seeds (10 s episodes; the statistics are the
-// Monte Carlo sweep's, `deltabench reproduce`). With the study's mass model (m_B in every
-// outer loop) and the clean ablation, ndob_hpf's gain over ndob is small (about 4 %): the
-// base error here is the payload weight's moment, a torque that neither the NDOB nor f_high
-// (forces) estimates; the weight-moment feed-forward of ndob_hpf_plus removes most of it.
-TEST(OrderingTest, HoverWithMovingPayloadPx4NdobNdobHpf) {
-  for (const int seed : {1, 2}) {
-    double rmse[4] = {0.0, 0.0, 0.0, 0.0};
-    const char* const names[4] = {"px4", "ndob", "ndob_hpf", "ndob_hpf_plus"};
-    for (int i = 0; i < 4; ++i) {
-      const ScenarioConfig config =
-          LoadScenario("configs/hover_arm_payload.ini",
-                       {std::string("controller.name=") + names[i], "payload.mass=0.4",
-                        "effector_trajectory.v_max=0.1", "episode.duration=10",
-                        "episode.seed=" + std::to_string(seed)});
-      const EpisodeResult r = RunEpisode(config);
-      ASSERT_EQ(StatusName(r.status), "ok") << names[i] << ": " << r.reason;
-      rmse[i] = r.metrics.base_rmse;
+// Experiment 1 (docs/model.md §7), 400 g at 10 cm/s, 10 s episodes on two seeds; what
+// the figures of docs/validation.md say dominates, held per seed rather than as an ordering
+// of the controllers (the statistics are `deltabench reproduce`'s):
+// - from the default trimmed start every controller already holds the payload's weight; the
+//   base error is the weight's moment as the arm carries it sideways, a torque that the NDOB
+//   and f_high (forces) do not estimate: the high-passed end-effector force helps a little
+//   (ndob > ndob_hpf, about 4 %) and the weight-moment feed-forward of ndob_hpf_plus
+//   removes most of it (measured 140 vs 17 mm);
+// - from a still-air start the weight arrives as a step, which the NDOB takes with its
+//   0.2 s time constant and px4's integrators over several seconds: px4 > 1.25 ndob
+//   (measured 205 vs 146 mm); from the trimmed start px4 holds the weight already (142 mm;
+//   ndob 146 mm either way), which is not asserted.
+TEST(ExperimentOneTest, WeightMomentDominatesAndTheNdobTakesAColdStartsWeightStep) {
+  const char* const names[4] = {"px4", "ndob", "ndob_hpf", "ndob_hpf_plus"};
+  for (const char* start : {"trimmed", "still_air"}) {
+    for (const int seed : {1, 2}) {
+      double rmse[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int i = 0; i < 4; ++i) {
+        const ScenarioConfig config = LoadScenario(
+            "configs/hover_arm_payload.ini",
+            {std::string("controller.name=") + names[i], "payload.mass=0.4",
+             "effector_trajectory.v_max=0.1", "episode.duration=10",
+             std::string("episode.start=") + start, "episode.seed=" + std::to_string(seed)});
+        const EpisodeResult r = RunEpisode(config);
+        ASSERT_EQ(StatusName(r.status), "ok") << names[i] << ": " << r.reason;
+        rmse[i] = r.metrics.base_rmse;
+      }
+      std::cout << "measured: " << start << " start, seed " << seed << ": base RMSE px4 "
+                << rmse[0] * 1e3 << " mm, ndob " << rmse[1] * 1e3 << " mm, ndob_hpf "
+                << rmse[2] * 1e3 << " mm, ndob_hpf_plus " << rmse[3] * 1e3 << " mm\n";
+      EXPECT_GT(rmse[1], rmse[2]) << start << ", seed " << seed;
+      EXPECT_GT(rmse[2], 3.0 * rmse[3]) << start << ", seed " << seed;
+      if (std::string(start) == "still_air") {
+        EXPECT_GT(rmse[0], 1.25 * rmse[1]) << "seed " << seed;
+      }
     }
-    std::cout << "measured: seed " << seed << " base RMSE px4 " << rmse[0] * 1e3 << " mm, ndob "
-              << rmse[1] * 1e3 << " mm, ndob_hpf " << rmse[2] * 1e3 << " mm, ndob_hpf_plus "
-              << rmse[3] * 1e3 << " mm\n";
-    // measured (10 s): about 204, 145, 140 and 18 mm
-    EXPECT_GT(rmse[0], 1.25 * rmse[1]) << "seed " << seed;
-    EXPECT_GT(rmse[1], rmse[2]) << "seed " << seed;
-    EXPECT_GT(rmse[2], 3.0 * rmse[3]) << "seed " << seed;
   }
 }
 

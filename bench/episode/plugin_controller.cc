@@ -17,6 +17,13 @@ void Copy3(const Eigen::Vector3d& v, double out[3]) {
 
 Eigen::Vector3d Vec3(const double in[3]) { return {in[0], in[1], in[2]}; }
 
+void CopyQuaternion(const Eigen::Quaterniond& q, double out[4]) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
 }  // namespace
 
 PluginController::PluginController(std::shared_ptr<const PluginLibrary> library,
@@ -32,10 +39,7 @@ dbc_observation AbiObservation(const control::Observation& o, int abi) {
   obs.t = o.t;
   obs.mocap_stamp = o.mocap_stamp;
   Copy3(o.p_WB, obs.p_WB);
-  obs.q_WB[0] = o.q_WB.w();
-  obs.q_WB[1] = o.q_WB.x();
-  obs.q_WB[2] = o.q_WB.y();
-  obs.q_WB[3] = o.q_WB.z();
+  CopyQuaternion(o.q_WB, obs.q_WB);
   Copy3(o.v_WB, obs.v_WB);
   obs.imu_stamp = o.imu_stamp;
   Copy3(o.specific_force_B, obs.specific_force_B);
@@ -51,10 +55,7 @@ dbc_observation AbiObservation(const control::Observation& o, int abi) {
     d.valid = e.valid ? 1.0 : 0.0;
     Copy3(e.p_WB, d.p_WB);
     Copy3(e.v_WB, d.v_WB);
-    d.q_WB[0] = e.q_WB.w();
-    d.q_WB[1] = e.q_WB.x();
-    d.q_WB[2] = e.q_WB.y();
-    d.q_WB[3] = e.q_WB.z();
+    CopyQuaternion(e.q_WB, d.q_WB);
     Copy3(e.omega_B, d.omega_B);
     Copy3(e.accel_bias_B, d.accel_bias_B);
     Copy3(e.gyro_bias_B, d.gyro_bias_B);
@@ -109,6 +110,36 @@ control::Command PluginController::Update(const control::Observation& o,
                         " s: " + (error[0] != '\0' ? error : "no message"));
   }
   return CommandFromAbi(cmd);
+}
+
+dbc_trim_point AbiTrimPoint(const control::TrimPoint& trim) {
+  dbc_trim_point point{};
+  point.t = trim.t;
+  Copy3(trim.p_WB, point.p_WB);
+  Copy3(trim.v_WB, point.v_WB);
+  CopyQuaternion(trim.q_WB, point.q_WB);
+  point.thrust = trim.thrust;
+  for (int i = 0; i < 4; ++i) point.motor_omega[i] = trim.motor_omega(i);
+  Copy3(trim.force_W, point.force_W);
+  Copy3(trim.torque_B, point.torque_B);
+  Copy3(trim.servo_q, point.servo_q);
+  point.reference = AbiReference(trim.reference);
+  return point;
+}
+
+bool PluginController::Trim(const control::TrimPoint& trim) {
+  trim_note_ = "the plug-in does not export dbc_trim: it starts cold";
+  if (library_->trim == nullptr) return false;
+  dbc_trim_point point = AbiTrimPoint(trim);
+  int rc = 0;
+  try {
+    rc = library_->trim(handle_, &point);
+  } catch (...) {
+    trim_note_ = "dbc_trim threw an exception across the C ABI: it starts as it was left";
+    return false;
+  }
+  trim_note_ = rc != 0 ? "dbc_trim accepted the trim" : "dbc_trim returned 0: it starts cold";
+  return rc != 0;
 }
 
 std::unique_ptr<control::Controller> MakeScenarioController(

@@ -34,11 +34,12 @@ class PluginFailure : public ControllerFailure {
 
 /// The ABI's structs (control/plugin_abi.h) of what a controller is given and returns: the
 /// observation as a plug-in of ABI version `abi` sees it (version 1: the estimate left
-/// zero), the reference, and the command back. What the plug-ins and the Python
+/// zero), the reference, the command back, and the trim point of a trimmed start. What the plug-ins and the Python
 /// controllers (python/) are shown.
 dbc_observation AbiObservation(const control::Observation& o, int abi);
 dbc_reference AbiReference(const control::Reference& r);
 control::Command CommandFromAbi(const dbc_command& cmd);
+dbc_trim_point AbiTrimPoint(const control::TrimPoint& trim);
 
 /// control::Controller adapter around one instance of a plug-in.
 class PluginController : public control::Controller {
@@ -57,10 +58,16 @@ class PluginController : public control::Controller {
   control::Command Update(const control::Observation& observation,
                           const control::Reference& reference) override;
   [[nodiscard]] std::string name() const override { return library_->name; }
+  /// dbc_trim when the plug-in exports it (true when it returned non-zero); false, the
+  /// plug-in untouched, when it does not.
+  bool Trim(const control::TrimPoint& trim) override;
+  /// What the last Trim did, in words (for the manifest).
+  [[nodiscard]] const std::string& trim_note() const { return trim_note_; }
 
  private:
   std::shared_ptr<const PluginLibrary> library_;
   void* handle_{nullptr};
+  std::string trim_note_;
 };
 
 /// The controller an episode flies: the built-in `name` (control::MakeController), for

@@ -25,12 +25,16 @@ else()
   message(STATUS "deltabench: MPI component off (no MPI found; install libopenmpi-dev)")
 endif()
 
+deltabench_test(montecarlo_reproduce_reach_test SOURCES test/reproduce_reach_test.cc
+  DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_stats_test SOURCES test/stats_test.cc DEPS deltabench::montecarlo
   LABELS unit)
 deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc
   DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_batch_test SOURCES test/batch_test.cc DEPS deltabench::cli
   LABELS cli)
+deltabench_test(montecarlo_reproduce_cli_test SOURCES test/reproduce_cli_test.cc
+  DEPS deltabench::cli LABELS cli)
 deltabench_test(montecarlo_sweep_test SOURCES test/sweep_test.cc DEPS deltabench::cli
   LABELS cli)
 # beyond one machine: scheduler array shards and MPI ranks (skipped without mpirun / MPI)

@@ -154,6 +154,21 @@ class PDController:
                        for i in range(3)))
         return deltabench.Command(thrust, rates, None, servo)
 
+    def trim(self, t):
+        """A trimmed start (optional, as the plug-in's dbc_trim): the integrator holds the
+        trim's steady force (the acceleration the trim thrust gives beyond what the PD terms
+        ask for at the trim; none with ki = 0), the arm holds the trim's joint angles."""
+        R = rotation(t.q_WB.tolist())
+        r = t.reference
+        a_wb, v_wb, v_ref = r.a_WB.tolist(), t.v_WB.tolist(), r.v_WB.tolist()
+        for i in range(3):
+            a_trim = t.thrust * R[i][2] / self.mass - (self.gravity if i == 2 else 0.0)
+            a_pd = a_wb[i] + self.kd * (v_ref[i] - v_wb[i])
+            self.integral[i] = (clamp(a_trim - a_pd, -self.integral_limit, self.integral_limit)
+                                if self.ki > 0.0 else 0.0)
+        self.q_hold = t.servo_q.tolist()
+        return True
+
 
 def compare(config, plugin, duration, seed):
     """Flies the episode with the C plug-in and with PDController; returns both results and

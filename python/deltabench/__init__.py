@@ -410,6 +410,13 @@ class Simulator:
         return self._sim.reference
 
     @property
+    def trim_point(self):
+        """The steady flight a trimmed start (``episode.start = trimmed``, the default in a
+        mean wind) begins in, a TrimPoint, or None for a still-air start: pass it to your
+        controller's ``trim`` so that it starts where the vehicle does, as ``run`` does."""
+        return self._sim.trim_point
+
+    @property
     def truth(self):
         return self._sim.truth
 

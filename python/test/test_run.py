@@ -102,6 +102,8 @@ def test_step_api_flies_what_run_flies():
     assert sim.action_space.shape == (10,) and sim.action_space.low[0] == 0.0
     pd = PDController()
     obs = sim.reset(seed=5)
+    if sim.trim_point is not None:  # the episode starts trimmed: so does the controller
+        assert pd.trim(sim.trim_point)
     assert obs.t == 0.0 and obs.array().shape == sim.observation_space.shape
     steps = 0
     while True:
@@ -136,3 +138,28 @@ def test_step_api_takes_arrays_and_reset_repeats():
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
     assert a[0] == c[0] == pytest.approx(0.05)  # t of both
+
+
+def test_trim_is_optional_and_its_exception_is_the_episodes_status():
+    """A trimmed start calls trim(point) when the controller has one; an exception there
+    ends the episode with controller_error at its first update, naming trim()."""
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.3, "wind.speed": 2,
+                                                "episode.start": "trimmed"})
+    seen = []
+
+    class Trims(PDController):
+        def trim(self, point):
+            seen.append((point.thrust, point.q_WB.shape, point.reference.p_WB.shape))
+            return super().trim(point)
+
+    class Raises(PDController):
+        def trim(self, point):
+            raise RuntimeError("no trim here")
+
+    ok = deltabench.run(scenario, seed=1, controller=Trims())
+    # (once for the episode; run() also builds it once to check the configuration first)
+    assert ok.status == "ok" and len(seen) >= 1 and all(x == seen[0] for x in seen)
+    assert seen[0][0] > 0.0 and seen[0][1] == (4,) and seen[0][2] == (3,)
+    bad = deltabench.run(scenario, seed=1, controller=Raises())
+    assert bad.status == "controller_error"
+    assert "trim() raised RuntimeError: no trim here" in bad.reason

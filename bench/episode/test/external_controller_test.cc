@@ -42,6 +42,9 @@ TEST(ExternalControllerTest, HeldCommandsFlyTheBuiltInEpisode) {
 
   Episode episode(outside, {});
   ASSERT_EQ(episode.control_period(), 10);
+  // the episode starts trimmed in its 2 m/s wind: the outside px4 starts at the same trim
+  ASSERT_NE(episode.trim_point(), nullptr);
+  ASSERT_TRUE(px4->Trim(*episode.trim_point()));
   control::Observation o;
   control::Reference r;
   std::int64_t control_ticks = 0;
