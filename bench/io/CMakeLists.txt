@@ -1,8 +1,10 @@
-# Files and tools: atomic writes, CSV, gnuplot plots, external programs, the version.
+# Files and tools: durable writes, output directories (locks, kinds), CSV, gnuplot plots,
+# external programs, the version.
 deltabench_module(io
   SOURCES
     atomic_file.cc
     csv.cc
+    output_dir.cc
     plot.cc
     subprocess.cc
     version.cc

@@ -10,26 +10,13 @@ constexpr std::size_t kBufferSize = 1 << 16;
 }
 
 CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns)
-    : columns_(std::move(columns)), path_(path) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) throw std::runtime_error("cannot write '" + path + "'");
+    : file_(path), columns_(std::move(columns)) {
   buffer_.reserve(kBufferSize + 4096);
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (i > 0) buffer_ += ',';
     buffer_ += columns_[i];
   }
   buffer_ += '\n';
-}
-
-CsvWriter::~CsvWriter() {
-  if (file_ != nullptr) {
-    try {
-      Flush();
-    } catch (const std::exception&) {
-      // a destructor must not throw; callers that care call Flush() themselves
-    }
-    std::fclose(file_);
-  }
 }
 
 void CsvWriter::Cell() {
@@ -70,13 +57,19 @@ void CsvWriter::EndRow() {
 }
 
 void CsvWriter::Flush() {
-  if (!buffer_.empty()) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-      throw std::runtime_error("write to '" + path_ + "' failed");
-    }
-    buffer_.clear();
-  }
-  std::fflush(file_);
+  if (buffer_.empty()) return;
+  file_.Write(buffer_);
+  buffer_.clear();
+}
+
+void CsvWriter::Commit() {
+  Flush();
+  file_.Commit();
+}
+
+void CsvWriter::Discard() noexcept {
+  buffer_.clear();
+  file_.Discard();
 }
 
 std::vector<std::string> CompleteLines(const std::string& text) {

@@ -1,21 +1,59 @@
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace deltabench::bench {
 
+/// `text` with the bytes a terminal or a C string would hide or cut shown escaped: NUL as
+/// "\0", the other control characters but tab and line feed as "\xHH". Messages quote what
+/// the user wrote (a config line, a value), which may hold any byte.
+inline std::string PrintableText(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u == 0) {
+      out += "\\0";
+    } else if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 /// Bad user input: a config file, a `--set` override or a command-line argument. The
 /// message names where (file:line or the option), the key, the value and what was
-/// expected. The CLI turns it into exit code 2.
+/// expected; control bytes in it are shown escaped (PrintableText). The CLI turns it into
+/// exit code 2.
 class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& what) : std::runtime_error(PrintableText(what)) {}
+  explicit InputError(const char* what) : InputError(std::string(what)) {}
+};
+
+/// The machine could not store an output: a write, fsync, close or rename failed (disk
+/// full, quota, I/O error, read-only file system). The message names the file and the
+/// system's reason; nothing was left under the file's name. The CLI turns it into exit
+/// code 1.
+class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 /// Exit codes of the deltabench command.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;     ///< ran, but an episode or check failed
-inline constexpr int kExitBadInput = 2;    ///< bad config, option or argument
+/// Ran, but an episode or a check failed, or the machine failed (an output that could not
+/// be written, an episode past its time limit in `run`, episodes of a batch lost to the
+/// machine: finish those with --resume).
+inline constexpr int kExitFailure = 1;
+/// Bad config, option or argument, or an output directory that is in use or of another
+/// kind; nothing was written.
+inline constexpr int kExitBadInput = 2;
 
 }  // namespace deltabench::bench
