@@ -1,10 +1,11 @@
 #include "payloads/payload.h"
 
 #include <array>
-#include <utility>
-
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace deltabench::payloads {
 
@@ -34,6 +35,14 @@ Eigen::Vector3d PrincipalInertia(const PayloadSpec& spec) {
 
 void Validate(const PayloadSpec& spec) {
   if (!(spec.mass >= 0.0)) throw std::invalid_argument("payload.mass must be >= 0");
+  if (spec.mass > 0.0 && spec.mass < kMinPayloadMass) {
+    // lighter, its inertia underflows (1e-320 kg gives 0 kg m^2): no body to simulate
+    char mass[32];
+    const auto end = std::to_chars(mass, mass + sizeof mass, spec.mass).ptr;  // as written
+    throw std::invalid_argument("payload.mass = " + std::string(mass, end) +
+                                " kg is too light to simulate: expected 0 (no payload) or at "
+                                "least 1e-06 kg");
+  }
   if (spec.shape == Shape::kSphere || spec.shape == Shape::kCylinder) {
     if (!(spec.radius > 0.0)) throw std::invalid_argument("payload.radius must be > 0");
   }

@@ -51,7 +51,12 @@ struct PayloadSpec {
 /// Principal moments of inertia [kg m^2] about the payload's centre of mass.
 Eigen::Vector3d PrincipalInertia(const PayloadSpec& spec);
 
-/// Throws std::invalid_argument naming the field if the spec is not physical.
+/// The lightest payload a spec may have [kg] (besides 0, none): lighter bodies have no
+/// usable inertia (a denormal mass gives 0 kg m^2).
+inline constexpr double kMinPayloadMass = 1e-6;  // the messages say 1e-06 kg
+
+/// Throws std::invalid_argument naming the field if the spec is not physical (a mass of 0
+/// or at least kMinPayloadMass, positive sizes, a valid inertia and cable).
 void Validate(const PayloadSpec& spec);
 
 Shape ParseShape(const std::string& name);        ///< "sphere" | "box" | "cylinder" | "given"

@@ -1,6 +1,7 @@
 #include "bench/episode/metrics.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 
 namespace deltabench::bench {
@@ -62,6 +63,13 @@ void MetricsRecorder::Add(const MetricSample& s) {
 
 EpisodeMetrics MetricsRecorder::Finish() const {
   EpisodeMetrics m = m_;
+  if (base_err_.count() == 0) {
+    // no tick after the settle time: the windowed metrics have no value (not a perfect 0)
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    m.base_rmse = m.base_max_error = m.ee_rmse = m.ee_std = m.ee_max_error = none;
+    m.max_tilt = m.motor_saturation_time = m.servo_saturation_time = none;
+    return m;
+  }
   m.base_rmse = base_err_.rms();
   m.base_max_error = base_err_.max();
   m.ee_rmse = ee_err_.rms();

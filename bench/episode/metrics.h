@@ -24,7 +24,9 @@ enum class EpisodeStatus {
 /// "ok", "non_finite", "flipped", ... (stable names used in every output file).
 std::string StatusName(EpisodeStatus status);
 
-/// Per-episode metrics, from ground truth after episode.settle_time.
+/// Per-episode metrics, from ground truth after episode.settle_time. An episode that ends
+/// before its settle time has no tick in that window: its windowed metrics (all but
+/// closure_error_max and duration) are NaN (empty cells in episodes.csv, null in JSON).
 struct EpisodeMetrics {
   double base_rmse{0.0};        ///< m, RMS of |p_WB - p_ref|
   double base_max_error{0.0};   ///< m, max of |p_WB - p_ref|

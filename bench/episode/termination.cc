@@ -13,7 +13,7 @@ bool Finite(const physics::TruthState& s) {
          s.omega_B.allFinite() && s.p_WE.allFinite();
 }
 
-std::string At(double t) { return " at t = " + FormatDouble(t) + " s"; }
+std::string At(double t) { return " at t = " + FormatShort(t) + " s"; }
 
 }  // namespace
 

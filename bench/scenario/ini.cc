@@ -3,11 +3,11 @@
 #include <boost/program_options/options_description.hpp>
 #include <boost/program_options/parsers.hpp>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 
 namespace deltabench::bench {
@@ -15,6 +15,8 @@ namespace {
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
+
+constexpr std::size_t kMaxIncludeDepth = 64;  // files in one include chain, the top one included
 
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -63,11 +65,17 @@ std::vector<Located> ScanKeys(const std::string& text, const std::string& path) 
 
 void ReadInto(const fs::path& path, std::set<fs::path>* stack, std::vector<IniEntry>* out) {
   const std::string shown = path.lexically_normal().string();
-  std::ifstream file(path);
-  if (!file) throw InputError(shown + ": cannot open config file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  const std::string text = buffer.str();
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw InputError(shown + ": is a directory, not a config file");
+  }
+  if (!fs::exists(path, ec)) throw InputError(shown + ": cannot open config file");
+  std::string text;
+  try {
+    text = ReadFileText(path.string());
+  } catch (const std::runtime_error& e) {
+    throw InputError(shown + ": cannot open config file (" + e.what() + ")");
+  }
 
   const std::vector<Located> located = ScanKeys(text, shown);
   std::istringstream stream(text);
@@ -101,6 +109,15 @@ void ReadInto(const fs::path& path, std::set<fs::path>* stack, std::vector<IniEn
       const fs::path canon = fs::weakly_canonical(inc);
       if (stack->count(canon)) throw InputError(origin + ": include cycle through '" + value + "'");
       if (!fs::exists(inc)) throw InputError(origin + ": included file '" + value + "' not found");
+      if (fs::is_directory(inc)) {
+        throw InputError(origin + ": included '" + value + "' is a directory, not a config file");
+      }
+      if (stack->size() >= kMaxIncludeDepth) {
+        throw InputError(origin + ": include '" + value + "' nests deeper than " +
+                         std::to_string(kMaxIncludeDepth) +
+                         " files (an include chain that long "
+                         "is a mistake; flatten it)");
+      }
       stack->insert(canon);
       ReadInto(inc, stack, out);
       stack->erase(canon);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include "bench/io/atomic_file.h"
 #include "bench/io/version.h"
 #include "bench/scenario/events.h"
 #include "bench/scenario/params.h"
@@ -28,6 +29,7 @@ nlohmann::ordered_json Manifest(const ScenarioConfig& config, const std::string&
   if (!config.controller_plugin.empty()) {
     nlohmann::ordered_json plugin;
     plugin["path"] = config.controller_plugin;
+    plugin["contents"] = FileContentHash(config.controller_plugin);  // part of a batch's hash
     nlohmann::ordered_json keys = nlohmann::ordered_json::object();
     for (const auto& [key, value] : config.plugin_config) keys[key] = value;
     plugin["config"] = keys;  // the [plugin] section, as passed to dbc_create

@@ -28,31 +28,31 @@ bool ApplyPluginEntry(ScenarioConfig& config, const IniEntry& entry) {
   return true;
 }
 
-ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  ScenarioConfig config;
-  const ParamTable& table = ParamTable::Scenario();
+void ApplyScenarioEntry(ScenarioConfig& config, const IniEntry& e) {
+  if (ApplyPluginEntry(config, e)) return;
   // `[events]` keys are event texts (bench/events.h); a later entry of the same name
   // (an including file, --set events.NAME=...) replaces the earlier one in place
-  const auto apply = [&](const IniEntry& e) {
-    if (ApplyPluginEntry(config, e)) return;
-    const std::string prefix = "events.";
-    if (e.key.rfind(prefix, 0) != 0 || e.key.size() == prefix.size()) {
-      table.Apply(config, e);
+  const std::string prefix = "events.";
+  if (e.key.rfind(prefix, 0) != 0 || e.key.size() == prefix.size()) {
+    ParamTable::Scenario().Apply(config, e);
+    return;
+  }
+  const EventEntry entry{e.key.substr(prefix.size()), e.value, e.origin};
+  for (EventEntry& old : config.events) {
+    if (old.name == entry.name) {
+      old = entry;
       return;
     }
-    const EventEntry entry{e.key.substr(prefix.size()), e.value, e.origin};
-    for (EventEntry& old : config.events) {
-      if (old.name == entry.name) {
-        old = entry;
-        return;
-      }
-    }
-    config.events.push_back(entry);
-  };
-  if (!path.empty()) {
-    for (const IniEntry& e : ReadIni(path)) apply(e);
   }
-  for (const std::string& o : overrides) apply(ParseOverride(o));
+  config.events.push_back(entry);
+}
+
+ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  ScenarioConfig config;
+  if (!path.empty()) {
+    for (const IniEntry& e : ReadIni(path)) ApplyScenarioEntry(config, e);
+  }
+  for (const std::string& o : overrides) ApplyScenarioEntry(config, ParseOverride(o));
   ValidateScenario(config);
   return config;
 }

@@ -15,6 +15,13 @@ namespace deltabench::bench {
 ScenarioConfig LoadScenario(const std::string& path,
                             const std::vector<std::string>& overrides = {});
 
+/// Applies one entry of a scenario file or one `--set` to `config`: a table key (checked
+/// by its own parser), a `[plugin]` key (ApplyPluginEntry) or an `[events]` entry (an
+/// event text; a later entry of the same name replaces the earlier one in place). Every
+/// command that reads a scenario goes through it. Throws InputError naming origin, key,
+/// value and what was expected.
+void ApplyScenarioEntry(ScenarioConfig& config, const IniEntry& entry);
+
 /// A `[plugin]` entry ("plugin.KEY", the controller plug-in's own keys, passed to it as
 /// text): stores it in config.plugin_config (a later KEY replaces the value in place) and
 /// returns true; returns false for any other key.

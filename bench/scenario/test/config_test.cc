@@ -141,6 +141,47 @@ TEST(ConfigTest, IncludeCycleIsAnError) {
   EXPECT_NE(msg.find("include cycle through 'cycle_a.ini'"), std::string::npos) << msg;
 }
 
+TEST(ConfigTest, DirectoryIsNotAConfigFile) {
+  const std::string as_dir =
+      fs::path(WriteFile("anchor.ini", "")).parent_path().string() + "/a_directory.ini.d";
+  fs::create_directories(as_dir);
+  EXPECT_EQ(LoadError(as_dir), as_dir + ": is a directory, not a config file");
+  const std::string top = WriteFile("includes_a_directory.ini", "include = a_directory.ini.d\n");
+  EXPECT_EQ(LoadError(top),
+            top + ":1: included 'a_directory.ini.d' is a directory, not a config file");
+}
+
+TEST(ConfigTest, IncludeChainDeeperThan64FilesIsAnError) {
+  // chain_0 includes chain_1 ... includes chain_N (a few thousand would overflow the stack)
+  const auto chain = [](const std::string& tag, int files) {
+    for (int i = 0; i + 1 < files; ++i) {
+      WriteFile(tag + std::to_string(i) + ".ini",
+                "include = " + tag + std::to_string(i + 1) + ".ini\n");
+    }
+    WriteFile(tag + std::to_string(files - 1) + ".ini", "[payload]\nmass = 0.25\n");
+    return fs::path(WriteFile(tag + "0.ini", "include = " + tag + "1.ini\n")).string();
+  };
+  EXPECT_EQ(LoadScenario(chain("deep64_", 64)).vehicle.payload.mass, 0.25);
+  const std::string msg = LoadError(chain("deep65_", 65));
+  EXPECT_NE(msg.find(":1: include 'deep65_64.ini' nests deeper than 64 files"), std::string::npos)
+      << msg;
+}
+
+TEST(ConfigTest, ControlBytesInAMessageAreShownEscaped) {
+  const std::string path = WriteFile("nul_byte.ini", std::string("[quad]\nmass = 1\0x\n", 18));
+  const std::string msg = LoadError(path);
+  EXPECT_NE(msg.find("value '1\\0x'"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\0'), std::string::npos);
+  EXPECT_EQ(PrintableText(std::string("a\0b\x1b[31mc\td\n", 12)), "a\\0b\\x1b[31mc\td\n");
+}
+
+TEST(ConfigTest, PayloadTooLightForAnInertiaNamesItsKey) {
+  EXPECT_EQ(LoadError("", {"payload.mass=1e-320"}),
+            "payload.mass = 1e-320 kg is too light to simulate: expected 0 (no payload) or at "
+            "least 1e-06 kg");
+  EXPECT_EQ(LoadScenario("", {"payload.mass=1e-6"}).vehicle.payload.mass, 1e-6);
+}
+
 TEST(ConfigTest, BadOverrideNamesTheOption) {
   EXPECT_EQ(LoadError("", {"quad.mas=1"}),
             "--set quad.mas=1: unknown key 'quad.mas' (did you mean 'quad.mass'?); `deltabench "
