@@ -8,6 +8,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
 
 namespace deltabench::bench {
 
@@ -56,10 +57,15 @@ int DemoCommand(const std::vector<std::string>& args, std::ostream& out, std::os
     sweep.push_back("--jobs");
     sweep.push_back(jobs);
   }
-  // a demo is meant to be re-run: start from a clean directory
-  std::error_code ec;
-  if (std::filesystem::exists(out_dir + "/manifest.json", ec)) {
-    std::filesystem::remove_all(out_dir, ec);
+  // a demo is meant to be re-run: start from a clean directory (an earlier demo's sweep,
+  // finished or cut short), once no other command is using it; the lock is held throughout
+  std::shared_ptr<const OutputDirLock> lock;
+  if (DetectOutputKind(out_dir) == OutputKind::kSweep) {
+    lock = LockOutputDir(out_dir, OutputKind::kSweep, "demo");
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(out_dir, ec)) {
+      if (entry.path().filename() != ".lock") std::filesystem::remove_all(entry.path(), ec);
+    }
   }
   out << "deltabench demo: payload mass x controller on the hover scenario, " << episodes
       << " episodes per cell\n";

@@ -19,12 +19,16 @@ int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, st
   cl.options().add_options()("episodes,n", po::value(&a.episodes)->default_value(20),
                              "episodes per cell, >= 1")("jobs,j", po::value(&a.jobs),
                                                         "worker processes (default: every core)")(
-      "seed", po::value(&a.seed)->default_value(1), "master seed")(
-      "only", po::value(&only), "run only these experiments, e.g. --only 1,3")(
+      "seed", po::value(&a.seed_text)->default_value("1"),
+      "master seed, an integer in [0, 2^64-1]")("only", po::value(&only),
+                                                "run only these experiments, e.g. --only 1,3")(
       "set", po::value(&a.sets)->composing(),
       "override a key in every experiment (e.g. --set episode.duration=5 for a quick look)")(
       "out", po::value(&a.out_dir), "output directory")("resume", po::bool_switch(&a.resume),
                                                         "continue the experiments found in --out")(
+      "retry-failed", po::bool_switch(&a.retry_failed),
+      "with --resume: also fly the episodes whose recorded outcome is a failure again")(
+      "episode-timeout", po::value(&a.episode_timeout), EpisodeTimeoutHelp().c_str())(
       "quiet,q", po::bool_switch(&a.quiet), "no progress display");
   if (!cl.Parse(args, out, "reproduce --out DIR [--episodes N] [--jobs J] [--only 1,2,3]",
                 "Runs the three experiments of the reference study (model.md §7) as Monte Carlo\n"
@@ -47,7 +51,7 @@ int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, st
       }
     }
   }
-  const BatchOptions options = MonteCarloBatchOptions(a, "reproduce", args, err, a.seed);
+  const BatchOptions options = MonteCarloBatchOptions(a, "reproduce", args, err, 1);
   return RunReproduce(ro, a.out_dir, options, out);
 }
 

@@ -1,26 +1,98 @@
 // deltabench run: one episode, its summary, telemetry, summary.json and manifest.json.
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <ostream>
+#include <thread>
 
 #include "bench/cli/commands.h"
+#include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
 #include "bench/episode/episode.h"
 #include "bench/episode/plugin_controller.h"
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
+#include "bench/montecarlo/batch.h"
 #include "bench/scenario/events.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/scenario.h"
 #include "bench/snapshot/snapshots.h"
+#include "common/number_text.h"
 
 namespace deltabench::bench {
+
+namespace {
+
+// Ends the process (exit 1, with a message and no temporaries left) when the episode has
+// not finished `limit_s` seconds after Arm(): the episode runs the controller under test
+// in this process, and a controller that never returns cannot be stopped any other way.
+class Watchdog {
+ public:
+  Watchdog(double limit_s, std::string out_dir) : limit_s_(limit_s), out_dir_(std::move(out_dir)) {
+    thread_ = std::thread([this] { Watch(); });
+  }
+  ~Watchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+ private:
+  void Watch() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (wake_.wait_for(lock, std::chrono::duration<double>(limit_s_), [this] { return done_; })) {
+      return;
+    }
+    if (!out_dir_.empty()) RemoveTemporaries(out_dir_);  // the telemetry and frames begun
+    const std::string text =
+        "error: run: the episode did not finish within its time limit of " + FormatShort(limit_s_) +
+        " s of wall time (--episode-timeout; a controller that never returns?); stopped" +
+        (out_dir_.empty() ? std::string() : ", nothing written to " + out_dir_) + "\n";
+    const ssize_t ignored = ::write(STDERR_FILENO, text.data(), text.size());
+    (void)ignored;
+    ::_exit(kExitFailure);
+  }
+
+  double limit_s_;
+  std::string out_dir_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_{false};
+  std::thread thread_;
+};
+
+}  // namespace
 
 void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const EpisodeResult& r,
                          double wall_s) {
   const EpisodeMetrics& m = r.metrics;
+  if (std::isnan(m.base_rmse)) {
+    // no tick after the settle time: no windowed metric
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
+                  "  status            %s%s%s\n"
+                  "  metrics           none: the episode ended before episode.settle_time\n"
+                  "  wall time         %.2f s (%.0fx real time)\n",
+                  ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed),
+                  m.duration, config.episode.settle_time, StatusName(r.status).c_str(),
+                  r.reason.empty() ? "" : ": ", r.reason.c_str(), wall_s,
+                  m.duration / std::max(wall_s, 1e-9));
+    out << buf;
+    return;
+  }
   char arm[256] = "  end-effector      none (arm.enabled = false)\n";
   if (config.vehicle.arm.enabled) {
     std::snprintf(arm, sizeof arm,
@@ -57,30 +129,34 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::string out_dir;
   std::string controller;
   std::string plugin;
-  std::uint64_t seed = 0;
+  std::string seed;
   double duration = 0.0;
+  double episode_timeout = 0.0;
   cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
       "event", po::value(&event_texts)->composing(),
       "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
-      "seed", po::value(&seed), "episode seed (default: episode.seed of the config)")(
+      "seed", po::value(&seed),
+      "episode seed, an integer in [0, 2^64-1] (default: episode.seed of the config)")(
       "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
       "controller-plugin", po::value(&plugin),
       "fly a controller plug-in .so (control/plugin_abi.h; its keys: the [plugin] section)")(
       "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
+      "episode-timeout", po::value(&episode_timeout), EpisodeTimeoutHelp().c_str())(
       "out", po::value(&out_dir), "output directory: telemetry.csv, summary.json, manifest.json");
   SnapshotArgs snapshot_args;
   AddSnapshotOptions(cl.options(), &snapshot_args);
   cl.positional().add("config", 1);
   const char* usage =
       "run CONFIG [--set key=value ...] [--event 'T NAME ...' ...] [--seed N] [--controller NAME]"
-      " [--controller-plugin PATH] [--out DIR]";
+      " [--controller-plugin PATH] [--episode-timeout S] [--out DIR]";
   if (!cl.Parse(args, out, usage,
                 "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
                 "(rows at episode.telemetry_rate, 100 Hz by default; units in the header),\n"
                 "DIR/summary.json and DIR/manifest.json.\n"
                 "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
-                "says why), 2 for bad input.\n"
+                "says why), ran past --episode-timeout or an output could not be written, 2 for\n"
+                "bad input or an output directory in use or of another kind.\n"
                 "Events (--event, after the config's [events]): payload.release, payload.attach\n"
                 "[mass= shape= ... belief=update], payload.belief mass=M, wind.speed=V,\n"
                 "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
@@ -92,7 +168,8 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   if (cl.Given("controller")) sets.push_back("controller.name=" + controller);
   if (cl.Given("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
-  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
+  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(ParseSeedOption(seed)));
+  CheckEpisodeTimeout(episode_timeout);
   ScenarioConfig config = LoadScenario(config_path, sets);
   for (std::size_t i = 0; i < event_texts.size(); ++i) {
     config.events.push_back(
@@ -103,14 +180,26 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   const std::unique_ptr<EpisodeSnapshotter> snapshotter =
       MakeRunSnapshotter(snapshot_args, config, out_dir);  // before anything is written
 
+  std::shared_ptr<const OutputDirLock> lock;
   EpisodeOptions options;
   if (!out_dir.empty()) {
-    PrepareOutputDir(out_dir);
-    options.telemetry_path = out_dir + "/telemetry.csv.partial";
+    lock = LockOutputDir(out_dir, OutputKind::kRun, "run");
+    // an earlier run's record goes first, so that the directory never mixes two runs
+    for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
+      std::error_code ec;
+      std::filesystem::remove(out_dir + name, ec);
+    }
+    options.telemetry_path = out_dir + "/telemetry.csv";  // named once the episode ends
     if (snapshotter) snapshotter->Attach(&options);
   }
   const auto start = std::chrono::steady_clock::now();
-  const EpisodeResult result = RunEpisode(config, options);
+  EpisodeResult result;
+  {
+    const Watchdog watchdog(
+        episode_timeout > 0.0 ? episode_timeout : DefaultEpisodeTimeout(config.episode.duration),
+        out_dir);
+    result = RunEpisode(config, options);
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PrintEpisodeSummary(out, config, result, wall);
@@ -119,8 +208,8 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   if (!out_dir.empty()) {
     std::vector<std::string> cmdline = {"deltabench", "run"};
     cmdline.insert(cmdline.end(), args.begin(), args.end());
-    std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
     WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+    // the manifest last: a directory with one holds the whole record of the run
     WriteFileAtomic(out_dir + "/manifest.json",
                     Manifest(config, config_path, cmdline).dump(2) + "\n");
     out << "  wrote             " << out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";

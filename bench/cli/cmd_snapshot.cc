@@ -9,6 +9,7 @@
 #include "bench/episode/episode.h"
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
 #include "bench/io/subprocess.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
@@ -73,7 +74,7 @@ int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std
         "later");
   }
   EpisodeSnapshotter snapshotter(config, spec, out_dir);
-  PrepareOutputDir(out_dir);
+  const auto lock = LockOutputDir(out_dir, OutputKind::kSnapshot, "snapshot");
 
   EpisodeOptions options;
   snapshotter.Attach(&options);

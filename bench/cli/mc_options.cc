@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <limits>
+
 #include "bench/io/errors.h"
+#include "common/number_text.h"
 
 namespace deltabench::bench {
 
@@ -10,21 +13,47 @@ void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a) {
   desc.add_options()("config", po::value(&a->config_path), "scenario file")(
       "episodes,n", po::value(&a->episodes), "episodes (per cell), >= 1")(
       "jobs,j", po::value(&a->jobs), "worker processes (default: every core)")(
-      "seed", po::value(&a->seed),
-      "master seed (default: episode.seed of the config); episode i has seed "
-      "RandomStream(seed, i).NextU64()")("set", po::value(&a->sets)->composing(),
-                                         "override a key: --set payload.mass=0.4")(
+      "seed", po::value(&a->seed_text),
+      "master seed, an integer in [0, 2^64-1] (default: episode.seed of the config); "
+      "episode i has seed RandomStream(seed, i).NextU64()")(
+      "set", po::value(&a->sets)->composing(), "override a key: --set payload.mass=0.4")(
       "randomize", po::value(&a->randomize)->composing(),
       "draw a key per episode: --randomize 'payload.mass=uniform(0,0.4)'; also normal(mu,sigma), "
       "lognormal(mu,sigma) with optional min=, max=, and choice(a,b,...)")(
-      "out", po::value(&a->out_dir), "output directory")("resume", po::bool_switch(&a->resume),
-                                                         "continue the batch found in --out")(
+      "out", po::value(&a->out_dir), "output directory")(
+      "resume", po::bool_switch(&a->resume),
+      "continue the batch found in --out (episodes lost to the machine run again)")(
+      "retry-failed", po::bool_switch(&a->retry_failed),
+      "with --resume: also fly the episodes whose recorded outcome is a failure again")(
+      "episode-timeout", po::value(&a->episode_timeout), EpisodeTimeoutHelp().c_str())(
       "telemetry", po::value(&a->telemetry)->default_value("none"),
       "time series kept per episode: none, failed, all or first:K")(
       "quiet,q", po::bool_switch(&a->quiet), "no progress display")(
       "controller-plugin", po::value(&a->controller_plugin),
       "fly a controller plug-in .so (same as --set controller.plugin=PATH --set "
       "controller.name=plugin; its keys: the [plugin] section)");
+}
+
+std::string EpisodeTimeoutHelp() {
+  return "wall-clock limit per episode [s]; past it the episode is stopped and recorded as "
+         "timeout (default: max(60 s, 20 x episode.duration))";
+}
+
+std::uint64_t ParseSeedOption(const std::string& text, const std::string& option) {
+  std::uint64_t seed = 0;
+  if (!ParseUint64(text, &seed)) {
+    throw InputError(option + " '" + text + "': expected an integer in [0, " +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
+  }
+  return seed;
+}
+
+void CheckEpisodeTimeout(double seconds) {
+  if (!(seconds >= 0.0 && seconds <= 1e9)) {
+    throw InputError("--episode-timeout " + FormatShort(seconds) +
+                     ": expected seconds in (0, 1e9] (0: the default, max(60 s, 20 x "
+                     "episode.duration))");
+  }
 }
 
 void ApplyControllerPluginOption(MonteCarloArgs* a) {
@@ -41,12 +70,23 @@ BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& 
                      " --help)");
   }
   if (a.out_dir.empty()) throw InputError("deltabench " + command + ": missing --out DIR");
-  // --episodes and --jobs are checked by RunBatches, before anything is written
+  // checked again by RunBatches; here, before any output directory is locked or created
+  if (a.episodes < 1 || a.episodes > kMaxEpisodes) {
+    throw InputError("--episodes " + std::to_string(a.episodes) + ": expected an integer in [1, " +
+                     std::to_string(kMaxEpisodes) + "]");
+  }
+  if (a.jobs < 0 || a.jobs > 4096) {
+    throw InputError("--jobs " + std::to_string(a.jobs) +
+                     ": expected an integer in [1, 4096] (0 or none: every core)");
+  }
+  CheckEpisodeTimeout(a.episode_timeout);
   BatchOptions o;
   o.episodes = a.episodes;
   o.jobs = a.jobs;
-  o.seed = a.seed_given ? a.seed : config_seed;
-  o.resume = a.resume;
+  o.seed = a.seed_given ? ParseSeedOption(a.seed_text) : config_seed;
+  o.resume = a.resume || a.retry_failed;
+  o.retry_failed = a.retry_failed;
+  o.episode_timeout_s = a.episode_timeout;
   o.telemetry = ParseTelemetryPolicy(a.telemetry);
   if (!a.quiet && ::isatty(STDERR_FILENO)) o.progress = &err;
   o.command_line = {"deltabench", command};

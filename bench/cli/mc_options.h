@@ -15,28 +15,44 @@ struct MonteCarloArgs {
   std::string config_path;
   std::int64_t episodes{0};
   int jobs{0};
+  std::string seed_text;  ///< --seed as typed (checked by ParseSeedOption)
   std::uint64_t seed{1};
   bool seed_given{false};
   std::vector<std::string> sets;
   std::vector<std::string> randomize;
   std::string out_dir;
   bool resume{false};
+  bool retry_failed{false};
+  double episode_timeout{0.0};  ///< s; 0: DefaultEpisodeTimeout of each episode's duration
   std::string telemetry{"none"};
   bool quiet{false};
   std::string controller_plugin;  ///< --controller-plugin PATH ("" = none)
 };
 
 /// Adds CONFIG, --episodes, --jobs, --seed, --set, --randomize, --out, --resume,
-/// --telemetry, --quiet and --controller-plugin to `desc`, stored in `a`.
+/// --retry-failed, --episode-timeout, --telemetry, --quiet and --controller-plugin to
+/// `desc`, stored in `a`.
 void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a);
 
 /// --controller-plugin PATH as the overrides controller.plugin=PATH, controller.name=plugin
 /// put before the --set ones in a->sets (so a --set or a swept controller still wins).
 void ApplyControllerPluginOption(MonteCarloArgs* a);
 
+/// The help text of --episode-timeout (batch, sweep, reproduce, run).
+std::string EpisodeTimeoutHelp();
+
+/// Parses the text of a --seed option: a decimal integer in [0, 2^64 - 1], nothing else
+/// (no sign, no wrap-around). Throws InputError naming the option and the value.
+std::uint64_t ParseSeedOption(const std::string& text, const std::string& option = "--seed");
+
+/// Checks --episode-timeout S: a number of seconds in (0, 1e9] (0: the default). Throws
+/// InputError.
+void CheckEpisodeTimeout(double seconds);
+
 /// Checks the parsed options and turns them into BatchOptions (the master seed defaults to
 /// `config_seed`; progress on `err` when it is a terminal and not --quiet). Throws
-/// InputError naming the option.
+/// InputError naming the option (--episodes, --jobs, --seed, --episode-timeout checked
+/// here, before any output directory is touched).
 BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& command,
                                     const std::vector<std::string>& args, std::ostream& err,
                                     std::uint64_t config_seed);

@@ -14,7 +14,9 @@ deltabench_test(episode_events_test SOURCES test/events_test.cc DEPS deltabench:
   LABELS closed_loop)
 deltabench_test(episode_plugin_test SOURCES test/plugin_test.cc
   DEPS deltabench::cli LABELS cli)
-target_compile_definitions(episode_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
-add_dependencies(episode_plugin_test ${DELTABENCH_TEST_PLUGINS})
+if(DELTABENCH_BUILD_TESTS)
+  target_compile_definitions(episode_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
+  add_dependencies(episode_plugin_test ${DELTABENCH_TEST_PLUGINS})
+endif()
 deltabench_test(episode_key_ranges_test SOURCES test/key_ranges_test.cc DEPS deltabench::episode
   LABELS cli)

@@ -314,7 +314,7 @@ bool Episode::Step() {
     }
     if (e.result.status == EpisodeStatus::kOk && !Finite(e.cmd)) {
       e.Fail(EpisodeStatus::kNonFinite,
-             "controller returned a non-finite command at t = " + FormatDouble(t) + " s");
+             "controller returned a non-finite command at t = " + FormatShort(t) + " s");
     }
     if (e.result.status != EpisodeStatus::kOk) {
       e.ended = true;
@@ -362,7 +362,14 @@ bool Episode::Step() {
 EpisodeResult Episode::Finish() {
   State& s = *s_;
   s.result.metrics = s.metrics.Finish();
-  if (s.telemetry) s.telemetry->Flush();
+  if (s.telemetry) {
+    if (!s.options.keep_telemetry || s.options.keep_telemetry(s.result.status)) {
+      s.telemetry->Commit();
+    } else {
+      s.telemetry->Discard();
+    }
+    s.telemetry.reset();
+  }
   return s.result;
 }
 

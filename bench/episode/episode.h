@@ -47,7 +47,13 @@ struct EpisodeOptions {
   /// CSV time series at episode.telemetry_rate ("" = none). Its last column, `event`, lists the
   /// events applied since the previous row (their RecordedText, joined with "; "; empty
   /// when none): a row at time t lists those applied at times in (t_previous_row, t].
+  /// Written to its temporary (bench/io/atomic_file.h) while the episode flies; Finish()
+  /// gives it its name, complete, unless keep_telemetry says otherwise. An episode that
+  /// throws or is destroyed before Finish() leaves nothing under this name.
   std::string telemetry_path;
+  /// Whether Finish() keeps the telemetry file of an episode that ended with this status
+  /// (null: always); a dropped file leaves nothing behind.
+  std::function<bool(EpisodeStatus)> keep_telemetry;
   /// Called after every physics tick (and once before the first) when set.
   std::function<void(const TickView&)> on_tick;
   /// Live events (the interactive viewer): called with tick k once the state at k dt is
@@ -89,7 +95,8 @@ class Episode {
   [[nodiscard]] std::int64_t tick() const;
   /// The state as an observer sees it (valid until the next Step()).
   [[nodiscard]] TickView view() const;
-  /// The metrics so far and the status; flushes the telemetry file.
+  /// The metrics so far and the status; gives the telemetry file its name (or drops it,
+  /// options.keep_telemetry). Throws OutputError when the telemetry cannot be written.
   EpisodeResult Finish();
 
  private:

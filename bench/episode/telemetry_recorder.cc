@@ -72,4 +72,8 @@ void TelemetryRecorder::Row(const physics::TruthState& s, const TelemetryInputs&
 
 void TelemetryRecorder::Flush() { writer_.Flush(); }
 
+void TelemetryRecorder::Commit() { writer_.Commit(); }
+
+void TelemetryRecorder::Discard() noexcept { writer_.Discard(); }
+
 }  // namespace deltabench::bench

@@ -27,7 +27,8 @@ struct TelemetryInputs {
 /// applied since the previous row.
 class TelemetryRecorder {
  public:
-  /// Opens `path` (truncates). Throws std::runtime_error when it cannot.
+  /// Creates the temporary of `path` (bench/io/atomic_file.h): the file takes its name,
+  /// complete, at Commit(). Throws OutputError when it cannot.
   TelemetryRecorder(const std::string& path, const control::DeltaKinematics& kin);
 
   /// The column names (with units), in order.
@@ -36,6 +37,10 @@ class TelemetryRecorder {
   void Row(const physics::TruthState& s, const TelemetryInputs& in, const std::string& status,
            const std::string& events);
   void Flush();
+  /// The file under its name, complete. Throws OutputError naming it.
+  void Commit();
+  /// Drops the file (nothing under its name).
+  void Discard() noexcept;
 
  private:
   CsvWriter writer_;

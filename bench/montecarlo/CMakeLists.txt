@@ -38,5 +38,7 @@ deltabench_test(montecarlo_shard_test SOURCES test/shard_test.cc DEPS deltabench
   LABELS cli)
 deltabench_test(montecarlo_mpi_test SOURCES test/mpi_test.cc DEPS deltabench::montecarlo
   LABELS cli)
-target_compile_definitions(montecarlo_mpi_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
-add_dependencies(montecarlo_mpi_test deltabench)
+if(DELTABENCH_BUILD_TESTS)
+  target_compile_definitions(montecarlo_mpi_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+  add_dependencies(montecarlo_mpi_test deltabench)
+endif()

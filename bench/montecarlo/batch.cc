@@ -24,11 +24,12 @@
 #include <stdexcept>
 
 #include "bench/episode/episode.h"
-#include "bench/io/errors.h"
+#include "bench/episode/plugin_controller.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/params.h"
-#include "bench/episode/plugin_controller.h"
 #include "bench/scenario/scenario.h"
 
 namespace deltabench::bench {
@@ -74,7 +75,8 @@ struct CellState {
   std::uint64_t hash{0};
   std::vector<bool> done;
   std::vector<std::string> kept_rows;  // valid rows found on resume (rewritten at start)
-  int fd{-1};                          // episodes.csv, O_APPEND
+  std::unique_ptr<AppendFile> rows;    // episodes.csv while the batch runs
+  std::shared_ptr<const OutputDirLock> lock;
   CellReport report;
   int index_width{1};
 };
@@ -92,6 +94,14 @@ std::uint64_t BatchHash(const CellState& s, const BatchOptions& options) {
   text += "master_seed=" + std::to_string(options.seed) + "\n";
   text += "episodes=" + std::to_string(options.episodes) + "\n";
   text += "header=" + s.header_line + "\n";
+  // what the table keys do not hold: the plug-in's own bytes (a library replaced at the same
+  // path is another controller), its [plugin] keys and the timed events
+  const ScenarioConfig& c = s.cell->scenario.config;
+  if (!c.controller_plugin.empty()) {
+    text += "plugin.contents=" + FileContentHash(c.controller_plugin) + "\n";
+  }
+  for (const auto& [key, value] : c.plugin_config) text += "plugin." + key + "=" + value + "\n";
+  for (const EventEntry& e : c.events) text += "events." + e.name + "=" + e.text + "\n";
   return Fnv1a64(text);
 }
 
@@ -153,13 +163,11 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   const bool has_manifest = fs::exists(manifest_path);
   const bool has_csv = fs::exists(csv_path);
   if (!has_manifest && !has_csv) return s;
-  if (!options.resume) {
-    throw InputError("--out " + dir +
-                     ": already holds a batch; pass --resume to continue it, or choose another "
-                     "output directory");
-  }
   if (!has_manifest) {
-    throw InputError("--resume: " + csv_path + " has no manifest.json beside it; refusing to resume");
+    // the manifest is written first: a batch of this version never leaves this state
+    throw InputError("--out " + dir + ": " + csv_path +
+                     " has no manifest.json beside it, so its rows cannot be checked against "
+                     "this batch; remove it (or choose another output directory) and start again");
   }
   std::string stored;
   std::string stored_shard = "none";
@@ -172,23 +180,30 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
                      std::to_string(sh.at("count").get<std::int64_t>());
     }
   } catch (const std::exception& e) {
-    throw InputError("--resume: " + manifest_path + " is not a batch manifest (" + e.what() + ")");
+    throw InputError(std::string(options.resume ? "--resume: " : "--out " + dir + ": ") +
+                     manifest_path + " is not a batch manifest (" + e.what() + ")");
   }
   if (stored != Hex64(s.hash)) {
-    throw InputError("--resume: " + dir +
-                     " holds a different batch (config, randomisation, seed or episode count "
-                     "differ: manifest hash " + stored + ", this batch " + Hex64(s.hash) +
-                     "); refusing to resume it");
+    throw InputError(std::string(options.resume ? "--resume: " : "--out ") + dir +
+                     (options.resume ? " holds" : " already holds a batch:") +
+                     " a different batch (config, plug-in, randomisation, seed or episode count "
+                     "differ: manifest hash " +
+                     stored + ", this batch " + Hex64(s.hash) + "); refusing to " +
+                     (options.resume ? "resume" : "overwrite") +
+                     " it; choose another output directory");
   }
   if (stored_shard != ShardText(options)) {
-    throw InputError("--resume: " + dir + " holds shard " + stored_shard + " of the batch, not " +
-                     ShardText(options) + "; refusing to resume it");
+    throw InputError(std::string(options.resume ? "--resume: " : "--out ") + dir + " holds shard " +
+                     stored_shard + " of the batch, not " + ShardText(options) + "; refusing to " +
+                     (options.resume ? "resume" : "overwrite") + " it");
   }
-  if (!has_csv) return s;
+  if (!has_csv) return s;  // killed right after the manifest: nothing recorded yet
   const std::vector<std::string> lines = CompleteLines(ReadFileText(csv_path));
   if (lines.empty() || lines[0] != s.header_line) {
-    throw InputError("--resume: " + csv_path + " does not start with the expected header");
+    throw InputError(std::string(options.resume ? "--resume: " : "--out " + dir + ": ") + csv_path +
+                     " does not start with the expected header");
   }
+  std::vector<std::string> rows;
   for (std::size_t k = 1; k < lines.size(); ++k) {
     std::vector<std::string> cells;
     try {
@@ -206,26 +221,53 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
     }
     if (s.done[static_cast<std::size_t>(index)]) continue;  // keep the first copy
     s.done[static_cast<std::size_t>(index)] = true;
-    s.kept_rows.push_back(lines[k]);
+    rows.push_back(lines[k]);
+  }
+  if (!options.resume) {
+    if (!rows.empty()) {
+      throw InputError("--out " + dir + " already holds a batch (" + std::to_string(rows.size()) +
+                       " of " + std::to_string(ShardEpisodes(options)) +
+                       " episodes recorded); pass --resume to continue it (--retry-failed to "
+                       "also fly its failed episodes again), or choose another output directory");
+    }
+    // the start of this very batch, killed before any episode was recorded: start again
+    s.done.assign(s.done.size(), false);
+    return s;
+  }
+  // --resume keeps the results; the bench's failures (and with --retry-failed every failed
+  // flight) run again
+  std::fill(s.done.begin(), s.done.end(), false);
+  for (const std::string& row : rows) {
+    const std::vector<std::string> cells = CsvSplit(row);
+    const std::string& status = cells[cells.size() - 2];
+    if (IsBenchStatus(status) || (options.retry_failed && status != "ok")) continue;
+    std::int64_t index = 0;
+    (void)ParseInt64(cells[0], &index);
+    s.done[static_cast<std::size_t>(index)] = true;
+    s.kept_rows.push_back(row);
   }
   return s;
 }
 
 void OpenCell(CellState* s, const BatchOptions& options, int jobs) {
-  PrepareOutputDir(s->cell->out_dir);
   if (options.telemetry.mode != TelemetryPolicy::Mode::kNone) {
     PrepareOutputDir(s->cell->out_dir + "/telemetry");
   }
-  // the file as it should be: header and the valid rows found (drops a cut-off line)
+  // the manifest first (a directory with episodes.csv always has one), marked incomplete,
+  // and no summary of an earlier run while this one changes the table
+  WriteFileAtomic(s->cell->out_dir + "/manifest.json",
+                  CellManifest(*s, options, jobs, false).dump(2) + "\n");
+  for (const char* name : {"/summary.json", "/summary.md"}) {
+    std::error_code ec;
+    fs::remove(s->cell->out_dir + name, ec);
+  }
+  // the table as it should be: the header and the rows kept (drops a cut-off line)
   std::string text = s->header_line + "\n";
   for (const std::string& row : s->kept_rows) text += row + "\n";
   s->kept_rows.clear();
   s->kept_rows.shrink_to_fit();
   WriteFileAtomic(EpisodeCsvPath(*s), text);
-  WriteFileAtomic(s->cell->out_dir + "/manifest.json",
-                  CellManifest(*s, options, jobs, false).dump(2) + "\n");
-  s->fd = ::open(EpisodeCsvPath(*s).c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (s->fd < 0) throw std::runtime_error("cannot open '" + EpisodeCsvPath(*s) + "' for appending");
+  s->rows = std::make_unique<AppendFile>(EpisodeCsvPath(*s));
 }
 
 // ---------------------------------------------------------------- one episode -> one row
@@ -253,31 +295,34 @@ std::string RunOneEpisode(const CellState& s, std::int64_t index, const BatchOpt
     return FormatRow(index, seed, drawn, n_drawn, nullptr, kStatusError, e.what());
   }
   EpisodeOptions eo;
-  const std::string telemetry = TelemetryPath(s, index);
-  if (options.telemetry.MayKeep(index)) eo.telemetry_path = telemetry + ".partial";
+  if (options.telemetry.MayKeep(index)) {
+    eo.telemetry_path = TelemetryPath(s, index);
+    const TelemetryPolicy policy = options.telemetry;
+    eo.keep_telemetry = [policy, index](EpisodeStatus status) {
+      return policy.Keep(index, status == EpisodeStatus::kOk);
+    };
+  }
   EpisodeResult result;
   try {
     result = RunEpisode(config, eo);
+  } catch (const OutputError& e) {
+    // the machine, not the flight: the row is not a result and --resume runs it again
+    return FormatRow(index, seed, drawn, n_drawn, nullptr, kStatusBenchError, e.what());
+  } catch (const std::bad_alloc&) {
+    return FormatRow(index, seed, drawn, n_drawn, nullptr, kStatusBenchError,
+                     "out of memory while flying the episode");
   } catch (const std::exception& e) {
-    if (!eo.telemetry_path.empty()) std::remove(eo.telemetry_path.c_str());
     return FormatRow(index, seed, drawn, n_drawn, nullptr, kStatusError, e.what());
-  }
-  const bool ok = result.status == EpisodeStatus::kOk;
-  if (!eo.telemetry_path.empty()) {
-    if (options.telemetry.Keep(index, ok)) {
-      std::rename(eo.telemetry_path.c_str(), telemetry.c_str());
-    } else {
-      std::remove(eo.telemetry_path.c_str());
-    }
   }
   std::vector<double> metrics;
   for (const auto& [name, value] : MetricList(result.metrics)) metrics.push_back(value);
   return FormatRow(index, seed, drawn, n_drawn, &metrics, StatusName(result.status), result.reason);
 }
 
-// the row of an episode whose worker died: its draws, no metrics, status "crashed"
-std::string CrashedRow(const CellState& s, std::int64_t index, const BatchOptions& options,
-                       const std::string& reason) {
+// the row of an episode whose worker died or was killed by the watchdog: its draws, no
+// metrics, status "timeout", "killed" (from outside: the machine) or "crashed" (its code)
+std::string EndedRow(const CellState& s, std::int64_t index, const BatchOptions& options,
+                     const WorkerEnd& how) {
   const std::uint64_t seed = EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
   ScenarioConfig config = s.cell->scenario.config;
   std::vector<std::string> drawn;
@@ -286,16 +331,42 @@ std::string CrashedRow(const CellState& s, std::int64_t index, const BatchOption
   } catch (const std::exception&) {
     drawn.clear();
   }
+  const char* status = how.timed_out      ? kStatusTimeout
+                       : how.from_outside ? kStatusKilled
+                                          : kStatusCrashed;
   return FormatRow(index, seed, drawn, s.cell->scenario.randomizer.entries().size(), nullptr,
-                   kStatusCrashed, reason);
+                   status, how.reason);
+}
+
+// the wall-clock limit of episode `index` of cell `s` [s]: the option, else the default of
+// its (possibly drawn) duration
+double EpisodeTimeLimit(const CellState& s, std::int64_t index, const BatchOptions& options) {
+  if (options.episode_timeout_s > 0.0) return options.episode_timeout_s;
+  double duration = s.cell->scenario.config.episode.duration;
+  if (s.cell->scenario.randomizer.Has("episode.duration")) {
+    ScenarioConfig config = s.cell->scenario.config;
+    try {
+      (void)s.cell->scenario.randomizer.Apply(
+          config, EpisodeSeed(options.seed, static_cast<std::uint64_t>(index)));
+      duration = config.episode.duration;
+    } catch (const std::exception&) {
+      // the episode fails at its draw; the limit of the base duration
+    }
+  }
+  return DefaultEpisodeTimeout(duration);
 }
 
 // ---------------------------------------------------------------- final files
 
+// telemetry of episodes cut short by a kill or the watchdog
+void RemoveTelemetryTemporaries(const CellState& s) {
+  RemoveTemporaries(s.cell->out_dir + "/telemetry");
+}
+
 void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
-  if (s->fd >= 0) {
-    ::close(s->fd);
-    s->fd = -1;
+  if (s->rows) {
+    s->rows->Close();
+    s->rows.reset();
   }
   const std::vector<std::string> lines = CompleteLines(ReadFileText(EpisodeCsvPath(*s)));
   std::vector<std::pair<std::int64_t, std::size_t>> order;  // (index, line)
@@ -316,8 +387,33 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
   }
   std::sort(order.begin(), order.end());
   std::string text = lines[0] + "\n";
-  for (const auto& [index, k] : order) text += lines[k] + "\n";
+  std::map<std::string, std::int64_t> lost;
+  for (const auto& [index, k] : order) {
+    text += lines[k] + "\n";
+    const std::vector<std::string> cells = CsvSplit(lines[k]);
+    if (cells.size() >= 2 && IsBenchStatus(cells[cells.size() - 2])) {
+      ++lost[cells[cells.size() - 2]];
+      if (s->report.first_lost.empty()) {
+        s->report.first_lost = "episode " + cells[0] + ": " + cells.back();
+      }
+    }
+  }
   WriteFileAtomic(EpisodeCsvPath(*s), text);
+  for (const auto& [status, n] : lost) {
+    s->report.lost += n;
+    s->report.lost_statuses +=
+        (s->report.lost_statuses.empty() ? "" : ", ") + status + " " + std::to_string(n);
+  }
+  if (s->report.lost > 0) {
+    // not every episode has a result: no summary, the manifest stays incomplete
+    s->report.failed =
+        static_cast<std::int64_t>(std::count_if(order.begin(), order.end(), [&](const auto& o) {
+          const std::vector<std::string> cells = CsvSplit(lines[o.second]);
+          return cells[cells.size() - 2] != "ok";
+        }));
+    RemoveTelemetryTemporaries(*s);
+    return;
+  }
   if (options.shard_count >= 1) {  // a shard: the summary is written by `deltabench merge`
     const EpisodeTable shard_table = ReadEpisodeTable(EpisodeCsvPath(*s));
     s->report.failed = shard_table.failures();
@@ -330,14 +426,7 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
   }
   WriteFileAtomic(s->cell->out_dir + "/manifest.json",
                   CellManifest(*s, options, jobs, true).dump(2) + "\n");
-  // telemetry of episodes cut short by a kill
-  const std::string tdir = s->cell->out_dir + "/telemetry";
-  std::error_code ec;
-  if (fs::is_directory(tdir, ec)) {
-    for (const auto& entry : fs::directory_iterator(tdir, ec)) {
-      if (entry.path().extension() == ".partial") fs::remove(entry.path(), ec);
-    }
-  }
+  RemoveTelemetryTemporaries(*s);
 }
 
 
@@ -348,6 +437,28 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
 
 
 // ---------------------------------------------------------------- public
+
+double DefaultEpisodeTimeout(double duration) { return std::max(60.0, 20.0 * duration); }
+
+std::int64_t BatchReport::lost() const {
+  std::int64_t n = 0;
+  for (const CellReport& c : cells) n += c.lost;
+  return n;
+}
+
+std::string LostEpisodesText(const std::vector<BatchCell>& cells, const BatchReport& report) {
+  std::string text;
+  for (std::size_t c = 0; c < cells.size() && c < report.cells.size(); ++c) {
+    const CellReport& r = report.cells[c];
+    if (r.lost == 0) continue;
+    text += cells[c].out_dir + ": " + std::to_string(r.lost) + " of " + std::to_string(r.episodes) +
+            " episodes were lost to the bench or the machine (" + r.lost_statuses + "; " +
+            r.first_lost +
+            "), so the batch has no summary yet: run the same command with --resume to fly "
+            "them again\n";
+  }
+  return text;
+}
 
 bool TelemetryPolicy::MayKeep(std::int64_t index) const {
   switch (mode) {
@@ -411,8 +522,9 @@ std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions
 
 
 BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& options) {
-  if (options.episodes < 1) {
-    throw InputError("--episodes " + std::to_string(options.episodes) + ": expected an integer >= 1");
+  if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
+    throw InputError("--episodes " + std::to_string(options.episodes) +
+                     ": expected an integer in [1, " + std::to_string(kMaxEpisodes) + "]");
   }
   if (options.jobs < 0 || options.jobs > 4096) {
     throw InputError("--jobs " + std::to_string(options.jobs) +
@@ -422,13 +534,42 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
       (options.shard_index < 0 || options.shard_index >= options.shard_count)) {
     throw InputError("--shard " + ShardText(options) + ": expected K/N with 1 <= K <= N");
   }
+  if (!(options.episode_timeout_s >= 0.0) || options.episode_timeout_s > 1e9) {
+    throw InputError("--episode-timeout " + FormatShort(options.episode_timeout_s) +
+                     ": expected seconds in (0, 1e9] (0 or none: the default)");
+  }
+  const double to_run =
+      static_cast<double>(cells.size()) * static_cast<double>(ShardEpisodes(options));
+  if (to_run > static_cast<double>(kMaxTasks)) {
+    throw InputError("--episodes " + std::to_string(options.episodes) + ": " + FormatShort(to_run) +
+                     " episodes in one invocation, more than " + std::to_string(kMaxTasks) +
+                     "; split the batch with --shard K/N");
+  }
   const auto start = Clock::now();
-  // every check before anything is written
+  // every check before anything is written; a directory that exists is locked before it is
+  // read, so that no other command changes it meanwhile
+  std::vector<std::shared_ptr<const OutputDirLock>> locks(cells.size());
   std::vector<CellState> states;
   states.reserve(cells.size());
-  for (BatchCell& c : cells) states.push_back(PrepareCell(&c, options));
+  const std::string command = options.command_line.size() > 1 ? options.command_line[1] : "batch";
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (fs::is_directory(cells[c].out_dir)) {
+      locks[c] = LockOutputDir(cells[c].out_dir, OutputKind::kBatch, command);
+    }
+    states.push_back(PrepareCell(&cells[c], options));
+  }
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (locks[c]) continue;
+    locks[c] = LockOutputDir(cells[c].out_dir, OutputKind::kBatch, command);
+    // another command may have started it meanwhile: read it again, now that it is ours
+    if (fs::exists(cells[c].out_dir + "/manifest.json") ||
+        fs::exists(cells[c].out_dir + "/episodes.csv")) {
+      states[c] = PrepareCell(&cells[c], options);
+    }
+  }
   std::vector<BatchTask> tasks;
   for (std::size_t c = 0; c < states.size(); ++c) {
+    states[c].lock = locks[c];
     for (std::int64_t i = 0; i < options.episodes; ++i) {
       if (!states[c].done[static_cast<std::size_t>(i)] && InShard(options, i)) tasks.push_back({c, i});
     }
@@ -440,32 +581,31 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   const TaskRun run = [&](const BatchTask& t) { return RunBatchTask(cells, options, t); };
   const TaskRecord record = [&](const BatchTask& t, const std::string& row) {
     CellState& s = states[t.cell];
-    WriteAll(s.fd, row + "\n");  // one write per row: a kill never leaves half a row mid-file
+    s.rows->Append(row + "\n");  // one write per row: a kill never leaves half a row mid-file
     s.done[static_cast<std::size_t>(t.index)] = true;
     ++s.report.ran;
   };
-  try {
-    if (options.executor) {
-      options.executor(tasks, run, record);
-    } else {
-      WorkerPoolOptions pool;
-      pool.jobs = jobs;
-      pool.progress = options.progress;
-      for (const CellState& s : states) pool.parent_only_fds.push_back(s.fd);
-      pool.crashed = [&](const BatchTask& t, const std::string& reason) {
-        return CrashedRow(states[t.cell], t.index, options, reason);
-      };
-      pool.failed = [](const std::string& row) {
-        const std::vector<std::string> cols = CsvSplit(row);
-        return cols[cols.size() - 2] != "ok";
-      };
-      RunOnWorkers(tasks, pool, run, record);
+  if (options.executor) {
+    options.executor(tasks, run, record);
+  } else {
+    WorkerPoolOptions pool;
+    pool.jobs = jobs;
+    pool.progress = options.progress;
+    for (const CellState& s : states) {
+      pool.parent_only_fds.push_back(s.rows->fd());
+      pool.parent_only_fds.push_back(s.lock->fd());
     }
-  } catch (...) {
-    for (CellState& s : states) {
-      if (s.fd >= 0) ::close(s.fd);
-    }
-    throw;
+    pool.ended = [&](const BatchTask& t, const WorkerEnd& how) {
+      return EndedRow(states[t.cell], t.index, options, how);
+    };
+    pool.time_limit_s = [&](const BatchTask& t) {
+      return EpisodeTimeLimit(states[t.cell], t.index, options);
+    };
+    pool.failed = [](const std::string& row) {
+      const std::vector<std::string> cols = CsvSplit(row);
+      return cols[cols.size() - 2] != "ok";
+    };
+    RunOnWorkers(tasks, pool, run, record);
   }
 
   BatchReport report;
@@ -474,6 +614,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
     FinalizeCell(&s, options, jobs);
     report.cells.push_back(s.report);
   }
+  report.locks = locks;
   report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return report;
 }

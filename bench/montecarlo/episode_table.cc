@@ -1,6 +1,7 @@
 #include "bench/montecarlo/episode_table.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -21,6 +22,10 @@ std::string OneLine(std::string text) {
 
 }  // namespace
 
+bool IsBenchStatus(const std::string& status) {
+  return status == kStatusKilled || status == kStatusBenchError;
+}
+
 std::vector<std::string> MetricNames() {
   std::vector<std::string> names;
   for (const auto& [name, value] : MetricList(EpisodeMetrics{})) names.push_back(name);
@@ -37,7 +42,8 @@ std::string FormatRow(std::int64_t index, std::uint64_t seed, const std::vector<
   const std::size_t n_metrics = MetricNames().size();
   for (std::size_t k = 0; k < n_metrics; ++k) {
     row += ",";
-    if (metrics != nullptr) row += FormatDouble((*metrics)[k]);
+    // a metric without a value (NaN: no tick after the settle time) is an empty cell
+    if (metrics != nullptr && !std::isnan((*metrics)[k])) row += FormatDouble((*metrics)[k]);
   }
   row += "," + CsvQuote(status) + "," + CsvQuote(OneLine(reason));
   return row;

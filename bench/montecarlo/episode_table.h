@@ -8,10 +8,24 @@
 /// seed, drawn parameters, metrics, status and reason.
 namespace deltabench::bench {
 
-/// The statuses an episode row can carry: StatusName() of each EpisodeStatus, plus
-/// "crashed" (the worker died) and "error" (the episode could not be built).
-inline constexpr const char* kStatusCrashed = "crashed";
-inline constexpr const char* kStatusError = "error";
+/// The statuses an episode row can carry. Outcomes of the flight (results: `--resume`
+/// keeps them, `--retry-failed` runs the failed ones again): StatusName() of each
+/// EpisodeStatus ("ok", "non_finite", "flipped", "ground_contact", "position_bound",
+/// "speed_bound", "servo_singularity", "controller_error") and
+inline constexpr const char* kStatusCrashed = "crashed";  ///< the episode's code ended its
+                                                          ///< worker (a fault signal, exit())
+inline constexpr const char* kStatusTimeout = "timeout";  ///< past --episode-timeout
+inline constexpr const char* kStatusError = "error";      ///< its drawn config cannot be flown
+/// Failures of the bench or the machine (not results: the batch is not complete while a
+/// row has one, and `--resume` runs the episode again):
+inline constexpr const char* kStatusKilled = "killed";           ///< its worker was killed from
+                                                                 ///< outside (SIGKILL: OOM killer)
+inline constexpr const char* kStatusBenchError = "bench_error";  ///< an output could not be
+                                                                 ///< written, memory ran out
+
+/// True for the statuses that are failures of the bench or the machine, not of the flight
+/// ("killed", "bench_error").
+bool IsBenchStatus(const std::string& status);
 
 /// The metric names of MetricList, in order (the metric columns of episodes.csv).
 std::vector<std::string> MetricNames();

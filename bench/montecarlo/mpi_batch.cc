@@ -74,6 +74,14 @@ int MpiLaunchRanks() {
   return 1;
 }
 
+int MpiLaunchRank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}) {
+    const char* v = std::getenv(name);
+    if (v != nullptr) return std::max(0, std::atoi(v));
+  }
+  return 0;
+}
+
 #ifndef DELTABENCH_HAVE_MPI
 
 bool HaveMpi() { return false; }

@@ -32,6 +32,10 @@ bool LaunchedByMpi();
 /// The number of ranks the MPI launcher started (from the environment; 1 when none).
 int MpiLaunchRanks();
 
+/// This process's rank as the MPI launcher set it (OMPI_COMM_WORLD_RANK, PMI_RANK or
+/// PMIX_RANK; 0 when none): rank 0 is the one that writes the outputs.
+int MpiLaunchRank();
+
 /// True when this build has the MPI component.
 bool HaveMpi();
 

@@ -379,14 +379,13 @@ std::uint64_t Fnv1a64(const std::string& text) {
 BatchScenario LoadBatchScenario(const std::string& path, const std::vector<std::string>& sets,
                                 const std::vector<std::string>& randomize) {
   BatchScenario out;
-  const ParamTable& table = ParamTable::Scenario();
   const std::string prefix = "randomize.";
   if (!path.empty()) {
     for (const IniEntry& e : ReadIni(path)) {
       if (e.key.compare(0, prefix.size(), prefix) == 0) {
         out.randomizer.Add(e.key.substr(prefix.size()), e.value, e.origin);
-      } else if (!ApplyPluginEntry(out.config, e)) {
-        table.Apply(out.config, e);
+      } else {
+        ApplyScenarioEntry(out.config, e);  // table keys, [plugin] and [events] as in run
       }
     }
   }
@@ -401,7 +400,7 @@ BatchScenario LoadBatchScenario(const std::string& path, const std::vector<std::
       throw InputError(e.origin + ": key '" + e.key +
                        "' is also randomised; drop the --set or the randomize entry");
     }
-    if (!ApplyPluginEntry(out.config, e)) table.Apply(out.config, e);
+    ApplyScenarioEntry(out.config, e);
   }
   ValidateScenario(out.config);
   return out;

@@ -67,6 +67,19 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
     }
   }
   const std::vector<std::string> available = control::ControllerNames();
+  // every experiment's scenario with the --set overrides checked before the directory is
+  // locked (and so created)
+  for (std::size_t x = 0; x < all.size(); ++x) {
+    if (reproduce.only.empty() || std::find(reproduce.only.begin(), reproduce.only.end(),
+                                            static_cast<int>(x) + 1) != reproduce.only.end()) {
+      (void)LoadBatchScenario(all[x].config, reproduce.sets, {});
+    }
+  }
+  if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
+    throw InputError("--episodes " + std::to_string(options.episodes) +
+                     ": expected an integer in [1, " + std::to_string(kMaxEpisodes) + "]");
+  }
+  const auto lock = LockOutputDir(out_dir, OutputKind::kReproduce, "reproduce");
   std::ostringstream md;
   md << "# The reference study's experiments (model.md §7), regenerated\n\n"
      << options.episodes << " episodes per cell, master seed " << options.seed
@@ -112,6 +125,9 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
     out << "\n" << e.title << " (" << e.config << ")\n" << std::flush;
     const std::vector<CellResult> results =
         RunCells(e.config, reproduce.sets, {}, cells, out_dir + "/" + e.id, options);
+    if (const std::string lost = LostCellsText(results); !lost.empty()) {
+      throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written
+    }
     auto cell_of = [&](std::size_t c, std::size_t k) -> const CellResult& {
       return results[c * controllers.size() + k];
     };

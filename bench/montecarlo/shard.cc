@@ -8,9 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bench/montecarlo/batch.h"
-#include "bench/io/errors.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
+#include "bench/montecarlo/batch.h"
 #include "bench/montecarlo/randomize.h"
 
 namespace deltabench::bench {
@@ -99,7 +100,7 @@ void CopyTelemetry(const Shard& s, const std::string& out_dir, MergeReport* repo
   if (files.empty()) return;
   PrepareOutputDir(out_dir + "/telemetry");
   for (const fs::path& f : files) {
-    fs::copy_file(f, fs::path(out_dir) / "telemetry" / f.filename(), fs::copy_options::overwrite_existing);
+    CopyFileDurably(f.string(), (fs::path(out_dir) / "telemetry" / f.filename()).string());
     ++report->telemetry_files;
   }
 }
@@ -192,13 +193,24 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
     if (absent.size() > 10) list += ", ...";
     throw InputError("merge: " + std::to_string(absent.size()) + " episode(s) missing from the shards: " + list);
   }
-  if (fs::exists(out_dir + "/manifest.json") || fs::exists(out_dir + "/episodes.csv")) {
-    throw InputError("merge: --out " + out_dir + " already holds a batch; choose another directory");
-  }
   if (fs::exists(out_dir) && !fs::is_directory(out_dir)) {
     throw InputError("merge: --out " + out_dir + ": exists and is not a directory");
   }
-  PrepareOutputDir(out_dir);
+  if (fs::exists(out_dir + "/manifest.json")) {
+    throw InputError("merge: --out " + out_dir +
+                     " already holds a batch; choose another directory");
+  }
+  // the shards stay as they are while they are read (no batch --resume on one meanwhile)
+  std::vector<std::shared_ptr<const OutputDirLock>> shard_locks;
+  for (const Shard& s : shards) {
+    shard_locks.push_back(LockOutputDir(s.dir, OutputKind::kBatch, "merge"));
+  }
+  const auto lock = LockOutputDir(out_dir, OutputKind::kBatch, "merge");
+  // the manifest is written last: without one, what is there is an interrupted merge
+  if (fs::exists(out_dir + "/manifest.json")) {
+    throw InputError("merge: --out " + out_dir +
+                     " already holds a batch; choose another directory");
+  }
 
   // ------------------------------------------------ the files of a single run
   MergeReport report;

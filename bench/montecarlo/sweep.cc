@@ -215,10 +215,12 @@ void ValidateMetricNames(const std::vector<std::string>& metrics, const std::str
   if (metrics.empty()) throw InputError(option + ": no metric given");
 }
 
-std::vector<CellResult> RunCells(const std::string& config_path, const std::vector<std::string>& sets,
+std::vector<CellResult> RunCells(const std::string& config_path,
+                                 const std::vector<std::string>& sets,
                                  const std::vector<std::string>& randomize,
                                  const std::vector<CellSpec>& cells, const std::string& out_dir,
-                                 const BatchOptions& options) {
+                                 const BatchOptions& options,
+                                 std::shared_ptr<const OutputDirLock>* lock, OutputKind kind) {
   const BatchScenario base = LoadBatchScenario(config_path, sets, randomize);
   std::vector<BatchCell> batch;
   for (const CellSpec& spec : cells) {
@@ -248,6 +250,11 @@ std::vector<CellResult> RunCells(const std::string& config_path, const std::vect
     }
     batch.push_back(std::move(c));
   }
+  if (lock != nullptr && MpiLaunchRank() == 0) {
+    *lock = LockOutputDir(
+        out_dir, kind,
+        options.command_line.size() > 1 ? options.command_line[1] : std::string("sweep"));
+  }
   BatchReport report;
   if (MpiLaunchRanks() > 1) {
     // every cell's episodes spread over the ranks in one pass; only rank 0 reads them back
@@ -263,11 +270,23 @@ std::vector<CellResult> RunCells(const std::string& config_path, const std::vect
     r.spec = cells[i];
     r.dir = batch[i].out_dir;
     r.ran = i < report.cells.size() ? report.cells[i].ran : 0;
+    r.lost = i < report.cells.size() ? report.cells[i].lost : 0;
     r.table = ReadEpisodeTable(r.dir + "/episodes.csv");
     r.summary = SummarizeTable(r.table);
     results.push_back(std::move(r));
   }
   return results;
+}
+
+std::string LostCellsText(const std::vector<CellResult>& cells) {
+  std::string text;
+  for (const CellResult& c : cells) {
+    if (c.lost == 0) continue;
+    text += c.dir + ": " + std::to_string(c.lost) + " of " + std::to_string(c.summary.episodes) +
+            " episodes were lost to the bench or the machine (statuses killed / bench_error in "
+            "its episodes.csv): run the same command with --resume to fly them again\n";
+  }
+  return text;
 }
 
 std::vector<PairedRow> PairedComparisons(const std::vector<CellResult>& cells,
@@ -402,8 +421,13 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
     throw InputError("--compare " + sweep.compare_key + ": not a swept key");
   }
   const std::vector<CellSpec> cells = GridCells(axes);
-  const std::vector<CellResult> results = RunCells(config_path, sets, randomize, cells, out_dir, options);
+  std::shared_ptr<const OutputDirLock> lock;
+  const std::vector<CellResult> results =
+      RunCells(config_path, sets, randomize, cells, out_dir, options, &lock, OutputKind::kSweep);
   if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
+  if (const std::string lost = LostCellsText(results); !lost.empty()) {
+    throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written
+  }
 
   // sweep.csv: every statistic of every metric of every cell
   std::string csv = "cell";

@@ -59,18 +59,28 @@ struct CellResult {
   EpisodeTable table;
   BatchSummary summary;
   std::int64_t ran{0};  ///< episodes run by this invocation (the rest were resumed)
+  std::int64_t lost{0};  ///< rows lost to the bench or the machine (CellReport::lost)
 };
+
+/// "DIR: K of N episodes were lost to the bench or the machine ...: run the same command
+/// with --resume ..." for each cell with lost rows, one line each ("" when none).
+std::string LostCellsText(const std::vector<CellResult>& cells);
 
 /// Builds the cells (LoadBatchScenario of `config_path` with `sets` + the cell's own
 /// overrides and `randomize`), runs them all on one worker pool into OUT/cells/<dir_name>
 /// and reads back their tables. Under an MPI launch with more than one rank the episodes of
 /// every cell are spread over the ranks in one pass (RunBatchesMpi) and only rank 0 reads
-/// the tables back: the other ranks get an empty result. Throws InputError when a cell
-/// overrides a randomised key, and whatever RunBatches throws.
-std::vector<CellResult> RunCells(const std::string& config_path, const std::vector<std::string>& sets,
+/// the tables back: the other ranks get an empty result. With `lock` (and on rank 0), once
+/// the cells are checked, locks `out_dir` as a directory of `kind` (bench/io/output_dir.h)
+/// and hands the lock over. Throws InputError when a cell overrides a randomised key, and
+/// whatever RunBatches throws.
+std::vector<CellResult> RunCells(const std::string& config_path,
+                                 const std::vector<std::string>& sets,
                                  const std::vector<std::string>& randomize,
                                  const std::vector<CellSpec>& cells, const std::string& out_dir,
-                                 const BatchOptions& options);
+                                 const BatchOptions& options,
+                                 std::shared_ptr<const OutputDirLock>* lock = nullptr,
+                                 OutputKind kind = OutputKind::kNone);
 
 /// Paired comparison of a candidate against a baseline cell on the same episodes.
 struct PairedRow {
@@ -97,7 +107,9 @@ struct SweepOptions {
 /// Runs a sweep and writes OUT/sweep.csv (one row per cell x metric with every statistic),
 /// OUT/sweep.md (the table and the paired comparisons), OUT/paired.csv, OUT/<metric>.png
 /// and OUT/manifest.json; prints the table to `out`. Returns the exit code: 0 once every
-/// cell is complete (failed episodes are results, counted in the failure rates).
+/// cell is complete (failed episodes are results, counted in the failure rates). Throws
+/// std::runtime_error (exit 1) naming the cells, and writes no table, when episodes were
+/// lost to the bench or the machine (--resume runs them again).
 int RunSweep(const std::string& config_path, const std::vector<std::string>& sets,
              const std::vector<std::string>& randomize, const std::vector<SweepAxis>& axes,
              const SweepOptions& sweep, const std::string& out_dir, const BatchOptions& options,

@@ -13,7 +13,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -29,6 +28,9 @@ struct Worker {
   int result_fd{-1};  // parent reads result lines
   std::string buffer;
   std::optional<BatchTask> in_flight;
+  Clock::time_point started;  // of the task in flight
+  double limit_s{0.0};        // its time limit (<= 0: none)
+  bool timed_out{false};      // killed by the watchdog
 };
 
 [[noreturn]] void WorkerMain(int task_fd, int result_fd, pid_t parent, const TaskRun& run) {
@@ -62,30 +64,48 @@ struct Worker {
   }
 }
 
-std::string DescribeExit(int status) {
+// the signals a process raises on itself through a fault of its code
+bool FaultSignal(int sig) {
+  return sig == SIGSEGV || sig == SIGBUS || sig == SIGFPE || sig == SIGILL || sig == SIGABRT ||
+         sig == SIGTRAP || sig == SIGSYS;
+}
+
+WorkerEnd DescribeExit(int status) {
+  WorkerEnd end;
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     const char* name = ::strsignal(sig);
-    return "worker process killed by signal " + std::to_string(sig) + " (" +
-           (name ? name : "unknown") + ") during the episode";
+    end.from_outside = !FaultSignal(sig);
+    end.reason = "worker process killed by signal " + std::to_string(sig) + " (" +
+                 (name ? name : "unknown") + ") during the episode";
+    if (end.from_outside) end.reason += ", from outside (e.g. the out-of-memory killer)";
+    return end;
   }
   if (WIFEXITED(status)) {
-    return "worker process exited with status " + std::to_string(WEXITSTATUS(status)) +
-           " during the episode";
+    end.reason = "worker process exited with status " + std::to_string(WEXITSTATUS(status)) +
+                 " during the episode";
+    return end;
   }
-  return "worker process ended during the episode";
+  end.reason = "worker process ended during the episode";
+  return end;
+}
+
+std::string Seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", s);
+  return buf;
 }
 
 class Pool {
  public:
   Pool(const std::vector<BatchTask>& tasks, const WorkerPoolOptions& options, const TaskRun& run,
        const TaskRecord& record)
-      : options_(options), run_(run), record_(record), pending_(tasks.begin(), tasks.end()) {}
+      : options_(options), run_(run), record_(record), tasks_(tasks) {}
 
   void Run() {
-    total_ = static_cast<std::int64_t>(pending_.size());
+    total_ = static_cast<std::int64_t>(tasks_.size());
     start_ = Clock::now();
-    for (int w = 0; w < std::max(1, options_.jobs) && !pending_.empty(); ++w) Spawn();
+    for (int w = 0; w < std::max(1, options_.jobs) && Pending(); ++w) Spawn();
     while (Alive() > 0) {
       std::vector<pollfd> fds;
       std::vector<std::size_t> who;
@@ -100,12 +120,26 @@ class Pool {
       for (std::size_t k = 0; ready > 0 && k < fds.size(); ++k) {
         if (fds[k].revents != 0) Service(who[k]);
       }
+      Watchdog();
       Progress(false);
     }
     Progress(true);
   }
 
  private:
+  bool Pending() const { return next_ < tasks_.size(); }
+
+  // kills the workers whose task has run past its limit; their end of file follows
+  void Watchdog() {
+    const auto now = Clock::now();
+    for (Worker& w : workers_) {
+      if (!w.in_flight || w.timed_out || w.limit_s <= 0.0 || w.result_fd < 0) continue;
+      if (std::chrono::duration<double>(now - w.started).count() <= w.limit_s) continue;
+      w.timed_out = true;
+      ::kill(w.pid, SIGKILL);
+    }
+  }
+
   std::size_t Alive() const {
     return static_cast<std::size_t>(std::count_if(workers_.begin(), workers_.end(),
                                                   [](const Worker& w) { return w.result_fd >= 0; }));
@@ -156,12 +190,12 @@ class Pool {
   void Feed(std::size_t w) {
     Worker& worker = workers_[w];
     if (worker.task_fd < 0) return;
-    if (pending_.empty()) {
+    if (!Pending()) {
       ::close(worker.task_fd);
       worker.task_fd = -1;
       return;
     }
-    const BatchTask t = pending_.front();
+    const BatchTask t = tasks_[next_];
     try {
       WriteAll(worker.task_fd, std::to_string(t.cell) + " " + std::to_string(t.index) + "\n");
     } catch (const std::exception&) {
@@ -170,8 +204,10 @@ class Pool {
       worker.task_fd = -1;
       return;
     }
-    pending_.pop_front();
+    ++next_;
     worker.in_flight = t;
+    worker.started = Clock::now();
+    worker.limit_s = options_.time_limit_s ? options_.time_limit_s(t) : 0.0;
   }
 
   void Service(std::size_t w) {
@@ -186,7 +222,8 @@ class Pool {
         workers_[w].buffer.erase(0, nl + 1);
         if (workers_[w].in_flight) Record(*workers_[w].in_flight, line);
         workers_[w].in_flight.reset();
-        Feed(w);
+        // a worker the watchdog has killed (its row came in just before) takes no more
+        if (!workers_[w].timed_out) Feed(w);
       }
       return;
     }
@@ -204,9 +241,17 @@ class Pool {
     if (worker.in_flight) {
       const BatchTask t = *worker.in_flight;
       worker.in_flight.reset();
-      Record(t, options_.crashed(t, DescribeExit(status)));
+      WorkerEnd how;
+      if (worker.timed_out) {
+        how.timed_out = true;
+        how.reason = "the episode ran past its time limit of " + Seconds(worker.limit_s) +
+                     " s (--episode-timeout); its worker was killed";
+      } else {
+        how = DescribeExit(status);
+      }
+      Record(t, options_.ended(t, how));
     }
-    if (!pending_.empty()) Spawn();
+    if (Pending()) Spawn();
   }
 
   void Record(const BatchTask& t, const std::string& result) {
@@ -242,7 +287,8 @@ class Pool {
   const WorkerPoolOptions& options_;
   const TaskRun& run_;
   const TaskRecord& record_;
-  std::deque<BatchTask> pending_;
+  const std::vector<BatchTask>& tasks_;
+  std::size_t next_{0};  // the next task to hand out
   std::vector<Worker> workers_;
   std::int64_t total_{0};
   std::int64_t done_{0};

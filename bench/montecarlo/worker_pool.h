@@ -11,9 +11,11 @@
 /// process (Bullet keeps process-wide globals, so never threads); the parent hands out one
 /// task at a time over a pipe and reads each result (one line of text) back over another,
 /// so a fast worker takes more tasks than a slow one. A worker that dies during a task (a
-/// signal such as SIGSEGV, an exit) gives that task the result `crashed(task, reason)`, and
-/// a replacement worker takes over the remaining tasks. Workers die with the parent
-/// (PR_SET_PDEATHSIG), so a killed batch leaves no orphans.
+/// signal such as SIGSEGV or SIGKILL, an exit) gives that task the result
+/// `ended(task, how)`, and a replacement worker takes over the remaining tasks. A watchdog
+/// in the parent's poll loop (250 ms ticks) kills a worker whose task has run past its time
+/// limit (SIGKILL) and gives the task `ended(task, how)` with how.timed_out. Workers die
+/// with the parent (PR_SET_PDEATHSIG), so a killed batch leaves no orphans.
 namespace deltabench::bench {
 
 /// One episode of one cell of a batch.
@@ -28,14 +30,28 @@ using TaskRun = std::function<std::string(const BatchTask&)>;
 /// results arrive.
 using TaskRecord = std::function<void(const BatchTask&, const std::string& result)>;
 
+/// How a worker ended during a task.
+struct WorkerEnd {
+  /// The watchdog killed it: the task ran past its time limit.
+  bool timed_out{false};
+  /// It was killed by a signal that its own code does not raise (SIGKILL, SIGTERM, ...:
+  /// the OOM killer, a user, a scheduler), not by a fault of its own (SIGSEGV, SIGBUS,
+  /// SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS) nor by an exit.
+  bool from_outside{false};
+  /// "worker process killed by signal 9 (Killed) during the episode", ...
+  std::string reason;
+};
+
 struct WorkerPoolOptions {
   int jobs{1};                       ///< worker processes (at least 1)
   std::ostream* progress{nullptr};   ///< done/total, rate, ETA and failures (or null)
   /// Descriptors of the parent's that a worker closes right after the fork (e.g. its
-  /// output files).
+  /// output files and locks).
   std::vector<int> parent_only_fds;
-  /// The result of a task whose worker died, with `reason` saying how.
-  std::function<std::string(const BatchTask&, const std::string& reason)> crashed;
+  /// The result of a task whose worker died or was killed by the watchdog.
+  std::function<std::string(const BatchTask&, const WorkerEnd& how)> ended;
+  /// The wall-clock limit of a task [s] (null, or <= 0: none).
+  std::function<double(const BatchTask&)> time_limit_s;
   /// Whether a result is a failed flight (counted in the progress line); null: none is.
   std::function<bool(const std::string& result)> failed;
 };

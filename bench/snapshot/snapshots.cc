@@ -146,8 +146,8 @@ struct EpisodeSnapshotter::Impl {
         render::Camera::FromPreset(preset, s.p_WB, render::Yaw(s.q_WB), s.p_WE);
     const render::Image image = renderer->Render(builder.scene(), cam, spec.width, spec.height);
     const std::string path = out_dir + "/" + frame->second;
-    render::WritePng(image, path + ".partial");
-    std::filesystem::rename(path + ".partial", path);
+    const std::vector<std::uint8_t> png = render::EncodePng(image);
+    WriteFileAtomic(path, std::string(png.begin(), png.end()));
     written.push_back(path);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -277,7 +277,7 @@ void AssembleVideo(const std::string& dir, const std::string& prefix, double fps
   }
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
-  const std::string partial = mp4_path + ".partial.mp4";
+  const std::string partial = mp4_path + kTemporarySuffix + ".mp4";  // ffmpeg picks by extension
   const std::string log_path = mp4_path + ".log";
   // H.264 wants even dimensions; yuv420p plays everywhere
   std::vector<std::string> argv_s = {ffmpeg,       "-y",
@@ -295,7 +295,7 @@ void AssembleVideo(const std::string& dir, const std::string& prefix, double fps
     std::remove(partial.c_str());
     throw std::runtime_error("ffmpeg failed making " + mp4_path + ": " + run.log);
   }
-  std::filesystem::rename(partial, mp4_path);
+  PublishFile(partial, mp4_path);
 }
 
 // ---- run and batch ------------------------------------------------------------------

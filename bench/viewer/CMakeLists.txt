@@ -24,5 +24,7 @@ deltabench_module(viewer
 
 deltabench_test(viewer_test SOURCES test/viewer_test.cc
   DEPS deltabench::viewer deltabench::cli LABELS viewer)
-target_compile_definitions(viewer_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
-add_dependencies(viewer_test deltabench)
+if(DELTABENCH_BUILD_TESTS)
+  target_compile_definitions(viewer_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+  add_dependencies(viewer_test deltabench)
+endif()

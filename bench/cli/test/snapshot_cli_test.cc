@@ -49,7 +49,9 @@ TEST(SnapshotCliTest, WritesTheRequestedFramesAtTheRequestedSize) {
     frames.push_back(img);
   }
   EXPECT_NE(frames[0].rgb, frames[1].rgb);  // two moments, two pictures
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 2);
+  // the two frames and the directory's lock (bench/io/output_dir.h)
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 3);
+  EXPECT_TRUE(fs::exists(dir / ".lock"));
 }
 
 TEST(SnapshotCliTest, BadArgumentsExitTwo) {
@@ -131,9 +133,12 @@ int Mp4SampleCount(const std::string& bytes, std::size_t begin = 0,
   return -1;
 }
 
+// the files of an output directory but its lock (bench/io/output_dir.h)
 std::set<std::string> Files(const fs::path& dir) {
   std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename() != ".lock") names.insert(e.path().filename().string());
+  }
   return names;
 }
 

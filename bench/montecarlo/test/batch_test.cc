@@ -409,7 +409,79 @@ TEST(Batch, KeepsTelemetryByPolicy) {
   EXPECT_THROW(ParseTelemetryPolicy("some"), InputError);
 }
 
+TEST(Batch, EpisodeEndingBeforeTheSettleTimeHasNoWindowedMetrics) {
+  // a 5 kg payload the vehicle cannot lift: on the ground at t = 0.482 s, before 1.9 s
+  const std::string dir = FreshDir("early");
+  std::string out, err;
+  ASSERT_EQ(Cli({"batch", kConfig, "--episodes", "2", "--set", "payload.mass=5", "--set",
+                 "episode.duration=2", "--set", "episode.settle_time=1.9", "-q", "--out", dir},
+                &out, &err),
+            0)
+      << err;
+  const std::string csv = Slurp(dir + "/episodes.csv");
+  // base_rmse .. servo_saturation_time empty; closure_error_max and duration over all ticks;
+  // the time in the reason to six significant digits
+  EXPECT_NE(csv.find(",,,,,,,,,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.482,ground_contact,vehicle touched the ground at t = 0.482 s\n"),
+            std::string::npos)
+      << csv;
+  const std::string json = Slurp(dir + "/summary.json");
+  EXPECT_NE(json.find("\"count\": 0,\n      \"mean\": null"), std::string::npos) << json;
+}
+
+TEST(BatchCli, EventsOfTheScenarioFileWorkInBatchAndSweep) {
+  // configs/payload_release.ini: [events] release = 5 payload.release
+  const std::string dir = FreshDir("events");
+  std::string out, err;
+  ASSERT_EQ(Cli({"batch", "configs/payload_release.ini", "--episodes", "2", "--set",
+                 "episode.duration=6", "-q", "--out", dir + "/batch"},
+                &out, &err),
+            0)
+      << err;
+  EXPECT_NE(Slurp(dir + "/batch/manifest.json").find("\"text\": \"5 payload.release\""),
+            std::string::npos);
+  ASSERT_EQ(Cli({"sweep", "configs/payload_release.ini", "--sweep", "controller=px4,ndob",
+                 "--episodes", "1", "--set", "episode.duration=6", "-q", "--out", dir + "/sweep"},
+                &out, &err),
+            0)
+      << err;
+  // the event is part of the batch's identity: a batch without it is another batch
+  EXPECT_EQ(Cli({"batch", "configs/payload_release.ini", "--episodes", "2", "--set",
+                 "episode.duration=6", "--set", "events.release=5.5 payload.release", "-q",
+                 "--resume", "--out", dir + "/batch"},
+                &out, &err),
+            2);
+  EXPECT_NE(err.find("holds a different batch"), std::string::npos) << err;
+}
+
 // ---------------------------------------------------------------- bad input
+
+TEST(BatchCli, OutOfRangeCountsSeedsAndTimeoutsAreExitTwo) {
+  const std::string dir = FreshDir("bounds");
+  std::string err;
+  EXPECT_EQ(Cli({"batch", kConfig, "--episodes", "1000000000000", "--out", dir}, &err), 2);
+  EXPECT_NE(err.find("--episodes 1000000000000: expected an integer in [1, 1000000000]"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(Cli({"batch", kConfig, "--episodes", "20000000", "--out", dir}, &err), 2);
+  EXPECT_NE(err.find("split the batch with --shard K/N"), std::string::npos) << err;
+  EXPECT_EQ(Cli({"batch", kConfig, "--episodes", "2", "--seed", "-1", "--out", dir}, &err), 2);
+  EXPECT_NE(err.find("--seed '-1': expected an integer in [0, 18446744073709551615]"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(Cli({"run", kConfig, "--seed", "-1"}, &err), 2);
+  EXPECT_EQ(Cli({"batch", kConfig, "--episodes", "2", "--episode-timeout", "-1", "--out", dir},
+                &err),
+            2);
+  EXPECT_NE(err.find("--episode-timeout -1: expected seconds"), std::string::npos) << err;
+  EXPECT_EQ(Cli({"sweep", kConfig, "--sweep", "controller=px4,ndob", "--episodes", "0", "--out",
+                 dir},
+                &err),
+            2);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(DefaultEpisodeTimeout(1.0), 60.0);
+  EXPECT_EQ(DefaultEpisodeTimeout(20.0), 400.0);
+}
 
 TEST(BatchCli, BadInputIsExitTwoAndWritesNothing) {
   const std::string dir = FreshDir("bad");
