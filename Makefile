@@ -10,7 +10,7 @@ ifeq ($(WERROR),1)
 CMAKE_QUIET += -DDELTABENCH_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan bench images format clean
+.PHONY: all deps configure build demo test test-asan fuzz bench images format clean
 
 all: build
 
@@ -37,6 +37,14 @@ test-asan: deps
 	@test -f build/asan-ubsan/CMakeCache.txt || cmake --preset asan-ubsan $(CMAKE_QUIET) >/dev/null
 	@cmake --build build/asan-ubsan -j $(JOBS) --target unit_physics_tests -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
 	@cd build/asan-ubsan && ctest --output-on-failure -j $(JOBS) -L 'unit|physics'
+
+# the fuzz targets (tests/fuzz: INI reader, --set, events) under ASan + UBSan with clang's
+# libFuzzer, FUZZ_SECONDS each from a seed corpus of configs/ (builds only those)
+FUZZ_SECONDS ?= 25
+fuzz: deps
+	@test -f build/fuzz/CMakeCache.txt || cmake --preset fuzz $(CMAKE_QUIET) >/dev/null
+	@cmake --build build/fuzz -j $(JOBS) --target fuzz_ini fuzz_set fuzz_event -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
+	@scripts/run-fuzz build/fuzz $(FUZZ_SECONDS)
 
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf

@@ -5,11 +5,19 @@
  *   BROKEN_ABI_VERSION     dbc_abi_version returns 999
  *   BROKEN_NAN             a NaN thrust from t >= 1 s
  *   BROKEN_ERROR           dbc_update returns 3 with a message from t >= 0.5 s
+ *   BROKEN_LOOP            dbc_update never returns from t >= 0.5 s; with the environment
+ *                          variable DELTABENCH_TEST_HOLD set, only while that file exists
+ *   BROKEN_SEGV            dbc_update dereferences a null pointer at t >= 0.5 s (SIGSEGV)
+ *   BROKEN_EXIT            dbc_update calls exit(0) at t >= 0.5 s
  * Otherwise a hover-thrust controller (level attitude, arm still).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#ifdef BROKEN_LOOP
+#include <time.h>
+#include <unistd.h>
+#endif
 
 #include "control/plugin_abi.h"
 
@@ -55,6 +63,28 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
     snprintf(error, error_size, "estimator diverged (test)");
     return 3;
   }
+#endif
+#ifdef BROKEN_LOOP
+  if (o->t >= 0.5) {
+    const char* hold = getenv("DELTABENCH_TEST_HOLD");
+    volatile unsigned long spins = 0;
+    while (hold == NULL || access(hold, F_OK) == 0) {
+      ++spins;
+      if (hold != NULL) {
+        const struct timespec nap = {0, 1000000};
+        nanosleep(&nap, NULL);
+      }
+    }
+  }
+#endif
+#ifdef BROKEN_SEGV
+  if (o->t >= 0.5) {
+    volatile int* volatile nowhere = NULL;
+    cmd->thrust = *nowhere;
+  }
+#endif
+#ifdef BROKEN_EXIT
+  if (o->t >= 0.5) exit(0);
 #endif
   (void)o;
   return 0;

@@ -1,12 +1,13 @@
 # Controllers under test for the suite: the example plug-in (its own CMake project, built
-# here) and tiny broken plug-ins for the error paths, all plain C against
+# here) and tiny broken plug-ins for the error paths (and the fault-injection suite's looping,
+# crashing and exiting ones), all plain C against
 # control/plugin_abi.h. Included from the top level before bench/, so that every test
 # directory sees DELTABENCH_PLUGIN_DEFINITIONS (the plug-ins' paths as compile
 # definitions) and DELTABENCH_TEST_PLUGINS (their targets).
 enable_language(C)
 add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin
   ${CMAKE_BINARY_DIR}/examples/controller_plugin)
-set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR)
+set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR LOOP SEGV EXIT)
 set(DELTABENCH_TEST_PLUGINS pd_controller)
 foreach(kind IN LISTS DELTABENCH_BROKEN_PLUGINS)
   string(TOLOWER ${kind} lower)
@@ -24,4 +25,7 @@ set(DELTABENCH_PLUGIN_DEFINITIONS
   DELTABENCH_BROKEN_MISSING_UPDATE="$<TARGET_FILE:broken_missing_update>"
   DELTABENCH_BROKEN_ABI_VERSION="$<TARGET_FILE:broken_abi_version>"
   DELTABENCH_BROKEN_NAN="$<TARGET_FILE:broken_nan>"
-  DELTABENCH_BROKEN_ERROR="$<TARGET_FILE:broken_error>")
+  DELTABENCH_BROKEN_ERROR="$<TARGET_FILE:broken_error>"
+  DELTABENCH_BROKEN_LOOP="$<TARGET_FILE:broken_loop>"
+  DELTABENCH_BROKEN_SEGV="$<TARGET_FILE:broken_segv>"
+  DELTABENCH_BROKEN_EXIT="$<TARGET_FILE:broken_exit>")

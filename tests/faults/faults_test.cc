@@ -1,0 +1,599 @@
+// The fault-injection suite: the deltabench command as the disk, the clock and other
+// processes treat it. Each test runs the binary, injects one fault (a failing write, fsync
+// or rename through tests/faults/fault_shim.c, a SIGKILL at a rename, a worker killed from
+// outside, a controller that loops, crashes or exits, a second command on the same
+// directory, a directory of another kind) and asserts the exit code, that the message
+// names the file, that nothing under a final name is incomplete, and the final bytes after
+// the command that finishes the job.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Files = std::map<std::string, std::string>;  // relative path -> bytes
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A fresh directory for one case (absolute), removed first if an earlier run left it.
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir =
+      fs::absolute(fs::path(::testing::TempDir()) / "faults" / std::to_string(::getpid()) / name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// The config files of the repository, by absolute path (the command runs elsewhere).
+std::string Config(const std::string& name) { return fs::absolute("configs/" + name).string(); }
+
+struct Result {
+  int code{-1};   ///< exit status, or -1 when killed by a signal
+  int signal{0};  ///< the signal that ended it
+  std::string out, err;
+  std::string Text() const {
+    return "exit " + std::to_string(code) + " signal " + std::to_string(signal) + "\n--- stdout\n" +
+           out + "--- stderr\n" + err;
+  }
+};
+
+/// A deltabench process started in `cwd` with `env` added to the environment.
+class Command {
+ public:
+  Command(const std::vector<std::string>& args, const fs::path& cwd,
+          const std::vector<std::string>& env = {}) {
+    static int serial = 0;
+    const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++serial);
+    out_path_ = fs::temp_directory_path() / ("dbfault_out_" + tag);
+    err_path_ = fs::temp_directory_path() / ("dbfault_err_" + tag);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      const int out = ::open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(out, 1);
+      ::dup2(err, 2);
+      const int null = ::open("/dev/null", O_RDONLY);
+      ::dup2(null, 0);
+      if (::chdir(cwd.c_str()) != 0) ::_exit(126);
+      for (const std::string& e : env) ::putenv(const_cast<char*>(e.c_str()));
+      std::vector<char*> argv;
+      std::string binary = DELTABENCH_BINARY;
+      argv.push_back(binary.data());
+      std::vector<std::string> copy = args;
+      for (std::string& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(binary.c_str(), argv.data());
+      ::_exit(127);
+    }
+  }
+  Command(const Command&) = delete;
+  Command& operator=(const Command&) = delete;
+  ~Command() {
+    if (pid_ > 0 && !waited_) {
+      ::kill(-pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    std::error_code ec;
+    fs::remove(out_path_, ec);
+    fs::remove(err_path_, ec);
+  }
+
+  [[nodiscard]] pid_t pid() const { return pid_; }
+
+  /// Waits for the end (at most `timeout_s`, then kills the process group).
+  Result Wait(double timeout_s = 120.0) {
+    Result r;
+    int status = 0;
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (true) {
+      const pid_t done = ::waitpid(pid_, &status, WNOHANG);
+      if (done == pid_) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(-pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        r.err = "(killed by the test after " + std::to_string(timeout_s) + " s)\n";
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    waited_ = true;
+    ::kill(-pid_, SIGKILL);  // what it left behind (workers die with it anyway)
+    if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    r.out = Slurp(out_path_);
+    r.err += Slurp(err_path_);
+    return r;
+  }
+
+ private:
+  pid_t pid_{-1};
+  bool waited_{false};
+  fs::path out_path_, err_path_;
+};
+
+Result Deltabench(const std::vector<std::string>& args, const fs::path& cwd,
+                  const std::vector<std::string>& env = {}, double timeout_s = 120.0) {
+  Command c(args, cwd, env);
+  return c.Wait(timeout_s);
+}
+
+/// Every regular file under `dir` but the directory lock, by relative path.
+Files ReadTree(const fs::path& dir) {
+  Files files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file() || e.path().filename() == ".lock") continue;
+    files[fs::relative(e.path(), dir).string()] = Slurp(e.path());
+  }
+  return files;
+}
+
+bool IsTemporary(const std::string& path) { return path.find(".partial") != std::string::npos; }
+
+/// The fault shim's environment: the N-th `op` on a path matching `pattern` gets `action`.
+std::vector<std::string> Fault(const std::string& op, const std::string& pattern, long nth,
+                               const std::string& action, const std::string& log = "") {
+  std::vector<std::string> env = {std::string("LD_PRELOAD=") + DELTABENCH_FAULT_SHIM,
+                                  "DBFAULT_OP=" + op, "DBFAULT_PATH=" + pattern,
+                                  "DBFAULT_NTH=" + std::to_string(nth), "DBFAULT_ACTION=" + action};
+  if (!log.empty()) env.push_back("DBFAULT_LOG=" + log);
+  return env;
+}
+
+/// The calls `op` on paths matching `pattern` that `args` makes, as the shim logs them
+/// ("OP PATH" lines), from a run without a fault.
+std::vector<std::string> Calls(const std::vector<std::string>& args, const std::string& op,
+                               const std::string& pattern, const std::string& name) {
+  const fs::path dir = FreshDir(name);
+  const std::string log = (dir / "calls.log").string();
+  const Result r = Deltabench(args, dir, Fault(op, pattern, 0, "ENOSPC", log));
+  EXPECT_EQ(r.code, 0) << r.Text();
+  std::vector<std::string> lines;
+  std::istringstream in(Slurp(log));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// A manifest without what differs between invocations of the same job (its command line).
+std::string ManifestCore(const std::string& text) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  j.erase("command_line");
+  return j.dump(2);
+}
+
+/// Expects `files` (what a command left) to hold nothing incomplete under a final name:
+/// each final file is byte-identical to the reference's, except the batch's append file
+/// and incomplete manifest, whose contents are checked as such; no temporary is named.
+void ExpectNothingHalfWritten(const Files& files, const Files& reference, const std::string& what) {
+  for (const auto& [path, bytes] : files) {
+    if (IsTemporary(path)) continue;  // not a final name
+    const auto ref = reference.find(path);
+    ASSERT_NE(ref, reference.end()) << what << ": unexpected file " << path;
+    if (path == "manifest.json") {
+      const nlohmann::json m = nlohmann::json::parse(bytes);                     // complete JSON
+      if (m.contains("batch") && !m["batch"]["complete"].get<bool>()) continue;  // marked so
+      EXPECT_EQ(ManifestCore(bytes), ManifestCore(ref->second)) << what << ": " << path;
+      continue;
+    }
+    if (path == "episodes.csv") {
+      // while a batch runs: its header and complete rows of the reference (or rows of the
+      // bench's failures, flown again by --resume); a last line cut by a kill is dropped
+      std::set<std::string> ref_lines;
+      std::istringstream rin(ref->second);
+      for (std::string l; std::getline(rin, l);) ref_lines.insert(l);
+      std::istringstream in(bytes);
+      for (std::string l; std::getline(in, l);) {
+        if (in.eof() && bytes.back() != '\n') break;
+        const bool bench =
+            l.find(",bench_error,") != std::string::npos || l.find(",killed,") != std::string::npos;
+        EXPECT_TRUE(ref_lines.count(l) || bench) << what << ": episodes.csv line " << l;
+      }
+      continue;
+    }
+    EXPECT_EQ(bytes, ref->second) << what << ": " << path << " is not the complete file";
+  }
+}
+
+/// Expects `files` to be the reference, byte for byte (manifests without the command line),
+/// and no temporary left.
+void ExpectSameFiles(const Files& files, const Files& reference, const std::string& what) {
+  std::set<std::string> names, ref_names;
+  for (const auto& [p, b] : files) names.insert(p);
+  for (const auto& [p, b] : reference) ref_names.insert(p);
+  EXPECT_EQ(names, ref_names) << what;
+  for (const auto& [path, bytes] : files) {
+    const auto ref = reference.find(path);
+    if (ref == reference.end()) continue;
+    if (path.size() >= 13 && path.compare(path.size() - 13, 13, "manifest.json") == 0) {
+      EXPECT_EQ(ManifestCore(bytes), ManifestCore(ref->second)) << what << ": " << path;
+    } else {
+      EXPECT_TRUE(bytes == ref->second) << what << ": " << path << " differs";
+    }
+  }
+}
+
+// ------------------------------------------------------------------ the jobs under test
+
+std::vector<std::string> RunArgs() {
+  return {"run",   Config("hover_arm_payload.ini"), "--duration", "1",
+          "--set", "episode.settle_time=0.5",       "--out",      "out"};
+}
+
+std::vector<std::string> BatchArgs() {
+  return {"batch",       Config("hover_arm_payload.ini"),
+          "--episodes",  "3",
+          "--jobs",      "1",
+          "--seed",      "7",
+          "--set",       "episode.duration=1",
+          "--set",       "episode.settle_time=0.5",
+          "--randomize", "payload.mass=uniform(0.1, 0.3)",
+          "--telemetry", "all",
+          "--quiet",     "--out",
+          "out"};
+}
+
+std::vector<std::string> With(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+const Files& Reference(const std::string& name, const std::vector<std::string>& args) {
+  static std::map<std::string, Files> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  const fs::path dir = FreshDir("reference_" + name);
+  const Result r = Deltabench(args, dir);
+  EXPECT_EQ(r.code, 0) << r.Text();
+  return cache[name] = ReadTree(dir / "out");
+}
+
+// the final name a shim-logged path stands for ("/x/out/summary.json.partial" ->
+// "summary.json")
+std::string FinalName(const std::string& logged) {
+  std::string path = logged.substr(logged.find(' ') + 1);
+  const auto partial = path.find(".partial");
+  if (partial != std::string::npos) path.resize(partial);
+  return fs::path(path).filename().string();
+}
+
+// ------------------------------------------------------------------ failing writes
+
+// `run`: every write, fsync and rename of its outputs fails once, in turn: exit 1 with the
+// file and the reason named, nothing incomplete under a final name, no temporary left.
+TEST(FaultsTest, RunReportsEveryFailedWriteAndLeavesNothingHalfWritten) {
+  const Files& reference = Reference("run", RunArgs());
+  ASSERT_EQ(reference.size(), 3u);
+  int cases = 0;
+  for (const auto& [op, action, reason] :
+       std::vector<std::array<std::string, 3>>{{"write", "ENOSPC", "No space left on device"},
+                                               {"fsync", "EIO", "Input/output error"},
+                                               {"rename", "EIO", "Input/output error"}}) {
+    const std::vector<std::string> calls = Calls(RunArgs(), op, "*/out*", "run_calls_" + op);
+    ASSERT_GE(calls.size(), 3u) << op;
+    for (std::size_t n = 1; n <= calls.size(); ++n) {
+      const std::string what = "run, " + op + " #" + std::to_string(n) + " (" + calls[n - 1] + ")";
+      const fs::path dir = FreshDir("run_" + op + std::to_string(n));
+      const Result r =
+          Deltabench(RunArgs(), dir, Fault(op, "*/out*", static_cast<long>(n), action));
+      EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
+      EXPECT_NE(r.err.find("cannot write '"), std::string::npos) << what << "\n" << r.err;
+      EXPECT_NE(r.err.find(reason), std::string::npos) << what << "\n" << r.err;
+      if (calls[n - 1].find(".partial") != std::string::npos) {
+        EXPECT_NE(r.err.find(FinalName(calls[n - 1]) + "'"), std::string::npos) << what << "\n"
+                                                                                << r.err;
+      }
+      const Files left = ReadTree(dir / "out");
+      for (const auto& [path, bytes] : left)
+        EXPECT_FALSE(IsTemporary(path)) << what << ": " << path;
+      ExpectNothingHalfWritten(left, reference, what);
+      ++cases;
+    }
+  }
+  std::printf("%d failing writes, fsyncs and renames of run\n", cases);
+}
+
+// `batch`: every write, fsync and rename of its outputs (the parent's episodes.csv,
+// summary and manifest, the workers' telemetry) fails once, in turn: exit 1 naming the
+// file, nothing incomplete under a final name; the same command with --resume then
+// finishes the batch byte-identical to an uninterrupted one.
+TEST(FaultsTest, BatchReportsEveryFailedWriteAndResumesToTheSameBytes) {
+  const Files& reference = Reference("batch", BatchArgs());
+  ASSERT_TRUE(reference.count("summary.json") && reference.count("telemetry/000002.csv"));
+  int cases = 0;
+  for (const auto& [op, action] : std::vector<std::array<std::string, 2>>{
+           {"write", "ENOSPC"}, {"fsync", "EIO"}, {"rename", "EDQUOT"}}) {
+    const std::vector<std::string> calls = Calls(BatchArgs(), op, "*/out*", "batch_calls_" + op);
+    ASSERT_GE(calls.size(), 6u) << op;
+    for (std::size_t n = 1; n <= calls.size(); ++n) {
+      const std::string what =
+          "batch, " + op + " #" + std::to_string(n) + " (" + calls[n - 1] + ")";
+      const fs::path dir = FreshDir("batch_" + op + std::to_string(n));
+      const Result r =
+          Deltabench(BatchArgs(), dir, Fault(op, "*/out*", static_cast<long>(n), action));
+      EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
+      EXPECT_NE(r.err.find("cannot write '"), std::string::npos) << what << "\n" << r.err;
+      if (calls[n - 1].find(".partial") != std::string::npos) {
+        EXPECT_NE(r.err.find(FinalName(calls[n - 1]) + "'"), std::string::npos) << what << "\n"
+                                                                                << r.err;
+      }
+      ExpectNothingHalfWritten(ReadTree(dir / "out"), reference, what);
+      const Result resumed = Deltabench(With(BatchArgs(), {"--resume"}), dir);
+      EXPECT_EQ(resumed.code, 0) << what << ", then --resume\n" << resumed.Text();
+      ExpectSameFiles(ReadTree(dir / "out"), reference, what + ", then --resume");
+      ++cases;
+    }
+  }
+  std::printf("%d failing writes, fsyncs and renames of batch, each resumed\n", cases);
+}
+
+// ------------------------------------------------------------------ kills
+
+// A SIGKILL right before and right after every rename of a batch (each file taking its
+// name, the parent's and the workers'), then what docs/cluster.md's Slurm script does:
+// --resume when there is a manifest.json, else the plain command. The result is the
+// uninterrupted batch, byte for byte.
+TEST(FaultsTest, BatchKilledAtEveryRenameFinishesToTheSameBytes) {
+  const Files& reference = Reference("batch", BatchArgs());
+  const std::vector<std::string> renames = Calls(BatchArgs(), "rename", "*/out*", "kill_calls");
+  ASSERT_GE(renames.size(), 6u);
+  int cases = 0;
+  for (const std::string mode : {"kill", "kill-after"}) {
+    for (std::size_t n = 1; n <= renames.size(); ++n) {
+      const std::string what =
+          mode + " at rename #" + std::to_string(n) + " (" + renames[n - 1] + ")";
+      const fs::path dir = FreshDir("kill_" + mode + std::to_string(n));
+      const Result killed =
+          Deltabench(BatchArgs(), dir, Fault("rename", "*/out*", static_cast<long>(n), mode));
+      const bool worker = renames[n - 1].find("/telemetry/") != std::string::npos;
+      if (worker) {
+        // a worker killed from outside: its episode is lost to the machine, the rest runs
+        EXPECT_EQ(killed.code, 1) << what << "\n" << killed.Text();
+        EXPECT_NE(killed.err.find("killed 1"), std::string::npos) << what << "\n" << killed.err;
+      } else {
+        EXPECT_EQ(killed.signal, SIGKILL) << what << "\n" << killed.Text();
+      }
+      ExpectNothingHalfWritten(ReadTree(dir / "out"), reference, what);
+      const bool has_manifest = fs::exists(dir / "out" / "manifest.json");
+      const Result again =
+          Deltabench(has_manifest ? With(BatchArgs(), {"--resume"}) : BatchArgs(), dir);
+      EXPECT_EQ(again.code, 0) << what << ", then " << (has_manifest ? "--resume" : "plain") << "\n"
+                               << again.Text();
+      ExpectSameFiles(ReadTree(dir / "out"), reference, what + ", then the Slurm script");
+      ++cases;
+    }
+  }
+  std::printf("%d kill points of batch, each finished\n", cases);
+}
+
+// Waits until `pid` has a child process (a worker) and returns it (-1 after 30 s).
+pid_t WaitForChild(pid_t pid) {
+  for (int i = 0; i < 3000; ++i) {
+    std::istringstream in(
+        Slurp("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children"));
+    pid_t child = -1;
+    if (in >> child) return child;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
+}
+
+std::vector<std::string> LoopBatchArgs(const std::string& episodes) {
+  return {"batch",
+          Config("hover_arm_payload.ini"),
+          "--controller-plugin",
+          DELTABENCH_BROKEN_LOOP,
+          "--episodes",
+          episodes,
+          "--jobs",
+          "1",
+          "--set",
+          "episode.duration=1",
+          "--set",
+          "episode.settle_time=0.5",
+          "--quiet",
+          "--out",
+          "out"};
+}
+
+// A worker killed from outside mid-episode (as the OOM killer does): the episode is
+// "killed", not a result; the batch says so (exit 1) and --resume flies it again, to the
+// bytes of a batch that was never disturbed.
+TEST(FaultsTest, WorkerKilledFromOutsideIsFlownAgainByResume) {
+  const fs::path dir = FreshDir("worker_killed");
+  const fs::path hold = dir / "hold";
+  std::ofstream(hold) << "held\n";
+  const std::vector<std::string> env = {"DELTABENCH_TEST_HOLD=" + hold.string()};
+  Command batch(LoopBatchArgs("3"), dir, env);
+  const pid_t worker = WaitForChild(batch.pid());
+  ASSERT_GT(worker, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // mid-episode, held
+  ::kill(worker, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  fs::remove(hold);
+  const Result r = batch.Wait();
+  EXPECT_EQ(r.code, 1) << r.Text();
+  EXPECT_NE(r.err.find("killed 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  const std::string csv = Slurp(dir / "out" / "episodes.csv");
+  EXPECT_NE(csv.find(",killed,\"worker process killed by signal 9"), std::string::npos) << csv;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+
+  const Result resumed = Deltabench(With(LoopBatchArgs("3"), {"--resume"}), dir, env);
+  EXPECT_EQ(resumed.code, 0) << resumed.Text();
+  EXPECT_NE(resumed.out.find("(1 run now, 2 resumed)"), std::string::npos) << resumed.out;
+  const fs::path undisturbed = FreshDir("worker_undisturbed");
+  ASSERT_EQ(Deltabench(LoopBatchArgs("3"), undisturbed, env).code, 0);
+  ExpectSameFiles(ReadTree(dir / "out"), ReadTree(undisturbed / "out"), "killed worker, resumed");
+}
+
+// ------------------------------------------------------------------ controllers that misbehave
+
+// A controller that never returns: `batch` stops each episode at --episode-timeout and
+// records "timeout" (a result of the flight, kept by --resume); `run` stops with exit 1
+// and a message, leaving no file behind.
+TEST(FaultsTest, LoopingControllerIsStoppedAtTheEpisodeTimeout) {
+  const fs::path dir = FreshDir("looping");
+  const auto start = std::chrono::steady_clock::now();
+  const Result b = Deltabench(With(LoopBatchArgs("2"), {"--episode-timeout", "1"}), dir, {}, 60.0);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(b.code, 0) << b.Text();
+  EXPECT_LT(seconds, 20.0);
+  const std::string csv = Slurp(dir / "out" / "episodes.csv");
+  EXPECT_NE(csv.find(",timeout,the episode ran past its time limit of 1 s"), std::string::npos)
+      << csv;
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["status_counts"]["timeout"], 2) << summary.dump();
+  const Result resumed =
+      Deltabench(With(LoopBatchArgs("2"), {"--episode-timeout", "1", "--resume"}), dir);
+  EXPECT_EQ(resumed.code, 0) << resumed.Text();
+  EXPECT_NE(resumed.out.find("(0 run now, 2 resumed)"), std::string::npos) << resumed.out;
+
+  const fs::path run_dir = FreshDir("looping_run");
+  const Result r = Deltabench(
+      {"run", Config("hover_arm_payload.ini"), "--controller-plugin", DELTABENCH_BROKEN_LOOP,
+       "--duration", "1", "--episode-timeout", "1", "--out", "out"},
+      run_dir, {}, 60.0);
+  EXPECT_EQ(r.code, 1) << r.Text();
+  EXPECT_NE(r.err.find("did not finish within its time limit of 1 s"), std::string::npos) << r.err;
+  EXPECT_TRUE(ReadTree(run_dir / "out").empty()) << "run left files behind";
+}
+
+// A controller that crashes (SIGSEGV) or ends the process (exit(0)) in a batch worker: the
+// episode is "crashed", a result (kept by --resume, flown again by --retry-failed).
+TEST(FaultsTest, CrashingAndExitingControllersAreRowsOfTheBatch) {
+  for (const auto& [plugin, reason] : std::vector<std::array<std::string, 2>>{
+           {DELTABENCH_BROKEN_SEGV, "worker process killed by signal 11 (Segmentation fault)"},
+           {DELTABENCH_BROKEN_EXIT, "worker process exited with status 0"}}) {
+    const fs::path dir = FreshDir("crash_" + fs::path(plugin).stem().string());
+    const std::vector<std::string> args = {"batch",
+                                           Config("hover_arm_payload.ini"),
+                                           "--controller-plugin",
+                                           plugin,
+                                           "--episodes",
+                                           "2",
+                                           "--jobs",
+                                           "1",
+                                           "--set",
+                                           "episode.duration=1",
+                                           "--quiet",
+                                           "--out",
+                                           "out"};
+    const Result r = Deltabench(args, dir);
+    EXPECT_EQ(r.code, 0) << r.Text();
+    const std::string csv = Slurp(dir / "out" / "episodes.csv");
+    EXPECT_NE(csv.find(",crashed," + reason), std::string::npos) << csv;
+    const Result kept = Deltabench(With(args, {"--resume"}), dir);
+    EXPECT_EQ(kept.code, 0) << kept.Text();
+    EXPECT_NE(kept.out.find("(0 run now, 2 resumed)"), std::string::npos) << kept.out;
+    const Result retried = Deltabench(With(args, {"--resume", "--retry-failed"}), dir);
+    EXPECT_EQ(retried.code, 0) << retried.Text();
+    EXPECT_NE(retried.out.find("(2 run now, 0 resumed)"), std::string::npos) << retried.out;
+    EXPECT_EQ(Slurp(dir / "out" / "episodes.csv"), csv);
+  }
+}
+
+// ------------------------------------------------------------------ directories
+
+// A second command on a directory in use stops at once (exit 2, naming the holder's pid)
+// and the first finishes as if alone.
+TEST(FaultsTest, ConcurrentResumeIsRefusedAndTheFirstFinishes) {
+  const fs::path dir = FreshDir("concurrent");
+  const fs::path hold = dir / "hold";
+  std::ofstream(hold) << "held\n";
+  const std::vector<std::string> env = {"DELTABENCH_TEST_HOLD=" + hold.string()};
+  Command first(LoopBatchArgs("2"), dir, env);
+  ASSERT_GT(WaitForChild(first.pid()), 0);
+  const Result second = Deltabench(With(LoopBatchArgs("2"), {"--resume"}), dir, env);
+  EXPECT_EQ(second.code, 2) << second.Text();
+  EXPECT_NE(second.err.find("out is in use by pid " + std::to_string(first.pid())),
+            std::string::npos)
+      << second.err;
+  const Result run =
+      Deltabench({"run", Config("hover_arm_payload.ini"), "--duration", "1", "--out", "out"}, dir);
+  EXPECT_EQ(run.code, 2) << run.Text();
+  fs::remove(hold);
+  const Result r = first.Wait();
+  EXPECT_EQ(r.code, 0) << r.Text();
+  const fs::path alone = FreshDir("concurrent_alone");
+  ASSERT_EQ(Deltabench(LoopBatchArgs("2"), alone, env).code, 0);
+  ExpectSameFiles(ReadTree(dir / "out"), ReadTree(alone / "out"), "the first batch");
+}
+
+// A command refuses a directory holding another command's outputs (exit 2, nothing
+// changed), and the batch there still resumes.
+TEST(FaultsTest, OutputDirectoryOfAnotherKindIsRefused) {
+  const fs::path dir = FreshDir("kinds");
+  ASSERT_EQ(Deltabench(BatchArgs(), dir).code, 0);
+  const Files batch = ReadTree(dir / "out");
+  const Result run = Deltabench(RunArgs(), dir);
+  EXPECT_EQ(run.code, 2) << run.Text();
+  EXPECT_NE(run.err.find("out holds the outputs of a batch; deltabench run writes those of a run"),
+            std::string::npos)
+      << run.err;
+  const Result sweep = Deltabench({"sweep", Config("hover_arm_payload.ini"), "--sweep",
+                                   "controller=px4,ndob", "--episodes", "1", "--out", "out"},
+                                  dir);
+  EXPECT_EQ(sweep.code, 2) << sweep.Text();
+  EXPECT_NE(sweep.err.find("holds the outputs of a batch"), std::string::npos) << sweep.err;
+  EXPECT_TRUE(ReadTree(dir / "out") == batch) << "a refused command changed the batch";
+  EXPECT_EQ(Deltabench(With(BatchArgs(), {"--resume"}), dir).code, 0);
+
+  const fs::path run_dir = FreshDir("kinds_run");
+  ASSERT_EQ(Deltabench(RunArgs(), run_dir).code, 0);
+  const Result b = Deltabench(BatchArgs(), run_dir);
+  EXPECT_EQ(b.code, 2) << b.Text();
+  EXPECT_NE(b.err.find("holds the outputs of a run"), std::string::npos) << b.err;
+}
+
+// The batch's identity covers the plug-in's bytes: the same path holding another library
+// is another batch, refused by --resume instead of mixing two controllers' rows.
+TEST(FaultsTest, ReplacedPluginIsAnotherBatch) {
+  const fs::path dir = FreshDir("replaced_plugin");
+  const fs::path plugin = dir / "controller.so";
+  fs::copy_file(DELTABENCH_EXAMPLE_PLUGIN, plugin);
+  const std::vector<std::string> args = {"batch",
+                                         Config("hover_arm_payload.ini"),
+                                         "--controller-plugin",
+                                         plugin.string(),
+                                         "--episodes",
+                                         "2",
+                                         "--set",
+                                         "episode.duration=1",
+                                         "--quiet",
+                                         "--out",
+                                         "out"};
+  ASSERT_EQ(Deltabench(args, dir).code, 0);
+  const std::string manifest = Slurp(dir / "out" / "manifest.json");
+  EXPECT_NE(manifest.find("\"contents\": \"fnv1a64:"), std::string::npos) << manifest;
+  fs::copy_file(DELTABENCH_BROKEN_NAN, plugin, fs::copy_options::overwrite_existing);
+  const Result r = Deltabench(With(args, {"--resume"}), dir);
+  EXPECT_EQ(r.code, 2) << r.Text();
+  EXPECT_NE(r.err.find("holds a different batch"), std::string::npos) << r.err;
+}
+
+}  // namespace
