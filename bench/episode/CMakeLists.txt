@@ -20,3 +20,5 @@ if(DELTABENCH_BUILD_TESTS)
 endif()
 deltabench_test(episode_key_ranges_test SOURCES test/key_ranges_test.cc DEPS deltabench::episode
   LABELS cli)
+deltabench_test(episode_estimator_test SOURCES test/estimator_episode_test.cc
+  DEPS deltabench::episode Boost::headers LABELS closed_loop)
