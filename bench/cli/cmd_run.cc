@@ -1,15 +1,11 @@
 // deltabench run: one episode, its summary, telemetry, summary.json and manifest.json.
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
-#include <mutex>
 #include <ostream>
-#include <thread>
+#include <sstream>
 
 #include "bench/cli/commands.h"
 #include "bench/cli/mc_options.h"
@@ -17,11 +13,13 @@
 #include "bench/episode/episode.h"
 #include "bench/episode/plugin_controller.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/child_process.h"
 #include "bench/io/errors.h"
 #include "bench/io/output_dir.h"
 #include "bench/montecarlo/batch.h"
 #include "bench/scenario/events.h"
 #include "bench/scenario/manifest.h"
+#include "bench/scenario/plugin_library.h"
 #include "bench/scenario/scenario.h"
 #include "bench/snapshot/snapshots.h"
 #include "common/number_text.h"
@@ -30,48 +28,21 @@ namespace deltabench::bench {
 
 namespace {
 
-// Ends the process (exit 1, with a message and no temporaries left) when the episode has
-// not finished `limit_s` seconds after Arm(): the episode runs the controller under test
-// in this process, and a controller that never returns cannot be stopped any other way.
-class Watchdog {
- public:
-  Watchdog(double limit_s, std::string out_dir) : limit_s_(limit_s), out_dir_(std::move(out_dir)) {
-    thread_ = std::thread([this] { Watch(); });
-  }
-  ~Watchdog() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  Watchdog(const Watchdog&) = delete;
-  Watchdog& operator=(const Watchdog&) = delete;
+// what the episode's process sends back: its exit code, then what it wrote on the two
+// streams ("CODE\nSIZE_OF_OUT\nOUTERR")
+std::string EncodeChildOutput(int code, const std::string& out, const std::string& err) {
+  return std::to_string(code) + "\n" + std::to_string(out.size()) + "\n" + out + err;
+}
 
- private:
-  void Watch() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (wake_.wait_for(lock, std::chrono::duration<double>(limit_s_), [this] { return done_; })) {
-      return;
-    }
-    if (!out_dir_.empty()) RemoveTemporaries(out_dir_);  // the telemetry and frames begun
-    const std::string text =
-        "error: run: the episode did not finish within its time limit of " + FormatShort(limit_s_) +
-        " s of wall time (--episode-timeout; a controller that never returns?); stopped" +
-        (out_dir_.empty() ? std::string() : ", nothing written to " + out_dir_) + "\n";
-    const ssize_t ignored = ::write(STDERR_FILENO, text.data(), text.size());
-    (void)ignored;
-    ::_exit(kExitFailure);
-  }
-
-  double limit_s_;
-  std::string out_dir_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool done_{false};
-  std::thread thread_;
-};
+int DecodeChildOutput(const std::string& text, std::ostream& out, std::ostream& err) {
+  const std::size_t a = text.find('\n');
+  const std::size_t b = text.find('\n', a + 1);
+  const int code = std::stoi(text.substr(0, a));
+  const std::size_t n = std::stoul(text.substr(a + 1, b - a - 1));
+  out << text.substr(b + 1, n);
+  err << text.substr(b + 1 + n);
+  return code;
+}
 
 }  // namespace
 
@@ -121,7 +92,7 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const 
   out << buf;
 }
 
-int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
+int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("run");
   std::string config_path;
   std::vector<std::string> sets;
@@ -170,6 +141,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   if (cl.Given("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
   if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(ParseSeedOption(seed)));
   CheckEpisodeTimeout(episode_timeout);
+  if (episode_timeout > 0.0) SetPluginLoadTimeLimit(episode_timeout);
   ScenarioConfig config = LoadScenario(config_path, sets);
   for (std::size_t i = 0; i < event_texts.size(); ++i) {
     config.events.push_back(
@@ -177,8 +149,12 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   CheckEpisode(config, !out_dir.empty());  // every input error before anything is written
 
-  const std::unique_ptr<EpisodeSnapshotter> snapshotter =
-      MakeRunSnapshotter(snapshot_args, config, out_dir);  // before anything is written
+  if (!snapshot_args.at.empty()) {
+    if (out_dir.empty()) throw InputError("--snapshot-at needs --out DIR (the frames go there)");
+    // the times, size, camera and a rendering probe (in a child: no GL context here, since
+    // the episode's process, forked from this one, makes its own)
+    CheckBatchSnapshots(snapshot_args, config);
+  }
 
   std::shared_ptr<const OutputDirLock> lock;
   EpisodeOptions options;
@@ -190,31 +166,72 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
       std::filesystem::remove(out_dir + name, ec);
     }
     options.telemetry_path = out_dir + "/telemetry.csv";  // named once the episode ends
+  }
+  // the episode, its summary and its files in a process of its own: the controller under
+  // test may crash, exit or never return, and this process reports what happened
+  const auto fly = [&](std::ostream& fly_out) {
+    const std::unique_ptr<EpisodeSnapshotter> snapshotter =
+        MakeRunSnapshotter(snapshot_args, config, out_dir);
     if (snapshotter) snapshotter->Attach(&options);
-  }
-  const auto start = std::chrono::steady_clock::now();
-  EpisodeResult result;
-  {
-    const Watchdog watchdog(
-        episode_timeout > 0.0 ? episode_timeout : DefaultEpisodeTimeout(config.episode.duration),
-        out_dir);
-    result = RunEpisode(config, options);
-  }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  PrintEpisodeSummary(out, config, result, wall);
-  if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
+    const auto start = std::chrono::steady_clock::now();
+    const EpisodeResult result = RunEpisode(config, options);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    PrintEpisodeSummary(fly_out, config, result, wall);
+    if (snapshotter) fly_out << "  snapshots         " << snapshotter->Describe() << "\n";
+    if (!out_dir.empty()) {
+      std::vector<std::string> cmdline = {"deltabench", "run"};
+      cmdline.insert(cmdline.end(), args.begin(), args.end());
+      WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+      // the manifest last: a directory with one holds the whole record of the run
+      WriteFileAtomic(out_dir + "/manifest.json",
+                      Manifest(config, config_path, cmdline).dump(2) + "\n");
+      fly_out << "  wrote             " << out_dir
+              << "/{telemetry.csv, summary.json, manifest.json}\n";
+    }
+    return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+  };
+  const double limit =
+      episode_timeout > 0.0 ? episode_timeout : DefaultEpisodeTimeout(config.episode.duration);
+  const ChildEnd end = RunInChild(
+      [&]() {
+        std::ostringstream fly_out;
+        std::ostringstream fly_err;
+        int code = kExitFailure;
+        try {
+          code = fly(fly_out);
+        } catch (const InputError& e) {  // as the command line reports them (bench/cli/cli.cc)
+          fly_err << "error: " << e.what() << "\n";
+          code = kExitBadInput;
+        } catch (const std::exception& e) {
+          fly_err << "error: run: " << e.what() << "\n";
+          code = kExitFailure;
+        }
+        return EncodeChildOutput(code, fly_out.str(), fly_err.str());
+      },
+      limit, "db-episode");
+  if (end.returned) return DecodeChildOutput(end.result, out, err);
 
+  // nothing of this run stays: its temporaries and whatever it had named
   if (!out_dir.empty()) {
-    std::vector<std::string> cmdline = {"deltabench", "run"};
-    cmdline.insert(cmdline.end(), args.begin(), args.end());
-    WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
-    // the manifest last: a directory with one holds the whole record of the run
-    WriteFileAtomic(out_dir + "/manifest.json",
-                    Manifest(config, config_path, cmdline).dump(2) + "\n");
-    out << "  wrote             " << out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
+    RemoveTemporaries(out_dir);
+    for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
+      std::error_code ec;
+      std::filesystem::remove(out_dir + name, ec);
+    }
   }
-  return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+  const std::string nothing = out_dir.empty() ? "" : "; nothing written to " + out_dir;
+  if (end.timed_out) {
+    err << "error: run: the episode did not finish within its time limit of " << FormatShort(limit)
+        << " s of wall time (--episode-timeout; a controller that never returns?); stopped"
+        << nothing << "\n";
+  } else {
+    err << "error: run: episode status crashed: the episode's process " << end.Describe()
+        << " during the episode"
+        << (end.from_outside ? "" : " (a fault of the controller under test, or of the bench)")
+        << nothing << "\n";
+  }
+  return kExitFailure;
 }
 
 }  // namespace deltabench::bench

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "bench/io/errors.h"
+#include "bench/scenario/plugin_library.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {
@@ -57,6 +58,8 @@ void CheckEpisodeTimeout(double seconds) {
 }
 
 void ApplyControllerPluginOption(MonteCarloArgs* a) {
+  CheckEpisodeTimeout(a->episode_timeout);
+  if (a->episode_timeout > 0.0) SetPluginLoadTimeLimit(a->episode_timeout);
   if (a->controller_plugin.empty()) return;
   a->sets.insert(a->sets.begin(),
                  {"controller.plugin=" + a->controller_plugin, "controller.name=plugin"});

@@ -35,7 +35,9 @@ struct MonteCarloArgs {
 void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a);
 
 /// --controller-plugin PATH as the overrides controller.plugin=PATH, controller.name=plugin
-/// put before the --set ones in a->sets (so a --set or a swept controller still wins).
+/// put before the --set ones in a->sets (so a --set or a swept controller still wins);
+/// checks --episode-timeout, which also bounds the plug-in's load check
+/// (SetPluginLoadTimeLimit).
 void ApplyControllerPluginOption(MonteCarloArgs* a);
 
 /// The help text of --episode-timeout (batch, sweep, reproduce, run).

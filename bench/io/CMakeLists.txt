@@ -1,8 +1,9 @@
-# Files and tools: durable writes, output directories (locks, kinds), CSV, gnuplot plots,
-# external programs, the version.
+# Files and tools: durable writes, output directories (locks, kinds), the process boundary
+# for untrusted code, CSV, gnuplot plots, external programs, the version.
 deltabench_module(io
   SOURCES
     atomic_file.cc
+    child_process.cc
     csv.cc
     output_dir.cc
     plot.cc

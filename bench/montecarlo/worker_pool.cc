@@ -17,6 +17,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "bench/io/child_process.h"
+
 namespace deltabench::bench {
 namespace {
 
@@ -37,6 +39,8 @@ struct Worker {
   // die with the parent (a killed batch leaves no orphan workers behind)
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(1);
+  ::prctl(PR_SET_NAME, "db-worker");  // as ps shows it
+  MarkProcessDisposable();            // it runs the controller under test itself
   std::signal(SIGPIPE, SIG_DFL);
   std::string buffer;
   char chunk[256];
@@ -64,18 +68,12 @@ struct Worker {
   }
 }
 
-// the signals a process raises on itself through a fault of its code
-bool FaultSignal(int sig) {
-  return sig == SIGSEGV || sig == SIGBUS || sig == SIGFPE || sig == SIGILL || sig == SIGABRT ||
-         sig == SIGTRAP || sig == SIGSYS;
-}
-
 WorkerEnd DescribeExit(int status) {
   WorkerEnd end;
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     const char* name = ::strsignal(sig);
-    end.from_outside = !FaultSignal(sig);
+    end.from_outside = !IsFaultSignal(sig);
     end.reason = "worker process killed by signal " + std::to_string(sig) + " (" +
                  (name ? name : "unknown") + ") during the episode";
     if (end.from_outside) end.reason += ", from outside (e.g. the out-of-memory killer)";

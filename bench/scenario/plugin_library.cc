@@ -5,10 +5,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <system_error>
 
+#include "bench/io/atomic_file.h"
+#include "bench/io/child_process.h"
 #include "bench/io/errors.h"
+#include "common/number_text.h"
 #include "control/reference_controller.h"
 
 namespace deltabench::bench {
@@ -19,6 +23,20 @@ namespace fs = std::filesystem;
 constexpr std::size_t kErrorSize = 1024;
 
 std::string Quoted(const std::string& path) { return "'" + path + "'"; }
+
+// the wall-clock limit of a plug-in's load check [s] (SetPluginLoadTimeLimit)
+double g_load_time_limit_s = 60.0;
+
+// the plug-ins checked by this process: (what the check found, the name or the message),
+// by path, contents and [plugin] keys
+std::map<std::string, std::pair<std::string, std::string>> g_checked;
+
+// the check in this process: load, one instance created and destroyed; the name
+std::string CheckPluginHere(const ScenarioConfig& config) {
+  const std::shared_ptr<const PluginLibrary> library = LoadPluginLibrary(config.controller_plugin);
+  library->destroy(CreatePluginInstance(*library, config.plugin_config));
+  return library->name;
+}
 
 }  // namespace
 
@@ -123,18 +141,62 @@ void ValidateControllerKeys(const ScenarioConfig& config) {
                      "': [plugin] keys are for a controller plug-in, and none is given "
                      "(controller.plugin = PATH or --controller-plugin PATH)");
   }
-  if (!config.controller_plugin.empty()) {
-    // loads and checks the library, and lets the plug-in check its keys
-    const std::shared_ptr<const PluginLibrary> library = LoadPluginLibrary(config.controller_plugin);
-    library->destroy(CreatePluginInstance(*library, config.plugin_config));
+  // loads and checks the library, and lets the plug-in check its keys
+  if (!config.controller_plugin.empty()) (void)CheckPlugin(config);
+}
+
+void SetPluginLoadTimeLimit(double seconds) { g_load_time_limit_s = seconds; }
+
+std::string CheckPlugin(const ScenarioConfig& config) {
+  std::error_code ec;
+  if (ProcessIsDisposable() || !fs::is_regular_file(config.controller_plugin, ec)) {
+    // a disposable process runs the plug-in itself; a path that is no file fails before any
+    // of its code would run
+    return CheckPluginHere(config);
   }
+  // the plug-in's code (its constructors at dlopen, dbc_abi_version, dbc_name, dbc_create,
+  // dbc_destroy) runs in a child: its crash, exit or hang ends the child, not this command
+  std::string key = config.controller_plugin + '\n' + FileContentHash(config.controller_plugin);
+  for (const auto& [k, v] : config.plugin_config) key += '\n' + k + '=' + v;
+  const auto cached = g_checked.find(key);
+  if (cached == g_checked.end()) {
+    const ChildEnd end = RunInChild(
+        [&config]() -> std::string {
+          try {
+            return "ok\n" + CheckPluginHere(config);
+          } catch (const InputError& e) {
+            return std::string("input\n") + e.what();
+          } catch (const std::exception& e) {
+            return std::string("error\n") + e.what();
+          }
+        },
+        g_load_time_limit_s, "db-plugin-load");
+    if (!end.returned) {
+      std::string how = end.Describe();
+      if (end.timed_out) {
+        how = "did not finish within " + FormatShort(g_load_time_limit_s) +
+              " s (--episode-timeout) and was killed";
+      }
+      throw std::runtime_error(
+          "controller plug-in " + Quoted(config.controller_plugin) +
+          ": the process loading it (dlopen and the library's constructors, dbc_abi_version, "
+          "dbc_name, dbc_create with the [plugin] keys, dbc_destroy) " +
+          how + "; a fault of the plug-in, nothing was written");
+    }
+    const std::size_t nl = end.result.find('\n');
+    g_checked[key] = {end.result.substr(0, nl), end.result.substr(nl + 1)};
+  }
+  const auto& [kind, text] = g_checked[key];
+  if (kind == "input") throw InputError(text);
+  if (kind != "ok") throw std::runtime_error(text);
+  return text;
 }
 
 std::string ControllerDisplayName(const ScenarioConfig& config) {
   if (config.controller != "plugin" || config.controller_plugin.empty()) return config.controller;
   try {
-    return LoadPluginLibrary(config.controller_plugin)->name;
-  } catch (const InputError&) {
+    return CheckPlugin(config);
+  } catch (const std::exception&) {
     return fs::path(config.controller_plugin).stem().string();
   }
 }

@@ -48,12 +48,27 @@ void* CreatePluginInstance(const PluginLibrary& library,
 
 /// The checks of the controller keys at load: reference_method.* ranges that depend on
 /// other keys, controller.name = plugin with a plug-in that loads and accepts the [plugin]
-/// keys (one instance is created and destroyed), no [plugin] keys without a plug-in.
+/// keys (one instance is created and destroyed, through CheckPlugin: in a child process),
+/// no [plugin] keys without a plug-in.
 /// Throws InputError naming the key.
 void ValidateControllerKeys(const ScenarioConfig& config);
 
+/// Checks config.controller_plugin as ValidateControllerKeys does (it loads, exports the
+/// ABI, accepts the [plugin] keys) and returns its name (dbc_name() when exported and
+/// non-empty, else the file stem). The plug-in's code runs in a child process
+/// (bench/io/child_process.h), unless this process is itself a disposable one (a batch
+/// worker, the episode's process of `run`); the answer is kept for the life of the process.
+/// Throws InputError for a plug-in that is bad input (the message of LoadPluginLibrary or
+/// CreatePluginInstance), std::runtime_error naming the plug-in and how its process ended
+/// when it crashed, exited or ran past the load time limit while loading.
+std::string CheckPlugin(const ScenarioConfig& config);
+
+/// The wall-clock limit of CheckPlugin's child [s] (default 60; `run` and `batch` set it
+/// from --episode-timeout when given).
+void SetPluginLoadTimeLimit(double seconds);
+
 /// The name of the controller under test for outputs: config.controller, or for "plugin"
-/// the plug-in's dbc_name() (else its file stem).
+/// the plug-in's name (CheckPlugin; its file stem when the check fails).
 std::string ControllerDisplayName(const ScenarioConfig& config);
 
 }  // namespace deltabench::bench

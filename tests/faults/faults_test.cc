@@ -389,13 +389,16 @@ TEST(FaultsTest, BatchKilledAtEveryRenameFinishesToTheSameBytes) {
   std::printf("%d kill points of batch, each finished\n", cases);
 }
 
-// Waits until `pid` has a child process (a worker) and returns it (-1 after 30 s).
+// Waits until `pid` has a batch worker (a child process named db-worker, not the short-lived
+// one that checks the plug-in at load) and returns it (-1 after 30 s).
 pid_t WaitForChild(pid_t pid) {
   for (int i = 0; i < 3000; ++i) {
     std::istringstream in(
         Slurp("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children"));
     pid_t child = -1;
-    if (in >> child) return child;
+    while (in >> child) {
+      if (Slurp("/proc/" + std::to_string(child) + "/comm") == "db-worker\n") return child;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return -1;
@@ -483,12 +486,13 @@ TEST(FaultsTest, LoopingControllerIsStoppedAtTheEpisodeTimeout) {
   EXPECT_TRUE(ReadTree(run_dir / "out").empty()) << "run left files behind";
 }
 
-// A controller that crashes (SIGSEGV) or ends the process (exit(0)) in a batch worker: the
-// episode is "crashed", a result (kept by --resume, flown again by --retry-failed).
+// A controller that crashes (SIGSEGV, abort()) or ends the process (exit(0)) in a batch
+// worker: the episode is "crashed", a result (kept by --resume, flown again by --retry-failed).
 TEST(FaultsTest, CrashingAndExitingControllersAreRowsOfTheBatch) {
   for (const auto& [plugin, reason] : std::vector<std::array<std::string, 2>>{
            {DELTABENCH_BROKEN_SEGV, "worker process killed by signal 11 (Segmentation fault)"},
-           {DELTABENCH_BROKEN_EXIT, "worker process exited with status 0"}}) {
+           {DELTABENCH_BROKEN_EXIT, "worker process exited with status 0"},
+           {DELTABENCH_BROKEN_ABORT, "worker process killed by signal 6 (Aborted)"}}) {
     const fs::path dir = FreshDir("crash_" + fs::path(plugin).stem().string());
     const std::vector<std::string> args = {"batch",
                                            Config("hover_arm_payload.ini"),
@@ -514,6 +518,56 @@ TEST(FaultsTest, CrashingAndExitingControllersAreRowsOfTheBatch) {
     EXPECT_EQ(retried.code, 0) << retried.Text();
     EXPECT_NE(retried.out.find("(2 run now, 0 resumed)"), std::string::npos) << retried.out;
     EXPECT_EQ(Slurp(dir / "out" / "episodes.csv"), csv);
+  }
+}
+
+// The same controllers under `run`: the episode flies in a process of its own, so that its
+// crash or exit(0) ends only that process; the command says so and exits 1 (never 0, never
+// the signal), and the output directory holds nothing (an earlier run's record included).
+TEST(FaultsTest, RunReportsCrashingAndExitingControllersAsExit1) {
+  for (const auto& [plugin, how] : std::vector<std::array<std::string, 2>>{
+           {DELTABENCH_BROKEN_SEGV, "was killed by signal 11 (Segmentation fault)"},
+           {DELTABENCH_BROKEN_ABORT, "was killed by signal 6 (Aborted)"},
+           {DELTABENCH_BROKEN_EXIT, "exited with status 0 before it finished"}}) {
+    const fs::path dir = FreshDir("run_crash_" + fs::path(plugin).stem().string());
+    const std::vector<std::string> args = {"run", Config("hover_arm_payload.ini"),
+                                           "--duration", "1", "--out", "out"};
+    ASSERT_EQ(Deltabench(args, dir).code, 0);  // an earlier, good run in the directory
+    const Result r = Deltabench(With(args, {"--controller-plugin", plugin}), dir);
+    EXPECT_EQ(r.code, 1) << r.Text();
+    EXPECT_NE(r.err.find("error: run: episode status crashed: the episode's process " + how),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("nothing written to out"), std::string::npos) << r.err;
+    EXPECT_TRUE(ReadTree(dir / "out").empty()) << plugin << ": run left files behind";
+  }
+}
+
+// A plug-in whose code crashes, exits or hangs while it is loaded (a library constructor,
+// dbc_create) ends only the process that checks it: `run` and `batch` stop with exit 1 and
+// a message naming the plug-in and how its process ended, before anything is written.
+TEST(FaultsTest, PluginThatCrashesAtLoadStopsTheCommandWithAMessage) {
+  for (const auto& [plugin, how] : std::vector<std::array<std::string, 2>>{
+           {DELTABENCH_BROKEN_CREATE_SEGV, "was killed by signal 11 (Segmentation fault)"},
+           {DELTABENCH_BROKEN_CTOR_EXIT, "exited with status 0 before it finished"},
+           {DELTABENCH_BROKEN_CREATE_LOOP, "did not finish within 1 s (--episode-timeout)"}}) {
+    for (const std::string command : {"run", "batch"}) {
+      const fs::path dir =
+          FreshDir("load_" + command + "_" + fs::path(plugin).stem().string());
+      std::vector<std::string> args = {command, Config("hover_arm_payload.ini"),
+                                       "--controller-plugin", plugin, "--episode-timeout", "1",
+                                       "--out", "out"};
+      if (command == "batch") args = With(args, {"--episodes", "2", "--quiet"});
+      const Result r = Deltabench(args, dir, {}, 60.0);
+      EXPECT_EQ(r.code, 1) << command << " " << plugin << "\n" << r.Text();
+      EXPECT_NE(r.err.find("error: " + command + ": controller plug-in '" + plugin +
+                           "': the process loading it"),
+                std::string::npos)
+          << r.err;
+      EXPECT_NE(r.err.find(how), std::string::npos) << r.err;
+      EXPECT_TRUE(!fs::exists(dir / "out") || ReadTree(dir / "out").empty())
+          << command << " " << plugin << ": files written";
+    }
   }
 }
 

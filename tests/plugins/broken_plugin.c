@@ -9,12 +9,16 @@
  *                          variable DELTABENCH_TEST_HOLD set, only while that file exists
  *   BROKEN_SEGV            dbc_update dereferences a null pointer at t >= 0.5 s (SIGSEGV)
  *   BROKEN_EXIT            dbc_update calls exit(0) at t >= 0.5 s
+ *   BROKEN_ABORT           dbc_update calls abort() at t >= 0.5 s (SIGABRT)
+ *   BROKEN_CREATE_SEGV     dbc_create dereferences a null pointer (SIGSEGV at load)
+ *   BROKEN_CREATE_LOOP     dbc_create never returns (a hang at load)
+ *   BROKEN_CTOR_EXIT       a library constructor calls exit(0) (at dlopen)
  * Otherwise a hover-thrust controller (level attitude, arm still).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#ifdef BROKEN_LOOP
+#if defined(BROKEN_LOOP) || defined(BROKEN_CREATE_LOOP)
 #include <time.h>
 #include <unistd.h>
 #endif
@@ -24,6 +28,10 @@
 typedef struct {
   double hover_thrust;
 } broken;
+
+#ifdef BROKEN_CTOR_EXIT
+__attribute__((constructor)) static void broken_constructor(void) { exit(0); }
+#endif
 
 DBC_EXPORT uint32_t dbc_abi_version(void) {
 #ifdef BROKEN_ABI_VERSION
@@ -37,6 +45,18 @@ DBC_EXPORT void* dbc_create(const dbc_kv* config, size_t n, char* error, size_t 
   broken* b = (broken*)calloc(1, sizeof *b);
   (void)config;
   (void)n;
+#ifdef BROKEN_CREATE_SEGV
+  {
+    volatile int* volatile nowhere = NULL;
+    b->hover_thrust = *nowhere;
+  }
+#endif
+#ifdef BROKEN_CREATE_LOOP
+  for (;;) {
+    const struct timespec nap = {0, 1000000};
+    nanosleep(&nap, NULL);
+  }
+#endif
   if (b == NULL) {
     snprintf(error, error_size, "out of memory");
     return NULL;
@@ -85,6 +105,9 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
 #endif
 #ifdef BROKEN_EXIT
   if (o->t >= 0.5) exit(0);
+#endif
+#ifdef BROKEN_ABORT
+  if (o->t >= 0.5) abort();
 #endif
   (void)o;
   return 0;

@@ -7,7 +7,8 @@
 enable_language(C)
 add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin
   ${CMAKE_BINARY_DIR}/examples/controller_plugin)
-set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR LOOP SEGV EXIT)
+set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR LOOP SEGV EXIT ABORT
+  CREATE_SEGV CREATE_LOOP CTOR_EXIT)
 # the example built as a version-1 plug-in (it reports ABI 1 and reads the version-1 fields)
 add_library(pd_controller_v1 MODULE ${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin/pd_controller.c)
 target_include_directories(pd_controller_v1 PRIVATE ${DELTABENCH_ROOT})
@@ -35,4 +36,8 @@ set(DELTABENCH_PLUGIN_DEFINITIONS
   DELTABENCH_BROKEN_ERROR="$<TARGET_FILE:broken_error>"
   DELTABENCH_BROKEN_LOOP="$<TARGET_FILE:broken_loop>"
   DELTABENCH_BROKEN_SEGV="$<TARGET_FILE:broken_segv>"
-  DELTABENCH_BROKEN_EXIT="$<TARGET_FILE:broken_exit>")
+  DELTABENCH_BROKEN_EXIT="$<TARGET_FILE:broken_exit>"
+  DELTABENCH_BROKEN_ABORT="$<TARGET_FILE:broken_abort>"
+  DELTABENCH_BROKEN_CREATE_SEGV="$<TARGET_FILE:broken_create_segv>"
+  DELTABENCH_BROKEN_CREATE_LOOP="$<TARGET_FILE:broken_create_loop>"
+  DELTABENCH_BROKEN_CTOR_EXIT="$<TARGET_FILE:broken_ctor_exit>")

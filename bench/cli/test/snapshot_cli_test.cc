@@ -82,10 +82,9 @@ TEST(SnapshotCliTest, NoEglIsAClearErrorWithExitTwo) {
   EXPECT_FALSE(fs::exists(dir));  // nothing written
 }
 
-bool HaveEgl() {
-  std::string why;
-  return render::OffscreenRenderer::Create(&why) != nullptr;
-}
+// probed in a child process, as the commands do: a GL context made in this process would not
+// survive the fork of `run`'s episode process (Mesa's state is not fork-safe)
+bool HaveEgl() { return ProbeRenderingInChild().empty(); }
 
 /// Exit code and output (stdout and stderr) of a shell command.
 struct Process {
