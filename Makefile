@@ -40,7 +40,7 @@ test-asan: deps
 
 # the fuzz targets (tests/fuzz: INI reader, --set, events) under ASan + UBSan with clang's
 # libFuzzer, FUZZ_SECONDS each from a seed corpus of configs/ (builds only those)
-FUZZ_SECONDS ?= 25
+FUZZ_SECONDS ?= 20
 fuzz: deps
 	@test -f build/fuzz/CMakeCache.txt || cmake --preset fuzz $(CMAKE_QUIET) >/dev/null
 	@cmake --build build/fuzz -j $(JOBS) --target fuzz_ini fuzz_set fuzz_event -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }

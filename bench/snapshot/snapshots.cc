@@ -18,10 +18,12 @@
 
 #include "bench/io/errors.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/child_process.h"
 #include "bench/scenario/param_types.h"
 #include "bench/montecarlo/randomize.h"
 #include "bench/scenario/scenario.h"
 #include "bench/io/subprocess.h"
+#include "common/number_text.h"
 
 #ifdef DELTABENCH_HAVE_RENDER
 #include "bench/render/camera.h"
@@ -377,26 +379,55 @@ void WriteBatchSnapshots(const SnapshotArgs& a, const BatchCell& cell, const Bat
     ValidateScenario(config);
     char prefix[32];
     std::snprintf(prefix, sizeof prefix, "episode%06lld_", static_cast<long long>(index));
-    EpisodeSnapshotter snapshotter(config, SpecFromArgs(a, config, prefix), dir);
-    EpisodeOptions eo;
-    snapshotter.Attach(&eo);
-    const EpisodeResult result = RunEpisode(config, eo);
-    char line[256];
-    std::snprintf(line, sizeof line, "episode %lld (%s, seed %llu, base RMSE %.3f mm): ",
-                  static_cast<long long>(index), role.c_str(),
-                  static_cast<unsigned long long>(seed), result.metrics.base_rmse * 1e3);
-    out << line << snapshotter.Describe() << "\n";
-    for (const std::string& p : snapshotter.written()) out << "wrote " << p << "\n";
-    if (std::isfinite(rmse[row]) &&
-        std::abs(result.metrics.base_rmse - rmse[row]) > 1e-9 * std::max(1.0, rmse[row])) {
-      err << "warning: episode " << index << " re-ran to base RMSE "
-          << FormatDouble(result.metrics.base_rmse) << " m, episodes.csv has "
-          << FormatDouble(rmse[row]) << " m\n";
+    // the episode flies again in a process of its own (with its own GL context), as the
+    // batch's workers flew it: the controller under test may crash, exit or hang there
+    const auto fly = [&]() -> std::string {
+      std::ostringstream fly_out;
+      std::ostringstream fly_err;
+      try {
+        EpisodeSnapshotter snapshotter(config, SpecFromArgs(a, config, prefix), dir);
+        EpisodeOptions eo;
+        snapshotter.Attach(&eo);
+        const EpisodeResult result = RunEpisode(config, eo);
+        char line[256];
+        std::snprintf(line, sizeof line, "episode %lld (%s, seed %llu, base RMSE %.3f mm): ",
+                      static_cast<long long>(index), role.c_str(),
+                      static_cast<unsigned long long>(seed), result.metrics.base_rmse * 1e3);
+        fly_out << line << snapshotter.Describe() << "\n";
+        for (const std::string& p : snapshotter.written()) fly_out << "wrote " << p << "\n";
+        if (std::isfinite(rmse[row]) &&
+            std::abs(result.metrics.base_rmse - rmse[row]) > 1e-9 * std::max(1.0, rmse[row])) {
+          fly_err << "warning: episode " << index << " re-ran to base RMSE "
+                  << FormatDouble(result.metrics.base_rmse) << " m, episodes.csv has "
+                  << FormatDouble(rmse[row]) << " m\n";
+        }
+        if (snapshotter.missing() > 0) {
+          fly_err << "warning: episode " << index << " ended (" << StatusName(result.status)
+                  << ": " << result.reason << ") before " << snapshotter.missing()
+                  << " of the requested times\n";
+        }
+      } catch (const std::exception& e) {
+        fly_err << "warning: episode " << index << ": no snapshots (" << e.what() << ")\n";
+      }
+      const std::string text = fly_out.str();
+      return std::to_string(text.size()) + "\n" + text + fly_err.str();
+    };
+    const double limit = options.episode_timeout_s > 0.0
+                             ? options.episode_timeout_s
+                             : DefaultEpisodeTimeout(config.episode.duration);
+    const ChildEnd end = RunInChild(fly, limit, "db-snapshots");
+    if (!end.returned) {
+      RemoveTemporaries(dir);
+      err << "warning: episode " << index << ": no snapshots: the process flying it again "
+          << (end.timed_out ? "ran past " + FormatShort(limit) + " s and was killed"
+                            : end.Describe())
+          << "\n";
+      continue;
     }
-    if (snapshotter.missing() > 0) {
-      err << "warning: episode " << index << " ended (" << StatusName(result.status) << ": "
-          << result.reason << ") before " << snapshotter.missing() << " of the requested times\n";
-    }
+    const std::size_t nl = end.result.find('\n');
+    const std::size_t n = std::stoul(end.result.substr(0, nl));
+    out << end.result.substr(nl + 1, n);
+    err << end.result.substr(nl + 1 + n);
   }
 }
 

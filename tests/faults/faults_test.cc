@@ -521,6 +521,26 @@ TEST(FaultsTest, CrashingAndExitingControllersAreRowsOfTheBatch) {
   }
 }
 
+// `batch --snapshot-at` flies the first and the worst episode again for their frames, in a
+// process of its own: a controller that crashes there costs those frames (a warning), not the
+// batch, whose files are complete and whose exit code is that of the batch.
+TEST(FaultsTest, CrashingControllerInBatchSnapshotsCostsOnlyTheFrames) {
+  const fs::path dir = FreshDir("snapshot_crash");
+  const Result r = Deltabench({"batch", Config("hover_arm_payload.ini"), "--controller-plugin",
+                               DELTABENCH_BROKEN_SEGV, "--episodes", "1", "--set",
+                               "episode.duration=1", "--snapshot-at", "0.2,0.8", "--size",
+                               "64x48", "--quiet", "--out", "out"},
+                              dir);
+  if (r.err.find("rendering unavailable") != std::string::npos) GTEST_SKIP() << r.err;
+  EXPECT_EQ(r.code, 0) << r.Text();
+  EXPECT_NE(r.err.find("warning: episode 0: no snapshots: the process flying it again was "
+                       "killed by signal 11 (Segmentation fault)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(Slurp(dir / "out" / "episodes.csv").find(",crashed,"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"))["batch"]["complete"]);
+}
+
 // The same controllers under `run`: the episode flies in a process of its own, so that its
 // crash or exit(0) ends only that process; the command says so and exits 1 (never 0, never
 // the signal), and the output directory holds nothing (an earlier run's record included).
