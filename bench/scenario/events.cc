@@ -58,7 +58,10 @@ class EventParser {
     } catch (const std::invalid_argument&) {
       Fail("time '" + tokens_[0] + "' is not a number");
     }
+    if (!std::isfinite(event_.time)) Fail("time '" + tokens_[0] + "' is not a finite number");
     if (event_.time < 0.0) Fail("negative time " + tokens_[0] + " s");
+    // past any episode (episode.duration <= 86400 s), and its tick would not fit an integer
+    if (event_.time > 1e9) Fail("time " + tokens_[0] + " s is after the end of any episode");
     event_.tick = EventTick(event_.time, config_.vehicle.world.dt);
 
     std::string name = tokens_[1];

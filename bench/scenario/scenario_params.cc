@@ -1,13 +1,9 @@
 #include "bench/scenario/scenario_params.h"
 
-#include <limits>
-
 #include "bench/scenario/param_types.h"
 
 namespace deltabench::bench {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void RegisterEpisode(ParamTable* t) {
   t->Add(DoubleParam("episode.duration", [](auto& c) -> auto& { return c.episode.duration; },

@@ -120,6 +120,10 @@ TEST(EventsTest, InvalidEventsAreClearErrorsNamingTheEvent) {
       {{"1 payload.drop"}, "--event #1: event '1 payload.drop': unknown event 'payload.drop'"},
       {{"-1 payload.release"}, "event '-1 payload.release': negative time -1 s"},
       {{"abc payload.release"}, "time 'abc' is not a number"},
+      // found by tests/fuzz/fuzz_event: a time whose tick overflowed the integer conversion
+      {{"7777777777777777777777777777777771 wind.gust amplitude=3,0,0"},
+       "time 7777777777777777777777777777777771 s is after the end of any episode"},
+      {{"1e300 payload.release"}, "time 1e300 s is after the end of any episode"},
       {{"1 payload.release", "2 payload.release"},
        "--event #2: event '2 payload.release': no payload is attached at t = 2 s"},
       {{"1 payload.attach mass=0.2"},
