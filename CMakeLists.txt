@@ -7,7 +7,8 @@ include(DeltabenchHelpers)
 
 option(DELTABENCH_BUILD_TESTS "build the test suite" ON)
 option(DELTABENCH_BUILD_BENCHMARKS "build bench/perf (Google Benchmark)" ON)
-# the libFuzzer targets of tests/fuzz/ (clang; the `fuzz` preset instruments every module)
+# the libFuzzer targets of tests/fuzz/ (clang, the `fuzz` preset; tests/fuzz/CMakeLists.txt
+# instruments the parsers' rooms)
 option(DELTABENCH_FUZZ "build the fuzz targets (clang, -fsanitize=fuzzer,address,undefined)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -1,9 +1,21 @@
 # Fuzz targets (libFuzzer, clang): the INI reader, the --set parser and the event parser,
 # each checking that bad input of any shape is an InputError and nothing else. Built when
-# DELTABENCH_FUZZ is on (the `fuzz` preset: clang, every module instrumented with
-# -fsanitize=fuzzer-no-link,address,undefined); `make fuzz` builds and runs them.
+# DELTABENCH_FUZZ is on (the `fuzz` preset); `make fuzz` builds and runs them.
+#
+# What is fuzzed, the rooms that read what a user types (common: numbers as text; io;
+# scenario: the INI reader, --set, events, the parameter table), is compiled with coverage
+# for libFuzzer, AddressSanitizer and UBSan at -O1. The rooms below them that the scenario
+# checks call (wind, payloads, estimator, control, physics: Eigen and Bullet, most of the
+# build time) are compiled plainly at -O0 (the preset's flags), so that the fuzz build costs
+# CI a fraction of a sanitized build of everything.
+set(DELTABENCH_FUZZ_FLAGS -O1 -gline-tables-only -fsanitize=fuzzer-no-link,address,undefined
+  -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+foreach(room IN ITEMS common io scenario)
+  target_compile_options(deltabench_${room} PRIVATE ${DELTABENCH_FUZZ_FLAGS})
+endforeach()
 foreach(target IN ITEMS ini set event)
   add_executable(fuzz_${target} fuzz_${target}.cc)
+  target_compile_options(fuzz_${target} PRIVATE ${DELTABENCH_FUZZ_FLAGS})
   target_link_libraries(fuzz_${target} PRIVATE deltabench::options deltabench::scenario)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
