@@ -10,7 +10,7 @@ ifeq ($(WERROR),1)
 CMAKE_QUIET += -DDELTABENCH_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan bench images format clean
+.PHONY: all deps configure build demo test test-asan fuzz bench images format clean
 
 all: build
 
@@ -40,6 +40,14 @@ test-asan: deps
 
 # the interpreter CMake built the Python module for (Debian's python3 by default)
 PYTHON = $(shell sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' $(BUILD_DIR)/CMakeCache.txt 2>/dev/null | head -1)
+
+# the fuzz targets (tests/fuzz: INI reader, --set, events) under ASan + UBSan with clang's
+# libFuzzer, FUZZ_SECONDS each from a seed corpus of configs/ (builds only those)
+FUZZ_SECONDS ?= 20
+fuzz: deps
+	@test -f build/fuzz/CMakeCache.txt || cmake --preset fuzz $(CMAKE_QUIET) >/dev/null
+	@cmake --build build/fuzz -j $(JOBS) --target fuzz_ini fuzz_set fuzz_event -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
+	@scripts/run-fuzz build/fuzz $(FUZZ_SECONDS)
 
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf

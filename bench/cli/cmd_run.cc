@@ -2,26 +2,87 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
+#include <sstream>
 
 #include "bench/cli/commands.h"
+#include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
 #include "bench/episode/episode.h"
 #include "bench/episode/plugin_controller.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/child_process.h"
 #include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
+#include "bench/montecarlo/batch.h"
 #include "bench/scenario/events.h"
 #include "bench/scenario/manifest.h"
+#include "bench/scenario/plugin_library.h"
 #include "bench/scenario/scenario.h"
 #include "bench/snapshot/snapshots.h"
+#include "common/number_text.h"
 
 namespace deltabench::bench {
+
+namespace {
+
+// what the episode's process sends back: its exit code, then what it wrote on the two
+// streams ("CODE\nSIZE_OF_OUT\nOUTERR")
+std::string EncodeChildOutput(int code, const std::string& out, const std::string& err) {
+  return std::to_string(code) + "\n" + std::to_string(out.size()) + "\n" + out + err;
+}
+
+int DecodeChildOutput(const std::string& text, std::ostream& out, std::ostream& err) {
+  const std::size_t a = text.find('\n');
+  const std::size_t b = text.find('\n', a + 1);
+  const int code = std::stoi(text.substr(0, a));
+  const std::size_t n = std::stoul(text.substr(a + 1, b - a - 1));
+  out << text.substr(b + 1, n);
+  err << text.substr(b + 1 + n);
+  return code;
+}
+
+}  // namespace
+
+// how the episode started: the trim it began in and whether the controller took it
+void PrintStart(std::ostream& out, const EpisodeResult& r) {
+  char buf[256];
+  const EpisodeStartRecord& start = r.start;
+  if (start.mode == StartMode::kTrimmed) {
+    const Eigen::Vector3d z_B = start.trim.q_WB * Eigen::Vector3d::UnitZ();
+    std::snprintf(buf, sizeof buf,
+                  "  start             trimmed in %.2f m/s mean wind (tilt %.2f deg, thrust "
+                  "%.3f N); controller %s\n",
+                  start.mean_wind_W.norm(), std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI,
+                  start.trim.thrust, start.controller_trimmed ? "trimmed" : "cold");
+  } else {
+    std::snprintf(buf, sizeof buf, "  start             still air (controller and estimator cold)\n");
+  }
+  out << buf;
+}
 
 void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const EpisodeResult& r,
                          double wall_s) {
   const EpisodeMetrics& m = r.metrics;
+  if (std::isnan(m.base_rmse)) {
+    // no tick after the settle time: no windowed metric
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
+                  "  status            %s%s%s\n"
+                  "  metrics           none: the episode ended before episode.settle_time\n"
+                  "  wall time         %.2f s (%.0fx real time)\n",
+                  ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed),
+                  m.duration, config.episode.settle_time, StatusName(r.status).c_str(),
+                  r.reason.empty() ? "" : ": ", r.reason.c_str(), wall_s,
+                  m.duration / std::max(wall_s, 1e-9));
+    out << buf;
+    PrintStart(out, r);
+    return;
+  }
   char arm[256] = "  end-effector      none (arm.enabled = false)\n";
   if (config.vehicle.arm.enabled) {
     std::snprintf(arm, sizeof arm,
@@ -48,21 +109,10 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const 
                 m.base_max_error * 1e3, arm, m.max_tilt * 180.0 / M_PI, m.motor_saturation_time,
                 m.servo_saturation_time, wall_s, m.duration / std::max(wall_s, 1e-9));
   out << buf;
-  const EpisodeStartRecord& start = r.start;
-  if (start.mode == StartMode::kTrimmed) {
-    const Eigen::Vector3d z_B = start.trim.q_WB * Eigen::Vector3d::UnitZ();
-    std::snprintf(buf, sizeof buf,
-                  "  start             trimmed in %.2f m/s mean wind (tilt %.2f deg, thrust "
-                  "%.3f N); controller %s\n",
-                  start.mean_wind_W.norm(), std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI,
-                  start.trim.thrust, start.controller_trimmed ? "trimmed" : "cold");
-  } else {
-    std::snprintf(buf, sizeof buf, "  start             still air (controller and estimator cold)\n");
-  }
-  out << buf;
+  PrintStart(out, r);
 }
 
-int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& /*err*/) {
+int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("run");
   std::string config_path;
   std::vector<std::string> sets;
@@ -70,30 +120,35 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::string out_dir;
   std::string controller;
   std::string plugin;
-  std::uint64_t seed = 0;
+  std::string seed;
   double duration = 0.0;
+  double episode_timeout = 0.0;
   cl.options().add_options()("config", po::value(&config_path), "scenario file")(
       "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
       "event", po::value(&event_texts)->composing(),
       "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
-      "seed", po::value(&seed), "episode seed (default: episode.seed of the config)")(
+      "seed", po::value(&seed),
+      "episode seed, an integer in [0, 2^64-1] (default: episode.seed of the config)")(
       "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
       "controller-plugin", po::value(&plugin),
       "fly a controller plug-in .so (control/plugin_abi.h; its keys: the [plugin] section)")(
       "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
+      "episode-timeout", po::value(&episode_timeout), EpisodeTimeoutHelp().c_str())(
       "out", po::value(&out_dir), "output directory: telemetry.csv, summary.json, manifest.json");
   SnapshotArgs snapshot_args;
   AddSnapshotOptions(cl.options(), &snapshot_args);
   cl.positional().add("config", 1);
   const char* usage =
       "run CONFIG [--set key=value ...] [--event 'T NAME ...' ...] [--seed N] [--controller NAME]"
-      " [--controller-plugin PATH] [--out DIR]";
+      " [--controller-plugin PATH] [--episode-timeout S] [--out DIR]";
   if (!cl.Parse(args, out, usage,
                 "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
                 "(rows at episode.telemetry_rate, 100 Hz by default; units in the header),\n"
                 "DIR/summary.json and DIR/manifest.json.\n"
                 "Exit code 0 when the episode ran to its end, 1 when it ended early (the status\n"
-                "says why), 2 for bad input.\n"
+                "says why), ran past --episode-timeout, its controller plug-in crashed or exited\n"
+                "(it flies in a process of its own) or an output could not be written, 2 for\n"
+                "bad input or an output directory in use or of another kind.\n"
                 "Events (--event, after the config's [events]): payload.release, payload.attach\n"
                 "[mass= shape= ... belief=update], payload.belief mass=M, wind.speed=V,\n"
                 "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
@@ -105,7 +160,9 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   if (cl.Given("controller")) sets.push_back("controller.name=" + controller);
   if (cl.Given("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
-  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(seed));
+  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(ParseSeedOption(seed)));
+  CheckEpisodeTimeout(episode_timeout);
+  if (episode_timeout > 0.0) SetPluginLoadTimeLimit(episode_timeout);
   ScenarioConfig config = LoadScenario(config_path, sets);
   for (std::size_t i = 0; i < event_texts.size(); ++i) {
     config.events.push_back(
@@ -113,33 +170,90 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   CheckEpisode(config, !out_dir.empty());  // every input error before anything is written
 
-  const std::unique_ptr<EpisodeSnapshotter> snapshotter =
-      MakeRunSnapshotter(snapshot_args, config, out_dir);  // before anything is written
+  if (!snapshot_args.at.empty()) {
+    if (out_dir.empty()) throw InputError("--snapshot-at needs --out DIR (the frames go there)");
+    // the times, size, camera and a rendering probe (in a child: no GL context here, since
+    // the episode's process, forked from this one, makes its own)
+    CheckBatchSnapshots(snapshot_args, config);
+  }
 
+  std::shared_ptr<const OutputDirLock> lock;
   EpisodeOptions options;
   if (!out_dir.empty()) {
-    PrepareOutputDir(out_dir);
-    options.telemetry_path = out_dir + "/telemetry.csv.partial";
+    lock = LockOutputDir(out_dir, OutputKind::kRun, "run");
+    // an earlier run's record goes first, so that the directory never mixes two runs
+    for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
+      std::error_code ec;
+      std::filesystem::remove(out_dir + name, ec);
+    }
+    options.telemetry_path = out_dir + "/telemetry.csv";  // named once the episode ends
+  }
+  // the episode, its summary and its files in a process of its own: the controller under
+  // test may crash, exit or never return, and this process reports what happened
+  const auto fly = [&](std::ostream& fly_out) {
+    const std::unique_ptr<EpisodeSnapshotter> snapshotter =
+        MakeRunSnapshotter(snapshot_args, config, out_dir);
     if (snapshotter) snapshotter->Attach(&options);
-  }
-  const auto start = std::chrono::steady_clock::now();
-  const EpisodeResult result = RunEpisode(config, options);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  PrintEpisodeSummary(out, config, result, wall);
-  if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
+    const auto start = std::chrono::steady_clock::now();
+    const EpisodeResult result = RunEpisode(config, options);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    PrintEpisodeSummary(fly_out, config, result, wall);
+    if (snapshotter) fly_out << "  snapshots         " << snapshotter->Describe() << "\n";
+    if (!out_dir.empty()) {
+      std::vector<std::string> cmdline = {"deltabench", "run"};
+      cmdline.insert(cmdline.end(), args.begin(), args.end());
+      WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+      // the manifest last: a directory with one holds the whole record of the run
+      nlohmann::ordered_json manifest = Manifest(config, config_path, cmdline);
+      manifest["start"] = StartJson(result.start);
+      WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+      fly_out << "  wrote             " << out_dir
+              << "/{telemetry.csv, summary.json, manifest.json}\n";
+    }
+    return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+  };
+  const double limit =
+      episode_timeout > 0.0 ? episode_timeout : DefaultEpisodeTimeout(config.episode.duration);
+  const ChildEnd end = RunInChild(
+      [&]() {
+        std::ostringstream fly_out;
+        std::ostringstream fly_err;
+        int code = kExitFailure;
+        try {
+          code = fly(fly_out);
+        } catch (const InputError& e) {  // as the command line reports them (bench/cli/cli.cc)
+          fly_err << "error: " << e.what() << "\n";
+          code = kExitBadInput;
+        } catch (const std::exception& e) {
+          fly_err << "error: run: " << e.what() << "\n";
+          code = kExitFailure;
+        }
+        return EncodeChildOutput(code, fly_out.str(), fly_err.str());
+      },
+      limit, "db-episode");
+  if (end.returned) return DecodeChildOutput(end.result, out, err);
 
+  // nothing of this run stays: its temporaries and whatever it had named
   if (!out_dir.empty()) {
-    std::vector<std::string> cmdline = {"deltabench", "run"};
-    cmdline.insert(cmdline.end(), args.begin(), args.end());
-    std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
-    WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
-    nlohmann::ordered_json manifest = Manifest(config, config_path, cmdline);
-    manifest["start"] = StartJson(result.start);
-    WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
-    out << "  wrote             " << out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
+    RemoveTemporaries(out_dir);
+    for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
+      std::error_code ec;
+      std::filesystem::remove(out_dir + name, ec);
+    }
   }
-  return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+  const std::string nothing = out_dir.empty() ? "" : "; nothing written to " + out_dir;
+  if (end.timed_out) {
+    err << "error: run: the episode did not finish within its time limit of " << FormatShort(limit)
+        << " s of wall time (--episode-timeout; a controller that never returns?); stopped"
+        << nothing << "\n";
+  } else {
+    err << "error: run: episode status crashed: the episode's process " << end.Describe()
+        << " during the episode"
+        << (end.from_outside ? "" : " (a fault of the controller under test, or of the bench)")
+        << nothing << "\n";
+  }
+  return kExitFailure;
 }
 
 }  // namespace deltabench::bench

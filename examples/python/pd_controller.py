@@ -198,8 +198,9 @@ def main():
     print(f"{'controller':24}{c_result.controller:>14}{py_result.controller:>14}")
     print(f"{'status':24}{c_result.status:>14}{py_result.status:>14}")
     for metric in ("base_rmse", "base_max_error", "ee_rmse", "max_tilt"):
-        a, b = c_result.metrics[metric], py_result.metrics[metric]
-        print(f"{metric:24}{a:14.9g}{b:14.9g}")
+        a, b = (("-" if v is None else f"{v:.9g}")  # None: no tick after settle_time
+                for v in (c_result.metrics[metric], py_result.metrics[metric]))
+        print(f"{metric:24}{a:>14}{b:>14}")
     print(f"{'wall time [s]':24}{c_result.wall_s:14.3f}{py_result.wall_s:14.3f}")
     print(f"largest telemetry difference: {largest:.3g}")
     return 0 if c_result.status == py_result.status else 1

@@ -31,6 +31,8 @@ def main():
     ap.add_argument("--config", default="configs/figure_eight_wind.ini")
     ap.add_argument("--episodes", type=int, default=12)
     ap.add_argument("--duration", type=float, default=16.0)
+    ap.add_argument("--settle-time", type=float, default=None,
+                    help="episode.settle_time (default: the scenario's)")
     ap.add_argument("--jobs", type=int, default=0)
     ap.add_argument("--masses", default="0:0.1:0.4")
     ap.add_argument("--python-pd", action="store_true")
@@ -38,7 +40,10 @@ def main():
     args = ap.parse_args()
 
     controllers = ["ndob", "ndob_hpf", "eso"] + ([PDController()] if args.python_pd else [])
-    scenario = deltabench.Scenario(args.config, set={"episode.duration": args.duration})
+    sets = {"episode.duration": args.duration}
+    if args.settle_time is not None:
+        sets["episode.settle_time"] = args.settle_time
+    scenario = deltabench.Scenario(args.config, set=sets)
     result = deltabench.sweep(scenario, {"payload.mass": args.masses, "controller": controllers},
                               episodes=args.episodes, jobs=args.jobs, metrics=["base_rmse"],
                               out=args.out)

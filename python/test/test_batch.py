@@ -12,9 +12,9 @@ CONFIG = "configs/hover_arm_payload.ini"
 
 def test_batch_writes_the_cli_episodes_csv(cli, tmp_path):
     cli("batch", CONFIG, "--episodes", "4", "--jobs", "2", "--seed", "11", "--set",
-        "episode.duration=0.5", "--randomize", "payload.mass=uniform(0,0.3)", "--quiet",
+        "episode.duration=0.5", "--set", "episode.settle_time=0.2", "--randomize", "payload.mass=uniform(0,0.3)", "--quiet",
         "--out", str(tmp_path / "cli"))
-    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5},
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5, "episode.settle_time": 0.2},
                                    randomize={"payload.mass": "uniform(0,0.3)"})
     b = deltabench.batch(scenario, episodes=4, jobs=2, seed=11, out=tmp_path / "py")
     for name in ("episodes.csv", "summary.json"):
@@ -26,7 +26,7 @@ def test_batch_writes_the_cli_episodes_csv(cli, tmp_path):
 
 
 def test_python_controller_batch_is_the_same_on_1_and_2_workers(tmp_path):
-    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5})
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5, "episode.settle_time": 0.2})
     one = deltabench.batch(scenario, episodes=4, jobs=1, seed=3, controller=PDController(),
                            out=tmp_path / "j1")
     two = deltabench.batch(scenario, episodes=4, jobs=2, seed=3, controller=PDController(),
@@ -61,7 +61,7 @@ class FailsOnYaw:
 
 
 def test_an_exception_is_that_episodes_row(tmp_path):
-    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5},
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5, "episode.settle_time": 0.2},
                                    randomize={"base_trajectory.yaw": "choice(0,0.2)"})
     b = deltabench.batch(scenario, episodes=6, jobs=2, seed=4, controller=FailsOnYaw(),
                          out=tmp_path / "b")
@@ -78,7 +78,7 @@ def test_an_exception_is_that_episodes_row(tmp_path):
 
 
 def test_sweep_with_a_python_controller_among_the_built_in_ones(tmp_path):
-    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5})
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.5, "episode.settle_time": 0.2})
     s = deltabench.sweep(scenario, {"payload.mass": [0.0, 0.2], "controller": ["px4", PDController()]},
                          episodes=2, jobs=2, seed=1, metrics=["base_rmse"], out=tmp_path / "s")
     assert len(s.episodes) == 8
@@ -98,7 +98,7 @@ def test_sweep_with_a_python_controller_among_the_built_in_ones(tmp_path):
 
 
 def test_resume_finds_the_batch_done(tmp_path):
-    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.3})
+    scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.3, "episode.settle_time": 0.1})
     first = deltabench.batch(scenario, episodes=3, jobs=2, seed=9, controller=PDController(),
                              out=tmp_path / "b")
     before = read_bytes(tmp_path / "b" / "episodes.csv")

@@ -11,7 +11,7 @@ def test_sweep_analysis_draws_the_figure(tmp_path):
     out = tmp_path / "sweep"
     p = subprocess.run(
         [sys.executable, "examples/python/sweep_analysis.py", "--episodes", "2", "--duration",
-         "0.5", "--masses", "0:0.2:0.2", "--jobs", "2", "--python-pd", "--out", str(out)],
+         "0.5", "--settle-time", "0.2", "--masses", "0:0.2:0.2", "--jobs", "2", "--python-pd", "--out", str(out)],
         cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, MPLBACKEND="Agg"))
     assert p.returncode == 0, p.stderr
     with open(out / "sweep_payload_mass.png", "rb") as f:

@@ -5,17 +5,33 @@
  *   BROKEN_ABI_VERSION     dbc_abi_version returns 999
  *   BROKEN_NAN             a NaN thrust from t >= 1 s
  *   BROKEN_ERROR           dbc_update returns 3 with a message from t >= 0.5 s
+ *   BROKEN_LOOP            dbc_update never returns from t >= 0.5 s; with the environment
+ *                          variable DELTABENCH_TEST_HOLD set, only while that file exists
+ *   BROKEN_SEGV            dbc_update dereferences a null pointer at t >= 0.5 s (SIGSEGV)
+ *   BROKEN_EXIT            dbc_update calls exit(0) at t >= 0.5 s
+ *   BROKEN_ABORT           dbc_update calls abort() at t >= 0.5 s (SIGABRT)
+ *   BROKEN_CREATE_SEGV     dbc_create dereferences a null pointer (SIGSEGV at load)
+ *   BROKEN_CREATE_LOOP     dbc_create never returns (a hang at load)
+ *   BROKEN_CTOR_EXIT       a library constructor calls exit(0) (at dlopen)
  * Otherwise a hover-thrust controller (level attitude, arm still).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#if defined(BROKEN_LOOP) || defined(BROKEN_CREATE_LOOP)
+#include <time.h>
+#include <unistd.h>
+#endif
 
 #include "control/plugin_abi.h"
 
 typedef struct {
   double hover_thrust;
 } broken;
+
+#ifdef BROKEN_CTOR_EXIT
+__attribute__((constructor)) static void broken_constructor(void) { exit(0); }
+#endif
 
 DBC_EXPORT uint32_t dbc_abi_version(void) {
 #ifdef BROKEN_ABI_VERSION
@@ -29,6 +45,18 @@ DBC_EXPORT void* dbc_create(const dbc_kv* config, size_t n, char* error, size_t 
   broken* b = (broken*)calloc(1, sizeof *b);
   (void)config;
   (void)n;
+#ifdef BROKEN_CREATE_SEGV
+  {
+    volatile int* volatile nowhere = NULL;
+    b->hover_thrust = *nowhere;
+  }
+#endif
+#ifdef BROKEN_CREATE_LOOP
+  for (;;) {
+    const struct timespec nap = {0, 1000000};
+    nanosleep(&nap, NULL);
+  }
+#endif
   if (b == NULL) {
     snprintf(error, error_size, "out of memory");
     return NULL;
@@ -55,6 +83,31 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
     snprintf(error, error_size, "estimator diverged (test)");
     return 3;
   }
+#endif
+#ifdef BROKEN_LOOP
+  if (o->t >= 0.5) {
+    const char* hold = getenv("DELTABENCH_TEST_HOLD");
+    volatile unsigned long spins = 0;
+    while (hold == NULL || access(hold, F_OK) == 0) {
+      ++spins;
+      if (hold != NULL) {
+        const struct timespec nap = {0, 1000000};
+        nanosleep(&nap, NULL);
+      }
+    }
+  }
+#endif
+#ifdef BROKEN_SEGV
+  if (o->t >= 0.5) {
+    volatile int* volatile nowhere = NULL;
+    cmd->thrust = *nowhere;
+  }
+#endif
+#ifdef BROKEN_EXIT
+  if (o->t >= 0.5) exit(0);
+#endif
+#ifdef BROKEN_ABORT
+  if (o->t >= 0.5) abort();
 #endif
   (void)o;
   return 0;

@@ -1,12 +1,14 @@
 # Controllers under test for the suite: the example plug-in (its own CMake project, built
-# here) and tiny broken plug-ins for the error paths, all plain C against
+# here) and tiny broken plug-ins for the error paths (and the fault-injection suite's looping,
+# crashing and exiting ones), all plain C against
 # control/plugin_abi.h. Included from the top level before bench/, so that every test
 # directory sees DELTABENCH_PLUGIN_DEFINITIONS (the plug-ins' paths as compile
 # definitions) and DELTABENCH_TEST_PLUGINS (their targets).
 enable_language(C)
 add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin
   ${CMAKE_BINARY_DIR}/examples/controller_plugin)
-set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR)
+set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR LOOP SEGV EXIT ABORT
+  CREATE_SEGV CREATE_LOOP CTOR_EXIT)
 # the example built as a version-1 plug-in (it reports ABI 1 and reads the version-1 fields)
 add_library(pd_controller_v1 MODULE ${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin/pd_controller.c)
 target_include_directories(pd_controller_v1 PRIVATE ${DELTABENCH_ROOT})
@@ -31,4 +33,11 @@ set(DELTABENCH_PLUGIN_DEFINITIONS
   DELTABENCH_BROKEN_MISSING_UPDATE="$<TARGET_FILE:broken_missing_update>"
   DELTABENCH_BROKEN_ABI_VERSION="$<TARGET_FILE:broken_abi_version>"
   DELTABENCH_BROKEN_NAN="$<TARGET_FILE:broken_nan>"
-  DELTABENCH_BROKEN_ERROR="$<TARGET_FILE:broken_error>")
+  DELTABENCH_BROKEN_ERROR="$<TARGET_FILE:broken_error>"
+  DELTABENCH_BROKEN_LOOP="$<TARGET_FILE:broken_loop>"
+  DELTABENCH_BROKEN_SEGV="$<TARGET_FILE:broken_segv>"
+  DELTABENCH_BROKEN_EXIT="$<TARGET_FILE:broken_exit>"
+  DELTABENCH_BROKEN_ABORT="$<TARGET_FILE:broken_abort>"
+  DELTABENCH_BROKEN_CREATE_SEGV="$<TARGET_FILE:broken_create_segv>"
+  DELTABENCH_BROKEN_CREATE_LOOP="$<TARGET_FILE:broken_create_loop>"
+  DELTABENCH_BROKEN_CTOR_EXIT="$<TARGET_FILE:broken_ctor_exit>")

@@ -49,7 +49,9 @@ TEST(SnapshotCliTest, WritesTheRequestedFramesAtTheRequestedSize) {
     frames.push_back(img);
   }
   EXPECT_NE(frames[0].rgb, frames[1].rgb);  // two moments, two pictures
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 2);
+  // the two frames and the directory's lock (bench/io/output_dir.h)
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 3);
+  EXPECT_TRUE(fs::exists(dir / ".lock"));
 }
 
 TEST(SnapshotCliTest, BadArgumentsExitTwo) {
@@ -80,10 +82,9 @@ TEST(SnapshotCliTest, NoEglIsAClearErrorWithExitTwo) {
   EXPECT_FALSE(fs::exists(dir));  // nothing written
 }
 
-bool HaveEgl() {
-  std::string why;
-  return render::OffscreenRenderer::Create(&why) != nullptr;
-}
+// probed in a child process, as the commands do: a GL context made in this process would not
+// survive the fork of `run`'s episode process (Mesa's state is not fork-safe)
+bool HaveEgl() { return ProbeRenderingInChild().empty(); }
 
 /// Exit code and output (stdout and stderr) of a shell command.
 struct Process {
@@ -131,9 +132,12 @@ int Mp4SampleCount(const std::string& bytes, std::size_t begin = 0,
   return -1;
 }
 
+// the files of an output directory but its lock (bench/io/output_dir.h)
 std::set<std::string> Files(const fs::path& dir) {
   std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename() != ".lock") names.insert(e.path().filename().string());
+  }
   return names;
 }
 
