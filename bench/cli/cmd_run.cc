@@ -67,19 +67,20 @@ void PrintStart(std::ostream& out, const EpisodeResult& r) {
 void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const EpisodeResult& r,
                          double wall_s) {
   const EpisodeMetrics& m = r.metrics;
+  char head[1024];
+  std::snprintf(head, sizeof head,
+                "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
+                "  status            %s%s%s\n",
+                ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed),
+                m.duration, config.episode.settle_time, StatusName(r.status).c_str(),
+                r.reason.empty() ? "" : ": ", r.reason.c_str());
+  char wall[128];
+  std::snprintf(wall, sizeof wall, "  wall time         %.2f s (%.0fx real time)\n", wall_s,
+                m.duration / std::max(wall_s, 1e-9));
+  out << head;
   if (std::isnan(m.base_rmse)) {
     // no tick after the settle time: no windowed metric
-    char buf[1024];
-    std::snprintf(buf, sizeof buf,
-                  "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
-                  "  status            %s%s%s\n"
-                  "  metrics           none: the episode ended before episode.settle_time\n"
-                  "  wall time         %.2f s (%.0fx real time)\n",
-                  ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed),
-                  m.duration, config.episode.settle_time, StatusName(r.status).c_str(),
-                  r.reason.empty() ? "" : ": ", r.reason.c_str(), wall_s,
-                  m.duration / std::max(wall_s, 1e-9));
-    out << buf;
+    out << "  metrics           none: the episode ended before episode.settle_time\n" << wall;
     PrintStart(out, r);
     return;
   }
@@ -96,19 +97,13 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const 
   }
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "controller %s, seed %llu, %.2f s simulated (metrics after %.2f s)\n"
-                "  status            %s%s%s\n"
                 "  base position     RMSE %.3f mm   max %.3f mm\n"
                 "%s"
                 "  max tilt          %.2f deg\n"
-                "  saturation        motors %.3f s   servos %.3f s\n"
-                "  wall time         %.2f s (%.0fx real time)\n",
-                ControllerDisplayName(config).c_str(), static_cast<unsigned long long>(r.seed),
-                m.duration, config.episode.settle_time, StatusName(r.status).c_str(),
-                r.reason.empty() ? "" : ": ", r.reason.c_str(), m.base_rmse * 1e3,
-                m.base_max_error * 1e3, arm, m.max_tilt * 180.0 / M_PI, m.motor_saturation_time,
-                m.servo_saturation_time, wall_s, m.duration / std::max(wall_s, 1e-9));
-  out << buf;
+                "  saturation        motors %.3f s   servos %.3f s\n",
+                m.base_rmse * 1e3, m.base_max_error * 1e3, arm, m.max_tilt * 180.0 / M_PI,
+                m.motor_saturation_time, m.servo_saturation_time);
+  out << buf << wall;
   PrintStart(out, r);
 }
 

@@ -13,20 +13,8 @@ namespace {
 // A number, or "sensors" (NaN): the estimator is told what the sensor configuration says.
 template <typename F>
 Param SensorModelParam(std::string key, F acc, Range range, std::string unit, std::string help) {
-  Param p = DoubleParam(std::move(key), acc, range, std::move(unit), std::move(help));
-  p.expected = "'sensors' or a number in " + range.Text();
-  auto number = p.parse;
-  p.parse = [acc, number](ScenarioConfig& c, const std::string& s) {
-    if (s == "sensors") {
-      acc(c) = std::nan("");
-      return;
-    }
-    number(c, s);
-  };
-  p.format = [acc](const ScenarioConfig& c) {
-    return std::isnan(acc(c)) ? std::string("sensors") : FormatDouble(acc(c));
-  };
-  return p;
+  return NumberOrWordParam(std::move(key), acc, range, "sensors", std::move(unit),
+                           std::move(help));
 }
 
 }  // namespace

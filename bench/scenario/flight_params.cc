@@ -13,20 +13,30 @@ namespace {
 template <typename F>
 Param BeliefParam(std::string key, F acc, double lo, double hi, std::string unit,
                   std::string help) {
-  Param p = DoubleParam(std::move(key), acc, lo, hi, std::move(unit), std::move(help));
-  p.expected = "'truth' or a number in " + RangeText(lo, hi);
-  auto number = p.parse;
-  p.parse = [acc, number](ScenarioConfig& c, const std::string& s) {
-    if (s == "truth") {
-      acc(c) = std::nan("");
-      return;
-    }
-    number(c, s);
-  };
-  p.format = [acc](const ScenarioConfig& c) {
-    return std::isnan(acc(c)) ? std::string("truth") : FormatDouble(acc(c));
-  };
-  return p;
+  return NumberOrWordParam(std::move(key), acc, Range{lo, hi}, "truth", std::move(unit),
+                           std::move(help));
+}
+
+/// One key of a double field of a sub-configuration (a table row of the Add*Keys below).
+template <typename Sub>
+struct FieldKey {
+  const char* key;
+  double Sub::*field;
+  Range range;
+  const char* unit;
+  const char* help;
+};
+
+/// Adds `prefix` + key for each row, reaching the field through `sub(config)`; the help is
+/// `scope(key)` + the row's help.
+template <typename Sub, std::size_t N, typename GetSub, typename Scope>
+void AddFieldKeys(ParamTable* t, const std::string& prefix, GetSub sub,
+                  const FieldKey<Sub> (&rows)[N], Scope scope) {
+  for (const FieldKey<Sub>& row : rows) {
+    const auto field = row.field;
+    t->Add(DoubleParam(prefix + row.key, [sub, field](auto& c) -> auto& { return sub(c).*field; },
+                       row.range, row.unit, scope(std::string(row.key)) + row.help));
+  }
 }
 
 // The reference method's controllers ("ndob", "ndob_hpf", "eso"): one key per field of
@@ -39,94 +49,73 @@ constexpr const char* kEveryReference = "reference_outer, ndob, ndob_hpf, ndob_h
 
 void RegisterReferenceMethod(ParamTable* t) {
   using control::ReferenceControllerConfig;
-  struct Number {
-    const char* key;
-    double ReferenceControllerConfig::*field;
-    double lo, hi;
-    const char* unit;
-    const char* help;
-  };
-  static const Number numbers[] = {
-      {"xy_pos_p", &ReferenceControllerConfig::xy_pos_p, 0.0, 50.0, "1/s",
+  static const FieldKey<ReferenceControllerConfig> numbers[] = {
+      {"xy_pos_p", &ReferenceControllerConfig::xy_pos_p, {0.0, 50.0}, "1/s",
        "position P, horizontal: v_cmd = v_d + K_pp (p_d - p)"},
-      {"z_pos_p", &ReferenceControllerConfig::z_pos_p, 0.0, 50.0, "1/s", "position P, vertical"},
-      {"xy_vel_p", &ReferenceControllerConfig::xy_vel_p, 0.001, 50.0, "1/s",
+      {"z_pos_p", &ReferenceControllerConfig::z_pos_p, {0.0, 50.0}, "1/s", "position P, vertical"},
+      {"xy_vel_p", &ReferenceControllerConfig::xy_vel_p, {0.001, 50.0}, "1/s",
        "velocity P, horizontal"},
-      {"z_vel_p", &ReferenceControllerConfig::z_vel_p, 0.001, 50.0, "1/s", "velocity P, vertical"},
-      {"xy_vel_i", &ReferenceControllerConfig::xy_vel_i, 0.0, 50.0, "1/s^2",
+      {"z_vel_p", &ReferenceControllerConfig::z_vel_p, {0.001, 50.0}, "1/s", "velocity P, vertical"},
+      {"xy_vel_i", &ReferenceControllerConfig::xy_vel_i, {0.0, 50.0}, "1/s^2",
        "velocity I, horizontal"},
-      {"z_vel_i", &ReferenceControllerConfig::z_vel_i, 0.0, 50.0, "1/s^2", "velocity I, vertical"},
-      {"xy_vel_d", &ReferenceControllerConfig::xy_vel_d, 0.0, 10.0, "",
+      {"z_vel_i", &ReferenceControllerConfig::z_vel_i, {0.0, 50.0}, "1/s^2", "velocity I, vertical"},
+      {"xy_vel_d", &ReferenceControllerConfig::xy_vel_d, {0.0, 10.0}, "",
        "velocity D (on the measured acceleration), horizontal"},
-      {"z_vel_d", &ReferenceControllerConfig::z_vel_d, 0.0, 10.0, "", "velocity D, vertical"},
-      {"acc_cutoff_hz", &ReferenceControllerConfig::acc_cutoff_hz, 0.0, 500.0, "Hz",
+      {"z_vel_d", &ReferenceControllerConfig::z_vel_d, {0.0, 10.0}, "", "velocity D, vertical"},
+      {"acc_cutoff_hz", &ReferenceControllerConfig::acc_cutoff_hz, {0.0, 500.0}, "Hz",
        "first-order low-pass on the measured acceleration of the D term (0: none)"},
-      {"integral_limit", &ReferenceControllerConfig::integral_limit, 0.0, 50.0, "m/s^2",
+      {"integral_limit", &ReferenceControllerConfig::integral_limit, {0.0, 50.0}, "m/s^2",
        "per-axis clamp of the velocity integral term"},
-      {"xy_vel_max", &ReferenceControllerConfig::xy_vel_max, 0.01, 50.0, "m/s",
+      {"xy_vel_max", &ReferenceControllerConfig::xy_vel_max, {0.01, 50.0}, "m/s",
        "horizontal velocity command limit (norm)"},
-      {"z_vel_max", &ReferenceControllerConfig::z_vel_max, 0.01, 50.0, "m/s",
+      {"z_vel_max", &ReferenceControllerConfig::z_vel_max, {0.01, 50.0}, "m/s",
        "vertical velocity command limit"},
-      {"xy_acc_max", &ReferenceControllerConfig::xy_acc_max, 0.01, 100.0, "m/s^2",
+      {"xy_acc_max", &ReferenceControllerConfig::xy_acc_max, {0.01, 100.0}, "m/s^2",
        "horizontal acceleration command limit (norm)"},
-      {"z_acc_max_up", &ReferenceControllerConfig::z_acc_max_up, 0.01, 100.0, "m/s^2",
+      {"z_acc_max_up", &ReferenceControllerConfig::z_acc_max_up, {0.01, 100.0}, "m/s^2",
        "upward acceleration command limit"},
-      {"z_acc_max_down", &ReferenceControllerConfig::z_acc_max_down, 0.01, 8.99, "m/s^2",
+      {"z_acc_max_down", &ReferenceControllerConfig::z_acc_max_down, {0.01, 8.99}, "m/s^2",
        "downward acceleration command limit (below g)"},
-      {"tilt_max", &ReferenceControllerConfig::tilt_max, 0.05, 1.5, "rad",
+      {"tilt_max", &ReferenceControllerConfig::tilt_max, {0.05, 1.5}, "rad",
        "largest angle of the thrust axis from the vertical"},
-      {"thrust_min", &ReferenceControllerConfig::thrust_min, 0.0, 1.0, "",
+      {"thrust_min", &ReferenceControllerConfig::thrust_min, {0.0, 1.0}, "",
        "collective thrust floor, fraction of the maximum (< thrust_max)"},
-      {"thrust_max", &ReferenceControllerConfig::thrust_max, 0.01, 1.0, "",
+      {"thrust_max", &ReferenceControllerConfig::thrust_max, {0.01, 1.0}, "",
        "collective thrust ceiling, fraction of the maximum"},
-      {"compensation_max", &ReferenceControllerConfig::compensation_max, 0.0, 100.0, "m/s^2",
+      {"compensation_max", &ReferenceControllerConfig::compensation_max, {0.0, 100.0}, "m/s^2",
        "norm clamp of the disturbance compensation (0: the estimate is not fed forward)"},
-      {"ndob_gain", &ReferenceControllerConfig::ndob_gain, 0.001, 1000.0, "kg/s",
+      {"ndob_gain", &ReferenceControllerConfig::ndob_gain, {0.001, 1000.0}, "kg/s",
        "NDOB gain c (the estimate's time constant is m / c)"},
-      {"ndob_cutoff_hz", &ReferenceControllerConfig::ndob_cutoff_hz, 0.01, 500.0, "Hz",
+      {"ndob_cutoff_hz", &ReferenceControllerConfig::ndob_cutoff_hz, {0.01, 500.0}, "Hz",
        "Butterworth low-pass on the NDOB estimate (< outer_loop_rate / 2)"},
-      {"eso_bandwidth", &ReferenceControllerConfig::eso_bandwidth, 0.01, 1000.0, "rad/s",
+      {"eso_bandwidth", &ReferenceControllerConfig::eso_bandwidth, {0.01, 1000.0}, "rad/s",
        "ESO bandwidth omega_0 (per axis)"},
-      {"effector_acc_cutoff_hz", &ReferenceControllerConfig::effector_acc_cutoff_hz, 0.01, 500.0,
+      {"effector_acc_cutoff_hz", &ReferenceControllerConfig::effector_acc_cutoff_hz, {0.01, 500.0},
        "Hz", "low-pass on the differentiated end-effector velocity"},
-      {"effector_high_pass_hz", &ReferenceControllerConfig::effector_high_pass_hz, 0.01, 500.0,
+      {"effector_high_pass_hz", &ReferenceControllerConfig::effector_high_pass_hz, {0.01, 500.0},
        "Hz", "split between the NDOB band and the end-effector high band"},
-      {"effector_moving_mass", &ReferenceControllerConfig::effector_moving_mass, 0.0, 10.0, "kg",
+      {"effector_moving_mass", &ReferenceControllerConfig::effector_moving_mass, {0.0, 10.0}, "kg",
        "believed mass moving with the platform besides the payload"},
   };
-  for (const Number& n : numbers) {
-    const auto field = n.field;
-    const std::string key = n.key;
-    const char* scope = key.rfind("ndob_", 0) == 0       ? "ndob, ndob_hpf, ndob_hpf_plus: "
-                        : key.rfind("eso_", 0) == 0      ? "eso: "
-                        : key.rfind("effector_", 0) == 0 ? "ndob_hpf, ndob_hpf_plus: "
-                                                         : kEveryReference;
-    t->Add(DoubleParam("reference_method." + key,
-                       [field](auto& c) -> auto& { return c.control.reference_method.*field; },
-                       n.lo, n.hi, n.unit, scope + std::string(n.help)));
-  }
-  struct Attitude {
-    const char* key;
-    double control::AttitudeGains::*field;
-    double lo, hi;
-    const char* unit;
-    const char* help;
-  };
-  static const Attitude attitude[] = {
-      {"roll_p", &control::AttitudeGains::roll_p, 0.0, 50.0, "1/s", "attitude P, roll"},
-      {"pitch_p", &control::AttitudeGains::pitch_p, 0.0, 50.0, "1/s", "attitude P, pitch"},
-      {"yaw_p", &control::AttitudeGains::yaw_p, 0.0, 50.0, "1/s", "attitude P, yaw"},
-      {"yaw_weight", &control::AttitudeGains::yaw_weight, 0.01, 1.0, "",
+  AddFieldKeys(
+      t, "reference_method.", [](auto& c) -> auto& { return c.control.reference_method; },
+      numbers, [](const std::string& key) {
+        return std::string(key.rfind("ndob_", 0) == 0       ? "ndob, ndob_hpf, ndob_hpf_plus: "
+                           : key.rfind("eso_", 0) == 0      ? "eso: "
+                           : key.rfind("effector_", 0) == 0 ? "ndob_hpf, ndob_hpf_plus: "
+                                                            : kEveryReference);
+      });
+  static const FieldKey<control::AttitudeGains> attitude[] = {
+      {"roll_p", &control::AttitudeGains::roll_p, {0.0, 50.0}, "1/s", "attitude P, roll"},
+      {"pitch_p", &control::AttitudeGains::pitch_p, {0.0, 50.0}, "1/s", "attitude P, pitch"},
+      {"yaw_p", &control::AttitudeGains::yaw_p, {0.0, 50.0}, "1/s", "attitude P, yaw"},
+      {"yaw_weight", &control::AttitudeGains::yaw_weight, {0.01, 1.0}, "",
        "yaw weight of the attitude error (tilt priority)"},
   };
-  for (const Attitude& a : attitude) {
-    const auto field = a.field;
-    t->Add(DoubleParam(std::string("reference_method.attitude.") + a.key,
-                       [field](auto& c) -> auto& {
-                         return c.control.reference_method.attitude.*field;
-                       },
-                       a.lo, a.hi, a.unit, std::string(kEveryReference) + a.help));
-  }
+  AddFieldKeys(
+      t, "reference_method.attitude.",
+      [](auto& c) -> auto& { return c.control.reference_method.attitude; }, attitude,
+      [](const std::string&) { return std::string(kEveryReference); });
   t->Add(Vec3Param("reference_method.rate_max",
                    [](auto& c) -> auto& { return c.control.reference_method.rate_max; }, 0.01,
                    100.0, "rad/s",
@@ -196,14 +185,7 @@ void RegisterController(ParamTable* t) {
                    "mixer may raise the collective to keep roll/pitch authority (PX4 airmode)"));
 
   // PX4 cascade gains (PX4 parameter names in the help)
-  struct Gain {
-    const char* key;
-    double control::Px4Config::*field;
-    Range range;
-    const char* unit;
-    const char* help;
-  };
-  static const Gain gains[] = {
+  static const FieldKey<control::Px4Config> gains[] = {
       {"xy_p", &control::Px4Config::xy_p, {0.0, 50.0}, "1/s", "MPC_XY_P"},
       {"z_p", &control::Px4Config::z_p, {0.0, 50.0}, "1/s", "MPC_Z_P"},
       {"xy_vel_p", &control::Px4Config::xy_vel_p, Above(0.0, 50.0), "1/s", "MPC_XY_VEL_P_ACC"},
@@ -221,12 +203,8 @@ void RegisterController(ParamTable* t) {
       {"pitch_p", &control::Px4Config::pitch_p, {0.0, 50.0}, "1/s", "MC_PITCH_P"},
       {"yaw_p", &control::Px4Config::yaw_p, {0.0, 50.0}, "1/s", "MC_YAW_P"},
   };
-  for (const Gain& g : gains) {
-    const auto field = g.field;
-    t->Add(DoubleParam(std::string("px4.") + g.key,
-                       [field](auto& c) -> auto& { return c.control.px4.*field; }, g.range,
-                       g.unit, std::string("px4 cascade gain ") + g.help));
-  }
+  AddFieldKeys(t, "px4.", [](auto& c) -> auto& { return c.control.px4; }, gains,
+               [](const std::string&) { return std::string("px4 cascade gain "); });
 
   // hover thrust and PX4's hover-thrust estimator
   t->Add(DoubleParam(
@@ -240,14 +218,7 @@ void RegisterController(ParamTable* t) {
                    "MPC_USE_HTE: estimate the hover thrust in flight (PX4's hover-thrust "
                    "estimator; false: the thrust law keeps px4.hover_thrust and the vertical "
                    "integrator takes the rest)"));
-  struct Hte {
-    const char* key;
-    double control::HoverThrustEstimatorConfig::*field;
-    Range range;
-    const char* unit;
-    const char* help;
-  };
-  static const Hte hte[] = {
+  static const FieldKey<control::HoverThrustEstimatorConfig> hte[] = {
       {"process_noise", &control::HoverThrustEstimatorConfig::process_noise, {1e-4, 1.0},
        "1/s", "HTE_HT_NOISE: hover-thrust process noise (1 sigma, normalised thrust per s)"},
       {"acc_gate", &control::HoverThrustEstimatorConfig::acc_gate, {1.0, 10.0}, "SD",
@@ -262,12 +233,8 @@ void RegisterController(ParamTable* t) {
       {"vz_threshold", &control::HoverThrustEstimatorConfig::vz_threshold, {1.0, 10.0}, "m/s",
        "HTE_VZ_THR: above this vertical speed the measurement noise grows"},
   };
-  for (const Hte& h : hte) {
-    const auto field = h.field;
-    t->Add(DoubleParam(std::string("px4.hte.") + h.key,
-                       [field](auto& c) -> auto& { return c.control.px4.hte.*field; }, h.range,
-                       h.unit, std::string("px4 hover-thrust estimator, ") + h.help));
-  }
+  AddFieldKeys(t, "px4.hte.", [](auto& c) -> auto& { return c.control.px4.hte; }, hte,
+               [](const std::string&) { return std::string("px4 hover-thrust estimator, "); });
 
   RegisterReferenceMethod(t);
 

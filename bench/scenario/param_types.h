@@ -45,6 +45,28 @@ Param DoubleParam(std::string key, F acc, double lo, double hi, std::string unit
   return DoubleParam(std::move(key), acc, Range{lo, hi}, std::move(unit), std::move(help));
 }
 
+/// A number in `range`, or the word `word` stored as NaN: the module that reads the field
+/// then takes the value from elsewhere ("truth": the true value; "sensors": the sensor
+/// model's).
+template <typename F>
+Param NumberOrWordParam(std::string key, F acc, Range range, std::string word, std::string unit,
+                        std::string help) {
+  Param p = DoubleParam(std::move(key), acc, range, std::move(unit), std::move(help));
+  p.expected = "'" + word + "' or a number in " + range.Text();
+  auto number = p.parse;
+  p.parse = [acc, number, word](ScenarioConfig& c, const std::string& s) {
+    if (s == word) {
+      acc(c) = std::nan("");
+      return;
+    }
+    number(c, s);
+  };
+  p.format = [acc, word](const ScenarioConfig& c) {
+    return std::isnan(acc(c)) ? word : FormatDouble(acc(c));
+  };
+  return p;
+}
+
 template <typename F>
 Param IntParam(std::string key, F acc, long lo, long hi, std::string unit, std::string help) {
   Param p;
