@@ -42,7 +42,7 @@ double Nees(const Eigen::Vector3d& error, const Eigen::Vector3d& var) {
 // over the 50 episodes, lies in the 95 % band of chi2(3 N) / N (N = 50; averaging over
 // time only narrows the spread, so the band is conservative). The covariance is the
 // filter's diagonal (the cross terms of a near-hover flight are small), of its delayed state
-// (one pose latency of IMU noise less than the output's). Measured 3.37 (position) and 3.15
+// (one pose latency of IMU noise less than the output's). Measured 3.37 (position) and 3.14
 // (velocity): the filter is slightly overconfident, per axis 1.07-1.26 instead of 1 (the
 // simulated IMU's point samples and Bullet's semi-implicit integration are errors it does not
 // model); docs/validation.md discusses it.
