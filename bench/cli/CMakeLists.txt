@@ -17,7 +17,8 @@ deltabench_module(cli
     cmd_wind.cc
     mc_options.cc
     options.cc
-  PUBLIC_DEPS deltabench::snapshot deltabench::montecarlo Boost::program_options)
+  PUBLIC_DEPS deltabench::snapshot deltabench::robustness deltabench::montecarlo
+    Boost::program_options)
 if(TARGET deltabench_viewer)
   target_link_libraries(deltabench_cli PRIVATE deltabench::viewer)
   target_compile_definitions(deltabench_cli PRIVATE DELTABENCH_HAVE_VIEWER=1)

@@ -1,0 +1,17 @@
+# Robustness analysis beyond the mean: global sensitivity indices (Saltelli / Sobol),
+# failure envelopes over two factors, falsification (worst-case search). Each flies its
+# episodes on the batch engine as experiment designs.
+
+# NLopt (libnlopt-cxx-dev): nlopt.hpp over the library, whichever of its configs is found
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt_cxx)
+  set(DELTABENCH_NLOPT NLopt::nlopt_cxx)
+else()
+  set(DELTABENCH_NLOPT NLopt::nlopt)
+endif()
+
+deltabench_module(robustness
+  SOURCES
+    sobol.cc
+  PUBLIC_DEPS deltabench::montecarlo
+  PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})

@@ -1,0 +1,1 @@
+// Placeholder translation unit of the robustness room (its estimators land here).
