@@ -5,11 +5,14 @@ deltabench_module(cli
     cli.cc
     cmd_batch.cc
     cmd_demo.cc
+    cmd_envelope.cc
+    cmd_falsify.cc
     cmd_keys.cc
     cmd_kin.cc
     cmd_merge.cc
     cmd_reproduce.cc
     cmd_run.cc
+    cmd_sensitivity.cc
     cmd_sim.cc
     cmd_snapshot.cc
     cmd_sweep.cc

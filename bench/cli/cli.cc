@@ -54,6 +54,12 @@ const std::vector<CommandInfo>& Commands() {
        "grid of batches over any keys: table, paired comparisons, plots", &SweepCommand},
       {"reproduce", "reproduce --out DIR [--episodes N]",
        "the reference study's three experiments and their tables", &ReproduceCommand},
+      {"sensitivity", "sensitivity CONFIG --factor KEY=DIST ... --samples N --out DIR",
+       "Sobol indices: which uncertainty drives a metric (Saltelli design)", &SensitivityCommand},
+      {"envelope", "envelope CONFIG --x KEY=LO:HI --y KEY=LO:HI --out DIR",
+       "failure probability map over two factors, refined near its boundary", &EnvelopeCommand},
+      {"falsify", "falsify CONFIG --search KEY=LO:HI ... --budget B --out DIR",
+       "worst case of a metric within bounds (NLopt), replayable with run", &FalsifyCommand},
       {"demo", "demo", "the default job run by `make demo`", &DemoCommand},
   };
   return commands;

@@ -112,6 +112,7 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   std::string config_path;
   std::vector<std::string> sets;
   std::vector<std::string> event_texts;
+  std::string script;
   std::string out_dir;
   std::string controller;
   std::string plugin;
@@ -122,6 +123,9 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
       "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
       "event", po::value(&event_texts)->composing(),
       "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
+      "script", po::value(&script),
+      "event script: one event 'T NAME [k=v ...]' per line (as view --save-events and falsify "
+      "write), applied after the config's [events] and before --event")(
       "seed", po::value(&seed),
       "episode seed, an integer in [0, 2^64-1] (default: episode.seed of the config)")(
       "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
@@ -134,7 +138,8 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   AddSnapshotOptions(cl.options(), &snapshot_args);
   cl.positional().add("config", 1);
   const char* usage =
-      "run CONFIG [--set key=value ...] [--event 'T NAME ...' ...] [--seed N] [--controller NAME]"
+      "run CONFIG [--set key=value ...] [--script FILE] [--event 'T NAME ...' ...] [--seed N]\n"
+      "           [--controller NAME]"
       " [--controller-plugin PATH] [--episode-timeout S] [--out DIR]";
   if (!cl.Parse(args, out, usage,
                 "Flies one episode and prints its summary. With --out, writes DIR/telemetry.csv\n"
@@ -159,6 +164,9 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   CheckEpisodeTimeout(episode_timeout);
   if (episode_timeout > 0.0) SetPluginLoadTimeLimit(episode_timeout);
   ScenarioConfig config = LoadScenario(config_path, sets);
+  if (cl.Given("script")) {
+    for (EventEntry& e : ReadEventScript(script, "--script")) config.events.push_back(std::move(e));
+  }
   for (std::size_t i = 0; i < event_texts.size(); ++i) {
     config.events.push_back(
         {"--event " + std::to_string(i + 1), event_texts[i], "--event #" + std::to_string(i + 1)});

@@ -33,6 +33,10 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
 int SweepCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int ReproduceCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int MergeCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out,
+                       std::ostream& err);
+int EnvelopeCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int FalsifyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 struct ScenarioConfig;
 struct EpisodeResult;

@@ -5,14 +5,16 @@
 #include <limits>
 
 #include "bench/io/errors.h"
+#include "bench/montecarlo/randomize.h"
 #include "bench/scenario/plugin_library.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {
 
-void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a) {
-  desc.add_options()("config", po::value(&a->config_path), "scenario file")(
-      "episodes,n", po::value(&a->episodes), "episodes (per cell), >= 1")(
+void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a, bool episodes) {
+  desc.add_options()("config", po::value(&a->config_path), "scenario file");
+  if (episodes) desc.add_options()("episodes,n", po::value(&a->episodes), "episodes (per cell), >= 1");
+  desc.add_options()(
       "jobs,j", po::value(&a->jobs), "worker processes (default: every core)")(
       "seed", po::value(&a->seed_text),
       "master seed, an integer in [0, 2^64-1] (default: episode.seed of the config); "
@@ -95,6 +97,29 @@ BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& 
   o.command_line = {"deltabench", command};
   o.command_line.insert(o.command_line.end(), args.begin(), args.end());
   return o;
+}
+
+AnalysisContext MakeAnalysisContext(MonteCarloArgs* a, const std::vector<std::string>& fixes,
+                                    const std::string& command,
+                                    const std::vector<std::string>& args, std::ostream& err) {
+  ApplyControllerPluginOption(a);
+  if (a->config_path.empty()) {
+    throw InputError("deltabench " + command + ": missing CONFIG (see deltabench " + command +
+                     " --help)");
+  }
+  AnalysisContext c;
+  c.config_path = a->config_path;
+  c.scenario = LoadBatchScenario(a->config_path, a->sets, a->randomize);
+  if (a->episodes == 0) a->episodes = 1;  // the designs size the batches
+  c.options = MonteCarloBatchOptions(*a, command, args, err, c.scenario.config.episode.seed);
+  for (const std::string& f : fixes) c.fixed.push_back(ParseFixedKey(f, "--fix", c.scenario.config));
+  return c;
+}
+
+const char* FixOptionHelp() {
+  return "hold a key at one value in every episode: a disturbance parameter (gust.amplitude, "
+         "gust.direction, gust.elevation, gust.time, gust.rise, gust.hold, release.time, "
+         "dropout.time, dropout.duration) or a scenario key, e.g. --fix gust.time=3";
 }
 
 }  // namespace deltabench::bench

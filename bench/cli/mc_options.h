@@ -7,6 +7,7 @@
 
 #include "bench/cli/options.h"
 #include "bench/montecarlo/batch.h"
+#include "bench/robustness/design_run.h"
 
 namespace deltabench::bench {
 
@@ -29,10 +30,10 @@ struct MonteCarloArgs {
   std::string controller_plugin;  ///< --controller-plugin PATH ("" = none)
 };
 
-/// Adds CONFIG, --episodes, --jobs, --seed, --set, --randomize, --out, --resume,
-/// --retry-failed, --episode-timeout, --telemetry, --quiet and --controller-plugin to
-/// `desc`, stored in `a`.
-void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a);
+/// Adds CONFIG, --episodes (unless `episodes` is false: the analyses size their own designs),
+/// --jobs, --seed, --set, --randomize, --out, --resume, --retry-failed, --episode-timeout,
+/// --telemetry, --quiet and --controller-plugin to `desc`, stored in `a`.
+void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a, bool episodes = true);
 
 /// --controller-plugin PATH as the overrides controller.plugin=PATH, controller.name=plugin
 /// put before the --set ones in a->sets (so a --set or a swept controller still wins);
@@ -58,5 +59,15 @@ void CheckEpisodeTimeout(double seconds);
 BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& command,
                                     const std::vector<std::string>& args, std::ostream& err,
                                     std::uint64_t config_seed);
+
+/// The scenario and batch options of an analysis (sensitivity, envelope, falsify): the
+/// options of `a` (its episodes set by the design later) and the `--fix KEY=VALUE` keys.
+/// Throws InputError naming the option.
+AnalysisContext MakeAnalysisContext(MonteCarloArgs* a, const std::vector<std::string>& fixes,
+                                    const std::string& command,
+                                    const std::vector<std::string>& args, std::ostream& err);
+
+/// The help text of --fix.
+const char* FixOptionHelp();
 
 }  // namespace deltabench::bench

@@ -73,6 +73,12 @@ std::string OutputKindName(OutputKind kind) {
       return "a reproduction";
     case OutputKind::kSnapshot:
       return "snapshots";
+    case OutputKind::kSensitivity:
+      return "a sensitivity analysis";
+    case OutputKind::kEnvelope:
+      return "a failure envelope";
+    case OutputKind::kFalsify:
+      return "a falsification";
   }
   return "unknown";
 }
@@ -90,6 +96,12 @@ OutputKind DetectOutputKind(const std::string& dir_text) {
     if (EndsWith(name, ".png") || EndsWith(name, ".mp4")) pictures = true;
   }
   if (experiment_cells) return OutputKind::kReproduce;
+  // the analyses: their own tables, or the key their manifest names them by
+  if (Exists(dir / "sensitivity.csv") || ManifestHasKey(dir, "sensitivity")) {
+    return OutputKind::kSensitivity;
+  }
+  if (Exists(dir / "envelope.csv") || ManifestHasKey(dir, "envelope")) return OutputKind::kEnvelope;
+  if (Exists(dir / "history.csv") || ManifestHasKey(dir, "falsify")) return OutputKind::kFalsify;
   if (Exists(dir / "sweep.csv") || Exists(dir / "sweep.md") || IsDirectory(dir / "cells") ||
       ManifestHasKey(dir, "axes")) {
     return OutputKind::kSweep;

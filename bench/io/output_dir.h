@@ -20,9 +20,13 @@ enum class OutputKind {
   kSweep,      ///< `sweep`: sweep.csv, sweep.md, cells/
   kReproduce,  ///< `reproduce`: reproduce.md, <experiment>/cells/
   kSnapshot,   ///< `snapshot`: PNG frames (and a video), no manifest
+  kSensitivity,  ///< `sensitivity`: sensitivity.csv, sensitivity.md, design/
+  kEnvelope,     ///< `envelope`: envelope.csv, envelope.md, rounds/
+  kFalsify,      ///< `falsify`: history.csv, falsify.md, worst_case.events, rounds/
 };
 
-/// "a run", "a batch", "a sweep", "a reproduction", "snapshots" (for messages).
+/// "a run", "a batch", "a sweep", "a reproduction", "snapshots", "a sensitivity analysis",
+/// "a failure envelope", "a falsification" (for messages).
 std::string OutputKindName(OutputKind kind);
 
 /// The kind of what `dir` holds (kNone for a directory that does not exist).

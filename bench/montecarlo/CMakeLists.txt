@@ -3,6 +3,7 @@
 deltabench_module(montecarlo
   SOURCES
     batch.cc
+    design.cc
     batch_summary.cc
     episode_table.cc
     mpi_batch.cc

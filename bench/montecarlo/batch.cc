@@ -83,6 +83,25 @@ struct CellState {
 
 std::string EpisodeCsvPath(const CellState& s) { return s.cell->out_dir + "/episodes.csv"; }
 
+// the seed of episode `index`: the design's, else EpisodeSeed of the master seed
+std::uint64_t SeedOf(const BatchCell& cell, const BatchOptions& options, std::int64_t index) {
+  return cell.design ? cell.design->seeds.at(static_cast<std::size_t>(index))
+                     : EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
+}
+
+// the drawn columns: the design's keys, then the randomised ones
+std::size_t DrawnCount(const BatchCell& cell) {
+  return (cell.design ? cell.design->keys.size() : 0) + cell.scenario.randomizer.entries().size();
+}
+
+// sets episode `index`'s design values and draws into `config`, appending their text to
+// `drawn` as it goes (so that a rejected draw leaves the values before it)
+void ApplyDraws(const BatchCell& cell, std::int64_t index, std::uint64_t seed,
+                ScenarioConfig* config, std::vector<std::string>* drawn) {
+  if (cell.design) *drawn = cell.design->Apply(config, index);
+  for (std::string& v : cell.scenario.randomizer.Apply(*config, seed)) drawn->push_back(std::move(v));
+}
+
 std::uint64_t BatchHash(const CellState& s, const BatchOptions& options) {
   std::string text = "format=" + std::to_string(kFormatVersion) + "\n";
   for (const auto& [key, value] : ParamTable::Scenario().Dump(s.cell->scenario.config)) {
@@ -91,6 +110,7 @@ std::uint64_t BatchHash(const CellState& s, const BatchOptions& options) {
   for (const RandomizeEntry& e : s.cell->scenario.randomizer.entries()) {
     text += "randomize." + e.ref.key() + "=" + e.dist.Text() + "\n";
   }
+  if (s.cell->design) text += "design=" + Hex64(s.cell->design->Hash()) + "\n";
   text += "master_seed=" + std::to_string(options.seed) + "\n";
   text += "episodes=" + std::to_string(options.episodes) + "\n";
   text += "header=" + s.header_line + "\n";
@@ -119,7 +139,8 @@ nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& opti
   nlohmann::ordered_json b;
   b["episodes"] = options.episodes;
   b["master_seed"] = options.seed;
-  b["episode_seed"] = "RandomStream(master_seed, index).NextU64()";
+  b["episode_seed"] = s.cell->design ? "the design's seed of row index"
+                                      : "RandomStream(master_seed, index).NextU64()";
   b["parameter_draws"] =
       "RandomStream(episode_seed, streams::kParameters).Derive(fnv1a64(key)).Uniform()";
   nlohmann::ordered_json r = nlohmann::ordered_json::object();
@@ -128,6 +149,14 @@ nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& opti
   nlohmann::ordered_json l = nlohmann::ordered_json::object();
   for (const auto& [k, v] : s.cell->labels) l[k] = v;
   b["cell"] = l;
+  if (s.cell->design) {
+    nlohmann::ordered_json d;
+    d["kind"] = s.cell->design->kind;
+    d["keys"] = s.cell->design->names();
+    d["rows"] = s.cell->design->size();
+    d["hash"] = Hex64(s.cell->design->Hash());
+    b["design"] = d;
+  }
   b["columns"] = s.header;
   b["hash"] = Hex64(s.hash);
   b["jobs"] = jobs;
@@ -149,6 +178,14 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   CellState s;
   s.cell = cell;
   s.header = {"index", "seed"};
+  if (cell->design) {
+    cell->design->Validate();
+    if (cell->design->size() != options.episodes) {
+      throw std::logic_error("a batch cell with a design of " + std::to_string(cell->design->size()) +
+                             " rows run with " + std::to_string(options.episodes) + " episodes");
+    }
+    for (const std::string& k : cell->design->names()) s.header.push_back(k);
+  }
   for (const std::string& k : cell->scenario.randomizer.keys()) s.header.push_back(k);
   for (const std::string& m : MetricNames()) s.header.push_back(m);
   s.header.push_back("status");
@@ -222,7 +259,7 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
     std::uint64_t seed = 0;
     if (cells.size() != s.header.size() || !ParseInt64(cells[0], &index) || index < 0 ||
         index >= options.episodes || !ParseUint64(cells[1], &seed) ||
-        seed != EpisodeSeed(options.seed, static_cast<std::uint64_t>(index)) ||
+        seed != SeedOf(*cell, options, index) ||
         !InShard(options, index)) {
       continue;  // not a row of this batch (e.g. cut short by a kill)
     }
@@ -289,14 +326,13 @@ std::string TelemetryPath(const CellState& s, std::int64_t index) {
 }
 
 std::string RunOneEpisode(const CellState& s, std::int64_t index, const BatchOptions& options) {
-  const std::uint64_t seed = EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
-  const Randomizer& randomizer = s.cell->scenario.randomizer;
-  const std::size_t n_drawn = randomizer.entries().size();
+  const std::uint64_t seed = SeedOf(*s.cell, options, index);
+  const std::size_t n_drawn = DrawnCount(*s.cell);
   ScenarioConfig config = s.cell->scenario.config;
   config.episode.seed = seed;
   std::vector<std::string> drawn;
   try {
-    drawn = randomizer.Apply(config, seed);
+    ApplyDraws(*s.cell, index, seed, &config, &drawn);
     ValidateScenario(config);
   } catch (const std::exception& e) {
     return FormatRow(index, seed, drawn, n_drawn, nullptr, kStatusError, e.what());
@@ -330,19 +366,18 @@ std::string RunOneEpisode(const CellState& s, std::int64_t index, const BatchOpt
 // metrics, status "timeout", "killed" (from outside: the machine) or "crashed" (its code)
 std::string EndedRow(const CellState& s, std::int64_t index, const BatchOptions& options,
                      const WorkerEnd& how) {
-  const std::uint64_t seed = EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
+  const std::uint64_t seed = SeedOf(*s.cell, options, index);
   ScenarioConfig config = s.cell->scenario.config;
   std::vector<std::string> drawn;
   try {
-    drawn = s.cell->scenario.randomizer.Apply(config, seed);
+    ApplyDraws(*s.cell, index, seed, &config, &drawn);
   } catch (const std::exception&) {
     drawn.clear();
   }
   const char* status = how.timed_out      ? kStatusTimeout
                        : how.from_outside ? kStatusKilled
                                           : kStatusCrashed;
-  return FormatRow(index, seed, drawn, s.cell->scenario.randomizer.entries().size(), nullptr,
-                   status, how.reason);
+  return FormatRow(index, seed, drawn, DrawnCount(*s.cell), nullptr, status, how.reason);
 }
 
 // the wall-clock limit of episode `index` of cell `s` [s]: the option, else the default of
@@ -350,11 +385,11 @@ std::string EndedRow(const CellState& s, std::int64_t index, const BatchOptions&
 double EpisodeTimeLimit(const CellState& s, std::int64_t index, const BatchOptions& options) {
   if (options.episode_timeout_s > 0.0) return options.episode_timeout_s;
   double duration = s.cell->scenario.config.episode.duration;
-  if (s.cell->scenario.randomizer.Has("episode.duration")) {
+  if (s.cell->scenario.randomizer.Has("episode.duration") || s.cell->design) {
     ScenarioConfig config = s.cell->scenario.config;
     try {
-      (void)s.cell->scenario.randomizer.Apply(
-          config, EpisodeSeed(options.seed, static_cast<std::uint64_t>(index)));
+      std::vector<std::string> drawn;
+      ApplyDraws(*s.cell, index, SeedOf(*s.cell, options, index), &config, &drawn);
       duration = config.episode.duration;
     } catch (const std::exception&) {
       // the episode fails at its draw; the limit of the base duration
@@ -513,8 +548,8 @@ std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions
   try {
     return RunOneEpisode(s, task.index, options);
   } catch (const std::exception& e) {
-    return FormatRow(task.index, EpisodeSeed(options.seed, static_cast<std::uint64_t>(task.index)), {},
-                     s.cell->scenario.randomizer.entries().size(), nullptr, kStatusError, e.what());
+    return FormatRow(task.index, SeedOf(*s.cell, options, task.index), {}, DrawnCount(*s.cell),
+                     nullptr, kStatusError, e.what());
   }
 }
 

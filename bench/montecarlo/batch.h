@@ -11,6 +11,7 @@
 #include "bench/io/csv.h"
 #include "bench/io/output_dir.h"
 #include "bench/montecarlo/batch_summary.h"
+#include "bench/montecarlo/design.h"
 #include "bench/montecarlo/episode_table.h"
 #include "bench/montecarlo/randomize.h"
 #include "bench/montecarlo/stats.h"
@@ -66,6 +67,12 @@ struct BatchCell {
   /// Sweep coordinates of this cell ("payload.mass" -> "0.2"), for the manifest and
   /// tables; empty for a plain batch.
   std::vector<std::pair<std::string, std::string>> labels;
+  /// An experiment design (bench/montecarlo/design.h): episode i flies its row i (its keys'
+  /// values, its seed) and the batch has as many episodes as the design has rows
+  /// (BatchOptions::episodes must equal it); the design's keys come first among the drawn
+  /// columns of episodes.csv, before the randomised keys. Null: episode i has seed
+  /// EpisodeSeed(master seed, i) and only the randomised keys.
+  std::shared_ptr<const EpisodeDesign> design;
 };
 
 /// Runs `tasks` (in any order, anywhere): `run` computes a task's CSV row in the calling

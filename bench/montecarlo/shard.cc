@@ -40,6 +40,7 @@ struct Shard {
   std::int64_t count{0};
   std::int64_t episodes{0};
   std::uint64_t master_seed{0};
+  bool design{false};  // the seeds are the design's rows' (the hash covers them)
   std::int64_t jobs{0};
   std::vector<std::string> lines;  // episodes.csv, header first
 };
@@ -55,6 +56,7 @@ Shard LoadShard(const std::string& dir) {
     s.hash = b.at("hash").get<std::string>();
     s.episodes = b.at("episodes").get<std::int64_t>();
     s.master_seed = b.at("master_seed").get<std::uint64_t>();
+    s.design = b.contains("design");
     s.jobs = b.at("jobs").get<std::int64_t>();
     if (!b.contains("shard")) {
       throw InputError("merge: " + dir + " holds a whole batch, not a shard (no batch.shard in its manifest)");
@@ -173,7 +175,7 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
         throw InputError("merge: " + where + ": episode " + cells[0] + " does not belong to shard " +
                          ShardName(s.index, s.count));
       }
-      if (cells[1] != std::to_string(EpisodeSeed(s.master_seed, static_cast<std::uint64_t>(e)))) {
+      if (!s.design && cells[1] != std::to_string(EpisodeSeed(s.master_seed, static_cast<std::uint64_t>(e)))) {
         throw InputError("merge: " + where + ": seed " + cells[1] + " is not episode " + cells[0] +
                          "'s seed for master seed " + std::to_string(s.master_seed));
       }

@@ -12,6 +12,10 @@ endif()
 
 deltabench_module(robustness
   SOURCES
+    design_run.cc
+    envelope_run.cc
+    falsify_run.cc
+    sensitivity.cc
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
   PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})

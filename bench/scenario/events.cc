@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -337,6 +338,22 @@ std::string RecordedText(const Event& event, double dt) {
     }
   }
   return time + " " + event.body;
+}
+
+std::vector<EventEntry> ReadEventScript(const std::string& path, const std::string& option) {
+  std::ifstream in(path);
+  if (!in) throw InputError(option + " '" + path + "': cannot be read");
+  std::vector<EventEntry> entries;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::size_t last = line.find_last_not_of(" \t\r");
+    entries.push_back({"script " + std::to_string(n), line.substr(first, last - first + 1),
+                       path + ":" + std::to_string(n)});
+  }
+  if (in.bad()) throw InputError(option + " '" + path + "': read failed");
+  return entries;
 }
 
 }  // namespace deltabench::bench

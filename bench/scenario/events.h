@@ -107,4 +107,10 @@ std::vector<Event> ResolveEvents(const ScenarioConfig& config);
 /// interactive session replays exactly.
 std::string RecordedText(const Event& event, double dt);
 
+/// Reads an event script: one event "T NAME [ARG ...]" per line, blank lines and lines
+/// starting with '#' skipped (what the viewer's --save-events and falsify write). Returns
+/// the events as entries {"script N", TEXT, "PATH:N"} to append to ScenarioConfig::events
+/// (ResolveEvents then checks them). Throws InputError "OPTION 'PATH': cannot be read".
+std::vector<EventEntry> ReadEventScript(const std::string& path, const std::string& option);
+
 }  // namespace deltabench::bench

@@ -205,19 +205,11 @@ namespace deltabench::viewer {
 
 std::vector<bench::Event> ReadEventScript(const std::string& path,
                                           const bench::ScenarioConfig& config) {
-  std::ifstream in(path);
-  if (!in) throw bench::InputError("--script '" + path + "': cannot be read");
   bench::ScenarioConfig check = config;
   std::vector<bench::Event> events;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const std::size_t last = line.find_last_not_of(" \t\r");
-    const std::string text = line.substr(first, last - first + 1);
-    const std::string origin = path + ":" + std::to_string(n);
-    events.push_back(bench::ParseEvent(text, origin, config));
-    check.events.push_back({"script " + std::to_string(n), text, origin});
+  for (const bench::EventEntry& e : bench::ReadEventScript(path, "--script")) {
+    events.push_back(bench::ParseEvent(e.text, e.origin, config));
+    check.events.push_back(e);
   }
   (void)bench::ResolveEvents(check);  // the sequence fits the payload state and duration
   return events;

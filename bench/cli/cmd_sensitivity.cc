@@ -1,0 +1,80 @@
+// deltabench sensitivity: Sobol indices of episode metrics over randomised factors.
+
+#include <ostream>
+
+#include "bench/cli/commands.h"
+#include "bench/cli/mc_options.h"
+#include "bench/cli/options.h"
+#include "bench/io/errors.h"
+#include "bench/montecarlo/shard.h"
+#include "bench/robustness/sensitivity.h"
+#include "bench/scenario/param_types.h"
+
+namespace deltabench::bench {
+
+int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out,
+                       std::ostream& err) {
+  CommandLine cl("sensitivity");
+  MonteCarloArgs a;
+  std::vector<std::string> factors;
+  std::vector<std::string> fixes;
+  std::string metrics = "base_rmse";
+  std::string noise = "factor";
+  std::string shard_text;
+  std::int64_t samples = 0;
+  int bootstrap = 1000;
+  cl.options().add_options()("factor", po::value(&factors)->composing(),
+                             "a factor and its distribution: --factor 'wind.speed=uniform(0,5)'; "
+                             "also normal(mu,sigma), lognormal(mu,sigma) with min=, max=; any "
+                             "numeric key or disturbance parameter (see --fix); repeat")(
+      "samples,N", po::value(&samples),
+      "Saltelli base samples N (episodes: N x (factors + noise + 2)); a power of two is best")(
+      "metrics", po::value(&metrics)->default_value(metrics),
+      "metrics analysed (comma-separated; each gets a table and a chart)")(
+      "noise", po::value(&noise)->default_value(noise),
+      "the wind / sensor realisation (episode seed): 'factor' (an index of its own) or "
+      "'fixed' (one seed for every episode)")(
+      "bootstrap", po::value(&bootstrap)->default_value(bootstrap),
+      "bootstrap resamples of the intervals")("fix", po::value(&fixes)->composing(),
+                                              FixOptionHelp())(
+      "shard", po::value(&shard_text),
+      "run only shard K/N of the design (merge the shards' DIR/design, then --resume)");
+  AddMonteCarloOptions(cl.options(), &a, false);
+  cl.positional().add("config", 1);
+  const char* usage =
+      "sensitivity CONFIG --factor KEY=DIST [--factor KEY=DIST ...] --samples N\n"
+      "                 [--metrics a,b] [--noise factor|fixed] [--fix KEY=V] [batch options]\n"
+      "                 --out DIR";
+  if (!cl.Parse(args, out, usage,
+                "Global sensitivity: which uncertainty drives a metric. Flies Saltelli's design\n"
+                "(quasi-random Sobol points through each factor's distribution; N x (d + 2)\n"
+                "episodes, the episode seed counted as one more factor unless --noise fixed)\n"
+                "on the batch engine (DIR/design is a batch directory: --jobs, --resume, --shard,\n"
+                "mpirun) and writes DIR/sensitivity.csv, DIR/sensitivity.md and\n"
+                "DIR/sensitivity_<metric>.png: first-order S_i and total-effect S_Ti indices\n"
+                "with bootstrap intervals. A sample with a failed episode is left out and\n"
+                "counted (use `envelope` for where flights fail)."))
+    return kExitOk;
+  a.seed_given = cl.Given("seed");
+  if (!cl.Given("samples")) cl.Fail("missing --samples N");
+  if (noise != "factor" && noise != "fixed") {
+    throw InputError("--noise '" + noise + "': expected factor or fixed");
+  }
+  AnalysisContext context = MakeAnalysisContext(&a, fixes, "sensitivity", args, err);
+  if (!shard_text.empty()) {
+    const ShardSpec shard = ParseShard(shard_text);
+    context.options.shard_index = shard.index;
+    context.options.shard_count = shard.count;
+  }
+  SensitivityOptions so;
+  for (const std::string& f : factors) {
+    so.factors.push_back(ParseSensitivityFactor(f, "--factor", context.scenario.config));
+  }
+  so.metrics = SplitList(metrics);
+  so.samples = samples;
+  so.noise_factor = noise == "factor";
+  so.resamples = bootstrap;
+  return RunSensitivity(context, so, a.out_dir, out);
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,155 @@
+#include "bench/robustness/envelope_run.h"
+
+#include <cstdio>
+#include <ostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/montecarlo/sweep.h"
+#include "bench/scenario/manifest.h"
+#include "common/number_text.h"
+
+namespace deltabench::bench {
+namespace {
+
+std::string RoundDir(const std::string& out_dir, int round) {
+  char name[16];
+  std::snprintf(name, sizeof name, "%02d", round);
+  return out_dir + "/rounds/" + name;
+}
+
+// "payload mass [kg]" for a scenario key, "gust.amplitude [m/s]" for a disturbance
+std::string AxisLabel(const BoundedKey& b) {
+  return b.key.key() + " (" + FormatShort(b.lo) + " to " + FormatShort(b.hi) + ")";
+}
+
+}  // namespace
+
+int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
+                const std::string& out_dir, std::ostream& out) {
+  if (spec.x.key.key() == spec.y.key.key()) {
+    throw InputError("--x and --y name the same key " + spec.x.key.key());
+  }
+  EpisodeDesign probe;
+  probe.kind = "envelope corners";
+  probe.keys = {spec.x.key, spec.y.key};
+  probe.values = {{spec.x.lo, spec.y.lo}, {spec.x.hi, spec.y.hi}};
+  probe.seeds = {0, 0};
+  AddFixedColumns(context, &probe);
+  CheckDesign(context, probe, {{spec.x.lo, spec.y.hi}, {spec.x.hi, spec.y.lo}});
+  // the options' own checks (MapEnvelope throws std::invalid_argument) before any output
+  try {
+    (void)MapEnvelope({spec.x.lo, spec.x.hi}, {spec.y.lo, spec.y.hi}, spec.options,
+                      [](const std::vector<EnvelopeQuery>&, int) -> std::vector<bool> {
+                        throw std::logic_error("checked");
+                      });
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("envelope: ") + e.what());
+  } catch (const std::logic_error&) {
+  }
+
+  const auto lock = LockAnalysisDir(out_dir, OutputKind::kEnvelope, context.options);
+  std::int64_t ran = 0;
+  const auto evaluate = [&](const std::vector<EnvelopeQuery>& queries, int round) {
+    auto design = std::make_shared<EpisodeDesign>();
+    design->kind = "envelope round " + std::to_string(round);
+    design->keys = {spec.x.key, spec.y.key};
+    for (const EnvelopeQuery& q : queries) {
+      design->values.push_back({q.x, q.y});
+      design->seeds.push_back(EpisodeSeed(context.options.seed, static_cast<std::uint64_t>(q.episode)));
+    }
+    AddFixedColumns(context, design.get());
+    const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round), false);
+    RequireComplete(batch);
+    ran += batch.ran;
+    std::vector<bool> failed = FailedRows(batch.table);
+    if (spec.fail_if) {
+      const std::vector<double> v = MetricColumn(batch.table, spec.fail_if->metric);
+      for (std::size_t i = 0; i < failed.size(); ++i) {
+        const bool beyond = spec.fail_if->maximize ? v[i] > spec.fail_if->threshold
+                                                   : v[i] < spec.fail_if->threshold;
+        failed[i] = failed[i] || beyond;
+      }
+    }
+    return failed;
+  };
+  const EnvelopeResult r =
+      MapEnvelope({spec.x.lo, spec.x.hi}, {spec.y.lo, spec.y.hi}, spec.options, evaluate);
+
+  std::string csv = "x0,x1,y0,y1,level,leaf,round,trials,failures,p,p_lo,p_hi\n";
+  std::int64_t leaves = 0, undecided = 0, failing = 0;
+  for (const EnvelopeCell& c : r.cells) {
+    csv += FormatDouble(c.x0) + "," + FormatDouble(c.x1) + "," + FormatDouble(c.y0) + "," +
+           FormatDouble(c.y1) + "," + std::to_string(c.level) + "," + (c.leaf ? "1" : "0") + "," +
+           std::to_string(c.round) + "," + std::to_string(c.trials) + "," +
+           std::to_string(c.failures) + "," + FormatDouble(c.p) + "," + FormatDouble(c.ci.lo) + "," +
+           FormatDouble(c.ci.hi) + "\n";
+    if (!c.leaf) continue;
+    ++leaves;
+    if (EnvelopeUndecided(c, spec.options.p_low, spec.options.p_high)) ++undecided;
+    if (c.p >= 0.5) ++failing;
+  }
+  std::string contour = "line,x,y\n";
+  const auto lines = ContourLines(r, 0.5);
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    for (const auto& p : lines[l]) {
+      contour += std::to_string(l) + "," + FormatDouble(p[0]) + "," + FormatDouble(p[1]) + "\n";
+    }
+  }
+  const std::string failure =
+      std::string("a failed flight") +
+      (spec.fail_if ? " or " + spec.fail_if->metric + (spec.fail_if->maximize ? " > " : " < ") +
+                          FormatShort(spec.fail_if->threshold)
+                    : std::string());
+  char summary[512];
+  std::snprintf(summary, sizeof summary,
+                "%lld episodes in %d rounds; %lld cells (levels 0-%d), %lld with p >= 0.5, "
+                "%lld still undecided in [%g, %g]; stop: %s",
+                static_cast<long long>(r.episodes), r.rounds, static_cast<long long>(leaves),
+                spec.options.max_level, static_cast<long long>(failing),
+                static_cast<long long>(undecided), spec.options.p_low, spec.options.p_high,
+                r.stop_reason.c_str());
+  const std::string md = "# Failure envelope\n\nfailure: " + failure + "\n\nx: " +
+                         spec.x.origin + "\ny: " + spec.y.origin + "\n\n" + summary +
+                         "\n\nCells: envelope.csv (Wilson " + FormatShort(spec.options.level * 100) +
+                         " % intervals); 50 % contour: contour.csv; map: envelope.png.\n";
+  out << "failure envelope (" << failure << ")\n  x " << spec.x.origin << "\n  y " << spec.y.origin
+      << "\n  " << summary << "\n";
+  WriteFileAtomic(out_dir + "/envelope.csv", csv);
+  WriteFileAtomic(out_dir + "/contour.csv", contour);
+  WriteFileAtomic(out_dir + "/envelope.md", md);
+  EnvelopeMapSpec map;
+  map.title = "Failure probability: " + ControllerDisplayName(context.scenario.config);
+  map.x_label = AxisLabel(spec.x);
+  map.y_label = AxisLabel(spec.y);
+  map.note = "failure: " + failure + "; " + std::to_string(r.episodes) +
+             " episodes, cell centres, 50 % contour";
+  WriteEnvelopeMap(r, map, out_dir + "/envelope.png");
+  nlohmann::ordered_json j =
+      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+  nlohmann::ordered_json e;
+  e["x"] = {{"key", spec.x.key.key()}, {"lo", spec.x.lo}, {"hi", spec.x.hi}};
+  e["y"] = {{"key", spec.y.key.key()}, {"lo", spec.y.lo}, {"hi", spec.y.hi}};
+  e["failure"] = failure;
+  e["initial"] = spec.options.initial;
+  e["max_level"] = spec.options.max_level;
+  e["episodes_per_cell"] = spec.options.episodes;
+  e["extra_episodes"] = spec.options.extra_episodes;
+  e["max_cell_episodes"] = spec.options.max_cell_episodes;
+  e["p_low"] = spec.options.p_low;
+  e["p_high"] = spec.options.p_high;
+  e["budget"] = spec.options.budget;
+  e["master_seed"] = context.options.seed;
+  e["episodes"] = r.episodes;
+  e["rounds"] = r.rounds;
+  e["stop"] = r.stop_reason;
+  j["envelope"] = e;
+  WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
+  (void)ran;
+  return kExitOk;
+}
+
+}  // namespace deltabench::bench

@@ -1,0 +1,229 @@
+#include "bench/robustness/falsify_run.h"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/io/plot.h"
+#include "bench/montecarlo/sweep.h"
+#include "bench/scenario/manifest.h"
+#include "common/number_text.h"
+
+namespace deltabench::bench {
+namespace {
+
+std::string RoundDir(const std::string& out_dir, int round) {
+  char name[16];
+  std::snprintf(name, sizeof name, "%03d", round);
+  return out_dir + "/rounds/" + name;
+}
+
+// a word as the shell reads it back: bare when it is safe, else in single quotes
+std::string ShellWord(const std::string& w) {
+  bool safe = !w.empty();
+  for (char c : w) {
+    safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || std::string("-_./=:,+@%").find(c) !=
+                                                                       std::string::npos);
+  }
+  if (safe) return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// one row of a design table: its values by column name
+struct Row {
+  std::vector<std::pair<std::string, std::string>> drawn;  // every drawn column, as text
+  std::string status;
+  std::string reason;
+  double value{std::numeric_limits<double>::quiet_NaN()};
+  std::uint64_t seed{0};
+};
+
+}  // namespace
+
+int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const std::string& out_dir,
+               const std::vector<std::string>& sets, std::ostream& out) {
+  if (spec.search.empty()) throw InputError("give at least one --search KEY=LO:HI");
+  for (std::size_t i = 0; i < spec.search.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (spec.search[i].key.key() == spec.search[j].key.key()) {
+        throw InputError(spec.search[i].origin + ": " + spec.search[i].key.key() +
+                         " is searched twice");
+      }
+    }
+  }
+  std::vector<SearchDim> dims;
+  EpisodeDesign probe;
+  probe.kind = "falsify corners";
+  std::vector<double> lo, hi;
+  for (const BoundedKey& b : spec.search) {
+    dims.push_back({b.key.key(), b.lo, b.hi});
+    probe.keys.push_back(b.key);
+    lo.push_back(b.lo);
+    hi.push_back(b.hi);
+  }
+  probe.values = {lo, hi};
+  probe.seeds = {0, 0};
+  AddFixedColumns(context, &probe);
+  CheckDesign(context, probe);
+  SearchOptions so = spec.options;
+  so.maximize = spec.objective.maximize;
+  try {
+    ValidateSearch(dims, so);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("falsify: ") + e.what());
+  }
+
+  const auto lock = LockAnalysisDir(out_dir, OutputKind::kFalsify, context.options);
+  const std::uint64_t seed = EpisodeSeed(context.options.seed, 0);
+  std::vector<Row> rows;  // by history index
+  const auto evaluate = [&](const std::vector<std::vector<double>>& points, int round) {
+    auto design = std::make_shared<EpisodeDesign>();
+    design->kind = "falsify round " + std::to_string(round);
+    for (const BoundedKey& b : spec.search) design->keys.push_back(b.key);
+    design->values = points;
+    design->seeds.assign(points.size(), seed);
+    AddFixedColumns(context, design.get());
+    const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round), false);
+    RequireComplete(batch);
+    const std::vector<double> v = MetricColumn(batch.table, spec.objective.metric);
+    std::vector<SearchOutcome> outcomes;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      Row r;
+      for (std::size_t k = 0; k < batch.table.drawn_keys.size(); ++k) {
+        r.drawn.emplace_back(batch.table.drawn_keys[k], batch.table.drawn[k][i]);
+      }
+      r.status = batch.table.status[i];
+      r.reason = batch.table.reason[i];
+      r.value = v[i];
+      r.seed = batch.table.seed[i];
+      rows.push_back(r);
+      outcomes.push_back({v[i], r.status != "ok"});
+    }
+    return outcomes;
+  };
+  const SearchResult result = Falsify(dims, so, evaluate);
+  if (result.best < 0 || static_cast<std::size_t>(result.best) >= rows.size()) {
+    throw std::runtime_error("falsify: the search evaluated no point");
+  }
+  const SearchEvaluation& best = result.history[static_cast<std::size_t>(result.best)];
+  const Row& worst = rows[static_cast<std::size_t>(result.best)];
+
+  // the worst case as `run` flies it: the scenario keys as --set, the disturbances as events
+  std::vector<std::pair<std::string, double>> disturbance;
+  std::vector<std::string> replay_sets;
+  for (const auto& [key, text] : worst.drawn) {
+    bool is_disturbance = false;
+    for (const std::string& d : DesignKey::DisturbanceKeys()) is_disturbance = is_disturbance || d == key;
+    if (is_disturbance) {
+      disturbance.emplace_back(key, ParseNumber(text));
+    } else {
+      replay_sets.push_back(key + "=" + text);
+    }
+  }
+  const std::vector<std::string> events = DisturbanceEvents(disturbance);
+  std::string replay = "deltabench run " + ShellWord(context.config_path);
+  for (const std::string& s : sets) replay += " --set " + ShellWord(s);
+  for (const std::string& s : replay_sets) replay += " --set " + ShellWord(s);
+  replay += " --seed " + std::to_string(worst.seed);
+  if (!events.empty()) replay += " --script " + ShellWord(out_dir + "/worst_case.events");
+  const MetricDisplay disp = DisplayOf(spec.objective.metric);
+  char value_text[96];
+  std::snprintf(value_text, sizeof value_text, "%.6g %s", worst.value * disp.scale,
+                disp.unit.c_str());
+  const std::string outcome = worst.status == "ok"
+                                  ? spec.objective.metric + " = " + value_text
+                                  : "the flight failed: " + worst.status + " (" + worst.reason + ")";
+  std::string where;
+  for (std::size_t k = 0; k < dims.size(); ++k) {
+    where += (k ? ", " : "") + dims[k].name + " = " + FormatShort(best.x[k]);
+  }
+
+  std::string script = "# worst case of " + std::string(spec.objective.maximize ? "max:" : "min:") +
+                       spec.objective.metric + " found by deltabench falsify (evaluation " +
+                       std::to_string(best.index) + " of " + std::to_string(result.history.size()) +
+                       "): " + outcome + "\n# " + where + "\n# replay: " + replay + "\n";
+  for (const std::string& e : events) script += e + "\n";
+  WriteFileAtomic(out_dir + "/history.csv", SearchHistoryCsv(dims, result));
+  WriteFileAtomic(out_dir + "/worst_case.events", script);
+  nlohmann::ordered_json w;
+  w["evaluation"] = best.index;
+  nlohmann::ordered_json values = nlohmann::ordered_json::object();
+  for (const auto& [key, text] : worst.drawn) values[key] = text;
+  w["values"] = values;
+  w["events"] = events;
+  w["seed"] = worst.seed;
+  w["metric"] = spec.objective.metric;
+  w["value"] = std::isfinite(worst.value) ? nlohmann::ordered_json(worst.value) : nlohmann::ordered_json();
+  w["status"] = worst.status;
+  w["reason"] = worst.reason;
+  w["replay"] = replay;
+  WriteFileAtomic(out_dir + "/worst_case.json", w.dump(2) + "\n");
+
+  std::int64_t failed = 0;
+  for (const SearchEvaluation& e : result.history) failed += e.failed ? 1 : 0;
+  const std::string summary =
+      std::to_string(result.history.size()) + " of " + std::to_string(so.budget) +
+      " evaluations (" + std::to_string(failed) + " failed flights), stop: " + result.stop_reason;
+  const std::string md = "# Falsification\n\nobjective: " +
+                         std::string(spec.objective.maximize ? "max " : "min ") +
+                         spec.objective.metric + " (" + disp.label + ")\n\n" + summary +
+                         "\n\nworst case (evaluation " + std::to_string(best.index) + "): " + where +
+                         "\n\n" + outcome + "\n\nreplay:\n\n    " + replay + "\n";
+  WriteFileAtomic(out_dir + "/falsify.md", md);
+  out << "falsify: " << summary << "\nworst case (evaluation " << best.index << "): " << where
+      << "\n  " << outcome << "\nreplay:\n  " << replay << "\n";
+
+  PlotSpec plot;
+  plot.title = "Falsification: " + disp.label + ", " + ControllerDisplayName(context.scenario.config);
+  plot.x_label = "evaluation";
+  plot.y_label = disp.label + " [" + disp.unit + "]";
+  plot.note = summary;
+  PlotSeries each{"each evaluation (flown to its end)", {}, {}, {}, {}};
+  PlotSeries running{spec.objective.maximize ? "worst so far (max)" : "worst so far (min)", {}, {}, {}, {}};
+  double so_far = std::numeric_limits<double>::quiet_NaN();
+  for (const SearchEvaluation& e : result.history) {
+    if (e.failed || !std::isfinite(e.value)) continue;
+    const double y = e.value * disp.scale;
+    each.x.push_back(static_cast<double>(e.index));
+    each.y.push_back(y);
+    each.lo.push_back(y);
+    each.hi.push_back(y);
+    if (!std::isfinite(so_far) || (spec.objective.maximize ? y > so_far : y < so_far)) so_far = y;
+    running.x.push_back(static_cast<double>(e.index));
+    running.y.push_back(so_far);
+    running.lo.push_back(so_far);
+    running.hi.push_back(so_far);
+  }
+  plot.series = {each, running};
+  if (!each.x.empty()) WritePlot(plot, out_dir + "/history.png");
+
+  nlohmann::ordered_json j =
+      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+  nlohmann::ordered_json f;
+  nlohmann::ordered_json bounds = nlohmann::ordered_json::object();
+  for (const BoundedKey& b : spec.search) bounds[b.key.key()] = {b.lo, b.hi};
+  f["search"] = bounds;
+  f["objective"] = std::string(spec.objective.maximize ? "max:" : "min:") + spec.objective.metric;
+  f["budget"] = so.budget;
+  f["algorithm"] = so.algorithm;
+  f["starts"] = so.starts;
+  f["explore_fraction"] = so.explore_fraction;
+  f["stop_on_failure"] = so.stop_on_failure;
+  f["threshold"] = std::isfinite(so.threshold) ? nlohmann::ordered_json(so.threshold) : nlohmann::ordered_json();
+  f["master_seed"] = context.options.seed;
+  f["episode_seed"] = seed;
+  f["evaluations"] = result.history.size();
+  f["stop"] = result.stop_reason;
+  j["falsify"] = f;
+  WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
+  return kExitOk;
+}
+
+}  // namespace deltabench::bench

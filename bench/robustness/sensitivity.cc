@@ -1,0 +1,262 @@
+#include "bench/robustness/sensitivity.h"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/io/atomic_file.h"
+#include "bench/io/csv.h"
+#include "bench/io/errors.h"
+#include "bench/io/plot.h"
+#include "bench/montecarlo/mpi_batch.h"
+#include "bench/montecarlo/sweep.h"
+#include "bench/robustness/sobol.h"
+#include "bench/scenario/ini.h"
+#include "bench/scenario/manifest.h"
+#include "common/number_text.h"
+
+namespace deltabench::bench {
+namespace {
+
+constexpr const char* kNoiseName = "noise";
+
+std::string Index3(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+std::string IndexCI(double v, double lo, double hi) {
+  return Index3(v) + " [" + Index3(lo) + ", " + Index3(hi) + "]";
+}
+
+// a unit coordinate kept inside (0, 1), so that an unbounded distribution's inverse CDF
+// stays finite (the Sobol points after the origin never reach 0 or 1; a guard all the same)
+double Inside(double u) { return std::min(std::max(u, 0x1p-53), 1.0 - 0x1p-53); }
+
+std::vector<std::string> FactorNames(const SensitivityOptions& o) {
+  std::vector<std::string> names;
+  for (const SensitivityFactor& f : o.factors) names.push_back(f.key.key());
+  if (o.noise_factor) names.emplace_back(kNoiseName);
+  return names;
+}
+
+}  // namespace
+
+SensitivityFactor ParseSensitivityFactor(const std::string& text, const std::string& option,
+                                         const ScenarioConfig& config) {
+  const IniEntry e = ParseOverride(text, option);
+  SensitivityFactor f{DesignKey::Resolve(e.key, e.origin), {}, e.origin};
+  try {
+    f.dist = ParseDistribution(e.value);
+  } catch (const std::invalid_argument& ex) {
+    throw InputError(e.origin + ": " + ex.what());
+  }
+  if (f.dist.kind == Distribution::Kind::kChoice) {
+    throw InputError(e.origin + ": a factor needs a numeric distribution (uniform, normal or "
+                     "lognormal), not choice(...)");
+  }
+  double lo = f.dist.SupportLow();
+  double hi = f.dist.SupportHigh();
+  if (f.dist.kind == Distribution::Kind::kNormal) {
+    lo = std::max(lo, f.dist.a - 6.0 * f.dist.b);
+    hi = std::min(hi, f.dist.a + 6.0 * f.dist.b);
+  } else if (f.dist.kind == Distribution::Kind::kLognormal) {
+    lo = std::max(lo, std::exp(f.dist.a - 6.0 * f.dist.b));
+    hi = std::min(hi, std::exp(f.dist.a + 6.0 * f.dist.b));
+  }
+  for (double v : {lo, hi}) {
+    try {
+      f.key.Check(config, v);
+    } catch (const std::invalid_argument& ex) {
+      throw InputError(e.origin + ": the distribution reaches " + FormatShort(v) + ", which " +
+                       f.key.key() + " does not accept (" + ex.what() + "; expected " +
+                       f.key.expected() + "); narrow it with min= / max=");
+    }
+  }
+  return f;
+}
+
+std::int64_t SensitivityEpisodes(const SensitivityOptions& o) {
+  const std::int64_t d = static_cast<std::int64_t>(o.factors.size()) + (o.noise_factor ? 1 : 0);
+  return o.samples * (d + 2);
+}
+
+EpisodeDesign SensitivityDesign(const AnalysisContext& context, const SensitivityOptions& o) {
+  const int d = static_cast<int>(o.factors.size());
+  const int dd = d + (o.noise_factor ? 1 : 0);
+  std::vector<std::vector<double>> a, b;
+  SobolMatrices(o.samples, d, &a, &b);
+  EpisodeDesign design;
+  design.kind = std::string("sensitivity: Saltelli design, ") + std::to_string(o.samples) +
+                " samples, noise " + (o.noise_factor ? "a factor" : "fixed");
+  for (const SensitivityFactor& f : o.factors) design.keys.push_back(f.key);
+  const auto values = [&](const std::vector<double>& u) {
+    std::vector<double> v(static_cast<std::size_t>(d));
+    for (int j = 0; j < d; ++j) v[j] = o.factors[j].dist.Sample(Inside(u[j]));
+    return v;
+  };
+  const std::uint64_t master = context.options.seed;
+  const std::uint64_t fixed_seed = EpisodeSeed(master, 0);
+  for (std::int64_t i = 0; i < o.samples; ++i) {
+    const std::vector<double> va = values(a[i]);
+    const std::vector<double> vb = values(b[i]);
+    const std::uint64_t sa = o.noise_factor ? EpisodeSeed(master, 2 * i) : fixed_seed;
+    const std::uint64_t sb = o.noise_factor ? EpisodeSeed(master, 2 * i + 1) : fixed_seed;
+    design.values.push_back(va);
+    design.seeds.push_back(sa);
+    design.values.push_back(vb);
+    design.seeds.push_back(sb);
+    for (int j = 0; j < dd; ++j) {
+      std::vector<double> row = va;
+      if (j < d) row[j] = vb[j];
+      design.values.push_back(row);
+      design.seeds.push_back(j < d ? sa : sb);  // j == d: the noise, B's seed
+    }
+  }
+  AddFixedColumns(context, &design);
+  return design;
+}
+
+int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
+                   const std::string& out_dir, std::ostream& out) {
+  if (o.factors.empty()) throw InputError("give at least one --factor KEY=DIST");
+  if (o.samples < 2 || o.samples > 1000000) {
+    throw InputError("--samples " + std::to_string(o.samples) +
+                     ": expected an integer in [2, 1000000] (the Saltelli base samples)");
+  }
+  if (o.resamples < 100 || o.resamples > 100000) {
+    throw InputError("--bootstrap " + std::to_string(o.resamples) +
+                     ": expected an integer in [100, 100000]");
+  }
+  for (std::size_t i = 0; i < o.factors.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (o.factors[i].key.key() == o.factors[j].key.key()) {
+        throw InputError(o.factors[i].origin + ": " + o.factors[i].key.key() +
+                         " is given twice as a factor");
+      }
+    }
+  }
+  if (o.metrics.empty()) throw InputError("--metrics: give at least one metric");
+  ValidateMetricNames(o.metrics, "--metrics");
+  auto design = std::make_shared<EpisodeDesign>(SensitivityDesign(context, o));
+  // the corners of the factors' supports (truncated normals at +-6 sigma)
+  std::vector<std::vector<double>> corners(2);
+  for (const SensitivityFactor& f : o.factors) {
+    corners[0].push_back(f.dist.Sample(0x1p-53));
+    corners[1].push_back(f.dist.Sample(1.0 - 0x1p-53));
+  }
+  CheckDesign(context, *design, corners);
+
+  std::shared_ptr<const OutputDirLock> lock;
+  if (MpiLaunchRank() == 0) lock = LockAnalysisDir(out_dir, OutputKind::kSensitivity, context.options);
+  const DesignBatch batch = RunDesign(context, design, out_dir + "/design", true);
+  if (!batch.root) return kExitOk;
+  RequireComplete(batch);
+  if (context.options.shard_count >= 1) {
+    out << "shard " << context.options.shard_index + 1 << "/" << context.options.shard_count
+        << ": " << batch.table.index.size() << " of " << design->size()
+        << " design episodes in " << batch.dir
+        << "\nmerge the shards' design directories into OUT/design (deltabench merge "
+           "S1/design ... --out OUT/design), then run this command again with --out OUT "
+           "--resume for the indices\n";
+    return kExitOk;
+  }
+
+  const std::vector<std::string> names = FactorNames(o);
+  const int dd = static_cast<int>(names.size());
+  std::string csv =
+      "metric,factor,distribution,first,first_lo,first_hi,total,total_lo,total_hi,samples,used,"
+      "mean,variance\n";
+  std::string md = "# Sensitivity indices\n\n";
+  md += "Saltelli design, N = " + std::to_string(o.samples) + " base samples, " +
+        std::to_string(design->size()) + " episodes (N x (" + std::to_string(dd) +
+        " factors + 2)); first-order S_i (Saltelli 2010) and total-effect S_Ti (Jansen) with " +
+        FormatShort(o.level * 100) + " % percentile bootstrap intervals (" +
+        std::to_string(o.resamples) + " resamples). Noise (wind, turbulence and sensor " +
+        "realisation, the episode seed): " +
+        (o.noise_factor ? "a factor" : "fixed (one seed for every episode)") + ".\n";
+  nlohmann::ordered_json per_metric = nlohmann::ordered_json::object();
+  for (const std::string& metric : o.metrics) {
+    const std::vector<double> y = MetricColumn(batch.table, metric);
+    const SobolAnalysis r = EstimateSobol(y, o.samples, dd, o.resamples, context.options.seed, o.level);
+    const MetricDisplay disp = DisplayOf(metric);
+    std::vector<std::vector<std::string>> rows;
+    BarChartSpec chart;
+    chart.title = "Sensitivity of " + disp.label;
+    chart.y_label = "Sobol index";
+    chart.note = "N = " + std::to_string(o.samples) + " (" + std::to_string(r.used) +
+                 " used), " + std::to_string(design->size()) + " episodes, " +
+                 FormatShort(o.level * 100) + " % bootstrap CI";
+    BarSeries first{"first order S_i", {}, {}, {}};
+    BarSeries total{"total effect S_Ti", {}, {}, {}};
+    for (int j = 0; j < dd; ++j) {
+      const SobolIndex& s = r.factors[static_cast<std::size_t>(j)];
+      const std::string dist = j < static_cast<int>(o.factors.size())
+                                   ? o.factors[static_cast<std::size_t>(j)].dist.Text()
+                                   : std::string("episode seed");
+      rows.push_back({names[j], dist, IndexCI(s.first, s.first_lo, s.first_hi),
+                      IndexCI(s.total, s.total_lo, s.total_hi)});
+      csv += CsvQuote(metric) + "," + CsvQuote(names[j]) + "," + CsvQuote(dist) + "," +
+             FormatDouble(s.first) + "," + FormatDouble(s.first_lo) + "," + FormatDouble(s.first_hi) +
+             "," + FormatDouble(s.total) + "," + FormatDouble(s.total_lo) + "," +
+             FormatDouble(s.total_hi) + "," + std::to_string(o.samples) + "," +
+             std::to_string(r.used) + "," + FormatDouble(r.mean) + "," + FormatDouble(r.variance) +
+             "\n";
+      chart.categories.push_back(names[j]);
+      first.y.push_back(s.first);
+      first.lo.push_back(s.first_lo);
+      first.hi.push_back(s.first_hi);
+      total.y.push_back(s.total);
+      total.lo.push_back(s.total_lo);
+      total.hi.push_back(s.total_hi);
+    }
+    chart.series = {first, total};
+    const std::string table = TextTable({"factor", "distribution", "S_i", "S_Ti"}, rows);
+    char head[256];
+    std::snprintf(head, sizeof head, "mean %.4g %s, std %.4g %s; %lld of %lld samples used",
+                  r.mean * disp.scale, disp.unit.c_str(), std::sqrt(r.variance) * disp.scale,
+                  disp.unit.c_str(), static_cast<long long>(r.used),
+                  static_cast<long long>(o.samples));
+    md += "\n## " + disp.label + " (" + metric + ")\n\n" + head + "\n\n" + table;
+    out << disp.label << " (" << metric << "): " << head << "\n" << table << "\n";
+    WriteBarChart(chart, out_dir + "/sensitivity_" + metric + ".png");
+    nlohmann::ordered_json m;
+    m["used"] = r.used;
+    m["mean"] = r.mean;
+    m["variance"] = r.variance;
+    per_metric[metric] = m;
+  }
+  if (batch.table.failures() > 0) {
+    const std::string note = std::to_string(batch.table.failures()) + " of " +
+                             std::to_string(design->size()) +
+                             " episodes failed; their samples are left out of the indices";
+    md += "\n" + note + ".\n";
+    out << note << "\n";
+  }
+  WriteFileAtomic(out_dir + "/sensitivity.csv", csv);
+  WriteFileAtomic(out_dir + "/sensitivity.md", md);
+  nlohmann::ordered_json j =
+      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+  nlohmann::ordered_json s;
+  nlohmann::ordered_json f = nlohmann::ordered_json::object();
+  for (const SensitivityFactor& x : o.factors) f[x.key.key()] = x.dist.Text();
+  s["factors"] = f;
+  s["noise"] = o.noise_factor ? "factor" : "fixed";
+  s["samples"] = o.samples;
+  s["episodes"] = design->size();
+  s["master_seed"] = context.options.seed;
+  s["bootstrap"] = o.resamples;
+  s["level"] = o.level;
+  s["metrics"] = per_metric;
+  s["design"] = "design/";
+  j["sensitivity"] = s;
+  WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
+  return kExitOk;
+}
+
+}  // namespace deltabench::bench
