@@ -15,3 +15,6 @@ deltabench_module(robustness
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
   PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})
+
+deltabench_test(robustness_sobol_test SOURCES test/sobol_test.cc DEPS deltabench::robustness
+  LABELS unit)
