@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -44,6 +45,60 @@ std::string Quote(const std::string& s) {
 
 std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("NaN"); }
 
+// the script of `png_path`: ".gp" in place of ".png"
+std::string ScriptPath(const std::string& png_path) {
+  std::string script_path = png_path;
+  if (script_path.size() > 4 && script_path.compare(script_path.size() - 4, 4, ".png") == 0) {
+    script_path.resize(script_path.size() - 4);
+  }
+  return script_path + ".gp";
+}
+
+// Saves script(png_path) as `script_path`, then runs gnuplot on a copy of the script that
+// draws into the PNG's temporary, which then takes the PNG's name (an interrupted or
+// failed plot leaves no half-drawn PNG). False when gnuplot does not start; throws
+// std::runtime_error when it fails.
+bool DrawScript(const std::string& gnuplot, const std::string& script_path,
+                const std::string& png_path,
+                const std::function<std::string(const std::string&)>& script) {
+  WriteFileAtomic(script_path, script(png_path));
+  const std::string png_temporary = png_path + kTemporarySuffix;
+  const std::string run_script = script_path + kTemporarySuffix;
+  WriteFileAtomic(run_script, script(png_temporary));
+  const ToolRun run = RunTool({gnuplot, run_script}, script_path + ".log");
+  std::remove(run_script.c_str());
+  if (!run.started) {
+    std::remove(png_temporary.c_str());
+    return false;
+  }
+  if (!run.ok) {
+    std::remove(png_temporary.c_str());
+    throw std::runtime_error("gnuplot failed on " + script_path + ": " + run.log);
+  }
+  PublishFile(png_temporary, png_path);
+  return true;
+}
+
+// the head of every script: terminal, output, title with its note, y label
+std::string ScriptHead(const std::string& script_path, const std::string& output,
+                       const std::string& title, const std::string& note,
+                       const std::string& y_label) {
+  std::ostringstream gp;
+  gp << "# drawn by deltabench; redraw with: gnuplot " << script_path << "\n"
+     << "set terminal pngcairo size 1200,800 enhanced font 'DejaVu Sans,14' linewidth 2\n"
+     << "set output " << Quote(output) << "\n"
+     << "set encoding utf8\n"
+     << "set title " << Quote(EnhancedLiteral(title))
+     << (note.empty() ? std::string()
+                      : ".\"\\n\"." + Quote("{/*0.8 " + EnhancedLiteral(note) + "}"))
+     << "\n"
+     << "set ylabel " << Quote(y_label) << " noenhanced\n";
+  return gp.str();
+}
+
+const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+
 }  // namespace
 
 bool GnuplotAvailable() { return !GnuplotPath().empty(); }
@@ -51,11 +106,7 @@ bool GnuplotAvailable() { return !GnuplotPath().empty(); }
 bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   const std::string gnuplot = GnuplotPath();
   if (gnuplot.empty()) return false;
-  std::string script_path = png_path;
-  if (script_path.size() > 4 && script_path.compare(script_path.size() - 4, 4, ".png") == 0) {
-    script_path.resize(script_path.size() - 4);
-  }
-  script_path += ".gp";
+  const std::string script_path = ScriptPath(png_path);
 
   // dodge the series sideways so that their error bars do not hide each other
   double x_min = INFINITY;
@@ -73,16 +124,8 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   // the script as saved (drawing png_path) and as run (drawing the PNG's temporary)
   const auto script = [&](const std::string& output) {
     std::ostringstream gp;
-    gp << "# drawn by deltabench; redraw with: gnuplot " << script_path << "\n"
-       << "set terminal pngcairo size 1200,800 enhanced font 'DejaVu Sans,14' linewidth 2\n"
-       << "set output " << Quote(output) << "\n"
-       << "set encoding utf8\n"
-       << "set title " << Quote(EnhancedLiteral(spec.title))
-       << (spec.note.empty() ? std::string()
-                             : ".\"\\n\"." + Quote("{/*0.8 " + EnhancedLiteral(spec.note) + "}"))
-       << "\n"
+    gp << ScriptHead(script_path, output, spec.title, spec.note, spec.y_label)
        << "set xlabel " << Quote(spec.x_label) << " noenhanced\n"
-       << "set ylabel " << Quote(spec.y_label) << " noenhanced\n"
        << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
        << "set key outside right top box opaque\n"
        << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
@@ -108,8 +151,6 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
       gp << "EOD\n";
     }
     gp << "plot ";
-    static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                     "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
     for (std::size_t k = 0; k < spec.series.size(); ++k) {
       gp << (k ? ", \\\n     " : "") << "$s" << k << " using 1:2:3:4 with yerrorlines lw 2 pt "
          << (5 + 2 * (k % 4)) << " ps 1.3 lc rgb '" << kColours[k % 8] << "' title "
@@ -118,25 +159,104 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
     gp << "\n";
     return gp.str();
   };
-  WriteFileAtomic(script_path, script(png_path));
+  return DrawScript(gnuplot, script_path, png_path, script);
+}
 
-  // gnuplot on a copy of the script that draws into the PNG's temporary, which then takes
-  // the PNG's name (an interrupted or failed plot leaves no half-drawn PNG)
-  const std::string png_temporary = png_path + kTemporarySuffix;
-  const std::string run_script = script_path + kTemporarySuffix;
-  WriteFileAtomic(run_script, script(png_temporary));
-  const ToolRun run = RunTool({gnuplot, run_script}, script_path + ".log");
-  std::remove(run_script.c_str());
-  if (!run.started) {
-    std::remove(png_temporary.c_str());
-    return false;
+bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
+  if (spec.categories.empty() || spec.series.empty()) {
+    throw std::invalid_argument("bar chart needs categories and series");
   }
-  if (!run.ok) {
-    std::remove(png_temporary.c_str());
-    throw std::runtime_error("gnuplot failed on " + script_path + ": " + run.log);
+  const std::size_t groups = spec.categories.size();
+  for (const BarSeries& s : spec.series) {
+    if (s.value.size() != groups || s.lo.size() != groups || s.hi.size() != groups) {
+      throw std::invalid_argument("bar chart series '" + s.label + "' needs " +
+                                  std::to_string(groups) + " values, lo and hi");
+    }
   }
-  PublishFile(png_temporary, png_path);
-  return true;
+  const std::string gnuplot = GnuplotPath();
+  if (gnuplot.empty()) return false;
+  const std::string script_path = ScriptPath(png_path);
+
+  // group i is centred on x = i; its bars share 80 % of the unit gap
+  const std::size_t bars = spec.series.size();
+  const double slot = 0.8 / static_cast<double>(bars);
+  // the y range: what the data reach, 0 included, with room above for the value labels
+  double y_lo = 0.0;
+  double y_hi = 0.0;
+  for (const BarSeries& s : spec.series) {
+    for (const auto* v : {&s.value, &s.lo, &s.hi}) {
+      for (const double x : *v) {
+        if (!std::isfinite(x)) continue;
+        y_lo = std::min(y_lo, x);
+        y_hi = std::max(y_hi, x);
+      }
+    }
+  }
+  const double y_span = y_hi > y_lo ? y_hi - y_lo : 1.0;
+  if (y_lo < 0.0) y_lo -= 0.04 * y_span;
+  y_hi += 0.1 * y_span;
+  if (std::isfinite(spec.y_min)) y_lo = spec.y_min;
+  if (std::isfinite(spec.y_max)) y_hi = spec.y_max;
+  // the value over each bar, with the decimals that resolve about 1/1000 of the range
+  const int decimals = std::clamp(
+      static_cast<int>(std::ceil(-std::log10(y_hi > y_lo ? y_hi - y_lo : 1.0))) + 2, 0, 12);
+  const auto label = [&](double v) {
+    if (!std::isfinite(v)) return std::string("\"\"");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    std::string text = buf;
+    if (text.find_first_of("123456789") == std::string::npos && text[0] == '-') {
+      text.erase(0, 1);  // no "-0.000"
+    }
+    return "\"" + text + "\"";
+  };
+
+  const auto script = [&](const std::string& output) {
+    std::ostringstream gp;
+    gp << ScriptHead(script_path, output, spec.title, spec.note, spec.y_label)
+       << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
+       << "set key outside bottom center horizontal noenhanced\n"
+       << "set border 3\nset xtics nomirror scale 0\nset ytics nomirror\n"
+       << "set xzeroaxis lt -1 lw 1\n"
+       << "set style fill solid 0.75 border -1\n"
+       << "set boxwidth " << Num(0.9 * slot) << " absolute\n"
+       << "set bars 1.5\n"
+       << "set xrange [-0.6:" << Num(static_cast<double>(groups) - 0.4) << "]\n"
+       << "set yrange [" << Num(y_lo) << ":" << Num(y_hi) << "]\n"
+       << "set xtics (";
+    for (std::size_t i = 0; i < groups; ++i) {
+      gp << (i ? ", " : "") << Quote(EnhancedLiteral(spec.categories[i])) << " " << i;
+    }
+    gp << ")\n";
+    for (std::size_t k = 0; k < bars; ++k) {
+      const BarSeries& s = spec.series[k];
+      const double offset = slot * (static_cast<double>(k) - 0.5 * static_cast<double>(bars - 1));
+      gp << "$b" << k << " << EOD\n";
+      for (std::size_t i = 0; i < groups; ++i) {
+        // x, value, lo, hi, the height of the value's label (above bar and whisker), label
+        double top = s.value[i];
+        if (std::isfinite(s.hi[i])) top = std::isfinite(top) ? std::max(top, s.hi[i]) : s.hi[i];
+        gp << Num(static_cast<double>(i) + offset) << " " << Num(s.value[i]) << " "
+           << Num(s.lo[i]) << " " << Num(s.hi[i]) << " " << Num(std::max(top, 0.0)) << " "
+           << label(s.value[i]) << "\n";
+      }
+      gp << "EOD\n";
+    }
+    gp << "plot ";
+    for (std::size_t k = 0; k < bars; ++k) {
+      gp << (k ? ", \\\n     " : "") << "$b" << k << " using 1:2 with boxes lc rgb '"
+         << kColours[k % 8] << "' title " << Quote(spec.series[k].label) << " noenhanced";
+    }
+    for (std::size_t k = 0; k < bars; ++k) {
+      gp << ", \\\n     $b" << k
+         << " using 1:2:3:4 with yerrorbars pt -1 lw 1.5 lc rgb '#202020' notitle";
+      gp << ", \\\n     $b" << k
+         << " using 1:5:6 with labels offset 0,0.8 font ',11' noenhanced notitle";
+    }
+    gp << "\n";
+    return gp.str();
+  };
+  return DrawScript(gnuplot, script_path, png_path, script);
 }
 
 }  // namespace deltabench::bench

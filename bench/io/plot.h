@@ -1,10 +1,12 @@
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
-/// Line plots with confidence-interval bars, drawn by gnuplot (pngcairo terminal) from a
-/// script written next to the PNG (so a plot can be restyled and redrawn by hand).
+/// Line plots and grouped bar charts with confidence-interval bars, drawn by gnuplot
+/// (pngcairo terminal) from a script written next to the PNG (so a plot can be restyled
+/// and redrawn by hand).
 namespace deltabench::bench {
 
 /// One line of a plot: points (x, y) with an interval [lo, hi] drawn as an error bar.
@@ -33,5 +35,34 @@ bool GnuplotAvailable();
 /// ".png". Returns false, writing nothing, when gnuplot is not installed. Throws
 /// std::runtime_error when gnuplot fails on the script.
 bool WritePlot(const PlotSpec& spec, const std::string& png_path);
+
+/// One series of a bar chart: one bar per category (value[i] over category i) with the
+/// interval [lo[i], hi[i]] drawn as a whisker. A NaN value draws no bar, a NaN end no
+/// whisker.
+struct BarSeries {
+  std::string label;  ///< in the key, e.g. "first order"
+  std::vector<double> value;
+  std::vector<double> lo;
+  std::vector<double> hi;
+};
+
+struct BarChartSpec {
+  std::string title;
+  std::string y_label;  ///< with its unit
+  /// The groups along x, left to right (e.g. the factors); each holds one bar per series.
+  std::vector<std::string> categories;
+  std::vector<BarSeries> series;  ///< e.g. "first order" and "total effect"
+  std::string note;               ///< small text under the title
+  /// Range of the y axis; NaN ends are set by the data (the axis always includes 0).
+  double y_min{std::numeric_limits<double>::quiet_NaN()};
+  double y_max{std::numeric_limits<double>::quiet_NaN()};
+};
+
+/// Writes the grouped bar chart `png_path` (1200 x 800 px) and its script (".gp" in place
+/// of ".png"), as WritePlot does: returns false, writing nothing, when gnuplot is not
+/// installed; throws std::runtime_error when gnuplot fails on the script. Throws
+/// std::invalid_argument when a series does not have one value, lo and hi per category
+/// or there are no categories or no series.
+bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path);
 
 }  // namespace deltabench::bench
