@@ -18,7 +18,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // the dimensions of Boost's default Sobol table
-constexpr int kMaxSequenceDimension = 3667;
+constexpr int kMaxSequenceDimension = static_cast<int>(BOOST_RANDOM_SOBOL_MAX_DIMENSION);
+static_assert(kMaxSequenceDimension == 3667, "the header documents 3667 dimensions");
 
 // compensated (Neumaier) summation
 class Sum {
