@@ -110,8 +110,7 @@ Estimate Compute(const Design& design, const std::vector<std::size_t>& pick) {
 }
 
 // percentile interval of the finite replicates (sorted here); NaN with fewer than 2
-void PercentileInterval(std::vector<double>* replicates, double level, double* lo,
-                        double* hi) {
+void PercentileInterval(std::vector<double>* replicates, double level, double* lo, double* hi) {
   replicates->erase(std::remove_if(replicates->begin(), replicates->end(),
                                    [](double v) { return !std::isfinite(v); }),
                     replicates->end());
@@ -155,8 +154,8 @@ void SobolMatrices(std::int64_t n, int d, std::vector<std::vector<double>>* a,
   if (d < 1) throw std::invalid_argument("Sobol design needs d >= 1, got " + std::to_string(d));
   if (2 * d > kMaxSequenceDimension) {
     throw std::invalid_argument("Sobol design: 2 d = " + std::to_string(2 * d) +
-                                " exceeds the sequence's " +
-                                std::to_string(kMaxSequenceDimension) + " dimensions");
+                                " exceeds the sequence's " + std::to_string(kMaxSequenceDimension) +
+                                " dimensions");
   }
   if (a == nullptr || b == nullptr) throw std::invalid_argument("Sobol design: null output");
   const auto rows = static_cast<std::size_t>(n);
@@ -183,8 +182,8 @@ std::vector<std::vector<double>> SaltelliPoints(const std::vector<std::vector<do
   if (d == 0) throw std::invalid_argument("Saltelli design: rows have no columns");
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (a[i].size() != d || b[i].size() != d) {
-      throw std::invalid_argument("Saltelli design: row " + std::to_string(i) +
-                                  " does not have " + std::to_string(d) + " columns");
+      throw std::invalid_argument("Saltelli design: row " + std::to_string(i) + " does not have " +
+                                  std::to_string(d) + " columns");
     }
   }
   std::vector<std::vector<double>> points;
@@ -201,8 +200,8 @@ std::vector<std::vector<double>> SaltelliPoints(const std::vector<std::vector<do
   return points;
 }
 
-SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D,
-                            int resamples, std::uint64_t seed, double level) {
+SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D, int resamples,
+                            std::uint64_t seed, double level) {
   if (n < 2) throw std::invalid_argument("Sobol indices need n >= 2, got " + std::to_string(n));
   if (D < 1) throw std::invalid_argument("Sobol indices need D >= 1, got " + std::to_string(D));
   if (resamples < 1) {
@@ -210,16 +209,15 @@ SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D,
                                 std::to_string(resamples));
   }
   if (!(level > 0.0 && level < 1.0)) {
-    throw std::invalid_argument("confidence level must be in (0, 1), got " +
-                                std::to_string(level));
+    throw std::invalid_argument("confidence level must be in (0, 1), got " + std::to_string(level));
   }
   const auto samples = static_cast<std::size_t>(n);
   const auto dims = static_cast<std::size_t>(D);
   const std::size_t stride = dims + 2;
   if (y.size() / stride != samples || y.size() % stride != 0) {
     throw std::invalid_argument("Sobol indices: " + std::to_string(y.size()) +
-                                " values, expected n (D + 2) = " +
-                                std::to_string(samples) + " x " + std::to_string(stride));
+                                " values, expected n (D + 2) = " + std::to_string(samples) + " x " +
+                                std::to_string(stride));
   }
 
   // the samples whose D + 2 values are all finite
@@ -278,9 +276,8 @@ SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D,
 
 std::string SobolTable(const SobolAnalysis& analysis, const std::vector<std::string>& names) {
   if (names.size() != analysis.factors.size()) {
-    throw std::invalid_argument("Sobol table: " + std::to_string(names.size()) +
-                                " names for " + std::to_string(analysis.factors.size()) +
-                                " factors");
+    throw std::invalid_argument("Sobol table: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(analysis.factors.size()) + " factors");
   }
   const std::string ci = FormatShort(100.0 * analysis.level) + " % CI";
   const std::vector<std::string> header = {"factor", "S_i [" + ci + "]", "S_Ti [" + ci + "]"};

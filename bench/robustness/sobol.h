@@ -87,8 +87,8 @@ inline constexpr std::uint64_t kSobolBootstrapStreamId = 0x736f626f6c626f6fULL; 
 /// replicates are defined. Cost: O(resamples n D) besides the evaluations. Same inputs
 /// and seed give the same bytes. Throws std::invalid_argument if n < 2, D < 1,
 /// y.size() != n (D + 2), resamples < 1 or level is not in (0, 1).
-SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D,
-                            int resamples, std::uint64_t seed, double level = 0.95);
+SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D, int resamples,
+                            std::uint64_t seed, double level = 0.95);
 
 /// A markdown table of the analysis, one row per factor: name, "S_i [CI]", "S_Ti [CI]",
 /// cells padded to the column widths (code points) as the sweep tables are. Indices print

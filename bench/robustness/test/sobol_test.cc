@@ -97,8 +97,8 @@ TEST(SobolTest, IshigamiIndicesLieInTheirIntervals) {
   EXPECT_DOUBLE_EQ(s.level, 0.95);
   // mean a/2 = 3.5 and variance V of the function
   EXPECT_NEAR(s.mean, 3.5, 0.05);
-  const double v = kA * kA / 8.0 + kB * std::pow(kPi, 4) / 5.0 +
-                   kB * kB * std::pow(kPi, 8) / 18.0 + 0.5;
+  const double v =
+      kA * kA / 8.0 + kB * std::pow(kPi, 4) / 5.0 + kB * kB * std::pow(kPi, 8) / 18.0 + 0.5;
   EXPECT_NEAR(s.variance, v, 0.02 * v);
   for (std::size_t j = 0; j < 3; ++j) {
     const SobolIndex& f = s.factors[j];
@@ -260,8 +260,7 @@ TEST(SobolTest, SaltelliPointsFollowTheRowLayout) {
 TEST(SobolTest, TableIsPaddedMarkdown) {
   SobolAnalysis s;
   s.level = 0.95;
-  s.factors = {{0.31391, 0.3, 0.32, 0.5576, 0.55, 0.57},
-               {-0.0002, -0.01, 0.011, kNaN, kNaN, kNaN}};
+  s.factors = {{0.31391, 0.3, 0.32, 0.5576, 0.55, 0.57}, {-0.0002, -0.01, 0.011, kNaN, kNaN, kNaN}};
   const std::string table = SobolTable(s, {"wind", "payload mass"});
   EXPECT_EQ(table,
             "| factor       | S_i [95 % CI]         | S_Ti [95 % CI]       |\n"
@@ -274,13 +273,13 @@ TEST(SobolTest, TableIsPaddedMarkdown) {
 TEST(SobolTest, BadArgumentsThrow) {
   const std::vector<double> y(4 * 5, 1.0);
   EXPECT_NO_THROW(EstimateSobol(y, 4, 3, 1, 0));
-  EXPECT_THROW(EstimateSobol(y, 4, 2, 10, 0), std::invalid_argument);   // size mismatch
-  EXPECT_THROW(EstimateSobol(y, 5, 3, 10, 0), std::invalid_argument);   // size mismatch
+  EXPECT_THROW(EstimateSobol(y, 4, 2, 10, 0), std::invalid_argument);          // size mismatch
+  EXPECT_THROW(EstimateSobol(y, 5, 3, 10, 0), std::invalid_argument);          // size mismatch
   EXPECT_THROW(EstimateSobol({1, 2, 3}, 1, 1, 10, 0), std::invalid_argument);  // n < 2
   EXPECT_THROW(EstimateSobol({}, 0, 1, 10, 0), std::invalid_argument);         // n < 2
-  EXPECT_THROW(EstimateSobol(y, 10, 0, 10, 0), std::invalid_argument);  // D < 1
-  EXPECT_THROW(EstimateSobol(y, 4, 3, 0, 0), std::invalid_argument);    // resamples < 1
-  EXPECT_THROW(EstimateSobol(y, 4, 3, 10, 0, 1.0), std::invalid_argument);  // level
+  EXPECT_THROW(EstimateSobol(y, 10, 0, 10, 0), std::invalid_argument);         // D < 1
+  EXPECT_THROW(EstimateSobol(y, 4, 3, 0, 0), std::invalid_argument);           // resamples < 1
+  EXPECT_THROW(EstimateSobol(y, 4, 3, 10, 0, 1.0), std::invalid_argument);     // level
   std::vector<std::vector<double>> a;
   std::vector<std::vector<double>> b;
   EXPECT_THROW(SobolMatrices(1, 2, &a, &b), std::invalid_argument);
