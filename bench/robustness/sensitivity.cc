@@ -208,10 +208,10 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
              std::to_string(r.used) + "," + FormatDouble(r.mean) + "," + FormatDouble(r.variance) +
              "\n";
       chart.categories.push_back(names[j]);
-      first.y.push_back(s.first);
+      first.value.push_back(s.first);
       first.lo.push_back(s.first_lo);
       first.hi.push_back(s.first_hi);
-      total.y.push_back(s.total);
+      total.value.push_back(s.total);
       total.lo.push_back(s.total_lo);
       total.hi.push_back(s.total_hi);
     }

@@ -100,7 +100,9 @@ Estimate Compute(const Design& design, const std::vector<std::size_t>& pick) {
     for (const std::size_t k : pick) {
       const double fa = design.fa[k];
       const double fab = design.fab[k * design.dims + j];
-      vj.Add(design.fb[k] * (fab - fa));
+      // f(B) centred on the mean: the same expectation (E[f(AB^j) - f(A)] = 0), far less
+      // noise for a metric whose mean is large next to its spread
+      vj.Add((design.fb[k] - e.mean) * (fab - fa));
       ej.Add((fa - fab) * (fa - fab));
     }
     e.first[j] = vj.value() / md / e.variance;

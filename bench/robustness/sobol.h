@@ -23,7 +23,9 @@
 /// The estimators (Saltelli et al. 2010, "Variance based sensitivity analysis of model
 /// output", Table 2), over the m samples whose D + 2 values are all finite:
 ///   V    = sample variance (divisor 2m - 1) of the 2m values f(A_i), f(B_i)
-///   V_j  = 1/m sum_i f(B_i) (f(AB^(j)_i) - f(A_i))          (Saltelli 2010)
+///   V_j  = 1/m sum_i (f(B_i) - mean) (f(AB^(j)_i) - f(A_i))  (Saltelli 2010; f(B)
+///          centred on the mean of the A and B values, which leaves its expectation and
+///          takes out the noise a large mean would add)
 ///   E_j  = 1/(2m) sum_i (f(A_i) - f(AB^(j)_i))^2             (Jansen 1999)
 ///   S_j  = V_j / V,  ST_j = E_j / V.
 /// The estimates are unbiased for V_j and E_j; S_j may come out slightly negative and
