@@ -13,9 +13,10 @@ endif()
 deltabench_module(robustness
   SOURCES
     envelope.cc
+    envelope_plot.cc
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
-  PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})
+  PRIVATE_DEPS deltabench::io Boost::headers ${DELTABENCH_NLOPT})
 
 deltabench_test(robustness_envelope_test SOURCES test/envelope_test.cc
   DEPS deltabench::robustness LABELS unit)

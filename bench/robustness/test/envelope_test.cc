@@ -6,10 +6,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "bench/io/plot.h"
 #include "bench/montecarlo/stats.h"
 #include "common/random_stream.h"
 
@@ -265,7 +269,7 @@ TEST(EnvelopeTest, UndecidedCellsGetExtraEpisodesUpToTheCap) {
       EXPECT_NEAR(c.ci.lo, 0.3363, 1e-4);  // (17.92 - 1.96 sqrt(8.96)) / 35.84
     }
   }
-  // the queries fly at the cells' centres
+  // p = 0.5 everywhere: no 0.75 line crosses the map
   EXPECT_TRUE(ContourLines(r, 0.75).empty());
 }
 
@@ -364,6 +368,42 @@ TEST(EnvelopeTest, BadOptionsThrowNamingTheField) {
                              return std::vector<bool>(3, false);
                            }),
                std::runtime_error);
+}
+
+TEST(EnvelopeTest, MapIsDrawnWithItsScriptBeside) {
+  EnvelopeOptions o;
+  o.initial = 2;
+  o.max_level = 1;
+  const EnvelopeResult r = MapEnvelope(
+      Unit(), Unit(), o, [](const std::vector<EnvelopeQuery>& qs, int) {
+        std::vector<bool> out;
+        for (const EnvelopeQuery& q : qs) out.push_back(q.x > 0.5);
+        return out;
+      });
+  const std::string dir = ::testing::TempDir() + "/envelope_map_test";
+  std::filesystem::create_directories(dir);
+  const std::string png = dir + "/map.png";
+  std::filesystem::remove(png);
+  const EnvelopeMapSpec spec{"envelope_test", "x [m]", "y [m/s]", "fail iff x > 0.5"};
+  const bool drawn = WriteEnvelopeMap(r, spec, png);
+  ASSERT_EQ(drawn, GnuplotAvailable());
+  if (!drawn) GTEST_SKIP() << "gnuplot is not installed";
+  std::ifstream in(png, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  std::ifstream gp_in(dir + "/map.gp");
+  const std::string gp((std::istreambuf_iterator<char>(gp_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(gp.find("set cblabel 'failure probability'"), std::string::npos);
+  EXPECT_NE(gp.find("50 % contour"), std::string::npos);
+  EXPECT_NE(gp.find("envelope\\_test"), std::string::npos);  // enhanced text escaped
+  // the 16 leaves of the 4 x 4 finest grid, each "x y dx dy p", and the 6 contour points
+  const std::string leaves = gp.substr(gp.find("$leaves << EOD\n") + 15);
+  EXPECT_EQ(leaves.find("0.125 0.125 0.125 0.125 0\n"), 0u);
+  const std::string block = leaves.substr(0, leaves.find("EOD\n"));
+  EXPECT_EQ(std::count(block.begin(), block.end(), '\n'), 16);
+  const std::string contour = gp.substr(gp.find("$contour << EOD\n") + 16);
+  EXPECT_EQ(contour.find("0.5 0\n0.5 0.125\n"), 0u);
 }
 
 }  // namespace
