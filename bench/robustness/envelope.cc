@@ -252,6 +252,9 @@ EnvelopeResult MapEnvelope(EnvelopeRange x, EnvelopeRange y, const EnvelopeOptio
 
 std::vector<double> EnvelopeFinestGrid(const EnvelopeResult& result) {
   if (result.cells.empty()) return {};
+  Require(result.initial >= 2 && result.max_level >= 0 && result.max_level < 31 &&
+              static_cast<std::int64_t>(result.initial) << result.max_level <= kEnvelopeMaxGrid,
+          "result", "has no valid grid (initial, max_level)");
   const int side = result.initial << result.max_level;
   const std::vector<std::size_t> owner = Owners(result.cells, Boxes(result), side);
   std::vector<double> grid(owner.size());

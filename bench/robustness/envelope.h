@@ -138,6 +138,8 @@ bool EnvelopeUndecided(const EnvelopeCell& cell, double p_low, double p_high);
 
 /// The finest grid of an envelope: side = initial * 2^max_level cells per axis, value
 /// j * side + i = p of the leaf covering finest cell (i, j) (i along x, j along y).
+/// Empty when there are no cells; throws std::invalid_argument when initial and max_level
+/// do not describe a grid.
 std::vector<double> EnvelopeFinestGrid(const EnvelopeResult& result);
 
 /// The `level` iso-line (e.g. 0.5) of the failure probability as polylines of (x, y)

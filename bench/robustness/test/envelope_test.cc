@@ -273,6 +273,34 @@ TEST(EnvelopeTest, UndecidedCellsGetExtraEpisodesUpToTheCap) {
   EXPECT_TRUE(ContourLines(r, 0.75).empty());
 }
 
+// a checkerboard of p 0 / 1 on a 2 x 2 grid: the centre square of the contour grid is a
+// saddle (mean 0.5 >= 0.5, so the failing cells join through it); the two lines cut off
+// the safe corners, from border to border through the crossings of the finest centres
+TEST(EnvelopeTest, ContourResolvesASaddle) {
+  EnvelopeOptions o;
+  o.initial = 2;
+  o.max_level = 0;
+  const EnvelopeResult r = MapEnvelope(
+      Unit(), Unit(), o, [](const std::vector<EnvelopeQuery>& qs, int) {
+        std::vector<bool> out;
+        for (const EnvelopeQuery& q : qs) out.push_back((q.x > 0.5) != (q.y > 0.5));
+        return out;
+      });
+  EXPECT_EQ(r.rounds, 1);
+  const auto lines = ContourLines(r, 0.5);
+  ASSERT_EQ(lines.size(), 2u);
+  using Line = std::vector<std::array<double, 2>>;
+  const Line a = {{0.0, 0.5}, {0.25, 0.5}, {0.5, 0.25}, {0.5, 0.0}};
+  const Line b = {{0.5, 1.0}, {0.5, 0.75}, {0.75, 0.5}, {1.0, 0.5}};
+  const auto same = [](Line l, const Line& want) {
+    if (l.front() != want.front()) std::reverse(l.begin(), l.end());
+    return l == want;
+  };
+  EXPECT_TRUE(same(lines[0], a) || same(lines[0], b));
+  EXPECT_TRUE(same(lines[1], a) || same(lines[1], b));
+  EXPECT_FALSE(same(lines[0], a) && same(lines[1], a));
+}
+
 TEST(EnvelopeTest, QueriesAreCellCentresAndEpisodesContinue) {
   EnvelopeOptions o;
   o.initial = 3;
