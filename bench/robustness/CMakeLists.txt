@@ -13,12 +13,17 @@ endif()
 deltabench_module(robustness
   SOURCES
     design_run.cc
+    envelope.cc
+    envelope_plot.cc
     envelope_run.cc
     falsify_run.cc
+    search.cc
     sensitivity.cc
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
   PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})
 
+deltabench_test(robustness_envelope_test SOURCES test/envelope_test.cc
+  DEPS deltabench::robustness LABELS unit)
 deltabench_test(robustness_sobol_test SOURCES test/sobol_test.cc DEPS deltabench::robustness
   LABELS unit)
