@@ -27,3 +27,6 @@ deltabench_test(robustness_envelope_test SOURCES test/envelope_test.cc
   DEPS deltabench::robustness LABELS unit)
 deltabench_test(robustness_sobol_test SOURCES test/sobol_test.cc DEPS deltabench::robustness
   LABELS unit)
+# the analyses end to end through the command line (flies short episodes)
+deltabench_test(robustness_analysis_cli_test SOURCES test/analysis_cli_test.cc
+  DEPS deltabench::cli LABELS cli)

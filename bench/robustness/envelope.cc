@@ -19,7 +19,9 @@ void CheckRange(const EnvelopeRange& r, const std::string& name) {
   Require(r.lo < r.hi, name, "range needs lo < hi");
 }
 
-void CheckOptions(const EnvelopeOptions& o) {
+}  // namespace
+
+void ValidateEnvelopeOptions(const EnvelopeOptions& o) {
   Require(o.initial >= 2 && o.initial <= kEnvelopeMaxGrid, "initial",
           "must be in [2, " + std::to_string(kEnvelopeMaxGrid) + "]");
   Require(o.max_level >= 0, "max_level", "must be >= 0");
@@ -40,6 +42,8 @@ void CheckOptions(const EnvelopeOptions& o) {
   Require(o.budget == 0 || o.budget >= first, "budget",
           "must cover round 0 (initial^2 * episodes = " + std::to_string(first) + ")");
 }
+
+namespace {
 
 // a cell's extent in finest-grid units: [i0, i0 + size) x [j0, j0 + size)
 struct GridBox {
@@ -109,7 +113,7 @@ EnvelopeResult MapEnvelope(EnvelopeRange x, EnvelopeRange y, const EnvelopeOptio
                            const EnvelopeEvaluator& evaluate) {
   CheckRange(x, "x");
   CheckRange(y, "y");
-  CheckOptions(options);
+  ValidateEnvelopeOptions(options);
   Require(static_cast<bool>(evaluate), "evaluate", "must be a callable");
 
   EnvelopeResult result;

@@ -109,6 +109,10 @@ struct EnvelopeResult {
 
 /// Flies `queries` (round `round`, 0-based) and returns one outcome per query, in the
 /// same order: true when that episode failed.
+/// Throws std::invalid_argument "envelope: FIELD ..." naming the field of a bad option (what
+/// MapEnvelope checks first).
+void ValidateEnvelopeOptions(const EnvelopeOptions& options);
+
 using EnvelopeEvaluator =
     std::function<std::vector<bool>(const std::vector<EnvelopeQuery>& queries, int round)>;
 

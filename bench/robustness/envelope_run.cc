@@ -40,19 +40,29 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   probe.seeds = {0, 0};
   AddFixedColumns(context, &probe);
   CheckDesign(context, probe, {{spec.x.lo, spec.y.hi}, {spec.x.hi, spec.y.lo}});
-  // the options' own checks (MapEnvelope throws std::invalid_argument) before any output
+  // the options' own checks, named by their command-line options
   try {
-    (void)MapEnvelope({spec.x.lo, spec.x.hi}, {spec.y.lo, spec.y.hi}, spec.options,
-                      [](const std::vector<EnvelopeQuery>&, int) -> std::vector<bool> {
-                        throw std::logic_error("checked");
-                      });
+    ValidateEnvelopeOptions(spec.options);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("envelope: ") + e.what());
-  } catch (const std::logic_error&) {
+    static const std::pair<const char*, const char*> kOption[] = {
+        {"max_cell_episodes", "--max-cell-episodes"}, {"extra_episodes", "--extra-episodes"},
+        {"max_level", "--levels"}, {"initial", "--grid"}, {"episodes", "--episodes"},
+        {"p_low", "--p-low"}, {"p_high", "--p-high"}, {"budget", "--budget"},
+        {"level", "the confidence level"}};
+    std::string text = e.what();
+    const std::string head = "envelope: ";
+    if (text.rfind(head, 0) == 0) text = text.substr(head.size());
+    for (const auto& [field, option] : kOption) {
+      const std::string f = std::string(field) + " ";
+      if (text.rfind(f, 0) == 0) {
+        text = std::string(option) + " " + text.substr(f.size());
+        break;
+      }
+    }
+    throw InputError(text);
   }
 
   const auto lock = LockAnalysisDir(out_dir, OutputKind::kEnvelope, context.options);
-  std::int64_t ran = 0;
   const auto evaluate = [&](const std::vector<EnvelopeQuery>& queries, int round) {
     auto design = std::make_shared<EpisodeDesign>();
     design->kind = "envelope round " + std::to_string(round);
@@ -64,7 +74,6 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
     AddFixedColumns(context, design.get());
     const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round), false);
     RequireComplete(batch);
-    ran += batch.ran;
     std::vector<bool> failed = FailedRows(batch.table);
     if (spec.fail_if) {
       const std::vector<double> v = MetricColumn(batch.table, spec.fail_if->metric);
@@ -148,7 +157,6 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   e["stop"] = r.stop_reason;
   j["envelope"] = e;
   WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
-  (void)ran;
   return kExitOk;
 }
 

@@ -1,0 +1,214 @@
+// The robustness analyses end to end on a short scenario: experiment designs on the batch
+// engine (rows fly their values and seeds; the disturbances become events), sensitivity's
+// bytes whatever the number of workers and across shards, the envelope and falsify outputs,
+// the worst case replayed by `run` to the same metric, and bad input as exit 2 naming the
+// key.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bench/cli/cli.h"
+#include "bench/io/plot.h"
+#include "bench/montecarlo/design.h"
+#include "bench/montecarlo/episode_table.h"
+#include "bench/scenario/scenario.h"
+#include "tests/test_support.h"
+
+namespace deltabench::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Slurp;
+
+const char* kConfig = "configs/hover_arm_payload.ini";
+
+// a short flight: 1.5 s, light turbulence
+std::vector<std::string> Short() {
+  return {"--set", "episode.duration=1.5", "--set", "episode.settle_time=0.5", "--quiet"};
+}
+
+struct Result {
+  int rc{0};
+  std::string out;
+  std::string err;
+};
+
+Result Cli(std::vector<std::string> args, const std::vector<std::string>& more = Short()) {
+  args.insert(args.end(), more.begin(), more.end());
+  std::ostringstream out;
+  std::ostringstream err;
+  Result r;
+  r.rc = RunCli(args, out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+std::string Fresh(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/analysis_cli_test/" + name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(DesignKeys, DisturbancesBecomeEvents) {
+  const std::vector<std::string> e = DisturbanceEvents(
+      {{"gust.amplitude", 4.0}, {"gust.direction", 90.0}, {"gust.time", 1.25}, {"release.time", 2.0}});
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0], "1.25 wind.gust amplitude=0,4,0 rise=1 hold=0");
+  EXPECT_EQ(e[1], "2 payload.release");
+  EXPECT_EQ(DisturbanceEvents({{"dropout.duration", 0.3}})[0], "2 mocap.dropout duration=0.3");
+  EXPECT_TRUE(DisturbanceEvents({{"payload.mass", 0.1}}).empty());
+}
+
+TEST(DesignKeys, ResolveNamesWhatIsAccepted) {
+  EXPECT_TRUE(DesignKey::Resolve("gust.rise", "--search").disturbance());
+  EXPECT_FALSE(DesignKey::Resolve("payload.mass", "--search").disturbance());
+  EXPECT_THROW(DesignKey::Resolve("gust.strength", "--search"), InputError);
+  EXPECT_THROW(DesignKey::Resolve("controller.name", "--search"), InputError);  // not a number
+}
+
+TEST(DesignBatch, RowsFlyTheirValuesAndSeeds) {
+  // a falsify run with a budget of 4: its rounds are design batches; every row's seed is the
+  // same and its drawn columns are the searched values
+  const std::string dir = Fresh("design_rows");
+  const Result r = Cli({"falsify", kConfig, "--search", "gust.amplitude=0:4", "--search",
+                        "payload.mass=0.05:0.3", "--budget", "4", "--starts", "1", "--jobs", "2",
+                        "--out", dir});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const EpisodeTable t = ReadEpisodeTable(dir + "/rounds/000/episodes.csv");
+  ASSERT_GE(t.index.size(), 1u);
+  ASSERT_EQ(t.drawn_keys, (std::vector<std::string>{"gust.amplitude", "payload.mass"}));
+  for (std::size_t i = 0; i < t.seed.size(); ++i) EXPECT_EQ(t.seed[i], t.seed[0]);
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir + "/rounds/000/manifest.json"));
+  EXPECT_EQ(m["batch"]["design"]["keys"][0], "gust.amplitude");
+}
+
+TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
+  const std::vector<std::string> base = {"sensitivity", kConfig, "--factor",
+                                         "payload.mass=uniform(0.05,0.35)", "--factor",
+                                         "wind.speed=uniform(0,4)", "--samples", "8",
+                                         "--metrics", "base_rmse,ee_rmse", "--bootstrap", "200"};
+  const std::string one = Fresh("sens_j1");
+  const std::string two = Fresh("sens_j2");
+  std::vector<std::string> a = base;
+  a.insert(a.end(), {"--jobs", "1", "--out", one});
+  const Result r1 = Cli(a);
+  ASSERT_EQ(r1.rc, 0) << r1.err;
+  std::vector<std::string> b = base;
+  b.insert(b.end(), {"--jobs", "2", "--out", two});
+  const Result r2 = Cli(b);
+  ASSERT_EQ(r2.rc, 0) << r2.err;
+  const std::string csv = Slurp(one + "/sensitivity.csv");
+  EXPECT_EQ(csv, Slurp(two + "/sensitivity.csv"));
+  EXPECT_EQ(Slurp(one + "/design/episodes.csv"), Slurp(two + "/design/episodes.csv"));
+  // 8 samples x (2 factors + noise + 2) episodes; one row per metric and factor
+  EXPECT_EQ(ReadEpisodeTable(one + "/design/episodes.csv").index.size(), 40u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3) << csv;
+  EXPECT_NE(r1.out.find("noise"), std::string::npos) << r1.out;
+  if (GnuplotAvailable()) EXPECT_GT(Slurp(one + "/sensitivity_base_rmse.png").size(), 1000u);
+
+  // two shards merged and resumed give the same indices
+  const std::string s1 = Fresh("sens_s1");
+  const std::string s2 = Fresh("sens_s2");
+  const std::string all = Fresh("sens_all");
+  for (const auto& [shard, dir] : {std::pair<std::string, std::string>{"1/2", s1}, {"2/2", s2}}) {
+    std::vector<std::string> c = base;
+    c.insert(c.end(), {"--shard", shard, "--jobs", "2", "--out", dir});
+    const Result r = Cli(c);
+    ASSERT_EQ(r.rc, 0) << r.err;
+  }
+  const Result merged = Cli({"merge", s1 + "/design", s2 + "/design", "--out", all + "/design"}, {});
+  ASSERT_EQ(merged.rc, 0) << merged.err;
+  std::vector<std::string> c = base;
+  c.insert(c.end(), {"--resume", "--out", all});
+  const Result rr = Cli(c);
+  ASSERT_EQ(rr.rc, 0) << rr.err;
+  EXPECT_EQ(Slurp(all + "/sensitivity.csv"), csv);
+}
+
+TEST(EnvelopeCli, MapsAndWritesItsFiles) {
+  const std::string dir = Fresh("envelope");
+  const Result r = Cli({"envelope", kConfig, "--x", "payload.mass=0.05:0.4", "--y",
+                        "gust.amplitude=0:8", "--fail-if", "base_max_error>0.05", "--grid", "2",
+                        "--levels", "1", "--episodes", "2", "--extra-episodes", "0", "--jobs", "2",
+                        "--out", dir});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string csv = Slurp(dir + "/envelope.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "x0,x1,y0,y1,level,leaf,round,trials,failures,p,p_lo,p_hi");
+  EXPECT_TRUE(fs::exists(dir + "/rounds/00/episodes.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/contour.csv"));
+  EXPECT_NE(r.out.find("failure envelope"), std::string::npos) << r.out;
+  // the same command again resumes every round and writes the same map
+  std::vector<std::string> again = {"envelope", kConfig, "--x", "payload.mass=0.05:0.4", "--y",
+                                    "gust.amplitude=0:8", "--fail-if", "base_max_error>0.05",
+                                    "--grid", "2", "--levels", "1", "--episodes", "2",
+                                    "--extra-episodes", "0", "--jobs", "1", "--resume", "--out",
+                                    dir};
+  const Result r2 = Cli(again);
+  ASSERT_EQ(r2.rc, 0) << r2.err;
+  EXPECT_EQ(Slurp(dir + "/envelope.csv"), csv);
+}
+
+TEST(FalsifyCli, WorstCaseReplaysToTheSameMetricWithRun) {
+  const std::string dir = Fresh("falsify");
+  const Result r = Cli({"falsify", kConfig, "--search", "gust.amplitude=0:6", "--search",
+                        "gust.direction=0:360", "--search", "gust.time=0.2:1", "--objective",
+                        "max:base_max_error", "--budget", "10", "--starts", "2", "--jobs", "2",
+                        "--out", dir});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const nlohmann::json w = nlohmann::json::parse(Slurp(dir + "/worst_case.json"));
+  ASSERT_EQ(w["status"], "ok") << w.dump();
+  const std::string script = Slurp(dir + "/worst_case.events");
+  EXPECT_NE(script.find("wind.gust amplitude="), std::string::npos) << script;
+  // replay: the printed command's arguments (the short scenario's --set, the seed, the script)
+  const std::string run_dir = Fresh("falsify_replay");
+  const Result replay = Cli({"run", kConfig, "--set", "episode.duration=1.5", "--set",
+                             "episode.settle_time=0.5", "--seed",
+                             std::to_string(w["seed"].get<std::uint64_t>()), "--script",
+                             dir + "/worst_case.events", "--out", run_dir},
+                            {});
+  ASSERT_EQ(replay.rc, 0) << replay.err;
+  const nlohmann::json s = nlohmann::json::parse(Slurp(run_dir + "/summary.json"));
+  EXPECT_EQ(s["metrics"]["base_max_error"].get<double>(), w["value"].get<double>());
+  EXPECT_NE(w["replay"].get<std::string>().find("--script"), std::string::npos);
+  const std::string history = Slurp(dir + "/history.csv");
+  EXPECT_GT(std::count(history.begin(), history.end(), '\n'), 1) << history;
+}
+
+TEST(AnalysisCli, BadInputIsExitTwoNamingTheKey) {
+  const std::string dir = Fresh("bad");
+  const auto expect = [&](const std::vector<std::string>& args, const std::string& text) {
+    const Result r = Cli(args);
+    EXPECT_EQ(r.rc, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/manifest.json"));
+  };
+  const std::string cfg = kConfig;
+  expect({"sensitivity", cfg, "--factor", "payload.mas=uniform(0,1)", "--samples", "4", "--out", dir},
+         "payload.mas");
+  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,90)", "--samples", "4", "--out", dir},
+         "payload.mass");
+  expect({"sensitivity", cfg, "--factor", "payload.mass=choice(0,1)", "--samples", "4", "--out", dir},
+         "numeric distribution");
+  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,0.3)", "--samples", "1", "--out", dir},
+         "--samples");
+  expect({"envelope", cfg, "--x", "payload.mass=0.3:0.1", "--y", "wind.speed=0:5", "--out", dir},
+         "lower bound");
+  expect({"envelope", cfg, "--x", "payload.mass=0:0.3", "--y", "wind.speed=0:5", "--grid", "1",
+          "--out", dir},
+         "--grid");
+  expect({"falsify", cfg, "--search", "gust.amplitude=0:99", "--out", dir}, "gust.amplitude");
+  expect({"falsify", cfg, "--search", "gust.time=0:50", "--out", dir}, "gust.time");
+  expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--budget", "0", "--out", dir},
+         "budget");
+  expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--objective", "max:speed", "--out", dir},
+         "speed");
+  expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--fix", "gust.rise=0", "--out", dir},
+         "gust.rise");
+}
+
+}  // namespace
+}  // namespace deltabench::bench
