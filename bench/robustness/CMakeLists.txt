@@ -12,6 +12,10 @@ endif()
 
 deltabench_module(robustness
   SOURCES
+    search.cc
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
   PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})
+
+deltabench_test(robustness_search_test SOURCES test/search_test.cc DEPS deltabench::robustness
+  LABELS unit)
