@@ -41,7 +41,8 @@ struct SearchOptions {
   /// Share of the budget for the exploration, in (0, 1): round(budget * explore_fraction)
   /// points, at least `starts`, at least 1, at most `budget`.
   double explore_fraction{0.3};
-  /// Local searches, >= 1, each from one of the best distinct explored points.
+  /// Local searches, >= 1, each from one of the best distinct explored points. Each runs on
+  /// a thread of its own while the search lasts, so tens, not thousands.
   int starts{4};
   /// NLopt's local derivative-free algorithm: "bobyqa" (LN_BOBYQA), "cobyla" (LN_COBYLA),
   /// "neldermead" (LN_NELDERMEAD) or "sbplx" (LN_SBPLX).

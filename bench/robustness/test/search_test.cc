@@ -128,6 +128,19 @@ void ExpectWellFormed(const SearchResult& r, const SearchOptions& o) {
     }
     EXPECT_TRUE(seen.insert(key).second) << "point evaluated twice at " << i;
   }
+  // every local search asks for its start point first: the history answers it, so no local
+  // point is an explored point again (not even to within rounding)
+  for (const SearchEvaluation& e : r.history) {
+    if (e.stage != 1) continue;
+    for (const SearchEvaluation& x : r.history) {
+      if (x.stage != 0) break;
+      bool same = true;
+      for (std::size_t k = 0; k < e.x.size(); ++k) {
+        same = same && std::abs(e.x[k] - x.x[k]) <= 1e-12 * (kDims[k].hi - kDims[k].lo);
+      }
+      EXPECT_FALSE(same) << "local evaluation " << e.index << " repeats explored " << x.index;
+    }
+  }
 }
 
 struct FindCase {
@@ -176,6 +189,47 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(FindCase{"bobyqa", true, 200}, FindCase{"bobyqa", false, 200},
                       FindCase{"neldermead", true, 400}, FindCase{"neldermead", false, 400},
                       FindCase{"sbplx", true, 400}, FindCase{"cobyla", true, 200}));
+
+TEST(Falsify, OneDimension) {
+  // -(x - 0.3)^2 on [-1, 2]: the maximum 0 at x = 0.3
+  const std::vector<SearchDim> dims = {{"release_time", -1.0, 2.0}};
+  for (const std::string algorithm : {"bobyqa", "neldermead", "sbplx", "cobyla"}) {
+    SearchOptions o;
+    o.budget = 40;
+    o.starts = 2;
+    o.algorithm = algorithm;
+    const SearchResult r = Falsify(dims, o, [](const std::vector<std::vector<double>>& p, int) {
+      std::vector<SearchOutcome> out;
+      for (const std::vector<double>& x : p) out.push_back({-(x[0] - 0.3) * (x[0] - 0.3), false});
+      return out;
+    });
+    EXPECT_LE(r.history.size(), 40U);
+    EXPECT_NEAR(r.history[static_cast<std::size_t>(r.best)].x[0], 0.3, 1e-4) << algorithm;
+  }
+}
+
+TEST(Falsify, StartPointsAreAnsweredFromTheHistory) {
+  // on [0.1, 0.7] some Sobol points do not come back to the same bits through the
+  // normalised variables: a search asking for its start point must still get the history's
+  // answer, not an evaluation of a point one ulp away
+  const std::vector<SearchDim> dims = {{"mismatch", 0.1, 0.7}};
+  SearchOptions o;
+  o.budget = 100;
+  o.starts = 30;  // every explored point starts a search
+  const SearchResult r = Falsify(dims, o, [](const std::vector<std::vector<double>>& p, int) {
+    std::vector<SearchOutcome> out;
+    for (const std::vector<double>& x : p) out.push_back({-(x[0] - 0.37) * (x[0] - 0.37), false});
+    return out;
+  });
+  ASSERT_EQ(r.history.size(), 100U);
+  for (const SearchEvaluation& e : r.history) {
+    if (e.stage != 1) continue;
+    for (std::size_t i = 0; i < 30; ++i) {
+      EXPECT_GT(std::abs(e.x[0] - r.history[i].x[0]), 1e-12) << e.index << " " << i;
+    }
+  }
+  EXPECT_NEAR(r.history[static_cast<std::size_t>(r.best)].x[0], 0.37, 1e-3);
+}
 
 // The evaluator reports a failure inside a small box around the peak (2 % of each range on
 // either side): the local searches climb into it, the search stops there and reports it.
@@ -428,7 +482,9 @@ TEST(Falsify, BadOptionsThrow) {
   EXPECT_NE(with([](SearchOptions& o) { o.initial_step = 0.0; }).find("initial_step"),
             std::string::npos);
   EXPECT_NE(with([](SearchOptions& o) { o.xtol = -1.0; }).find("xtol"), std::string::npos);
-  const auto dims_error = [&good](std::vector<SearchDim> dims) { return Rejection(dims, good); };
+  const auto dims_error = [&good](const std::vector<SearchDim>& dims) {
+    return Rejection(dims, good);
+  };
   EXPECT_NE(dims_error({}).find("dims"), std::string::npos);
   EXPECT_NE(dims_error({{"a", 1.0, 1.0}}).find("lo"), std::string::npos);
   EXPECT_NE(dims_error({{"a", 2.0, 1.0}}).find("lo"), std::string::npos);
