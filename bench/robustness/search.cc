@@ -121,6 +121,8 @@ class SearchThreads {
   SearchThreads& operator=(const SearchThreads&) = delete;
   ~SearchThreads() { StopAndJoin(); }
 
+  /// Room for `n` threads, so that Add never has to grow the list with a thread in hand.
+  void Reserve(std::size_t n) { threads_.reserve(n); }
   void Add(std::thread thread) { threads_.push_back(std::move(thread)); }
 
   void StopAndJoin() {
@@ -301,6 +303,7 @@ class Search {
     }
 
     SearchThreads threads(&ls);
+    threads.Reserve(n);
     // one thread at a time until it has asked its first point (or ended): NLopt's start-up
     // touches library-wide state
     for (std::size_t s = 0; s < n; ++s) {

@@ -79,6 +79,18 @@ int ThreadCount() {
   return n;
 }
 
+/// Threads of this process once those that have been joined have left /proc too: a joined
+/// thread can stay listed for a moment after join returns (its exit is not finished), so
+/// wait up to 2 s for the count to come down to `expected`.
+int ThreadCountSettled(int expected) {
+  int n = ThreadCount();
+  for (int i = 0; i < 2000 && n != expected; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    n = ThreadCount();
+  }
+  return n;
+}
+
 /// Same history, bit for bit.
 void ExpectSameHistory(const SearchResult& a, const SearchResult& b) {
   ASSERT_EQ(a.history.size(), b.history.size());
@@ -393,7 +405,7 @@ TEST(Falsify, EvaluatorExceptionComesOutAndNoThreadIsLeft) {
   };
   EXPECT_THROW(Falsify(kDims, o, broken), EvaluatorBroke);
   EXPECT_EQ(rounds, 4);
-  EXPECT_EQ(ThreadCount(), threads_before);
+  EXPECT_EQ(ThreadCountSettled(threads_before), threads_before);
   // a wrong number of outcomes
   const SearchEvaluator short_answer = [](const std::vector<std::vector<double>>& points,
                                           int round) {
@@ -401,12 +413,12 @@ TEST(Falsify, EvaluatorExceptionComesOutAndNoThreadIsLeft) {
                                       SearchOutcome{0.5, false});
   };
   EXPECT_THROW(Falsify(kDims, o, short_answer), std::runtime_error);
-  EXPECT_EQ(ThreadCount(), threads_before);
+  EXPECT_EQ(ThreadCountSettled(threads_before), threads_before);
   // and after an early stop and a normal end
   Falsify(kDims, o, FailureEvaluator());
   int calls = 0;
   Falsify(kDims, o, ObjectiveEvaluator(false, std::this_thread::get_id(), &calls));
-  EXPECT_EQ(ThreadCount(), threads_before);
+  EXPECT_EQ(ThreadCountSettled(threads_before), threads_before);
 }
 
 TEST(Falsify, NonFiniteValuesAreFailures) {
