@@ -15,7 +15,7 @@ deltabench_module(robustness
     search.cc
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
-  PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})
+  PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT} Threads::Threads)
 
 deltabench_test(robustness_search_test SOURCES test/search_test.cc DEPS deltabench::robustness
   LABELS unit)
