@@ -4,6 +4,7 @@
 
 # NLopt (libnlopt-cxx-dev): nlopt.hpp over the library, whichever of its configs is found
 find_package(NLopt CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 if(TARGET NLopt::nlopt_cxx)
   set(DELTABENCH_NLOPT NLopt::nlopt_cxx)
 else()
@@ -21,10 +22,12 @@ deltabench_module(robustness
     sensitivity.cc
     sobol.cc
   PUBLIC_DEPS deltabench::montecarlo
-  PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT})
+  PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT} Threads::Threads)
 
 deltabench_test(robustness_envelope_test SOURCES test/envelope_test.cc
   DEPS deltabench::robustness LABELS unit)
+deltabench_test(robustness_search_test SOURCES test/search_test.cc DEPS deltabench::robustness
+  LABELS unit)
 deltabench_test(robustness_sobol_test SOURCES test/sobol_test.cc DEPS deltabench::robustness
   LABELS unit)
 # the analyses end to end through the command line (flies short episodes)
