@@ -198,6 +198,16 @@ std::vector<bool> FailedRows(const EpisodeTable& table) {
   return failed;
 }
 
+InputError OptionError(const std::invalid_argument& e, const std::string& prefix,
+                       const std::vector<std::pair<std::string, std::string>>& options) {
+  std::string text = e.what();
+  if (text.rfind(prefix, 0) == 0) text = text.substr(prefix.size());
+  for (const auto& [field, option] : options) {
+    if (text.rfind(field + " ", 0) == 0) return InputError(option + text.substr(field.size()));
+  }
+  return InputError(text);
+}
+
 std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir,
                                                      OutputKind kind, const BatchOptions& options) {
   return LockOutputDir(out_dir, kind,

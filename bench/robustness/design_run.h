@@ -2,10 +2,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "bench/io/errors.h"
 #include "bench/io/output_dir.h"
 #include "bench/montecarlo/batch.h"
 #include "bench/montecarlo/design.h"
@@ -88,6 +90,12 @@ void RequireComplete(const DesignBatch& batch);
 /// each row's flight failed (status other than "ok").
 std::vector<double> MetricColumn(const EpisodeTable& table, const std::string& metric);
 std::vector<bool> FailedRows(const EpisodeTable& table);
+
+/// The InputError of an option check "PREFIX: FIELD ..." (std::invalid_argument of
+/// ValidateEnvelopeOptions, ValidateSearch) with FIELD replaced by its command-line option
+/// from `options` (field -> "--option"), so that the message names what the user typed.
+InputError OptionError(const std::invalid_argument& e, const std::string& prefix,
+                       const std::vector<std::pair<std::string, std::string>>& options);
 
 /// Locks `out_dir` as an output of `kind` for `command` (bench/io/output_dir.h).
 std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir,

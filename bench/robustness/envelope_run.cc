@@ -10,6 +10,7 @@
 #include "bench/io/errors.h"
 #include "bench/montecarlo/sweep.h"
 #include "bench/scenario/manifest.h"
+#include "bench/scenario/plugin_library.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {
@@ -33,6 +34,23 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   if (spec.x.key.key() == spec.y.key.key()) {
     throw InputError("--x and --y name the same key " + spec.x.key.key());
   }
+  // the options' own checks, named by their command-line options
+  try {
+    ValidateEnvelopeOptions(spec.options);
+  } catch (const std::invalid_argument& e) {
+    // longer field names first: "max_cell_episodes" before "episodes"
+    throw OptionError(e, "envelope: ",
+                      {{"max_cell_episodes", "--max-cell-episodes"},
+                       {"extra_episodes", "--extra-episodes"},
+                       {"max_level", "--levels"},
+                       {"initial", "--grid"},
+                       {"episodes", "--episodes"},
+                       {"p_low", "--p-low"},
+                       {"p_high", "--p-high"},
+                       {"budget", "--budget"},
+                       {"level", "the confidence level"}});
+  }
+
   EpisodeDesign probe;
   probe.kind = "envelope corners";
   probe.keys = {spec.x.key, spec.y.key};
@@ -40,28 +58,6 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   probe.seeds = {0, 0};
   AddFixedColumns(context, &probe);
   CheckDesign(context, probe, {{spec.x.lo, spec.y.hi}, {spec.x.hi, spec.y.lo}});
-  // the options' own checks, named by their command-line options
-  try {
-    ValidateEnvelopeOptions(spec.options);
-  } catch (const std::invalid_argument& e) {
-    static const std::pair<const char*, const char*> kOption[] = {
-        {"max_cell_episodes", "--max-cell-episodes"}, {"extra_episodes", "--extra-episodes"},
-        {"max_level", "--levels"}, {"initial", "--grid"}, {"episodes", "--episodes"},
-        {"p_low", "--p-low"}, {"p_high", "--p-high"}, {"budget", "--budget"},
-        {"level", "the confidence level"}};
-    std::string text = e.what();
-    const std::string head = "envelope: ";
-    if (text.rfind(head, 0) == 0) text = text.substr(head.size());
-    for (const auto& [field, option] : kOption) {
-      const std::string f = std::string(field) + " ";
-      if (text.rfind(f, 0) == 0) {
-        text = std::string(option) + " " + text.substr(f.size());
-        break;
-      }
-    }
-    throw InputError(text);
-  }
-
   const auto lock = LockAnalysisDir(out_dir, OutputKind::kEnvelope, context.options);
   const auto evaluate = [&](const std::vector<EnvelopeQuery>& queries, int round) {
     auto design = std::make_shared<EpisodeDesign>();

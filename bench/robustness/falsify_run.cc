@@ -12,6 +12,7 @@
 #include "bench/io/plot.h"
 #include "bench/montecarlo/sweep.h"
 #include "bench/scenario/manifest.h"
+#include "bench/scenario/plugin_library.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {
@@ -70,15 +71,20 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   }
   probe.values = {lo, hi};
   probe.seeds = {0, 0};
-  AddFixedColumns(context, &probe);
-  CheckDesign(context, probe);
   SearchOptions so = spec.options;
   so.maximize = spec.objective.maximize;
   try {
     ValidateSearch(dims, so);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("falsify: ") + e.what());
+    throw OptionError(e, "falsify: ",
+                      {{"budget", "--budget"},
+                       {"explore_fraction", "--explore"},
+                       {"starts", "--starts"},
+                       {"algorithm", "--algorithm"},
+                       {"dims", "--search"}});
   }
+  AddFixedColumns(context, &probe);
+  CheckDesign(context, probe);
 
   const auto lock = LockAnalysisDir(out_dir, OutputKind::kFalsify, context.options);
   const std::uint64_t seed = EpisodeSeed(context.options.seed, 0);

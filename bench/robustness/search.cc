@@ -33,7 +33,9 @@ nlopt::algorithm AlgorithmOf(const std::string& name) {
                               "' is not one of bobyqa, cobyla, neldermead, sbplx");
 }
 
-void Validate(const std::vector<SearchDim>& dims, const SearchOptions& o) {
+}  // namespace
+
+void ValidateSearch(const std::vector<SearchDim>& dims, const SearchOptions& o) {
   Require(!dims.empty(), "dims", "must name at least one dimension");
   std::set<std::string> names;
   for (const SearchDim& d : dims) {
@@ -51,6 +53,8 @@ void Validate(const std::vector<SearchDim>& dims, const SearchOptions& o) {
   Require(o.initial_step > 0.0 && o.initial_step <= 0.5, "initial_step", "must be in (0, 0.5]");
   Require(o.xtol > 0.0 && std::isfinite(o.xtol), "xtol", "must be finite and > 0");
 }
+
+namespace {
 
 /// True when evaluation a is a worse case than b (ranks before it).
 bool Worse(const SearchEvaluation& a, const SearchEvaluation& b, bool maximize) {
@@ -414,7 +418,7 @@ class Search {
 
 SearchResult Falsify(const std::vector<SearchDim>& dims, const SearchOptions& options,
                      const SearchEvaluator& evaluate) {
-  Validate(dims, options);
+  ValidateSearch(dims, options);
   if (!evaluate) throw std::invalid_argument("falsify: evaluate must be set");
   return Search(dims, options, evaluate).Run();
 }

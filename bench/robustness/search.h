@@ -99,6 +99,10 @@ struct SearchResult {
 /// returns one outcome per point, in the same order. `round` numbers the calls 0, 1, 2, ...
 /// Called only from the thread that called `Falsify`; an exception it throws ends the
 /// search and comes out of `Falsify`.
+/// Throws std::invalid_argument "falsify: FIELD ..." naming the field of bad dims or
+/// options (what Falsify checks first).
+void ValidateSearch(const std::vector<SearchDim>& dims, const SearchOptions& options);
+
 using SearchEvaluator = std::function<std::vector<SearchOutcome>(
     const std::vector<std::vector<double>>& points, int round)>;
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "bench/cli/cli.h"
+#include "bench/io/errors.h"
 #include "bench/io/plot.h"
 #include "bench/montecarlo/design.h"
 #include "bench/montecarlo/episode_table.h"
@@ -75,12 +76,15 @@ TEST(DesignBatch, RowsFlyTheirValuesAndSeeds) {
   // same and its drawn columns are the searched values
   const std::string dir = Fresh("design_rows");
   const Result r = Cli({"falsify", kConfig, "--search", "gust.amplitude=0:4", "--search",
-                        "payload.mass=0.05:0.3", "--budget", "4", "--starts", "1", "--jobs", "2",
+                        "payload.mass=0.05:0.3", "--fix", "gust.time=0.5", "--budget", "4", "--starts", "1", "--jobs", "2",
                         "--out", dir});
   ASSERT_EQ(r.rc, 0) << r.err;
   const EpisodeTable t = ReadEpisodeTable(dir + "/rounds/000/episodes.csv");
   ASSERT_GE(t.index.size(), 1u);
-  ASSERT_EQ(t.drawn_keys, (std::vector<std::string>{"gust.amplitude", "payload.mass"}));
+  // the searched keys, then the fixed one
+  ASSERT_EQ(t.drawn_keys,
+            (std::vector<std::string>{"gust.amplitude", "payload.mass", "gust.time"}));
+  for (const std::string& v : t.drawn[2]) EXPECT_EQ(v, "0.5");
   for (std::size_t i = 0; i < t.seed.size(); ++i) EXPECT_EQ(t.seed[i], t.seed[0]);
   const nlohmann::json m = nlohmann::json::parse(Slurp(dir + "/rounds/000/manifest.json"));
   EXPECT_EQ(m["batch"]["design"]["keys"][0], "gust.amplitude");
@@ -108,7 +112,9 @@ TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
   EXPECT_EQ(ReadEpisodeTable(one + "/design/episodes.csv").index.size(), 40u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3) << csv;
   EXPECT_NE(r1.out.find("noise"), std::string::npos) << r1.out;
-  if (GnuplotAvailable()) EXPECT_GT(Slurp(one + "/sensitivity_base_rmse.png").size(), 1000u);
+  if (GnuplotAvailable()) {
+    EXPECT_GT(Slurp(one + "/sensitivity_base_rmse.png").size(), 1000u);
+  }
 
   // two shards merged and resumed give the same indices
   const std::string s1 = Fresh("sens_s1");
@@ -132,8 +138,8 @@ TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
 TEST(EnvelopeCli, MapsAndWritesItsFiles) {
   const std::string dir = Fresh("envelope");
   const Result r = Cli({"envelope", kConfig, "--x", "payload.mass=0.05:0.4", "--y",
-                        "gust.amplitude=0:8", "--fail-if", "base_max_error>0.05", "--grid", "2",
-                        "--levels", "1", "--episodes", "2", "--extra-episodes", "0", "--jobs", "2",
+                        "gust.amplitude=0:8", "--fix", "gust.time=0.5", "--fail-if",
+                        "base_max_error>0.05", "--grid", "2", "--levels", "1", "--episodes", "2", "--extra-episodes", "0", "--jobs", "2",
                         "--out", dir});
   ASSERT_EQ(r.rc, 0) << r.err;
   const std::string csv = Slurp(dir + "/envelope.csv");
@@ -143,8 +149,8 @@ TEST(EnvelopeCli, MapsAndWritesItsFiles) {
   EXPECT_NE(r.out.find("failure envelope"), std::string::npos) << r.out;
   // the same command again resumes every round and writes the same map
   std::vector<std::string> again = {"envelope", kConfig, "--x", "payload.mass=0.05:0.4", "--y",
-                                    "gust.amplitude=0:8", "--fail-if", "base_max_error>0.05",
-                                    "--grid", "2", "--levels", "1", "--episodes", "2",
+                                    "gust.amplitude=0:8", "--fix", "gust.time=0.5", "--fail-if",
+                                    "base_max_error>0.05", "--grid", "2", "--levels", "1", "--episodes", "2",
                                     "--extra-episodes", "0", "--jobs", "1", "--resume", "--out",
                                     dir};
   const Result r2 = Cli(again);
@@ -203,7 +209,7 @@ TEST(AnalysisCli, BadInputIsExitTwoNamingTheKey) {
   expect({"falsify", cfg, "--search", "gust.amplitude=0:99", "--out", dir}, "gust.amplitude");
   expect({"falsify", cfg, "--search", "gust.time=0:50", "--out", dir}, "gust.time");
   expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--budget", "0", "--out", dir},
-         "budget");
+         "--budget");
   expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--objective", "max:speed", "--out", dir},
          "speed");
   expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--fix", "gust.rise=0", "--out", dir},
