@@ -13,7 +13,13 @@ CommandLine::CommandLine(std::string name) : name_(std::move(name)) {
 bool CommandLine::Parse(const std::vector<std::string>& args, std::ostream& out,
                         const std::string& usage, const std::string& summary) {
   try {
-    po::store(po::command_line_parser(args).options(options_).positional(positional_).run(),
+    // no abbreviations: "--controller" must not be read as "--controller-plugin"
+    po::store(po::command_line_parser(args)
+                  .options(options_)
+                  .positional(positional_)
+                  .style(po::command_line_style::default_style &
+                         ~po::command_line_style::allow_guessing)
+                  .run(),
               values_);
     po::notify(values_);
   } catch (const po::error& e) {

@@ -118,7 +118,11 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
     }
   }
   const double span = std::isfinite(x_max - x_min) && x_max > x_min ? x_max - x_min : 1.0;
-  const double dodge = spec.series.size() > 1 ? 0.012 * span : 0.0;
+  bool error_lines_only = true;
+  for (const PlotSeries& s : spec.series) {
+    error_lines_only = error_lines_only && s.style == PlotSeries::Style::kErrorLines;
+  }
+  const double dodge = spec.series.size() > 1 && error_lines_only ? 0.012 * span : 0.0;
   const double pad = spec.x_categories.empty() ? 0.06 * span : 0.5;
 
   // the script as saved (drawing png_path) and as run (drawing the PNG's temporary)
@@ -127,7 +131,8 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
     gp << ScriptHead(script_path, output, spec.title, spec.note, spec.y_label)
        << "set xlabel " << Quote(spec.x_label) << " noenhanced\n"
        << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
-       << "set key outside right top box opaque\n"
+       << (spec.key_inside ? "set key inside left top box opaque\n"
+                           : "set key outside right top box opaque\n")
        << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
        << "set yrange [0:*]\n"
        << "set xrange [" << Num(x_min - pad) << ":" << Num(x_max + pad) << "]\n"
@@ -152,9 +157,20 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
     }
     gp << "plot ";
     for (std::size_t k = 0; k < spec.series.size(); ++k) {
-      gp << (k ? ", \\\n     " : "") << "$s" << k << " using 1:2:3:4 with yerrorlines lw 2 pt "
-         << (5 + 2 * (k % 4)) << " ps 1.3 lc rgb '" << kColours[k % 8] << "' title "
-         << Quote(spec.series[k].label) << " noenhanced";
+      gp << (k ? ", \\\n     " : "") << "$s" << k;
+      switch (spec.series[k].style) {
+        case PlotSeries::Style::kErrorLines:
+          gp << " using 1:2:3:4 with yerrorlines lw 2 pt " << (5 + 2 * (k % 4)) << " ps 1.3";
+          break;
+        case PlotSeries::Style::kPoints:
+          gp << " using 1:2 with points pt 7 ps 1.0";
+          break;
+        case PlotSeries::Style::kSteps:
+          gp << " using 1:2 with steps lw 3";
+          break;
+      }
+      gp << " lc rgb '" << kColours[k % 8] << "' title " << Quote(spec.series[k].label)
+         << " noenhanced";
     }
     gp << "\n";
     return gp.str();

@@ -16,6 +16,10 @@ struct PlotSeries {
   std::vector<double> y;
   std::vector<double> lo;
   std::vector<double> hi;
+  /// How it is drawn: points joined by a line with their error bars (the default), points
+  /// alone (lo and hi unused) or a step line (lo and hi unused).
+  enum class Style { kErrorLines, kPoints, kSteps };
+  Style style{Style::kErrorLines};
 };
 
 struct PlotSpec {
@@ -26,6 +30,8 @@ struct PlotSpec {
   std::vector<std::string> x_categories;
   std::vector<PlotSeries> series;
   std::string note;  ///< small text under the title (e.g. "mean, 95 % CI, N = 20")
+  /// The key inside the plot's top left corner (else outside, to the right).
+  bool key_inside{false};
 };
 
 /// True when a gnuplot executable is on PATH.

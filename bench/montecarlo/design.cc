@@ -88,6 +88,16 @@ DesignKey DesignKey::Resolve(const std::string& key, const std::string& origin) 
   return k;
 }
 
+std::string DesignKey::unit() const {
+  if (const DisturbanceSpec* d = FindDisturbance(key_)) return d->unit;
+  return ref_.unit();
+}
+
+std::string DesignKey::label() const {
+  const std::string u = unit();
+  return u.empty() ? key_ : key_ + " [" + u + "]";
+}
+
 std::string DesignKey::expected() const {
   if (const DisturbanceSpec* d = FindDisturbance(key_)) return RangeText(*d);
   return ref_.expected();

@@ -45,6 +45,10 @@ class DesignKey {
   [[nodiscard]] const std::string& key() const { return key_; }
   /// True for a disturbance parameter (flown as an event), false for a scenario key.
   [[nodiscard]] bool disturbance() const { return ref_.key().empty(); }
+  /// Its unit ("kg", "m/s", "deg"; "" when dimensionless).
+  [[nodiscard]] std::string unit() const;
+  /// "payload.mass [kg]": the key with its unit, for axis labels.
+  [[nodiscard]] std::string label() const;
   /// What the key accepts, with its unit (for error messages).
   [[nodiscard]] std::string expected() const;
   /// Checks that `value` is accepted by the key on top of `config` (the scenario key's own

@@ -86,6 +86,8 @@ std::string ParamRef::expected() const {
   return text;
 }
 
+const std::string& ParamRef::unit() const { return param_->unit; }
+
 void ParamRef::Set(ScenarioConfig& config, const std::string& text) const {
   if (component_ < 0) {
     param_->parse(config, text);

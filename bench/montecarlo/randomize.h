@@ -31,6 +31,8 @@ class ParamRef {
   [[nodiscard]] bool numeric() const;
   /// What the key accepts (for error messages), with its unit.
   [[nodiscard]] std::string expected() const;
+  /// Its unit ("kg", "m/s"; "" when dimensionless or text).
+  [[nodiscard]] const std::string& unit() const;
   /// Sets the value from text; throws std::invalid_argument when the key rejects it.
   void Set(ScenarioConfig& config, const std::string& text) const;
   /// Sets a number (numeric keys only); throws std::invalid_argument when out of range.

@@ -24,12 +24,10 @@ deltabench_module(robustness
   PUBLIC_DEPS deltabench::montecarlo
   PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT} Threads::Threads)
 
-deltabench_test(robustness_envelope_test SOURCES test/envelope_test.cc
+# the estimators and searches on functions with known answers (one executable: one link)
+deltabench_test(robustness_test
+  SOURCES test/envelope_test.cc test/search_test.cc test/sobol_test.cc
   DEPS deltabench::robustness LABELS unit)
-deltabench_test(robustness_search_test SOURCES test/search_test.cc DEPS deltabench::robustness
-  LABELS unit)
-deltabench_test(robustness_sobol_test SOURCES test/sobol_test.cc DEPS deltabench::robustness
-  LABELS unit)
 # the analyses end to end through the command line (flies short episodes)
 deltabench_test(robustness_analysis_cli_test SOURCES test/analysis_cli_test.cc
   DEPS deltabench::cli LABELS cli)

@@ -22,11 +22,6 @@ std::string RoundDir(const std::string& out_dir, int round) {
   return out_dir + "/rounds/" + name;
 }
 
-// "payload mass [kg]" for a scenario key, "gust.amplitude [m/s]" for a disturbance
-std::string AxisLabel(const BoundedKey& b) {
-  return b.key.key() + " (" + FormatShort(b.lo) + " to " + FormatShort(b.hi) + ")";
-}
-
 }  // namespace
 
 int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
@@ -127,9 +122,10 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   WriteFileAtomic(out_dir + "/contour.csv", contour);
   WriteFileAtomic(out_dir + "/envelope.md", md);
   EnvelopeMapSpec map;
-  map.title = "Failure probability: " + ControllerDisplayName(context.scenario.config);
-  map.x_label = AxisLabel(spec.x);
-  map.y_label = AxisLabel(spec.y);
+  map.title = "Failure probability: " + ControllerDisplayName(context.scenario.config) + ", " +
+              context.scenario.config.episode.name;
+  map.x_label = spec.x.key.label();
+  map.y_label = spec.y.key.label();
   map.note = "failure: " + failure + "; " + std::to_string(r.episodes) +
              " episodes, cell centres, 50 % contour";
   WriteEnvelopeMap(r, map, out_dir + "/envelope.png");

@@ -187,28 +187,33 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
       << "\n  " << outcome << "\nreplay:\n  " << replay << "\n";
 
   PlotSpec plot;
-  plot.title = "Falsification: " + disp.label + ", " + ControllerDisplayName(context.scenario.config);
+  plot.title = "Falsification: " + disp.label + ", " + ControllerDisplayName(context.scenario.config) +
+               ", " + context.scenario.config.episode.name;
   plot.x_label = "evaluation";
   plot.y_label = disp.label + " [" + disp.unit + "]";
   plot.note = summary;
-  PlotSeries each{"each evaluation (flown to its end)", {}, {}, {}, {}};
-  PlotSeries running{spec.objective.maximize ? "worst so far (max)" : "worst so far (min)", {}, {}, {}, {}};
+  plot.key_inside = true;
+  PlotSeries explore{"space-filling stage (Sobol points)", {}, {}, {}, {}, PlotSeries::Style::kPoints};
+  PlotSeries local{"local searches (" + so.algorithm + ")", {}, {}, {}, {}, PlotSeries::Style::kPoints};
+  PlotSeries running{spec.objective.maximize ? "worst so far (max)" : "worst so far (min)",
+                     {}, {}, {}, {}, PlotSeries::Style::kSteps};
   double so_far = std::numeric_limits<double>::quiet_NaN();
   for (const SearchEvaluation& e : result.history) {
-    if (e.failed || !std::isfinite(e.value)) continue;
+    if (e.failed || !std::isfinite(e.value)) continue;  // a failure has no value to draw
     const double y = e.value * disp.scale;
-    each.x.push_back(static_cast<double>(e.index));
-    each.y.push_back(y);
-    each.lo.push_back(y);
-    each.hi.push_back(y);
+    PlotSeries& stage = e.stage == 0 ? explore : local;
+    stage.x.push_back(static_cast<double>(e.index));
+    stage.y.push_back(y);
     if (!std::isfinite(so_far) || (spec.objective.maximize ? y > so_far : y < so_far)) so_far = y;
     running.x.push_back(static_cast<double>(e.index));
     running.y.push_back(so_far);
-    running.lo.push_back(so_far);
-    running.hi.push_back(so_far);
   }
-  plot.series = {each, running};
-  if (!each.x.empty()) WritePlot(plot, out_dir + "/history.png");
+  for (PlotSeries* p : {&explore, &local, &running}) {
+    p->lo = p->y;
+    p->hi = p->y;
+  }
+  plot.series = {explore, local, running};
+  if (!running.x.empty()) WritePlot(plot, out_dir + "/history.png");
 
   nlohmann::ordered_json j =
       Manifest(context.scenario.config, context.config_path, context.options.command_line);

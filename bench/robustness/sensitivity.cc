@@ -1,5 +1,6 @@
 #include "bench/robustness/sensitivity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -16,6 +17,7 @@
 #include "bench/robustness/sobol.h"
 #include "bench/scenario/ini.h"
 #include "bench/scenario/manifest.h"
+#include "bench/scenario/plugin_library.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {
@@ -144,11 +146,14 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
   if (o.metrics.empty()) throw InputError("--metrics: give at least one metric");
   ValidateMetricNames(o.metrics, "--metrics");
   auto design = std::make_shared<EpisodeDesign>(SensitivityDesign(context, o));
-  // the corners of the factors' supports (truncated normals at +-6 sigma)
-  std::vector<std::vector<double>> corners(2);
-  for (const SensitivityFactor& f : o.factors) {
-    corners[0].push_back(f.dist.Sample(0x1p-53));
-    corners[1].push_back(f.dist.Sample(1.0 - 0x1p-53));
+  // the extremes each factor takes in the design, all low and all high
+  std::vector<std::vector<double>> corners(2, std::vector<double>(o.factors.size()));
+  for (std::size_t j = 0; j < o.factors.size(); ++j) {
+    corners[0][j] = corners[1][j] = design->values[0][j];
+    for (const std::vector<double>& row : design->values) {
+      corners[0][j] = std::min(corners[0][j], row[j]);
+      corners[1][j] = std::max(corners[1][j], row[j]);
+    }
   }
   CheckDesign(context, *design, corners);
 
@@ -187,7 +192,9 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
     const MetricDisplay disp = DisplayOf(metric);
     std::vector<std::vector<std::string>> rows;
     BarChartSpec chart;
-    chart.title = "Sensitivity of " + disp.label;
+    chart.title = "Sensitivity of " + disp.label + ": " +
+                  ControllerDisplayName(context.scenario.config) + ", " +
+                  context.scenario.config.episode.name;
     chart.y_label = "Sobol index";
     chart.note = "N = " + std::to_string(o.samples) + " (" + std::to_string(r.used) +
                  " used), " + std::to_string(design->size()) + " episodes, " +
