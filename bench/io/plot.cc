@@ -18,8 +18,9 @@ namespace {
 
 std::string GnuplotPath() { return FindOnPath("gnuplot"); }
 
-// text shown literally by gnuplot's enhanced-text mode (its markup characters escaped)
-std::string EnhancedLiteral(const std::string& s) {
+}  // namespace
+
+std::string GnuplotLiteral(const std::string& s) {
   std::string out;
   for (const char c : s) {
     if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') {
@@ -30,8 +31,7 @@ std::string EnhancedLiteral(const std::string& s) {
   return out;
 }
 
-// a gnuplot string literal in single quotes
-std::string Quote(const std::string& s) {
+std::string GnuplotQuote(const std::string& s) {
   std::string out = "'";
   for (const char c : s) {
     if (c == '\'') {
@@ -43,10 +43,11 @@ std::string Quote(const std::string& s) {
   return out + "'";
 }
 
-std::string Num(double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("NaN"); }
+std::string GnuplotNumber(double v) {
+  return std::isfinite(v) ? FormatDouble(v) : std::string("NaN");
+}
 
-// the script of `png_path`: ".gp" in place of ".png"
-std::string ScriptPath(const std::string& png_path) {
+std::string GnuplotScriptPath(const std::string& png_path) {
   std::string script_path = png_path;
   if (script_path.size() > 4 && script_path.compare(script_path.size() - 4, 4, ".png") == 0) {
     script_path.resize(script_path.size() - 4);
@@ -54,13 +55,9 @@ std::string ScriptPath(const std::string& png_path) {
   return script_path + ".gp";
 }
 
-// Saves script(png_path) as `script_path`, then runs gnuplot on a copy of the script that
-// draws into the PNG's temporary, which then takes the PNG's name (an interrupted or
-// failed plot leaves no half-drawn PNG). False when gnuplot does not start; throws
-// std::runtime_error when it fails.
-bool DrawScript(const std::string& gnuplot, const std::string& script_path,
-                const std::string& png_path,
-                const std::function<std::string(const std::string&)>& script) {
+bool DrawGnuplot(const std::string& gnuplot, const std::string& script_path,
+                 const std::string& png_path,
+                 const std::function<std::string(const std::string&)>& script) {
   WriteFileAtomic(script_path, script(png_path));
   const std::string png_temporary = png_path + kTemporarySuffix;
   const std::string run_script = script_path + kTemporarySuffix;
@@ -79,34 +76,38 @@ bool DrawScript(const std::string& gnuplot, const std::string& script_path,
   return true;
 }
 
-// the head of every script: terminal, output, title with its note, y label
-std::string ScriptHead(const std::string& script_path, const std::string& output,
-                       const std::string& title, const std::string& note,
-                       const std::string& y_label) {
+std::string GnuplotHead(const std::string& script_path, const std::string& output,
+                        const std::string& title, const std::string& note,
+                        const std::string& y_label, int height) {
   std::ostringstream gp;
   gp << "# drawn by deltabench; redraw with: gnuplot " << script_path << "\n"
-     << "set terminal pngcairo size 1200,800 enhanced font 'DejaVu Sans,14' linewidth 2\n"
-     << "set output " << Quote(output) << "\n"
+     << "set terminal pngcairo size 1200," << height
+     << " enhanced font 'DejaVu Sans,14' linewidth 2\n"
+     << "set output " << GnuplotQuote(output) << "\n"
      << "set encoding utf8\n"
-     << "set title " << Quote(EnhancedLiteral(title))
+     << "set title " << GnuplotQuote(GnuplotLiteral(title))
      << (note.empty() ? std::string()
-                      : ".\"\\n\"." + Quote("{/*0.8 " + EnhancedLiteral(note) + "}"))
+                      : ".\"\\n\"." + GnuplotQuote("{/*0.8 " + GnuplotLiteral(note) + "}"))
      << "\n"
-     << "set ylabel " << Quote(y_label) << " noenhanced\n";
+     << "set ylabel " << GnuplotQuote(y_label) << " noenhanced\n";
   return gp.str();
 }
+
+namespace {
 
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                 "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
 
 }  // namespace
 
+std::string GnuplotExecutable() { return GnuplotPath(); }
+
 bool GnuplotAvailable() { return !GnuplotPath().empty(); }
 
 bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   const std::string gnuplot = GnuplotPath();
   if (gnuplot.empty()) return false;
-  const std::string script_path = ScriptPath(png_path);
+  const std::string script_path = GnuplotScriptPath(png_path);
 
   // dodge the series sideways so that their error bars do not hide each other
   double x_min = INFINITY;
@@ -128,19 +129,19 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   // the script as saved (drawing png_path) and as run (drawing the PNG's temporary)
   const auto script = [&](const std::string& output) {
     std::ostringstream gp;
-    gp << ScriptHead(script_path, output, spec.title, spec.note, spec.y_label)
-       << "set xlabel " << Quote(spec.x_label) << " noenhanced\n"
+    gp << GnuplotHead(script_path, output, spec.title, spec.note, spec.y_label, 800)
+       << "set xlabel " << GnuplotQuote(spec.x_label) << " noenhanced\n"
        << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
        << (spec.key_inside ? "set key inside left top box opaque\n"
                            : "set key outside right top box opaque\n")
        << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
        << "set yrange [0:*]\n"
-       << "set xrange [" << Num(x_min - pad) << ":" << Num(x_max + pad) << "]\n"
+       << "set xrange [" << GnuplotNumber(x_min - pad) << ":" << GnuplotNumber(x_max + pad) << "]\n"
        << "set bars 2\n";
     if (!spec.x_categories.empty()) {
       gp << "set xtics (";
       for (std::size_t i = 0; i < spec.x_categories.size(); ++i) {
-        gp << (i ? ", " : "") << Quote(spec.x_categories[i]) << " " << i;
+        gp << (i ? ", " : "") << GnuplotQuote(spec.x_categories[i]) << " " << i;
       }
       gp << ")\n";
     }
@@ -150,8 +151,8 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
           dodge * (static_cast<double>(k) - 0.5 * static_cast<double>(spec.series.size() - 1));
       gp << "$s" << k << " << EOD\n";
       for (std::size_t i = 0; i < s.x.size(); ++i) {
-        gp << Num(s.x[i] + offset) << " " << Num(s.y[i]) << " " << Num(s.lo[i]) << " "
-           << Num(s.hi[i]) << "\n";
+        gp << GnuplotNumber(s.x[i] + offset) << " " << GnuplotNumber(s.y[i]) << " " << GnuplotNumber(s.lo[i]) << " "
+           << GnuplotNumber(s.hi[i]) << "\n";
       }
       gp << "EOD\n";
     }
@@ -169,13 +170,13 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
           gp << " using 1:2 with steps lw 3";
           break;
       }
-      gp << " lc rgb '" << kColours[k % 8] << "' title " << Quote(spec.series[k].label)
+      gp << " lc rgb '" << kColours[k % 8] << "' title " << GnuplotQuote(spec.series[k].label)
          << " noenhanced";
     }
     gp << "\n";
     return gp.str();
   };
-  return DrawScript(gnuplot, script_path, png_path, script);
+  return DrawGnuplot(gnuplot, script_path, png_path, script);
 }
 
 bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
@@ -191,7 +192,7 @@ bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
   }
   const std::string gnuplot = GnuplotPath();
   if (gnuplot.empty()) return false;
-  const std::string script_path = ScriptPath(png_path);
+  const std::string script_path = GnuplotScriptPath(png_path);
 
   // group i is centred on x = i; its bars share 80 % of the unit gap
   const std::size_t bars = spec.series.size();
@@ -229,19 +230,19 @@ bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
 
   const auto script = [&](const std::string& output) {
     std::ostringstream gp;
-    gp << ScriptHead(script_path, output, spec.title, spec.note, spec.y_label)
+    gp << GnuplotHead(script_path, output, spec.title, spec.note, spec.y_label, 800)
        << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
        << "set key outside bottom center horizontal noenhanced\n"
        << "set border 3\nset xtics nomirror scale 0\nset ytics nomirror\n"
        << "set xzeroaxis lt -1 lw 1\n"
        << "set style fill solid 0.75 border -1\n"
-       << "set boxwidth " << Num(0.9 * slot) << " absolute\n"
+       << "set boxwidth " << GnuplotNumber(0.9 * slot) << " absolute\n"
        << "set bars 1.5\n"
-       << "set xrange [-0.6:" << Num(static_cast<double>(groups) - 0.4) << "]\n"
-       << "set yrange [" << Num(y_lo) << ":" << Num(y_hi) << "]\n"
+       << "set xrange [-0.6:" << GnuplotNumber(static_cast<double>(groups) - 0.4) << "]\n"
+       << "set yrange [" << GnuplotNumber(y_lo) << ":" << GnuplotNumber(y_hi) << "]\n"
        << "set xtics (";
     for (std::size_t i = 0; i < groups; ++i) {
-      gp << (i ? ", " : "") << Quote(EnhancedLiteral(spec.categories[i])) << " " << i;
+      gp << (i ? ", " : "") << GnuplotQuote(GnuplotLiteral(spec.categories[i])) << " " << i;
     }
     gp << ")\n";
     for (std::size_t k = 0; k < bars; ++k) {
@@ -252,8 +253,8 @@ bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
         // x, value, lo, hi, the height of the value's label (above bar and whisker), label
         double top = s.value[i];
         if (std::isfinite(s.hi[i])) top = std::isfinite(top) ? std::max(top, s.hi[i]) : s.hi[i];
-        gp << Num(static_cast<double>(i) + offset) << " " << Num(s.value[i]) << " "
-           << Num(s.lo[i]) << " " << Num(s.hi[i]) << " " << Num(std::max(top, 0.0)) << " "
+        gp << GnuplotNumber(static_cast<double>(i) + offset) << " " << GnuplotNumber(s.value[i]) << " "
+           << GnuplotNumber(s.lo[i]) << " " << GnuplotNumber(s.hi[i]) << " " << GnuplotNumber(std::max(top, 0.0)) << " "
            << label(s.value[i]) << "\n";
       }
       gp << "EOD\n";
@@ -261,7 +262,7 @@ bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
     gp << "plot ";
     for (std::size_t k = 0; k < bars; ++k) {
       gp << (k ? ", \\\n     " : "") << "$b" << k << " using 1:2 with boxes lc rgb '"
-         << kColours[k % 8] << "' title " << Quote(spec.series[k].label) << " noenhanced";
+         << kColours[k % 8] << "' title " << GnuplotQuote(spec.series[k].label) << " noenhanced";
     }
     for (std::size_t k = 0; k < bars; ++k) {
       gp << ", \\\n     $b" << k
@@ -272,7 +273,7 @@ bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
     gp << "\n";
     return gp.str();
   };
-  return DrawScript(gnuplot, script_path, png_path, script);
+  return DrawGnuplot(gnuplot, script_path, png_path, script);
 }
 
 }  // namespace deltabench::bench

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <limits>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,31 @@ struct PlotSpec {
   /// The key inside the plot's top left corner (else outside, to the right).
   bool key_inside{false};
 };
+
+/// Building blocks of a gnuplot script, for plots of another kind (the failure envelope's
+/// map, bench/robustness/envelope_plot.cc).
+/// Text shown literally by gnuplot's enhanced-text mode (its markup characters escaped).
+std::string GnuplotLiteral(const std::string& s);
+/// A gnuplot string literal in single quotes.
+std::string GnuplotQuote(const std::string& s);
+/// A number as gnuplot reads it back ("NaN" when not finite).
+std::string GnuplotNumber(double v);
+/// The script of `png_path`: ".gp" in place of ".png".
+std::string GnuplotScriptPath(const std::string& png_path);
+/// The head of a script: terminal (1200 x `height` px), output, title with its note (small,
+/// under it), y label.
+std::string GnuplotHead(const std::string& script_path, const std::string& output,
+                        const std::string& title, const std::string& note,
+                        const std::string& y_label, int height);
+/// Saves script(png_path) as `script_path`, then runs `gnuplot` on a copy of the script
+/// that draws into the PNG's temporary, which then takes the PNG's name (an interrupted or
+/// failed plot leaves no half-drawn PNG). False when gnuplot does not start; throws
+/// std::runtime_error when it fails.
+bool DrawGnuplot(const std::string& gnuplot, const std::string& script_path,
+                 const std::string& png_path,
+                 const std::function<std::string(const std::string& output)>& script);
+/// The gnuplot executable on PATH ("" when none).
+std::string GnuplotExecutable();
 
 /// True when a gnuplot executable is on PATH.
 bool GnuplotAvailable();

@@ -88,6 +88,13 @@ TEST(DesignBatch, RowsFlyTheirValuesAndSeeds) {
   for (std::size_t i = 0; i < t.seed.size(); ++i) EXPECT_EQ(t.seed[i], t.seed[0]);
   const nlohmann::json m = nlohmann::json::parse(Slurp(dir + "/rounds/000/manifest.json"));
   EXPECT_EQ(m["batch"]["design"]["keys"][0], "gust.amplitude");
+  // the same search on one worker: the same history, byte for byte
+  const std::string one = Fresh("design_rows_j1");
+  const Result r1 = Cli({"falsify", kConfig, "--search", "gust.amplitude=0:4", "--search",
+                         "payload.mass=0.05:0.3", "--fix", "gust.time=0.5", "--budget", "4",
+                         "--starts", "1", "--jobs", "1", "--out", one});
+  ASSERT_EQ(r1.rc, 0) << r1.err;
+  EXPECT_EQ(Slurp(one + "/history.csv"), Slurp(dir + "/history.csv"));
 }
 
 TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
