@@ -4,7 +4,8 @@
 #   scenario    INI files, the key table, scenario assembly, events, manifests, plug-in loading
 #   episode     one episode: set-up, events, termination, metrics, telemetry, plug-in adapter
 #   montecarlo  randomisation, worker pool, episode table, batch summary, shards, MPI,
-#               sweeps, reproduce, statistics
+#               sweeps, reproduce, statistics, experiment designs
+#   robustness  sensitivity (Sobol indices), failure envelopes, falsification (NLopt)
 #   render      headless OpenGL scenes (EGL)           (optional: libepoxy, libpng)
 #   snapshot    PNG frames and videos of an episode    (renders when render is built)
 #   viewer      the interactive window (GLFW + ImGui)  (optional)

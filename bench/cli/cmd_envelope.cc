@@ -22,8 +22,8 @@ int EnvelopeCommand(const std::vector<std::string>& args, std::ostream& out, std
       "y", po::value(&y), "the second factor and its range: --y wind.speed=0:12")(
       "fail-if", po::value(&fail_if),
       "a failure besides a flight that ends early: METRIC>VALUE or METRIC<VALUE in SI units, "
-      "e.g. base_max_error>0.3")(
-      "grid", po::value(&eo.initial)->default_value(eo.initial), "cells per axis at the start")(
+      "e.g. base_max_error>0.3")("grid", po::value(&eo.initial)->default_value(eo.initial),
+                                 "cells per axis at the start")(
       "levels", po::value(&eo.max_level)->default_value(eo.max_level),
       "refinements at most (a cell of level L has sides range / (grid 2^L))")(
       "episodes,n", po::value(&eo.episodes)->default_value(eo.episodes),
@@ -43,14 +43,15 @@ int EnvelopeCommand(const std::vector<std::string>& args, std::ostream& out, std
   const char* usage =
       "envelope CONFIG --x KEY=LO:HI --y KEY=LO:HI [--fail-if METRIC>V] [--grid G] [--levels L]\n"
       "                 [--episodes N] [--budget B] [--fix KEY=V] [batch options] --out DIR";
-  if (!cl.Parse(args, out, usage,
-                "Where the controller fails: the probability that an episode fails (its flight\n"
-                "ends early, or --fail-if holds) over two factors, per cell with its Wilson\n"
-                "interval, refined where it is undecided or where the 50 % boundary passes.\n"
-                "Each cell's episodes fly at its centre; episode k of every cell has the same seed\n"
-                "(common random numbers). Writes DIR/rounds/NN (a batch per round: --jobs,\n"
-                "--resume), DIR/envelope.csv, DIR/contour.csv, DIR/envelope.md and\n"
-                "DIR/envelope.png (the map with its 50 % contour)."))
+  if (!cl.Parse(
+          args, out, usage,
+          "Where the controller fails: the probability that an episode fails (its flight\n"
+          "ends early, or --fail-if holds) over two factors, per cell with its Wilson\n"
+          "interval, refined where it is undecided or where the 50 % boundary passes.\n"
+          "Each cell's episodes fly at its centre; episode k of every cell has the same seed\n"
+          "(common random numbers). Writes DIR/rounds/NN (a batch per round: --jobs,\n"
+          "--resume), DIR/envelope.csv, DIR/contour.csv, DIR/envelope.md and\n"
+          "DIR/envelope.png (the map with its 50 % contour)."))
     return kExitOk;
   a.seed_given = cl.Given("seed");
   if (!cl.Given("x") || !cl.Given("y")) cl.Fail("give both --x KEY=LO:HI and --y KEY=LO:HI");

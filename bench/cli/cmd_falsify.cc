@@ -30,8 +30,7 @@ int FalsifyCommand(const std::vector<std::string>& args, std::ostream& out, std:
       "local searches from the best explored points (flown side by side)")(
       "explore", po::value(&so.explore_fraction)->default_value(so.explore_fraction),
       "share of the budget for the space-filling Sobol stage")(
-      "threshold", po::value(&threshold),
-      "stop once the objective reaches this value (SI units)")(
+      "threshold", po::value(&threshold), "stop once the objective reaches this value (SI units)")(
       "keep-going", po::bool_switch(&keep_going),
       "go on searching after a failed flight (default: a failure ends the search)")(
       "fix", po::value(&fixes)->composing(), FixOptionHelp());
@@ -41,16 +40,17 @@ int FalsifyCommand(const std::vector<std::string>& args, std::ostream& out, std:
       "falsify CONFIG --search KEY=LO:HI [--search KEY=LO:HI ...] [--objective max:METRIC]\n"
       "                 [--budget B] [--algorithm A] [--starts K] [--fix KEY=V] [batch options]\n"
       "                 --out DIR";
-  if (!cl.Parse(args, out, usage,
-                "What breaks the controller: a derivative-free search (Sobol exploration, then\n"
-                "NLopt local searches side by side) for the worst value of a metric over\n"
-                "structured disturbances (gust amplitude, direction, onset, rise; payload release;\n"
-                "motion-capture drop-out) and scenario keys within bounds. Every evaluation flies\n"
-                "the same episode seed, so the worst case replays exactly: DIR/worst_case.events\n"
-                "is its event script and the command printed replays it with `run` (the viewer\n"
-                "takes the same script). Writes DIR/rounds/NNN (a batch per round: --jobs,\n"
-                "--resume), DIR/history.csv, DIR/falsify.md, DIR/worst_case.json and\n"
-                "DIR/history.png."))
+  if (!cl.Parse(
+          args, out, usage,
+          "What breaks the controller: a derivative-free search (Sobol exploration, then\n"
+          "NLopt local searches side by side) for the worst value of a metric over\n"
+          "structured disturbances (gust amplitude, direction, onset, rise; payload release;\n"
+          "motion-capture drop-out) and scenario keys within bounds. Every evaluation flies\n"
+          "the same episode seed, so the worst case replays exactly: DIR/worst_case.events\n"
+          "is its event script and the command printed replays it with `run` (the viewer\n"
+          "takes the same script). Writes DIR/rounds/NNN (a batch per round: --jobs,\n"
+          "--resume), DIR/history.csv, DIR/falsify.md, DIR/worst_case.json and\n"
+          "DIR/history.png."))
     return kExitOk;
   a.seed_given = cl.Given("seed");
   if (searches.empty()) cl.Fail("give at least one --search KEY=LO:HI");

@@ -12,13 +12,13 @@
 
 namespace deltabench::bench {
 
-int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out,
-                       std::ostream& err) {
+int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("sensitivity");
   MonteCarloArgs a;
   std::vector<std::string> factors;
   std::vector<std::string> fixes;
   std::string metrics = "base_rmse";
+  std::vector<std::string> metric;
   std::string noise = "factor";
   std::string shard_text;
   std::int64_t samples = 0;
@@ -31,12 +31,13 @@ int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out,
       "Saltelli base samples N (episodes: N x (factors + noise + 2)); a power of two is best")(
       "metrics", po::value(&metrics)->default_value(metrics),
       "metrics analysed (comma-separated; each gets a table and a chart)")(
+      "metric", po::value(&metric)->composing(), "one metric analysed (repeatable; as --metrics)")(
       "noise", po::value(&noise)->default_value(noise),
       "the wind / sensor realisation (episode seed): 'factor' (an index of its own) or "
-      "'fixed' (one seed for every episode)")(
-      "bootstrap", po::value(&bootstrap)->default_value(bootstrap),
-      "bootstrap resamples of the intervals")("fix", po::value(&fixes)->composing(),
-                                              FixOptionHelp())(
+      "'fixed' (one seed for every episode)")("bootstrap",
+                                              po::value(&bootstrap)->default_value(bootstrap),
+                                              "bootstrap resamples of the intervals")(
+      "fix", po::value(&fixes)->composing(), FixOptionHelp())(
       "shard", po::value(&shard_text),
       "run only shard K/N of the design (merge the shards' DIR/design, then --resume)");
   AddMonteCarloOptions(cl.options(), &a, false);
@@ -70,7 +71,7 @@ int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out,
   for (const std::string& f : factors) {
     so.factors.push_back(ParseSensitivityFactor(f, "--factor", context.scenario.config));
   }
-  so.metrics = SplitList(metrics);
+  so.metrics = metric.empty() ? SplitList(metrics) : metric;
   so.samples = samples;
   so.noise_factor = noise == "factor";
   so.resamples = bootstrap;

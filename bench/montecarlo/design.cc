@@ -111,8 +111,9 @@ void DesignKey::Check(const ScenarioConfig& config, double value) const {
     }
     const bool is_time = std::strstr(d->key, ".time") != nullptr;
     if (is_time && value >= config.episode.duration) {
-      throw std::invalid_argument("expected a time before the end of the episode (episode.duration " +
-                                  FormatShort(config.episode.duration) + " s)");
+      throw std::invalid_argument(
+          "expected a time before the end of the episode (episode.duration " +
+          FormatShort(config.episode.duration) + " s)");
     }
     return;
   }
@@ -165,11 +166,12 @@ std::vector<std::string> DisturbanceEvents(
     const double el = v["gust.elevation"] * kPi / 180.0;
     // components rounded to 1e-12 m/s: cos(90 deg) is 6e-17, not 0
     const auto component = [](double x) { return std::round(x * 1e12) / 1e12; };
-    events.push_back(FormatDouble(v["gust.time"]) + " wind.gust amplitude=" +
-                     FormatDouble(component(a * std::cos(el) * std::cos(az))) + "," +
-                     FormatDouble(component(a * std::cos(el) * std::sin(az))) + "," +
-                     FormatDouble(component(a * std::sin(el))) +
-                     " rise=" + FormatDouble(v["gust.rise"]) + " hold=" + FormatDouble(v["gust.hold"]));
+    events.push_back(
+        FormatDouble(v["gust.time"]) +
+        " wind.gust amplitude=" + FormatDouble(component(a * std::cos(el) * std::cos(az))) + "," +
+        FormatDouble(component(a * std::cos(el) * std::sin(az))) + "," +
+        FormatDouble(component(a * std::sin(el))) + " rise=" + FormatDouble(v["gust.rise"]) +
+        " hold=" + FormatDouble(v["gust.hold"]));
   }
   if (release) events.push_back(FormatDouble(v["release.time"]) + " payload.release");
   if (dropout) {

@@ -82,8 +82,9 @@ MetricGoal ParseFailIf(const std::string& text, const std::string& option) {
   MetricGoal g;
   const std::size_t op = text.find_first_of("<>");
   if (op == std::string::npos || op == 0) {
-    throw InputError(option + " '" + text +
-                     "': expected METRIC>VALUE or METRIC<VALUE (e.g. base_max_error>0.3, SI units)");
+    throw InputError(
+        option + " '" + text +
+        "': expected METRIC>VALUE or METRIC<VALUE (e.g. base_max_error>0.3, SI units)");
   }
   g.metric = text.substr(0, op);
   g.maximize = text[op] == '>';
@@ -101,7 +102,8 @@ void AddFixedColumns(const AnalysisContext& context, EpisodeDesign* design) {
   for (const auto& [key, value] : context.fixed) {
     for (const DesignKey& k : design->keys) {
       if (k.key() == key.key()) {
-        throw InputError("--fix " + key.key() + ": the key is also a factor; a key is either "
+        throw InputError("--fix " + key.key() +
+                         ": the key is also a factor; a key is either "
                          "varied or fixed");
       }
     }
@@ -126,7 +128,8 @@ void CheckDesign(const AnalysisContext& context, const EpisodeDesign& design,
   for (const std::vector<double>& c : corners) {
     std::vector<double> row = c;
     // a corner gives the factors; the fixed columns follow them
-    for (std::size_t k = row.size(); k < design.keys.size(); ++k) row.push_back(design.values[0][k]);
+    for (std::size_t k = row.size(); k < design.keys.size(); ++k)
+      row.push_back(design.values[0][k]);
     rows.values.push_back(row);
   }
   rows.seeds.assign(rows.values.size(), context.scenario.config.episode.seed);
@@ -147,12 +150,17 @@ void CheckDesign(const AnalysisContext& context, const EpisodeDesign& design,
   }
 }
 
+void RequireOneProcess() {
+  if (MpiLaunchRanks() > 1) {
+    throw InputError(
+        "this analysis is adaptive (each round needs every result of the one "
+        "before): run it with --jobs on one machine, not under mpirun");
+  }
+}
+
 DesignBatch RunDesign(const AnalysisContext& context, std::shared_ptr<const EpisodeDesign> design,
                       const std::string& dir, bool allow_mpi) {
-  if (MpiLaunchRanks() > 1 && !allow_mpi) {
-    throw InputError("this analysis is adaptive (each round needs every result of the one "
-                     "before): run it with --jobs on one machine, not under mpirun");
-  }
+  if (!allow_mpi) RequireOneProcess();
   std::vector<BatchCell> cells(1);
   cells[0].scenario = context.scenario;
   cells[0].scenario.config.external_controller = context.options.external_controller;
@@ -208,8 +216,8 @@ InputError OptionError(const std::invalid_argument& e, const std::string& prefix
   return InputError(text);
 }
 
-std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir,
-                                                     OutputKind kind, const BatchOptions& options) {
+std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir, OutputKind kind,
+                                                     const BatchOptions& options) {
   return LockOutputDir(out_dir, kind,
                        options.command_line.size() > 1 ? options.command_line[1] : "analysis");
 }

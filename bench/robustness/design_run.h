@@ -20,8 +20,8 @@ namespace deltabench::bench {
 /// The scenario an analysis flies and how.
 struct AnalysisContext {
   std::string config_path;
-  BatchScenario scenario;   ///< the config with --set and its randomisation
-  BatchOptions options;     ///< jobs, seed, resume, time limit, ... (episodes: per design)
+  BatchScenario scenario;  ///< the config with --set and its randomisation
+  BatchOptions options;    ///< jobs, seed, resume, time limit, ... (episodes: per design)
   /// Keys held at one value in every design row (`--fix KEY=VALUE`): disturbance
   /// parameters (they have no --set) and scenario keys alike.
   std::vector<std::pair<DesignKey, double>> fixed;
@@ -65,6 +65,10 @@ void AddFixedColumns(const AnalysisContext& context, EpisodeDesign* design);
 void CheckDesign(const AnalysisContext& context, const EpisodeDesign& design,
                  const std::vector<std::vector<double>>& corners = {});
 
+/// Throws InputError under an MPI launch of more than one rank: an adaptive analysis
+/// (envelope, falsify) needs every result of a round before the next.
+void RequireOneProcess();
+
 /// One finished design batch.
 struct DesignBatch {
   std::string dir;
@@ -98,7 +102,7 @@ InputError OptionError(const std::invalid_argument& e, const std::string& prefix
                        const std::vector<std::pair<std::string, std::string>>& options);
 
 /// Locks `out_dir` as an output of `kind` for `command` (bench/io/output_dir.h).
-std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir,
-                                                     OutputKind kind, const BatchOptions& options);
+std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir, OutputKind kind,
+                                                     const BatchOptions& options);
 
 }  // namespace deltabench::bench

@@ -26,6 +26,7 @@ std::string RoundDir(const std::string& out_dir, int round) {
 
 int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
                 const std::string& out_dir, std::ostream& out) {
+  RequireOneProcess();
   if (spec.x.key.key() == spec.y.key.key()) {
     throw InputError("--x and --y name the same key " + spec.x.key.key());
   }
@@ -60,7 +61,8 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
     design->keys = {spec.x.key, spec.y.key};
     for (const EnvelopeQuery& q : queries) {
       design->values.push_back({q.x, q.y});
-      design->seeds.push_back(EpisodeSeed(context.options.seed, static_cast<std::uint64_t>(q.episode)));
+      design->seeds.push_back(
+          EpisodeSeed(context.options.seed, static_cast<std::uint64_t>(q.episode)));
     }
     AddFixedColumns(context, design.get());
     const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round), false);
@@ -85,8 +87,8 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
     csv += FormatDouble(c.x0) + "," + FormatDouble(c.x1) + "," + FormatDouble(c.y0) + "," +
            FormatDouble(c.y1) + "," + std::to_string(c.level) + "," + (c.leaf ? "1" : "0") + "," +
            std::to_string(c.round) + "," + std::to_string(c.trials) + "," +
-           std::to_string(c.failures) + "," + FormatDouble(c.p) + "," + FormatDouble(c.ci.lo) + "," +
-           FormatDouble(c.ci.hi) + "\n";
+           std::to_string(c.failures) + "," + FormatDouble(c.p) + "," + FormatDouble(c.ci.lo) +
+           "," + FormatDouble(c.ci.hi) + "\n";
     if (!c.leaf) continue;
     ++leaves;
     if (EnvelopeUndecided(c, spec.options.p_low, spec.options.p_high)) ++undecided;
@@ -112,9 +114,10 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
                 spec.options.max_level, static_cast<long long>(failing),
                 static_cast<long long>(undecided), spec.options.p_low, spec.options.p_high,
                 r.stop_reason.c_str());
-  const std::string md = "# Failure envelope\n\nfailure: " + failure + "\n\nx: " +
-                         spec.x.origin + "\ny: " + spec.y.origin + "\n\n" + summary +
-                         "\n\nCells: envelope.csv (Wilson " + FormatShort(spec.options.level * 100) +
+  const std::string md = "# Failure envelope\n\nfailure: " + failure + "\n\nx: " + spec.x.origin +
+                         "\ny: " + spec.y.origin + "\n\n" + summary +
+                         "\n\nCells: envelope.csv (Wilson " +
+                         FormatShort(spec.options.level * 100) +
                          " % intervals); 50 % contour: contour.csv; map: envelope.png.\n";
   out << "failure envelope (" << failure << ")\n  x " << spec.x.origin << "\n  y " << spec.y.origin
       << "\n  " << summary << "\n";

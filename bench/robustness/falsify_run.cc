@@ -1,5 +1,6 @@
 #include "bench/robustness/falsify_run.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -28,8 +29,8 @@ std::string RoundDir(const std::string& out_dir, int round) {
 std::string ShellWord(const std::string& w) {
   bool safe = !w.empty();
   for (char c : w) {
-    safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || std::string("-_./=:,+@%").find(c) !=
-                                                                       std::string::npos);
+    safe = safe && (std::isalnum(static_cast<unsigned char>(c)) ||
+                    std::string("-_./=:,+@%").find(c) != std::string::npos);
   }
   if (safe) return w;
   std::string q = "'";
@@ -50,6 +51,7 @@ struct Row {
 
 int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const std::string& out_dir,
                const std::vector<std::string>& sets, std::ostream& out) {
+  RequireOneProcess();
   if (spec.search.empty()) throw InputError("give at least one --search KEY=LO:HI");
   for (std::size_t i = 0; i < spec.search.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
@@ -126,7 +128,8 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   std::vector<std::string> replay_sets;
   for (const auto& [key, text] : worst.drawn) {
     bool is_disturbance = false;
-    for (const std::string& d : DesignKey::DisturbanceKeys()) is_disturbance = is_disturbance || d == key;
+    for (const std::string& d : DesignKey::DisturbanceKeys())
+      is_disturbance = is_disturbance || d == key;
     if (is_disturbance) {
       disturbance.emplace_back(key, ParseNumber(text));
     } else {
@@ -143,9 +146,9 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   char value_text[96];
   std::snprintf(value_text, sizeof value_text, "%.6g %s", worst.value * disp.scale,
                 disp.unit.c_str());
-  const std::string outcome = worst.status == "ok"
-                                  ? spec.objective.metric + " = " + value_text
-                                  : "the flight failed: " + worst.status + " (" + worst.reason + ")";
+  const std::string outcome =
+      worst.status == "ok" ? spec.objective.metric + " = " + value_text
+                           : "the flight failed: " + worst.status + " (" + worst.reason + ")";
   std::string where;
   for (std::size_t k = 0; k < dims.size(); ++k) {
     where += (k ? ", " : "") + dims[k].name + " = " + FormatShort(best.x[k]);
@@ -166,7 +169,8 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   w["events"] = events;
   w["seed"] = worst.seed;
   w["metric"] = spec.objective.metric;
-  w["value"] = std::isfinite(worst.value) ? nlohmann::ordered_json(worst.value) : nlohmann::ordered_json();
+  w["value"] =
+      std::isfinite(worst.value) ? nlohmann::ordered_json(worst.value) : nlohmann::ordered_json();
   w["status"] = worst.status;
   w["reason"] = worst.reason;
   w["replay"] = replay;
@@ -177,26 +181,33 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   const std::string summary =
       std::to_string(result.history.size()) + " of " + std::to_string(so.budget) +
       " evaluations (" + std::to_string(failed) + " failed flights), stop: " + result.stop_reason;
-  const std::string md = "# Falsification\n\nobjective: " +
-                         std::string(spec.objective.maximize ? "max " : "min ") +
-                         spec.objective.metric + " (" + disp.label + ")\n\n" + summary +
-                         "\n\nworst case (evaluation " + std::to_string(best.index) + "): " + where +
-                         "\n\n" + outcome + "\n\nreplay:\n\n    " + replay + "\n";
+  const std::string md =
+      "# Falsification\n\nobjective: " + std::string(spec.objective.maximize ? "max " : "min ") +
+      spec.objective.metric + " (" + disp.label + ")\n\n" + summary +
+      "\n\nworst case (evaluation " + std::to_string(best.index) + "): " + where + "\n\n" +
+      outcome + "\n\nreplay:\n\n    " + replay + "\n";
   WriteFileAtomic(out_dir + "/falsify.md", md);
   out << "falsify: " << summary << "\nworst case (evaluation " << best.index << "): " << where
       << "\n  " << outcome << "\nreplay:\n  " << replay << "\n";
 
   PlotSpec plot;
-  plot.title = "Falsification: " + disp.label + ", " + ControllerDisplayName(context.scenario.config) +
-               ", " + context.scenario.config.episode.name;
+  plot.title = "Falsification: " + disp.label + ", " +
+               ControllerDisplayName(context.scenario.config) + ", " +
+               context.scenario.config.episode.name;
   plot.x_label = "evaluation";
   plot.y_label = disp.label + " [" + disp.unit + "]";
   plot.note = summary;
   plot.key_inside = true;
-  PlotSeries explore{"space-filling stage (Sobol points)", {}, {}, {}, {}, PlotSeries::Style::kPoints};
-  PlotSeries local{"local searches (" + so.algorithm + ")", {}, {}, {}, {}, PlotSeries::Style::kPoints};
+  PlotSeries explore{
+      "space-filling stage (Sobol points)", {}, {}, {}, {}, PlotSeries::Style::kPoints};
+  PlotSeries local{
+      "local searches (" + so.algorithm + ")", {}, {}, {}, {}, PlotSeries::Style::kPoints};
   PlotSeries running{spec.objective.maximize ? "worst so far (max)" : "worst so far (min)",
-                     {}, {}, {}, {}, PlotSeries::Style::kSteps};
+                     {},
+                     {},
+                     {},
+                     {},
+                     PlotSeries::Style::kSteps};
   double so_far = std::numeric_limits<double>::quiet_NaN();
   for (const SearchEvaluation& e : result.history) {
     if (e.failed || !std::isfinite(e.value)) continue;  // a failure has no value to draw
@@ -227,7 +238,8 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   f["starts"] = so.starts;
   f["explore_fraction"] = so.explore_fraction;
   f["stop_on_failure"] = so.stop_on_failure;
-  f["threshold"] = std::isfinite(so.threshold) ? nlohmann::ordered_json(so.threshold) : nlohmann::ordered_json();
+  f["threshold"] =
+      std::isfinite(so.threshold) ? nlohmann::ordered_json(so.threshold) : nlohmann::ordered_json();
   f["master_seed"] = context.options.seed;
   f["episode_seed"] = seed;
   f["evaluations"] = result.history.size();

@@ -31,8 +31,7 @@ struct FalsifySpec {
 /// replay command), history.png and manifest.json; prints the worst case and its replay
 /// command to `out`. Returns the exit code. Throws InputError for bad input before
 /// anything is written, std::runtime_error when episodes were lost.
-int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec,
-               const std::string& out_dir, const std::vector<std::string>& sets,
-               std::ostream& out);
+int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const std::string& out_dir,
+               const std::vector<std::string>& sets, std::ostream& out);
 
 }  // namespace deltabench::bench

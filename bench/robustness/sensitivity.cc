@@ -59,7 +59,8 @@ SensitivityFactor ParseSensitivityFactor(const std::string& text, const std::str
     throw InputError(e.origin + ": " + ex.what());
   }
   if (f.dist.kind == Distribution::Kind::kChoice) {
-    throw InputError(e.origin + ": a factor needs a numeric distribution (uniform, normal or "
+    throw InputError(e.origin +
+                     ": a factor needs a numeric distribution (uniform, normal or "
                      "lognormal), not choice(...)");
   }
   double lo = f.dist.SupportLow();
@@ -158,14 +159,15 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
   CheckDesign(context, *design, corners);
 
   std::shared_ptr<const OutputDirLock> lock;
-  if (MpiLaunchRank() == 0) lock = LockAnalysisDir(out_dir, OutputKind::kSensitivity, context.options);
+  if (MpiLaunchRank() == 0)
+    lock = LockAnalysisDir(out_dir, OutputKind::kSensitivity, context.options);
   const DesignBatch batch = RunDesign(context, design, out_dir + "/design", true);
   if (!batch.root) return kExitOk;
   RequireComplete(batch);
   if (context.options.shard_count >= 1) {
-    out << "shard " << context.options.shard_index + 1 << "/" << context.options.shard_count
-        << ": " << batch.table.index.size() << " of " << design->size()
-        << " design episodes in " << batch.dir
+    out << "shard " << context.options.shard_index + 1 << "/" << context.options.shard_count << ": "
+        << batch.table.index.size() << " of " << design->size() << " design episodes in "
+        << batch.dir
         << "\nmerge the shards' design directories into OUT/design (deltabench merge "
            "S1/design ... --out OUT/design), then run this command again with --out OUT "
            "--resume for the indices\n";
@@ -188,7 +190,8 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
   nlohmann::ordered_json per_metric = nlohmann::ordered_json::object();
   for (const std::string& metric : o.metrics) {
     const std::vector<double> y = MetricColumn(batch.table, metric);
-    const SobolAnalysis r = EstimateSobol(y, o.samples, dd, o.resamples, context.options.seed, o.level);
+    const SobolAnalysis r =
+        EstimateSobol(y, o.samples, dd, o.resamples, context.options.seed, o.level);
     const MetricDisplay disp = DisplayOf(metric);
     std::vector<std::vector<std::string>> rows;
     BarChartSpec chart;
@@ -196,9 +199,9 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
                   ControllerDisplayName(context.scenario.config) + ", " +
                   context.scenario.config.episode.name;
     chart.y_label = "Sobol index";
-    chart.note = "N = " + std::to_string(o.samples) + " (" + std::to_string(r.used) +
-                 " used), " + std::to_string(design->size()) + " episodes, " +
-                 FormatShort(o.level * 100) + " % bootstrap CI";
+    chart.note = "N = " + std::to_string(o.samples) + " (" + std::to_string(r.used) + " used), " +
+                 std::to_string(design->size()) + " episodes, " + FormatShort(o.level * 100) +
+                 " % bootstrap CI";
     BarSeries first{"first order S_i", {}, {}, {}};
     BarSeries total{"total effect S_Ti", {}, {}, {}};
     for (int j = 0; j < dd; ++j) {
@@ -209,11 +212,11 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
       rows.push_back({names[j], dist, IndexCI(s.first, s.first_lo, s.first_hi),
                       IndexCI(s.total, s.total_lo, s.total_hi)});
       csv += CsvQuote(metric) + "," + CsvQuote(names[j]) + "," + CsvQuote(dist) + "," +
-             FormatDouble(s.first) + "," + FormatDouble(s.first_lo) + "," + FormatDouble(s.first_hi) +
-             "," + FormatDouble(s.total) + "," + FormatDouble(s.total_lo) + "," +
-             FormatDouble(s.total_hi) + "," + std::to_string(o.samples) + "," +
-             std::to_string(r.used) + "," + FormatDouble(r.mean) + "," + FormatDouble(r.variance) +
-             "\n";
+             FormatDouble(s.first) + "," + FormatDouble(s.first_lo) + "," +
+             FormatDouble(s.first_hi) + "," + FormatDouble(s.total) + "," +
+             FormatDouble(s.total_lo) + "," + FormatDouble(s.total_hi) + "," +
+             std::to_string(o.samples) + "," + std::to_string(r.used) + "," + FormatDouble(r.mean) +
+             "," + FormatDouble(r.variance) + "\n";
       chart.categories.push_back(names[j]);
       first.value.push_back(s.first);
       first.lo.push_back(s.first_lo);
@@ -229,8 +232,16 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
                   r.mean * disp.scale, disp.unit.c_str(), std::sqrt(r.variance) * disp.scale,
                   disp.unit.c_str(), static_cast<long long>(r.used),
                   static_cast<long long>(o.samples));
-    md += "\n## " + disp.label + " (" + metric + ")\n\n" + head + "\n\n" + table;
-    out << disp.label << " (" << metric << "): " << head << "\n" << table << "\n";
+    // a metric that barely moves: its indices share out a variance that does not matter
+    std::string flat;
+    if (std::isfinite(r.variance) && std::sqrt(r.variance) < 1e-4 * std::abs(r.mean)) {
+      flat = "the metric barely varies (std / mean = " +
+             FormatShort(std::sqrt(r.variance) / std::abs(r.mean)) +
+             "): the factors do not move it, and its indices share out round-off and "
+             "negligible effects\n";
+    }
+    md += "\n## " + disp.label + " (" + metric + ")\n\n" + head + "\n\n" + flat + table;
+    out << disp.label << " (" << metric << "): " << head << "\n" << flat << table << "\n";
     WriteBarChart(chart, out_dir + "/sensitivity_" + metric + ".png");
     nlohmann::ordered_json m;
     m["used"] = r.used;

@@ -55,8 +55,10 @@ std::string Fresh(const std::string& name) {
 }
 
 TEST(DesignKeys, DisturbancesBecomeEvents) {
-  const std::vector<std::string> e = DisturbanceEvents(
-      {{"gust.amplitude", 4.0}, {"gust.direction", 90.0}, {"gust.time", 1.25}, {"release.time", 2.0}});
+  const std::vector<std::string> e = DisturbanceEvents({{"gust.amplitude", 4.0},
+                                                        {"gust.direction", 90.0},
+                                                        {"gust.time", 1.25},
+                                                        {"release.time", 2.0}});
   ASSERT_EQ(e.size(), 2u);
   EXPECT_EQ(e[0], "1.25 wind.gust amplitude=0,4,0 rise=1 hold=0");
   EXPECT_EQ(e[1], "2 payload.release");
@@ -76,8 +78,8 @@ TEST(DesignBatch, RowsFlyTheirValuesAndSeeds) {
   // same and its drawn columns are the searched values
   const std::string dir = Fresh("design_rows");
   const Result r = Cli({"falsify", kConfig, "--search", "gust.amplitude=0:4", "--search",
-                        "payload.mass=0.05:0.3", "--fix", "gust.time=0.5", "--budget", "4", "--starts", "1", "--jobs", "2",
-                        "--out", dir});
+                        "payload.mass=0.05:0.3", "--fix", "gust.time=0.5", "--budget", "4",
+                        "--starts", "1", "--jobs", "2", "--out", dir});
   ASSERT_EQ(r.rc, 0) << r.err;
   const EpisodeTable t = ReadEpisodeTable(dir + "/rounds/000/episodes.csv");
   ASSERT_GE(t.index.size(), 1u);
@@ -98,10 +100,12 @@ TEST(DesignBatch, RowsFlyTheirValuesAndSeeds) {
 }
 
 TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
-  const std::vector<std::string> base = {"sensitivity", kConfig, "--factor",
-                                         "payload.mass=uniform(0.05,0.35)", "--factor",
-                                         "wind.speed=uniform(0,4)", "--samples", "8",
-                                         "--metrics", "base_rmse,ee_rmse", "--bootstrap", "200"};
+  const std::vector<std::string> base = {"sensitivity", kConfig,
+                                         "--factor",    "payload.mass=uniform(0.05,0.35)",
+                                         "--factor",    "wind.speed=uniform(0,4)",
+                                         "--samples",   "8",
+                                         "--metrics",   "base_rmse,ee_rmse",
+                                         "--bootstrap", "200"};
   const std::string one = Fresh("sens_j1");
   const std::string two = Fresh("sens_j2");
   std::vector<std::string> a = base;
@@ -133,7 +137,8 @@ TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
     const Result r = Cli(c);
     ASSERT_EQ(r.rc, 0) << r.err;
   }
-  const Result merged = Cli({"merge", s1 + "/design", s2 + "/design", "--out", all + "/design"}, {});
+  const Result merged =
+      Cli({"merge", s1 + "/design", s2 + "/design", "--out", all + "/design"}, {});
   ASSERT_EQ(merged.rc, 0) << merged.err;
   std::vector<std::string> c = base;
   c.insert(c.end(), {"--resume", "--out", all});
@@ -144,21 +149,58 @@ TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
 
 TEST(EnvelopeCli, MapsAndWritesItsFiles) {
   const std::string dir = Fresh("envelope");
-  const Result r = Cli({"envelope", kConfig, "--x", "payload.mass=0.05:0.4", "--y",
-                        "gust.amplitude=0:8", "--fix", "gust.time=0.5", "--fail-if",
-                        "base_max_error>0.05", "--grid", "2", "--levels", "1", "--episodes", "2", "--extra-episodes", "0", "--jobs", "2",
-                        "--out", dir});
+  const Result r = Cli({"envelope",
+                        kConfig,
+                        "--x",
+                        "payload.mass=0.05:0.4",
+                        "--y",
+                        "gust.amplitude=0:8",
+                        "--fix",
+                        "gust.time=0.5",
+                        "--fail-if",
+                        "base_max_error>0.05",
+                        "--grid",
+                        "2",
+                        "--levels",
+                        "1",
+                        "--episodes",
+                        "2",
+                        "--extra-episodes",
+                        "0",
+                        "--jobs",
+                        "2",
+                        "--out",
+                        dir});
   ASSERT_EQ(r.rc, 0) << r.err;
   const std::string csv = Slurp(dir + "/envelope.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "x0,x1,y0,y1,level,leaf,round,trials,failures,p,p_lo,p_hi");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "x0,x1,y0,y1,level,leaf,round,trials,failures,p,p_lo,p_hi");
   EXPECT_TRUE(fs::exists(dir + "/rounds/00/episodes.csv"));
   EXPECT_TRUE(fs::exists(dir + "/contour.csv"));
   EXPECT_NE(r.out.find("failure envelope"), std::string::npos) << r.out;
   // the same command again resumes every round and writes the same map
-  std::vector<std::string> again = {"envelope", kConfig, "--x", "payload.mass=0.05:0.4", "--y",
-                                    "gust.amplitude=0:8", "--fix", "gust.time=0.5", "--fail-if",
-                                    "base_max_error>0.05", "--grid", "2", "--levels", "1", "--episodes", "2",
-                                    "--extra-episodes", "0", "--jobs", "1", "--resume", "--out",
+  std::vector<std::string> again = {"envelope",
+                                    kConfig,
+                                    "--x",
+                                    "payload.mass=0.05:0.4",
+                                    "--y",
+                                    "gust.amplitude=0:8",
+                                    "--fix",
+                                    "gust.time=0.5",
+                                    "--fail-if",
+                                    "base_max_error>0.05",
+                                    "--grid",
+                                    "2",
+                                    "--levels",
+                                    "1",
+                                    "--episodes",
+                                    "2",
+                                    "--extra-episodes",
+                                    "0",
+                                    "--jobs",
+                                    "1",
+                                    "--resume",
+                                    "--out",
                                     dir};
   const Result r2 = Cli(again);
   ASSERT_EQ(r2.rc, 0) << r2.err;
@@ -167,10 +209,10 @@ TEST(EnvelopeCli, MapsAndWritesItsFiles) {
 
 TEST(FalsifyCli, WorstCaseReplaysToTheSameMetricWithRun) {
   const std::string dir = Fresh("falsify");
-  const Result r = Cli({"falsify", kConfig, "--search", "gust.amplitude=0:6", "--search",
-                        "gust.direction=0:360", "--search", "gust.time=0.2:1", "--objective",
-                        "max:base_max_error", "--budget", "10", "--starts", "2", "--jobs", "2",
-                        "--out", dir});
+  const Result r =
+      Cli({"falsify", kConfig, "--search", "gust.amplitude=0:6", "--search", "gust.direction=0:360",
+           "--search", "gust.time=0.2:1", "--objective", "max:base_max_error", "--budget", "10",
+           "--starts", "2", "--jobs", "2", "--out", dir});
   ASSERT_EQ(r.rc, 0) << r.err;
   const nlohmann::json w = nlohmann::json::parse(Slurp(dir + "/worst_case.json"));
   ASSERT_EQ(w["status"], "ok") << w.dump();
@@ -178,11 +220,11 @@ TEST(FalsifyCli, WorstCaseReplaysToTheSameMetricWithRun) {
   EXPECT_NE(script.find("wind.gust amplitude="), std::string::npos) << script;
   // replay: the printed command's arguments (the short scenario's --set, the seed, the script)
   const std::string run_dir = Fresh("falsify_replay");
-  const Result replay = Cli({"run", kConfig, "--set", "episode.duration=1.5", "--set",
-                             "episode.settle_time=0.5", "--seed",
-                             std::to_string(w["seed"].get<std::uint64_t>()), "--script",
-                             dir + "/worst_case.events", "--out", run_dir},
-                            {});
+  const Result replay =
+      Cli({"run", kConfig, "--set", "episode.duration=1.5", "--set", "episode.settle_time=0.5",
+           "--seed", std::to_string(w["seed"].get<std::uint64_t>()), "--script",
+           dir + "/worst_case.events", "--out", run_dir},
+          {});
   ASSERT_EQ(replay.rc, 0) << replay.err;
   const nlohmann::json s = nlohmann::json::parse(Slurp(run_dir + "/summary.json"));
   EXPECT_EQ(s["metrics"]["base_max_error"].get<double>(), w["value"].get<double>());
@@ -200,13 +242,17 @@ TEST(AnalysisCli, BadInputIsExitTwoNamingTheKey) {
     EXPECT_FALSE(fs::exists(dir + "/manifest.json"));
   };
   const std::string cfg = kConfig;
-  expect({"sensitivity", cfg, "--factor", "payload.mas=uniform(0,1)", "--samples", "4", "--out", dir},
-         "payload.mas");
-  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,90)", "--samples", "4", "--out", dir},
+  expect(
+      {"sensitivity", cfg, "--factor", "payload.mas=uniform(0,1)", "--samples", "4", "--out", dir},
+      "payload.mas");
+  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,90)", "--samples", "4", "--out",
+          dir},
          "payload.mass");
-  expect({"sensitivity", cfg, "--factor", "payload.mass=choice(0,1)", "--samples", "4", "--out", dir},
-         "numeric distribution");
-  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,0.3)", "--samples", "1", "--out", dir},
+  expect(
+      {"sensitivity", cfg, "--factor", "payload.mass=choice(0,1)", "--samples", "4", "--out", dir},
+      "numeric distribution");
+  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,0.3)", "--samples", "1", "--out",
+          dir},
          "--samples");
   expect({"envelope", cfg, "--x", "payload.mass=0.3:0.1", "--y", "wind.speed=0:5", "--out", dir},
          "lower bound");
@@ -217,8 +263,9 @@ TEST(AnalysisCli, BadInputIsExitTwoNamingTheKey) {
   expect({"falsify", cfg, "--search", "gust.time=0:50", "--out", dir}, "gust.time");
   expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--budget", "0", "--out", dir},
          "--budget");
-  expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--objective", "max:speed", "--out", dir},
-         "speed");
+  expect(
+      {"falsify", cfg, "--search", "gust.amplitude=0:5", "--objective", "max:speed", "--out", dir},
+      "speed");
   expect({"falsify", cfg, "--search", "gust.amplitude=0:5", "--fix", "gust.rise=0", "--out", dir},
          "gust.rise");
 }
