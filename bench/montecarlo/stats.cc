@@ -15,7 +15,28 @@
 #include "common/random_stream.h"
 
 namespace deltabench::bench {
+
+void CompensatedSum::Add(double x) {
+  const double t = s_ + x;
+  if (std::fabs(s_) >= std::fabs(x)) {
+    c_ += (s_ - t) + x;
+  } else {
+    c_ += (x - t) + s_;
+  }
+  s_ = t;
+}
+
+std::size_t UniformIndex(RandomStream& rng, std::size_t n) {
+  const std::uint64_t n64 = n;
+  const std::uint64_t threshold = (0 - n64) % n64;  // 2^64 mod n
+  std::uint64_t r = rng.NextU64();
+  while (r < threshold) r = rng.NextU64();
+  return static_cast<std::size_t>(r % n64);
+}
+
 namespace {
+
+using Sum = CompensatedSum;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -25,25 +46,6 @@ void CheckLevel(double level) {
     throw std::invalid_argument("confidence level must be in (0, 1), got " + std::to_string(level));
   }
 }
-
-// compensated (Neumaier) summation
-class Sum {
- public:
-  void Add(double x) {
-    const double t = s_ + x;
-    if (std::fabs(s_) >= std::fabs(x)) {
-      c_ += (s_ - t) + x;
-    } else {
-      c_ += (x - t) + s_;
-    }
-    s_ = t;
-  }
-  [[nodiscard]] double value() const { return s_ + c_; }
-
- private:
-  double s_{0.0};
-  double c_{0.0};
-};
 
 // mean and sample variance of finite values (two-pass, compensated, with the
 // correction term of the corrected two-pass algorithm)
@@ -109,15 +111,6 @@ void CheckDf(double df) {
   if (!(df > 0.0)) {
     throw std::invalid_argument("Student t needs df > 0, got " + std::to_string(df));
   }
-}
-
-// uniform index in [0, n) without modulo bias
-std::size_t UniformIndex(RandomStream& rng, std::size_t n) {
-  const std::uint64_t n64 = n;
-  const std::uint64_t threshold = (0 - n64) % n64;  // 2^64 mod n
-  std::uint64_t r = rng.NextU64();
-  while (r < threshold) r = rng.NextU64();
-  return static_cast<std::size_t>(r % n64);
 }
 
 // interval from bootstrap replicates (sorted in place) of a statistic with estimate

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/random_stream.h"
+
 /// Statistics of Monte Carlo batches and sweeps: summaries with confidence intervals,
 /// bootstrap intervals, the Wilson interval of a failure rate, paired comparisons of two
 /// controllers flown on the same episodes (common random numbers), a mergeable streaming
@@ -36,6 +38,21 @@ struct Interval {
   /// True when lo <= x <= hi (false when the interval is undefined).
   [[nodiscard]] bool Contains(double x) const { return lo <= x && x <= hi; }
 };
+
+/// Compensated (Neumaier) summation: the sum of many doubles to about one rounding.
+class CompensatedSum {
+ public:
+  void Add(double x);
+  [[nodiscard]] double value() const { return s_ + c_; }
+
+ private:
+  double s_{0.0};
+  double c_{0.0};
+};
+
+/// A uniform index in [0, n) from `rng` without modulo bias (n >= 1): what the bootstrap
+/// resamples with.
+std::size_t UniformIndex(RandomStream& rng, std::size_t n);
 
 /// Robustness summary of one per-episode metric.
 struct Summary {

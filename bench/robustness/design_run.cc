@@ -188,6 +188,14 @@ DesignBatch RunDesign(const AnalysisContext& context, std::shared_ptr<const Epis
   return result;
 }
 
+std::string RoundDir(const std::string& out_dir, int round, int digits) {
+  std::string name = std::to_string(round);
+  if (static_cast<int>(name.size()) < digits) {
+    name.insert(0, static_cast<std::size_t>(digits) - name.size(), '0');
+  }
+  return out_dir + "/rounds/" + name;
+}
+
 void RequireComplete(const DesignBatch& batch) {
   if (batch.lost == 0) return;
   throw std::runtime_error(batch.dir + ": " + std::to_string(batch.lost) +

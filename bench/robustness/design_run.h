@@ -86,6 +86,10 @@ struct DesignBatch {
 DesignBatch RunDesign(const AnalysisContext& context, std::shared_ptr<const EpisodeDesign> design,
                       const std::string& dir, bool allow_mpi);
 
+/// The directory of round `round` of an adaptive analysis: OUT/rounds/NN, the number
+/// zero-padded to `digits`.
+std::string RoundDir(const std::string& out_dir, int round, int digits);
+
 /// Throws std::runtime_error naming the directory and the way on (--resume) when episodes
 /// of `batch` were lost to the bench or the machine.
 void RequireComplete(const DesignBatch& batch);

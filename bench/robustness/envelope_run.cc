@@ -14,15 +14,6 @@
 #include "common/number_text.h"
 
 namespace deltabench::bench {
-namespace {
-
-std::string RoundDir(const std::string& out_dir, int round) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%02d", round);
-  return out_dir + "/rounds/" + name;
-}
-
-}  // namespace
 
 int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
                 const std::string& out_dir, std::ostream& out) {
@@ -65,7 +56,7 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
           EpisodeSeed(context.options.seed, static_cast<std::uint64_t>(q.episode)));
     }
     AddFixedColumns(context, design.get());
-    const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round), false);
+    const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round, 2), false);
     RequireComplete(batch);
     std::vector<bool> failed = FailedRows(batch.table);
     if (spec.fail_if) {

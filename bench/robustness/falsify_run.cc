@@ -19,12 +19,6 @@
 namespace deltabench::bench {
 namespace {
 
-std::string RoundDir(const std::string& out_dir, int round) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%03d", round);
-  return out_dir + "/rounds/" + name;
-}
-
 // a word as the shell reads it back: bare when it is safe, else in single quotes
 std::string ShellWord(const std::string& w) {
   bool safe = !w.empty();
@@ -98,7 +92,7 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
     design->values = points;
     design->seeds.assign(points.size(), seed);
     AddFixedColumns(context, design.get());
-    const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round), false);
+    const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round, 3), false);
     RequireComplete(batch);
     const std::vector<double> v = MetricColumn(batch.table, spec.objective.metric);
     std::vector<SearchOutcome> outcomes;

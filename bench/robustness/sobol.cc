@@ -21,33 +21,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxSequenceDimension = static_cast<int>(BOOST_RANDOM_SOBOL_MAX_DIMENSION);
 static_assert(kMaxSequenceDimension == 3667, "the header documents 3667 dimensions");
 
-// compensated (Neumaier) summation
-class Sum {
- public:
-  void Add(double x) {
-    const double t = s_ + x;
-    if (std::fabs(s_) >= std::fabs(x)) {
-      c_ += (s_ - t) + x;
-    } else {
-      c_ += (x - t) + s_;
-    }
-    s_ = t;
-  }
-  [[nodiscard]] double value() const { return s_ + c_; }
-
- private:
-  double s_{0.0};
-  double c_{0.0};
-};
-
-// uniform index in [0, n) without modulo bias
-std::size_t UniformIndex(RandomStream& rng, std::size_t n) {
-  const std::uint64_t n64 = n;
-  const std::uint64_t threshold = (0 - n64) % n64;  // 2^64 mod n
-  std::uint64_t r = rng.NextU64();
-  while (r < threshold) r = rng.NextU64();
-  return static_cast<std::size_t>(r % n64);
-}
+using Sum = CompensatedSum;
 
 // the values of the used samples, sample by sample: fa[k], fb[k], fab[k * dims + j]
 struct Design {

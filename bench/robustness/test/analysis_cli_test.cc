@@ -149,28 +149,29 @@ TEST(SensitivityCli, SameBytesWhateverTheWorkersAndShards) {
 
 TEST(EnvelopeCli, MapsAndWritesItsFiles) {
   const std::string dir = Fresh("envelope");
-  const Result r = Cli({"envelope",
-                        kConfig,
-                        "--x",
-                        "payload.mass=0.05:0.4",
-                        "--y",
-                        "gust.amplitude=0:8",
-                        "--fix",
-                        "gust.time=0.5",
-                        "--fail-if",
-                        "base_max_error>0.05",
-                        "--grid",
-                        "2",
-                        "--levels",
-                        "1",
-                        "--episodes",
-                        "2",
-                        "--extra-episodes",
-                        "0",
-                        "--jobs",
-                        "2",
-                        "--out",
-                        dir});
+  const std::vector<std::string> args = {"envelope",
+                                         kConfig,
+                                         "--x",
+                                         "payload.mass=0.05:0.4",
+                                         "--y",
+                                         "gust.amplitude=0:8",
+                                         "--fix",
+                                         "gust.time=0.5",
+                                         "--fail-if",
+                                         "base_max_error>0.05",
+                                         "--grid",
+                                         "2",
+                                         "--levels",
+                                         "1",
+                                         "--episodes",
+                                         "2",
+                                         "--extra-episodes",
+                                         "0",
+                                         "--out",
+                                         dir};
+  std::vector<std::string> first = args;
+  first.insert(first.end(), {"--jobs", "2"});
+  const Result r = Cli(first);
   ASSERT_EQ(r.rc, 0) << r.err;
   const std::string csv = Slurp(dir + "/envelope.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
@@ -178,30 +179,9 @@ TEST(EnvelopeCli, MapsAndWritesItsFiles) {
   EXPECT_TRUE(fs::exists(dir + "/rounds/00/episodes.csv"));
   EXPECT_TRUE(fs::exists(dir + "/contour.csv"));
   EXPECT_NE(r.out.find("failure envelope"), std::string::npos) << r.out;
-  // the same command again resumes every round and writes the same map
-  std::vector<std::string> again = {"envelope",
-                                    kConfig,
-                                    "--x",
-                                    "payload.mass=0.05:0.4",
-                                    "--y",
-                                    "gust.amplitude=0:8",
-                                    "--fix",
-                                    "gust.time=0.5",
-                                    "--fail-if",
-                                    "base_max_error>0.05",
-                                    "--grid",
-                                    "2",
-                                    "--levels",
-                                    "1",
-                                    "--episodes",
-                                    "2",
-                                    "--extra-episodes",
-                                    "0",
-                                    "--jobs",
-                                    "1",
-                                    "--resume",
-                                    "--out",
-                                    dir};
+  // the same command again, on one worker, resumes every round and writes the same map
+  std::vector<std::string> again = args;
+  again.insert(again.end(), {"--jobs", "1", "--resume"});
   const Result r2 = Cli(again);
   ASSERT_EQ(r2.rc, 0) << r2.err;
   EXPECT_EQ(Slurp(dir + "/envelope.csv"), csv);
