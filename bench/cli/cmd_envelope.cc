@@ -7,6 +7,7 @@
 #include "bench/cli/options.h"
 #include "bench/io/errors.h"
 #include "bench/robustness/envelope_run.h"
+#include "common/number_text.h"
 
 namespace deltabench::bench {
 
@@ -32,11 +33,11 @@ int EnvelopeCommand(const std::vector<std::string>& args, std::ostream& out, std
       "episodes added per round to an undecided cell at the finest level")(
       "max-cell-episodes", po::value(&eo.max_cell_episodes)->default_value(eo.max_cell_episodes),
       "no cell gets more")(
-      "p-low", po::value(&eo.p_low)->default_value(eo.p_low),
+      "p-low", po::value(&eo.p_low)->default_value(eo.p_low, FormatShort(eo.p_low)),
       "a cell is undecided while its Wilson interval reaches into [p-low, p-high]")(
-      "p-high", po::value(&eo.p_high)->default_value(eo.p_high), "see --p-low")(
-      "budget", po::value(&eo.budget)->default_value(eo.budget),
-      "episodes in all at most (0: only the rules above bound it)")(
+      "p-high", po::value(&eo.p_high)->default_value(eo.p_high, FormatShort(eo.p_high)),
+      "see --p-low")("budget", po::value(&eo.budget)->default_value(eo.budget),
+                     "episodes in all at most (0: only the rules above bound it)")(
       "fix", po::value(&fixes)->composing(), FixOptionHelp());
   AddMonteCarloOptions(cl.options(), &a, false);
   cl.positional().add("config", 1);

@@ -7,6 +7,7 @@
 #include "bench/cli/options.h"
 #include "bench/io/errors.h"
 #include "bench/robustness/falsify_run.h"
+#include "common/number_text.h"
 
 namespace deltabench::bench {
 
@@ -28,7 +29,9 @@ int FalsifyCommand(const std::vector<std::string>& args, std::ostream& out, std:
       "NLopt local derivative-free method: bobyqa, cobyla, neldermead or sbplx")(
       "starts", po::value(&so.starts)->default_value(so.starts),
       "local searches from the best explored points (flown side by side)")(
-      "explore", po::value(&so.explore_fraction)->default_value(so.explore_fraction),
+      "explore",
+      po::value(&so.explore_fraction)
+          ->default_value(so.explore_fraction, FormatShort(so.explore_fraction)),
       "share of the budget for the space-filling Sobol stage")(
       "threshold", po::value(&threshold), "stop once the objective reaches this value (SI units)")(
       "keep-going", po::bool_switch(&keep_going),
