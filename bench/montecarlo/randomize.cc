@@ -145,6 +145,18 @@ double Distribution::SupportLow() const {
   return -kInf;
 }
 
+double Distribution::CheckedLow() const {
+  if (kind == Kind::kNormal) return std::max(SupportLow(), a - 6.0 * b);
+  if (kind == Kind::kLognormal) return std::max(SupportLow(), std::exp(a - 6.0 * b));
+  return SupportLow();
+}
+
+double Distribution::CheckedHigh() const {
+  if (kind == Kind::kNormal) return std::min(SupportHigh(), a + 6.0 * b);
+  if (kind == Kind::kLognormal) return std::min(SupportHigh(), std::exp(a + 6.0 * b));
+  return SupportHigh();
+}
+
 double Distribution::SupportHigh() const {
   switch (kind) {
     case Kind::kUniform:
@@ -297,16 +309,7 @@ void Randomizer::Add(const std::string& key, const std::string& dist_text,
                        "); use choice(...)");
     }
     // the support must lie in the key's range (unbounded ends checked at 6 sigma)
-    double lo = dist.SupportLow();
-    double hi = dist.SupportHigh();
-    if (dist.kind == Distribution::Kind::kNormal) {
-      lo = std::max(lo, dist.a - 6.0 * dist.b);
-      hi = std::min(hi, dist.a + 6.0 * dist.b);
-    } else if (dist.kind == Distribution::Kind::kLognormal) {
-      lo = std::max(lo, std::exp(dist.a - 6.0 * dist.b));
-      hi = std::min(hi, std::exp(dist.a + 6.0 * dist.b));
-    }
-    for (const double v : {lo, hi}) {
+    for (const double v : {dist.CheckedLow(), dist.CheckedHigh()}) {
       try {
         ref.SetNumber(scratch, v);
       } catch (const std::invalid_argument&) {

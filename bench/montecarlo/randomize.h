@@ -70,6 +70,10 @@ struct Distribution {
   /// Smallest / largest value the draw can take (numeric kinds; infinite when unbounded).
   [[nodiscard]] double SupportLow() const;
   [[nodiscard]] double SupportHigh() const;
+  /// The ends a key's range is checked at: the support, an unbounded normal's or
+  /// lognormal's end at mu +- 6 sigma (of ln x for the lognormal).
+  [[nodiscard]] double CheckedLow() const;
+  [[nodiscard]] double CheckedHigh() const;
 };
 
 /// Parses a distribution. Throws std::invalid_argument with what was expected.

@@ -204,16 +204,6 @@ void RequireComplete(const DesignBatch& batch) {
                            "run the same command with --resume to fly them again");
 }
 
-std::vector<double> MetricColumn(const EpisodeTable& table, const std::string& metric) {
-  return table.OkValues(metric);
-}
-
-std::vector<bool> FailedRows(const EpisodeTable& table) {
-  std::vector<bool> failed;
-  for (const std::string& s : table.status) failed.push_back(s != "ok");
-  return failed;
-}
-
 InputError OptionError(const std::invalid_argument& e, const std::string& prefix,
                        const std::vector<std::pair<std::string, std::string>>& options) {
   std::string text = e.what();

@@ -94,11 +94,6 @@ std::string RoundDir(const std::string& out_dir, int round, int digits);
 /// of `batch` were lost to the bench or the machine.
 void RequireComplete(const DesignBatch& batch);
 
-/// Column `metric` of a table (NaN where the episode failed or has no value), and whether
-/// each row's flight failed (status other than "ok").
-std::vector<double> MetricColumn(const EpisodeTable& table, const std::string& metric);
-std::vector<bool> FailedRows(const EpisodeTable& table);
-
 /// The InputError of an option check "PREFIX: FIELD ..." (std::invalid_argument of
 /// ValidateEnvelopeOptions, ValidateSearch) with FIELD replaced by its command-line option
 /// from `options` (field -> "--option"), so that the message names what the user typed.

@@ -58,14 +58,14 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
     AddFixedColumns(context, design.get());
     const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round, 2), false);
     RequireComplete(batch);
-    std::vector<bool> failed = FailedRows(batch.table);
-    if (spec.fail_if) {
-      const std::vector<double> v = MetricColumn(batch.table, spec.fail_if->metric);
-      for (std::size_t i = 0; i < failed.size(); ++i) {
-        const bool beyond = spec.fail_if->maximize ? v[i] > spec.fail_if->threshold
-                                                   : v[i] < spec.fail_if->threshold;
-        failed[i] = failed[i] || beyond;
-      }
+    // a flight that did not end well, or (--fail-if) a metric past its threshold
+    const std::vector<double> v =
+        spec.fail_if ? batch.table.OkValues(spec.fail_if->metric) : std::vector<double>();
+    std::vector<bool> failed;
+    for (std::size_t i = 0; i < batch.table.status.size(); ++i) {
+      const bool beyond = spec.fail_if && (spec.fail_if->maximize ? v[i] > spec.fail_if->threshold
+                                                                  : v[i] < spec.fail_if->threshold);
+      failed.push_back(batch.table.status[i] != "ok" || beyond);
     }
     return failed;
   };

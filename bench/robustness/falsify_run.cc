@@ -94,7 +94,7 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
     AddFixedColumns(context, design.get());
     const DesignBatch batch = RunDesign(context, design, RoundDir(out_dir, round, 3), false);
     RequireComplete(batch);
-    const std::vector<double> v = MetricColumn(batch.table, spec.objective.metric);
+    const std::vector<double> v = batch.table.OkValues(spec.objective.metric);
     std::vector<SearchOutcome> outcomes;
     for (std::size_t i = 0; i < points.size(); ++i) {
       Row r;

@@ -25,17 +25,6 @@ namespace {
 
 constexpr const char* kNoiseName = "noise";
 
-std::string Index3(double v) {
-  if (!std::isfinite(v)) return "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
-
-std::string IndexCI(double v, double lo, double hi) {
-  return Index3(v) + " [" + Index3(lo) + ", " + Index3(hi) + "]";
-}
-
 // a unit coordinate kept inside (0, 1), so that an unbounded distribution's inverse CDF
 // stays finite (the Sobol points after the origin never reach 0 or 1; a guard all the same)
 double Inside(double u) { return std::min(std::max(u, 0x1p-53), 1.0 - 0x1p-53); }
@@ -63,16 +52,7 @@ SensitivityFactor ParseSensitivityFactor(const std::string& text, const std::str
                      ": a factor needs a numeric distribution (uniform, normal or "
                      "lognormal), not choice(...)");
   }
-  double lo = f.dist.SupportLow();
-  double hi = f.dist.SupportHigh();
-  if (f.dist.kind == Distribution::Kind::kNormal) {
-    lo = std::max(lo, f.dist.a - 6.0 * f.dist.b);
-    hi = std::min(hi, f.dist.a + 6.0 * f.dist.b);
-  } else if (f.dist.kind == Distribution::Kind::kLognormal) {
-    lo = std::max(lo, std::exp(f.dist.a - 6.0 * f.dist.b));
-    hi = std::min(hi, std::exp(f.dist.a + 6.0 * f.dist.b));
-  }
-  for (double v : {lo, hi}) {
+  for (double v : {f.dist.CheckedLow(), f.dist.CheckedHigh()}) {
     try {
       f.key.Check(config, v);
     } catch (const std::invalid_argument& ex) {
@@ -188,12 +168,14 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
         "realisation, the episode seed): " +
         (o.noise_factor ? "a factor" : "fixed (one seed for every episode)") + ".\n";
   nlohmann::ordered_json per_metric = nlohmann::ordered_json::object();
+  std::vector<std::string> dists;  // the table's and the CSV's distribution column
+  for (const SensitivityFactor& f : o.factors) dists.push_back(f.dist.Text());
+  if (o.noise_factor) dists.emplace_back("episode seed");
   for (const std::string& metric : o.metrics) {
-    const std::vector<double> y = MetricColumn(batch.table, metric);
+    const std::vector<double> y = batch.table.OkValues(metric);
     const SobolAnalysis r =
         EstimateSobol(y, o.samples, dd, o.resamples, context.options.seed, o.level);
     const MetricDisplay disp = DisplayOf(metric);
-    std::vector<std::vector<std::string>> rows;
     BarChartSpec chart;
     chart.title = "Sensitivity of " + disp.label + ": " +
                   ControllerDisplayName(context.scenario.config) + ", " +
@@ -206,11 +188,7 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
     BarSeries total{"total effect S_Ti", {}, {}, {}};
     for (int j = 0; j < dd; ++j) {
       const SobolIndex& s = r.factors[static_cast<std::size_t>(j)];
-      const std::string dist = j < static_cast<int>(o.factors.size())
-                                   ? o.factors[static_cast<std::size_t>(j)].dist.Text()
-                                   : std::string("episode seed");
-      rows.push_back({names[j], dist, IndexCI(s.first, s.first_lo, s.first_hi),
-                      IndexCI(s.total, s.total_lo, s.total_hi)});
+      const std::string& dist = dists[static_cast<std::size_t>(j)];
       csv += CsvQuote(metric) + "," + CsvQuote(names[j]) + "," + CsvQuote(dist) + "," +
              FormatDouble(s.first) + "," + FormatDouble(s.first_lo) + "," +
              FormatDouble(s.first_hi) + "," + FormatDouble(s.total) + "," +
@@ -226,7 +204,7 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
       total.hi.push_back(s.total_hi);
     }
     chart.series = {first, total};
-    const std::string table = TextTable({"factor", "distribution", "S_i", "S_Ti"}, rows);
+    const std::string table = SobolTable(r, names, dists);
     char head[256];
     std::snprintf(head, sizeof head, "mean %.4g %s, std %.4g %s; %lld of %lld samples used",
                   r.mean * disp.scale, disp.unit.c_str(), std::sqrt(r.variance) * disp.scale,

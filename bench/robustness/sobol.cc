@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
 
 #include <boost/random/sobol.hpp>
 
 #include "bench/montecarlo/stats.h"
+#include "bench/montecarlo/sweep.h"
 #include "common/number_text.h"
 #include "common/random_stream.h"
 
@@ -113,13 +113,6 @@ std::string FormatIndex(double v) {
 
 std::string FormatIndexCI(double v, double lo, double hi) {
   return FormatIndex(v) + " [" + FormatIndex(lo) + ", " + FormatIndex(hi) + "]";
-}
-
-// code points of a UTF-8 string
-std::size_t TextWidth(const std::string& s) {
-  std::size_t n = 0;
-  for (const char c : s) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  return n;
 }
 
 }  // namespace
@@ -250,38 +243,27 @@ SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D,
   return result;
 }
 
-std::string SobolTable(const SobolAnalysis& analysis, const std::vector<std::string>& names) {
+std::string SobolTable(const SobolAnalysis& analysis, const std::vector<std::string>& names,
+                       const std::vector<std::string>& distributions) {
   if (names.size() != analysis.factors.size()) {
     throw std::invalid_argument("Sobol table: " + std::to_string(names.size()) + " names for " +
                                 std::to_string(analysis.factors.size()) + " factors");
   }
+  if (!distributions.empty() && distributions.size() != names.size()) {
+    throw std::invalid_argument("Sobol table: " + std::to_string(distributions.size()) +
+                                " distributions for " + std::to_string(names.size()) + " factors");
+  }
   const std::string ci = FormatShort(100.0 * analysis.level) + " % CI";
-  const std::vector<std::string> header = {"factor", "S_i [" + ci + "]", "S_Ti [" + ci + "]"};
+  std::vector<std::string> header = {"factor", "S_i [" + ci + "]", "S_Ti [" + ci + "]"};
+  if (!distributions.empty()) header.insert(header.begin() + 1, "distribution");
   std::vector<std::vector<std::string>> rows;
   for (std::size_t j = 0; j < names.size(); ++j) {
     const SobolIndex& f = analysis.factors[j];
     rows.push_back({names[j], FormatIndexCI(f.first, f.first_lo, f.first_hi),
                     FormatIndexCI(f.total, f.total_lo, f.total_hi)});
+    if (!distributions.empty()) rows.back().insert(rows.back().begin() + 1, distributions[j]);
   }
-  std::vector<std::size_t> width(header.size(), 3);
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    width[c] = std::max(width[c], TextWidth(header[c]));
-    for (const auto& row : rows) width[c] = std::max(width[c], TextWidth(row[c]));
-  }
-  std::ostringstream out;
-  const auto line = [&](const std::vector<std::string>& cells) {
-    out << "|";
-    for (std::size_t c = 0; c < width.size(); ++c) {
-      out << " " << cells[c] << std::string(width[c] - TextWidth(cells[c]), ' ') << " |";
-    }
-    out << "\n";
-  };
-  line(header);
-  out << "|";
-  for (const std::size_t w : width) out << std::string(w + 2, '-') << "|";
-  out << "\n";
-  for (const auto& row : rows) line(row);
-  return out.str();
+  return TextTable(header, rows);
 }
 
 }  // namespace deltabench::bench

@@ -219,7 +219,7 @@ TEST(AnalysisCli, BadInputIsExitTwoNamingTheKey) {
     const Result r = Cli(args);
     EXPECT_EQ(r.rc, 2) << r.out << r.err;
     EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(dir + "/manifest.json"));
+    EXPECT_FALSE(fs::exists(dir)) << "nothing is written for bad input";
   };
   const std::string cfg = kConfig;
   expect(
