@@ -1,23 +1,23 @@
 #include "bench/episode/metrics.h"
 
+#include "common/enum_names.h"
+
 #include <algorithm>
 #include <limits>
 
 namespace deltabench::bench {
 
-std::string StatusName(EpisodeStatus status) {
-  switch (status) {
-    case EpisodeStatus::kOk: return "ok";
-    case EpisodeStatus::kNonFinite: return "non_finite";
-    case EpisodeStatus::kFlipped: return "flipped";
-    case EpisodeStatus::kGroundContact: return "ground_contact";
-    case EpisodeStatus::kPositionBound: return "position_bound";
-    case EpisodeStatus::kSpeedBound: return "speed_bound";
-    case EpisodeStatus::kServoSingularity: return "servo_singularity";
-    case EpisodeStatus::kControllerError: return "controller_error";
-  }
-  return "unknown";
-}
+constexpr EnumNames<EpisodeStatus, 8> kStatuses{{
+    {EpisodeStatus::kOk, "ok"},
+    {EpisodeStatus::kNonFinite, "non_finite"},
+    {EpisodeStatus::kFlipped, "flipped"},
+    {EpisodeStatus::kGroundContact, "ground_contact"},
+    {EpisodeStatus::kPositionBound, "position_bound"},
+    {EpisodeStatus::kSpeedBound, "speed_bound"},
+    {EpisodeStatus::kServoSingularity, "servo_singularity"},
+    {EpisodeStatus::kControllerError, "controller_error"}}};
+
+std::string StatusName(EpisodeStatus status) { return NameOf(kStatuses, status); }
 
 namespace {
 

@@ -1,5 +1,7 @@
 #include "bench/io/output_dir.h"
 
+#include "common/enum_names.h"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -59,29 +61,18 @@ std::string Holder(int fd) {
 
 }  // namespace
 
-std::string OutputKindName(OutputKind kind) {
-  switch (kind) {
-    case OutputKind::kNone:
-      return "nothing";
-    case OutputKind::kRun:
-      return "a run";
-    case OutputKind::kBatch:
-      return "a batch";
-    case OutputKind::kSweep:
-      return "a sweep";
-    case OutputKind::kReproduce:
-      return "a reproduction";
-    case OutputKind::kSnapshot:
-      return "snapshots";
-    case OutputKind::kSensitivity:
-      return "a sensitivity analysis";
-    case OutputKind::kEnvelope:
-      return "a failure envelope";
-    case OutputKind::kFalsify:
-      return "a falsification";
-  }
-  return "unknown";
-}
+constexpr EnumNames<OutputKind, 9> kOutputKinds{{
+    {OutputKind::kNone, "nothing"},
+    {OutputKind::kRun, "a run"},
+    {OutputKind::kBatch, "a batch"},
+    {OutputKind::kSweep, "a sweep"},
+    {OutputKind::kReproduce, "a reproduction"},
+    {OutputKind::kSnapshot, "snapshots"},
+    {OutputKind::kSensitivity, "a sensitivity analysis"},
+    {OutputKind::kEnvelope, "a failure envelope"},
+    {OutputKind::kFalsify, "a falsification"}}};
+
+std::string OutputKindName(OutputKind kind) { return NameOf(kOutputKinds, kind); }
 
 OutputKind DetectOutputKind(const std::string& dir_text) {
   const fs::path dir(dir_text);

@@ -1,5 +1,7 @@
 #include "bench/scenario/events.h"
 
+#include "common/enum_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -256,27 +258,17 @@ class EventParser {
 
 }  // namespace
 
-std::string EventKindName(EventKind kind) {
-  switch (kind) {
-    case EventKind::kPayloadRelease:
-      return "payload.release";
-    case EventKind::kPayloadAttach:
-      return "payload.attach";
-    case EventKind::kPayloadBelief:
-      return "payload.belief";
-    case EventKind::kWindMeanSpeed:
-      return "wind.speed";
-    case EventKind::kWindDirection:
-      return "wind.direction";
-    case EventKind::kWindGust:
-      return "wind.gust";
-    case EventKind::kControllerSwitch:
-      return "controller.switch";
-    case EventKind::kMocapDropout:
-      return "mocap.dropout";
-  }
-  return "unknown";
-}
+constexpr EnumNames<EventKind, 8> kEventKinds{{
+    {EventKind::kPayloadRelease, "payload.release"},
+    {EventKind::kPayloadAttach, "payload.attach"},
+    {EventKind::kPayloadBelief, "payload.belief"},
+    {EventKind::kWindMeanSpeed, "wind.speed"},
+    {EventKind::kWindDirection, "wind.direction"},
+    {EventKind::kWindGust, "wind.gust"},
+    {EventKind::kControllerSwitch, "controller.switch"},
+    {EventKind::kMocapDropout, "mocap.dropout"}}};
+
+std::string EventKindName(EventKind kind) { return NameOf(kEventKinds, kind); }
 
 std::int64_t EventTick(double time, double dt) {
   const double x = time / dt;
