@@ -1,5 +1,6 @@
 deltabench_module(control
   SOURCES
+    delta_geometry_spec.cc
     delta_kinematics.cc
     delta_workspace.cc
     trajectory.cc
@@ -12,6 +13,7 @@ deltabench_module(control
     attitude_control.cc
     reference_controller.cc
     controller_factory.cc
+    controller_params.cc
     inner_loop.cc
     mixer.cc
     hover_thrust_estimator.cc

@@ -6,11 +6,9 @@ namespace deltabench::control {
 
 ArmController::ArmController(const ArmControllerConfig& config, const VehicleModel& vehicle)
     : config_(config), kinematics_(vehicle.arm_geometry), mount_B_(vehicle.arm_mount_B) {
-  if (!(config.kp >= 0.0) || !(config.kd >= 0.0) || !(config.kd < 1.0) ||
-      !(config.velocity_limit > 0.0) || !(config.bound_tolerance >= 0.0)) {
-    throw std::invalid_argument(
-        "ArmController: need kp >= 0, 0 <= kd < 1, velocity_limit > 0 rad/s and "
-        "bound_tolerance >= 0 rad");
+  params::Check(config, ArmControlSpecs());
+  if (!(config.bound_tolerance >= 0.0)) {
+    throw std::invalid_argument("ArmController: bound_tolerance must be >= 0 rad");
   }
 }
 

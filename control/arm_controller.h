@@ -5,6 +5,7 @@
 #include "control/controller.h"
 #include "control/delta_kinematics.h"
 #include "control/vehicle_model.h"
+#include "common/param_spec.h"
 
 namespace deltabench::control {
 
@@ -19,6 +20,9 @@ struct ArmControllerConfig {
   /// overshoot) are clamped onto the bound for the estimate instead of holding the arm
   double bound_tolerance{0.05};
 };
+
+/// The arm controller's keys (arm_control.*), each with its unit, range and help.
+const params::SpecList<ArmControllerConfig>& ArmControlSpecs();
 
 /// Why the arm controller holds (commands zero velocity).
 enum class ArmHold {

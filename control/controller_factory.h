@@ -29,8 +29,18 @@ struct ControllerConfig {
   double outer_loop_rate{100.0};  ///< Hz, position/velocity loop
 };
 
-/// Checks the ranges the controllers rely on; throws std::invalid_argument naming the
-/// field, its value and the range expected.
+/// The flight computer's keys (controller.outer_loop_rate, controller.airmode, px4.*,
+/// reference_method.*, rate_loop.*, arm_control.*), each with its unit, range and help: the
+/// one place they are declared (common/param_spec.h).
+const params::SpecList<ControllerConfig>& ControllerSpecs();
+
+/// Checks what the keys set: every field in its key's range (ControllerSpecs), the outer
+/// loop no faster than the rate loop, the reference method's checks across its keys
+/// (ValidateReferenceControllerConfig). Throws std::invalid_argument naming the keys.
+void ValidateControllerSettings(const ControllerConfig& config);
+
+/// ValidateControllerSettings, and the vehicle model the controllers believe (positive
+/// masses, inertia, thrust and gravity).
 void ValidateControllerConfig(const ControllerConfig& config);
 
 /// Names MakeController accepts, in a fixed order.

@@ -23,24 +23,10 @@ constexpr double kMaxVariance = 1.0;
 constexpr double kAbsoluteMin = 0.1;  // normalised thrust
 constexpr double kAbsoluteMax = 0.9;
 
-void RequireIn(double v, double lo, double hi, const std::string& key, const char* field,
-               const char* unit) {
-  if (!(std::isfinite(v) && v >= lo && v <= hi)) {
-    throw std::invalid_argument(key + "." + field + " = " + FormatShort(v) + ", expected in [" +
-                                FormatShort(lo) + ", " + FormatShort(hi) + "] " + unit);
-  }
-}
-
 }  // namespace
 
-void ValidateHoverThrustEstimatorConfig(const HoverThrustEstimatorConfig& c,
-                                        const std::string& key) {
-  RequireIn(c.process_noise, 1e-4, 1.0, key, "process_noise", "normalised thrust/s");
-  RequireIn(c.acc_gate, 1.0, 10.0, key, "acc_gate", "SD");
-  RequireIn(c.initial_error, 0.0, 1.0, key, "initial_error", "normalised thrust");
-  RequireIn(c.thrust_range, 0.01, 0.4, key, "thrust_range", "normalised thrust");
-  RequireIn(c.vxy_threshold, 1.0, 20.0, key, "vxy_threshold", "m/s");
-  RequireIn(c.vz_threshold, 1.0, 10.0, key, "vz_threshold", "m/s");
+void ValidateHoverThrustEstimatorConfig(const HoverThrustEstimatorConfig& c) {
+  params::Check(c, HoverThrustEstimatorSpecs());
 }
 
 HoverThrustEstimator::HoverThrustEstimator(const HoverThrustEstimatorConfig& config,

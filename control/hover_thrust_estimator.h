@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "common/param_spec.h"
+
 namespace deltabench::control {
 
 /// Parameters of the hover-thrust estimator (PX4's mc_hover_thrust_estimator, HTE_*
@@ -20,10 +22,11 @@ struct HoverThrustEstimatorConfig {
   double vz_threshold{2.0};
 };
 
-/// Throws std::invalid_argument naming `<key>.<field>` unless every field lies in the range
-/// written next to it.
-void ValidateHoverThrustEstimatorConfig(const HoverThrustEstimatorConfig& config,
-                                        const std::string& key = "hover_thrust_estimator");
+/// The estimator's keys (px4.hte.*), each with its unit, range and help.
+const params::SpecList<HoverThrustEstimatorConfig>& HoverThrustEstimatorSpecs();
+
+/// Throws std::invalid_argument naming the key unless every field lies in its key's range.
+void ValidateHoverThrustEstimatorConfig(const HoverThrustEstimatorConfig& config);
 
 /// One-state Kalman filter of the hover thrust h (the normalised thrust that holds
 /// altitude), after PX4's zero-order hover-thrust EKF. Written from its equations:

@@ -50,33 +50,26 @@ Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig&
   }
   if (!(hover_thrust_initial_ > 0.0 && hover_thrust_initial_ < 1.0)) {
     throw std::invalid_argument(
-        "px4: the hover thrust " + FormatShort(hover_thrust_initial_) +
-        " (px4.hover_thrust, or else the weight over the largest thrust: (quad.mass + the arm's "
-        "masses) world.gravity / (4 quad.k_f quad.omega_max^2)) must be in (0, 1): the vehicle "
-        "must be able to hover");
+        "px4: the hover thrust " + FormatShort(hover_thrust_initial_) + " (" +
+        params::KeyOf(Px4Specs(), &Px4Config::hover_thrust) +
+        ", or else the believed weight over the largest thrust: m_B g / (4 k_f omega_max^2)) "
+        "must be in (0, 1): the vehicle must be able to hover");
   }
-  if (!(config.xy_vel_p > 0.0) || !(config.z_vel_p >= 0.0) || !(config.xy_p >= 0.0) ||
-      !(config.z_p >= 0.0) || !(config.xy_vel_i >= 0.0) || !(config.z_vel_i >= 0.0) ||
-      !(config.xy_vel_d >= 0.0) || !(config.z_vel_d >= 0.0) || !(config.roll_p >= 0.0) ||
-      !(config.pitch_p >= 0.0) || !(config.yaw_p >= 0.0) || !(config.yaw_weight > 0.0) ||
-      !(config.yaw_weight <= 1.0) || !(config.vel_derivative_cutoff >= 0.0) ||
-      !(config.rate_max.minCoeff() > 0.0)) {
+  // the keyed fields (Px4Specs), then the fields no key sets
+  params::Check(config, Px4Specs());
+  if (!(config.yaw_weight > 0.0) || !(config.yaw_weight <= 1.0) ||
+      !(config.vel_derivative_cutoff >= 0.0) || !(config.rate_max.minCoeff() > 0.0)) {
     throw std::invalid_argument(
-        "Px4Controller: gains must be >= 0, xy_vel_p > 0, rate_max > 0 and yaw_weight in "
-        "(0, 1]");
-  }
-  if (!(config.tilt_max > 0.0) || !(config.tilt_max < M_PI / 2.0)) {
-    throw std::invalid_argument("Px4Controller: tilt_max must be in (0, pi/2) rad");
+        "Px4Controller: need yaw_weight in (0, 1], vel_derivative_cutoff >= 0 and rate_max > 0");
   }
   if (!(config.thrust_min >= 0.0) || !(config.thrust_max > config.thrust_min) ||
       !(config.thrust_max <= 1.0) || !(config.thrust_xy_margin >= 0.0)) {
     throw std::invalid_argument(
         "Px4Controller: need 0 <= thrust_min < thrust_max <= 1, thrust_xy_margin >= 0");
   }
-  if (!(config.xy_vel_max > 0.0) || !(config.z_vel_max_up > 0.0) ||
-      !(config.z_vel_max_down > 0.0) || !(config.xy_acc_max >= 0.0) ||
-      !(config.z_acc_max_up >= 0.0) || !(config.z_acc_max_down >= 0.0)) {
-    throw std::invalid_argument("Px4Controller: velocity limits > 0, acceleration limits >= 0");
+  if (!(config.xy_acc_max >= 0.0) || !(config.z_acc_max_up >= 0.0) ||
+      !(config.z_acc_max_down >= 0.0)) {
+    throw std::invalid_argument("Px4Controller: acceleration limits must be >= 0");
   }
   Reset();
 }

@@ -10,6 +10,7 @@
 #include "control/hover_thrust_estimator.h"
 #include "control/outer_loop_schedule.h"
 #include "control/vehicle_model.h"
+#include "common/param_spec.h"
 
 namespace deltabench::control {
 
@@ -55,6 +56,9 @@ struct Px4Config {
   bool hover_thrust_estimator{true};  ///< MPC_USE_HTE: estimate the hover thrust in flight
   HoverThrustEstimatorConfig hte;     ///< HTE_* parameters (PX4's defaults)
 };
+
+/// The px4 controller's keys (px4.*, px4.hte.*), each with its unit, range and help.
+const params::SpecList<Px4Config>& Px4Specs();
 
 /// The "px4" baseline: PX4's multicopter cascade with no disturbance estimate.
 ///

@@ -11,10 +11,12 @@ RateController::RateController(const RateControllerConfig& config, const Vehicle
   if (!(vehicle.inertia_diag.minCoeff() > 0.0)) {
     throw std::invalid_argument("RateController: inertia must be positive");
   }
-  if (config.p.minCoeff() < 0.0 || config.i.minCoeff() < 0.0 || config.d.minCoeff() < 0.0 ||
-      config.integral_limit.minCoeff() < 0.0 || config.d_term_cutoff < 0.0 ||
+  params::Check(config, RateLoopSpecs());
+  if (config.integral_limit.minCoeff() < 0.0 || config.d_term_cutoff < 0.0 ||
       !(config.integrator_fade_rate > 0.0)) {
-    throw std::invalid_argument("RateController: gains and limits must be non-negative");
+    throw std::invalid_argument(
+        "RateController: integral_limit and d_term_cutoff must be >= 0, integrator_fade_rate > "
+        "0");
   }
   double alpha_ref = config.acceleration_scale;
   if (!(alpha_ref > 0.0)) alpha_ref = vehicle.MaxRollTorque() / vehicle.inertia_diag.x();

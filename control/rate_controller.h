@@ -4,6 +4,7 @@
 
 #include "control/mixer.h"
 #include "control/vehicle_model.h"
+#include "common/param_spec.h"
 
 namespace deltabench::control {
 
@@ -36,6 +37,9 @@ struct RateControllerConfig {
   /// rad/s^2 per normalised unit; <= 0: derived from the vehicle (α_ref above)
   double acceleration_scale{0.0};
 };
+
+/// The rate loop's keys (rate_loop.*), each with its unit, range and help.
+const params::SpecList<RateControllerConfig>& RateLoopSpecs();
 
 /// PX4-style body-rate controller (the shared inner loop of every controller).
 ///

@@ -1,24 +1,16 @@
 #include "control/reference_controller.h"
 
+#include "common/enum_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
+
+#include "common/number_text.h"
 
 namespace deltabench::control {
 namespace {
-
-void Require(bool ok, const std::string& key, const char* field, double value,
-             const std::string& expected) {
-  if (ok) return;
-  std::ostringstream message;
-  message << key << "." << field << " = " << value << ", expected " << expected;
-  throw std::invalid_argument(message.str());
-}
-
-bool NonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
-bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 NdobConfig MakeNdobConfig(const ReferenceControllerConfig& c, const VehicleModel& v,
                           double rate) {
@@ -74,65 +66,44 @@ const VehicleModel& Checked(const VehicleModel& v, const ReferenceControllerConf
 
 }  // namespace
 
-const char* DisturbanceModeName(DisturbanceMode mode) {
-  switch (mode) {
-    case DisturbanceMode::kNone: return "reference_outer";
-    case DisturbanceMode::kNdob: return "ndob";
-    case DisturbanceMode::kNdobHpf: return "ndob_hpf";
-    case DisturbanceMode::kNdobHpfPlus: return "ndob_hpf_plus";
-    case DisturbanceMode::kEso: return "eso";
-  }
-  return "reference";
-}
+constexpr EnumNames<DisturbanceMode, 5> kDisturbanceModes{{
+    {DisturbanceMode::kNone, "reference_outer"},
+    {DisturbanceMode::kNdob, "ndob"},
+    {DisturbanceMode::kNdobHpf, "ndob_hpf"},
+    {DisturbanceMode::kNdobHpfPlus, "ndob_hpf_plus"},
+    {DisturbanceMode::kEso, "eso"}}};
 
-void ValidateReferenceControllerConfig(const ReferenceControllerConfig& c, double rate,
-                                       const std::string& key) {
-  const char* gain = ">= 0";
-  Require(NonNegative(c.xy_pos_p), key, "xy_pos_p", c.xy_pos_p, gain);
-  Require(NonNegative(c.z_pos_p), key, "z_pos_p", c.z_pos_p, gain);
-  Require(Positive(c.xy_vel_p), key, "xy_vel_p", c.xy_vel_p, "> 0 1/s");
-  Require(Positive(c.z_vel_p), key, "z_vel_p", c.z_vel_p, "> 0 1/s");
-  Require(NonNegative(c.xy_vel_i), key, "xy_vel_i", c.xy_vel_i, gain);
-  Require(NonNegative(c.z_vel_i), key, "z_vel_i", c.z_vel_i, gain);
-  Require(NonNegative(c.xy_vel_d), key, "xy_vel_d", c.xy_vel_d, gain);
-  Require(NonNegative(c.z_vel_d), key, "z_vel_d", c.z_vel_d, gain);
-  Require(NonNegative(c.acc_cutoff_hz), key, "acc_cutoff_hz", c.acc_cutoff_hz, ">= 0 Hz");
-  Require(NonNegative(c.integral_limit), key, "integral_limit", c.integral_limit, ">= 0 m/s^2");
-  Require(Positive(c.xy_vel_max), key, "xy_vel_max", c.xy_vel_max, "> 0 m/s");
-  Require(Positive(c.z_vel_max), key, "z_vel_max", c.z_vel_max, "> 0 m/s");
-  Require(Positive(c.xy_acc_max), key, "xy_acc_max", c.xy_acc_max, "> 0 m/s^2");
-  Require(Positive(c.z_acc_max_up), key, "z_acc_max_up", c.z_acc_max_up, "> 0 m/s^2");
-  Require(Positive(c.z_acc_max_down) && c.z_acc_max_down < 9.0, key, "z_acc_max_down",
-          c.z_acc_max_down, "in (0, 9) m/s^2 (below g: the thrust must stay upward)");
-  Require(c.tilt_max > 0.0 && c.tilt_max < M_PI / 2.0, key, "tilt_max", c.tilt_max,
-          "in (0, pi/2) rad");
-  Require(NonNegative(c.thrust_min) && c.thrust_min < c.thrust_max, key, "thrust_min",
-          c.thrust_min, ">= 0 and < reference_method.thrust_max");
-  Require(c.thrust_max > 0.0 && c.thrust_max <= 1.0, key, "thrust_max", c.thrust_max,
-          "in (0, 1]");
-  Require(NonNegative(c.compensation_max), key, "compensation_max", c.compensation_max,
-          ">= 0 m/s^2");
-  Require(NonNegative(c.attitude.roll_p), key, "attitude.roll_p", c.attitude.roll_p, gain);
-  Require(NonNegative(c.attitude.pitch_p), key, "attitude.pitch_p", c.attitude.pitch_p, gain);
-  Require(NonNegative(c.attitude.yaw_p), key, "attitude.yaw_p", c.attitude.yaw_p, gain);
-  Require(c.attitude.yaw_weight > 0.0 && c.attitude.yaw_weight <= 1.0, key,
-          "attitude.yaw_weight", c.attitude.yaw_weight, "in (0, 1]");
-  Require(c.rate_max.allFinite() && c.rate_max.minCoeff() > 0.0, key, "rate_max",
-          c.rate_max.minCoeff(), "> 0 rad/s on every axis");
-  Require(Positive(c.ndob_gain) && c.ndob_gain < 2.0 * rate, key, "ndob_gain", c.ndob_gain,
-          "> 0 kg/s (and (gain / vehicle mass) / controller.outer_loop_rate < 2)");
-  Require(Positive(c.ndob_cutoff_hz) && c.ndob_cutoff_hz < 0.5 * rate, key, "ndob_cutoff_hz",
-          c.ndob_cutoff_hz, "in (0, controller.outer_loop_rate / 2) Hz");
-  Require(Positive(c.eso_bandwidth) && c.eso_bandwidth < M_PI * rate, key, "eso_bandwidth",
-          c.eso_bandwidth, "in (0, pi controller.outer_loop_rate) rad/s");
-  Require(Positive(c.effector_acc_cutoff_hz) && c.effector_acc_cutoff_hz < 0.5 * rate, key,
-          "effector_acc_cutoff_hz", c.effector_acc_cutoff_hz, "in (0, controller.outer_loop_rate / 2) Hz");
-  Require(Positive(c.effector_high_pass_hz) && c.effector_high_pass_hz < 0.5 * rate, key,
-          "effector_high_pass_hz", c.effector_high_pass_hz, "in (0, controller.outer_loop_rate / 2) Hz");
-  Require(NonNegative(c.effector_moving_mass), key, "effector_moving_mass",
-          c.effector_moving_mass, ">= 0 kg");
-  Require(c.effector_sign == 1.0 || c.effector_sign == -1.0, key, "effector_sign",
-          c.effector_sign, "+1 or -1");
+std::string DisturbanceModeName(DisturbanceMode mode) { return NameOf(kDisturbanceModes, mode); }
+
+void ValidateReferenceControllerConfig(const ReferenceControllerConfig& c, double rate) {
+  const params::SpecList<ReferenceControllerConfig>& specs = ReferenceMethodSpecs();
+  params::Check(c, specs);
+  const auto key = [&specs](auto field) { return params::KeyOf(specs, field); };
+  if (!(c.thrust_min < c.thrust_max)) {
+    throw std::invalid_argument(key(&ReferenceControllerConfig::thrust_min) + " = " +
+                                FormatDouble(c.thrust_min) + " must be below " +
+                                key(&ReferenceControllerConfig::thrust_max) + " = " +
+                                FormatDouble(c.thrust_max));
+  }
+  // what the outer loop's rate can carry: `value` must be below `factor` x the rate
+  const auto below = [rate, &key](double value, auto field, double factor, const char* unit,
+                                  const char* why) {
+    if (value < factor * rate) return;
+    throw std::invalid_argument(key(field) + " = " + FormatDouble(value) + " " + unit +
+                                " must be below " + FormatDouble(factor) +
+                                " x controller.outer_loop_rate = " +
+                                FormatDouble(factor * rate) + " " + unit + " (" + why + ")");
+  };
+  below(c.ndob_gain, &ReferenceControllerConfig::ndob_gain, 2.0, "kg/s",
+        "a bound on the gain alone; the discrete observer needs (gain / m) / rate < 2");
+  below(c.ndob_cutoff_hz, &ReferenceControllerConfig::ndob_cutoff_hz, 0.5, "Hz",
+        "the Nyquist frequency");
+  below(c.eso_bandwidth, &ReferenceControllerConfig::eso_bandwidth, M_PI, "rad/s",
+        "the Nyquist frequency");
+  below(c.effector_acc_cutoff_hz, &ReferenceControllerConfig::effector_acc_cutoff_hz, 0.5, "Hz",
+        "the Nyquist frequency");
+  below(c.effector_high_pass_hz, &ReferenceControllerConfig::effector_high_pass_hz, 0.5, "Hz",
+        "the Nyquist frequency");
 }
 
 ReferenceController::ReferenceController(DisturbanceMode mode,

@@ -14,6 +14,7 @@
 #include "control/flatness.h"
 #include "control/ndob.h"
 #include "control/vehicle_model.h"
+#include "common/param_spec.h"
 
 namespace deltabench::control {
 
@@ -30,7 +31,7 @@ enum class DisturbanceMode {
 
 /// The controller name of a mode ("reference_outer", "ndob", "ndob_hpf", "ndob_hpf_plus",
 /// "eso").
-[[nodiscard]] const char* DisturbanceModeName(DisturbanceMode mode);
+[[nodiscard]] std::string DisturbanceModeName(DisturbanceMode mode);
 
 /// What attitude the NDOB's thrust model uses: m a_meas − T R e₃ − m g.
 enum class NdobAttitude {
@@ -117,10 +118,15 @@ struct ReferenceControllerConfig {
   bool weight_moment_feedforward{true};
 };
 
-/// Throws std::invalid_argument naming `<key>.<field>`, the value and the range expected.
+/// The reference method's keys (reference_method.*), each with its unit, range and help.
+const params::SpecList<ReferenceControllerConfig>& ReferenceMethodSpecs();
+
+/// Throws std::invalid_argument naming the keys: a value outside its key's range
+/// (ReferenceMethodSpecs), thrust_min not below thrust_max, or a filter or gain that the
+/// outer-loop rate cannot carry (ndob_gain below 2 x rate, cut-offs below rate / 2, the ESO
+/// bandwidth below pi x rate).
 void ValidateReferenceControllerConfig(const ReferenceControllerConfig& config,
-                                       double outer_loop_rate,
-                                       const std::string& key = "reference_method");
+                                       double outer_loop_rate);
 
 /// The reference method's flight controller (model.md §5) with one of the disturbance
 /// estimates of DisturbanceMode; the arm part is the shared ArmController. m = m_B

@@ -309,83 +309,72 @@ TrajectorySample Delayed::Sample(double t) const {
 double Delayed::duration() const { return start_time_ + inner_->duration(); }
 
 // ---------------------------------------------------------------------------------------
-namespace {
-
-class ConfigChecker {
- public:
-  explicit ConfigChecker(const std::string& key) : key_(key) {}
-  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw std::invalid_argument(key_ + "." + field + " " + what);
-  }
-  void Finite(const std::string& field, double v) const {
-    if (!std::isfinite(v)) Fail(field, "must be finite (got " + FormatShort(v) + ")");
-  }
-  void Finite(const std::string& field, const Eigen::Vector3d& v) const {
-    if (!v.allFinite()) Fail(field, "must be finite");
-  }
-  void Positive(const std::string& field, double v) const {
-    if (!(std::isfinite(v) && v > 0.0)) Fail(field, "must be > 0 (got " + FormatShort(v) + ")");
-  }
-  void NonNegative(const std::string& field, double v) const {
-    if (!(std::isfinite(v) && v >= 0.0)) Fail(field, "must be >= 0 (got " + FormatShort(v) + ")");
-  }
-  // exactly one of speed / period
-  void SpeedOrPeriod(const TrajectoryConfig& c) const {
-    if (!(c.speed >= 0.0) || !std::isfinite(c.speed)) Positive("speed", c.speed);
-    if (!(c.period >= 0.0) || !std::isfinite(c.period)) Positive("period", c.period);
-    if (c.speed > 0.0 && c.period > 0.0) {
-      Fail("speed", "and " + key_ + ".period are both set: give one of them");
-    }
-    if (!(c.speed > 0.0) && !(c.period > 0.0)) {
-      Fail("speed",
-           "must be > 0 (got " + FormatShort(c.speed) + "; or set " + key_ + ".period > 0)");
-    }
-  }
-  void Plane(const TrajectoryConfig& c) const {
-    Finite("normal", c.normal);
-    if (!(c.normal.norm() > 0.0)) Fail("normal", "must be non-zero");
-    Finite("phase", c.phase);
-    NonNegative("ramp_time", c.ramp_time);
-  }
-
- private:
-  std::string key_;
-};
-
-}  // namespace
+params::SpecList<TrajectoryConfig> TrajectorySpecs(const std::string& section,
+                                                   const std::string& what) {
+  using T = TrajectoryConfig;
+  const std::string s = section + ".";
+  return {
+      params::Names<T>(s + "type", &T::type, TrajectoryTypes(), what + ": trajectory type"),
+      params::Vector3<T>(s + "centre", &T::centre, -1e4, 1e4, "m",
+                         what + ": held point (hold) or centre (circle, figure8)"),
+      params::Number<T>(s + "yaw", &T::yaw, -M_PI, M_PI, "rad", what + ": constant yaw"),
+      params::Number<T>(s + "start_time", &T::start_time, 0.0, 1e6, "s",
+                        what + ": time the motion starts"),
+      params::Number<T>(s + "radius", &T::radius, 0.0, 1e3, "m",
+                        what + ": circle radius / figure-eight half-width"),
+      params::Number<T>(s + "radius_y", &T::radius_y, 0.0, 1e3, "m",
+                        what + ": figure-eight half-height (0: same as radius)"),
+      params::Number<T>(s + "speed", &T::speed, 0.0, 100.0, "m/s",
+                        what + ": circle speed / figure-eight peak speed"),
+      params::Number<T>(s + "period", &T::period, 0.0, 1e6, "s", what + ": period, instead of speed"),
+      params::Vector3<T>(s + "normal", &T::normal, -1.0, 1.0, "",
+                         what + ": normal of the circle / figure-eight plane"),
+      params::Number<T>(s + "phase", &T::phase, -10.0, 10.0, "rad", what + ": start phase"),
+      params::Number<T>(s + "ramp_time", &T::ramp_time, 0.0, 1e3, "s",
+                        what + ": speed ramps up from rest over this time"),
+      params::PointList<T>(s + "waypoints", &T::waypoints, 0, -1e4, 1e4, "m",
+                           what + ": waypoints (first = start)"),
+      params::Number<T>(s + "v_max", &T::v_max, 1e-6, 100.0, "m/s",
+                        what + ": waypoint speed limit"),
+      params::Number<T>(s + "a_max", &T::a_max, 1e-6, 1e3, "m/s^2",
+                        what + ": waypoint acceleration limit"),
+      params::Number<T>(s + "j_max", &T::j_max, 0.0, 1e5, "m/s^3",
+                        what + ": waypoint jerk limit (0: none)"),
+      params::Number<T>(s + "dwell", &T::dwell, 0.0, 1e4, "s", what + ": wait at each waypoint"),
+      params::Boolean<T>(s + "cyclic", &T::cyclic, what + ": repeat the waypoints forever"),
+  };
+}
 
 void ValidateTrajectoryConfig(const TrajectoryConfig& c, const std::string& key) {
-  const ConfigChecker check(key);
-  check.Finite("centre", c.centre);
-  check.Finite("yaw", c.yaw);
-  check.NonNegative("start_time", c.start_time);
-  if (c.type == "hold") return;
+  const params::SpecList<TrajectoryConfig> specs = TrajectorySpecs(key, key);
+  params::Check(c, specs);
+  const auto name = [&specs](auto field) { return params::KeyOf(specs, field); };
+  const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  const std::string type = name(&TrajectoryConfig::type) + " = " + c.type;
   if (c.type == "circle" || c.type == "figure8") {
-    check.Positive("radius", c.radius);
-    if (c.type == "figure8") check.NonNegative("radius_y", c.radius_y);
-    check.SpeedOrPeriod(c);
-    check.Plane(c);
-    return;
-  }
-  if (c.type == "waypoints") {
-    if (c.waypoints.empty()) check.Fail("waypoints", "must hold at least one point");
-    for (std::size_t k = 0; k < c.waypoints.size(); ++k) {
-      check.Finite("waypoints[" + std::to_string(k) + "]", c.waypoints[k]);
+    if (!(c.radius > 0.0)) fail(name(&TrajectoryConfig::radius) + " must be > 0 for " + type);
+    if (c.speed > 0.0 && c.period > 0.0) {
+      fail(name(&TrajectoryConfig::speed) + " and " + name(&TrajectoryConfig::period) +
+           " are both set: give one of them");
     }
-    check.Positive("v_max", c.v_max);
-    check.Positive("a_max", c.a_max);
-    check.NonNegative("j_max", c.j_max);
-    check.NonNegative("dwell", c.dwell);
+    if (!(c.speed > 0.0) && !(c.period > 0.0)) {
+      fail(name(&TrajectoryConfig::speed) + " or " + name(&TrajectoryConfig::period) +
+           " must be > 0 for " + type);
+    }
+    if (!(c.normal.norm() > 0.0)) fail(name(&TrajectoryConfig::normal) + " must be non-zero");
+  } else if (c.type == "waypoints") {
+    if (c.waypoints.empty()) {
+      fail(name(&TrajectoryConfig::waypoints) + " must hold at least one point for " + type);
+    }
     if (c.cyclic && c.dwell == 0.0) {
       bool moves = false;
       for (const Eigen::Vector3d& w : c.waypoints) moves = moves || w != c.waypoints.front();
-      if (!moves) check.Fail("cyclic", "needs two distinct waypoints or a dwell > 0");
+      if (!moves) {
+        fail(name(&TrajectoryConfig::cyclic) + " needs two distinct waypoints or " +
+             name(&TrajectoryConfig::dwell) + " > 0");
+      }
     }
-    return;
   }
-  std::string names;
-  for (const std::string& n : TrajectoryTypes()) names += (names.empty() ? "" : ", ") + n;
-  check.Fail("type", "must be one of " + names + " (got '" + c.type + "')");
 }
 
 const std::vector<std::string>& TrajectoryTypes() {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "common/param_spec.h"
+
 namespace deltabench::control {
 
 /// One sample of a reference trajectory: position and its first three time derivatives,
@@ -199,11 +201,17 @@ struct TrajectoryConfig {
   bool cyclic{false};                      ///< return to the first waypoint and repeat forever
 };
 
-/// Throws std::invalid_argument naming the offending field as `<key>.<field>` (for example
-/// "trajectory.speed must be > 0 (got -1)").
 /// The trajectory types a TrajectoryConfig names: hold, waypoints, circle, figure8.
 const std::vector<std::string>& TrajectoryTypes();
 
+/// The keys of a trajectory section (`<section>.type`, `<section>.centre`, ...), each with
+/// its unit, range and help (`what` starts each help text): the one place they are declared.
+params::SpecList<TrajectoryConfig> TrajectorySpecs(const std::string& section,
+                                                   const std::string& what);
+
+/// Throws std::invalid_argument naming the offending keys as `<key>.<field>`: a value outside
+/// its key's range (TrajectorySpecs), or fields that do not fit together (a circle without a
+/// radius, both or neither of speed and period, no waypoints, ...).
 void ValidateTrajectoryConfig(const TrajectoryConfig& config,
                               const std::string& key = "trajectory");
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "common/param_spec.h"
+
 namespace deltabench::estimator {
 
 /// Parameters of the state estimators. Noise defaults equal the sensor defaults of
@@ -42,11 +44,18 @@ struct EstimatorConfig {
 /// of the IMU buffer (about 56 bytes a sample).
 inline constexpr double kMaxHorizonSamples = 20000.0;
 
-/// Throws std::invalid_argument, with a message that starts with the key
-/// (`estimator.<field>: ...`), for a value that is not physical (negative noise, a rate
-/// that is not positive, a non-finite value) or fields that do not fit together (a pose
-/// latency plus a pose period beyond the fusion horizon, a complementary gain that
-/// overshoots within one pose period, a horizon beyond kMaxHorizonSamples).
+/// The keys of the estimator's model of the sensors (estimator.accel_noise_density, ...,
+/// estimator.pose_latency), each with its unit, range and help (common/param_spec.h).
+const params::SpecList<EstimatorConfig>& SensorModelSpecs();
+/// The keys of the filters themselves (estimator.fusion_horizon, ..., the complementary
+/// filter's gains).
+const params::SpecList<EstimatorConfig>& FilterSpecs();
+
+/// Throws std::invalid_argument naming the keys, for a value outside its key's range
+/// (SensorModelSpecs, FilterSpecs), a rate or gravity (the fields no key sets) that is not
+/// positive and finite, or fields that do not fit together (a pose latency plus a pose period
+/// beyond the fusion horizon, a complementary gain that overshoots within one pose period, a
+/// horizon beyond kMaxHorizonSamples).
 void Validate(const EstimatorConfig& config);
 
 }  // namespace deltabench::estimator

@@ -1,5 +1,5 @@
 deltabench_module(payloads
   SOURCES payload.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS deltabench::common Eigen3::Eigen)
 
 deltabench_test(payloads_test SOURCES test/payload_test.cc DEPS deltabench::payloads)

@@ -1,7 +1,5 @@
 #include "payloads/payload.h"
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -33,97 +31,60 @@ Eigen::Vector3d PrincipalInertia(const PayloadSpec& spec) {
   return spec.inertia_diag;
 }
 
+const params::SpecList<PayloadSpec>& Specs() {
+  using P = PayloadSpec;
+  static const params::SpecList<P> specs{
+      params::Number<P>("payload.mass", &P::mass, 0.0, 10.0, "kg", "payload mass (0: none)"),
+      params::Vector3<P>("payload.com_offset", &P::com_offset, -1.0, 1.0, "m",
+                         "payload centre of mass from the platform centre (frame A)"),
+      params::Enum<P, Shape>("payload.shape", &P::shape,
+                             {Shape::kSphere, Shape::kBox, Shape::kCylinder, Shape::kGiven},
+                             ShapeName, "shape the inertia is derived from"),
+      params::Number<P>("payload.radius", &P::radius, 1e-4, 1.0, "m", "sphere / cylinder radius"),
+      params::Vector3<P>("payload.box_size", &P::box_size, 1e-4, 2.0, "m", "box edge lengths"),
+      params::Number<P>("payload.height", &P::height, 1e-4, 2.0, "m", "cylinder height"),
+      params::Vector3<P>("payload.inertia", &P::inertia_diag, 0.0, 10.0, "kg m^2",
+                         "principal inertia for shape = given"),
+      params::Enum<P, Attachment>(
+          "payload.attachment", &P::attachment, {Attachment::kRigid, Attachment::kCable},
+          AttachmentName,
+          "rigid: fixed at com_offset; cable: hanging cable_length below cable_anchor"),
+      params::Vector3<P>("payload.cable_anchor", &P::cable_anchor, -1.0, 1.0, "m",
+                         "cable's top point from the platform centre (frame A)"),
+      params::Number<P>("payload.cable_length", &P::cable_length, 1e-3, 10.0, "m",
+                        "cable anchor to payload centre of mass (spring: rest length)"),
+      params::Enum<P, CableModel>(
+          "payload.cable_model", &P::cable_model,
+          {CableModel::kRigidLink, CableModel::kSpringDamper}, CableModelName,
+          "cable as a massless rigid rod (ball joint at the anchor) or a pull-only "
+          "spring-damper"),
+      params::Number<P>("payload.cable_stiffness", &P::cable_stiffness, 1e-3, 1e7, "N/m",
+                        "spring-damper cable stiffness"),
+      params::Number<P>("payload.cable_damping", &P::cable_damping, 0.0, 1e5, "N s/m",
+                        "spring-damper cable axial damping"),
+  };
+  return specs;
+}
+
 void Validate(const PayloadSpec& spec) {
-  if (!(spec.mass >= 0.0)) throw std::invalid_argument("payload.mass must be >= 0");
+  params::Check(spec, Specs());
   if (spec.mass > 0.0 && spec.mass < kMinPayloadMass) {
     // lighter, its inertia underflows (1e-320 kg gives 0 kg m^2): no body to simulate
-    char mass[32];
-    const auto end = std::to_chars(mass, mass + sizeof mass, spec.mass).ptr;  // as written
-    throw std::invalid_argument("payload.mass = " + std::string(mass, end) +
+    throw std::invalid_argument(params::KeyOf(Specs(), &PayloadSpec::mass) + " = " +
+                                FormatDouble(spec.mass) +
                                 " kg is too light to simulate: expected 0 (no payload) or at "
-                                "least 1e-06 kg");
-  }
-  if (spec.shape == Shape::kSphere || spec.shape == Shape::kCylinder) {
-    if (!(spec.radius > 0.0)) throw std::invalid_argument("payload.radius must be > 0");
-  }
-  if (spec.shape == Shape::kCylinder && !(spec.height > 0.0)) {
-    throw std::invalid_argument("payload.height must be > 0");
-  }
-  if (spec.shape == Shape::kBox && !(spec.box_size.minCoeff() > 0.0)) {
-    throw std::invalid_argument("payload.box_size must be > 0 in every axis");
+                                "least " + FormatDouble(kMinPayloadMass) + " kg");
   }
   if (spec.shape == Shape::kGiven) {
     const Eigen::Vector3d& i = spec.inertia_diag;
     const bool triangle = i.x() + i.y() >= i.z() && i.y() + i.z() >= i.x() && i.x() + i.z() >= i.y();
     if (!(i.minCoeff() > 0.0) || !triangle) {
-      throw std::invalid_argument(
-          "payload.inertia must be positive and satisfy the triangle inequality");
-    }
-  }
-  if (spec.attachment == Attachment::kCable) {
-    if (!(spec.cable_length > 0.0) || !std::isfinite(spec.cable_length)) {
-      throw std::invalid_argument("payload.cable_length must be > 0");
-    }
-    if (!spec.cable_anchor.allFinite()) {
-      throw std::invalid_argument("payload.cable_anchor must be finite");
-    }
-    if (spec.cable_model == CableModel::kSpringDamper) {
-      if (!(spec.cable_stiffness > 0.0) || !std::isfinite(spec.cable_stiffness)) {
-        throw std::invalid_argument("payload.cable_stiffness must be > 0");
-      }
-      if (!(spec.cable_damping >= 0.0) || !std::isfinite(spec.cable_damping)) {
-        throw std::invalid_argument("payload.cable_damping must be >= 0");
-      }
+      throw std::invalid_argument(params::KeyOf(Specs(), &PayloadSpec::inertia_diag) +
+                                  " must be positive and satisfy the triangle inequality "
+                                  "(with " + params::KeyOf(Specs(), &PayloadSpec::shape) +
+                                  " = given)");
     }
   }
 }
-
-namespace {
-
-// every enum value with its name, once
-template <typename E, std::size_t N>
-using NameTable = std::array<std::pair<E, const char*>, N>;
-
-constexpr NameTable<Attachment, 2> kAttachments{
-    {{Attachment::kRigid, "rigid"}, {Attachment::kCable, "cable"}}};
-constexpr NameTable<CableModel, 2> kCableModels{
-    {{CableModel::kRigidLink, "rigid_link"}, {CableModel::kSpringDamper, "spring_damper"}}};
-constexpr NameTable<Shape, 4> kShapes{{{Shape::kSphere, "sphere"},
-                                       {Shape::kBox, "box"},
-                                       {Shape::kCylinder, "cylinder"},
-                                       {Shape::kGiven, "given"}}};
-
-template <typename E, std::size_t N>
-E ParseName(const NameTable<E, N>& table, const std::string& name, const std::string& what) {
-  std::string expected;
-  for (const auto& [value, text] : table) {
-    if (name == text) return value;
-    expected += (expected.empty() ? "" : ", ") + std::string(text);
-  }
-  throw std::invalid_argument("unknown " + what + " '" + name + "' (expected " + expected + ")");
-}
-
-template <typename E, std::size_t N>
-std::string NameOf(const NameTable<E, N>& table, E value) {
-  for (const auto& [v, text] : table) {
-    if (v == value) return text;
-  }
-  return "invalid(" + std::to_string(static_cast<int>(value)) + ")";
-}
-
-}  // namespace
-
-Attachment ParseAttachment(const std::string& name) {
-  return ParseName(kAttachments, name, "payload attachment");
-}
-std::string AttachmentName(Attachment attachment) { return NameOf(kAttachments, attachment); }
-
-CableModel ParseCableModel(const std::string& name) {
-  return ParseName(kCableModels, name, "cable model");
-}
-std::string CableModelName(CableModel model) { return NameOf(kCableModels, model); }
-
-Shape ParseShape(const std::string& name) { return ParseName(kShapes, name, "payload shape"); }
-std::string ShapeName(Shape shape) { return NameOf(kShapes, shape); }
 
 }  // namespace deltabench::payloads

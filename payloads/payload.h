@@ -3,6 +3,9 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "common/enum_names.h"
+#include "common/param_spec.h"
+
 namespace deltabench::payloads {
 
 /// Shape used to derive the inertia of a payload.
@@ -55,17 +58,36 @@ Eigen::Vector3d PrincipalInertia(const PayloadSpec& spec);
 /// usable inertia (a denormal mass gives 0 kg m^2).
 inline constexpr double kMinPayloadMass = 1e-6;  // the messages say 1e-06 kg
 
-/// Throws std::invalid_argument naming the field if the spec is not physical (a mass of 0
-/// or at least kMinPayloadMass, positive sizes, a valid inertia and cable).
+/// The payload's keys (payload.mass, payload.shape, ...), each with its unit, range and help
+/// (common/param_spec.h): the one place they are declared.
+const params::SpecList<PayloadSpec>& Specs();
+
+/// Throws std::invalid_argument naming the key if the spec is not physical: a value outside
+/// its key's range (Specs), a mass that is neither 0 nor at least kMinPayloadMass, a given
+/// inertia that is not positive or breaks the triangle inequality.
 void Validate(const PayloadSpec& spec);
 
-Shape ParseShape(const std::string& name);        ///< "sphere" | "box" | "cylinder" | "given"
-std::string ShapeName(Shape shape);
+inline constexpr EnumNames<Shape, 4> kShapes{{{Shape::kSphere, "sphere"},
+                                              {Shape::kBox, "box"},
+                                              {Shape::kCylinder, "cylinder"},
+                                              {Shape::kGiven, "given"}}};
+inline constexpr EnumNames<Attachment, 2> kAttachments{
+    {{Attachment::kRigid, "rigid"}, {Attachment::kCable, "cable"}}};
+inline constexpr EnumNames<CableModel, 2> kCableModels{
+    {{CableModel::kRigidLink, "rigid_link"}, {CableModel::kSpringDamper, "spring_damper"}}};
+
+/// "sphere" | "box" | "cylinder" | "given"; throws std::invalid_argument listing the names.
+inline Shape ParseShape(const std::string& name) { return ParseName(kShapes, name, "payload shape"); }
+inline std::string ShapeName(Shape shape) { return NameOf(kShapes, shape); }
 /// "rigid" | "cable"; throws std::invalid_argument listing the names.
-Attachment ParseAttachment(const std::string& name);
-std::string AttachmentName(Attachment attachment);
+inline Attachment ParseAttachment(const std::string& name) {
+  return ParseName(kAttachments, name, "payload attachment");
+}
+inline std::string AttachmentName(Attachment attachment) { return NameOf(kAttachments, attachment); }
 /// "rigid_link" | "spring_damper"; throws std::invalid_argument listing the names.
-CableModel ParseCableModel(const std::string& name);
-std::string CableModelName(CableModel model);
+inline CableModel ParseCableModel(const std::string& name) {
+  return ParseName(kCableModels, name, "cable model");
+}
+inline std::string CableModelName(CableModel model) { return NameOf(kCableModels, model); }
 
 }  // namespace deltabench::payloads

@@ -3,6 +3,7 @@ deltabench_module(physics
     aerial_manipulator.cc
     aero_drag.cc
     config_validation.cc
+    vehicle_config.cc
     rotor_model.cc
     sensors.cc
     servo_profile.cc

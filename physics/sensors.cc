@@ -1,33 +1,36 @@
 #include "physics/sensors.h"
 
-#include <sstream>
+#include "physics/vehicle_config.h"
+
 #include <stdexcept>
 #include <string>
 
 namespace deltabench::physics {
 namespace {
 
-[[noreturn]] void Fail(const std::string& field, const std::string& what) {
-  throw std::invalid_argument(field + " " + what);
-}
+[[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument(what); }
 
-std::string Str(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+// the key of a sensor field, and of the physics step (their one spelling is in the specs)
+template <typename F>
+std::string Key(const F& field) {
+  return params::KeyOf(SensorSpecs(), field);
+}
+std::string DtKey() {
+  return params::KeyOf(VehicleSpecs(), [](auto& v) -> auto& { return v.world.dt; });
 }
 
 void CheckDt(double physics_dt) {
   if (!std::isfinite(physics_dt) || physics_dt <= 0.0) {
-    Fail("world.dt", "= " + Str(physics_dt) + " s must be positive and finite");
+    Fail(DtKey() + " = " + FormatDouble(physics_dt) + " s must be positive and finite");
   }
 }
 
-void CheckNonNegative(double value, const char* field, const char* unit) {
-  if (!std::isfinite(value) || value < 0.0) {
-    Fail(field, "= " + Str(value) + " " + unit + " must be finite and >= 0");
-  }
+// the fields of `config` (a part of SensorConfig, reached by `part`) against their keys
+template <typename Part, typename G>
+void CheckPart(const Part& config, G part) {
+  SensorConfig whole;
+  params::Field(part, whole) = config;
+  params::Check(whole, SensorSpecs());
 }
 
 Eigen::Quaterniond SmallRotation(const Eigen::Vector3d& dtheta) {
@@ -62,14 +65,15 @@ SensorConfig Noiseless(SensorConfig config) {
 std::int64_t SamplePeriodTicks(double rate_hz, double physics_dt, const char* field) {
   CheckDt(physics_dt);
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0) {
-    Fail(field, "= " + Str(rate_hz) + " Hz must be positive and finite");
+    Fail(std::string(field) + " = " + FormatDouble(rate_hz) + " Hz must be positive and finite");
   }
   const double ratio = 1.0 / (rate_hz * physics_dt);
   const double whole = std::round(ratio);
   if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * whole || whole > 1e15) {
-    Fail(field, "= " + Str(rate_hz) + " Hz does not divide the physics rate " +
-                    Str(1.0 / physics_dt) + " Hz (world.dt = " + Str(physics_dt) +
-                    " s): the sample period must be a whole number of physics ticks");
+    Fail(std::string(field) + " = " + FormatDouble(rate_hz) +
+         " Hz does not divide the physics rate " + FormatDouble(1.0 / physics_dt) + " Hz (" +
+         DtKey() + " = " + FormatDouble(physics_dt) +
+         " s): the sample period must be a whole number of physics ticks");
   }
   return static_cast<std::int64_t>(whole);
 }
@@ -83,19 +87,15 @@ Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
       initial_stream_(stream),
       stream_(stream) {
   CheckDt(physics_dt);
-  if (!std::isfinite(config.rate_hz) || config.rate_hz <= 0.0 || samples_per_tick_ > 1.0 + 1e-12) {
-    Fail("imu.rate", "= " + Str(config.rate_hz) + " Hz must be positive and at most the physics rate (1 / world.dt) " +
-                            Str(1.0 / physics_dt) + " Hz");
+  CheckPart(config, &SensorConfig::imu);
+  if (samples_per_tick_ > 1.0 + 1e-12) {
+    Fail(Key([](auto& c) -> auto& { return c.imu.rate_hz; }) + " = " +
+         FormatDouble(config.rate_hz) + " Hz must be at most the physics rate (1 / " + DtKey() +
+         ") " + FormatDouble(1.0 / physics_dt) + " Hz");
   }
   if (!std::isfinite(config.gravity) || config.gravity < 0.0) {
-    Fail("imu.gravity", "= " + Str(config.gravity) + " m/s^2 must be finite and >= 0");
+    Fail("Imu: gravity = " + FormatDouble(config.gravity) + " m/s^2 must be finite and >= 0");
   }
-  CheckNonNegative(config.accel_noise_density, "imu.accel_noise_density", "m/s^2/sqrt(Hz)");
-  CheckNonNegative(config.gyro_noise_density, "imu.gyro_noise_density", "rad/s/sqrt(Hz)");
-  CheckNonNegative(config.accel_bias_random_walk, "imu.accel_bias_random_walk", "m/s^3/sqrt(Hz)");
-  CheckNonNegative(config.gyro_bias_random_walk, "imu.gyro_bias_random_walk", "rad/s^2/sqrt(Hz)");
-  CheckNonNegative(config.accel_bias_initial_std, "imu.accel_bias_initial", "m/s^2");
-  CheckNonNegative(config.gyro_bias_initial_std, "imu.gyro_bias_initial", "rad/s");
   // the mean sample period
   const double period_s = 1.0 / config.rate_hz;
   accel_white_std_ = config.accel_noise_density / std::sqrt(period_s);
@@ -156,17 +156,13 @@ bool Imu::Sample(const TruthState& truth) {
 MotionCapture::MotionCapture(const MotionCaptureConfig& config, double physics_dt,
                              RandomStream stream)
     : config_(config),
-      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "mocap.rate")),
+      period_ticks_(SamplePeriodTicks(
+          config.rate_hz, physics_dt,
+          Key([](auto& c) -> auto& { return c.mocap.rate_hz; }).c_str())),
       initial_stream_(stream),
       stream_(stream) {
-  CheckNonNegative(config.latency, "mocap.latency", "s");
-  CheckNonNegative(config.position_noise_std, "mocap.position_noise", "m");
-  CheckNonNegative(config.attitude_noise_std, "mocap.attitude_noise", "rad");
-  CheckNonNegative(config.velocity_cutoff_hz, "mocap.velocity_cutoff", "Hz");
+  CheckPart(config, &SensorConfig::mocap);
   const double latency_ticks = std::round(config.latency / physics_dt);
-  if (latency_ticks > 1e15) {
-    Fail("mocap.latency", "= " + Str(config.latency) + " s is too large");
-  }
   latency_ticks_ = static_cast<std::int64_t>(latency_ticks);
   period_s_ = static_cast<double>(period_ticks_) * physics_dt;
   filter_alpha_ = config.velocity_cutoff_hz > 0.0
@@ -247,19 +243,26 @@ bool MotionCapture::DeliverDue(std::int64_t tick) {
 
 ServoEncoders::ServoEncoders(const EncoderConfig& config, double physics_dt, RandomStream stream)
     : config_(config),
-      period_ticks_(SamplePeriodTicks(config.rate_hz, physics_dt, "encoders.rate")),
+      period_ticks_(SamplePeriodTicks(
+          config.rate_hz, physics_dt,
+          Key([](auto& c) -> auto& { return c.encoders.rate_hz; }).c_str())),
       resolution_(0.0),
       initial_stream_(stream),
       stream_(stream) {
+  CheckPart(config, &SensorConfig::encoders);
+  // the fields no key sets
   if (config.counts_per_turn <= 0) {
-    Fail("encoders.counts_per_turn",
-         "= " + std::to_string(config.counts_per_turn) + " must be a positive integer");
+    Fail("ServoEncoders: counts_per_turn = " + std::to_string(config.counts_per_turn) +
+         " must be a positive integer");
   }
   if (!std::isfinite(config.velocity_unit) || config.velocity_unit <= 0.0) {
-    Fail("encoders.velocity_unit",
-         "= " + Str(config.velocity_unit) + " rad/s must be positive and finite");
+    Fail("ServoEncoders: velocity_unit = " + FormatDouble(config.velocity_unit) +
+         " rad/s must be positive and finite");
   }
-  CheckNonNegative(config.position_noise_std, "encoders.position_noise_std", "rad");
+  if (!std::isfinite(config.position_noise_std) || config.position_noise_std < 0.0) {
+    Fail("ServoEncoders: position_noise_std = " + FormatDouble(config.position_noise_std) +
+         " rad must be finite and >= 0");
+  }
   resolution_ = 2.0 * M_PI / static_cast<double>(config.counts_per_turn);
   Reset();
 }
@@ -337,6 +340,56 @@ void SensorSuite::Reset() {
   mocap_.Reset();
   encoders_.Reset();
   last_tick_ = -1;
+}
+
+// ---------------------------------------------------------------------------------------
+// the keys
+
+const params::SpecList<SensorConfig>& SensorSpecs() {
+  using S = SensorConfig;
+  static const params::SpecList<S> specs{
+      params::Boolean<S>("sensors.ideal", &S::ideal,
+                         "no noise, bias or quantisation on any sensor (rates and latency kept)"),
+      params::Number<S>("imu.rate", [](auto& c) -> auto& { return c.imu.rate_hz; }, 1.0, 1e5,
+                        "Hz", "IMU output rate"),
+      params::Number<S>("imu.accel_noise_density",
+                        [](auto& c) -> auto& { return c.imu.accel_noise_density; }, 0.0, 1.0,
+                        "m/s^2/sqrt(Hz)", "accelerometer white noise"),
+      params::Number<S>("imu.gyro_noise_density",
+                        [](auto& c) -> auto& { return c.imu.gyro_noise_density; }, 0.0, 1.0,
+                        "rad/s/sqrt(Hz)", "gyro white noise"),
+      params::Number<S>("imu.accel_bias_random_walk",
+                        [](auto& c) -> auto& { return c.imu.accel_bias_random_walk; }, 0.0, 1.0,
+                        "m/s^3/sqrt(Hz)", "accelerometer bias random walk"),
+      params::Number<S>("imu.gyro_bias_random_walk",
+                        [](auto& c) -> auto& { return c.imu.gyro_bias_random_walk; }, 0.0, 1.0,
+                        "rad/s^2/sqrt(Hz)", "gyro bias random walk"),
+      params::Number<S>("imu.accel_bias_initial",
+                        [](auto& c) -> auto& { return c.imu.accel_bias_initial_std; }, 0.0, 10.0,
+                        "m/s^2", "turn-on accelerometer bias (1 sigma per axis)"),
+      params::Number<S>("imu.gyro_bias_initial",
+                        [](auto& c) -> auto& { return c.imu.gyro_bias_initial_std; }, 0.0, 1.0,
+                        "rad/s", "turn-on gyro bias (1 sigma per axis)"),
+      params::Number<S>("mocap.rate", [](auto& c) -> auto& { return c.mocap.rate_hz; }, 1.0, 1e4,
+                        "Hz", "motion-capture frame rate"),
+      params::Number<S>("mocap.latency", [](auto& c) -> auto& { return c.mocap.latency; }, 0.0,
+                        1.0, "s", "motion-capture latency"),
+      params::Number<S>("mocap.position_noise",
+                        [](auto& c) -> auto& { return c.mocap.position_noise_std; }, 0.0, 1.0,
+                        "m", "position noise (1 sigma per axis)"),
+      params::Number<S>("mocap.attitude_noise",
+                        [](auto& c) -> auto& { return c.mocap.attitude_noise_std; }, 0.0, 1.0,
+                        "rad", "attitude noise (1 sigma per axis)"),
+      params::Number<S>("mocap.velocity_cutoff",
+                        [](auto& c) -> auto& { return c.mocap.velocity_cutoff_hz; }, 0.0, 1e3,
+                        "Hz", "low-pass on the differenced velocity (0: none)"),
+      params::Number<S>("encoders.rate", [](auto& c) -> auto& { return c.encoders.rate_hz; },
+                        1.0, 1e4, "Hz", "servo encoder read rate"),
+      params::Boolean<S>("encoders.quantise",
+                         [](auto& c) -> auto& { return c.encoders.quantise; },
+                         "quantise position and velocity feedback"),
+  };
+  return specs;
 }
 
 }  // namespace deltabench::physics

@@ -8,6 +8,7 @@
 
 #include "control/controller.h"
 #include "physics/truth_state.h"
+#include "common/param_spec.h"
 #include "common/random_stream.h"
 
 namespace deltabench::physics {
@@ -83,6 +84,11 @@ struct SensorConfig {
   /// latency are kept.
   bool ideal{false};
 };
+
+/// The sensors' keys (sensors.ideal, imu.*, mocap.*, encoders.rate, encoders.quantise), each
+/// with its unit, range and help (common/param_spec.h); the sensor models check their
+/// configuration against them.
+const params::SpecList<SensorConfig>& SensorSpecs();
 
 /// A copy of `config` with every noise, bias and quantisation removed (rates, latency and
 /// the velocity filter kept) and `ideal` cleared.

@@ -5,6 +5,9 @@
 #include <optional>
 #include <cmath>
 
+#include "common/enum_names.h"
+#include "common/param_spec.h"
+#include "control/delta_geometry_spec.h"
 #include "control/delta_kinematics.h"
 #include "payloads/payload.h"
 
@@ -56,6 +59,8 @@ struct ServoConfig {
 /// (12 ball joints; the platform is held level by the rods themselves). Same motion;
 /// about 1.6x the cost per step (physics_linkage_models_test compares the two).
 enum class LowerArmModel { kEquivalentRod, kTwoRods };
+inline constexpr EnumNames<LowerArmModel, 2> kLowerArmModels{
+    {{LowerArmModel::kEquivalentRod, "equivalent_rod"}, {LowerArmModel::kTwoRods, "two_rods"}}};
 
 /// The delta arm hanging under the base (model.md §2). Its total mass (0.103 kg by
 /// default) is split as below; the servo housings are rigidly part of the base body.
@@ -106,5 +111,9 @@ struct VehicleConfig {
   AeroConfig aero;
   WorldConfig world;
 };
+
+/// The keys of the vehicle (world.*, quad.*, arm.*, servo.*, aero.*, and the payload's),
+/// each with its unit, range and help: the one place they are declared (common/param_spec.h).
+const params::SpecList<VehicleConfig>& VehicleSpecs();
 
 }  // namespace deltabench::physics

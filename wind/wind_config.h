@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "common/param_spec.h"
+
 namespace deltabench::wind {
 
 /// Unit conversions used by the MIL-spec formulas.
@@ -145,13 +147,25 @@ struct WindConfig {
   GustConfig gusts;
 };
 
-/// Checks every field; throws std::invalid_argument naming the first bad one, e.g.
-/// "wind.turbulence.v_min: 0 m/s must be > 0".
+/// The wind's keys, each with its unit, range and help (common/param_spec.h): the mean wind
+/// (wind.speed, ...), the turbulence level (wind.turbulence), the turbulence's other keys
+/// (wind.turbulence_form, ...), the gusts (wind.gusts, wind.gust_rate, ...); and all of them
+/// on a WindConfig. The turbulence model has no key here: it is derived (none, or a spectrum).
+const params::SpecList<MeanWindConfig>& MeanWindSpecs();
+const params::Spec<TurbulenceConfig>& TurbulenceIntensitySpec();
+const params::SpecList<TurbulenceConfig>& TurbulenceSpecs();
+const params::SpecList<GustConfig>& GustSpecs();
+const params::SpecList<WindConfig>& WindSpecs();
+
+/// Checks every field against its key (WindSpecs) and what no single key says (the log law's
+/// reference height, ordered drawn ranges, the random gusts' window); throws
+/// std::invalid_argument naming the keys, e.g. "key 'wind.v_min' value '0': expected a
+/// number in [0.01, 50] [m/s] (out of range)".
 void Validate(const WindConfig& config);
 
 /// Name <-> enum helpers for configuration files. The Parse* functions throw
-/// std::invalid_argument naming the section and the accepted names, e.g.
-/// "wind.turbulence: unknown model 'x' (expected none, dryden, von_karman)".
+/// std::invalid_argument naming the accepted names, e.g. "unknown turbulence model 'x'
+/// (expected none, dryden, von_karman)".
 ShearModel ParseShearModel(std::string_view name);
 TurbulenceModel ParseTurbulenceModel(std::string_view name);
 TurbulenceForm ParseTurbulenceForm(std::string_view name);

@@ -73,12 +73,9 @@ void ParamTable::Apply(ScenarioConfig& config, const IniEntry& entry) const {
   try {
     p->parse(config, entry.value);
   } catch (const std::invalid_argument& e) {
-    std::string msg = entry.origin + ": key '" + entry.key + "' value '" + entry.value +
-                      "': expected " + p->expected;
-    if (!p->unit.empty()) msg += " [" + p->unit + "]";
-    const std::string detail = e.what();
-    if (!detail.empty() && detail != p->expected) msg += " (" + detail + ")";
-    throw InputError(msg, entry.key, entry.value, p->expected);
+    throw InputError(
+        entry.origin + ": " + params::Problem(entry.key, entry.value, p->expected, p->unit, e.what()),
+        entry.key, entry.value, p->expected);
   }
 }
 

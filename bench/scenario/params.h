@@ -8,50 +8,21 @@
 
 #include "bench/scenario/ini.h"
 #include "common/number_text.h"
+#include "common/param_spec.h"
 #include "bench/scenario/scenario_config.h"
 
 namespace deltabench::bench {
 
-/// The values a numeric key accepts: [lo, hi], with either end open, "(0, 1]".
-struct Range {
-  double lo{0.0};
-  double hi{0.0};
-  bool lo_open{false};
-  bool hi_open{false};
-  [[nodiscard]] bool Contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-  /// "[0, 10]", "(0, 30]"
-  [[nodiscard]] std::string Text() const {
-    return (lo_open ? "(" : "[") + FormatDouble(lo) + ", " + FormatDouble(hi) + (hi_open ? ")" : "]");
-  }
-};
+using params::Above;
+using params::Between;
+using params::Range;
 
-/// (lo, hi]: above lo, up to hi.
-inline Range Above(double lo, double hi) { return {lo, hi, true, false}; }
-/// (lo, hi): strictly between.
-inline Range Between(double lo, double hi) { return {lo, hi, true, true}; }
-
-/// One configurable parameter: its key ("quad.mass"), unit, help text, what values are
-/// accepted, and how it reads and writes a ScenarioConfig. Every key a config file,
-/// `--set`, a sweep or a randomisation can touch is one of these; there is no other way
-/// into a ScenarioConfig.
-struct Param {
-  std::string key;
-  std::string unit;      ///< "kg", "m", "rad/s", "" for dimensionless / text
-  std::string help;
-  std::string expected;  ///< "a number in [0.01, 100]", "one of: sphere, box"
-  /// The accepted values of a number, or of each component of a vector (unset for text,
-  /// choices and integers): the one place a key's range is written.
-  std::optional<Range> range;
-  /// Parses `value` into `config`; throws std::invalid_argument when the value is not
-  /// acceptable (the table adds file, line, key and `expected` to the message).
-  std::function<void(ScenarioConfig&, const std::string&)> parse;
-  /// The value in `config`, formatted so that `parse` reads back the same bits.
-  std::function<std::string(const ScenarioConfig&)> format;
-  /// For scalar numeric parameters (sweeps, randomisation): a direct reference.
-  std::function<double*(ScenarioConfig&)> scalar;
-};
+/// One configurable parameter of a scenario: its key ("quad.mass"), unit, help text, what
+/// values are accepted, and how it reads and writes a ScenarioConfig. Every key a config
+/// file, `--set`, a sweep or a randomisation can touch is one of these; there is no other
+/// way into a ScenarioConfig. Most are a module's own entries (declared beside the struct
+/// they fill, common/param_spec.h) mounted where the scenario holds that struct.
+using Param = params::Spec<ScenarioConfig>;
 
 /// The table of every parameter of a scenario.
 class ParamTable {

@@ -124,12 +124,10 @@ void* CreatePluginInstance(const PluginLibrary& library,
 }
 
 void ValidateControllerKeys(const ScenarioConfig& config) {
-  const control::ReferenceControllerConfig& rm = config.control.reference_method;
   try {
-    control::ValidateReferenceControllerConfig(rm, config.control.outer_loop_rate,
-                                               "reference_method");
+    control::ValidateControllerSettings(config.control);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("key ") + e.what() + " (`deltabench keys` lists the ranges)");
+    throw InputError(std::string(e.what()) + " (`deltabench keys` lists the ranges)");
   }
   const bool plugin = config.controller == "plugin";
   if (plugin && config.controller_plugin.empty()) {

@@ -1,6 +1,5 @@
 #include "bench/scenario/scenario.h"
 
-#include <optional>
 #include <stdexcept>
 
 #include "bench/io/errors.h"
@@ -8,8 +7,7 @@
 #include "bench/scenario/ini.h"
 #include "bench/scenario/params.h"
 #include "bench/scenario/plugin_library.h"
-#include "control/delta_kinematics.h"
-#include "payloads/payload.h"
+#include "control/trajectory.h"
 #include "physics/config_validation.h"
 
 namespace deltabench::bench {
@@ -58,55 +56,27 @@ ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::stri
 }
 
 void ValidateScenario(const ScenarioConfig& config) {
-  const physics::VehicleConfig& v = config.vehicle;
-  if (!(v.quad.omega_min < v.quad.omega_max)) {
-    throw InputError("quad.omega_min (" + FormatDouble(v.quad.omega_min) +
-                     ") must be below quad.omega_max (" + FormatDouble(v.quad.omega_max) + ")");
-  }
-  if (v.arm.enabled) {
-    const control::DeltaGeometry& g = v.arm.geometry;
-    if (!(g.q_min < g.q_max)) {
-      throw InputError("arm.q_min (" + FormatDouble(g.q_min) + ") must be below arm.q_max (" +
-                       FormatDouble(g.q_max) + ")");
-    }
-    std::optional<control::DeltaKinematics> kin;
+  // each module checks its own keys (their ranges are in its lists) and what no single key
+  // says; the message names the keys
+  const auto module = [](const auto& check, const std::string& note = "") {
     try {
-      kin.emplace(g);
+      check();
+    } catch (const params::BadValue& e) {
+      throw InputError(e.what() + note, e.key(), e.value(), e.expected());
     } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());  // names the arm.* keys
+      throw InputError(e.what() + note);
     }
-    try {
-      (void)kin->Forward(v.arm.q_initial);
-    } catch (const std::exception& e) {
-      throw InputError(std::string("arm.q_initial: ") + e.what());
-    }
-  }
-  try {
+  };
+  module([&config] { physics::ValidateVehicleConfig(config.vehicle); });
+  module([&config] {
     control::ValidateTrajectoryConfig(config.reference.base, "base_trajectory");
     control::ValidateTrajectoryConfig(config.reference.effector, "effector_trajectory");
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
-  try {
-    wind::Validate(ResolveWindConfig(config));
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
-  try {
-    payloads::Validate(v.payload);
-    physics::ValidateVehicleConfig(v);  // the physical checks (each names its keys)
-  } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
-  }
-  try {
-    estimator::Validate(ResolveEstimatorConfig(config));
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string(e.what()) +
-                     " (unset, estimator.pose_latency is mocap.latency and the noises are the "
-                     "sensors')");
-  }
+  });
+  module([&config] { wind::Validate(ResolveWindConfig(config)); });
+  module([&config] { estimator::Validate(ResolveEstimatorConfig(config)); },
+         " (unset, estimator.pose_latency is mocap.latency and the noises are the sensors')");
   (void)ResolveEvents(config);  // the [events] section: syntax and sequence
-  ValidateControllerKeys(config);  // reference_method.*, controller.plugin and [plugin]
+  ValidateControllerKeys(config);  // controller.*, px4.*, reference_method.*, [plugin]
 }
 
 }  // namespace deltabench::bench

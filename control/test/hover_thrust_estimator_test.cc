@@ -87,7 +87,7 @@ TEST(HoverThrustEstimatorTest, RejectsBadParameters) {
   EXPECT_THROW(HoverThrustEstimator(bad, 0.5, kG), std::invalid_argument);
   EXPECT_THROW(HoverThrustEstimator(HoverThrustEstimatorConfig{}, 1.2, kG), std::invalid_argument);
   try {
-    ValidateHoverThrustEstimatorConfig(bad, "px4.hte");
+    ValidateHoverThrustEstimatorConfig(bad);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("px4.hte.acc_gate"), std::string::npos);

@@ -1,12 +1,15 @@
-// One name and one range per parameter: every value a key's range accepts is accepted by
-// the modules too, unless a check across keys rejects it, and then the message names the
-// keys; every value outside the range is rejected with the key and the range that
-// `deltabench keys` prints.
+// One name and one range per parameter: every key is declared once, by the module that owns
+// the field it fills (or by the bench for the scenario's own fields), and the table reads
+// that declaration; every value a key's range accepts is accepted by the modules too, unless
+// a check across keys rejects it, and then the message names the keys; every value outside
+// the range is rejected with the key and the range that `deltabench keys` prints.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -15,6 +18,12 @@
 #include "bench/scenario/params.h"
 #include "bench/scenario/scenario.h"
 #include "common/number_text.h"
+#include "control/controller_factory.h"
+#include "control/trajectory.h"
+#include "estimator/estimator_config.h"
+#include "physics/sensors.h"
+#include "physics/vehicle_config.h"
+#include "wind/wind_config.h"
 
 namespace deltabench::bench {
 namespace {
@@ -50,6 +59,74 @@ std::string ErrorOf(const std::string& config, const std::string& set) {
     return e.what();
   }
   return "";
+}
+
+// what a module's list says of one key: its range (or what it expects, for a key without
+// one) and its unit
+struct Declared {
+  int lists{0};
+  std::string range;
+  std::string unit;
+};
+
+template <typename C>
+void Declare(std::map<std::string, Declared>* out, const params::SpecList<C>& specs) {
+  for (const params::Spec<C>& s : specs) {
+    Declared& d = (*out)[s.key];
+    ++d.lists;
+    d.range = s.range ? s.range->Text() : s.expected;
+    d.unit = s.unit;
+  }
+}
+
+TEST(KeySpecs, EveryKeyHasExactlyOneSpec) {
+  std::map<std::string, Declared> declared;
+  Declare(&declared, physics::VehicleSpecs());
+  Declare(&declared, physics::SensorSpecs());
+  Declare(&declared, control::ControllerSpecs());
+  Declare(&declared, control::TrajectorySpecs("base_trajectory", "base"));
+  Declare(&declared, control::TrajectorySpecs("effector_trajectory", "end-effector"));
+  Declare(&declared, estimator::SensorModelSpecs());
+  Declare(&declared, estimator::FilterSpecs());
+  Declare(&declared, wind::WindSpecs());
+  // the scenario's own fields, declared by the bench (bench/scenario/*_params.cc)
+  const std::set<std::string> bench_keys = {
+      "episode.duration",       "episode.seed",          "episode.name",
+      "episode.start",          "episode.settle_time",   "episode.telemetry_rate",
+      "episode.max_tilt",       "episode.max_position_error", "episode.max_speed",
+      "controller.name",        "controller.plugin",     "belief.mass",
+      "belief.payload_mass",    "belief.inertia_scale",  "belief.k_f_scale",
+      "estimator.type",         "wind.turbulence_model", "effector_trajectory.frame"};
+
+  std::set<std::string> in_table;
+  int from_modules = 0;
+  for (const Param& p : ParamTable::Scenario().params()) {
+    EXPECT_TRUE(in_table.insert(p.key).second) << p.key << " is twice in the table";
+    const auto d = declared.find(p.key);
+    if (d == declared.end()) {
+      EXPECT_EQ(bench_keys.count(p.key), 1u) << p.key << " is declared by no module and is not "
+                                             << "one of the scenario's own fields";
+      continue;
+    }
+    ++from_modules;
+    EXPECT_EQ(bench_keys.count(p.key), 0u) << p.key << " is declared by a module and the bench";
+    EXPECT_EQ(d->second.lists, 1) << p.key << " is declared by " << d->second.lists << " lists";
+    // the table reads the module's declaration: the same range (a choice may have a word
+    // more, as wind.turbulence's "none") and unit
+    const std::string& declared_range = d->second.range;
+    const std::string core = declared_range.rfind("one of: ", 0) == 0
+                                 ? declared_range.substr(std::string("one of: ").size())
+                                 : declared_range;
+    EXPECT_NE((p.range ? p.range->Text() : p.expected).find(core), std::string::npos) << p.key;
+    EXPECT_EQ(p.unit, d->second.unit) << p.key;
+  }
+  for (const auto& [key, d] : declared) {
+    EXPECT_EQ(in_table.count(key), 1u) << key << " is declared but not a key of the table";
+  }
+  for (const std::string& key : bench_keys) EXPECT_EQ(in_table.count(key), 1u) << key;
+  std::cout << "[ measured ] " << in_table.size() << " keys: " << from_modules
+            << " declared by the modules, " << in_table.size() - from_modules
+            << " by the bench\n";
 }
 
 class KeyRanges : public testing::TestWithParam<const char*> {};
