@@ -541,6 +541,189 @@ const Eigen::Vector3d kFillDir = Eigen::Vector3d(0.55, 0.35, 0.35).normalized();
 const Eigen::Vector3f kHorizon{0.955f, 0.960f, 0.968f};
 const Eigen::Vector3f kZenith{0.74f, 0.81f, 0.90f};
 
+// ---- one frame ----------------------------------------------------------------------
+
+// what the passes of one frame share: the camera's matrices and the target's size
+struct FrameView {
+  Eigen::Matrix4d view_proj_d;
+  Eigen::Matrix4f view_proj;
+  Eigen::Matrix4f inv_view_proj;
+  double scale;     // widths are given at 720 px
+  double focal_px;  // P(1,1) * (h / 2): projected size [px] of 1 m at clip w = 1
+  int width;        // px
+  int height;       // px
+};
+
+FrameView MakeFrameView(const Camera& camera, int w, int h) {
+  FrameView view{};
+  const double aspect = static_cast<double>(w) / static_cast<double>(h);
+  view.view_proj_d = camera.Projection(aspect) * camera.View();
+  view.view_proj = view.view_proj_d.cast<float>();
+  view.inv_view_proj = view.view_proj_d.inverse().cast<float>();
+  view.scale = static_cast<double>(h) / 720.0;
+  view.focal_px = camera.Projection(aspect)(1, 1) * 0.5 * static_cast<double>(h);
+  view.width = w;
+  view.height = h;
+  return view;
+}
+
+// the bodies, the wind arrow and the markers (unlit, casting no shadow)
+std::vector<DrawItem> DrawList(const Scene& scene) {
+  std::vector<DrawItem> items;
+  items.reserve(scene.bodies.size() * 2 + scene.markers.size() + 2);
+  for (const SceneBody& body : scene.bodies) AddBody(body, &items);
+  if (scene.wind) AddWindArrow(*scene.wind, &items);
+  for (const Marker& marker : scene.markers) {
+    DrawItem item = MakeItem(MeshId::kSphere, marker.p_W, Eigen::Matrix3d::Identity(),
+                             Eigen::Vector3d::Constant(marker.radius), marker.colour, 1.0f, 0.0f);
+    item.unlit = true;
+    item.caster = false;
+    items.push_back(item);
+  }
+  return items;
+}
+
+// the shadow map of one frame: off where nothing casts a shadow
+struct ShadowMap {
+  bool on{false};
+  Eigen::Matrix4f light_view_proj{Eigen::Matrix4f::Identity()};
+  double texel{0.0};
+  Eigen::AlignedBox2d footprint;  // where the shadow map can darken the ground (xy, m)
+};
+
+// the light's orthographic frustum fitted to the casters' bounds
+ShadowMap FitShadowMap(const std::vector<DrawItem>& items, double ground_z) {
+  Eigen::AlignedBox3d bounds;
+  for (const DrawItem& item : items) {
+    if (!item.caster) continue;
+    bounds.extend(item.centre - Eigen::Vector3d::Constant(item.radius));
+    bounds.extend(item.centre + Eigen::Vector3d::Constant(item.radius));
+  }
+  ShadowMap shadow;
+  shadow.on = !bounds.isEmpty();
+  if (!shadow.on) return shadow;
+  const Eigen::Vector3d c = bounds.center();
+  const double r = std::max(0.5 * bounds.diagonal().norm(), 0.05);
+  const double height_above = std::max(c.z() - ground_z, 0.0) + r;
+  const double far_clip = 2.0 * r + height_above / kLightDir.z() + 1.0;
+  const Eigen::Vector3d up =
+      std::abs(kLightDir.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  shadow.light_view_proj =
+      Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up).cast<float>();
+  shadow.texel = 1.0 / kShadowSize;
+  // the light frustum's square cross-section, cast along the light onto the ground
+  const Eigen::Vector3d f = -kLightDir;
+  const Eigen::Vector3d side = f.cross(up).normalized();
+  const Eigen::Vector3d upward = side.cross(f);
+  const double margin = 1.02 * r;  // the PCF kernel reaches a few texels beyond the square
+  for (const double a : {-1.0, 1.0}) {
+    for (const double b : {-1.0, 1.0}) {
+      const Eigen::Vector3d corner = c + margin * (a * side + b * upward);
+      const Eigen::Vector3d on_ground =
+          corner - kLightDir * ((corner.z() - ground_z) / kLightDir.z());
+      shadow.footprint.extend(on_ground.head<2>());
+    }
+  }
+  return shadow;
+}
+
+// the uniforms of the lit programs (bodies, ground): matrices, lights, fog, shadow map
+void SetLighting(GLuint p, const FrameView& view, const ShadowMap& shadow, const Camera& camera) {
+  const double fog_distance = 0.45 * camera.far_clip();
+  SetMat4(p, "u_view_proj", view.view_proj);
+  SetMat4(p, "u_light_view_proj", shadow.light_view_proj);
+  SetVec3(p, "u_eye", camera.eye());
+  SetVec3(p, "u_light_dir", kLightDir);
+  SetVec3(p, "u_fill_dir", kFillDir);
+  SetVec3(p, "u_horizon", kHorizon);
+  SetFloat(p, "u_fog_distance", fog_distance);
+  SetInt(p, "u_shadow_on", shadow.on ? 1 : 0);
+  SetFloat(p, "u_shadow_texel", shadow.texel);
+  SetInt(p, "u_shadow", 0);
+}
+
+// the ground: a square of half size far_clip around the camera target, cut into 3 x 3
+// parts at xs and ys [m]; the middle part is the shadow footprint (empty without shadows)
+struct GroundParts {
+  std::array<double, 4> xs;
+  std::array<double, 4> ys;
+};
+
+GroundParts CutGround(const Camera& camera, const ShadowMap& shadow) {
+  const double half = camera.far_clip();
+  const Eigen::Vector2d lo = camera.target().head<2>() - Eigen::Vector2d::Constant(half);
+  const Eigen::Vector2d hi = camera.target().head<2>() + Eigen::Vector2d::Constant(half);
+  Eigen::Vector2d in_lo = lo;
+  Eigen::Vector2d in_hi = lo;  // empty: no shadowed part
+  if (shadow.on && !shadow.footprint.isEmpty()) {
+    in_lo = shadow.footprint.min().cwiseMax(lo).cwiseMin(hi);
+    in_hi = shadow.footprint.max().cwiseMax(in_lo).cwiseMin(hi);
+  }
+  return {{lo.x(), in_lo.x(), in_hi.x(), hi.x()}, {lo.y(), in_lo.y(), in_hi.y(), hi.y()}};
+}
+
+// the overlay's vertices (pixel position, atlas uv; two triangles a quad): the panel
+// behind the text and the glyphs
+struct OverlayQuads {
+  std::vector<float> panel;
+  std::vector<float> glyphs;
+};
+
+void AddQuadPx(std::vector<float>* v, double x0, double y0, double x1, double y1, double u0,
+               double v0, double u1, double v1) {
+  const double corners[6][4] = {{x0, y0, u0, v0}, {x1, y0, u1, v0}, {x1, y1, u1, v1},
+                                {x0, y0, u0, v0}, {x1, y1, u1, v1}, {x0, y1, u0, v1}};
+  for (const auto& c : corners) {
+    for (double value : c) v->push_back(static_cast<float>(value));
+  }
+}
+
+// the overlay text top-left, its font scaled with the target's height h [px]
+OverlayQuads LayOutOverlay(const std::vector<std::string>& overlay, int h) {
+  const int s = std::max(1, static_cast<int>(std::lround(static_cast<double>(h) / 360.0)));
+  const int advance = (kGlyphWidth + 1) * s;
+  const int line_height = (kGlyphHeight + 4) * s;
+  const int margin = 8 * s;
+  const int pad = 5 * s;
+  std::size_t longest = 0;
+  for (const std::string& text : overlay) longest = std::max(longest, text.size());
+  OverlayQuads quads;
+  const double panel_w = static_cast<double>(longest) * advance - s + 2 * pad;
+  const double panel_h = static_cast<double>(overlay.size()) * line_height - 4 * s + 2 * pad;
+  AddQuadPx(&quads.panel, margin, margin, margin + panel_w, margin + panel_h, 0, 0, 0, 0);
+  for (std::size_t row = 0; row < overlay.size(); ++row) {
+    const std::string& text = overlay[row];
+    for (std::size_t k = 0; k < text.size(); ++k) {
+      int code = static_cast<unsigned char>(text[k]);
+      if (code < 32 || code > 126) code = '?';
+      if (code == ' ') continue;
+      const double x0 = margin + pad + static_cast<double>(k) * advance;
+      const double y0 = margin + pad + static_cast<double>(row) * line_height;
+      const double u0 = static_cast<double>(code - 32) / 95.0;
+      const double u1 = static_cast<double>(code - 31) / 95.0;
+      AddQuadPx(&quads.glyphs, x0, y0, x0 + kGlyphWidth * s, y0 + kGlyphHeight * s, u0, 0.0, u1,
+                1.0);
+    }
+  }
+  return quads;
+}
+
+// font atlas: 95 glyphs side by side, one texel per font pixel (255 where set)
+std::vector<std::uint8_t> FontAtlas() {
+  const int atlas_w = 95 * kGlyphWidth;
+  std::vector<std::uint8_t> atlas(static_cast<std::size_t>(atlas_w * kGlyphHeight), 0);
+  for (int g = 0; g < 95; ++g) {
+    for (int row = 0; row < kGlyphHeight; ++row) {
+      for (int col = 0; col < kGlyphWidth; ++col) {
+        if (GlyphPixel(static_cast<char>(32 + g), col, row)) {
+          atlas[static_cast<std::size_t>(row * atlas_w + g * kGlyphWidth + col)] = 255;
+        }
+      }
+    }
+  }
+  return atlas;
+}
+
 }  // namespace
 
 struct SceneRenderer::Gl {
@@ -561,6 +744,19 @@ struct SceneRenderer::Gl {
   GLuint font_texture{0};
   GLuint shadow_texture{0};
   GLuint shadow_fbo{0};
+
+  // the passes of Draw, in the order it runs them
+  void DrawShadowMap(const ShadowMap& shadow, const std::vector<DrawItem>& items) const;
+  void DrawGround(const Scene& scene, const Camera& camera, const FrameView& view,
+                  const ShadowMap& shadow) const;
+  void DrawBody(const DrawItem& item, const FrameView& view) const;
+  void DrawLines(const std::vector<Polyline>& lines, const FrameView& view) const;
+  void DrawSky(const Camera& camera, const FrameView& view) const;
+  void DrawTransparent(std::vector<const DrawItem*>* transparent, const Camera& camera,
+                       const FrameView& view) const;
+  void DrawOverlay(const std::vector<std::string>& overlay, int w, int h) const;
+  void DrawTextQuads(const std::vector<float>& v, bool glyph_mode, float r, float g, float b,
+                     float a) const;
 };
 
 SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
@@ -598,18 +794,9 @@ SceneRenderer::SceneRenderer() : gl_(std::make_unique<Gl>()) {
   MakeVertexArray(2, 2, &gl.text_vao, &gl.text_vbo);  // pixel position, atlas uv
   glBindVertexArray(0);
 
-  // font atlas: 95 glyphs side by side, one texel per font pixel
+  // font atlas: 95 glyphs side by side
   const int atlas_w = 95 * kGlyphWidth;
-  std::vector<std::uint8_t> atlas(static_cast<std::size_t>(atlas_w * kGlyphHeight), 0);
-  for (int g = 0; g < 95; ++g) {
-    for (int row = 0; row < kGlyphHeight; ++row) {
-      for (int col = 0; col < kGlyphWidth; ++col) {
-        if (GlyphPixel(static_cast<char>(32 + g), col, row)) {
-          atlas[static_cast<std::size_t>(row * atlas_w + g * kGlyphWidth + col)] = 255;
-        }
-      }
-    }
-  }
+  const std::vector<std::uint8_t> atlas = FontAtlas();
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl.font_texture =
       MakeTexture(GL_R8, atlas_w, kGlyphHeight, GL_RED, GL_UNSIGNED_BYTE, atlas.data(), GL_NEAREST);
@@ -651,296 +838,206 @@ SceneRenderer::~SceneRenderer() {
   glDeleteFramebuffers(1, &gl.shadow_fbo);
 }
 
-void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int target_fbo, int w,
-                         int h) {
-  Gl& gl = *gl_;
-  const double aspect = static_cast<double>(w) / static_cast<double>(h);
-  const Eigen::Matrix4d view_proj_d = camera.Projection(aspect) * camera.View();
-  const Eigen::Matrix4f view_proj = view_proj_d.cast<float>();
-  const Eigen::Matrix4f inv_view_proj = view_proj_d.inverse().cast<float>();
-  const double scale = static_cast<double>(h) / 720.0;  // widths are given at 720 px
-  const double focal_px = camera.Projection(aspect)(1, 1) * 0.5 * static_cast<double>(h);
-
-  // draw list
-  std::vector<DrawItem> items;
-  items.reserve(scene.bodies.size() * 2 + scene.markers.size() + 2);
-  for (const SceneBody& body : scene.bodies) AddBody(body, &items);
-  if (scene.wind) AddWindArrow(*scene.wind, &items);
-  for (const Marker& marker : scene.markers) {
-    DrawItem item = MakeItem(MeshId::kSphere, marker.p_W, Eigen::Matrix3d::Identity(),
-                             Eigen::Vector3d::Constant(marker.radius), marker.colour, 1.0f, 0.0f);
-    item.unlit = true;
-    item.caster = false;
-    items.push_back(item);
-  }
-
-  // shadow map fitted to the casters
-  Eigen::AlignedBox3d bounds;
+void SceneRenderer::Gl::DrawShadowMap(const ShadowMap& shadow,
+                                      const std::vector<DrawItem>& items) const {
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+  glViewport(0, 0, kShadowSize, kShadowSize);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 3.0f);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(depth_program);
+  SetMat4(depth_program, "u_light_view_proj", shadow.light_view_proj);
   for (const DrawItem& item : items) {
     if (!item.caster) continue;
-    bounds.extend(item.centre - Eigen::Vector3d::Constant(item.radius));
-    bounds.extend(item.centre + Eigen::Vector3d::Constant(item.radius));
+    SetMat4(depth_program, "u_model", item.model);
+    DrawMesh(meshes[static_cast<std::size_t>(Coarse(item.mesh))]);
   }
-  const bool shadows = !bounds.isEmpty();
-  Eigen::Matrix4f light_view_proj = Eigen::Matrix4f::Identity();
-  double shadow_texel = 0.0;
-  Eigen::AlignedBox2d footprint;  // where the shadow map can darken the ground (xy, m)
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glEnable(GL_CULL_FACE);
+}
+
+// the shadow footprint in the middle (shadowed program), the rest around it (unshadowed)
+void SceneRenderer::Gl::DrawGround(const Scene& scene, const Camera& camera, const FrameView& view,
+                                   const ShadowMap& shadow) const {
+  const GroundParts parts = CutGround(camera, shadow);
+  const std::array<double, 4>& xs = parts.xs;
+  const std::array<double, 4>& ys = parts.ys;
+  glDisable(GL_CULL_FACE);  // visible from below too
+  for (const GLuint program : {ground_unshadowed_program, ground_program}) {
+    glUseProgram(program);
+    SetLighting(program, view, shadow, camera);
+    SetFloat(program, "u_ground_z", scene.ground_z);
+    SetFloat(program, "u_spacing", std::max(scene.grid_spacing, 1e-3));
+    for (std::size_t i = 0; i < 3; ++i) {
+      for (std::size_t j = 0; j < 3; ++j) {
+        const bool middle = i == 1 && j == 1;
+        if (middle != (program == ground_program)) continue;
+        if (!(xs[i + 1] > xs[i]) || !(ys[j + 1] > ys[j])) continue;
+        glUniform4f(Loc(program, "u_rect"), static_cast<float>(xs[i]), static_cast<float>(ys[j]),
+                    static_cast<float>(xs[i + 1]), static_cast<float>(ys[j + 1]));
+        DrawMesh(quad);
+      }
+    }
+  }
+  glEnable(GL_CULL_FACE);
+}
+
+// one body with the body program (in use, its lighting set), in the tessellation its
+// size on screen asks for
+void SceneRenderer::Gl::DrawBody(const DrawItem& item, const FrameView& view) const {
+  SetMat4(body_program, "u_model", item.model);
+  SetMat3(body_program, "u_normal_matrix", item.normal_matrix);
+  SetVec3(body_program, "u_colour", item.colour);
+  SetFloat(body_program, "u_opacity", item.opacity);
+  SetFloat(body_program, "u_specular", item.specular);
+  SetInt(body_program, "u_unlit", item.unlit ? 1 : 0);
+  // projected bounding radius: radius * P(1,1) * (h / 2) / w_clip
+  const Eigen::Vector4d clip = view.view_proj_d * item.centre.homogeneous();
+  const double radius_px =
+      clip.w() > 1e-6 ? item.radius * view.focal_px / clip.w() : std::numeric_limits<double>::max();
+  DrawMesh(meshes[static_cast<std::size_t>(radius_px < kDetailPx ? Coarse(item.mesh) : item.mesh)]);
+}
+
+// a strip of segments per polyline, expanded to quads in the geometry shader
+void SceneRenderer::Gl::DrawLines(const std::vector<Polyline>& lines, const FrameView& view) const {
+  glUseProgram(line_program);
+  SetMat4(line_program, "u_view_proj", view.view_proj);
+  glUniform2f(Loc(line_program, "u_viewport"), static_cast<float>(view.width),
+              static_cast<float>(view.height));
+  glBindVertexArray(line_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(-1.0f, -4.0f);
+  glDisable(GL_CULL_FACE);
+  std::vector<float> buffer;
+  for (const Polyline& line : lines) {
+    if (line.points_W.size() < 2) continue;
+    buffer.clear();
+    double arc = 0.0;
+    for (std::size_t i = 0; i < line.points_W.size(); ++i) {
+      if (i > 0) arc += (line.points_W[i] - line.points_W[i - 1]).norm();
+      const Eigen::Vector3d& p = line.points_W[i];
+      for (double v : {p.x(), p.y(), p.z(), arc}) buffer.push_back(static_cast<float>(v));
+    }
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(buffer.size() * sizeof(float)),
+                 buffer.data(), GL_STREAM_DRAW);
+    SetVec3(line_program, "u_colour", line.colour);
+    SetInt(line_program, "u_dashed", line.dashed ? 1 : 0);
+    SetFloat(line_program, "u_dash", std::max(line.dash_length, 1e-4));
+    SetFloat(line_program, "u_half_width",
+             std::max(0.5 * static_cast<double>(line.width_px) * view.scale, 0.5));
+    SetFloat(line_program, "u_extend", line.dashed ? 0.0 : 1.0);
+    glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(line.points_W.size()));
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glEnable(GL_CULL_FACE);
+}
+
+// sky where nothing was drawn (depth still at the far plane); the vertical gradient
+// does not depend on x for a camera whose up vector is +z, so rows suffice
+void SceneRenderer::Gl::DrawSky(const Camera& camera, const FrameView& view) const {
+  constexpr int kSkyRows = 48;
+  glUseProgram(sky_program);
+  SetMat4(sky_program, "u_inv_view_proj", view.inv_view_proj);
+  SetVec3(sky_program, "u_eye", camera.eye());
+  SetVec3(sky_program, "u_horizon", kHorizon);
+  SetVec3(sky_program, "u_zenith", kZenith);
+  SetInt(sky_program, "u_rows", kSkyRows);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glBindVertexArray(empty_vao);
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 2 * (kSkyRows + 1));
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);
+}
+
+// the transparent bodies, far to near, blended, depth not written (the body program's
+// lighting still set)
+void SceneRenderer::Gl::DrawTransparent(std::vector<const DrawItem*>* transparent,
+                                        const Camera& camera, const FrameView& view) const {
+  std::stable_sort(
+      transparent->begin(), transparent->end(), [&](const DrawItem* a, const DrawItem* b) {
+        return (a->centre - camera.eye()).squaredNorm() > (b->centre - camera.eye()).squaredNorm();
+      });
+  glUseProgram(body_program);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  for (const DrawItem* item : *transparent) DrawBody(*item, view);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
+// the overlay text, top-left, on a translucent panel
+void SceneRenderer::Gl::DrawOverlay(const std::vector<std::string>& overlay, int w, int h) const {
+  const OverlayQuads quads = LayOutOverlay(overlay, h);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(text_program);
+  glUniform2f(Loc(text_program, "u_viewport"), static_cast<float>(w), static_cast<float>(h));
+  SetInt(text_program, "u_atlas", 0);
+  glBindTexture(GL_TEXTURE_2D, font_texture);
+  glBindVertexArray(text_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, text_vbo);
+  DrawTextQuads(quads.panel, false, 0.08f, 0.09f, 0.11f, 0.62f);
+  DrawTextQuads(quads.glyphs, true, 0.97f, 0.97f, 0.97f, 1.0f);
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_CULL_FACE);
+}
+
+// quads of the text program (bound, with its vertex array): glyphs from the atlas, or
+// solid, in colour (r, g, b, a)
+void SceneRenderer::Gl::DrawTextQuads(const std::vector<float>& v, bool glyph_mode, float r,
+                                      float g, float b, float a) const {
+  if (v.empty()) return;
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
+               GL_STREAM_DRAW);
+  SetInt(text_program, "u_glyphs", glyph_mode ? 1 : 0);
+  glUniform4f(Loc(text_program, "u_colour"), r, g, b, a);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size() / 4));
+}
+
+void SceneRenderer::Draw(const Scene& scene, const Camera& camera, unsigned int target_fbo, int w,
+                         int h) {
+  const Gl& gl = *gl_;
+  const FrameView view = MakeFrameView(camera, w, h);
+  const std::vector<DrawItem> items = DrawList(scene);
+  const ShadowMap shadow = FitShadowMap(items, scene.ground_z);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  if (shadows) {
-    const Eigen::Vector3d c = bounds.center();
-    const double r = std::max(0.5 * bounds.diagonal().norm(), 0.05);
-    const double height_above = std::max(c.z() - scene.ground_z, 0.0) + r;
-    const double far_clip = 2.0 * r + height_above / kLightDir.z() + 1.0;
-    const Eigen::Vector3d up =
-        std::abs(kLightDir.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
-    light_view_proj =
-        Ortho(r, 0.01, far_clip + r) * LookAt(c + kLightDir * (r + 0.01), c, up).cast<float>();
-    shadow_texel = 1.0 / kShadowSize;
-    // the light frustum's square cross-section, cast along the light onto the ground
-    const Eigen::Vector3d f = -kLightDir;
-    const Eigen::Vector3d side = f.cross(up).normalized();
-    const Eigen::Vector3d upward = side.cross(f);
-    const double margin = 1.02 * r;  // the PCF kernel reaches a few texels beyond the square
-    for (const double a : {-1.0, 1.0}) {
-      for (const double b : {-1.0, 1.0}) {
-        const Eigen::Vector3d corner = c + margin * (a * side + b * upward);
-        const Eigen::Vector3d on_ground =
-            corner - kLightDir * ((corner.z() - scene.ground_z) / kLightDir.z());
-        footprint.extend(on_ground.head<2>());
-      }
-    }
-    glBindFramebuffer(GL_FRAMEBUFFER, gl.shadow_fbo);
-    glViewport(0, 0, kShadowSize, kShadowSize);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.5f, 3.0f);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(gl.depth_program);
-    SetMat4(gl.depth_program, "u_light_view_proj", light_view_proj);
-    for (const DrawItem& item : items) {
-      if (!item.caster) continue;
-      SetMat4(gl.depth_program, "u_model", item.model);
-      DrawMesh(gl.meshes[static_cast<std::size_t>(Coarse(item.mesh))]);
-    }
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    glEnable(GL_CULL_FACE);
-  }
+  if (shadow.on) gl.DrawShadowMap(shadow, items);
 
   // main pass
   glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target_fbo));
   glViewport(0, 0, w, h);
   glClearColor(kHorizon.x(), kHorizon.y(), kHorizon.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  const double fog_distance = 0.45 * camera.far_clip();
-  const auto set_lighting = [&](GLuint p) {
-    SetMat4(p, "u_view_proj", view_proj);
-    SetMat4(p, "u_light_view_proj", light_view_proj);
-    SetVec3(p, "u_eye", camera.eye());
-    SetVec3(p, "u_light_dir", kLightDir);
-    SetVec3(p, "u_fill_dir", kFillDir);
-    SetVec3(p, "u_horizon", kHorizon);
-    SetFloat(p, "u_fog_distance", fog_distance);
-    SetInt(p, "u_shadow_on", shadows ? 1 : 0);
-    SetFloat(p, "u_shadow_texel", shadow_texel);
-    SetInt(p, "u_shadow", 0);
-  };
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, gl.shadow_texture);
-
-  if (scene.ground) {
-    // a square of half size far_clip around the camera target, cut into 3 x 3 parts: the
-    // shadow footprint in the middle (shadowed program), the rest around it (unshadowed)
-    const double half = camera.far_clip();
-    const Eigen::Vector2d lo = camera.target().head<2>() - Eigen::Vector2d::Constant(half);
-    const Eigen::Vector2d hi = camera.target().head<2>() + Eigen::Vector2d::Constant(half);
-    Eigen::Vector2d in_lo = lo;
-    Eigen::Vector2d in_hi = lo;  // empty: no shadowed part
-    if (shadows && !footprint.isEmpty()) {
-      in_lo = footprint.min().cwiseMax(lo).cwiseMin(hi);
-      in_hi = footprint.max().cwiseMax(in_lo).cwiseMin(hi);
-    }
-    const std::array<double, 4> xs{lo.x(), in_lo.x(), in_hi.x(), hi.x()};
-    const std::array<double, 4> ys{lo.y(), in_lo.y(), in_hi.y(), hi.y()};
-    glDisable(GL_CULL_FACE);  // visible from below too
-    for (const GLuint program : {gl.ground_unshadowed_program, gl.ground_program}) {
-      glUseProgram(program);
-      set_lighting(program);
-      SetFloat(program, "u_ground_z", scene.ground_z);
-      SetFloat(program, "u_spacing", std::max(scene.grid_spacing, 1e-3));
-      for (std::size_t i = 0; i < 3; ++i) {
-        for (std::size_t j = 0; j < 3; ++j) {
-          const bool middle = i == 1 && j == 1;
-          if (middle != (program == gl.ground_program)) continue;
-          if (!(xs[i + 1] > xs[i]) || !(ys[j + 1] > ys[j])) continue;
-          glUniform4f(Loc(program, "u_rect"), static_cast<float>(xs[i]), static_cast<float>(ys[j]),
-                      static_cast<float>(xs[i + 1]), static_cast<float>(ys[j + 1]));
-          DrawMesh(gl.quad);
-        }
-      }
-    }
-    glEnable(GL_CULL_FACE);
-  }
+  if (scene.ground) gl.DrawGround(scene, camera, view, shadow);
 
   glUseProgram(gl.body_program);
-  set_lighting(gl.body_program);
-  const auto draw_item = [&](const DrawItem& item) {
-    SetMat4(gl.body_program, "u_model", item.model);
-    SetMat3(gl.body_program, "u_normal_matrix", item.normal_matrix);
-    SetVec3(gl.body_program, "u_colour", item.colour);
-    SetFloat(gl.body_program, "u_opacity", item.opacity);
-    SetFloat(gl.body_program, "u_specular", item.specular);
-    SetInt(gl.body_program, "u_unlit", item.unlit ? 1 : 0);
-    // projected bounding radius: radius * P(1,1) * (h / 2) / w_clip
-    const Eigen::Vector4d clip = view_proj_d * item.centre.homogeneous();
-    const double radius_px =
-        clip.w() > 1e-6 ? item.radius * focal_px / clip.w() : std::numeric_limits<double>::max();
-    DrawMesh(
-        gl.meshes[static_cast<std::size_t>(radius_px < kDetailPx ? Coarse(item.mesh) : item.mesh)]);
-  };
+  SetLighting(gl.body_program, view, shadow, camera);
   std::vector<const DrawItem*> transparent;
   for (const DrawItem& item : items) {
     if (item.opacity < 1.0f) {
       transparent.push_back(&item);
     } else {
-      draw_item(item);
+      gl.DrawBody(item, view);
     }
   }
-
-  // lines: a strip of segments per polyline, expanded to quads in the geometry shader
-  if (!scene.lines.empty()) {
-    glUseProgram(gl.line_program);
-    SetMat4(gl.line_program, "u_view_proj", view_proj);
-    glUniform2f(Loc(gl.line_program, "u_viewport"), static_cast<float>(w), static_cast<float>(h));
-    glBindVertexArray(gl.line_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, gl.line_vbo);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(-1.0f, -4.0f);
-    glDisable(GL_CULL_FACE);
-    std::vector<float> buffer;
-    for (const Polyline& line : scene.lines) {
-      if (line.points_W.size() < 2) continue;
-      buffer.clear();
-      double arc = 0.0;
-      for (std::size_t i = 0; i < line.points_W.size(); ++i) {
-        if (i > 0) arc += (line.points_W[i] - line.points_W[i - 1]).norm();
-        const Eigen::Vector3d& p = line.points_W[i];
-        for (double v : {p.x(), p.y(), p.z(), arc}) buffer.push_back(static_cast<float>(v));
-      }
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(buffer.size() * sizeof(float)),
-                   buffer.data(), GL_STREAM_DRAW);
-      SetVec3(gl.line_program, "u_colour", line.colour);
-      SetInt(gl.line_program, "u_dashed", line.dashed ? 1 : 0);
-      SetFloat(gl.line_program, "u_dash", std::max(line.dash_length, 1e-4));
-      SetFloat(gl.line_program, "u_half_width",
-               std::max(0.5 * static_cast<double>(line.width_px) * scale, 0.5));
-      SetFloat(gl.line_program, "u_extend", line.dashed ? 0.0 : 1.0);
-      glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(line.points_W.size()));
-    }
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    glEnable(GL_CULL_FACE);
-  }
-
-  // sky where nothing was drawn (depth still at the far plane); the vertical gradient
-  // does not depend on x for a camera whose up vector is +z, so rows suffice
-  {
-    constexpr int kSkyRows = 48;
-    glUseProgram(gl.sky_program);
-    SetMat4(gl.sky_program, "u_inv_view_proj", inv_view_proj);
-    SetVec3(gl.sky_program, "u_eye", camera.eye());
-    SetVec3(gl.sky_program, "u_horizon", kHorizon);
-    SetVec3(gl.sky_program, "u_zenith", kZenith);
-    SetInt(gl.sky_program, "u_rows", kSkyRows);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_FALSE);
-    glDisable(GL_CULL_FACE);
-    glBindVertexArray(gl.empty_vao);
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 2 * (kSkyRows + 1));
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
-    glEnable(GL_CULL_FACE);
-  }
-
-  // transparent bodies, far to near, blended, depth not written
-  if (!transparent.empty()) {
-    std::stable_sort(transparent.begin(), transparent.end(),
-                     [&](const DrawItem* a, const DrawItem* b) {
-                       return (a->centre - camera.eye()).squaredNorm() >
-                              (b->centre - camera.eye()).squaredNorm();
-                     });
-    glUseProgram(gl.body_program);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    for (const DrawItem* item : transparent) draw_item(*item);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-  }
-
-  // overlay text, top-left, on a translucent panel
-  if (!scene.overlay.empty()) {
-    const int s = std::max(1, static_cast<int>(std::lround(static_cast<double>(h) / 360.0)));
-    const int advance = (kGlyphWidth + 1) * s;
-    const int line_height = (kGlyphHeight + 4) * s;
-    const int margin = 8 * s;
-    const int pad = 5 * s;
-    std::size_t longest = 0;
-    for (const std::string& text : scene.overlay) longest = std::max(longest, text.size());
-    std::vector<float> panel;
-    const auto quad_px = [](std::vector<float>* v, double x0, double y0, double x1, double y1,
-                            double u0, double v0, double u1, double v1) {
-      const double corners[6][4] = {{x0, y0, u0, v0}, {x1, y0, u1, v0}, {x1, y1, u1, v1},
-                                    {x0, y0, u0, v0}, {x1, y1, u1, v1}, {x0, y1, u0, v1}};
-      for (const auto& c : corners) {
-        for (double value : c) v->push_back(static_cast<float>(value));
-      }
-    };
-    const double panel_w = static_cast<double>(longest) * advance - s + 2 * pad;
-    const double panel_h =
-        static_cast<double>(scene.overlay.size()) * line_height - 4 * s + 2 * pad;
-    quad_px(&panel, margin, margin, margin + panel_w, margin + panel_h, 0, 0, 0, 0);
-    std::vector<float> glyphs;
-    for (std::size_t row = 0; row < scene.overlay.size(); ++row) {
-      const std::string& text = scene.overlay[row];
-      for (std::size_t k = 0; k < text.size(); ++k) {
-        int code = static_cast<unsigned char>(text[k]);
-        if (code < 32 || code > 126) code = '?';
-        if (code == ' ') continue;
-        const double x0 = margin + pad + static_cast<double>(k) * advance;
-        const double y0 = margin + pad + static_cast<double>(row) * line_height;
-        const double u0 = static_cast<double>(code - 32) / 95.0;
-        const double u1 = static_cast<double>(code - 31) / 95.0;
-        quad_px(&glyphs, x0, y0, x0 + kGlyphWidth * s, y0 + kGlyphHeight * s, u0, 0.0, u1, 1.0);
-      }
-    }
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glUseProgram(gl.text_program);
-    glUniform2f(Loc(gl.text_program, "u_viewport"), static_cast<float>(w), static_cast<float>(h));
-    SetInt(gl.text_program, "u_atlas", 0);
-    glBindTexture(GL_TEXTURE_2D, gl.font_texture);
-    glBindVertexArray(gl.text_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, gl.text_vbo);
-    const auto draw_quads = [&](const std::vector<float>& v, bool glyph_mode, float r, float g,
-                                float b, float a) {
-      if (v.empty()) return;
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
-                   GL_STREAM_DRAW);
-      SetInt(gl.text_program, "u_glyphs", glyph_mode ? 1 : 0);
-      glUniform4f(Loc(gl.text_program, "u_colour"), r, g, b, a);
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size() / 4));
-    };
-    draw_quads(panel, false, 0.08f, 0.09f, 0.11f, 0.62f);
-    draw_quads(glyphs, true, 0.97f, 0.97f, 0.97f, 1.0f);
-    glDisable(GL_BLEND);
-    glEnable(GL_DEPTH_TEST);
-    glEnable(GL_CULL_FACE);
-  }
+  if (!scene.lines.empty()) gl.DrawLines(scene.lines, view);
+  gl.DrawSky(camera, view);
+  if (!transparent.empty()) gl.DrawTransparent(&transparent, camera, view);
+  if (!scene.overlay.empty()) gl.DrawOverlay(scene.overlay, w, h);
   glBindVertexArray(0);
   CheckGl("render");
 }
