@@ -32,6 +32,20 @@ Eigen::Matrix3d FrameFromX(const Eigen::Vector3d& x, const Eigen::Vector3d& y_hi
   return R;
 }
 
+Eigen::Vector3f TrajectoryColour(TrajectoryKind kind) {
+  switch (kind) {
+    case TrajectoryKind::kBaseReference:
+      return {0.30f, 0.36f, 0.48f};
+    case TrajectoryKind::kBaseActual:
+      return {0.10f, 0.35f, 0.78f};
+    case TrajectoryKind::kEffectorReference:
+      return {0.55f, 0.30f, 0.16f};
+    case TrajectoryKind::kEffectorActual:
+      return {0.90f, 0.36f, 0.08f};
+  }
+  return {0.1f, 0.1f, 0.1f};
+}
+
 }  // namespace
 
 SceneBuilder::SceneBuilder(const physics::VehicleConfig& config, const VehicleStyle& style)
@@ -208,28 +222,14 @@ int SceneBuilder::AddVehicle(const std::vector<physics::BodyPose>& poses) {
 
 void SceneBuilder::AddTrajectory(const std::vector<Eigen::Vector3d>& points_W,
                                  TrajectoryKind kind) {
+  // references dashed and thinner than the flown paths
+  const bool reference =
+      kind == TrajectoryKind::kBaseReference || kind == TrajectoryKind::kEffectorReference;
   Polyline line;
   line.points_W = points_W;
-  switch (kind) {
-    case TrajectoryKind::kBaseReference:
-      line.colour = {0.30f, 0.36f, 0.48f};
-      line.dashed = true;
-      line.width_px = 2.0f;
-      break;
-    case TrajectoryKind::kBaseActual:
-      line.colour = {0.10f, 0.35f, 0.78f};
-      line.width_px = 2.6f;
-      break;
-    case TrajectoryKind::kEffectorReference:
-      line.colour = {0.55f, 0.30f, 0.16f};
-      line.dashed = true;
-      line.width_px = 2.0f;
-      break;
-    case TrajectoryKind::kEffectorActual:
-      line.colour = {0.90f, 0.36f, 0.08f};
-      line.width_px = 2.6f;
-      break;
-  }
+  line.colour = TrajectoryColour(kind);
+  line.dashed = reference;
+  line.width_px = reference ? 2.0f : 2.6f;
   scene_.lines.push_back(std::move(line));
 }
 
