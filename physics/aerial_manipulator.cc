@@ -293,6 +293,65 @@ struct BallJoint {
   BallJointConstraint* constraint{nullptr};
 };
 
+// inertia of a point mass m at r about the origin [kg m^2]
+Eigen::Matrix3d PointInertia(double m, const Eigen::Vector3d& r) {
+  return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+}
+
+// the principal moments of `inertia` and, where it has off-diagonal terms, its principal
+// axes `R` (right-handed); otherwise R is left as it is and the moments are the diagonal
+void PrincipalAxes(const Eigen::Matrix3d& inertia, Eigen::Matrix3d* R, Eigen::Vector3d* moments) {
+  *moments = inertia.diagonal();
+  const double off_diagonal =
+      std::max({std::abs(inertia(0, 1)), std::abs(inertia(0, 2)), std::abs(inertia(1, 2))});
+  if (off_diagonal > 1e-12 * inertia.trace()) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
+    *R = eig.eigenvectors();
+    if (R->determinant() < 0.0) R->col(2) = -R->col(2);
+    *moments = eig.eigenvalues();
+  }
+}
+
+// the base's pose at t = 0 and A's mount on it: points given in A to W
+struct StartPose {
+  Eigen::Matrix3d R_WB0;
+  Eigen::Vector3d p_WB0;
+  Eigen::Vector3d mount_B;
+  [[nodiscard]] Eigen::Vector3d ToWorld(const Eigen::Vector3d& p_A) const {
+    return p_WB0 + R_WB0 * (mount_B + p_A);
+  }
+};
+
+// one leg of the delta at t = 0, in A
+struct LegPose {
+  int i{0};
+  Eigen::Vector3d radial;
+  Eigen::Vector3d tangent;  // the hinge axis
+  Eigen::Vector3d shoulder;
+  Eigen::Vector3d elbow;
+  Eigen::Vector3d joint;  // the lower arm's end on the platform
+  // upper arm: local x from shoulder to elbow, local y along the hinge axis; its centre
+  Eigen::Matrix3d R_AU;
+  Eigen::Vector3d com_U;
+};
+
+LegPose LegAtStart(const control::DeltaKinematics& kinematics, int i, double q_i,
+                   const Eigen::Vector3d& p_AE) {
+  LegPose leg;
+  leg.i = i;
+  const double phi = control::DeltaKinematics::Azimuth(i);
+  leg.radial = Eigen::Vector3d{std::cos(phi), std::sin(phi), 0.0};
+  leg.tangent = Eigen::Vector3d{-std::sin(phi), std::cos(phi), 0.0};
+  leg.shoulder = kinematics.Shoulder(i);
+  leg.elbow = kinematics.Elbow(i, q_i);
+  leg.joint = kinematics.PlatformJoint(i, p_AE);
+  leg.R_AU.col(0) = (leg.elbow - leg.shoulder).normalized();
+  leg.R_AU.col(1) = leg.tangent;
+  leg.R_AU.col(2) = leg.R_AU.col(0).cross(leg.tangent);
+  leg.com_U = 0.5 * (leg.shoulder + leg.elbow);
+  return leg;
+}
+
 }  // namespace
 
 struct AerialManipulator::Impl {
@@ -303,6 +362,17 @@ struct AerialManipulator::Impl {
   Impl& operator=(const Impl&) = delete;
 
   void Build();
+  // Build's parts: the base's mass (the quadrotor and the servo housings) about B's origin,
+  // its principal axes R_BC, returning its principal moments; the masses and hover speed;
+  // the world; the ground and the anchor; the arm at q_initial (returns p_AE at t = 0)
+  Eigen::Vector3d SetBaseMassProperties();
+  void SetMasses();
+  void MakeWorld();
+  void AddGroundAndAnchor();
+  Eigen::Vector3d AddArm(const StartPose& start);
+  void AddHinge(const LegPose& leg, btRigidBody* upper);
+  void AddLowerArm(const LegPose& leg, btRigidBody* upper, btCollisionShape* link_shape,
+                   const StartPose& start, const Eigen::Vector3d& p_AE0);
   btRigidBody* AddBody(const std::string& name, BodyKind kind, double mass,
                        const Eigen::Vector3d& inertia, btCollisionShape* shape,
                        const Eigen::Matrix3d& R_W, const Eigen::Vector3d& p_W, int group, int mask,
@@ -323,6 +393,13 @@ struct AerialManipulator::Impl {
     return ToEigen(base->getWorldTransform().getBasis()) * R_BC.transpose();
   }
   void ApplyForces();
+  void FindWind(const std::array<Eigen::Vector3d, 4>& r_rotor_W, const Eigen::Vector3d& v_WB);
+  Eigen::Vector3d ApplyRotorForces(const Eigen::Matrix3d& R,
+                                   const std::array<Eigen::Vector3d, 4>& r_rotor_W,
+                                   const Eigen::Vector3d& v_WB, const Eigen::Vector3d& omega_W);
+  void ApplyLinkDrag(Eigen::Vector3d* aero);
+  [[nodiscard]] Eigen::Vector3d LinkDrag(const Body& b, const Eigen::Vector3d& v_air) const;
+  void AdvanceServos();
   void ApplyCableForces();
   // frame of a point p_M given in A's axes from the payload mount (platform centre, or the
   // arm base without an arm), in the mount body's local frame
@@ -350,6 +427,9 @@ struct AerialManipulator::Impl {
   void UpdatePayloadState();
   void UpdateState(const Eigen::Vector3d& v_prev, const Eigen::Vector3d& omega_prev,
                    bool differentiate);
+  void UpdateServoState(bool differentiate);
+  void UpdatePlatformState(const Eigen::Matrix3d& R);
+  [[nodiscard]] bool GroundContact() const;
 
   VehicleConfig config;
   wind::WindField* wind;
@@ -451,21 +531,57 @@ void AerialManipulator::Impl::AddConstraint(btTypedConstraint* c) {
 }
 
 void AerialManipulator::Impl::Build() {
-  const QuadrotorConfig& quad = config.quad;
   const ArmConfig& arm = config.arm;
   const payloads::PayloadSpec& spec = config.payload;
-  const bool arm_on = arm.enabled;
-  const bool payload_on = spec.mass > 0.0;
-  const double dt = config.world.dt;
-
-  if (arm_on) {
+  if (arm.enabled) {
     kinematics.emplace(arm.geometry);
-    for (int i = 0; i < 3; ++i) servos.emplace_back(arm.servo, dt);
+    for (int i = 0; i < 3; ++i) servos.emplace_back(arm.servo, config.world.dt);
   }
-  const control::DeltaGeometry& g = arm.geometry;
+  const Eigen::Vector3d I_C = SetBaseMassProperties();
+  SetMasses();
+  MakeWorld();
+  AddGroundAndAnchor();
 
-  // base mass properties: the quadrotor's own mass is placed so that the combined centre of
-  // mass (quadrotor + servo housings at the shoulders) is B's origin
+  // base
+  const StartPose start{config.world.initial_attitude
+                            ? config.world.initial_attitude->normalized().toRotationMatrix()
+                            : Eigen::AngleAxisd(config.world.initial_yaw, Eigen::Vector3d::UnitZ())
+                                  .toRotationMatrix(),
+                        config.world.initial_position, arm.mount_B};
+  const QuadrotorConfig& quad = config.quad;
+  auto* box = new btBoxShape(ToBt(0.5 * quad.collision_box));
+  box->setMargin(std::min(kBoxMargin, 0.25 * quad.collision_box.minCoeff()));
+  Own(box);
+  base = AddBody("base", BodyKind::kBase, base_mass, I_C, box, start.R_WB0 * R_BC, start.p_WB0,
+                 kGroupBase, config.world.ground ? kGroupGround : 0);
+
+  mount_parent = base;
+  Eigen::Vector3d p_AM0 = Eigen::Vector3d::Zero();  // payload mount point in A at t = 0
+  if (arm.enabled) {
+    p_AM0 = AddArm(start);
+    mount_parent = platform;
+  }
+
+  // payload: its own body, fixed to the platform (or to the base without an arm) or on a
+  // cable, at rest
+  if (spec.mass > 0.0) {
+    const bool cable = spec.attachment == payloads::Attachment::kCable;
+    Eigen::Vector3d p_W = start.ToWorld(p_AM0 + spec.com_offset);
+    if (cable) {
+      p_W = start.ToWorld(p_AM0 + spec.cable_anchor) - spec.cable_length * Eigen::Vector3d::UnitZ();
+    }
+    AddPayload(spec, MakeTransform(start.R_WB0, p_W), btVector3(0, 0, 0), btVector3(0, 0, 0));
+  }
+
+  state.motor_command = rotors.command();
+  state.motor_omega = rotors.omega();
+  UpdateState(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), false);
+}
+
+Eigen::Vector3d AerialManipulator::Impl::SetBaseMassProperties() {
+  const QuadrotorConfig& quad = config.quad;
+  const ArmConfig& arm = config.arm;
+  const bool arm_on = arm.enabled;
   std::array<Eigen::Vector3d, 3> servo_B;
   Eigen::Vector3d servo_sum = Eigen::Vector3d::Zero();
   const double m_servo = arm_on ? arm.servo_mass : 0.0;
@@ -476,37 +592,32 @@ void AerialManipulator::Impl::Build() {
   }
   const Eigen::Vector3d d_B = -(m_servo / quad.mass) * servo_sum;
   base_mass = quad.mass + 3.0 * m_servo;
-  const auto point_inertia = [](double m, const Eigen::Vector3d& r) -> Eigen::Matrix3d {
-    return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-  };
   Eigen::Matrix3d I_B = quad.inertia_diag.asDiagonal();
-  I_B += point_inertia(quad.mass, d_B);
-  for (int i = 0; i < 3; ++i) I_B += point_inertia(m_servo, servo_B[i]);
-  Eigen::Vector3d I_C = I_B.diagonal();
-  const double off_diagonal =
-      std::max({std::abs(I_B(0, 1)), std::abs(I_B(0, 2)), std::abs(I_B(1, 2))});
-  if (off_diagonal > 1e-12 * I_B.trace()) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I_B);
-    R_BC = eig.eigenvectors();
-    if (R_BC.determinant() < 0.0) R_BC.col(2) = -R_BC.col(2);
-    I_C = eig.eigenvalues();
-  }
+  I_B += PointInertia(quad.mass, d_B);
+  for (int i = 0; i < 3; ++i) I_B += PointInertia(m_servo, servo_B[i]);
+  Eigen::Vector3d I_C;
+  PrincipalAxes(I_B, &R_BC, &I_C);
+  return I_C;
+}
 
-  // masses and hover speed
+void AerialManipulator::Impl::SetMasses() {
+  const ArmConfig& arm = config.arm;
   total_mass = base_mass;
-  if (arm_on) {
+  if (arm.enabled) {
     total_mass += 3.0 * arm.upper_arm_mass + 6.0 * arm.rod_mass + arm.platform_mass;
   }
   vehicle_mass = total_mass;
-  if (payload_on) total_mass += spec.mass;
-  hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * quad.k_f));
+  if (config.payload.mass > 0.0) total_mass += config.payload.mass;
+  hover_omega = std::sqrt(total_mass * config.world.gravity / (4.0 * config.quad.k_f));
   drag_mass = total_mass;
   drag_hover_omega = hover_omega;
+}
 
-  // world: MLCP with the Dantzig solver; no split impulse (it would solve a second LCP)
-  // small pools: the world has a handful of contact pairs at most (base, payloads and the
-  // ground; Bullet allocates beyond a pool when one runs out), and the default pools of 4096
-  // manifolds and algorithms cost about 1 ms of allocation and page faults per world
+// MLCP with the Dantzig solver; no split impulse (it would solve a second LCP). Small
+// pools: the world has a handful of contact pairs at most (base, payloads and the ground;
+// Bullet allocates beyond a pool when one runs out), and the default pools of 4096
+// manifolds and algorithms cost about 1 ms of allocation and page faults per world.
+void AerialManipulator::Impl::MakeWorld() {
   btDefaultCollisionConstructionInfo pools;
   pools.m_defaultMaxPersistentManifoldPoolSize = 32;
   pools.m_defaultMaxCollisionAlgorithmPoolSize = 32;
@@ -525,8 +636,10 @@ void AerialManipulator::Impl::Build() {
   // gap of a tumbling vehicle (8 rad/s) from 26 to 6 um with the exact MLCP solve
   info.m_erp = 0.8;
   info.m_numIterations = 50;  // only used by the iterative fallback
+}
 
-  // ground plane and the anchor that holds the base on request
+// the ground plane (if any) and the anchor that holds the base on request
+void AerialManipulator::Impl::AddGroundAndAnchor() {
   if (config.world.ground) {
     btCollisionShape* plane = Own(new btStaticPlaneShape(btVector3(0.0, 0.0, 1.0), 0.0));
     ground = AddBody("ground", BodyKind::kBase, 0.0, Eigen::Vector3d::Zero(), plane,
@@ -536,140 +649,108 @@ void AerialManipulator::Impl::Build() {
   btCollisionShape* point = Own(new btSphereShape(0.001));
   anchor = AddBody("anchor", BodyKind::kBase, 0.0, Eigen::Vector3d::Zero(), point,
                    Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0, 0);
+}
 
-  // base
-  const Eigen::Matrix3d R_WB0 =
-      config.world.initial_attitude
-          ? config.world.initial_attitude->normalized().toRotationMatrix()
-          : Eigen::AngleAxisd(config.world.initial_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d p_WB0 = config.world.initial_position;
-  auto* box = new btBoxShape(ToBt(0.5 * quad.collision_box));
-  box->setMargin(std::min(kBoxMargin, 0.25 * quad.collision_box.minCoeff()));
-  Own(box);
-  base = AddBody("base", BodyKind::kBase, base_mass, I_C, box, R_WB0 * R_BC, p_WB0, kGroupBase,
-                 config.world.ground ? kGroupGround : 0);
+Eigen::Vector3d AerialManipulator::Impl::AddArm(const StartPose& start) {
+  const ArmConfig& arm = config.arm;
+  const control::DeltaGeometry& g = arm.geometry;
+  const Eigen::Vector3d& q0 = arm.q_initial;
+  const Eigen::Vector3d p_AE0 = kinematics->Forward(q0);
+  const double link_d = arm.link_diameter;
+  btCollisionShape* link_shape = Own(new btSphereShape(0.5 * link_d));
 
-  // pose of a point / frame given in A
-  const auto to_world = [&](const Eigen::Vector3d& p_A) -> Eigen::Vector3d {
-    return p_WB0 + R_WB0 * (arm.mount_B + p_A);
-  };
-  mount_parent = base;
-  Eigen::Vector3d p_AM0 = Eigen::Vector3d::Zero();  // payload mount point in A at t = 0
+  // moving platform: a disc in A's axes at p_AE
+  const double r = g.effector_radius;
+  const double t_p = arm.platform_thickness;
+  const double m_p = arm.platform_mass;
+  const Eigen::Vector3d I_p{m_p * (3.0 * r * r + t_p * t_p) / 12.0,
+                            m_p * (3.0 * r * r + t_p * t_p) / 12.0, 0.5 * m_p * r * r};
+  platform = AddBody("platform", BodyKind::kPlatform, m_p, I_p, link_shape, start.R_WB0,
+                     start.ToWorld(p_AE0), 0, 0);
+  platform_body = bodies.size() - 1;
+  platform_shape = link_shape;
+  platform_inertia = I_p;
 
-  if (arm_on) {
-    const Eigen::Vector3d& q0 = arm.q_initial;
-    const Eigen::Vector3d p_AE0 = kinematics->Forward(q0);
-    const double w = arm.parallelogram_width;
-    const double link_d = arm.link_diameter;
-    btCollisionShape* link_shape = Own(new btSphereShape(0.5 * link_d));
-
-    // moving platform: a disc in A's axes at p_AE
-    const double r = g.effector_radius;
-    const double t_p = arm.platform_thickness;
-    const double m_p = arm.platform_mass;
-    const Eigen::Vector3d I_p{m_p * (3.0 * r * r + t_p * t_p) / 12.0,
-                              m_p * (3.0 * r * r + t_p * t_p) / 12.0, 0.5 * m_p * r * r};
-    platform = AddBody("platform", BodyKind::kPlatform, m_p, I_p, link_shape, R_WB0,
-                       to_world(p_AE0), 0, 0);
-    platform_body = bodies.size() - 1;
-    platform_shape = link_shape;
-    platform_inertia = I_p;
-
-    for (int i = 0; i < 3; ++i) {
-      const double phi = control::DeltaKinematics::Azimuth(i);
-      const Eigen::Vector3d radial{std::cos(phi), std::sin(phi), 0.0};
-      const Eigen::Vector3d tangent{-std::sin(phi), std::cos(phi), 0.0};
-      const Eigen::Vector3d shoulder = kinematics->Shoulder(i);
-      const Eigen::Vector3d elbow = kinematics->Elbow(i, q0[i]);
-      const Eigen::Vector3d joint = kinematics->PlatformJoint(i, p_AE0);
-
-      // upper arm: local x from shoulder to elbow, local y along the hinge axis
-      Eigen::Matrix3d R_AU;
-      R_AU.col(0) = (elbow - shoulder).normalized();
-      R_AU.col(1) = tangent;
-      R_AU.col(2) = R_AU.col(0).cross(tangent);
-      const Eigen::Vector3d com_U = 0.5 * (shoulder + elbow);
-      btRigidBody* upper =
-          AddBody("upper_arm_" + std::to_string(i), BodyKind::kUpperArm, arm.upper_arm_mass,
-                  RodInertia(arm.upper_arm_mass, g.upper_arm, link_d), link_shape, R_WB0 * R_AU,
-                  to_world(com_U), 0, 0, g.upper_arm);
-
-      // hinge: frame z = tangent in both bodies; frame x = radial (q = 0) in the base and
-      // the upper arm's direction in the arm, so that the hinge angle reads -q
-      Eigen::Matrix3d F_B;
-      F_B.col(0) = radial;
-      F_B.col(1) = -Eigen::Vector3d::UnitZ();
-      F_B.col(2) = tangent;
-      Eigen::Matrix3d F_U;
-      F_U << 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0;
-      const btTransform frame_base =
-          MakeTransform(R_BC.transpose() * F_B, R_BC.transpose() * (arm.mount_B + shoulder));
-      const btTransform frame_upper =
-          MakeTransform(F_U, Eigen::Vector3d(-0.5 * g.upper_arm, 0.0, 0.0));
-      auto* hinge = new btHingeConstraint(*base, *upper, frame_base, frame_upper, false);
-      const double lo = kHingeSign * g.q_min;
-      const double hi = kHingeSign * g.q_max;
-      hinge->setLimit(std::min(lo, hi), std::max(lo, hi));
-      hinge->setUseFrameOffset(false);
-      hinge->enableAngularMotor(true, 0.0, arm.servo.torque_limit * dt);
-      hinge->setJointFeedback(&hinge_feedback[static_cast<std::size_t>(i)]);
-      AddConstraint(hinge);
-      hinges[static_cast<std::size_t>(i)] = hinge;
-
-      // the lower arm: the two rods of the parallelogram, or one body on its centre line
-      // with both rods' mass and inertia; ball-jointed at both ends
-      const bool two_rods = arm.lower_arm_model == LowerArmModel::kTwoRods;
-      for (int side = 0; side < (two_rods ? 2 : 1); ++side) {
-        const double s = !two_rods ? 0.0 : side == 0 ? 0.5 * w : -0.5 * w;
-        const Eigen::Vector3d top = elbow + s * tangent;
-        const Eigen::Vector3d bottom = joint + s * tangent;
-        const Eigen::Matrix3d R_AR = FrameFromX((bottom - top).normalized(), tangent);
-        const Eigen::Vector3d com_R = 0.5 * (top + bottom);
-        const double length = (bottom - top).norm();
-        const double mass = two_rods ? arm.rod_mass : 2.0 * arm.rod_mass;
-        const std::string name =
-            "rod_" + std::to_string(i) + (!two_rods ? "" : side == 0 ? "a" : "b");
-        btRigidBody* rod = AddBody(name, two_rods ? BodyKind::kRod : BodyKind::kRodPair, mass,
-                                   RodInertia(mass, length, link_d), link_shape, R_WB0 * R_AR,
-                                   to_world(com_R), 0, 0, length);
-        if (!two_rods) bodies.back().spacing_B = w * tangent;
-        auto* ball_top =
-            new BallJointConstraint(*upper, *rod, ToBt(R_AU.transpose() * (top - com_U)),
-                                    btVector3(-0.5 * length, 0.0, 0.0));
-        auto* ball_bottom = new BallJointConstraint(
-            *rod, *platform, btVector3(0.5 * length, 0.0, 0.0), ToBt(bottom - p_AE0));
-        AddConstraint(ball_top);
-        AddConstraint(ball_bottom);
-        platform_joints.emplace_back(ball_bottom, ToBt(bottom - p_AE0));
-        balls.push_back(BallJoint{ball_top});
-        balls.push_back(BallJoint{ball_bottom});
-      }
-    }
-    if (arm.lower_arm_model == LowerArmModel::kEquivalentRod) {
-      // the platform frame (A's axes at rest) keeps B's orientation, as the parallelograms
-      // hold it
-      platform_lock = new OrientationLock(*base, *platform, ToBtMatrix(R_BC.transpose()),
-                                          btMatrix3x3::getIdentity());
-      AddConstraint(platform_lock);
-    }
-    mount_parent = platform;
-    p_AM0 = p_AE0;
+  for (int i = 0; i < 3; ++i) {
+    const LegPose leg = LegAtStart(*kinematics, i, q0[i], p_AE0);
+    btRigidBody* upper =
+        AddBody("upper_arm_" + std::to_string(i), BodyKind::kUpperArm, arm.upper_arm_mass,
+                RodInertia(arm.upper_arm_mass, g.upper_arm, link_d), link_shape,
+                start.R_WB0 * leg.R_AU, start.ToWorld(leg.com_U), 0, 0, g.upper_arm);
+    AddHinge(leg, upper);
+    AddLowerArm(leg, upper, link_shape, start, p_AE0);
   }
-
-  // payload: its own body, fixed to the platform (or to the base without an arm) or on a
-  // cable, at rest
-  if (payload_on) {
-    const bool cable = spec.attachment == payloads::Attachment::kCable;
-    Eigen::Vector3d p_W = to_world(p_AM0 + spec.com_offset);
-    if (cable) {
-      p_W = to_world(p_AM0 + spec.cable_anchor) - spec.cable_length * Eigen::Vector3d::UnitZ();
-    }
-    AddPayload(spec, MakeTransform(R_WB0, p_W), btVector3(0, 0, 0), btVector3(0, 0, 0));
+  if (arm.lower_arm_model == LowerArmModel::kEquivalentRod) {
+    // the platform frame (A's axes at rest) keeps B's orientation, as the parallelograms
+    // hold it
+    platform_lock = new OrientationLock(*base, *platform, ToBtMatrix(R_BC.transpose()),
+                                        btMatrix3x3::getIdentity());
+    AddConstraint(platform_lock);
   }
+  return p_AE0;
+}
 
-  state.motor_command = rotors.command();
-  state.motor_omega = rotors.omega();
-  UpdateState(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), false);
+// hinge: frame z = tangent in both bodies; frame x = radial (q = 0) in the base and the
+// upper arm's direction in the arm, so that the hinge angle reads -q
+void AerialManipulator::Impl::AddHinge(const LegPose& leg, btRigidBody* upper) {
+  const ArmConfig& arm = config.arm;
+  const control::DeltaGeometry& g = arm.geometry;
+  Eigen::Matrix3d F_B;
+  F_B.col(0) = leg.radial;
+  F_B.col(1) = -Eigen::Vector3d::UnitZ();
+  F_B.col(2) = leg.tangent;
+  Eigen::Matrix3d F_U;
+  F_U << 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0;
+  const btTransform frame_base =
+      MakeTransform(R_BC.transpose() * F_B, R_BC.transpose() * (arm.mount_B + leg.shoulder));
+  const btTransform frame_upper = MakeTransform(F_U, Eigen::Vector3d(-0.5 * g.upper_arm, 0.0, 0.0));
+  auto* hinge = new btHingeConstraint(*base, *upper, frame_base, frame_upper, false);
+  const double lo = kHingeSign * g.q_min;
+  const double hi = kHingeSign * g.q_max;
+  hinge->setLimit(std::min(lo, hi), std::max(lo, hi));
+  hinge->setUseFrameOffset(false);
+  hinge->enableAngularMotor(true, 0.0, arm.servo.torque_limit * config.world.dt);
+  hinge->setJointFeedback(&hinge_feedback[static_cast<std::size_t>(leg.i)]);
+  AddConstraint(hinge);
+  hinges[static_cast<std::size_t>(leg.i)] = hinge;
+}
+
+// the lower arm: the two rods of the parallelogram, or one body on its centre line with
+// both rods' mass and inertia; ball-jointed to the upper arm and to the platform
+void AerialManipulator::Impl::AddLowerArm(const LegPose& leg, btRigidBody* upper,
+                                          btCollisionShape* link_shape, const StartPose& start,
+                                          const Eigen::Vector3d& p_AE0) {
+  const ArmConfig& arm = config.arm;
+  const double w = arm.parallelogram_width;
+  const bool two_rods = arm.lower_arm_model == LowerArmModel::kTwoRods;
+  const Eigen::Vector3d& tangent = leg.tangent;
+  for (int side = 0; side < (two_rods ? 2 : 1); ++side) {
+    const double s = !two_rods ? 0.0 : side == 0 ? 0.5 * w : -0.5 * w;
+    const Eigen::Vector3d top = leg.elbow + s * tangent;
+    const Eigen::Vector3d bottom = leg.joint + s * tangent;
+    const Eigen::Matrix3d R_AR = FrameFromX((bottom - top).normalized(), tangent);
+    const Eigen::Vector3d com_R = 0.5 * (top + bottom);
+    const double length = (bottom - top).norm();
+    const double mass = two_rods ? arm.rod_mass : 2.0 * arm.rod_mass;
+    const std::string name = "rod_" + std::to_string(leg.i) +
+                             (!two_rods   ? ""
+                              : side == 0 ? "a"
+                                          : "b");
+    btRigidBody* rod = AddBody(name, two_rods ? BodyKind::kRod : BodyKind::kRodPair, mass,
+                               RodInertia(mass, length, arm.link_diameter), link_shape,
+                               start.R_WB0 * R_AR, start.ToWorld(com_R), 0, 0, length);
+    if (!two_rods) bodies.back().spacing_B = w * tangent;
+    auto* ball_top =
+        new BallJointConstraint(*upper, *rod, ToBt(leg.R_AU.transpose() * (top - leg.com_U)),
+                                btVector3(-0.5 * length, 0.0, 0.0));
+    auto* ball_bottom = new BallJointConstraint(*rod, *platform, btVector3(0.5 * length, 0.0, 0.0),
+                                                ToBt(bottom - p_AE0));
+    AddConstraint(ball_top);
+    AddConstraint(ball_bottom);
+    platform_joints.emplace_back(ball_bottom, ToBt(bottom - p_AE0));
+    balls.push_back(BallJoint{ball_top});
+    balls.push_back(BallJoint{ball_bottom});
+  }
 }
 
 btTransform AerialManipulator::Impl::MountFrame(const Eigen::Vector3d& p_M) const {
@@ -792,21 +873,10 @@ void AerialManipulator::Impl::SetPlatformMassProperties(const PayloadBody* merge
     const Eigen::Matrix3d R_PL = ToEigen(merged->in_platform.getBasis());
     mass = m_p + m_l;
     c = (m_l / mass) * d;
-    const auto point_inertia = [](double m, const Eigen::Vector3d& r) -> Eigen::Matrix3d {
-      return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-    };
     const Eigen::Vector3d I_L = payloads::PrincipalInertia(merged->spec);
-    inertia += point_inertia(m_p, -c) + R_PL * I_L.asDiagonal() * R_PL.transpose() +
-               point_inertia(m_l, d - c);
-    I_C = inertia.diagonal();
-    const double off_diagonal =
-        std::max({std::abs(inertia(0, 1)), std::abs(inertia(0, 2)), std::abs(inertia(1, 2))});
-    if (off_diagonal > 1e-12 * inertia.trace()) {
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
-      R_PC = eig.eigenvectors();
-      if (R_PC.determinant() < 0.0) R_PC.col(2) = -R_PC.col(2);
-      I_C = eig.eigenvalues();
-    }
+    inertia += PointInertia(m_p, -c) + R_PL * I_L.asDiagonal() * R_PL.transpose() +
+               PointInertia(m_l, d - c);
+    PrincipalAxes(inertia, &R_PC, &I_C);
   }
   const btTransform T_PC = MakeTransform(R_PC, c);  // rigid body frame in the platform frame
   const btTransform T_CP = T_PC.inverse();
@@ -866,15 +936,33 @@ void AerialManipulator::Impl::ApplyCableForces() {
 }
 
 void AerialManipulator::Impl::ApplyForces() {
-  const double t = static_cast<double>(state.tick) * config.world.dt;
   const Eigen::Matrix3d R = R_WB();
-  const Eigen::Vector3d p_WB = ToEigen(base->getCenterOfMassPosition());
   const Eigen::Vector3d v_WB = ToEigen(base->getLinearVelocity());
   const Eigen::Vector3d omega_W = ToEigen(base->getAngularVelocity());
-  // the wind at every point that feels drag, in one query: the four rotors, the base's
-  // centre of mass, then the centre of every other body (still air without a field)
   std::array<Eigen::Vector3d, 4> r_rotor_W;
   for (int i = 0; i < 4; ++i) r_rotor_W[static_cast<std::size_t>(i)] = R * rotors.Position(i);
+  FindWind(r_rotor_W, v_WB);
+
+  Eigen::Vector3d aero = ApplyRotorForces(R, r_rotor_W, v_WB, omega_W);
+  // body drag at the base centre of mass
+  const Eigen::Vector3d wind_base = wind_at[4];
+  const Eigen::Vector3d body_drag = QuadraticDrag(v_WB - wind_base, config.quad.body_drag);
+  base->applyCentralForce(ToBt(body_drag));
+  aero += body_drag;
+  ApplyLinkDrag(&aero);
+  state.wind_W = wind_base;
+  state.aero_force_W = aero;
+  ApplyCableForces();
+  AdvanceServos();
+}
+
+// the wind at every point that feels drag, in one query: the four rotors (at r_rotor_W
+// from the base's centre of mass), the base's centre of mass, then the centre of every
+// other body (still air without a field); into wind_points and wind_at
+void AerialManipulator::Impl::FindWind(const std::array<Eigen::Vector3d, 4>& r_rotor_W,
+                                       const Eigen::Vector3d& v_WB) {
+  const double t = static_cast<double>(state.tick) * config.world.dt;
+  const Eigen::Vector3d p_WB = ToEigen(base->getCenterOfMassPosition());
   const std::size_t n_points = 5 + (bodies.size() - 1);
   wind_points.resize(n_points);
   wind_at.assign(n_points, Eigen::Vector3d::Zero());
@@ -885,8 +973,13 @@ void AerialManipulator::Impl::ApplyForces() {
     wind->Advance(t, p_WB, v_WB);
     wind->AddVelocitiesAt(t, wind_points.data(), wind_at.data(), n_points);
   }
+}
 
-  // rotors: thrust and rotor drag at each rotor, yaw moments about z_B
+// rotors: thrust and rotor drag at each rotor, yaw moments about z_B; returns the sum of
+// the rotor drags [N, W]
+Eigen::Vector3d AerialManipulator::Impl::ApplyRotorForces(
+    const Eigen::Matrix3d& R, const std::array<Eigen::Vector3d, 4>& r_rotor_W,
+    const Eigen::Vector3d& v_WB, const Eigen::Vector3d& omega_W) {
   rotors.Advance();
   const Eigen::Vector4d thrust = rotors.Thrust();
   const Eigen::Vector3d z_W = R.col(2);
@@ -904,63 +997,65 @@ void AerialManipulator::Impl::ApplyForces() {
     yaw_torque += rotors.YawMoment(i) * z_W;
   }
   base->applyTorque(ToBt(yaw_torque));
+  return aero;
+}
 
-  // body drag at the base centre of mass
-  const Eigen::Vector3d wind_base = wind_at[4];
-  const Eigen::Vector3d body_drag = QuadraticDrag(v_WB - wind_base, quad.body_drag);
-  base->applyCentralForce(ToBt(body_drag));
-  aero += body_drag;
-
-  // arm links, platform and payload: drag from the wind at their centres
-  const AeroConfig& air = config.aero;
+// arm links, platform and payload: drag from the wind at their centres, added to *aero
+void AerialManipulator::Impl::ApplyLinkDrag(Eigen::Vector3d* aero) {
   for (std::size_t k = 1; k < bodies.size(); ++k) {
     const Body& b = bodies[k];
     const btVector3 com = ToBt(wind_points[4 + k]);
     const Eigen::Vector3d v_air = ToEigen(Velocity(b)) - wind_at[4 + k];
-    const double speed = v_air.norm();
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    if (speed > 0.0) {
-      const Eigen::Matrix3d R_b = ToEigen(Frame(b).getBasis());
-      switch (b.kind) {
-        case BodyKind::kUpperArm:
-        case BodyKind::kRod:
-          f = CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
-                                    air.air_density, air.link_cd);
-          break;
-        case BodyKind::kRodPair:
-          // both rods, with the air at the centre line (they are w apart)
-          f = 2.0 * CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
-                                          air.air_density, air.link_cd);
-          break;
-        case BodyKind::kPlatform:
-          f = BluffDrag(v_air,
-                        DiscProjectedArea(config.arm.geometry.effector_radius,
-                                          config.arm.platform_thickness, R_b.col(2), v_air / speed),
-                        air.air_density, air.platform_cd);
-          break;
-        case BodyKind::kPayload:
-          f = BluffDrag(
-              v_air,
-              PayloadProjectedArea(payload_bodies[static_cast<std::size_t>(b.payload)].spec,
-                                   R_b.transpose() * v_air / speed),
-              air.air_density, air.payload_cd);
-          break;
-        case BodyKind::kBase:
-          break;
-      }
-    }
+    const Eigen::Vector3d f = LinkDrag(b, v_air);
     if (b.offset) {
       b.rb->applyForce(ToBt(f), com - b.rb->getCenterOfMassPosition());
     } else {
       b.rb->applyCentralForce(ToBt(f));
     }
-    aero += f;
+    *aero += f;
   }
-  state.wind_W = wind_base;
-  state.aero_force_W = aero;
-  ApplyCableForces();
+}
 
-  // servos: the profile velocity is the hinge motor's target, torque-limited in the solver
+// the drag on body b (not the base) in the air velocity v_air [m/s, W]
+Eigen::Vector3d AerialManipulator::Impl::LinkDrag(const Body& b,
+                                                  const Eigen::Vector3d& v_air) const {
+  const AeroConfig& air = config.aero;
+  const double speed = v_air.norm();
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  if (!(speed > 0.0)) return f;
+  const Eigen::Matrix3d R_b = ToEigen(Frame(b).getBasis());
+  switch (b.kind) {
+    case BodyKind::kUpperArm:
+    case BodyKind::kRod:
+      f = CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
+                                air.air_density, air.link_cd);
+      break;
+    case BodyKind::kRodPair:
+      // both rods, with the air at the centre line (they are w apart)
+      f = 2.0 * CylinderCrossflowDrag(v_air, R_b.col(0), config.arm.link_diameter, b.length,
+                                      air.air_density, air.link_cd);
+      break;
+    case BodyKind::kPlatform:
+      f = BluffDrag(v_air,
+                    DiscProjectedArea(config.arm.geometry.effector_radius,
+                                      config.arm.platform_thickness, R_b.col(2), v_air / speed),
+                    air.air_density, air.platform_cd);
+      break;
+    case BodyKind::kPayload:
+      f = BluffDrag(v_air,
+                    PayloadProjectedArea(payload_bodies[static_cast<std::size_t>(b.payload)].spec,
+                                         R_b.transpose() * v_air / speed),
+                    air.air_density, air.payload_cd);
+      break;
+    case BodyKind::kBase:
+      break;
+  }
+  return f;
+}
+
+// servos: the profile velocity is the hinge motor's target, torque-limited in the solver;
+// the hinge axes and levers as the solver will see them
+void AerialManipulator::Impl::AdvanceServos() {
   const double max_impulse = config.arm.servo.torque_limit * config.world.dt;
   for (std::size_t i = 0; i < servos.size(); ++i) {
     btHingeConstraint* h = hinges[i];
@@ -1013,47 +1108,59 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
   state.motor_command = rotors.command();
   state.rotor_thrust = rotors.Thrust();
   state.p_WA = state.p_WB + R * config.arm.mount_B;
-
   if (config.arm.enabled) {
-    const control::DeltaGeometry& g = config.arm.geometry;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const auto e = static_cast<Eigen::Index>(i);
-      btHingeConstraint* h = hinges[i];
-      const Eigen::Vector3d axis = HingeAxis(*h);
-      const double q = HingeQ(*h);
-      state.servo_q[e] = q;
-      state.servo_q_dot[e] =
-          ToEigen(h->getRigidBodyB().getAngularVelocity() - h->getRigidBodyA().getAngularVelocity())
-              .dot(axis);
-      // the feedback torque is about the arm's COM: shift it to the pivot and project it on
-      // the axis, both as the solver saw them at the start of the tick
-      const btJointFeedback& fb = hinge_feedback[i];
-      const Eigen::Vector3d torque = ToEigen(fb.m_appliedTorqueBodyB) -
-                                     hinge_lever_pre[i].cross(ToEigen(fb.m_appliedForceBodyB));
-      state.servo_torque[e] = differentiate ? torque.dot(hinge_axis_pre[i]) : 0.0;
-      state.servo_at_stop[i] = h->getSolveLimit() != 0 || q <= g.q_min + kAtStopTolerance ||
-                               q >= g.q_max - kAtStopTolerance;
-    }
-    const Body& plat = bodies[platform_body];
-    const btTransform T_WP = Frame(plat);
-    state.p_WE = ToEigen(T_WP.getOrigin());
-    state.v_WE = ToEigen(Velocity(plat));
-    state.p_AE = R.transpose() * (state.p_WE - state.p_WA);
-    double gap = 0.0;
-    for (const BallJoint& b : balls) {
-      const BallJointConstraint* c = b.constraint;
-      const btVector3 a = c->getRigidBodyA().getWorldTransform() * c->getPivotInA();
-      const btVector3 bb = c->getRigidBodyB().getWorldTransform() * c->getPivotInB();
-      gap = std::max(gap, static_cast<double>((a - bb).length()));
-    }
-    state.closure_error = gap;
-    const Eigen::Matrix3d R_WP = ToEigen(T_WP.getBasis());
-    state.platform_tilt = Eigen::AngleAxisd(R.transpose() * R_WP).angle();
+    UpdateServoState(differentiate);
+    UpdatePlatformState(R);
   }
-
   UpdatePayloadState();
+  state.ground_contact = GroundContact();
+}
 
-  // ground contact of the vehicle (a released payload on the ground does not count)
+// the servos' angles, rates, torques and stops from the hinges
+void AerialManipulator::Impl::UpdateServoState(bool differentiate) {
+  const control::DeltaGeometry& g = config.arm.geometry;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    btHingeConstraint* h = hinges[i];
+    const Eigen::Vector3d axis = HingeAxis(*h);
+    const double q = HingeQ(*h);
+    state.servo_q[e] = q;
+    state.servo_q_dot[e] =
+        ToEigen(h->getRigidBodyB().getAngularVelocity() - h->getRigidBodyA().getAngularVelocity())
+            .dot(axis);
+    // the feedback torque is about the arm's COM: shift it to the pivot and project it on
+    // the axis, both as the solver saw them at the start of the tick
+    const btJointFeedback& fb = hinge_feedback[i];
+    const Eigen::Vector3d torque = ToEigen(fb.m_appliedTorqueBodyB) -
+                                   hinge_lever_pre[i].cross(ToEigen(fb.m_appliedForceBodyB));
+    state.servo_torque[e] = differentiate ? torque.dot(hinge_axis_pre[i]) : 0.0;
+    state.servo_at_stop[i] = h->getSolveLimit() != 0 || q <= g.q_min + kAtStopTolerance ||
+                             q >= g.q_max - kAtStopTolerance;
+  }
+}
+
+// the platform's pose and velocity, the linkage's closure error and the platform's tilt
+// against the base (attitude R)
+void AerialManipulator::Impl::UpdatePlatformState(const Eigen::Matrix3d& R) {
+  const Body& plat = bodies[platform_body];
+  const btTransform T_WP = Frame(plat);
+  state.p_WE = ToEigen(T_WP.getOrigin());
+  state.v_WE = ToEigen(Velocity(plat));
+  state.p_AE = R.transpose() * (state.p_WE - state.p_WA);
+  double gap = 0.0;
+  for (const BallJoint& b : balls) {
+    const BallJointConstraint* c = b.constraint;
+    const btVector3 a = c->getRigidBodyA().getWorldTransform() * c->getPivotInA();
+    const btVector3 bb = c->getRigidBodyB().getWorldTransform() * c->getPivotInB();
+    gap = std::max(gap, static_cast<double>((a - bb).length()));
+  }
+  state.closure_error = gap;
+  const Eigen::Matrix3d R_WP = ToEigen(T_WP.getBasis());
+  state.platform_tilt = Eigen::AngleAxisd(R.transpose() * R_WP).angle();
+}
+
+// ground contact of the vehicle (a released payload on the ground does not count)
+bool AerialManipulator::Impl::GroundContact() const {
   const auto released = [&](const btCollisionObject* o) {
     for (const PayloadBody& p : payload_bodies) {
       if (!p.attached && p.rb == o) return true;
@@ -1072,7 +1179,7 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
       }
     }
   }
-  state.ground_contact = contact;
+  return contact;
 }
 
 AerialManipulator::AerialManipulator(const VehicleConfig& config, wind::WindField* wind) {
