@@ -333,16 +333,10 @@ void TranslateInputError(const InputError& e) {
 using namespace deltabench;          // NOLINT
 using namespace deltabench::python;  // NOLINT
 
-PYBIND11_MODULE(_deltabench, m) {
-  m.doc() = "deltabench's native part; use the deltabench package";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      TranslateInputError(e);
-    }
-  });
+namespace {
 
+// Estimate: the flight computer's state estimate
+void BindEstimate(py::module_& m) {
   py::class_<PyEstimate>(m, "Estimate", "the flight computer's state estimate (dbc_estimate)")
       .DB_SCALAR(PyEstimate, e, stamp)
       .def_property_readonly("valid", [](const PyEstimate& x) { return x.e.valid > 0.0; })
@@ -354,7 +348,10 @@ PYBIND11_MODULE(_deltabench, m) {
       .DB_ARRAY(PyEstimate, e, gyro_bias_B)
       .DB_ARRAY(PyEstimate, e, covariance_diag)
       .def("array", [](const PyEstimate& x) { return Flat(x.e); });
+}
 
+// Observation: what a controller is shown
+void BindObservation(py::module_& m) {
   py::class_<PyObservation>(m, "Observation",
                             "what a controller is shown (dbc_observation): the sensors and the "
                             "state estimate, never the truth")
@@ -379,7 +376,10 @@ PYBIND11_MODULE(_deltabench, m) {
                   [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
                     return PyObservation{FromFlat<dbc_observation>(a, "Observation.from_array")};
                   });
+}
 
+// Reference: the planner's references
+void BindReference(py::module_& m) {
   py::class_<PyReference>(m, "Reference", "the planner's references (dbc_reference)")
       .DB_ARRAY(PyReference, r, p_WB)
       .DB_ARRAY(PyReference, r, v_WB)
@@ -392,7 +392,10 @@ PYBIND11_MODULE(_deltabench, m) {
       .DB_ARRAY(PyReference, r, v_E)
       .DB_ARRAY(PyReference, r, a_E)
       .def("array", [](const PyReference& x) { return Flat(x.r); });
+}
 
+// TrimPoint: the steady flight a trimmed start begins in
+void BindTrimPoint(py::module_& m) {
   py::class_<PyTrimPoint>(m, "TrimPoint",
                           "the steady flight a trimmed start begins in (dbc_trim_point): what "
                           "trim(point) is given")
@@ -407,7 +410,10 @@ PYBIND11_MODULE(_deltabench, m) {
       .DB_ARRAY(PyTrimPoint, p, servo_q)
       .def_property_readonly("reference",
                              [](const PyTrimPoint& x) { return PyReference{x.p.reference}; });
+}
 
+// Command: what a controller returns, built from Python
+void BindCommand(py::module_& m) {
   py::class_<PyCommand>(m, "Command",
                         "what a controller returns (dbc_command): thrust [N], body rates "
                         "[rad/s], torque feed-forward [N m], servo velocities [rad/s]")
@@ -440,7 +446,10 @@ PYBIND11_MODULE(_deltabench, m) {
                   [](const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
                     return PyCommand{FromFlat<dbc_command>(a, "Command.from_array")};
                   });
+}
 
+// Truth: the simulator's true state
+void BindTruth(py::module_& m) {
   py::class_<PyTruth>(m, "Truth", "the simulator's true state (for analysis, never a controller)")
       .def_property_readonly("t", [](const PyTruth& x) { return x.s.t; })
       .def_property_readonly("p_WB", [](const PyTruth& x) { return Array(x.s.p_WB); })
@@ -457,7 +466,10 @@ PYBIND11_MODULE(_deltabench, m) {
                              [](const PyTruth& x) { return x.s.payload_attached; })
       .def_property_readonly("payload_mass", [](const PyTruth& x) { return x.s.payload_mass; })
       .def_property_readonly("p_WP", [](const PyTruth& x) { return Array(x.s.p_WP); });
+}
 
+// check_scenario and run: one scenario, one episode
+void BindEpisodeFunctions(py::module_& m) {
   m.def(
       "check_scenario",
       [](const std::string& path, const std::vector<std::string>& sets) {
@@ -475,7 +487,10 @@ PYBIND11_MODULE(_deltabench, m) {
 
   m.def("run", &Run, py::arg("path"), py::arg("sets"), py::arg("events"), py::arg("controller"),
         py::arg("out"), py::arg("command_line"));
+}
 
+// batch and sweep: the batch engine
+void BindBatchFunctions(py::module_& m) {
   m.def(
       "batch",
       [](const std::string& path, const std::vector<std::string>& sets,
@@ -505,7 +520,10 @@ PYBIND11_MODULE(_deltabench, m) {
       py::arg("compare"), py::arg("controller"), py::arg("out"), py::arg("episodes"),
       py::arg("jobs"), py::arg("seed"), py::arg("resume"), py::arg("telemetry"),
       py::arg("command_line"));
+}
 
+// Simulator: the step API
+void BindSimulator(py::module_& m) {
   py::class_<Simulator>(m, "Simulator")
       .def(
           py::init<const std::string&, std::vector<std::string>, const std::vector<std::string>&>(),
@@ -519,7 +537,28 @@ PYBIND11_MODULE(_deltabench, m) {
       .def_property_readonly("trim_point", &Simulator::trim_point)
       .def_property_readonly("truth", &Simulator::truth)
       .def_property_readonly("thrust_max", &Simulator::thrust_max);
+}
 
+}  // namespace
+
+PYBIND11_MODULE(_deltabench, m) {
+  m.doc() = "deltabench's native part; use the deltabench package";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      TranslateInputError(e);
+    }
+  });
+  BindEstimate(m);
+  BindObservation(m);
+  BindReference(m);
+  BindTrimPoint(m);
+  BindCommand(m);
+  BindTruth(m);
+  BindEpisodeFunctions(m);
+  BindBatchFunctions(m);
+  BindSimulator(m);
   m.attr("ABI_VERSION") = DELTABENCH_CONTROLLER_ABI_VERSION;
   m.attr("VERSION") = deltabench::bench::Version();
 }
