@@ -30,6 +30,99 @@ double InitialHoverThrust(const Px4Config& config, const VehicleModel& vehicle) 
   return full > 0.0 ? vehicle.mass * vehicle.gravity / full : 0.5;
 }
 
+// the hover-thrust estimator `hte` fed on a new IMU sample (stamp after *last_imu_stamp):
+// the vertical acceleration acc_W.z() against the vertical thrust the motors were
+// commanded (rotor coefficient k_f, largest collective thrust_full); returns whether
+// there was a new sample
+bool FeedHoverThrust(const Observation& observation, const Eigen::Matrix3d& R_WB,
+                     const Eigen::Vector3d& acc_W, double k_f, double thrust_full, double dt,
+                     double* last_imu_stamp, HoverThrustEstimator* hte) {
+  if (!(observation.imu_stamp >= 0.0 && observation.imu_stamp != *last_imu_stamp)) return false;
+  const Eigen::Vector3d& v = observation.estimate.v_WB;
+  const double dt_sample = *last_imu_stamp >= 0.0 && observation.imu_stamp > *last_imu_stamp
+                               ? observation.imu_stamp - *last_imu_stamp
+                               : dt;
+  *last_imu_stamp = observation.imu_stamp;
+  const double thrust_allocated = k_f * observation.motor_command.squaredNorm();
+  const double thrust_z = thrust_allocated * R_WB(2, 2) / thrust_full;
+  hte->Update(acc_W.z(), thrust_z, v.head<2>().norm(), v.z(), dt_sample);
+  return true;
+}
+
+// the velocity setpoint from the position term and the reference velocity, limited
+// (horizontal: priority on the position term)
+Eigen::Vector3d VelocitySetpoint(const Eigen::Vector3d& v_sp_position, const Eigen::Vector3d& v_ref,
+                                 const Px4Config& config) {
+  Eigen::Vector3d v_sp;
+  v_sp.head<2>() = ConstrainXY(v_sp_position.head<2>(), v_ref.head<2>(), config.xy_vel_max);
+  v_sp.z() = std::clamp(v_sp_position.z() + v_ref.z(), -config.z_vel_max_down, config.z_vel_max_up);
+  return v_sp;
+}
+
+// the acceleration setpoint within the acceleration limits, and whether its vertical part
+// was clamped
+struct LimitedAcceleration {
+  Eigen::Vector3d value;
+  bool z_clamped_up{false};
+  bool z_clamped_down{false};
+};
+
+LimitedAcceleration LimitAcceleration(const Eigen::Vector3d& acc_sp, const Px4Config& config) {
+  LimitedAcceleration acc;
+  acc.value = acc_sp;
+  Eigen::Vector3d& acc_limited = acc.value;
+  if (config.xy_acc_max > 0.0 && acc_limited.head<2>().norm() > config.xy_acc_max) {
+    acc_limited.head<2>() *= config.xy_acc_max / acc_limited.head<2>().norm();
+  }
+  if (config.z_acc_max_up > 0.0 && acc_limited.z() > config.z_acc_max_up) {
+    acc_limited.z() = config.z_acc_max_up;
+    acc.z_clamped_up = true;
+  }
+  if (config.z_acc_max_down > 0.0 && acc_limited.z() < -config.z_acc_max_down) {
+    acc_limited.z() = -config.z_acc_max_down;
+    acc.z_clamped_down = true;
+  }
+  return acc;
+}
+
+// acceleration -> thrust [N] for the mass m: attitude from the horizontal part against g,
+// tilt-limited; the collective keeps the vertical acceleration (altitude priority)
+Eigen::Vector3d ThrustFor(const Eigen::Vector3d& acc, double m, double g, double tilt_max,
+                          double thrust_min) {
+  Eigen::Vector3d body_z = Eigen::Vector3d(acc.x(), acc.y(), g).normalized();
+  body_z = LimitTilt(body_z, tilt_max);
+  double collective = m * (acc.z() + g) / body_z.z();
+  collective = std::max(collective, thrust_min);
+  return body_z * collective;
+}
+
+// the thrust limited to thrust_max with vertical priority, keeping a horizontal margin
+Eigen::Vector3d LimitThrust(Eigen::Vector3d thrust, double thrust_max, double margin) {
+  const double thrust_xy_norm = thrust.head<2>().norm();
+  const double allocated_xy = std::min(thrust_xy_norm, margin);
+  const double thrust_z_max =
+      std::sqrt(std::max(thrust_max * thrust_max - allocated_xy * allocated_xy, 0.0));
+  thrust.z() = std::min(thrust.z(), thrust_z_max);
+  const double thrust_xy_max =
+      std::sqrt(std::max(thrust_max * thrust_max - thrust.z() * thrust.z(), 0.0));
+  if (thrust_xy_norm > thrust_xy_max) {
+    thrust.head<2>() *= thrust_xy_max / thrust_xy_norm;
+  }
+  return thrust;
+}
+
+// horizontal tracking anti-windup on what the produced acceleration lacks (PX4: the
+// thrust's horizontal part times g / h; run only while the setpoint is the longer): what
+// to take off the horizontal velocity error
+Eigen::Vector2d XyTrackingWindup(const Eigen::Vector3d& acc_sp, const Eigen::Vector3d& thrust,
+                                 double m, double xy_vel_p) {
+  const Eigen::Vector2d acc_produced_xy = thrust.head<2>() / m;
+  const Eigen::Vector2d acc_sp_xy = acc_sp.head<2>();
+  const Eigen::Vector2d acc_kept_xy =
+      acc_sp_xy.squaredNorm() > acc_produced_xy.squaredNorm() ? acc_produced_xy : acc_sp_xy;
+  return (2.0 / xy_vel_p) * (acc_sp_xy - acc_kept_xy);
+}
+
 }  // namespace
 
 Px4Controller::Px4Controller(const Px4Config& config, const ArmControllerConfig& arm_config,
@@ -156,10 +249,7 @@ bool Px4Controller::Trim(const TrimPoint& trim) {
   // the integrator holds what the steady force needs, not the position error of a start away
   // from the reference (on the reference the two agree)
   const Eigen::Vector3d v_sp_position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_sp;
-  v_sp.head<2>() = ConstrainXY(v_sp_position.head<2>(), ref.v_WB.head<2>(), config_.xy_vel_max);
-  v_sp.z() = std::clamp(v_sp_position.z() + ref.v_WB.z(), -config_.z_vel_max_down,
-                        config_.z_vel_max_up);
+  const Eigen::Vector3d v_sp = VelocitySetpoint(v_sp_position, ref.v_WB, config_);
   vel_int_ = a_trim - ref.a_WB - kvp.cwiseProduct(v_sp - trim.v_WB);
   vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
   // an axis without integral action has no integrator to wind
@@ -189,17 +279,9 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
   // measured acceleration (world) from the IMU
   const Eigen::Vector3d acc_W = R_WB * (observation.specific_force_B - observation.estimate.accel_bias_B) - g * Eigen::Vector3d::UnitZ();
 
-  // hover-thrust estimate on each new IMU sample: the vertical acceleration against the
-  // vertical thrust the motors were commanded
-  if (config_.hover_thrust_estimator && observation.imu_stamp >= 0.0 &&
-      observation.imu_stamp != last_imu_stamp_) {
-    const double dt_sample = last_imu_stamp_ >= 0.0 && observation.imu_stamp > last_imu_stamp_
-                                 ? observation.imu_stamp - last_imu_stamp_
-                                 : dt;
-    last_imu_stamp_ = observation.imu_stamp;
-    const double thrust_allocated = vehicle_.k_f * observation.motor_command.squaredNorm();
-    const double thrust_z = thrust_allocated * R_WB(2, 2) / thrust_full;
-    hte_.Update(acc_W.z(), thrust_z, v.head<2>().norm(), v.z(), dt_sample);
+  // hover-thrust estimate on each new IMU sample
+  if (config_.hover_thrust_estimator && FeedHoverThrust(observation, R_WB, acc_W, vehicle_.k_f,
+                                                        thrust_full, dt, &last_imu_stamp_, &hte_)) {
     if (hte_.valid() && hte_.hover_thrust() != hover_thrust_) UpdateHoverThrust(hte_.hover_thrust());
   }
   const double m = HoverMass();
@@ -215,11 +297,7 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
   // position P -> velocity setpoint, limited (horizontal: priority on the position term)
   const Eigen::Vector3d kp(config_.xy_p, config_.xy_p, config_.z_p);
   const Eigen::Vector3d v_sp_position = kp.cwiseProduct(reference.p_WB - p);
-  Eigen::Vector3d v_sp;
-  v_sp.head<2>() =
-      ConstrainXY(v_sp_position.head<2>(), reference.v_WB.head<2>(), config_.xy_vel_max);
-  v_sp.z() = std::clamp(v_sp_position.z() + reference.v_WB.z(), -config_.z_vel_max_down,
-                        config_.z_vel_max_up);
+  const Eigen::Vector3d v_sp = VelocitySetpoint(v_sp_position, reference.v_WB, config_);
   v_sp_W_ = v_sp;
 
   // velocity PID -> acceleration setpoint
@@ -232,57 +310,18 @@ void Px4Controller::OuterLoop(const Observation& observation, const Reference& r
       reference.a_WB + kvp.cwiseProduct(vel_error) + vel_int_ - kvd.cwiseProduct(acc_filtered_);
   acc_sp_ = acc_sp;
 
-  // acceleration limits
-  Eigen::Vector3d acc_limited = acc_sp;
-  if (config_.xy_acc_max > 0.0 && acc_limited.head<2>().norm() > config_.xy_acc_max) {
-    acc_limited.head<2>() *= config_.xy_acc_max / acc_limited.head<2>().norm();
-  }
-  bool z_acc_clamped_up = false;
-  bool z_acc_clamped_down = false;
-  if (config_.z_acc_max_up > 0.0 && acc_limited.z() > config_.z_acc_max_up) {
-    acc_limited.z() = config_.z_acc_max_up;
-    z_acc_clamped_up = true;
-  }
-  if (config_.z_acc_max_down > 0.0 && acc_limited.z() < -config_.z_acc_max_down) {
-    acc_limited.z() = -config_.z_acc_max_down;
-    z_acc_clamped_down = true;
-  }
-
-  // acceleration -> thrust: attitude from the horizontal part against g, tilt-limited;
-  // the collective keeps the vertical acceleration (altitude priority)
-  Eigen::Vector3d body_z = Eigen::Vector3d(acc_limited.x(), acc_limited.y(), g).normalized();
-  body_z = LimitTilt(body_z, config_.tilt_max);
-  double collective = m * (acc_limited.z() + g) / body_z.z();
-  collective = std::max(collective, thrust_min);
-  Eigen::Vector3d thrust = body_z * collective;
+  const LimitedAcceleration acc = LimitAcceleration(acc_sp, config_);
+  Eigen::Vector3d thrust = ThrustFor(acc.value, m, g, config_.tilt_max, thrust_min);
 
   // vertical anti-windup: stop integrating into a limit
   if ((thrust.z() <= thrust_min && vel_error.z() <= 0.0) ||
       (thrust.z() >= thrust_max && vel_error.z() >= 0.0) ||
-      (z_acc_clamped_up && vel_error.z() >= 0.0) || (z_acc_clamped_down && vel_error.z() <= 0.0)) {
+      (acc.z_clamped_up && vel_error.z() >= 0.0) || (acc.z_clamped_down && vel_error.z() <= 0.0)) {
     vel_error.z() = 0.0;
   }
 
-  // thrust limit with vertical priority, keeping a horizontal margin
-  const double thrust_xy_norm = thrust.head<2>().norm();
-  const double margin = config_.thrust_xy_margin * thrust_full;
-  const double allocated_xy = std::min(thrust_xy_norm, margin);
-  const double thrust_z_max =
-      std::sqrt(std::max(thrust_max * thrust_max - allocated_xy * allocated_xy, 0.0));
-  thrust.z() = std::min(thrust.z(), thrust_z_max);
-  const double thrust_xy_max =
-      std::sqrt(std::max(thrust_max * thrust_max - thrust.z() * thrust.z(), 0.0));
-  if (thrust_xy_norm > thrust_xy_max) {
-    thrust.head<2>() *= thrust_xy_max / thrust_xy_norm;
-  }
-
-  // horizontal tracking anti-windup on what the produced acceleration lacks (PX4: the
-  // thrust's horizontal part times g / h; run only while the setpoint is the longer)
-  const Eigen::Vector2d acc_produced_xy = thrust.head<2>() / m;
-  const Eigen::Vector2d acc_sp_xy = acc_sp.head<2>();
-  const Eigen::Vector2d acc_kept_xy =
-      acc_sp_xy.squaredNorm() > acc_produced_xy.squaredNorm() ? acc_produced_xy : acc_sp_xy;
-  vel_error.head<2>() -= (2.0 / config_.xy_vel_p) * (acc_sp_xy - acc_kept_xy);
+  thrust = LimitThrust(thrust, thrust_max, config_.thrust_xy_margin * thrust_full);
+  vel_error.head<2>() -= XyTrackingWindup(acc_sp, thrust, m, config_.xy_vel_p);
   vel_int_ += kvi.cwiseProduct(vel_error) * dt;
   vel_int_.z() = std::clamp(vel_int_.z(), -g, g);
 
