@@ -72,6 +72,55 @@ const VehicleModel& Checked(const VehicleModel& v, const ReferenceControllerConf
   return v;
 }
 
+// the velocity command v_cmd limited: its horizontal norm to xy_vel_max, its vertical part
+// to +-z_vel_max
+Eigen::Vector3d LimitVelocity(Eigen::Vector3d v_cmd, const ReferenceControllerConfig& c) {
+  const double v_xy = v_cmd.head<2>().norm();
+  if (v_xy > c.xy_vel_max) v_cmd.head<2>() *= c.xy_vel_max / v_xy;
+  v_cmd.z() = std::clamp(v_cmd.z(), -c.z_vel_max, c.z_vel_max);
+  return v_cmd;
+}
+
+// the acceleration command a limited: horizontal norm, vertical range, then the tilt of
+// a + g z_W
+Eigen::Vector3d LimitAcceleration(Eigen::Vector3d a, const ReferenceControllerConfig& c, double g) {
+  const double a_xy = a.head<2>().norm();
+  if (a_xy > c.xy_acc_max) a.head<2>() *= c.xy_acc_max / a_xy;
+  a.z() = std::clamp(a.z(), -c.z_acc_max_down, c.z_acc_max_up);
+  const double xy_max_tilt = std::tan(c.tilt_max) * (a.z() + g);
+  const double a_xy_limited = a.head<2>().norm();
+  if (a_xy_limited > xy_max_tilt) a.head<2>() *= xy_max_tilt / a_xy_limited;
+  return a;
+}
+
+// the flatness map's input for the acceleration a at velocity v
+FlatnessInput FlatnessInputFor(const Eigen::Vector3d& a, const Reference& reference,
+                               const Eigen::Vector3d& v) {
+  FlatnessInput in;
+  in.acceleration = a;
+  in.jerk = reference.j_WB;
+  in.velocity = v;
+  in.yaw = reference.yaw;
+  in.yaw_rate = reference.yaw_rate;
+  // the drag's rate of change from the acceleration the vehicle follows, not from a_c (which
+  // carries the compensation of a steady force)
+  in.velocity_rate = reference.a_WB;
+  return in;
+}
+
+// anti-windup: no integration of the velocity error e_v into a limit that cut the
+// acceleration command (a_des to a) or the thrust (thrust_wanted to thrust)
+void StopWindup(const Eigen::Vector3d& a_des, const Eigen::Vector3d& a, double thrust,
+                double thrust_wanted, Eigen::Vector3d* e_v) {
+  for (int i = 0; i < 3; ++i) {
+    const double cut = a_des(i) - a(i);
+    if ((cut > 1e-12 && (*e_v)(i) > 0.0) || (cut < -1e-12 && (*e_v)(i) < 0.0)) (*e_v)(i) = 0.0;
+  }
+  if ((thrust > thrust_wanted && e_v->z() < 0.0) || (thrust < thrust_wanted && e_v->z() > 0.0)) {
+    e_v->z() = 0.0;
+  }
+}
+
 }  // namespace
 
 const char* DisturbanceModeName(DisturbanceMode mode) {
@@ -329,10 +378,7 @@ bool ReferenceController::Trim(const TrimPoint& trim) {
   // reference the two agree; off it the first command steers toward the reference at once
   // instead of an integrator wound against its own P term)
   const Reference& ref = trim.reference;
-  Eigen::Vector3d v_cmd = ref.v_WB;
-  const double v_xy = v_cmd.head<2>().norm();
-  if (v_xy > config_.xy_vel_max) v_cmd.head<2>() *= config_.xy_vel_max / v_xy;
-  v_cmd.z() = std::clamp(v_cmd.z(), -config_.z_vel_max, config_.z_vel_max);
+  const Eigen::Vector3d v_cmd = LimitVelocity(ref.v_WB, config_);
   const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
   const Eigen::Vector3d kvd(config_.xy_vel_d, config_.xy_vel_d, config_.z_vel_d);
   vel_int_ = a - ref.a_WB - kvp.cwiseProduct(v_cmd - v) - kvd.cwiseProduct(ref.a_WB) + comp;
@@ -377,10 +423,8 @@ void ReferenceController::OuterLoop(const Observation& observation, const Refere
 
   // position P -> velocity command (limited)
   const Eigen::Vector3d kpp(config_.xy_pos_p, config_.xy_pos_p, config_.z_pos_p);
-  Eigen::Vector3d v_cmd = reference.v_WB + kpp.cwiseProduct(reference.p_WB - p);
-  const double v_xy = v_cmd.head<2>().norm();
-  if (v_xy > config_.xy_vel_max) v_cmd.head<2>() *= config_.xy_vel_max / v_xy;
-  v_cmd.z() = std::clamp(v_cmd.z(), -config_.z_vel_max, config_.z_vel_max);
+  const Eigen::Vector3d v_cmd =
+      LimitVelocity(reference.v_WB + kpp.cwiseProduct(reference.p_WB - p), config_);
 
   // velocity PID -> acceleration command
   const Eigen::Vector3d kvp(config_.xy_vel_p, config_.xy_vel_p, config_.z_vel_p);
@@ -390,39 +434,15 @@ void ReferenceController::OuterLoop(const Observation& observation, const Refere
   const Eigen::Vector3d a_fb =
       kvp.cwiseProduct(e_v) + vel_int_ + kvd.cwiseProduct(reference.a_WB - acc_filtered_);
   const Eigen::Vector3d a_des = reference.a_WB + a_fb - comp;
-
-  // limits: horizontal norm, vertical range, then tilt of a + g z_W
-  Eigen::Vector3d a = a_des;
-  const double a_xy = a.head<2>().norm();
-  if (a_xy > config_.xy_acc_max) a.head<2>() *= config_.xy_acc_max / a_xy;
-  a.z() = std::clamp(a.z(), -config_.z_acc_max_down, config_.z_acc_max_up);
-  const double xy_max_tilt = std::tan(config_.tilt_max) * (a.z() + g);
-  const double a_xy_limited = a.head<2>().norm();
-  if (a_xy_limited > xy_max_tilt) a.head<2>() *= xy_max_tilt / a_xy_limited;
+  const Eigen::Vector3d a = LimitAcceleration(a_des, config_, g);
 
   // thrust, attitude and feed-forward rates by the flatness map
-  FlatnessInput in;
-  in.acceleration = a;
-  in.jerk = reference.j_WB;
-  in.velocity = v;
-  in.yaw = reference.yaw;
-  in.yaw_rate = reference.yaw_rate;
-  // the drag's rate of change from the acceleration the vehicle follows, not from a_c (which
-  // carries the compensation of a steady force)
-  in.velocity_rate = reference.a_WB;
-  const FlatnessOutput out = flatness_.Compute(in);
+  const FlatnessOutput out = flatness_.Compute(FlatnessInputFor(a, reference, v));
   const double thrust_full = vehicle_.MaxCollectiveThrust();
   const double thrust =
       std::clamp(out.thrust, config_.thrust_min * thrust_full, config_.thrust_max * thrust_full);
 
-  // anti-windup: no integration into a limit that cut the acceleration command
-  for (int i = 0; i < 3; ++i) {
-    const double cut = a_des(i) - a(i);
-    if ((cut > 1e-12 && e_v(i) > 0.0) || (cut < -1e-12 && e_v(i) < 0.0)) e_v(i) = 0.0;
-  }
-  if ((thrust > out.thrust && e_v.z() < 0.0) || (thrust < out.thrust && e_v.z() > 0.0)) {
-    e_v.z() = 0.0;
-  }
+  StopWindup(a_des, a, thrust, out.thrust, &e_v);
   vel_int_ += kvi.cwiseProduct(e_v) * dt;
   for (int i = 0; i < 3; ++i) {
     vel_int_(i) = std::clamp(vel_int_(i), -config_.integral_limit, config_.integral_limit);
