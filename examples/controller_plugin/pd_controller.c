@@ -171,33 +171,28 @@ DBC_EXPORT void dbc_reset(void* controller) {
   p->config = c;
 }
 
-DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_reference* r,
-                          dbc_command* cmd, char* error, size_t error_size) {
-  pd_controller* p = (pd_controller*)controller;
-  const pd_config* c = &p->config;
-  double dt = 0.0, a[3], F[3], R[3][3], Rd[3][3], zd[3], xc[3], yd[3], xd[3], e[3];
-  double f_xy, f_xy_max, fn;
-  const double *p_WB, *v_WB, *q_WB;
-  int i, j, k;
-  if (p == NULL) {
-    snprintf(error, error_size, "dbc_update called without an instance");
-    return 1;
-  }
-  if (p->started) dt = clamp(o->t - p->t_prev, 0.0, 0.1);
-  p->started = 1;
-  p->t_prev = o->t;
+/* the pose the law flies on: the flight computer's state estimate once it has started, the
+ * mocap sample before (a version-1 build: the mocap sample, all that version 1 had) */
+static void flown_state(const dbc_observation* o, const double** p_WB, const double** v_WB,
+                        const double** q_WB) {
 #ifdef PD_CONTROLLER_ABI_V1
-  p_WB = o->p_WB;
-  v_WB = o->v_WB;
-  q_WB = o->q_WB;
+  *p_WB = o->p_WB;
+  *v_WB = o->v_WB;
+  *q_WB = o->q_WB;
 #else
-  /* the flight computer's state estimate once it has started, the mocap sample before */
-  p_WB = o->estimate.valid > 0.0 ? o->estimate.p_WB : o->p_WB;
-  v_WB = o->estimate.valid > 0.0 ? o->estimate.v_WB : o->v_WB;
-  q_WB = o->estimate.valid > 0.0 ? o->estimate.q_WB : o->q_WB;
+  *p_WB = o->estimate.valid > 0.0 ? o->estimate.p_WB : o->p_WB;
+  *v_WB = o->estimate.valid > 0.0 ? o->estimate.v_WB : o->v_WB;
+  *q_WB = o->estimate.valid > 0.0 ? o->estimate.q_WB : o->q_WB;
 #endif
+}
 
-  /* position PID -> desired acceleration -> desired force (world) */
+/* position PID -> desired acceleration -> desired force F (world), at least a tenth of the
+ * weight upward and tilted at most tilt_max; integrates the position error over dt */
+static void desired_force(pd_controller* p, const dbc_reference* r, const double p_WB[3],
+                          const double v_WB[3], double dt, double F[3]) {
+  const pd_config* c = &p->config;
+  double a[3], f_xy, f_xy_max;
+  int i;
   for (i = 0; i < 3; ++i) {
     const double e_p = r->p_WB[i] - p_WB[i];
     p->integral[i] = clamp(p->integral[i] + c->ki * e_p * dt, -c->integral_limit,
@@ -213,16 +208,16 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
     F[0] *= f_xy_max / f_xy;
     F[1] *= f_xy_max / f_xy;
   }
+}
 
-  /* thrust: the desired force along the current body z */
-  rotation(q_WB, R);
-  cmd->thrust = clamp(F[0] * R[0][2] + F[1] * R[1][2] + F[2] * R[2][2], 0.0, c->thrust_max);
-
-  /* desired attitude: z along F, heading yaw_d */
+/* desired attitude Rd (row-major, body -> world): z along F, heading yaw */
+static void desired_attitude(const double F[3], double yaw, double Rd[3][3]) {
+  double zd[3], xc[3], yd[3], xd[3], fn;
+  int i;
   fn = norm(F);
   for (i = 0; i < 3; ++i) zd[i] = F[i] / fn;
-  xc[0] = cos(r->yaw);
-  xc[1] = sin(r->yaw);
+  xc[0] = cos(yaw);
+  xc[1] = sin(yaw);
   xc[2] = 0.0;
   cross(zd, xc, yd);
   fn = norm(yd);
@@ -233,37 +228,69 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
     Rd[i][1] = yd[i];
     Rd[i][2] = zd[i];
   }
+}
 
-  /* e_R = vee(Rd^T R - R^T Rd) / 2, in the body frame */
-  {
-    double M[3][3];
-    for (i = 0; i < 3; ++i) {
-      for (j = 0; j < 3; ++j) {
-        double s = 0.0;
-        for (k = 0; k < 3; ++k) s += Rd[k][i] * R[k][j] - R[k][i] * Rd[k][j];
-        M[i][j] = 0.5 * s;
-      }
+/* e_R = vee(Rd^T R - R^T Rd) / 2, in the body frame */
+static void attitude_error(double Rd[3][3], double R[3][3], double e[3]) {
+  double M[3][3];
+  int i, j, k;
+  for (i = 0; i < 3; ++i) {
+    for (j = 0; j < 3; ++j) {
+      double s = 0.0;
+      for (k = 0; k < 3; ++k) s += Rd[k][i] * R[k][j] - R[k][i] * Rd[k][j];
+      M[i][j] = 0.5 * s;
     }
-    e[0] = M[2][1];
-    e[1] = M[0][2];
-    e[2] = M[1][0];
   }
-  cmd->body_rates[0] = -c->attitude_p * e[0] + R[2][0] * r->yaw_rate;
-  cmd->body_rates[1] = -c->attitude_p * e[1] + R[2][1] * r->yaw_rate;
-  cmd->body_rates[2] = -c->yaw_p * e[2] + R[2][2] * r->yaw_rate;
-  for (i = 0; i < 3; ++i) cmd->body_rates[i] = clamp(cmd->body_rates[i], -c->rate_max, c->rate_max);
+  e[0] = M[2][1];
+  e[1] = M[0][2];
+  e[2] = M[1][0];
+}
 
-  /* the arm: hold the joint angles of the first encoder sample */
+/* the arm: hold the joint angles of the first encoder sample */
+static void hold_arm(pd_controller* p, const dbc_observation* o, double servo_velocity[3]) {
+  const pd_config* c = &p->config;
+  int i;
   if (!p->hold_set && o->servo_stamp >= 0.0) {
     for (i = 0; i < 3; ++i) p->q_hold[i] = o->servo_q[i];
     p->hold_set = 1;
   }
   for (i = 0; i < 3; ++i) {
-    cmd->servo_velocity[i] =
-        p->hold_set ? clamp(c->arm_kp * (p->q_hold[i] - o->servo_q[i]), -c->arm_velocity_limit,
-                            c->arm_velocity_limit)
-                    : 0.0;
+    servo_velocity[i] = p->hold_set ? clamp(c->arm_kp * (p->q_hold[i] - o->servo_q[i]),
+                                            -c->arm_velocity_limit, c->arm_velocity_limit)
+                                    : 0.0;
   }
+}
+
+DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_reference* r,
+                          dbc_command* cmd, char* error, size_t error_size) {
+  pd_controller* p = (pd_controller*)controller;
+  const pd_config* c = &p->config;
+  double dt = 0.0, F[3], R[3][3], Rd[3][3], e[3];
+  const double *p_WB, *v_WB, *q_WB;
+  int i;
+  if (p == NULL) {
+    snprintf(error, error_size, "dbc_update called without an instance");
+    return 1;
+  }
+  if (p->started) dt = clamp(o->t - p->t_prev, 0.0, 0.1);
+  p->started = 1;
+  p->t_prev = o->t;
+  flown_state(o, &p_WB, &v_WB, &q_WB);
+  desired_force(p, r, p_WB, v_WB, dt, F);
+
+  /* thrust: the desired force along the current body z */
+  rotation(q_WB, R);
+  cmd->thrust = clamp(F[0] * R[0][2] + F[1] * R[1][2] + F[2] * R[2][2], 0.0, c->thrust_max);
+
+  /* body rates: attitude P on e_R plus the heading rate, limited */
+  desired_attitude(F, r->yaw, Rd);
+  attitude_error(Rd, R, e);
+  cmd->body_rates[0] = -c->attitude_p * e[0] + R[2][0] * r->yaw_rate;
+  cmd->body_rates[1] = -c->attitude_p * e[1] + R[2][1] * r->yaw_rate;
+  cmd->body_rates[2] = -c->yaw_p * e[2] + R[2][2] * r->yaw_rate;
+  for (i = 0; i < 3; ++i) cmd->body_rates[i] = clamp(cmd->body_rates[i], -c->rate_max, c->rate_max);
+
+  hold_arm(p, o, cmd->servo_velocity);
   return 0;
 }
 
