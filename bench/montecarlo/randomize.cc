@@ -47,7 +47,7 @@ double TruncatedStandardNormal(double u, double zlo, double zhi) {
 
 ParamRef ParamRef::Resolve(const std::string& key_in, const std::string& origin) {
   const ParamTable& table = ParamTable::Scenario();
-  const std::string key = key_in == "controller" ? "controller.name" : key_in;
+  const std::string key = table.ResolveAlias(key_in);
   ParamRef ref;
   ref.key_ = key;
   if ((ref.param_ = table.Find(key)) != nullptr) return ref;
@@ -400,7 +400,7 @@ BatchScenario LoadBatchScenario(const std::string& path, const std::vector<std::
   }
   for (const std::string& s : sets) {
     IniEntry e = ParseOverride(s);
-    if (e.key == "controller") e.key = "controller.name";
+    e.key = ParamTable::Scenario().ResolveAlias(e.key);
     if (out.randomizer.Has(e.key)) {
       throw InputError(e.origin + ": key '" + e.key +
                        "' is also randomised; drop the --set or the randomize entry");

@@ -42,14 +42,16 @@ bool IsNumber(const std::string& s) {
   }
 }
 
+// The name a swept key is shown under: its short name where it has one ("controller").
+std::string ShownKey(const std::string& key) { return ParamTable::Scenario().ShortName(key); }
+
 std::string AxisLabel(const std::string& key) {
   const Param* p = ParamTable::Scenario().Find(key);
   if (p == nullptr) {
     const auto dot = key.rfind('.');
     if (dot != std::string::npos) p = ParamTable::Scenario().Find(key.substr(0, dot));
   }
-  if (key == "controller.name") return "controller";
-  return p != nullptr && !p->unit.empty() ? key + " [" + p->unit + "]" : key;
+  return p != nullptr && !p->unit.empty() ? ShownKey(key) + " [" + p->unit + "]" : ShownKey(key);
 }
 
 }  // namespace
@@ -166,7 +168,7 @@ std::vector<CellSpec> GridCells(const std::vector<SweepAxis>& axes) {
   for (std::size_t i = 0; i < cells.size(); ++i) {
     std::string name = std::to_string(i);
     name.insert(0, static_cast<std::size_t>(std::max(3, width)) - std::min(name.size(), static_cast<std::size_t>(std::max(3, width))), '0');
-    for (const auto& [k, v] : cells[i].labels) name += "_" + (k == "controller.name" ? "controller" : k) + "=" + v;
+    for (const auto& [k, v] : cells[i].labels) name += "_" + ShownKey(k) + "=" + v;
     cells[i].dir_name = Sanitize(name);
   }
   return cells;
@@ -357,7 +359,7 @@ void WriteSweepPlots(const std::vector<CellResult>& results, const std::vector<S
   for (const std::string& metric : sweep.metrics) {
     const MetricDisplay d = DisplayOf(metric);
     PlotSpec spec;
-    spec.title = d.label + " vs " + (xa.key == "controller.name" ? "controller" : xa.key);
+    spec.title = d.label + " vs " + ShownKey(xa.key);
     spec.x_label = AxisLabel(xa.key);
     spec.y_label = d.label + (d.unit.empty() ? "" : " [" + d.unit + "]");
     spec.note = "mean with 95 % CI of the mean, " + std::to_string(episodes) +
@@ -372,8 +374,9 @@ void WriteSweepPlots(const std::vector<CellResult>& results, const std::vector<S
           x_value = v;
           continue;
         }
-        const bool only_controller = axes.size() == 2 && k == "controller.name";
-        label += (label.empty() ? "" : ", ") + (only_controller ? v : (k == "controller.name" ? "controller" : k) + " = " + v);
+        // the only other axis, when it has a short name, labels its series by value alone
+        const bool value_alone = axes.size() == 2 && ShownKey(k) != k;
+        label += (label.empty() ? "" : ", ") + (value_alone ? v : ShownKey(k) + " = " + v);
       }
       if (label.empty()) label = d.label;
       auto [it, fresh] = series_of.emplace(label, spec.series.size());

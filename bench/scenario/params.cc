@@ -40,6 +40,24 @@ const ParamTable& ParamTable::Scenario() {
 
 void ParamTable::Add(Param param) { params_.push_back(std::move(param)); }
 
+void ParamTable::AddAlias(std::string alias, std::string key) {
+  aliases_.emplace_back(std::move(alias), std::move(key));
+}
+
+std::string ParamTable::ResolveAlias(const std::string& name) const {
+  for (const auto& [alias, key] : aliases_) {
+    if (alias == name) return key;
+  }
+  return name;
+}
+
+std::string ParamTable::ShortName(const std::string& key) const {
+  for (const auto& [alias, k] : aliases_) {
+    if (k == key) return alias;
+  }
+  return key;
+}
+
 const Param* ParamTable::Find(const std::string& key) const {
   for (const Param& p : params_) {
     if (p.key == key) return &p;

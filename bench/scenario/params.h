@@ -72,8 +72,18 @@ class ParamTable {
 
   void Add(Param param);
 
+  /// Registers `alias` as a second name of `key` ("controller" for "controller.name"):
+  /// the name batch keys may be given by (sweeps, randomisation, `--set` of a batch) and
+  /// the short name the key is shown under.
+  void AddAlias(std::string alias, std::string key);
+  /// The key `name` stands for: the key of an alias, else `name` itself.
+  [[nodiscard]] std::string ResolveAlias(const std::string& name) const;
+  /// The name `key` is shown under: its alias where it has one, else `key` itself.
+  [[nodiscard]] std::string ShortName(const std::string& key) const;
+
  private:
   std::vector<Param> params_;
+  std::vector<std::pair<std::string, std::string>> aliases_;  ///< (alias, key)
 };
 
 }  // namespace deltabench::bench

@@ -263,6 +263,7 @@ void RegisterScenarioParams(ParamTable* table) {
   RegisterFlightParams(table);
   RegisterEstimatorParams(table);
   RegisterWindParams(table);
+  table->AddAlias("controller", "controller.name");
 }
 
 }  // namespace deltabench::bench

@@ -58,6 +58,23 @@ TEST(ConfigTest, OverridesApplyInOrderAndRoundTrip) {
   EXPECT_EQ(table.Dump(copy), table.Dump(c));
 }
 
+TEST(ConfigTest, AliasesResolveToTheirKeyAndNameItShort) {
+  const ParamTable& table = ParamTable::Scenario();
+  EXPECT_EQ(table.ResolveAlias("controller"), "controller.name");
+  EXPECT_EQ(table.ResolveAlias("controller.name"), "controller.name");
+  EXPECT_EQ(table.ResolveAlias("quad.mass"), "quad.mass");
+  EXPECT_EQ(table.ShortName("controller.name"), "controller");
+  EXPECT_EQ(table.ShortName("quad.mass"), "quad.mass");
+  // an alias is no key of the table: a config file names the key itself
+  EXPECT_EQ(table.Find("controller"), nullptr);
+
+  ParamTable own;
+  own.AddAlias("m", "quad.mass");
+  EXPECT_EQ(own.ResolveAlias("m"), "quad.mass");
+  EXPECT_EQ(own.ShortName("quad.mass"), "m");
+  EXPECT_EQ(own.ShortName("controller.name"), "controller.name");
+}
+
 TEST(ConfigTest, IncludeIsReadFirstAndOverridden) {
   const std::string base = WriteFile("base.ini", "[payload]\nmass = 0.1\nradius = 0.03\n");
   const std::string top = WriteFile("top.ini", "include = base.ini\n[payload]\nmass = 0.2\n");
