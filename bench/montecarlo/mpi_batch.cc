@@ -132,6 +132,262 @@ extern "C" void OnTerm(int sig) {
   std::raise(sig);
 }
 
+// ------------------------------------------------ a worker rank
+
+// Waits (napping) for the next message from rank 0.
+MPI_Status AwaitRoot() {
+  MPI_Status status;
+  int flag = 0;
+  while (true) {
+    MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (flag) return status;
+    Nap();
+  }
+}
+
+// Runs the tasks rank 0 sends until it says stop, then sends it the busy time.
+void ServeRoot(const std::vector<BatchCell>& cells, const BatchOptions& options) {
+  double busy = 0.0;
+  double episodes = 0.0;
+  while (true) {
+    const MPI_Status status = AwaitRoot();
+    if (status.MPI_TAG == kTagStop) {
+      MPI_Recv(nullptr, 0, MPI_CHAR, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      break;
+    }
+    std::int64_t task[2];
+    MPI_Recv(task, 2, MPI_INT64_T, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    const auto t0 = Clock::now();
+    const std::string row =
+        RunBatchTask(cells, options, {static_cast<std::size_t>(task[0]), task[1]});
+    busy += Since(t0);
+    episodes += 1.0;
+    MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, kTagRow, MPI_COMM_WORLD);
+  }
+  const double times[2] = {busy, episodes};
+  MPI_Send(times, 2, MPI_DOUBLE, 0, kTagBusy, MPI_COMM_WORLD);
+}
+
+// ------------------------------------------------ rank 0
+
+// Every rank's busy seconds and episodes, by rank.
+struct RankTimes {
+  explicit RankTimes(int size)
+      : busy(static_cast<std::size_t>(size), 0.0), counts(static_cast<std::size_t>(size), 0) {}
+  std::vector<double> busy;
+  std::vector<std::int64_t> counts;
+};
+
+// Tells every worker rank to stop and waits for the busy time each sends back.
+void StopWorkers(int size, RankTimes& times) {
+  for (int r = 1; r < size; ++r) MPI_Send(nullptr, 0, MPI_CHAR, r, kTagStop, MPI_COMM_WORLD);
+  for (int left = size - 1; left > 0;) {
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, kTagBusy, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) {
+      Nap();
+      continue;
+    }
+    double t[2];
+    MPI_Recv(t, 2, MPI_DOUBLE, status.MPI_SOURCE, kTagBusy, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    times.busy[static_cast<std::size_t>(status.MPI_SOURCE)] = t[0];
+    times.counts[static_cast<std::size_t>(status.MPI_SOURCE)] = static_cast<std::int64_t>(t[1]);
+    --left;
+  }
+}
+
+// Rank 0's executor: hands the tasks out one at a time to the worker ranks and to a thread
+// of rank 0 (which makes no MPI call), records the rows as they come back, and keeps the
+// list of the episodes in flight for SIGTERM and the file a resumed run reads.
+class RootExecutor {
+ public:
+  RootExecutor(bool several_cells, int size, const std::string& held_file, RankTimes& times)
+      : several_cells_(several_cells), size_(size), held_file_(held_file), times_(times) {}
+
+  void Run(const std::vector<BatchTask>& tasks, const TaskRun& run, const TaskRecord& record) {
+    pending_.assign(tasks.begin(), tasks.end());
+    held_.assign(static_cast<std::size_t>(size_), std::nullopt);
+    StartLocal(run);
+    last_file_ = Clock::now() - std::chrono::seconds(10);
+    try {
+      while (true) {
+        if (HandOut()) Publish();
+        const bool remote = ReceiveRows(record);
+        const bool local = TakeLocalRow(record);
+        if (!InFlight()) break;
+        if (!remote && !local) Nap();
+      }
+    } catch (...) {
+      StopLocal();
+      throw;
+    }
+    StopLocal();
+    g_held_slot.store(-1);
+    std::error_code ec;
+    if (!held_file_.empty()) fs::remove(held_file_, ec);
+  }
+
+ private:
+  // rank 0's own episodes, on a thread that never takes SIGTERM (the main thread does)
+  void StartLocal(const TaskRun& run) {
+    sigset_t block;
+    sigset_t old_mask;
+    sigemptyset(&block);
+    sigaddset(&block, SIGTERM);
+    ::pthread_sigmask(SIG_BLOCK, &block, &old_mask);
+    local_ = std::thread([this, &run]() { LocalLoop(run); });
+    ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+  }
+
+  void LocalLoop(const TaskRun& run) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      wake_.wait(lock, [&]() { return quit_ || local_task_.has_value(); });
+      if (local_task_) {
+        const BatchTask t = *local_task_;
+        lock.unlock();
+        const auto t0 = Clock::now();
+        std::string row = run(t);
+        const double dt = Since(t0);
+        lock.lock();
+        times_.busy[0] += dt;
+        ++times_.counts[0];
+        local_task_.reset();
+        local_row_ = std::move(row);
+        continue;
+      }
+      if (quit_) return;
+    }
+  }
+
+  void StopLocal() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_one();
+    local_.join();
+  }
+
+  // A task to every idle rank, rank 0's thread included; whether any was handed out.
+  bool HandOut() {
+    bool changed = false;
+    for (int r = 1; r < size_ && !pending_.empty(); ++r) {
+      if (held_[static_cast<std::size_t>(r)]) continue;
+      const BatchTask t = pending_.front();
+      pending_.pop_front();
+      const std::int64_t msg[2] = {static_cast<std::int64_t>(t.cell), t.index};
+      MPI_Send(msg, 2, MPI_INT64_T, r, kTagTask, MPI_COMM_WORLD);
+      held_[static_cast<std::size_t>(r)] = t;
+      changed = true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!held_[0] && !pending_.empty()) {
+      held_[0] = pending_.front();
+      pending_.pop_front();
+      local_task_ = held_[0];
+      wake_.notify_one();
+      changed = true;
+    }
+    return changed;
+  }
+
+  // The episodes in flight: the message SIGTERM prints always, the file at most once a
+  // second (shared cluster file systems).
+  void Publish() {
+    std::string text;
+    for (int r = 0; r < size_; ++r) {
+      const auto& h = held_[static_cast<std::size_t>(r)];
+      if (!h) continue;
+      text += "rank " + std::to_string(r) + ": " +
+              (several_cells_ ? "cell " + std::to_string(h->cell) + " " : std::string()) +
+              "episode " + std::to_string(h->index) + "\n";
+    }
+    const int slot = g_held_slot.load() == 0 ? 1 : 0;
+    std::string message =
+        "deltabench batch: stopped with episodes in flight (finish with --resume):\n" + text;
+    std::snprintf(g_held_text[slot], sizeof g_held_text[slot], "%s", message.c_str());
+    g_held_slot.store(slot);
+    if (!held_file_.empty() && Since(last_file_) >= 1.0) {
+      WriteFileAtomic(held_file_, text);
+      last_file_ = Clock::now();
+    }
+  }
+
+  // Records every row the worker ranks have sent; whether there was one.
+  bool ReceiveRows(const TaskRecord& record) {
+    bool progress = false;
+    while (true) {
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kTagRow, MPI_COMM_WORLD, &flag, &status);
+      if (!flag) break;
+      int length = 0;
+      MPI_Get_count(&status, MPI_CHAR, &length);
+      std::string row(static_cast<std::size_t>(length), '\0');
+      MPI_Recv(row.data(), length, MPI_CHAR, status.MPI_SOURCE, kTagRow, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      auto& h = held_[static_cast<std::size_t>(status.MPI_SOURCE)];
+      record(*h, row);
+      h.reset();
+      progress = true;
+    }
+    return progress;
+  }
+
+  // Records the row of rank 0's thread if it has finished one; whether it had.
+  bool TakeLocalRow(const TaskRecord& record) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!local_row_) return false;
+    const std::string row = std::move(*local_row_);
+    local_row_.reset();
+    const BatchTask t = *held_[0];
+    held_[0].reset();
+    lock.unlock();
+    record(t, row);
+    return true;
+  }
+
+  [[nodiscard]] bool InFlight() const {
+    bool busy_any = !pending_.empty();
+    for (const auto& h : held_) busy_any = busy_any || h.has_value();
+    return busy_any;
+  }
+
+  const bool several_cells_;
+  const int size_;
+  const std::string& held_file_;
+  RankTimes& times_;
+  std::deque<BatchTask> pending_;
+  std::vector<std::optional<BatchTask>> held_;
+  Clock::time_point last_file_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<BatchTask> local_task_;
+  std::optional<std::string> local_row_;
+  bool quit_{false};
+  std::thread local_;
+};
+
+// Says which episodes the run that --resume finishes left unfinished.
+void ReportUnfinished(const BatchOptions& options, const std::string& held_file) {
+  if (options.resume && !held_file.empty() && fs::exists(held_file)) {
+    std::fprintf(stderr, "resuming; the previous run ended with these episodes unfinished:\n%s",
+                 ReadFileText(held_file).c_str());
+  }
+}
+
+// Installs OnTerm for SIGTERM; returns the handler it replaces.
+struct sigaction InstallTermHandler() {
+  struct sigaction term {};
+  struct sigaction previous {};
+  term.sa_handler = OnTerm;
+  sigemptyset(&term.sa_mask);
+  ::sigaction(SIGTERM, &term, &previous);
+  return previous;
+}
+
 }  // namespace
 
 bool HaveMpi() { return true; }
@@ -145,224 +401,37 @@ MpiBatchResult RunBatchesMpi(std::vector<BatchCell>& cells, const BatchOptions& 
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MpiBatchResult result;
   result.root = rank == 0;
-
   if (rank != 0) {
-    // ------------------------------------------------ a worker rank
-    double busy = 0.0;
-    double episodes = 0.0;
-    while (true) {
-      MPI_Status status;
-      int flag = 0;
-      while (true) {
-        MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-        if (flag) break;
-        Nap();
-      }
-      if (status.MPI_TAG == kTagStop) {
-        MPI_Recv(nullptr, 0, MPI_CHAR, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        break;
-      }
-      std::int64_t task[2];
-      MPI_Recv(task, 2, MPI_INT64_T, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      const auto t0 = Clock::now();
-      const std::string row =
-          RunBatchTask(cells, options, {static_cast<std::size_t>(task[0]), task[1]});
-      busy += Since(t0);
-      episodes += 1.0;
-      MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, kTagRow, MPI_COMM_WORLD);
-    }
-    const double times[2] = {busy, episodes};
-    MPI_Send(times, 2, MPI_DOUBLE, 0, kTagBusy, MPI_COMM_WORLD);
+    ServeRoot(cells, options);
     MPI_Finalize();
     return result;
   }
 
-  // ------------------------------------------------ rank 0
-  const std::string held_file = cells.empty() ? std::string() : cells[0].out_dir + "/mpi_in_flight.txt";
-  if (options.resume && !held_file.empty() && fs::exists(held_file)) {
-    std::fprintf(stderr, "resuming; the previous run ended with these episodes unfinished:\n%s",
-                 ReadFileText(held_file).c_str());
-  }
-  struct sigaction term {};
-  struct sigaction previous {};
-  term.sa_handler = OnTerm;
-  sigemptyset(&term.sa_mask);
-  ::sigaction(SIGTERM, &term, &previous);
-
-  std::vector<double> busy(static_cast<std::size_t>(size), 0.0);
-  std::vector<std::int64_t> counts(static_cast<std::size_t>(size), 0);
-  bool stopped = false;
-  auto stop_all = [&]() {
-    if (stopped) return;
-    stopped = true;
-    for (int r = 1; r < size; ++r) MPI_Send(nullptr, 0, MPI_CHAR, r, kTagStop, MPI_COMM_WORLD);
-    for (int left = size - 1; left > 0;) {
-      int flag = 0;
-      MPI_Status status;
-      MPI_Iprobe(MPI_ANY_SOURCE, kTagBusy, MPI_COMM_WORLD, &flag, &status);
-      if (!flag) {
-        Nap();
-        continue;
-      }
-      double times[2];
-      MPI_Recv(times, 2, MPI_DOUBLE, status.MPI_SOURCE, kTagBusy, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      busy[static_cast<std::size_t>(status.MPI_SOURCE)] = times[0];
-      counts[static_cast<std::size_t>(status.MPI_SOURCE)] = static_cast<std::int64_t>(times[1]);
-      --left;
-    }
-  };
-
+  const std::string held_file =
+      cells.empty() ? std::string() : cells[0].out_dir + "/mpi_in_flight.txt";
+  ReportUnfinished(options, held_file);
+  const struct sigaction previous = InstallTermHandler();
+  RankTimes times(size);
   BatchOptions o = options;
   o.jobs = size;
-  o.executor = [&](const std::vector<BatchTask>& tasks,
-                   const std::function<std::string(const BatchTask&)>& run,
-                   const std::function<void(const BatchTask&, const std::string&)>& record) {
-    std::deque<BatchTask> pending(tasks.begin(), tasks.end());
-    std::vector<std::optional<BatchTask>> held(static_cast<std::size_t>(size));
-
-    // rank 0's own episodes, on a thread that makes no MPI call
-    std::mutex mutex;
-    std::condition_variable wake;
-    std::optional<BatchTask> local_task;
-    std::optional<std::string> local_row;
-    bool quit = false;
-    sigset_t block;
-    sigset_t old_mask;
-    sigemptyset(&block);
-    sigaddset(&block, SIGTERM);
-    ::pthread_sigmask(SIG_BLOCK, &block, &old_mask);  // SIGTERM goes to the main thread
-    std::thread local([&]() {
-      std::unique_lock<std::mutex> lock(mutex);
-      while (true) {
-        wake.wait(lock, [&]() { return quit || local_task.has_value(); });
-        if (local_task) {
-          const BatchTask t = *local_task;
-          lock.unlock();
-          const auto t0 = Clock::now();
-          std::string row = run(t);
-          const double dt = Since(t0);
-          lock.lock();
-          busy[0] += dt;
-          ++counts[0];
-          local_task.reset();
-          local_row = std::move(row);
-          continue;
-        }
-        if (quit) return;
-      }
-    });
-    ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
-
-    auto last_file = Clock::now() - std::chrono::seconds(10);
-    auto publish = [&]() {
-      std::string text;
-      for (int r = 0; r < size; ++r) {
-        const auto& h = held[static_cast<std::size_t>(r)];
-        if (!h) continue;
-        text += "rank " + std::to_string(r) + ": " +
-                (cells.size() > 1 ? "cell " + std::to_string(h->cell) + " " : std::string()) +
-                "episode " + std::to_string(h->index) + "\n";
-      }
-      const int slot = g_held_slot.load() == 0 ? 1 : 0;
-      std::string message = "deltabench batch: stopped with episodes in flight (finish with --resume):\n" + text;
-      std::snprintf(g_held_text[slot], sizeof g_held_text[slot], "%s", message.c_str());
-      g_held_slot.store(slot);
-      // the file at most once a second (shared cluster file systems), the message always
-      if (!held_file.empty() && Since(last_file) >= 1.0) {
-        WriteFileAtomic(held_file, text);
-        last_file = Clock::now();
-      }
-    };
-
-    try {
-      while (true) {
-        bool changed = false;
-        for (int r = 1; r < size && !pending.empty(); ++r) {
-          if (held[static_cast<std::size_t>(r)]) continue;
-          const BatchTask t = pending.front();
-          pending.pop_front();
-          const std::int64_t msg[2] = {static_cast<std::int64_t>(t.cell), t.index};
-          MPI_Send(msg, 2, MPI_INT64_T, r, kTagTask, MPI_COMM_WORLD);
-          held[static_cast<std::size_t>(r)] = t;
-          changed = true;
-        }
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (!held[0] && !pending.empty()) {
-            held[0] = pending.front();
-            pending.pop_front();
-            local_task = held[0];
-            wake.notify_one();
-            changed = true;
-          }
-        }
-        if (changed) publish();
-        bool progress = false;
-        while (true) {
-          int flag = 0;
-          MPI_Status status;
-          MPI_Iprobe(MPI_ANY_SOURCE, kTagRow, MPI_COMM_WORLD, &flag, &status);
-          if (!flag) break;
-          int length = 0;
-          MPI_Get_count(&status, MPI_CHAR, &length);
-          std::string row(static_cast<std::size_t>(length), '\0');
-          MPI_Recv(row.data(), length, MPI_CHAR, status.MPI_SOURCE, kTagRow, MPI_COMM_WORLD,
-                   MPI_STATUS_IGNORE);
-          auto& h = held[static_cast<std::size_t>(status.MPI_SOURCE)];
-          record(*h, row);
-          h.reset();
-          progress = true;
-        }
-        {
-          std::unique_lock<std::mutex> lock(mutex);
-          if (local_row) {
-            const std::string row = std::move(*local_row);
-            local_row.reset();
-            const BatchTask t = *held[0];
-            held[0].reset();
-            lock.unlock();
-            record(t, row);
-            progress = true;
-          }
-        }
-        bool busy_any = !pending.empty();
-        for (const auto& h : held) busy_any = busy_any || h.has_value();
-        if (!busy_any) break;
-        if (!progress) Nap();
-      }
-    } catch (...) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        quit = true;
-      }
-      wake.notify_one();
-      local.join();
-      throw;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      quit = true;
-    }
-    wake.notify_one();
-    local.join();
-    g_held_slot.store(-1);
-    std::error_code ec;
-    if (!held_file.empty()) fs::remove(held_file, ec);
+  o.executor = [&](const std::vector<BatchTask>& tasks, const TaskRun& run,
+                   const TaskRecord& record) {
+    RootExecutor(cells.size() > 1, size, held_file, times).Run(tasks, run, record);
   };
-
   try {
     result.report = RunBatches(cells, o);
   } catch (...) {
     g_held_slot.store(-1);
     ::sigaction(SIGTERM, &previous, nullptr);
-    stop_all();
+    StopWorkers(size, times);
     MPI_Finalize();
     throw;
   }
   ::sigaction(SIGTERM, &previous, nullptr);
-  stop_all();
+  StopWorkers(size, times);
   for (int r = 0; r < size; ++r) {
-    result.ranks.push_back({r, counts[static_cast<std::size_t>(r)], busy[static_cast<std::size_t>(r)]});
+    result.ranks.push_back(
+        {r, times.counts[static_cast<std::size_t>(r)], times.busy[static_cast<std::size_t>(r)]});
   }
   MPI_Finalize();
   return result;
