@@ -123,6 +123,209 @@ std::string AttributionTable(const Experiment& e, const std::vector<CellResult>&
   return s.str();
 }
 
+bool Selected(const ReproduceOptions& reproduce, std::size_t x) {
+  return reproduce.only.empty() || std::find(reproduce.only.begin(), reproduce.only.end(),
+                                             static_cast<int>(x) + 1) != reproduce.only.end();
+}
+
+// The options checked, and every selected experiment's scenario with the --set overrides,
+// before the directory is locked (and so created).
+void CheckReproduce(const ReproduceOptions& reproduce, const BatchOptions& options,
+                    const std::vector<Experiment>& all) {
+  for (const int k : reproduce.only) {
+    if (k < 1 || k > static_cast<int>(all.size())) {
+      throw InputError("--only " + std::to_string(k) + ": expected experiment numbers 1 to " +
+                       std::to_string(all.size()));
+    }
+  }
+  for (std::size_t x = 0; x < all.size(); ++x) {
+    if (Selected(reproduce, x)) (void)LoadBatchScenario(all[x].config, reproduce.sets, {});
+  }
+  if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
+    throw InputError("--episodes " + std::to_string(options.episodes) +
+                     ": expected an integer in [1, " + std::to_string(kMaxEpisodes) + "]");
+  }
+}
+
+// A row's controller and overrides: a variant's, or the controller of that name.
+ControllerVariant RowOf(const Experiment& e, const std::string& label) {
+  for (const ControllerVariant& v : e.variants) {
+    if (v.label == label) return v;
+  }
+  return ControllerVariant{label, label, {}};
+}
+
+// The cells of an experiment: every case with every row of `controllers`.
+std::vector<CellSpec> ExperimentCells(const Experiment& e,
+                                      const std::vector<std::string>& controllers) {
+  std::vector<CellSpec> cells;
+  for (std::size_t c = 0; c < e.cases.size(); ++c) {
+    for (const std::string& ctrl : controllers) {
+      CellSpec s;
+      s.labels = {{"case", e.cases[c].label}, {"controller.name", ctrl}};
+      const ControllerVariant row = RowOf(e, ctrl);
+      s.sets = e.cases[c].sets;
+      s.sets.push_back("controller.name=" + row.controller);
+      s.sets.insert(s.sets.end(), row.sets.begin(), row.sets.end());
+      std::string dir = ctrl;
+      for (char& ch : dir) {
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
+      }
+      s.dir_name = "case" + std::to_string(c + 1) + "_" + dir;
+      cells.push_back(s);
+    }
+  }
+  return cells;
+}
+
+// "  ROW, CASE: N of M episodes failed (STATUS N ...)\n", empty when none failed.
+std::string FailedLine(const std::string& row, const std::string& case_label, const CellResult& r) {
+  if (r.summary.failures == 0) return "";
+  std::string line = "  " + row + ", " + case_label + ": " + std::to_string(r.summary.failures) +
+                     " of " + std::to_string(r.summary.episodes) + " episodes failed (";
+  for (const auto& [status, n] : r.summary.status_counts) {
+    if (status != "ok") line += status + " " + std::to_string(n) + " ";
+  }
+  line.back() = ')';
+  return line + "\n";
+}
+
+// The results table (one row per controller, the metrics of every case) with the failed
+// episodes listed under it.
+std::string ResultsTable(const Experiment& e, const std::vector<std::string>& controllers,
+                         const std::vector<CellResult>& results, std::int64_t episodes) {
+  std::vector<std::string> header = {"controller"};
+  for (const ExperimentCase& c : e.cases) {
+    for (std::size_t m = 0; m < e.metrics.size(); ++m) {
+      header.push_back(m == 0 ? c.label + ": " + e.metric_labels[m] : e.metric_labels[m]);
+    }
+  }
+  std::vector<std::vector<std::string>> rows;
+  std::string failures;
+  for (std::size_t k = 0; k < controllers.size(); ++k) {
+    std::vector<std::string> row = {controllers[k]};
+    for (std::size_t c = 0; c < e.cases.size(); ++c) {
+      const CellResult& r = results[c * controllers.size() + k];
+      for (const std::string& metric : e.metrics) {
+        for (const auto& [name, s] : r.summary.metrics) {
+          if (name == metric) row.push_back(FormatMetric(s, DisplayOf(metric)));
+        }
+      }
+      failures += FailedLine(controllers[k], e.cases[c].label, r);
+    }
+    rows.push_back(row);
+  }
+  std::string units;
+  for (std::size_t m = 0; m < e.metrics.size(); ++m) {
+    units += (m ? ", " : "") + e.metric_labels[m] + " = " + DisplayOf(e.metrics[m]).label + " [" +
+             DisplayOf(e.metrics[m]).unit + "]";
+  }
+  std::string text = units + "; mean [95 % CI], " + std::to_string(episodes) +
+                     " episodes per cell.\n\n" + TextTable(header, rows);
+  if (!failures.empty()) text += "\nFailed episodes (not in the means):\n" + failures;
+  return text;
+}
+
+// Each controller paired with the first on the same episodes, per case; empty when there
+// is no pair.
+std::string PairedTable(const Experiment& e, const std::vector<CellResult>& results,
+                        std::uint64_t seed) {
+  const std::vector<PairedRow> paired =
+      PairedComparisons(results, "controller.name", e.metrics, seed);
+  if (paired.empty()) return "";
+  std::vector<std::vector<std::string>> prow;
+  for (const PairedRow& p : paired) {
+    const PairedComparison& c = p.result;
+    prow.push_back({p.group.empty() ? "" : p.group[0].second, p.candidate + " vs " + p.baseline,
+                    DisplayOf(p.metric).label,
+                    FormatPercentCI(c.relative_improvement, c.relative_ci),
+                    FormatP(c.wilcoxon.p_value)});
+  }
+  return "\nPaired on the same episodes: improvement = 1 - mean(candidate)/mean(baseline) "
+         "[95 % bootstrap CI], Wilcoxon signed-rank p.\n\n" +
+         TextTable({"case", "comparison", "metric", "improvement [%]", "Wilcoxon p"}, prow);
+}
+
+// One plot per metric: metric vs case, one line per controller.
+void WriteExperimentPlots(const Experiment& e, const std::vector<std::string>& controllers,
+                          const std::vector<CellResult>& results, const std::string& out_dir,
+                          std::int64_t episodes, std::ostream& out) {
+  if (!GnuplotAvailable()) {
+    out << "plots skipped: gnuplot is not installed (apt-get install gnuplot-nox)\n";
+    return;
+  }
+  for (const std::string& metric : e.metrics) {
+    const MetricDisplay d = DisplayOf(metric);
+    PlotSpec spec;
+    spec.title = e.title;
+    spec.note = "mean with 95 % CI of the mean, " + std::to_string(episodes) +
+                " episodes per point, common random numbers";
+    spec.x_label = "case";
+    spec.y_label = d.label + " [" + d.unit + "]";
+    for (const ExperimentCase& c : e.cases) spec.x_categories.push_back(c.label);
+    for (std::size_t k = 0; k < controllers.size(); ++k) {
+      PlotSeries s;
+      s.label = controllers[k];
+      for (std::size_t c = 0; c < e.cases.size(); ++c) {
+        for (const auto& [name, sum] : results[c * controllers.size() + k].summary.metrics) {
+          if (name != metric) continue;
+          s.x.push_back(static_cast<double>(c));
+          s.y.push_back(sum.mean * d.scale);
+          s.lo.push_back(sum.mean_ci.lo * d.scale);
+          s.hi.push_back(sum.mean_ci.hi * d.scale);
+        }
+      }
+      spec.series.push_back(s);
+    }
+    const std::string path = out_dir + "/" + e.id + "_" + metric + ".png";
+    if (WritePlot(spec, path)) out << "wrote " << path << "\n";
+  }
+}
+
+// Runs one experiment with the rows of it that are `available` and returns its section of
+// reproduce.md (also printed); writes its plots.
+std::string RunExperiment(const Experiment& e, const std::vector<std::string>& available,
+                          const ReproduceOptions& reproduce, const std::string& out_dir,
+                          const BatchOptions& options, std::ostream& out) {
+  std::vector<std::string> controllers;
+  std::vector<std::string> missing;
+  for (const std::string& c : e.controllers) {
+    const std::string name = RowOf(e, c).controller;
+    (std::find(available.begin(), available.end(), name) != available.end() ? controllers : missing)
+        .push_back(c);
+  }
+  std::ostringstream section;
+  section << "\n## " << e.title << "\n\n";
+  if (!missing.empty()) {
+    section << "Controllers not built in, skipped:";
+    for (const std::string& m : missing) section << " " << m;
+    section << "\n\n";
+  }
+  if (controllers.empty()) {
+    out << section.str();
+    return section.str();
+  }
+  out << "\n" << e.title << " (" << e.config << ")\n" << std::flush;
+  const std::vector<CellResult> results = RunCells(
+      e.config, reproduce.sets, {}, ExperimentCells(e, controllers), out_dir + "/" + e.id, options);
+  if (const std::string lost = LostCellsText(results); !lost.empty()) {
+    throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written
+  }
+  section << ResultsTable(e, controllers, results, options.episodes)
+          << PairedTable(e, results, options.seed);
+  if (!e.attribution.empty() && controllers.size() == e.controllers.size()) {
+    section << AttributionTable(e, results, controllers.size(), options.seed);
+  }
+  for (const ControllerVariant& v : e.variants) {
+    section << "\n" << v.label << " = " << v.controller;
+    for (const std::string& set : v.sets) section << " with " << set;
+    section << "\n";
+  }
+  out << section.str() << std::flush;
+  WriteExperimentPlots(e, controllers, results, out_dir, options.episodes, out);
+  return section.str();
+}
+
 }  // namespace
 
 int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
@@ -133,25 +336,8 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
         "per node, or each experiment's sweep under mpirun");
   }
   const std::vector<Experiment> all = ReferenceExperiments();
-  for (const int k : reproduce.only) {
-    if (k < 1 || k > static_cast<int>(all.size())) {
-      throw InputError("--only " + std::to_string(k) + ": expected experiment numbers 1 to " +
-                       std::to_string(all.size()));
-    }
-  }
   const std::vector<std::string> available = control::ControllerNames();
-  // every experiment's scenario with the --set overrides checked before the directory is
-  // locked (and so created)
-  for (std::size_t x = 0; x < all.size(); ++x) {
-    if (reproduce.only.empty() || std::find(reproduce.only.begin(), reproduce.only.end(),
-                                            static_cast<int>(x) + 1) != reproduce.only.end()) {
-      (void)LoadBatchScenario(all[x].config, reproduce.sets, {});
-    }
-  }
-  if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
-    throw InputError("--episodes " + std::to_string(options.episodes) +
-                     ": expected an integer in [1, " + std::to_string(kMaxEpisodes) + "]");
-  }
+  CheckReproduce(reproduce, options, all);
   const auto lock = LockOutputDir(out_dir, OutputKind::kReproduce, "reproduce");
   std::ostringstream md;
   md << "# The reference study's experiments (docs/model.md §7), regenerated\n\n"
@@ -160,161 +346,8 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
         "the mean over the episodes that ran to their end, with its 95 % confidence interval "
         "(Student t); errors in mm.\n";
   for (std::size_t x = 0; x < all.size(); ++x) {
-    if (!reproduce.only.empty() && std::find(reproduce.only.begin(), reproduce.only.end(),
-                                             static_cast<int>(x) + 1) == reproduce.only.end()) {
-      continue;
-    }
-    const Experiment& e = all[x];
-    // a row's controller and overrides: a variant's, or the controller of that name
-    auto row_of = [&](const std::string& label) {
-      for (const ControllerVariant& v : e.variants) {
-        if (v.label == label) return v;
-      }
-      return ControllerVariant{label, label, {}};
-    };
-    std::vector<std::string> controllers;
-    std::vector<std::string> missing;
-    for (const std::string& c : e.controllers) {
-      const std::string name = row_of(c).controller;
-      (std::find(available.begin(), available.end(), name) != available.end() ? controllers
-                                                                              : missing)
-          .push_back(c);
-    }
-    std::ostringstream section;
-    section << "\n## " << e.title << "\n\n";
-    if (!missing.empty()) {
-      section << "Controllers not built in, skipped:";
-      for (const std::string& m : missing) section << " " << m;
-      section << "\n\n";
-    }
-    if (controllers.empty()) {
-      out << section.str();
-      md << section.str();
-      continue;
-    }
-    std::vector<CellSpec> cells;
-    for (std::size_t c = 0; c < e.cases.size(); ++c) {
-      for (const std::string& ctrl : controllers) {
-        CellSpec s;
-        s.labels = {{"case", e.cases[c].label}, {"controller.name", ctrl}};
-        const ControllerVariant row = row_of(ctrl);
-        s.sets = e.cases[c].sets;
-        s.sets.push_back("controller.name=" + row.controller);
-        s.sets.insert(s.sets.end(), row.sets.begin(), row.sets.end());
-        std::string dir = ctrl;
-        for (char& ch : dir) {
-          if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_') ch = '_';
-        }
-        s.dir_name = "case" + std::to_string(c + 1) + "_" + dir;
-        cells.push_back(s);
-      }
-    }
-    out << "\n" << e.title << " (" << e.config << ")\n" << std::flush;
-    const std::vector<CellResult> results =
-        RunCells(e.config, reproduce.sets, {}, cells, out_dir + "/" + e.id, options);
-    if (const std::string lost = LostCellsText(results); !lost.empty()) {
-      throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written
-    }
-    auto cell_of = [&](std::size_t c, std::size_t k) -> const CellResult& {
-      return results[c * controllers.size() + k];
-    };
-
-    std::vector<std::string> header = {"controller"};
-    for (const ExperimentCase& c : e.cases) {
-      for (std::size_t m = 0; m < e.metrics.size(); ++m) {
-        header.push_back(m == 0 ? c.label + ": " + e.metric_labels[m] : e.metric_labels[m]);
-      }
-    }
-    std::vector<std::vector<std::string>> rows;
-    std::string failures;
-    for (std::size_t k = 0; k < controllers.size(); ++k) {
-      std::vector<std::string> row = {controllers[k]};
-      for (std::size_t c = 0; c < e.cases.size(); ++c) {
-        const CellResult& r = cell_of(c, k);
-        for (const std::string& metric : e.metrics) {
-          for (const auto& [name, s] : r.summary.metrics) {
-            if (name == metric) row.push_back(FormatMetric(s, DisplayOf(metric)));
-          }
-        }
-        if (r.summary.failures > 0) {
-          failures += "  " + controllers[k] + ", " + e.cases[c].label + ": " +
-                      std::to_string(r.summary.failures) + " of " +
-                      std::to_string(r.summary.episodes) + " episodes failed (";
-          for (const auto& [status, n] : r.summary.status_counts) {
-            if (status != "ok") failures += status + " " + std::to_string(n) + " ";
-          }
-          failures.back() = ')';
-          failures += "\n";
-        }
-      }
-      rows.push_back(row);
-    }
-    std::string units;
-    for (std::size_t m = 0; m < e.metrics.size(); ++m) {
-      units += (m ? ", " : "") + e.metric_labels[m] + " = " + DisplayOf(e.metrics[m]).label + " [" +
-               DisplayOf(e.metrics[m]).unit + "]";
-    }
-    section << units << "; mean [95 % CI], " << options.episodes << " episodes per cell.\n\n"
-            << TextTable(header, rows);
-    if (!failures.empty()) section << "\nFailed episodes (not in the means):\n" << failures;
-
-    // paired comparison of each controller against the first, per case
-    const std::vector<PairedRow> paired =
-        PairedComparisons(results, "controller.name", e.metrics, options.seed);
-    if (!paired.empty()) {
-      std::vector<std::vector<std::string>> prow;
-      for (const PairedRow& p : paired) {
-        const PairedComparison& c = p.result;
-        prow.push_back({p.group.empty() ? "" : p.group[0].second, p.candidate + " vs " + p.baseline,
-                        DisplayOf(p.metric).label,
-                        FormatPercentCI(c.relative_improvement, c.relative_ci),
-                        FormatP(c.wilcoxon.p_value)});
-      }
-      section << "\nPaired on the same episodes: improvement = 1 - mean(candidate)/mean(baseline) "
-                 "[95 % bootstrap CI], Wilcoxon signed-rank p.\n\n"
-              << TextTable({"case", "comparison", "metric", "improvement [%]", "Wilcoxon p"}, prow);
-    }
-    if (!e.attribution.empty() && controllers.size() == e.controllers.size()) {
-      section << AttributionTable(e, results, controllers.size(), options.seed);
-    }
-    for (const ControllerVariant& v : e.variants) {
-      section << "\n" << v.label << " = " << v.controller;
-      for (const std::string& set : v.sets) section << " with " << set;
-      section << "\n";
-    }
-    out << section.str() << std::flush;
-    md << section.str();
-
-    // one plot per metric: metric vs case, one line per controller
-    if (GnuplotAvailable()) {
-      for (const std::string& metric : e.metrics) {
-        const MetricDisplay d = DisplayOf(metric);
-        PlotSpec spec;
-        spec.title = e.title;
-        spec.note = "mean with 95 % CI of the mean, " + std::to_string(options.episodes) +
-                    " episodes per point, common random numbers";
-        spec.x_label = "case";
-        spec.y_label = d.label + " [" + d.unit + "]";
-        for (const ExperimentCase& c : e.cases) spec.x_categories.push_back(c.label);
-        for (std::size_t k = 0; k < controllers.size(); ++k) {
-          PlotSeries s;
-          s.label = controllers[k];
-          for (std::size_t c = 0; c < e.cases.size(); ++c) {
-            for (const auto& [name, sum] : cell_of(c, k).summary.metrics) {
-              if (name != metric) continue;
-              s.x.push_back(static_cast<double>(c));
-              s.y.push_back(sum.mean * d.scale);
-              s.lo.push_back(sum.mean_ci.lo * d.scale);
-              s.hi.push_back(sum.mean_ci.hi * d.scale);
-            }
-          }
-          spec.series.push_back(s);
-        }
-        const std::string path = out_dir + "/" + e.id + "_" + metric + ".png";
-        if (WritePlot(spec, path)) out << "wrote " << path << "\n";
-      }
-    } else {
-      out << "plots skipped: gnuplot is not installed (apt-get install gnuplot-nox)\n";
+    if (Selected(reproduce, x)) {
+      md << RunExperiment(all[x], available, reproduce, out_dir, options, out);
     }
   }
   WriteFileAtomic(out_dir + "/reproduce.md", md.str());
