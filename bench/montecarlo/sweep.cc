@@ -336,6 +336,19 @@ std::vector<PairedRow> PairedComparisons(const std::vector<CellResult>& cells,
 
 namespace {
 
+// The plots' x axis: the first numeric axis other than the compared one, else the first
+// other axis, else the compared axis itself (categorical).
+std::size_t PlotAxis(const std::vector<SweepAxis>& axes, const std::string& compare_key) {
+  std::size_t x_axis = axes.size();
+  for (std::size_t a = 0; a < axes.size() && x_axis == axes.size(); ++a) {
+    if (axes[a].numeric && axes[a].key != compare_key) x_axis = a;
+  }
+  for (std::size_t a = 0; a < axes.size() && x_axis == axes.size(); ++a) {
+    if (axes[a].key != compare_key) x_axis = a;
+  }
+  return x_axis == axes.size() ? 0 : x_axis;
+}
+
 void WriteSweepPlots(const std::vector<CellResult>& results, const std::vector<SweepAxis>& axes,
                      const SweepOptions& sweep, const std::string& out_dir, std::int64_t episodes,
                      std::ostream& out) {
@@ -343,17 +356,7 @@ void WriteSweepPlots(const std::vector<CellResult>& results, const std::vector<S
     out << "plots skipped: gnuplot is not installed (apt-get install gnuplot-nox)\n";
     return;
   }
-  // x: the first numeric axis other than the compared one, else the first other axis,
-  // else the compared axis itself (categorical)
-  std::size_t x_axis = axes.size();
-  for (std::size_t a = 0; a < axes.size() && x_axis == axes.size(); ++a) {
-    if (axes[a].numeric && axes[a].key != sweep.compare_key) x_axis = a;
-  }
-  for (std::size_t a = 0; a < axes.size() && x_axis == axes.size(); ++a) {
-    if (axes[a].key != sweep.compare_key) x_axis = a;
-  }
-  if (x_axis == axes.size()) x_axis = 0;
-  const SweepAxis& xa = axes[x_axis];
+  const SweepAxis& xa = axes[PlotAxis(axes, sweep.compare_key)];
   const bool categorical = !xa.numeric;
   std::vector<std::string> written;
   for (const std::string& metric : sweep.metrics) {
@@ -400,28 +403,17 @@ void WriteSweepPlots(const std::vector<CellResult>& results, const std::vector<S
   for (const std::string& p : written) out << "wrote " << p << "\n";
 }
 
-}  // namespace
-
-int RunSweep(const std::string& config_path, const std::vector<std::string>& sets,
-             const std::vector<std::string>& randomize, const std::vector<SweepAxis>& axes,
-             const SweepOptions& sweep, const std::string& out_dir, const BatchOptions& options,
-             std::ostream& out) {
+void CheckSweep(const std::vector<SweepAxis>& axes, const SweepOptions& sweep) {
   if (axes.empty()) throw InputError("deltabench sweep: give at least one --sweep key=values");
   ValidateMetricNames(sweep.metrics, "--metrics");
   if (!sweep.compare_key.empty() &&
       std::none_of(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == sweep.compare_key; })) {
     throw InputError("--compare " + sweep.compare_key + ": not a swept key");
   }
-  const std::vector<CellSpec> cells = GridCells(axes);
-  std::shared_ptr<const OutputDirLock> lock;
-  const std::vector<CellResult> results =
-      RunCells(config_path, sets, randomize, cells, out_dir, options, &lock, OutputKind::kSweep);
-  if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
-  if (const std::string lost = LostCellsText(results); !lost.empty()) {
-    throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written
-  }
+}
 
-  // sweep.csv: every statistic of every metric of every cell
+// sweep.csv: every statistic of every metric of every cell.
+std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<CellResult>& results) {
   std::string csv = "cell";
   for (const SweepAxis& a : axes) csv += "," + CsvQuote(a.key);
   csv += ",metric,unit,count,mean,std,min,p5,p50,p95,max,ci95_lo,ci95_hi,episodes,failures,"
@@ -439,9 +431,12 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
              Cell(r.summary.failure_ci.hi) + "\n";
     }
   }
-  WriteFileAtomic(out_dir + "/sweep.csv", csv);
+  return csv;
+}
 
-  // the table: one row per cell
+// The table: one row per cell, its coordinates, the metrics and the failure rate.
+std::string CellTable(const std::vector<SweepAxis>& axes, const SweepOptions& sweep,
+                      const std::vector<CellResult>& results) {
   std::vector<std::string> header;
   for (const SweepAxis& a : axes) header.push_back(AxisLabel(a.key));
   for (const std::string& m : sweep.metrics) {
@@ -463,54 +458,61 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
                                   r.summary.failure_ci));
     rows.push_back(row);
   }
-  const std::string table = TextTable(header, rows);
+  return TextTable(header, rows);
+}
 
-  // paired comparisons along the compared key
-  std::string paired_text;
+// One line of paired.csv.
+std::string PairedCsvLine(const std::string& group, const PairedRow& p) {
+  const PairedComparison& c = p.result;
+  return CsvQuote(group) + "," + CsvQuote(p.baseline) + "," + CsvQuote(p.candidate) + "," +
+         p.metric + "," + std::to_string(c.pairs) + "," + std::to_string(c.dropped) + "," +
+         Cell(c.mean_a) + "," + Cell(c.mean_b) + "," + Cell(c.relative_improvement) + "," +
+         Cell(c.relative_ci.lo) + "," + Cell(c.relative_ci.hi) + "," + Cell(c.mean_difference) +
+         "," + Cell(c.difference_ci.lo) + "," + Cell(c.difference_ci.hi) + "," +
+         std::to_string(c.improved) + "," + std::to_string(c.worsened) + "," +
+         std::to_string(c.tied) + "," + Cell(c.wilcoxon.p_value) + "," + Cell(c.t_p_value) + "\n";
+}
+
+// The paired comparisons along the compared key: writes paired.csv and returns the text
+// (empty when there is no compared key or no pair).
+std::string WritePairedComparisons(const std::vector<CellResult>& results,
+                                   const SweepOptions& sweep, std::uint64_t seed,
+                                   const std::string& out_dir) {
+  if (sweep.compare_key.empty()) return "";
   std::string paired_csv =
       "group,baseline,candidate,metric,pairs,dropped,mean_baseline,mean_candidate,"
       "relative_improvement,relative_ci95_lo,relative_ci95_hi,mean_difference,"
       "difference_ci95_lo,difference_ci95_hi,improved,worsened,tied,wilcoxon_p,t_test_p\n";
-  if (!sweep.compare_key.empty()) {
-    const std::vector<PairedRow> paired = PairedComparisons(results, sweep.compare_key, sweep.metrics, options.seed);
-    std::vector<std::vector<std::string>> prow;
-    for (const PairedRow& p : paired) {
-      std::string group;
-      for (const auto& [k, v] : p.group) group += (group.empty() ? "" : ", ") + k + "=" + v;
-      const PairedComparison& c = p.result;
-      prow.push_back({group.empty() ? "-" : group, p.candidate + " vs " + p.baseline, DisplayOf(p.metric).label,
-                      FormatMeanCI(100.0 * c.relative_improvement,
-                                   {100.0 * c.relative_ci.lo, 100.0 * c.relative_ci.hi, 0.95}, 3),
-                      FormatP(c.wilcoxon.p_value),
-                      std::to_string(c.improved) + "/" + std::to_string(c.pairs)});
-      paired_csv += CsvQuote(group) + "," + CsvQuote(p.baseline) + "," + CsvQuote(p.candidate) + "," +
-                    p.metric + "," + std::to_string(c.pairs) + "," + std::to_string(c.dropped) + "," +
-                    Cell(c.mean_a) + "," + Cell(c.mean_b) + "," + Cell(c.relative_improvement) + "," +
-                    Cell(c.relative_ci.lo) + "," + Cell(c.relative_ci.hi) + "," +
-                    Cell(c.mean_difference) + "," + Cell(c.difference_ci.lo) + "," +
-                    Cell(c.difference_ci.hi) + "," + std::to_string(c.improved) + "," +
-                    std::to_string(c.worsened) + "," + std::to_string(c.tied) + "," +
-                    Cell(c.wilcoxon.p_value) + "," + Cell(c.t_p_value) + "\n";
-    }
-    if (!prow.empty()) {
-      paired_text = "Paired comparison on the same episodes (common random numbers): relative "
-                    "improvement of the mean error, 1 - mean(candidate)/mean(baseline), with its "
-                    "95 % paired-bootstrap CI (BCa); Wilcoxon signed-rank p; episodes improved / "
-                    "pairs (failed episodes dropped).\n\n" +
-                    TextTable({"group", "comparison", "metric", "improvement [%]", "Wilcoxon p", "improved"}, prow);
-    }
-    WriteFileAtomic(out_dir + "/paired.csv", paired_csv);
+  std::vector<std::vector<std::string>> prow;
+  for (const PairedRow& p : PairedComparisons(results, sweep.compare_key, sweep.metrics, seed)) {
+    std::string group;
+    for (const auto& [k, v] : p.group) group += (group.empty() ? "" : ", ") + k + "=" + v;
+    const PairedComparison& c = p.result;
+    prow.push_back(
+        {group.empty() ? "-" : group, p.candidate + " vs " + p.baseline, DisplayOf(p.metric).label,
+         FormatMeanCI(100.0 * c.relative_improvement,
+                      {100.0 * c.relative_ci.lo, 100.0 * c.relative_ci.hi, 0.95}, 3),
+         FormatP(c.wilcoxon.p_value), std::to_string(c.improved) + "/" + std::to_string(c.pairs)});
+    paired_csv += PairedCsvLine(group, p);
   }
+  std::string paired_text;
+  if (!prow.empty()) {
+    paired_text =
+        "Paired comparison on the same episodes (common random numbers): relative "
+        "improvement of the mean error, 1 - mean(candidate)/mean(baseline), with its "
+        "95 % paired-bootstrap CI (BCa); Wilcoxon signed-rank p; episodes improved / "
+        "pairs (failed episodes dropped).\n\n" +
+        TextTable({"group", "comparison", "metric", "improvement [%]", "Wilcoxon p", "improved"},
+                  prow);
+  }
+  WriteFileAtomic(out_dir + "/paired.csv", paired_csv);
+  return paired_text;
+}
 
-  std::ostringstream md;
-  md << "# Sweep of " << config_path << "\n\n"
-     << options.episodes << " episodes per cell, master seed " << options.seed
-     << " (the same episodes in every cell). Metrics over the ok episodes: mean [95 % CI of the "
-        "mean, Student t]; failures: rate [95 % Wilson interval].\n\n"
-     << table;
-  if (!paired_text.empty()) md << "\n" << paired_text;
-  WriteFileAtomic(out_dir + "/sweep.md", md.str());
-
+void WriteSweepManifest(const std::string& config_path, const std::vector<std::string>& sets,
+                        const std::vector<std::string>& randomize,
+                        const std::vector<SweepAxis>& axes, const std::vector<CellResult>& results,
+                        const std::string& out_dir, const BatchOptions& options) {
   nlohmann::ordered_json manifest;
   manifest["command_line"] = options.command_line;
   manifest["config_file"] = config_path;
@@ -525,6 +527,36 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
   for (const CellResult& r : results) cj.push_back(r.dir);
   manifest["cells"] = cj;
   WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+}
+
+}  // namespace
+
+int RunSweep(const std::string& config_path, const std::vector<std::string>& sets,
+             const std::vector<std::string>& randomize, const std::vector<SweepAxis>& axes,
+             const SweepOptions& sweep, const std::string& out_dir, const BatchOptions& options,
+             std::ostream& out) {
+  CheckSweep(axes, sweep);
+  const std::vector<CellSpec> cells = GridCells(axes);
+  std::shared_ptr<const OutputDirLock> lock;
+  const std::vector<CellResult> results =
+      RunCells(config_path, sets, randomize, cells, out_dir, options, &lock, OutputKind::kSweep);
+  if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
+  if (const std::string lost = LostCellsText(results); !lost.empty()) {
+    throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written
+  }
+  WriteFileAtomic(out_dir + "/sweep.csv", SweepCsv(axes, results));
+  const std::string table = CellTable(axes, sweep, results);
+  const std::string paired_text = WritePairedComparisons(results, sweep, options.seed, out_dir);
+
+  std::ostringstream md;
+  md << "# Sweep of " << config_path << "\n\n"
+     << options.episodes << " episodes per cell, master seed " << options.seed
+     << " (the same episodes in every cell). Metrics over the ok episodes: mean [95 % CI of the "
+        "mean, Student t]; failures: rate [95 % Wilson interval].\n\n"
+     << table;
+  if (!paired_text.empty()) md << "\n" << paired_text;
+  WriteFileAtomic(out_dir + "/sweep.md", md.str());
+  WriteSweepManifest(config_path, sets, randomize, axes, results, out_dir, options);
 
   std::int64_t ran = 0;
   for (const CellResult& r : results) ran += r.ran;
