@@ -107,27 +107,12 @@ void CopyTelemetry(const Shard& s, const std::string& out_dir, MergeReport* repo
   }
 }
 
-}  // namespace
+using ShardIndex = std::map<std::int64_t, std::size_t>;  // shard index -> position in shards
 
-ShardSpec ParseShard(const std::string& text) {
-  const std::size_t slash = text.find('/');
-  std::int64_t k = 0;
-  std::int64_t n = 0;
-  if (slash == std::string::npos || !ParseInt64(text.substr(0, slash), &k) ||
-      !ParseInt64(text.substr(slash + 1), &n) || n < 1 || k < 1 || k > n || n > (1LL << 40)) {
-    throw InputError("--shard '" + text + "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
-  }
-  return {k - 1, n};
-}
-
-MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  if (dirs.empty()) throw InputError("merge: no shard directories given");
-  if (out_dir.empty()) throw InputError("merge: missing --out DIR");
-  // ------------------------------------------------ every check first
-  std::vector<Shard> shards;
-  for (const std::string& d : dirs) shards.push_back(LoadShard(d));
+// Checks that the shards are of one batch, each once, none missing; returns them by index.
+ShardIndex IndexShards(const std::vector<Shard>& shards) {
   const Shard& first = shards.front();
-  std::map<std::int64_t, std::size_t> by_index;  // shard index -> position in shards
+  ShardIndex by_index;
   for (std::size_t k = 0; k < shards.size(); ++k) {
     const Shard& s = shards[k];
     if (s.hash != first.hash) {
@@ -159,31 +144,40 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
     throw InputError("merge: missing shard" + std::string(missing.size() > 1 ? "s " : " ") + list + " of " +
                      std::to_string(first.count) + " (batch " + first.hash + ")");
   }
-  // rows: each episode once, in its shard, with its seed
-  std::vector<const std::string*> rows(static_cast<std::size_t>(first.episodes), nullptr);
+  return by_index;
+}
+
+// Places line `l` of a shard's episodes.csv at its episode in `rows`, once it is checked:
+// its index in range and in the shard, its seed the episode's, the episode not yet placed.
+void PlaceRow(const Shard& s, std::size_t l, std::vector<const std::string*>& rows) {
+  const std::vector<std::string> cells = CsvSplit(s.lines[l]);
+  std::int64_t e = 0;
+  const std::string where = s.dir + "/episodes.csv:" + std::to_string(l + 1);
+  if (!ParseInt64(cells[0], &e) || e < 0 || e >= s.episodes) {
+    throw InputError("merge: " + where + ": index '" + cells[0] + "' is not in [0, " +
+                     std::to_string(s.episodes) + ")");
+  }
+  if (e % s.count != s.index) {
+    throw InputError("merge: " + where + ": episode " + cells[0] + " does not belong to shard " +
+                     ShardName(s.index, s.count));
+  }
+  if (!s.design &&
+      cells[1] != std::to_string(EpisodeSeed(s.master_seed, static_cast<std::uint64_t>(e)))) {
+    throw InputError("merge: " + where + ": seed " + cells[1] + " is not episode " + cells[0] +
+                     "'s seed for master seed " + std::to_string(s.master_seed));
+  }
+  if (rows[static_cast<std::size_t>(e)] != nullptr) {
+    throw InputError("merge: " + where + ": episode " + cells[0] + " appears twice");
+  }
+  rows[static_cast<std::size_t>(e)] = &s.lines[l];
+}
+
+// The rows by episode: each episode once, in its shard, with its seed.
+std::vector<const std::string*> CollectRows(const std::vector<Shard>& shards,
+                                            const ShardIndex& by_index) {
+  std::vector<const std::string*> rows(static_cast<std::size_t>(shards.front().episodes), nullptr);
   for (const auto& [index, k] : by_index) {
-    const Shard& s = shards[k];
-    for (std::size_t l = 1; l < s.lines.size(); ++l) {
-      const std::vector<std::string> cells = CsvSplit(s.lines[l]);
-      std::int64_t e = 0;
-      const std::string where = s.dir + "/episodes.csv:" + std::to_string(l + 1);
-      if (!ParseInt64(cells[0], &e) || e < 0 || e >= s.episodes) {
-        throw InputError("merge: " + where + ": index '" + cells[0] + "' is not in [0, " +
-                         std::to_string(s.episodes) + ")");
-      }
-      if (e % s.count != s.index) {
-        throw InputError("merge: " + where + ": episode " + cells[0] + " does not belong to shard " +
-                         ShardName(s.index, s.count));
-      }
-      if (!s.design && cells[1] != std::to_string(EpisodeSeed(s.master_seed, static_cast<std::uint64_t>(e)))) {
-        throw InputError("merge: " + where + ": seed " + cells[1] + " is not episode " + cells[0] +
-                         "'s seed for master seed " + std::to_string(s.master_seed));
-      }
-      if (rows[static_cast<std::size_t>(e)] != nullptr) {
-        throw InputError("merge: " + where + ": episode " + cells[0] + " appears twice");
-      }
-      rows[static_cast<std::size_t>(e)] = &s.lines[l];
-    }
+    for (std::size_t l = 1; l < shards[k].lines.size(); ++l) PlaceRow(shards[k], l, rows);
   }
   std::vector<std::int64_t> absent;
   for (std::size_t e = 0; e < rows.size(); ++e) {
@@ -195,24 +189,80 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
     if (absent.size() > 10) list += ", ...";
     throw InputError("merge: " + std::to_string(absent.size()) + " episode(s) missing from the shards: " + list);
   }
+  return rows;
+}
+
+void CheckNoBatchIn(const std::string& out_dir) {
+  if (fs::exists(out_dir + "/manifest.json")) {
+    throw InputError("merge: --out " + out_dir +
+                     " already holds a batch; choose another directory");
+  }
+}
+
+// The locks a merge holds: the shards stay as they are while they are read (no batch
+// --resume on one meanwhile), and the output directory is the merge's.
+struct MergeLocks {
+  std::vector<std::shared_ptr<const OutputDirLock>> shards;
+  std::shared_ptr<const OutputDirLock> out;
+};
+
+MergeLocks LockMerge(const std::vector<Shard>& shards, const std::string& out_dir) {
   if (fs::exists(out_dir) && !fs::is_directory(out_dir)) {
     throw InputError("merge: --out " + out_dir + ": exists and is not a directory");
   }
-  if (fs::exists(out_dir + "/manifest.json")) {
-    throw InputError("merge: --out " + out_dir +
-                     " already holds a batch; choose another directory");
-  }
-  // the shards stay as they are while they are read (no batch --resume on one meanwhile)
-  std::vector<std::shared_ptr<const OutputDirLock>> shard_locks;
+  CheckNoBatchIn(out_dir);
+  MergeLocks locks;
   for (const Shard& s : shards) {
-    shard_locks.push_back(LockOutputDir(s.dir, OutputKind::kBatch, "merge"));
+    locks.shards.push_back(LockOutputDir(s.dir, OutputKind::kBatch, "merge"));
   }
-  const auto lock = LockOutputDir(out_dir, OutputKind::kBatch, "merge");
+  locks.out = LockOutputDir(out_dir, OutputKind::kBatch, "merge");
   // the manifest is written last: without one, what is there is an interrupted merge
-  if (fs::exists(out_dir + "/manifest.json")) {
-    throw InputError("merge: --out " + out_dir +
-                     " already holds a batch; choose another directory");
+  CheckNoBatchIn(out_dir);
+  return locks;
+}
+
+// The manifest of the first shard as a whole batch's: no shard, every shard's jobs, the
+// shards it was merged from.
+void WriteMergedManifest(const Json& m, const std::vector<Shard>& shards,
+                         const ShardIndex& by_index, const std::string& out_dir) {
+  Json manifest = m;
+  Json& b = manifest["batch"];
+  b.erase("shard");
+  std::int64_t jobs = 0;
+  Json from = Json::array();
+  for (const auto& [index, k] : by_index) {
+    jobs += shards[k].jobs;
+    from.push_back(shards[k].dir);
   }
+  b["jobs"] = jobs;
+  b["complete"] = true;
+  b["merged_from"] = from;
+  WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+}
+
+}  // namespace
+
+ShardSpec ParseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  std::int64_t k = 0;
+  std::int64_t n = 0;
+  if (slash == std::string::npos || !ParseInt64(text.substr(0, slash), &k) ||
+      !ParseInt64(text.substr(slash + 1), &n) || n < 1 || k < 1 || k > n || n > (1LL << 40)) {
+    throw InputError("--shard '" + text + "': expected K/N with integers 1 <= K <= N (e.g. 2/8)");
+  }
+  return {k - 1, n};
+}
+
+MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("merge: no shard directories given");
+  if (out_dir.empty()) throw InputError("merge: missing --out DIR");
+  // ------------------------------------------------ every check first
+  std::vector<Shard> shards;
+  for (const std::string& d : dirs) shards.push_back(LoadShard(d));
+  const Shard& first = shards.front();
+  const ShardIndex by_index = IndexShards(shards);
+  const std::vector<const std::string*> rows = CollectRows(shards, by_index);
+  const MergeLocks locks = LockMerge(shards, out_dir);
 
   // ------------------------------------------------ the files of a single run
   MergeReport report;
@@ -231,19 +281,7 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
                     m.at("config").at("episode.name").get<std::string>(),
                     m.at("controller").get<std::string>(), labels);
   for (const auto& [index, k] : by_index) CopyTelemetry(shards[k], out_dir, &report);
-  Json manifest = m;
-  Json& b = manifest["batch"];
-  b.erase("shard");
-  std::int64_t jobs = 0;
-  Json from = Json::array();
-  for (const auto& [index, k] : by_index) {
-    jobs += shards[k].jobs;
-    from.push_back(shards[k].dir);
-  }
-  b["jobs"] = jobs;
-  b["complete"] = true;
-  b["merged_from"] = from;
-  WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  WriteMergedManifest(m, shards, by_index, out_dir);
   return report;
 }
 
