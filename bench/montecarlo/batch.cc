@@ -173,8 +173,9 @@ nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& opti
   return j;
 }
 
-// Builds the header, hash and (for resume) the rows already done. Writes nothing.
-CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
+// A cell's state before its directory is read: the header of its episodes.csv, its hash,
+// no episode done.
+CellState NewCellState(BatchCell* cell, const BatchOptions& options) {
   CellState s;
   s.cell = cell;
   s.header = {"index", "seed"};
@@ -195,24 +196,13 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   s.done.assign(static_cast<std::size_t>(options.episodes), false);
   s.report.episodes = ShardEpisodes(options);
   s.index_width = static_cast<int>(std::to_string(std::max<std::int64_t>(options.episodes - 1, 0)).size());
+  return s;
+}
 
-  // an input error of the cell's configuration would fail every episode
-  CheckEpisode(cell->scenario.config, options.telemetry.mode != TelemetryPolicy::Mode::kNone);
-  const std::string dir = cell->out_dir;
-  if (fs::exists(dir) && !fs::is_directory(dir)) {
-    throw InputError("--out " + dir + ": exists and is not a directory");
-  }
-  const std::string manifest_path = dir + "/manifest.json";
-  const std::string csv_path = dir + "/episodes.csv";
-  const bool has_manifest = fs::exists(manifest_path);
-  const bool has_csv = fs::exists(csv_path);
-  if (!has_manifest && !has_csv) return s;
-  if (!has_manifest) {
-    // the manifest is written first: a batch of this version never leaves this state
-    throw InputError("--out " + dir + ": " + csv_path +
-                     " has no manifest.json beside it, so its rows cannot be checked against "
-                     "this batch; remove it (or choose another output directory) and start again");
-  }
+// Checks that the manifest in the cell's directory is of this very batch and shard.
+void CheckStoredBatch(const CellState& s, const BatchOptions& options,
+                      const std::string& manifest_path) {
+  const std::string& dir = s.cell->out_dir;
   std::string stored;
   std::string stored_shard = "none";
   try {
@@ -241,11 +231,17 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
                      stored_shard + " of the batch, not " + ShardText(options) + "; refusing to " +
                      (options.resume ? "resume" : "overwrite") + " it");
   }
-  if (!has_csv) return s;  // killed right after the manifest: nothing recorded yet
+}
+
+// The rows of the cell's episodes.csv that are rows of this batch, the first copy of each
+// episode, marked done in `s`.
+std::vector<std::string> RecordedRows(CellState* s, const BatchOptions& options,
+                                      const std::string& csv_path) {
   const std::vector<std::string> lines = CompleteLines(ReadFileText(csv_path));
-  if (lines.empty() || lines[0] != s.header_line) {
-    throw InputError(std::string(options.resume ? "--resume: " : "--out " + dir + ": ") + csv_path +
-                     " does not start with the expected header");
+  if (lines.empty() || lines[0] != s->header_line) {
+    throw InputError(
+        std::string(options.resume ? "--resume: " : "--out " + s->cell->out_dir + ": ") + csv_path +
+        " does not start with the expected header");
   }
   std::vector<std::string> rows;
   for (std::size_t k = 1; k < lines.size(); ++k) {
@@ -257,16 +253,56 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
     }
     std::int64_t index = 0;
     std::uint64_t seed = 0;
-    if (cells.size() != s.header.size() || !ParseInt64(cells[0], &index) || index < 0 ||
+    if (cells.size() != s->header.size() || !ParseInt64(cells[0], &index) || index < 0 ||
         index >= options.episodes || !ParseUint64(cells[1], &seed) ||
-        seed != SeedOf(*cell, options, index) ||
-        !InShard(options, index)) {
+        seed != SeedOf(*s->cell, options, index) || !InShard(options, index)) {
       continue;  // not a row of this batch (e.g. cut short by a kill)
     }
-    if (s.done[static_cast<std::size_t>(index)]) continue;  // keep the first copy
-    s.done[static_cast<std::size_t>(index)] = true;
+    if (s->done[static_cast<std::size_t>(index)]) continue;  // keep the first copy
+    s->done[static_cast<std::size_t>(index)] = true;
     rows.push_back(lines[k]);
   }
+  return rows;
+}
+
+// --resume keeps the results; the bench's failures (and with --retry-failed every failed
+// flight) run again.
+void KeepResults(CellState* s, const std::vector<std::string>& rows, const BatchOptions& options) {
+  std::fill(s->done.begin(), s->done.end(), false);
+  for (const std::string& row : rows) {
+    const std::vector<std::string> cells = CsvSplit(row);
+    const std::string& status = cells[cells.size() - 2];
+    if (IsBenchStatus(status) || (options.retry_failed && status != "ok")) continue;
+    std::int64_t index = 0;
+    (void)ParseInt64(cells[0], &index);
+    s->done[static_cast<std::size_t>(index)] = true;
+    s->kept_rows.push_back(row);
+  }
+}
+
+// Builds the header, hash and (for resume) the rows already done. Writes nothing.
+CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
+  CellState s = NewCellState(cell, options);
+  // an input error of the cell's configuration would fail every episode
+  CheckEpisode(cell->scenario.config, options.telemetry.mode != TelemetryPolicy::Mode::kNone);
+  const std::string dir = cell->out_dir;
+  if (fs::exists(dir) && !fs::is_directory(dir)) {
+    throw InputError("--out " + dir + ": exists and is not a directory");
+  }
+  const std::string manifest_path = dir + "/manifest.json";
+  const std::string csv_path = dir + "/episodes.csv";
+  const bool has_manifest = fs::exists(manifest_path);
+  const bool has_csv = fs::exists(csv_path);
+  if (!has_manifest && !has_csv) return s;
+  if (!has_manifest) {
+    // the manifest is written first: a batch of this version never leaves this state
+    throw InputError("--out " + dir + ": " + csv_path +
+                     " has no manifest.json beside it, so its rows cannot be checked against "
+                     "this batch; remove it (or choose another output directory) and start again");
+  }
+  CheckStoredBatch(s, options, manifest_path);
+  if (!has_csv) return s;  // killed right after the manifest: nothing recorded yet
+  const std::vector<std::string> rows = RecordedRows(&s, options, csv_path);
   if (!options.resume) {
     if (!rows.empty()) {
       throw InputError("--out " + dir + " already holds a batch (" + std::to_string(rows.size()) +
@@ -278,18 +314,7 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
     s.done.assign(s.done.size(), false);
     return s;
   }
-  // --resume keeps the results; the bench's failures (and with --retry-failed every failed
-  // flight) run again
-  std::fill(s.done.begin(), s.done.end(), false);
-  for (const std::string& row : rows) {
-    const std::vector<std::string> cells = CsvSplit(row);
-    const std::string& status = cells[cells.size() - 2];
-    if (IsBenchStatus(status) || (options.retry_failed && status != "ok")) continue;
-    std::int64_t index = 0;
-    (void)ParseInt64(cells[0], &index);
-    s.done[static_cast<std::size_t>(index)] = true;
-    s.kept_rows.push_back(row);
-  }
+  KeepResults(&s, rows, options);
   return s;
 }
 
@@ -563,7 +588,9 @@ std::string RunBatchTask(const std::vector<BatchCell>& cells, const BatchOptions
 
 
 
-BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& options) {
+namespace {
+
+void CheckBatchOptions(std::size_t cells, const BatchOptions& options) {
   if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
     throw InputError("--episodes " + std::to_string(options.episodes) +
                      ": expected an integer in [1, " + std::to_string(kMaxEpisodes) + "]");
@@ -580,42 +607,86 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
     throw InputError("--episode-timeout " + FormatShort(options.episode_timeout_s) +
                      ": expected seconds in (0, 1e9] (0 or none: the default)");
   }
-  const double to_run =
-      static_cast<double>(cells.size()) * static_cast<double>(ShardEpisodes(options));
+  const double to_run = static_cast<double>(cells) * static_cast<double>(ShardEpisodes(options));
   if (to_run > static_cast<double>(kMaxTasks)) {
     throw InputError("--episodes " + std::to_string(options.episodes) + ": " + FormatShort(to_run) +
                      " episodes in one invocation, more than " + std::to_string(kMaxTasks) +
                      "; split the batch with --shard K/N");
   }
-  const auto start = Clock::now();
-  // every check before anything is written; a directory that exists is locked before it is
-  // read, so that no other command changes it meanwhile
-  std::vector<std::shared_ptr<const OutputDirLock>> locks(cells.size());
+}
+
+// Every cell locked and prepared before anything is written; a directory that exists is
+// locked before it is read, so that no other command changes it meanwhile.
+std::vector<CellState> PrepareCells(std::vector<BatchCell>& cells, const BatchOptions& options,
+                                    std::vector<std::shared_ptr<const OutputDirLock>>* locks) {
+  locks->assign(cells.size(), nullptr);
   std::vector<CellState> states;
   states.reserve(cells.size());
   const std::string command = options.command_line.size() > 1 ? options.command_line[1] : "batch";
   for (std::size_t c = 0; c < cells.size(); ++c) {
     if (fs::is_directory(cells[c].out_dir)) {
-      locks[c] = LockOutputDir(cells[c].out_dir, OutputKind::kBatch, command);
+      (*locks)[c] = LockOutputDir(cells[c].out_dir, OutputKind::kBatch, command);
     }
     states.push_back(PrepareCell(&cells[c], options));
   }
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (locks[c]) continue;
-    locks[c] = LockOutputDir(cells[c].out_dir, OutputKind::kBatch, command);
+    if ((*locks)[c]) continue;
+    (*locks)[c] = LockOutputDir(cells[c].out_dir, OutputKind::kBatch, command);
     // another command may have started it meanwhile: read it again, now that it is ours
     if (fs::exists(cells[c].out_dir + "/manifest.json") ||
         fs::exists(cells[c].out_dir + "/episodes.csv")) {
       states[c] = PrepareCell(&cells[c], options);
     }
   }
+  for (std::size_t c = 0; c < states.size(); ++c) states[c].lock = (*locks)[c];
+  return states;
+}
+
+// The episodes still to fly, cell by cell.
+std::vector<BatchTask> PendingTasks(const std::vector<CellState>& states,
+                                    const BatchOptions& options) {
   std::vector<BatchTask> tasks;
   for (std::size_t c = 0; c < states.size(); ++c) {
-    states[c].lock = locks[c];
     for (std::int64_t i = 0; i < options.episodes; ++i) {
       if (!states[c].done[static_cast<std::size_t>(i)] && InShard(options, i)) tasks.push_back({c, i});
     }
   }
+  return tasks;
+}
+
+// The tasks on forked worker processes of this machine.
+void RunOnPool(const std::vector<BatchTask>& tasks, const std::vector<CellState>& states,
+               const BatchOptions& options, int jobs, const TaskRun& run,
+               const TaskRecord& record) {
+  WorkerPoolOptions pool;
+  pool.jobs = jobs;
+  pool.progress = options.progress;
+  for (const CellState& s : states) {
+    pool.parent_only_fds.push_back(s.rows->fd());
+    pool.parent_only_fds.push_back(s.lock->fd());
+  }
+  pool.ended = [&](const BatchTask& t, const WorkerEnd& how) {
+    return EndedRow(states[t.cell], t.index, options, how);
+  };
+  pool.fork_hooks = options.fork_hooks;
+  pool.time_limit_s = [&](const BatchTask& t) {
+    return EpisodeTimeLimit(states[t.cell], t.index, options);
+  };
+  pool.failed = [](const std::string& row) {
+    const std::vector<std::string> cols = CsvSplit(row);
+    return cols[cols.size() - 2] != "ok";
+  };
+  RunOnWorkers(tasks, pool, run, record);
+}
+
+}  // namespace
+
+BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& options) {
+  CheckBatchOptions(cells.size(), options);
+  const auto start = Clock::now();
+  std::vector<std::shared_ptr<const OutputDirLock>> locks;
+  std::vector<CellState> states = PrepareCells(cells, options, &locks);
+  const std::vector<BatchTask> tasks = PendingTasks(states, options);
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : AvailableCores(),
                                              static_cast<int>(std::min<std::size_t>(tasks.size(), 1u << 20))));
   for (CellState& s : states) OpenCell(&s, options, jobs);
@@ -630,25 +701,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   if (options.executor) {
     options.executor(tasks, run, record);
   } else {
-    WorkerPoolOptions pool;
-    pool.jobs = jobs;
-    pool.progress = options.progress;
-    for (const CellState& s : states) {
-      pool.parent_only_fds.push_back(s.rows->fd());
-      pool.parent_only_fds.push_back(s.lock->fd());
-    }
-    pool.ended = [&](const BatchTask& t, const WorkerEnd& how) {
-      return EndedRow(states[t.cell], t.index, options, how);
-    };
-    pool.fork_hooks = options.fork_hooks;
-    pool.time_limit_s = [&](const BatchTask& t) {
-      return EpisodeTimeLimit(states[t.cell], t.index, options);
-    };
-    pool.failed = [](const std::string& row) {
-      const std::vector<std::string> cols = CsvSplit(row);
-      return cols[cols.size() - 2] != "ok";
-    };
-    RunOnWorkers(tasks, pool, run, record);
+    RunOnPool(tasks, states, options, jobs, run, record);
   }
 
   BatchReport report;
