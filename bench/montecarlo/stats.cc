@@ -394,6 +394,88 @@ WilcoxonResult WilcoxonSignedRank(const std::vector<double>& differences) {
   return r;
 }
 
+namespace {
+
+// The pairs where both values are finite, and their differences a - b.
+struct FinitePairs {
+  std::vector<double> a;
+  std::vector<double> b;
+  std::vector<double> diff;
+};
+
+// The finite pairs of a and b; counts in `c` the pairs dropped, improved, worsened, tied.
+FinitePairs CollectPairs(const std::vector<double>& a, const std::vector<double>& b,
+                         PairedComparison* c) {
+  FinitePairs p;
+  p.a.reserve(a.size());
+  p.b.reserve(a.size());
+  p.diff.reserve(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i])) {
+      ++c->dropped;
+      continue;
+    }
+    p.a.push_back(a[i]);
+    p.b.push_back(b[i]);
+    p.diff.push_back(a[i] - b[i]);
+    if (b[i] < a[i]) {
+      ++c->improved;
+    } else if (b[i] > a[i]) {
+      ++c->worsened;
+    } else {
+      ++c->tied;
+    }
+  }
+  return p;
+}
+
+// The paired t on the differences: their mean, its interval and the two-sided p.
+void PairedT(const std::vector<double>& diff, double level, PairedComparison* c) {
+  const double nd = static_cast<double>(diff.size());
+  const MeanVar mv = MeanAndVariance(diff);
+  c->mean_difference = mv.mean;
+  c->difference_ci = TInterval(mv.mean, mv.variance, c->pairs, level);
+  if (diff.size() >= 2) {
+    const double se = std::sqrt(mv.variance / nd);
+    if (se > 0.0) {
+      const double t = std::fabs(mv.mean) / se;
+      c->t_p_value = std::min(1.0, 2.0 * StudentTCdf(-t, nd - 1.0));
+    } else {
+      c->t_p_value = mv.mean == 0.0 ? 1.0 : 0.0;
+    }
+  }
+}
+
+// The paired bootstrap interval of the relative improvement 1 - sum_b/sum_a.
+Interval RelativeImprovementInterval(const FinitePairs& p, double sum_a, double sum_b,
+                                     double estimate, const CompareOptions& options) {
+  const std::size_t n = p.a.size();
+  RandomStream rng(options.seed, kBootstrapStreamId);
+  std::vector<double> replicates(static_cast<std::size_t>(options.resamples));
+  for (double& r : replicates) {
+    double ra = 0.0;
+    double rb = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = UniformIndex(rng, n);
+      ra += p.a[k];
+      rb += p.b[k];
+    }
+    // a resample whose mean(a) is 0 has no ratio: count it as no improvement
+    r = ra != 0.0 ? 1.0 - rb / ra : 0.0;
+  }
+  std::vector<double> jackknife;
+  if (options.method == BootstrapMethod::kBca) {
+    jackknife.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ja = sum_a - p.a[i];
+      jackknife[i] = ja != 0.0 ? 1.0 - (sum_b - p.b[i]) / ja : 0.0;
+    }
+  }
+  return BootstrapInterval(replicates, estimate, jackknife, options.level, options.method);
+}
+
+}  // namespace
+
 PairedComparison Compare(const std::vector<double>& a, const std::vector<double>& b,
                          const CompareOptions& options) {
   if (a.size() != b.size()) {
@@ -404,87 +486,30 @@ PairedComparison Compare(const std::vector<double>& a, const std::vector<double>
   PairedComparison c;
   c.difference_ci.level = options.level;
   c.relative_ci.level = options.level;
-  std::vector<double> xa;
-  std::vector<double> xb;
-  std::vector<double> diff;
-  xa.reserve(a.size());
-  xb.reserve(a.size());
-  diff.reserve(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!std::isfinite(a[i]) || !std::isfinite(b[i])) {
-      ++c.dropped;
-      continue;
-    }
-    xa.push_back(a[i]);
-    xb.push_back(b[i]);
-    diff.push_back(a[i] - b[i]);
-    if (b[i] < a[i]) {
-      ++c.improved;
-    } else if (b[i] > a[i]) {
-      ++c.worsened;
-    } else {
-      ++c.tied;
-    }
-  }
-  const std::size_t n = xa.size();
+  const FinitePairs pairs = CollectPairs(a, b, &c);
+  const std::size_t n = pairs.a.size();
   c.pairs = static_cast<std::int64_t>(n);
   if (n == 0) return c;
 
   Sum sa;
   Sum sb;
   for (std::size_t i = 0; i < n; ++i) {
-    sa.Add(xa[i]);
-    sb.Add(xb[i]);
+    sa.Add(pairs.a[i]);
+    sb.Add(pairs.b[i]);
   }
   const double nd = static_cast<double>(n);
   const double sum_a = sa.value();
   const double sum_b = sb.value();
   c.mean_a = sum_a / nd;
   c.mean_b = sum_b / nd;
-
-  // paired t on the differences
-  const MeanVar mv = MeanAndVariance(diff);
-  c.mean_difference = mv.mean;
-  c.difference_ci = TInterval(mv.mean, mv.variance, c.pairs, options.level);
-  if (n >= 2) {
-    const double se = std::sqrt(mv.variance / nd);
-    if (se > 0.0) {
-      const double t = std::fabs(mv.mean) / se;
-      c.t_p_value = std::min(1.0, 2.0 * StudentTCdf(-t, nd - 1.0));
-    } else {
-      c.t_p_value = mv.mean == 0.0 ? 1.0 : 0.0;
-    }
-  }
-
-  c.wilcoxon = WilcoxonSignedRank(diff);
+  PairedT(pairs.diff, options.level, &c);
+  c.wilcoxon = WilcoxonSignedRank(pairs.diff);
 
   // relative improvement 1 - mean(b)/mean(a) and its paired bootstrap interval
   if (sum_a == 0.0) return c;
   c.relative_improvement = 1.0 - sum_b / sum_a;
   if (n < 2) return c;
-  RandomStream rng(options.seed, kBootstrapStreamId);
-  std::vector<double> replicates(static_cast<std::size_t>(options.resamples));
-  for (double& r : replicates) {
-    double ra = 0.0;
-    double rb = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = UniformIndex(rng, n);
-      ra += xa[k];
-      rb += xb[k];
-    }
-    // a resample whose mean(a) is 0 has no ratio: count it as no improvement
-    r = ra != 0.0 ? 1.0 - rb / ra : 0.0;
-  }
-  std::vector<double> jackknife;
-  if (options.method == BootstrapMethod::kBca) {
-    jackknife.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ja = sum_a - xa[i];
-      jackknife[i] = ja != 0.0 ? 1.0 - (sum_b - xb[i]) / ja : 0.0;
-    }
-  }
-  c.relative_ci = BootstrapInterval(replicates, c.relative_improvement, jackknife, options.level,
-                                    options.method);
+  c.relative_ci = RelativeImprovementInterval(pairs, sum_a, sum_b, c.relative_improvement, options);
   return c;
 }
 
