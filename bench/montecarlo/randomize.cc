@@ -191,41 +191,38 @@ double Distribution::Sample(double u) const {
   throw std::logic_error("Distribution::Sample: choice has no numeric value");
 }
 
-Distribution ParseDistribution(const std::string& text_in) {
-  const std::string text = Trim(text_in);
-  const auto open = text.find('(');
-  if (open == std::string::npos || text.back() != ')') {
-    throw std::invalid_argument(std::string("expected ") + kDistExpected);
-  }
-  const std::string name = Trim(text.substr(0, open));
-  std::vector<std::string> args = SplitList(text.substr(open + 1, text.size() - open - 2));
+namespace {
+
+Distribution ParseChoice(const std::vector<std::string>& args) {
   Distribution d;
-  if (name == "choice") {
-    d.kind = Distribution::Kind::kChoice;
-    for (const std::string& a : args) {
-      if (a.empty()) throw std::invalid_argument("choice(...) has an empty value");
-    }
-    if (args.empty() || (args.size() == 1 && args[0].empty())) {
-      throw std::invalid_argument("choice(...) needs at least one value");
-    }
-    d.choices = args;
-    return d;
+  d.kind = Distribution::Kind::kChoice;
+  for (const std::string& a : args) {
+    if (a.empty()) throw std::invalid_argument("choice(...) has an empty value");
   }
-  if (name == "uniform") {
-    d.kind = Distribution::Kind::kUniform;
-  } else if (name == "normal") {
-    d.kind = Distribution::Kind::kNormal;
-  } else if (name == "lognormal") {
-    d.kind = Distribution::Kind::kLognormal;
-  } else {
-    throw std::invalid_argument("unknown distribution '" + name + "'; expected " + kDistExpected);
+  if (args.empty() || (args.size() == 1 && args[0].empty())) {
+    throw std::invalid_argument("choice(...) needs at least one value");
   }
+  d.choices = args;
+  return d;
+}
+
+Distribution::Kind NumericKind(const std::string& name) {
+  if (name == "uniform") return Distribution::Kind::kUniform;
+  if (name == "normal") return Distribution::Kind::kNormal;
+  if (name == "lognormal") return Distribution::Kind::kLognormal;
+  throw std::invalid_argument("unknown distribution '" + name + "'; expected " + kDistExpected);
+}
+
+// The arguments of name(...): the two positional numbers into d.a and d.b, then min= and
+// max= into d.min and d.max.
+void ParseArguments(const std::string& name, const std::vector<std::string>& args,
+                    Distribution* d) {
   std::vector<double> positional;
   for (const std::string& a : args) {
     const auto eq = a.find('=');
     try {
       if (eq == std::string::npos) {
-        if (d.min > -kInf || d.max < kInf) {
+        if (d->min > -kInf || d->max < kInf) {
           throw std::invalid_argument("positional argument after min=/max=");
         }
         positional.push_back(ParseNumber(a));
@@ -234,9 +231,9 @@ Distribution ParseDistribution(const std::string& text_in) {
       const std::string k = Trim(a.substr(0, eq));
       const double v = ParseNumber(Trim(a.substr(eq + 1)));
       if (k == "min") {
-        d.min = v;
+        d->min = v;
       } else if (k == "max") {
-        d.max = v;
+        d->max = v;
       } else {
         throw std::invalid_argument("unknown argument '" + k + "' (expected min= or max=)");
       }
@@ -251,8 +248,12 @@ Distribution ParseDistribution(const std::string& text_in) {
     throw std::invalid_argument(name + "(...) takes two numbers, got " +
                                 std::to_string(positional.size()));
   }
-  d.a = positional[0];
-  d.b = positional[1];
+  d->a = positional[0];
+  d->b = positional[1];
+}
+
+// Checks that a numeric distribution's parameters and bounds leave something to draw.
+void CheckNumeric(const std::string& name, const Distribution& d) {
   if (d.kind == Distribution::Kind::kUniform && !(d.a < d.b)) {
     throw std::invalid_argument("uniform(a, b) needs a < b");
   }
@@ -277,6 +278,23 @@ Distribution ParseDistribution(const std::string& text_in) {
       throw std::invalid_argument("min=/max= lie more than 30 sigma from the mean");
     }
   }
+}
+
+}  // namespace
+
+Distribution ParseDistribution(const std::string& text_in) {
+  const std::string text = Trim(text_in);
+  const auto open = text.find('(');
+  if (open == std::string::npos || text.back() != ')') {
+    throw std::invalid_argument(std::string("expected ") + kDistExpected);
+  }
+  const std::string name = Trim(text.substr(0, open));
+  std::vector<std::string> args = SplitList(text.substr(open + 1, text.size() - open - 2));
+  if (name == "choice") return ParseChoice(args);
+  Distribution d;
+  d.kind = NumericKind(name);
+  ParseArguments(name, args, &d);
+  CheckNumeric(name, d);
   return d;
 }
 
