@@ -259,7 +259,26 @@ class Search {
   }
 
   void LocalSearches() {
-    // the best distinct explored points, in rank order
+    const std::vector<std::vector<double>> x0 = StartPoints();
+    const std::size_t n = x0.size();
+    Lockstep ls;
+    ls.slots.resize(n);
+    std::vector<SearchObjective> objectives(n);
+    for (std::size_t s = 0; s < n; ++s) objectives[s] = SearchObjective{&ls, s};
+    // each nlopt::opt stays where it is made: its objective keeps a pointer to it
+    const std::vector<std::unique_ptr<nlopt::opt>> opts = MakeOptimisers(&objectives);
+    SearchThreads threads(&ls);
+    StartSearches(x0, opts, &ls, &threads);
+    while (!Stopped() && LockstepRound(ls)) {
+    }
+    threads.StopAndJoin();
+  }
+
+  /// The normalised start points of the local searches: the best distinct explored points,
+  /// in rank order. Also caches the normalised form of every explored point, so that a
+  /// search asking for its start point (or another explored point) gets the history's
+  /// answer even where scaling back does not give the same bits.
+  std::vector<std::vector<double>> StartPoints() {
     std::vector<std::int64_t> order(result_.history.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
     std::stable_sort(order.begin(), order.end(), [this](std::int64_t a, std::int64_t b) {
@@ -273,23 +292,19 @@ class Search {
       const std::vector<double>& x = result_.history[static_cast<std::size_t>(i)].x;
       if (seen.insert(KeyOf(x)).second) x0.push_back(Normalise(dims_, x));
     }
-    // the normalised form of every explored point, so that a search asking for its start
-    // point (or another explored point) gets the history's answer even where scaling back
-    // does not give the same bits
     for (const SearchEvaluation& e : result_.history) {
       normalised_cache_.emplace(KeyOf(Normalise(dims_, e.x)), e.index);
     }
+    return x0;
+  }
 
-    const std::size_t n = x0.size();
+  /// One NLopt optimiser per objective, on the unit cube.
+  std::vector<std::unique_ptr<nlopt::opt>> MakeOptimisers(
+      std::vector<SearchObjective>* objectives) const {
     const unsigned d = static_cast<unsigned>(dims_.size());
     const nlopt::algorithm algorithm = AlgorithmOf(o_.algorithm);
-    Lockstep ls;
-    ls.slots.resize(n);
-    std::vector<SearchObjective> objectives(n);
-    // each nlopt::opt stays where it is made: its objective keeps a pointer to it
     std::vector<std::unique_ptr<nlopt::opt>> opts;
-    for (std::size_t s = 0; s < n; ++s) {
-      objectives[s] = SearchObjective{&ls, s};
+    for (SearchObjective& objective : *objectives) {
       opts.push_back(std::make_unique<nlopt::opt>(algorithm, d));
       nlopt::opt& opt = *opts.back();
       opt.set_lower_bounds(std::vector<double>(d, 0.0));
@@ -300,105 +315,124 @@ class Search {
       // answers from the history (its start point first), so it only bounds the asks
       opt.set_maxeval(static_cast<int>(std::min<std::int64_t>(2 * Remaining() + 1, 1 << 30)));
       if (o_.maximize) {
-        opt.set_max_objective(AskPoint, &objectives[s]);
+        opt.set_max_objective(AskPoint, &objective);
       } else {
-        opt.set_min_objective(AskPoint, &objectives[s]);
+        opt.set_min_objective(AskPoint, &objective);
       }
     }
+    return opts;
+  }
 
-    SearchThreads threads(&ls);
-    threads.Reserve(n);
-    // one thread at a time until it has asked its first point (or ended): NLopt's start-up
-    // touches library-wide state
-    for (std::size_t s = 0; s < n; ++s) {
-      threads.Add(std::thread([&ls, &opts, &x0, s] {
-        std::vector<double> x = x0[s];
+  /// Starts search s from x0[s] on a thread of its own, one thread at a time until it has
+  /// asked its first point (or ended): NLopt's start-up touches library-wide state.
+  static void StartSearches(const std::vector<std::vector<double>>& x0,
+                            const std::vector<std::unique_ptr<nlopt::opt>>& opts, Lockstep* ls,
+                            SearchThreads* threads) {
+    threads->Reserve(x0.size());
+    for (std::size_t s = 0; s < x0.size(); ++s) {
+      threads->Add(std::thread([ls, opt = opts[s].get(), start = &x0[s], s] {
+        std::vector<double> x = *start;
         double f = 0.0;
         try {
-          opts[s]->optimize(x, f);
+          opt->optimize(x, f);
         } catch (...) {
           // forced stop, round-off limit or any other end: the search is over
         }
-        std::lock_guard<std::mutex> lock(ls.mutex);
-        ls.slots[s].asking = false;
-        ls.slots[s].done = true;
-        ls.to_main.notify_one();
+        std::lock_guard<std::mutex> lock(ls->mutex);
+        ls->slots[s].asking = false;
+        ls->slots[s].done = true;
+        ls->to_main.notify_one();
       }));
-      std::unique_lock<std::mutex> lock(ls.mutex);
-      ls.to_main.wait(lock, [&ls, s] { return ls.slots[s].asking || ls.slots[s].done; });
+      std::unique_lock<std::mutex> lock(ls->mutex);
+      ls->to_main.wait(lock, [ls, s] { return ls->slots[s].asking || ls->slots[s].done; });
     }
+  }
 
-    while (!Stopped()) {
-      std::unique_lock<std::mutex> lock(ls.mutex);
-      ls.to_main.wait(lock, [&ls] {
-        return std::all_of(ls.slots.begin(), ls.slots.end(),
-                           [](const Lockstep::Slot& s) { return s.done || (s.asking && !s.stop); });
-      });
-      std::vector<std::size_t> asking;
-      for (std::size_t s = 0; s < n; ++s) {
-        if (ls.slots[s].asking && !ls.slots[s].done) asking.push_back(s);
+  /// The points one round of the searches asks for.
+  struct AskedRound {
+    std::vector<std::vector<double>> points;             // the new points, by start index
+    std::vector<int> point_starts;                       // the start that asked each
+    std::vector<std::int64_t> answer_from;               // by start: history index, or -2 - point
+    std::vector<std::vector<std::uint64_t>> asked_keys;  // normalised, of each new point
+  };
+
+  /// The round's new points; repeated points are answered from the history or from the
+  /// lower start's evaluation of the same round, and a start whose point the budget does
+  /// not cover is stopped. Called with ls.mutex held.
+  AskedRound CollectAsks(Lockstep& ls, const std::vector<std::size_t>& asking) const {
+    AskedRound r;
+    r.answer_from.assign(ls.slots.size(), -1);
+    std::map<std::vector<std::uint64_t>, std::size_t> in_round;
+    for (std::size_t s : asking) {
+      const std::vector<std::uint64_t> asked = KeyOf(ls.slots[s].ask);
+      const auto known = normalised_cache_.find(asked);
+      if (known != normalised_cache_.end()) {
+        r.answer_from[s] = known->second;
+        continue;
       }
-      if (asking.empty()) break;  // every search has ended
-      // the points of the round by start index; repeated points are answered from the
-      // history or from the lower start's evaluation of the same round
-      std::vector<std::vector<double>> points;
-      std::vector<int> point_starts;
-      std::map<std::vector<std::uint64_t>, std::size_t> in_round;
-      std::vector<std::int64_t> answer_from(n, -1);        // history index, or -2 - point
-      std::vector<std::vector<std::uint64_t>> asked_keys;  // normalised, of each new point
-      for (std::size_t s : asking) {
-        const std::vector<std::uint64_t> asked = KeyOf(ls.slots[s].ask);
-        const auto known = normalised_cache_.find(asked);
-        if (known != normalised_cache_.end()) {
-          answer_from[s] = known->second;
-          continue;
-        }
-        std::vector<double> x = Scale(dims_, ls.slots[s].ask);
-        const std::vector<std::uint64_t> key = KeyOf(x);
-        const auto cached = cache_.find(key);
-        if (cached != cache_.end()) {
-          answer_from[s] = cached->second;
-          continue;
-        }
-        const auto same = in_round.find(key);
-        if (same != in_round.end()) {
-          answer_from[s] = -2 - static_cast<std::int64_t>(same->second);
-          continue;
-        }
-        if (static_cast<std::int64_t>(points.size()) >= Remaining()) {
-          ls.slots[s].stop = true;  // no budget left for this start's point
-          ls.slots[s].asking = false;
-          continue;
-        }
-        in_round.emplace(key, points.size());
-        answer_from[s] = -2 - static_cast<std::int64_t>(points.size());
-        asked_keys.push_back(asked);
-        points.push_back(std::move(x));
-        point_starts.push_back(static_cast<int>(s));
+      std::vector<double> x = Scale(dims_, ls.slots[s].ask);
+      const std::vector<std::uint64_t> key = KeyOf(x);
+      const auto cached = cache_.find(key);
+      if (cached != cache_.end()) {
+        r.answer_from[s] = cached->second;
+        continue;
       }
-      const std::size_t first = result_.history.size();
-      if (!points.empty()) {
-        lock.unlock();  // the evaluator runs with the search threads waiting
-        EvaluateRound(points, 1, point_starts);
-        lock.lock();
-        for (std::size_t i = 0; i < points.size(); ++i) {
-          normalised_cache_.emplace(asked_keys[i], static_cast<std::int64_t>(first + i));
-        }
+      const auto same = in_round.find(key);
+      if (same != in_round.end()) {
+        r.answer_from[s] = -2 - static_cast<std::int64_t>(same->second);
+        continue;
       }
-      if (Stopped()) break;
-      for (std::size_t s : asking) {
-        Lockstep::Slot& slot = ls.slots[s];
-        if (slot.stop) continue;
-        const std::int64_t from = answer_from[s];
-        const std::size_t index = from >= 0 ? static_cast<std::size_t>(from)
-                                            : first + static_cast<std::size_t>(-2 - from);
-        slot.answer = NloptValue(result_.history[index]);
-        slot.asking = false;
-        slot.answered = true;
+      if (static_cast<std::int64_t>(r.points.size()) >= Remaining()) {
+        ls.slots[s].stop = true;  // no budget left for this start's point
+        ls.slots[s].asking = false;
+        continue;
       }
-      ls.to_searches.notify_all();
+      in_round.emplace(key, r.points.size());
+      r.answer_from[s] = -2 - static_cast<std::int64_t>(r.points.size());
+      r.asked_keys.push_back(asked);
+      r.points.push_back(std::move(x));
+      r.point_starts.push_back(static_cast<int>(s));
     }
-    threads.StopAndJoin();
+    return r;
+  }
+
+  /// One round in lock step: waits until every running search has asked its point,
+  /// evaluates the new points together and answers each search. False when every search
+  /// has ended or the search has stopped.
+  bool LockstepRound(Lockstep& ls) {
+    std::unique_lock<std::mutex> lock(ls.mutex);
+    ls.to_main.wait(lock, [&ls] {
+      return std::all_of(ls.slots.begin(), ls.slots.end(),
+                         [](const Lockstep::Slot& s) { return s.done || (s.asking && !s.stop); });
+    });
+    std::vector<std::size_t> asking;
+    for (std::size_t s = 0; s < ls.slots.size(); ++s) {
+      if (ls.slots[s].asking && !ls.slots[s].done) asking.push_back(s);
+    }
+    if (asking.empty()) return false;  // every search has ended
+    const AskedRound round = CollectAsks(ls, asking);
+    const std::size_t first = result_.history.size();
+    if (!round.points.empty()) {
+      lock.unlock();  // the evaluator runs with the search threads waiting
+      EvaluateRound(round.points, 1, round.point_starts);
+      lock.lock();
+      for (std::size_t i = 0; i < round.points.size(); ++i) {
+        normalised_cache_.emplace(round.asked_keys[i], static_cast<std::int64_t>(first + i));
+      }
+    }
+    if (Stopped()) return false;
+    for (std::size_t s : asking) {
+      Lockstep::Slot& slot = ls.slots[s];
+      if (slot.stop) continue;
+      const std::int64_t from = round.answer_from[s];
+      const std::size_t index =
+          from >= 0 ? static_cast<std::size_t>(from) : first + static_cast<std::size_t>(-2 - from);
+      slot.answer = NloptValue(result_.history[index]);
+      slot.asking = false;
+      slot.answered = true;
+    }
+    ls.to_searches.notify_all();
+    return true;
   }
 
   const std::vector<SearchDim>& dims_;
