@@ -179,7 +179,9 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
   return DrawGnuplot(gnuplot, script_path, png_path, script);
 }
 
-bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
+namespace {
+
+void CheckBarChart(const BarChartSpec& spec) {
   if (spec.categories.empty() || spec.series.empty()) {
     throw std::invalid_argument("bar chart needs categories and series");
   }
@@ -190,88 +192,119 @@ bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
                                   std::to_string(groups) + " values, lo and hi");
     }
   }
-  const std::string gnuplot = GnuplotPath();
-  if (gnuplot.empty()) return false;
-  const std::string script_path = GnuplotScriptPath(png_path);
+}
 
-  // group i is centred on x = i; its bars share 80 % of the unit gap
-  const std::size_t bars = spec.series.size();
-  const double slot = 0.8 / static_cast<double>(bars);
-  // the y range: what the data reach, 0 included, with room above for the value labels
-  double y_lo = 0.0;
-  double y_hi = 0.0;
+// The y range of a bar chart and the decimals of the value labels.
+struct BarScale {
+  double y_lo{0.0};
+  double y_hi{0.0};
+  int decimals{0};
+};
+
+// The y range: what the data reach, 0 included, with room above for the value labels
+// (unless the spec fixes it); the value over each bar with the decimals that resolve
+// about 1/1000 of the range.
+BarScale BarScaleOf(const BarChartSpec& spec) {
+  BarScale b;
   for (const BarSeries& s : spec.series) {
     for (const auto* v : {&s.value, &s.lo, &s.hi}) {
       for (const double x : *v) {
         if (!std::isfinite(x)) continue;
-        y_lo = std::min(y_lo, x);
-        y_hi = std::max(y_hi, x);
+        b.y_lo = std::min(b.y_lo, x);
+        b.y_hi = std::max(b.y_hi, x);
       }
     }
   }
-  const double y_span = y_hi > y_lo ? y_hi - y_lo : 1.0;
-  if (y_lo < 0.0) y_lo -= 0.04 * y_span;
-  y_hi += 0.1 * y_span;
-  if (std::isfinite(spec.y_min)) y_lo = spec.y_min;
-  if (std::isfinite(spec.y_max)) y_hi = spec.y_max;
-  // the value over each bar, with the decimals that resolve about 1/1000 of the range
-  const int decimals = std::clamp(
-      static_cast<int>(std::ceil(-std::log10(y_hi > y_lo ? y_hi - y_lo : 1.0))) + 2, 0, 12);
-  const auto label = [&](double v) {
-    if (!std::isfinite(v)) return std::string("\"\"");
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    std::string text = buf;
-    if (text.find_first_of("123456789") == std::string::npos && text[0] == '-') {
-      text.erase(0, 1);  // no "-0.000"
-    }
-    return "\"" + text + "\"";
-  };
+  const double y_span = b.y_hi > b.y_lo ? b.y_hi - b.y_lo : 1.0;
+  if (b.y_lo < 0.0) b.y_lo -= 0.04 * y_span;
+  b.y_hi += 0.1 * y_span;
+  if (std::isfinite(spec.y_min)) b.y_lo = spec.y_min;
+  if (std::isfinite(spec.y_max)) b.y_hi = spec.y_max;
+  b.decimals = std::clamp(
+      static_cast<int>(std::ceil(-std::log10(b.y_hi > b.y_lo ? b.y_hi - b.y_lo : 1.0))) + 2, 0, 12);
+  return b;
+}
 
+// The label over a bar: its value, quoted ("" for none), never "-0.000".
+std::string BarLabel(double v, int decimals) {
+  if (!std::isfinite(v)) return std::string("\"\"");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::string text = buf;
+  if (text.find_first_of("123456789") == std::string::npos && text[0] == '-') {
+    text.erase(0, 1);  // no "-0.000"
+  }
+  return "\"" + text + "\"";
+}
+
+// The data block $bK of series k: per group x, value, lo, hi, the height of the value's
+// label (above bar and whisker), label.
+std::string BarData(const BarChartSpec& spec, std::size_t k, double slot, int decimals) {
+  const std::size_t bars = spec.series.size();
+  const BarSeries& s = spec.series[k];
+  const double offset = slot * (static_cast<double>(k) - 0.5 * static_cast<double>(bars - 1));
+  std::ostringstream gp;
+  gp << "$b" << k << " << EOD\n";
+  for (std::size_t i = 0; i < spec.categories.size(); ++i) {
+    double top = s.value[i];
+    if (std::isfinite(s.hi[i])) top = std::isfinite(top) ? std::max(top, s.hi[i]) : s.hi[i];
+    gp << GnuplotNumber(static_cast<double>(i) + offset) << " " << GnuplotNumber(s.value[i]) << " "
+       << GnuplotNumber(s.lo[i]) << " " << GnuplotNumber(s.hi[i]) << " "
+       << GnuplotNumber(std::max(top, 0.0)) << " " << BarLabel(s.value[i], decimals) << "\n";
+  }
+  gp << "EOD\n";
+  return gp.str();
+}
+
+std::string BarChartScript(const BarChartSpec& spec, const std::string& script_path,
+                           const std::string& output, const BarScale& scale) {
+  const std::size_t groups = spec.categories.size();
+  const std::size_t bars = spec.series.size();
+  // group i is centred on x = i; its bars share 80 % of the unit gap
+  const double slot = 0.8 / static_cast<double>(bars);
+  std::ostringstream gp;
+  gp << GnuplotHead(script_path, output, spec.title, spec.note, spec.y_label, 800)
+     << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
+     << "set key outside bottom center horizontal noenhanced\n"
+     << "set border 3\nset xtics nomirror scale 0\nset ytics nomirror\n"
+     << "set xzeroaxis lt -1 lw 1\n"
+     << "set style fill solid 0.75 border -1\n"
+     << "set boxwidth " << GnuplotNumber(0.9 * slot) << " absolute\n"
+     << "set bars 1.5\n"
+     << "set xrange [-0.6:" << GnuplotNumber(static_cast<double>(groups) - 0.4) << "]\n"
+     << "set yrange [" << GnuplotNumber(scale.y_lo) << ":" << GnuplotNumber(scale.y_hi) << "]\n"
+     << "set xtics (";
+  for (std::size_t i = 0; i < groups; ++i) {
+    gp << (i ? ", " : "") << GnuplotQuote(GnuplotLiteral(spec.categories[i])) << " " << i;
+  }
+  gp << ")\n";
+  for (std::size_t k = 0; k < bars; ++k) gp << BarData(spec, k, slot, scale.decimals);
+  gp << "plot ";
+  for (std::size_t k = 0; k < bars; ++k) {
+    gp << (k ? ", \\\n     " : "") << "$b" << k << " using 1:2 with boxes lc rgb '"
+       << kColours[k % 8] << "' title " << GnuplotQuote(spec.series[k].label) << " noenhanced";
+  }
+  for (std::size_t k = 0; k < bars; ++k) {
+    gp << ", \\\n     $b" << k
+       << " using 1:2:3:4 with yerrorbars pt -1 lw 1.5 lc rgb '#202020' notitle";
+    gp << ", \\\n     $b" << k
+       << " using 1:5:6 with labels offset 0,0.8 font ',11' noenhanced notitle";
+  }
+  gp << "\n";
+  return gp.str();
+}
+
+}  // namespace
+
+bool WriteBarChart(const BarChartSpec& spec, const std::string& png_path) {
+  CheckBarChart(spec);
+  const std::string gnuplot = GnuplotPath();
+  if (gnuplot.empty()) return false;
+  const std::string script_path = GnuplotScriptPath(png_path);
+  const BarScale scale = BarScaleOf(spec);
+  // the script as saved (drawing png_path) and as run (drawing the PNG's temporary)
   const auto script = [&](const std::string& output) {
-    std::ostringstream gp;
-    gp << GnuplotHead(script_path, output, spec.title, spec.note, spec.y_label, 800)
-       << "set grid ytics lc rgb '#d0d0d0' lw 1\n"
-       << "set key outside bottom center horizontal noenhanced\n"
-       << "set border 3\nset xtics nomirror scale 0\nset ytics nomirror\n"
-       << "set xzeroaxis lt -1 lw 1\n"
-       << "set style fill solid 0.75 border -1\n"
-       << "set boxwidth " << GnuplotNumber(0.9 * slot) << " absolute\n"
-       << "set bars 1.5\n"
-       << "set xrange [-0.6:" << GnuplotNumber(static_cast<double>(groups) - 0.4) << "]\n"
-       << "set yrange [" << GnuplotNumber(y_lo) << ":" << GnuplotNumber(y_hi) << "]\n"
-       << "set xtics (";
-    for (std::size_t i = 0; i < groups; ++i) {
-      gp << (i ? ", " : "") << GnuplotQuote(GnuplotLiteral(spec.categories[i])) << " " << i;
-    }
-    gp << ")\n";
-    for (std::size_t k = 0; k < bars; ++k) {
-      const BarSeries& s = spec.series[k];
-      const double offset = slot * (static_cast<double>(k) - 0.5 * static_cast<double>(bars - 1));
-      gp << "$b" << k << " << EOD\n";
-      for (std::size_t i = 0; i < groups; ++i) {
-        // x, value, lo, hi, the height of the value's label (above bar and whisker), label
-        double top = s.value[i];
-        if (std::isfinite(s.hi[i])) top = std::isfinite(top) ? std::max(top, s.hi[i]) : s.hi[i];
-        gp << GnuplotNumber(static_cast<double>(i) + offset) << " " << GnuplotNumber(s.value[i]) << " "
-           << GnuplotNumber(s.lo[i]) << " " << GnuplotNumber(s.hi[i]) << " " << GnuplotNumber(std::max(top, 0.0)) << " "
-           << label(s.value[i]) << "\n";
-      }
-      gp << "EOD\n";
-    }
-    gp << "plot ";
-    for (std::size_t k = 0; k < bars; ++k) {
-      gp << (k ? ", \\\n     " : "") << "$b" << k << " using 1:2 with boxes lc rgb '"
-         << kColours[k % 8] << "' title " << GnuplotQuote(spec.series[k].label) << " noenhanced";
-    }
-    for (std::size_t k = 0; k < bars; ++k) {
-      gp << ", \\\n     $b" << k
-         << " using 1:2:3:4 with yerrorbars pt -1 lw 1.5 lc rgb '#202020' notitle";
-      gp << ", \\\n     $b" << k
-         << " using 1:5:6 with labels offset 0,0.8 font ',11' noenhanced notitle";
-    }
-    gp << "\n";
-    return gp.str();
+    return BarChartScript(spec, script_path, output, scale);
   };
   return DrawGnuplot(gnuplot, script_path, png_path, script);
 }
