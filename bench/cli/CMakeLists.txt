@@ -20,6 +20,7 @@ deltabench_module(cli
     cmd_wind.cc
     mc_options.cc
     options.cc
+    snapshot_options.cc
   PUBLIC_DEPS deltabench::snapshot deltabench::robustness deltabench::montecarlo
     Boost::program_options)
 if(TARGET deltabench_viewer)

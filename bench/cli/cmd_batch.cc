@@ -9,6 +9,7 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
+#include "bench/cli/snapshot_options.h"
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "bench/montecarlo/batch.h"

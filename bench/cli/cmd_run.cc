@@ -11,6 +11,7 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
+#include "bench/cli/snapshot_options.h"
 #include "bench/episode/episode.h"
 #include "bench/episode/plugin_controller.h"
 #include "bench/io/atomic_file.h"

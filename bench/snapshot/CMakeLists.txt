@@ -3,7 +3,7 @@
 deltabench_module(snapshot
   SOURCES
     snapshots.cc
-  PUBLIC_DEPS deltabench::montecarlo Boost::program_options)
+  PUBLIC_DEPS deltabench::montecarlo)
 if(TARGET deltabench_render)
   target_link_libraries(deltabench_snapshot PRIVATE deltabench::render)
   target_compile_definitions(deltabench_snapshot PRIVATE DELTABENCH_HAVE_RENDER=1)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <map>
 #include <memory>
 #include <string>
@@ -8,7 +9,6 @@
 
 #include "bench/montecarlo/batch.h"
 #include "bench/episode/episode.h"
-#include "bench/cli/options.h"
 #include "bench/scenario/scenario_config.h"
 
 /// PNG frames of an episode rendered headless (bench/render, EGL), shared by `snapshot`,
@@ -88,15 +88,13 @@ std::string ProbeRenderingInChild();
 void AssembleVideo(const std::string& dir, const std::string& prefix, double fps,
                    const std::string& mp4_path);
 
-/// The snapshot options of `run` and `batch`: --snapshot-at, --camera, --size.
+/// The snapshots `run` and `batch` are asked for, as their user wrote them (the command
+/// line's --snapshot-at, --camera and --size: bench/cli/snapshot_options.h).
 struct SnapshotArgs {
   std::string at;  ///< "T1,T2,..." [s]; empty: no snapshots
   std::string camera{"chase"};
   std::string size{"1280x720"};
 };
-
-/// Adds --snapshot-at, --camera and --size to `desc`, stored in `a`.
-void AddSnapshotOptions(po::options_description& desc, SnapshotArgs* a);
 
 /// `run --snapshot-at`: a snapshotter writing OUT_DIR/snapshot_tSSS.sss.png, or null when
 /// no snapshot was asked for. Throws InputError for bad times, size or camera, a missing
