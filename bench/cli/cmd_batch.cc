@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 
 #include "bench/cli/commands.h"
@@ -20,19 +21,27 @@
 
 namespace deltabench::bench {
 
-int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("batch");
-  MonteCarloArgs a;
-  AddMonteCarloOptions(cl.options(), &a);
-  SnapshotArgs snapshot_args;  // --snapshot-at: first and worst episode, re-run after the batch
-  AddSnapshotOptions(cl.options(), &snapshot_args);
+namespace {
+
+// the command line of `batch`: the Monte Carlo options, the snapshots, --shard, --verbose
+struct BatchArgs {
+  MonteCarloArgs mc;
+  SnapshotArgs snapshots;  // --snapshot-at: first and worst episode, re-run after the batch
   std::string shard_text;
-  bool verbose = false;
+  bool verbose{false};
+};
+
+// Parses `args` into *b; false after --help (printed on `out`).
+bool ParseBatchArgs(const std::vector<std::string>& args, std::ostream& out, BatchArgs* b) {
+  CommandLine cl("batch");
+  MonteCarloArgs& a = b->mc;
+  AddMonteCarloOptions(cl.options(), &a);
+  AddSnapshotOptions(cl.options(), &b->snapshots);
   cl.options().add_options()(
-      "shard", po::value(&shard_text),
+      "shard", po::value(&b->shard_text),
       "K/N: run only the episodes with index % N == K-1 (a scheduler array task; "
       "combine the N directories with deltabench merge)")(
-      "verbose", po::bool_switch(&verbose),
+      "verbose", po::bool_switch(&b->verbose),
       "under mpirun: per-rank episodes and busy time on stderr");
   cl.positional().add("config", 1);
   const char* usage =
@@ -56,37 +65,27 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
                 "or a directory in use or of another kind. --shard K/N runs one shard of a\n"
                 "scheduler array (deltabench merge combines them); under mpirun the episodes\n"
                 "are spread over the ranks, rank 0 writing the same files (docs/cluster.md)."))
-    return kExitOk;
+    return false;
   a.seed_given = cl.Given("seed");
   ApplyControllerPluginOption(&a);
   if (a.config_path.empty()) cl.Fail("missing CONFIG");
-  BatchCell cell;
-  cell.scenario = LoadBatchScenario(a.config_path, a.sets, a.randomize);
-  cell.config_path = a.config_path;
-  cell.out_dir = a.out_dir;
-  BatchOptions options =
-      MonteCarloBatchOptions(a, "batch", args, err, cell.scenario.config.episode.seed);
-  if (!shard_text.empty()) {
-    const ShardSpec shard = ParseShard(shard_text);
-    options.shard_index = shard.index;
-    options.shard_count = shard.count;
-  }
-  CheckBatchSnapshots(snapshot_args, cell.scenario.config);
-  std::vector<BatchCell> cells = {cell};
-  BatchReport report;
-  if (LaunchedByMpi()) {
-    const MpiBatchResult mpi = RunBatchesMpi(cells, options);
-    if (!mpi.root) return kExitOk;  // rank 0 reports
-    report = mpi.report;
-    if (verbose) PrintRankTimes(mpi.ranks, err);
-  } else {
-    report = RunBatches(cells, options);
-  }
-  if (const std::string lost = LostEpisodesText(cells, report); !lost.empty()) {
-    // every other row is in episodes.csv; the lost ones are flown again by --resume
-    err << "error: batch: " << lost;
-    return kExitFailure;
-  }
+  return true;
+}
+
+// Flies the batch, on the MPI ranks of an mpirun launch or on worker processes; the report
+// on rank 0 (and without MPI), nothing on the other ranks.
+std::optional<BatchReport> FlyBatch(std::vector<BatchCell>& cells, const BatchOptions& options,
+                                    bool verbose, std::ostream& err) {
+  if (!LaunchedByMpi()) return RunBatches(cells, options);
+  const MpiBatchResult mpi = RunBatchesMpi(cells, options);
+  if (!mpi.root) return std::nullopt;  // rank 0 reports
+  if (verbose) PrintRankTimes(mpi.ranks, err);
+  return mpi.report;
+}
+
+// The batch's line of counts, its summary.md and what it wrote.
+void PrintBatchReport(const BatchReport& report, const BatchArgs& b, const BatchOptions& options,
+                      std::ostream& out) {
   const CellReport& r = report.cells[0];
   char line[256];
   std::snprintf(line, sizeof line,
@@ -95,15 +94,44 @@ int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::o
                 static_cast<long long>(r.episodes - r.ran), report.jobs, report.wall_s,
                 static_cast<long long>(r.failed));
   out << line;
-  const std::string md = a.out_dir + "/summary.md";
+  const std::string md = b.mc.out_dir + "/summary.md";
   if (std::filesystem::exists(md)) out << ReadFileText(md);
   if (options.shard_count >= 1) {
-    out << "wrote " << a.out_dir << "/{episodes.csv, manifest.json} (shard " << shard_text
+    out << "wrote " << b.mc.out_dir << "/{episodes.csv, manifest.json} (shard " << b.shard_text
         << "; deltabench merge writes the summary)\n";
   } else {
-    out << "wrote " << a.out_dir << "/{episodes.csv, summary.json, summary.md, manifest.json}\n";
+    out << "wrote " << b.mc.out_dir << "/{episodes.csv, summary.json, summary.md, manifest.json}\n";
   }
-  WriteBatchSnapshots(snapshot_args, cell, options, out, err);
+}
+
+}  // namespace
+
+int BatchCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  BatchArgs b;
+  if (!ParseBatchArgs(args, out, &b)) return kExitOk;
+  const MonteCarloArgs& a = b.mc;
+  BatchCell cell;
+  cell.scenario = LoadBatchScenario(a.config_path, a.sets, a.randomize);
+  cell.config_path = a.config_path;
+  cell.out_dir = a.out_dir;
+  BatchOptions options =
+      MonteCarloBatchOptions(a, "batch", args, err, cell.scenario.config.episode.seed);
+  if (!b.shard_text.empty()) {
+    const ShardSpec shard = ParseShard(b.shard_text);
+    options.shard_index = shard.index;
+    options.shard_count = shard.count;
+  }
+  CheckBatchSnapshots(b.snapshots, cell.scenario.config);
+  std::vector<BatchCell> cells = {cell};
+  const std::optional<BatchReport> report = FlyBatch(cells, options, b.verbose, err);
+  if (!report) return kExitOk;
+  if (const std::string lost = LostEpisodesText(cells, *report); !lost.empty()) {
+    // every other row is in episodes.csv; the lost ones are flown again by --resume
+    err << "error: batch: " << lost;
+    return kExitFailure;
+  }
+  PrintBatchReport(*report, b, options, out);
+  WriteBatchSnapshots(b.snapshots, cell, options, out, err);
   return kExitOk;
 }
 

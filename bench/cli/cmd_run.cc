@@ -57,10 +57,12 @@ void PrintStart(std::ostream& out, const EpisodeResult& r) {
     std::snprintf(buf, sizeof buf,
                   "  start             trimmed in %.2f m/s mean wind (tilt %.2f deg, thrust "
                   "%.3f N); controller %s\n",
-                  start.mean_wind_W.norm(), std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI,
-                  start.trim.thrust, start.controller_trimmed ? "trimmed" : "cold");
+                  start.mean_wind_W.norm(),
+                  std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI, start.trim.thrust,
+                  start.controller_trimmed ? "trimmed" : "cold");
   } else {
-    std::snprintf(buf, sizeof buf, "  start             still air (controller and estimator cold)\n");
+    std::snprintf(buf, sizeof buf,
+                  "  start             still air (controller and estimator cold)\n");
   }
   out << buf;
 }
@@ -108,35 +110,59 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const 
   PrintStart(out, r);
 }
 
-int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("run");
+namespace {
+
+// the command line of `run`
+struct RunArgs {
   std::string config_path;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets;  ///< with the overrides of the options that name a key
   std::vector<std::string> event_texts;
   std::string script;
+  bool script_given{false};
   std::string out_dir;
+  double episode_timeout{0.0};
+  SnapshotArgs snapshots;
+};
+
+// --controller-plugin, --controller, --duration and --seed as the overrides they stand for:
+// the plug-in's before the --set ones, the others after them
+struct KeyOptions {
   std::string controller;
   std::string plugin;
   std::string seed;
-  double duration = 0.0;
-  double episode_timeout = 0.0;
-  cl.options().add_options()("config", po::value(&config_path), "scenario file")(
-      "set", po::value(&sets)->composing(), "override a key: --set payload.mass=0.4")(
-      "event", po::value(&event_texts)->composing(),
+  double duration{0.0};
+};
+
+void AddKeyOptionSets(const CommandLine& cl, const KeyOptions& k, std::vector<std::string>* sets) {
+  if (cl.Given("controller-plugin")) {
+    sets->insert(sets->begin(), {"controller.plugin=" + k.plugin, "controller.name=plugin"});
+  }
+  if (cl.Given("controller")) sets->push_back("controller.name=" + k.controller);
+  if (cl.Given("duration")) sets->push_back("episode.duration=" + std::to_string(k.duration));
+  if (cl.Given("seed")) sets->push_back("episode.seed=" + std::to_string(ParseSeedOption(k.seed)));
+}
+
+// Parses `args` into *r; false after --help (printed on `out`).
+bool ParseRunArgs(const std::vector<std::string>& args, std::ostream& out, RunArgs* r) {
+  CommandLine cl("run");
+  KeyOptions k;
+  cl.options().add_options()("config", po::value(&r->config_path), "scenario file")(
+      "set", po::value(&r->sets)->composing(), "override a key: --set payload.mass=0.4")(
+      "event", po::value(&r->event_texts)->composing(),
       "timed event 'T NAME [k=v ...]', repeatable: --event \"2.0 payload.release\"")(
-      "script", po::value(&script),
+      "script", po::value(&r->script),
       "event script: one event 'T NAME [k=v ...]' per line (as view --save-events and falsify "
       "write), applied after the config's [events] and before --event")(
-      "seed", po::value(&seed),
+      "seed", po::value(&k.seed),
       "episode seed, an integer in [0, 2^64-1] (default: episode.seed of the config)")(
-      "controller", po::value(&controller), "controller name (same as --set controller.name=)")(
-      "controller-plugin", po::value(&plugin),
+      "controller", po::value(&k.controller), "controller name (same as --set controller.name=)")(
+      "controller-plugin", po::value(&k.plugin),
       "fly a controller plug-in .so (control/plugin_abi.h; its keys: the [plugin] section)")(
-      "duration", po::value(&duration), "simulated time [s] (same as --set episode.duration=)")(
-      "episode-timeout", po::value(&episode_timeout), EpisodeTimeoutHelp().c_str())(
-      "out", po::value(&out_dir), "output directory: telemetry.csv, summary.json, manifest.json");
-  SnapshotArgs snapshot_args;
-  AddSnapshotOptions(cl.options(), &snapshot_args);
+      "duration", po::value(&k.duration), "simulated time [s] (same as --set episode.duration=)")(
+      "episode-timeout", po::value(&r->episode_timeout), EpisodeTimeoutHelp().c_str())(
+      "out", po::value(&r->out_dir),
+      "output directory: telemetry.csv, summary.json, manifest.json");
+  AddSnapshotOptions(cl.options(), &r->snapshots);
   cl.positional().add("config", 1);
   const char* usage =
       "run CONFIG [--set key=value ...] [--script FILE] [--event 'T NAME ...' ...] [--seed N]\n"
@@ -154,97 +180,95 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
                 "[mass= shape= ... belief=update], payload.belief mass=M, wind.speed=V,\n"
                 "wind.direction=DEG, wind.gust amplitude=x,y,z [rise= hold= fall=],\n"
                 "controller.switch NAME; each applies at tick ceil(T / world.dt)."))
-    return kExitOk;
-  if (config_path.empty()) cl.Fail("missing CONFIG");
-  if (cl.Given("controller-plugin")) {
-    sets.insert(sets.begin(), {"controller.plugin=" + plugin, "controller.name=plugin"});
-  }
-  if (cl.Given("controller")) sets.push_back("controller.name=" + controller);
-  if (cl.Given("duration")) sets.push_back("episode.duration=" + std::to_string(duration));
-  if (cl.Given("seed")) sets.push_back("episode.seed=" + std::to_string(ParseSeedOption(seed)));
-  CheckEpisodeTimeout(episode_timeout);
-  if (episode_timeout > 0.0) SetPluginLoadTimeLimit(episode_timeout);
-  ScenarioConfig config = LoadScenario(config_path, sets);
-  if (cl.Given("script")) {
-    for (EventEntry& e : ReadEventScript(script, "--script")) config.events.push_back(std::move(e));
-  }
-  for (std::size_t i = 0; i < event_texts.size(); ++i) {
-    config.events.push_back(
-        {"--event " + std::to_string(i + 1), event_texts[i], "--event #" + std::to_string(i + 1)});
-  }
-  CheckEpisode(config, !out_dir.empty());  // every input error before anything is written
+    return false;
+  if (r->config_path.empty()) cl.Fail("missing CONFIG");
+  AddKeyOptionSets(cl, k, &r->sets);
+  r->script_given = cl.Given("script");
+  return true;
+}
 
-  if (!snapshot_args.at.empty()) {
-    if (out_dir.empty()) throw InputError("--snapshot-at needs --out DIR (the frames go there)");
+// The scenario `run` flies: the config with its overrides, then the events of --script and
+// --event; every input error (snapshots included) is found here, before anything is written.
+ScenarioConfig RunScenario(const RunArgs& r) {
+  ScenarioConfig config = LoadScenario(r.config_path, r.sets);
+  if (r.script_given) {
+    for (EventEntry& e : ReadEventScript(r.script, "--script"))
+      config.events.push_back(std::move(e));
+  }
+  for (std::size_t i = 0; i < r.event_texts.size(); ++i) {
+    config.events.push_back({"--event " + std::to_string(i + 1), r.event_texts[i],
+                             "--event #" + std::to_string(i + 1)});
+  }
+  CheckEpisode(config, !r.out_dir.empty());
+  if (!r.snapshots.at.empty()) {
+    if (r.out_dir.empty()) throw InputError("--snapshot-at needs --out DIR (the frames go there)");
     // the times, size, camera and a rendering probe (in a child: no GL context here, since
     // the episode's process, forked from this one, makes its own)
-    CheckBatchSnapshots(snapshot_args, config);
+    CheckBatchSnapshots(r.snapshots, config);
   }
+  return config;
+}
 
-  std::shared_ptr<const OutputDirLock> lock;
-  EpisodeOptions options;
-  if (!out_dir.empty()) {
-    lock = LockOutputDir(out_dir, OutputKind::kRun, "run");
-    // an earlier run's record goes first, so that the directory never mixes two runs
-    for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
-      std::error_code ec;
-      std::filesystem::remove(out_dir + name, ec);
-    }
-    options.telemetry_path = out_dir + "/telemetry.csv";  // named once the episode ends
+// the files of a run's record in its directory
+void RemoveRunRecord(const std::string& out_dir) {
+  for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
+    std::error_code ec;
+    std::filesystem::remove(out_dir + name, ec);
   }
-  // the episode, its summary and its files in a process of its own: the controller under
-  // test may crash, exit or never return, and this process reports what happened
-  const auto fly = [&](std::ostream& fly_out) {
-    const std::unique_ptr<EpisodeSnapshotter> snapshotter =
-        MakeRunSnapshotter(snapshot_args, config, out_dir);
-    if (snapshotter) snapshotter->Attach(&options);
-    const auto start = std::chrono::steady_clock::now();
-    const EpisodeResult result = RunEpisode(config, options);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    PrintEpisodeSummary(fly_out, config, result, wall);
-    if (snapshotter) fly_out << "  snapshots         " << snapshotter->Describe() << "\n";
-    if (!out_dir.empty()) {
-      std::vector<std::string> cmdline = {"deltabench", "run"};
-      cmdline.insert(cmdline.end(), args.begin(), args.end());
-      WriteFileAtomic(out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
-      // the manifest last: a directory with one holds the whole record of the run
-      nlohmann::ordered_json manifest = Manifest(config, config_path, cmdline);
-      manifest["start"] = StartJson(result.start);
-      WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
-      fly_out << "  wrote             " << out_dir
-              << "/{telemetry.csv, summary.json, manifest.json}\n";
-    }
-    return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
-  };
-  const double limit =
-      episode_timeout > 0.0 ? episode_timeout : DefaultEpisodeTimeout(config.episode.duration);
-  const ChildEnd end = RunInChild(
-      [&]() {
-        std::ostringstream fly_out;
-        std::ostringstream fly_err;
-        int code = kExitFailure;
-        try {
-          code = fly(fly_out);
-        } catch (const InputError& e) {  // as the command line reports them (bench/cli/cli.cc)
-          fly_err << "error: " << e.what() << "\n";
-          code = kExitBadInput;
-        } catch (const std::exception& e) {
-          fly_err << "error: run: " << e.what() << "\n";
-          code = kExitFailure;
-        }
-        return EncodeChildOutput(code, fly_out.str(), fly_err.str());
-      },
-      limit, "db-episode");
-  if (end.returned) return DecodeChildOutput(end.result, out, err);
+}
 
-  // nothing of this run stays: its temporaries and whatever it had named
+// Flies the episode, prints its summary on `out` and (with --out) writes summary.json and
+// manifest.json; returns the exit code. Runs in the episode's own process.
+int FlyRun(const RunArgs& r, const std::vector<std::string>& args, const ScenarioConfig& config,
+           EpisodeOptions options, std::ostream& out) {
+  const std::unique_ptr<EpisodeSnapshotter> snapshotter =
+      MakeRunSnapshotter(r.snapshots, config, r.out_dir);
+  if (snapshotter) snapshotter->Attach(&options);
+  const auto start = std::chrono::steady_clock::now();
+  const EpisodeResult result = RunEpisode(config, options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  PrintEpisodeSummary(out, config, result, wall);
+  if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
+  if (!r.out_dir.empty()) {
+    std::vector<std::string> cmdline = {"deltabench", "run"};
+    cmdline.insert(cmdline.end(), args.begin(), args.end());
+    WriteFileAtomic(r.out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+    // the manifest last: a directory with one holds the whole record of the run
+    nlohmann::ordered_json manifest = Manifest(config, r.config_path, cmdline);
+    manifest["start"] = StartJson(result.start);
+    WriteFileAtomic(r.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+    out << "  wrote             " << r.out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
+  }
+  return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+}
+
+// FlyRun in the child process, its errors reported as the command line reports them
+// (bench/cli/cli.cc), what it wrote encoded for the parent
+std::string FlyRunInChild(const RunArgs& r, const std::vector<std::string>& args,
+                          const ScenarioConfig& config, const EpisodeOptions& options) {
+  std::ostringstream fly_out;
+  std::ostringstream fly_err;
+  int code = kExitFailure;
+  try {
+    code = FlyRun(r, args, config, options, fly_out);
+  } catch (const InputError& e) {
+    fly_err << "error: " << e.what() << "\n";
+    code = kExitBadInput;
+  } catch (const std::exception& e) {
+    fly_err << "error: run: " << e.what() << "\n";
+    code = kExitFailure;
+  }
+  return EncodeChildOutput(code, fly_out.str(), fly_err.str());
+}
+
+// The episode's process did not return (past its time limit, or it crashed): nothing of the
+// run stays, and `err` says what happened. Returns the exit code.
+int ReportLostRun(const ChildEnd& end, const std::string& out_dir, double limit,
+                  std::ostream& err) {
   if (!out_dir.empty()) {
     RemoveTemporaries(out_dir);
-    for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
-      std::error_code ec;
-      std::filesystem::remove(out_dir + name, ec);
-    }
+    RemoveRunRecord(out_dir);
   }
   const std::string nothing = out_dir.empty() ? "" : "; nothing written to " + out_dir;
   if (end.timed_out) {
@@ -258,6 +282,33 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
         << nothing << "\n";
   }
   return kExitFailure;
+}
+
+}  // namespace
+
+int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  RunArgs r;
+  if (!ParseRunArgs(args, out, &r)) return kExitOk;
+  CheckEpisodeTimeout(r.episode_timeout);
+  if (r.episode_timeout > 0.0) SetPluginLoadTimeLimit(r.episode_timeout);
+  const ScenarioConfig config = RunScenario(r);
+
+  std::shared_ptr<const OutputDirLock> lock;
+  EpisodeOptions options;
+  if (!r.out_dir.empty()) {
+    lock = LockOutputDir(r.out_dir, OutputKind::kRun, "run");
+    // an earlier run's record goes first, so that the directory never mixes two runs
+    RemoveRunRecord(r.out_dir);
+    options.telemetry_path = r.out_dir + "/telemetry.csv";  // named once the episode ends
+  }
+  // the episode, its summary and its files in a process of its own: the controller under
+  // test may crash, exit or never return, and this process reports what happened
+  const double limit =
+      r.episode_timeout > 0.0 ? r.episode_timeout : DefaultEpisodeTimeout(config.episode.duration);
+  const ChildEnd end =
+      RunInChild([&]() { return FlyRunInChild(r, args, config, options); }, limit, "db-episode");
+  if (end.returned) return DecodeChildOutput(end.result, out, err);
+  return ReportLostRun(end, r.out_dir, limit, err);
 }
 
 }  // namespace deltabench::bench

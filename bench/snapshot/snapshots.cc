@@ -16,13 +16,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "bench/io/errors.h"
 #include "bench/io/atomic_file.h"
 #include "bench/io/child_process.h"
-#include "bench/scenario/param_types.h"
-#include "bench/montecarlo/randomize.h"
-#include "bench/scenario/scenario.h"
+#include "bench/io/errors.h"
 #include "bench/io/subprocess.h"
+#include "bench/montecarlo/randomize.h"
+#include "bench/scenario/param_types.h"
+#include "bench/scenario/scenario.h"
 #include "common/number_text.h"
 
 #ifdef DELTABENCH_HAVE_RENDER
@@ -31,7 +31,6 @@
 #include "bench/render/offscreen_renderer.h"
 #include "bench/render/scene_builder.h"
 #endif
-
 
 namespace deltabench::bench {
 
@@ -337,12 +336,20 @@ void CheckBatchSnapshots(const SnapshotArgs& a, const ScenarioConfig& config) {
   if (!why.empty()) throw InputError("--snapshot-at: rendering unavailable: " + why);
 }
 
-void WriteBatchSnapshots(const SnapshotArgs& a, const BatchCell& cell, const BatchOptions& options,
-                         std::ostream& out, std::ostream& err) {
-  if (a.at.empty()) return;
-  const EpisodeTable table = ReadEpisodeTable(cell.out_dir + "/episodes.csv");
+namespace {
+
+// one episode of a batch flown again for its snapshots
+struct SnapshotPick {
+  std::size_t row{0};  // in episodes.csv
+  std::string role;    // "first", "worst base RMSE", "first and worst base RMSE"
+  double rmse{0.0};    // the row's base RMSE (NaN: none)
+};
+
+// The first episode (smallest index) and the worst by base RMSE (largest finite base_rmse),
+// one pick when they are the same episode; none without rows or a base_rmse column.
+std::vector<SnapshotPick> PickSnapshotEpisodes(const EpisodeTable& table) {
   const auto metric = std::find(table.metric_names.begin(), table.metric_names.end(), "base_rmse");
-  if (table.index.empty() || metric == table.metric_names.end()) return;
+  if (table.index.empty() || metric == table.metric_names.end()) return {};
   const std::vector<double>& rmse =
       table.metrics[static_cast<std::size_t>(metric - table.metric_names.begin())];
   std::size_t first = 0;
@@ -353,62 +360,81 @@ void WriteBatchSnapshots(const SnapshotArgs& a, const BatchCell& cell, const Bat
       worst = row;
     }
   }
-  std::vector<std::pair<std::size_t, std::string>> picks = {{first, "first"}};
+  std::vector<SnapshotPick> picks = {{first, "first", rmse[first]}};
   if (worst < table.index.size()) {
     if (worst == first) {
-      picks[0].second = "first and worst base RMSE";
+      picks[0].role = "first and worst base RMSE";
     } else {
-      picks.emplace_back(worst, "worst base RMSE");
+      picks.push_back({worst, "worst base RMSE", rmse[worst]});
     }
   }
+  return picks;
+}
+
+// Flies episode `index` (its config and seed) again with the snapshotter into `dir`; what it
+// printed and warned, encoded for the parent ("SIZE_OF_OUT\nOUTERR"). Runs in a process of
+// its own.
+std::string FlySnapshotEpisode(const SnapshotArgs& a, const ScenarioConfig& config,
+                               std::int64_t index, std::uint64_t seed, const SnapshotPick& pick,
+                               const std::string& dir) {
+  char prefix[32];
+  std::snprintf(prefix, sizeof prefix, "episode%06lld_", static_cast<long long>(index));
+  std::ostringstream fly_out;
+  std::ostringstream fly_err;
+  try {
+    EpisodeSnapshotter snapshotter(config, SpecFromArgs(a, config, prefix), dir);
+    EpisodeOptions eo;
+    snapshotter.Attach(&eo);
+    const EpisodeResult result = RunEpisode(config, eo);
+    char line[256];
+    std::snprintf(line, sizeof line, "episode %lld (%s, seed %llu, base RMSE %.3f mm): ",
+                  static_cast<long long>(index), pick.role.c_str(),
+                  static_cast<unsigned long long>(seed), result.metrics.base_rmse * 1e3);
+    fly_out << line << snapshotter.Describe() << "\n";
+    for (const std::string& p : snapshotter.written()) fly_out << "wrote " << p << "\n";
+    if (std::isfinite(pick.rmse) &&
+        std::abs(result.metrics.base_rmse - pick.rmse) > 1e-9 * std::max(1.0, pick.rmse)) {
+      fly_err << "warning: episode " << index << " re-ran to base RMSE "
+              << FormatDouble(result.metrics.base_rmse) << " m, episodes.csv has "
+              << FormatDouble(pick.rmse) << " m\n";
+    }
+    if (snapshotter.missing() > 0) {
+      fly_err << "warning: episode " << index << " ended (" << StatusName(result.status) << ": "
+              << result.reason << ") before " << snapshotter.missing()
+              << " of the requested times\n";
+    }
+  } catch (const std::exception& e) {
+    fly_err << "warning: episode " << index << ": no snapshots (" << e.what() << ")\n";
+  }
+  const std::string text = fly_out.str();
+  return std::to_string(text.size()) + "\n" + text + fly_err.str();
+}
+
+}  // namespace
+
+void WriteBatchSnapshots(const SnapshotArgs& a, const BatchCell& cell, const BatchOptions& options,
+                         std::ostream& out, std::ostream& err) {
+  if (a.at.empty()) return;
+  const EpisodeTable table = ReadEpisodeTable(cell.out_dir + "/episodes.csv");
+  const std::vector<SnapshotPick> picks = PickSnapshotEpisodes(table);
+  if (picks.empty()) return;
   const std::string dir = cell.out_dir + "/snapshots";
   PrepareOutputDir(dir);
-  for (const auto& [row, role] : picks) {
-    const std::int64_t index = table.index[row];
+  for (const SnapshotPick& pick : picks) {
+    const std::int64_t index = table.index[pick.row];
     ScenarioConfig config = cell.scenario.config;
     const std::uint64_t seed = EpisodeSeed(options.seed, static_cast<std::uint64_t>(index));
     config.episode.seed = seed;
     (void)cell.scenario.randomizer.Apply(config, seed);
     ValidateScenario(config);
-    char prefix[32];
-    std::snprintf(prefix, sizeof prefix, "episode%06lld_", static_cast<long long>(index));
     // the episode flies again in a process of its own (with its own GL context), as the
     // batch's workers flew it: the controller under test may crash, exit or hang there
-    const auto fly = [&]() -> std::string {
-      std::ostringstream fly_out;
-      std::ostringstream fly_err;
-      try {
-        EpisodeSnapshotter snapshotter(config, SpecFromArgs(a, config, prefix), dir);
-        EpisodeOptions eo;
-        snapshotter.Attach(&eo);
-        const EpisodeResult result = RunEpisode(config, eo);
-        char line[256];
-        std::snprintf(line, sizeof line, "episode %lld (%s, seed %llu, base RMSE %.3f mm): ",
-                      static_cast<long long>(index), role.c_str(),
-                      static_cast<unsigned long long>(seed), result.metrics.base_rmse * 1e3);
-        fly_out << line << snapshotter.Describe() << "\n";
-        for (const std::string& p : snapshotter.written()) fly_out << "wrote " << p << "\n";
-        if (std::isfinite(rmse[row]) &&
-            std::abs(result.metrics.base_rmse - rmse[row]) > 1e-9 * std::max(1.0, rmse[row])) {
-          fly_err << "warning: episode " << index << " re-ran to base RMSE "
-                  << FormatDouble(result.metrics.base_rmse) << " m, episodes.csv has "
-                  << FormatDouble(rmse[row]) << " m\n";
-        }
-        if (snapshotter.missing() > 0) {
-          fly_err << "warning: episode " << index << " ended (" << StatusName(result.status)
-                  << ": " << result.reason << ") before " << snapshotter.missing()
-                  << " of the requested times\n";
-        }
-      } catch (const std::exception& e) {
-        fly_err << "warning: episode " << index << ": no snapshots (" << e.what() << ")\n";
-      }
-      const std::string text = fly_out.str();
-      return std::to_string(text.size()) + "\n" + text + fly_err.str();
-    };
     const double limit = options.episode_timeout_s > 0.0
                              ? options.episode_timeout_s
                              : DefaultEpisodeTimeout(config.episode.duration);
-    const ChildEnd end = RunInChild(fly, limit, "db-snapshots");
+    const ChildEnd end =
+        RunInChild([&]() { return FlySnapshotEpisode(a, config, index, seed, pick, dir); }, limit,
+                   "db-snapshots");
     if (!end.returned) {
       RemoveTemporaries(dir);
       err << "warning: episode " << index << ": no snapshots: the process flying it again "
