@@ -11,6 +11,25 @@
 
 namespace deltabench::bench {
 
+namespace {
+
+// the command-line option of each option field of the analysis, for its errors
+const OptionFlags& EnvelopeFlags() {
+  static const OptionFlags flags = {{"max_cell_episodes", "--max-cell-episodes"},
+                                    {"extra_episodes", "--extra-episodes"},
+                                    {"max_level", "--levels"},
+                                    {"initial", "--grid"},
+                                    {"episodes", "--episodes"},
+                                    {"p_low", "--p-low"},
+                                    {"p_high", "--p-high"},
+                                    {"budget", "--budget"},
+                                    {"level", "the confidence level"},
+                                    {"fixed", "--fix"}};
+  return flags;
+}
+
+}  // namespace
+
 int EnvelopeCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("envelope");
   MonteCarloArgs a;
@@ -62,7 +81,11 @@ int EnvelopeCommand(const std::vector<std::string>& args, std::ostream& out, std
   spec.y = ParseBoundedKey(y, "--y", context.scenario.config);
   if (cl.Given("fail-if")) spec.fail_if = ParseFailIf(fail_if, "--fail-if");
   spec.options = eo;
-  return RunEnvelope(context, spec, a.out_dir, out);
+  try {
+    return RunEnvelope(context, spec, a.out_dir, out);
+  } catch (const InputError& e) {
+    RethrowNamingOptions(e, EnvelopeFlags());
+  }
 }
 
 }  // namespace deltabench::bench

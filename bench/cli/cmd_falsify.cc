@@ -11,6 +11,19 @@
 
 namespace deltabench::bench {
 
+namespace {
+
+// the command-line option of each option field of the analysis, for its errors
+const OptionFlags& FalsifyFlags() {
+  static const OptionFlags flags = {{"budget", "--budget"}, {"explore_fraction", "--explore"},
+                                    {"starts", "--starts"}, {"algorithm", "--algorithm"},
+                                    {"dims", "--search"},   {"search", "--search"},
+                                    {"fixed", "--fix"}};
+  return flags;
+}
+
+}  // namespace
+
 int FalsifyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("falsify");
   MonteCarloArgs a;
@@ -66,7 +79,11 @@ int FalsifyCommand(const std::vector<std::string>& args, std::ostream& out, std:
   if (cl.Given("threshold")) so.threshold = threshold;
   so.stop_on_failure = !keep_going;
   spec.options = so;
-  return RunFalsify(context, spec, a.out_dir, a.sets, out);
+  try {
+    return RunFalsify(context, spec, a.out_dir, a.sets, out);
+  } catch (const InputError& e) {
+    RethrowNamingOptions(e, FalsifyFlags());
+  }
 }
 
 }  // namespace deltabench::bench

@@ -12,6 +12,20 @@
 
 namespace deltabench::bench {
 
+namespace {
+
+// the command-line option of each option field of the analysis, for its errors
+const OptionFlags& SensitivityFlags() {
+  static const OptionFlags flags = {{"factors", "--factor"},
+                                    {"samples", "--samples"},
+                                    {"resamples", "--bootstrap"},
+                                    {"metrics", "--metrics"},
+                                    {"fixed", "--fix"}};
+  return flags;
+}
+
+}  // namespace
+
 int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("sensitivity");
   MonteCarloArgs a;
@@ -75,7 +89,13 @@ int SensitivityCommand(const std::vector<std::string>& args, std::ostream& out, 
   so.samples = samples;
   so.noise_factor = noise == "factor";
   so.resamples = bootstrap;
-  return RunSensitivity(context, so, a.out_dir, out);
+  // (the analysis checks it too, by field; the command line says what to type)
+  if (so.factors.empty()) throw InputError("give at least one --factor KEY=DIST");
+  try {
+    return RunSensitivity(context, so, a.out_dir, out);
+  } catch (const InputError& e) {
+    RethrowNamingOptions(e, SensitivityFlags());
+  }
 }
 
 }  // namespace deltabench::bench

@@ -13,9 +13,9 @@ namespace deltabench::bench {
 
 void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a, bool episodes) {
   desc.add_options()("config", po::value(&a->config_path), "scenario file");
-  if (episodes) desc.add_options()("episodes,n", po::value(&a->episodes), "episodes (per cell), >= 1");
-  desc.add_options()(
-      "jobs,j", po::value(&a->jobs), "worker processes (default: every core)")(
+  if (episodes)
+    desc.add_options()("episodes,n", po::value(&a->episodes), "episodes (per cell), >= 1");
+  desc.add_options()("jobs,j", po::value(&a->jobs), "worker processes (default: every core)")(
       "seed", po::value(&a->seed_text),
       "master seed, an integer in [0, 2^64-1] (default: episode.seed of the config); "
       "episode i has seed RandomStream(seed, i).NextU64()")(
@@ -112,7 +112,8 @@ AnalysisContext MakeAnalysisContext(MonteCarloArgs* a, const std::vector<std::st
   c.scenario = LoadBatchScenario(a->config_path, a->sets, a->randomize);
   if (a->episodes == 0) a->episodes = 1;  // the designs size the batches
   c.options = MonteCarloBatchOptions(*a, command, args, err, c.scenario.config.episode.seed);
-  for (const std::string& f : fixes) c.fixed.push_back(ParseFixedKey(f, "--fix", c.scenario.config));
+  for (const std::string& f : fixes)
+    c.fixed.push_back(ParseFixedKey(f, "--fix", c.scenario.config));
   return c;
 }
 
@@ -120,6 +121,16 @@ const char* FixOptionHelp() {
   return "hold a key at one value in every episode: a disturbance parameter (gust.amplitude, "
          "gust.direction, gust.elevation, gust.time, gust.rise, gust.hold, release.time, "
          "dropout.time, dropout.duration) or a scenario key, e.g. --fix gust.time=3";
+}
+
+void RethrowNamingOptions(const InputError& e, const OptionFlags& flags) {
+  const std::string text = e.what();
+  for (const auto& [field, option] : flags) {
+    if (e.key() == field && text.rfind(field, 0) == 0) {
+      throw InputError(option + text.substr(field.size()));
+    }
+  }
+  throw;
 }
 
 }  // namespace deltabench::bench

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/cli/options.h"
@@ -69,5 +70,14 @@ AnalysisContext MakeAnalysisContext(MonteCarloArgs* a, const std::vector<std::st
 
 /// The help text of --fix.
 const char* FixOptionHelp();
+
+/// The command-line option of each option field of an analysis, field -> "--option":
+/// {"budget", "--budget"}, {"fixed", "--fix"}.
+using OptionFlags = std::vector<std::pair<std::string, std::string>>;
+
+/// Throws `e`, the InputError being handled, as the user of the command line sees it: an
+/// error of an option field (OptionError: its key() one of the fields of `flags`, its
+/// message "FIELD ...") with FIELD replaced by the field's option, any other error as it is.
+[[noreturn]] void RethrowNamingOptions(const InputError& e, const OptionFlags& flags);
 
 }  // namespace deltabench::bench

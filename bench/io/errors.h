@@ -33,7 +33,9 @@ inline std::string PrintableText(const std::string& text) {
 /// expected; control bytes in it are shown escaped (PrintableText). The CLI turns it into
 /// exit code 2. Errors of one key's value (the key table's) also carry the key, the value
 /// and what the key accepts as fields, for programs that embed the bench (the Python
-/// module); elsewhere they are empty.
+/// module); an analysis's error of one of its options carries the option's field as the
+/// key, its message starting with it ("budget ...": the CLI names it by its flag,
+/// bench/robustness/design_run.h OptionError); elsewhere they are empty.
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what) : std::runtime_error(PrintableText(what)) {}

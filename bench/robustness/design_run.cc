@@ -47,7 +47,7 @@ std::pair<DesignKey, double> ParseFixedKey(const std::string& text, const std::s
 BoundedKey ParseBoundedKey(const std::string& text, const std::string& option,
                            const ScenarioConfig& config) {
   const IniEntry e = ParseOverride(text, option);
-  BoundedKey b{DesignKey::Resolve(e.key, e.origin), 0.0, 0.0, e.origin};
+  BoundedKey b{DesignKey::Resolve(e.key, e.origin), 0.0, 0.0, e.origin, option};
   const std::size_t colon = e.value.find(':');
   if (colon == std::string::npos || e.value.find(':', colon + 1) != std::string::npos) {
     throw InputError(e.origin + ": expected bounds LO:HI (e.g. " + e.key + "=0:5), got '" +
@@ -102,9 +102,9 @@ void AddFixedColumns(const AnalysisContext& context, EpisodeDesign* design) {
   for (const auto& [key, value] : context.fixed) {
     for (const DesignKey& k : design->keys) {
       if (k.key() == key.key()) {
-        throw InputError("--fix " + key.key() +
-                         ": the key is also a factor; a key is either "
-                         "varied or fixed");
+        throw OptionError("fixed", " " + key.key() +
+                                       ": the key is also a factor; a key is either "
+                                       "varied or fixed");
       }
     }
     design->keys.push_back(key);
@@ -204,14 +204,15 @@ void RequireComplete(const DesignBatch& batch) {
                            "run the same command with --resume to fly them again");
 }
 
-InputError OptionError(const std::invalid_argument& e, const std::string& prefix,
-                       const std::vector<std::pair<std::string, std::string>>& options) {
+InputError OptionError(const std::string& field, const std::string& rest) {
+  return InputError(field + rest, field, "", "");
+}
+
+InputError OptionError(const std::invalid_argument& e, const std::string& prefix) {
   std::string text = e.what();
   if (text.rfind(prefix, 0) == 0) text = text.substr(prefix.size());
-  for (const auto& [field, option] : options) {
-    if (text.rfind(field + " ", 0) == 0) return InputError(option + text.substr(field.size()));
-  }
-  return InputError(text);
+  const std::string field = text.substr(0, text.find(' '));
+  return OptionError(field, text.substr(field.size()));
 }
 
 std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir, OutputKind kind,

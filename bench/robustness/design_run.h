@@ -39,6 +39,7 @@ struct BoundedKey {
   double lo{0.0};
   double hi{0.0};
   std::string origin;  ///< "--search gust.amplitude=0:5"
+  std::string option;  ///< how the caller names it: "--search"
 };
 BoundedKey ParseBoundedKey(const std::string& text, const std::string& option,
                            const ScenarioConfig& config);
@@ -54,7 +55,7 @@ MetricGoal ParseObjective(const std::string& text, const std::string& option);
 MetricGoal ParseFailIf(const std::string& text, const std::string& option);
 
 /// The design rows of the fixed keys added to `design` (their columns after its own).
-/// Throws InputError when a fixed key is also a design key or randomised.
+/// Throws OptionError "fixed KEY: ..." when a fixed key is also a design key.
 void AddFixedColumns(const AnalysisContext& context, EpisodeDesign* design);
 
 /// Checks a design against the scenario before anything runs: no key of it is randomised
@@ -94,11 +95,15 @@ std::string RoundDir(const std::string& out_dir, int round, int digits);
 /// of `batch` were lost to the bench or the machine.
 void RequireComplete(const DesignBatch& batch);
 
-/// The InputError of an option check "PREFIX: FIELD ..." (std::invalid_argument of
-/// ValidateEnvelopeOptions, ValidateSearch) with FIELD replaced by its command-line option
-/// from `options` (field -> "--option"), so that the message names what the user typed.
-InputError OptionError(const std::invalid_argument& e, const std::string& prefix,
-                       const std::vector<std::pair<std::string, std::string>>& options);
+/// The InputError of a bad option of an analysis, by its field (the name of the option's
+/// field in the analysis's spec or options: "samples", "budget"): the message "FIELD" + `rest`
+/// ("samples 1: expected ..."), key() FIELD, so that a caller names the option as its user
+/// knows it (the CLI: "--samples 1: expected ...", bench/cli/mc_options.h).
+InputError OptionError(const std::string& field, const std::string& rest);
+
+/// The OptionError of an option check "PREFIX: FIELD ..." (std::invalid_argument of
+/// ValidateEnvelopeOptions, ValidateSearch): the message without PREFIX, key() FIELD.
+InputError OptionError(const std::invalid_argument& e, const std::string& prefix);
 
 /// Locks `out_dir` as an output of `kind` for `command` (bench/io/output_dir.h).
 std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir, OutputKind kind,

@@ -19,23 +19,13 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
                 const std::string& out_dir, std::ostream& out) {
   RequireOneProcess();
   if (spec.x.key.key() == spec.y.key.key()) {
-    throw InputError("--x and --y name the same key " + spec.x.key.key());
+    throw InputError(spec.x.option + " and " + spec.y.option + " name the same key " +
+                     spec.x.key.key());
   }
-  // the options' own checks, named by their command-line options
   try {
     ValidateEnvelopeOptions(spec.options);
   } catch (const std::invalid_argument& e) {
-    // longer field names first: "max_cell_episodes" before "episodes"
-    throw OptionError(e, "envelope: ",
-                      {{"max_cell_episodes", "--max-cell-episodes"},
-                       {"extra_episodes", "--extra-episodes"},
-                       {"max_level", "--levels"},
-                       {"initial", "--grid"},
-                       {"episodes", "--episodes"},
-                       {"p_low", "--p-low"},
-                       {"p_high", "--p-high"},
-                       {"budget", "--budget"},
-                       {"level", "the confidence level"}});
+    throw OptionError(e, "envelope: ");
   }
 
   EpisodeDesign probe;

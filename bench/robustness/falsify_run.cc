@@ -46,7 +46,7 @@ struct Row {
 int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const std::string& out_dir,
                const std::vector<std::string>& sets, std::ostream& out) {
   RequireOneProcess();
-  if (spec.search.empty()) throw InputError("give at least one --search KEY=LO:HI");
+  if (spec.search.empty()) throw OptionError("search", ": give at least one (KEY=LO:HI)");
   for (std::size_t i = 0; i < spec.search.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (spec.search[i].key.key() == spec.search[j].key.key()) {
@@ -72,12 +72,7 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   try {
     ValidateSearch(dims, so);
   } catch (const std::invalid_argument& e) {
-    throw OptionError(e, "falsify: ",
-                      {{"budget", "--budget"},
-                       {"explore_fraction", "--explore"},
-                       {"starts", "--starts"},
-                       {"algorithm", "--algorithm"},
-                       {"dims", "--search"}});
+    throw OptionError(e, "falsify: ");
   }
   AddFixedColumns(context, &probe);
   CheckDesign(context, probe);

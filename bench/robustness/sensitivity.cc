@@ -107,14 +107,15 @@ EpisodeDesign SensitivityDesign(const AnalysisContext& context, const Sensitivit
 
 int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
                    const std::string& out_dir, std::ostream& out) {
-  if (o.factors.empty()) throw InputError("give at least one --factor KEY=DIST");
+  if (o.factors.empty()) throw OptionError("factors", ": give at least one (KEY=DIST)");
   if (o.samples < 2 || o.samples > 1000000) {
-    throw InputError("--samples " + std::to_string(o.samples) +
-                     ": expected an integer in [2, 1000000] (the Saltelli base samples)");
+    throw OptionError("samples", " " + std::to_string(o.samples) +
+                                     ": expected an integer in [2, 1000000] (the Saltelli base "
+                                     "samples)");
   }
   if (o.resamples < 100 || o.resamples > 100000) {
-    throw InputError("--bootstrap " + std::to_string(o.resamples) +
-                     ": expected an integer in [100, 100000]");
+    throw OptionError("resamples",
+                      " " + std::to_string(o.resamples) + ": expected an integer in [100, 100000]");
   }
   for (std::size_t i = 0; i < o.factors.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
@@ -124,8 +125,12 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
       }
     }
   }
-  if (o.metrics.empty()) throw InputError("--metrics: give at least one metric");
-  ValidateMetricNames(o.metrics, "--metrics");
+  if (o.metrics.empty()) throw OptionError("metrics", ": give at least one metric");
+  try {
+    ValidateMetricNames(o.metrics, "metrics");
+  } catch (const InputError& e) {
+    throw OptionError("metrics", std::string(e.what()).substr(std::string("metrics").size()));
+  }
   auto design = std::make_shared<EpisodeDesign>(SensitivityDesign(context, o));
   // the extremes each factor takes in the design, all low and all high
   std::vector<std::vector<double>> corners(2, std::vector<double>(o.factors.size()));
