@@ -15,8 +15,11 @@
 
 namespace deltabench::bench {
 
-int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
-                const std::string& out_dir, std::ostream& out) {
+namespace {
+
+// Checks `spec` (InputError for bad input, nothing written): its options and its four
+// corners against the scenario.
+void CheckEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec) {
   RequireOneProcess();
   if (spec.x.key.key() == spec.y.key.key()) {
     throw InputError(spec.x.option + " and " + spec.y.option + " name the same key " +
@@ -27,7 +30,6 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   } catch (const std::invalid_argument& e) {
     throw OptionError(e, "envelope: ");
   }
-
   EpisodeDesign probe;
   probe.kind = "envelope corners";
   probe.keys = {spec.x.key, spec.y.key};
@@ -35,7 +37,12 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   probe.seeds = {0, 0};
   AddFixedColumns(context, &probe);
   CheckDesign(context, probe, {{spec.x.lo, spec.y.hi}, {spec.x.hi, spec.y.lo}});
-  const auto lock = LockAnalysisDir(out_dir, OutputKind::kEnvelope, context.options);
+}
+
+// The map: each round's queries flown as one design batch (OUT/rounds/NN), episode k of
+// every cell with the seed EpisodeSeed(master seed, k).
+EnvelopeResult MapEnvelopeRounds(const AnalysisContext& context, const EnvelopeSpec& spec,
+                                 const std::string& out_dir) {
   const auto evaluate = [&](const std::vector<EnvelopeQuery>& queries, int round) {
     auto design = std::make_shared<EpisodeDesign>();
     design->kind = "envelope round " + std::to_string(round);
@@ -59,11 +66,19 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
     }
     return failed;
   };
-  const EnvelopeResult r =
-      MapEnvelope({spec.x.lo, spec.x.hi}, {spec.y.lo, spec.y.hi}, spec.options, evaluate);
+  return MapEnvelope({spec.x.lo, spec.x.hi}, {spec.y.lo, spec.y.hi}, spec.options, evaluate);
+}
 
+// the leaves of the map counted: all, still undecided, with p >= 0.5
+struct LeafCounts {
+  std::int64_t leaves{0};
+  std::int64_t undecided{0};
+  std::int64_t failing{0};
+};
+
+// OUT/envelope.csv: every cell; *counts: its leaves
+std::string EnvelopeCsv(const EnvelopeResult& r, const EnvelopeOptions& o, LeafCounts* counts) {
   std::string csv = "x0,x1,y0,y1,level,leaf,round,trials,failures,p,p_lo,p_hi\n";
-  std::int64_t leaves = 0, undecided = 0, failing = 0;
   for (const EnvelopeCell& c : r.cells) {
     csv += FormatDouble(c.x0) + "," + FormatDouble(c.x1) + "," + FormatDouble(c.y0) + "," +
            FormatDouble(c.y1) + "," + std::to_string(c.level) + "," + (c.leaf ? "1" : "0") + "," +
@@ -71,10 +86,15 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
            std::to_string(c.failures) + "," + FormatDouble(c.p) + "," + FormatDouble(c.ci.lo) +
            "," + FormatDouble(c.ci.hi) + "\n";
     if (!c.leaf) continue;
-    ++leaves;
-    if (EnvelopeUndecided(c, spec.options.p_low, spec.options.p_high)) ++undecided;
-    if (c.p >= 0.5) ++failing;
+    ++counts->leaves;
+    if (EnvelopeUndecided(c, o.p_low, o.p_high)) ++counts->undecided;
+    if (c.p >= 0.5) ++counts->failing;
   }
+  return csv;
+}
+
+// OUT/contour.csv: the 50 % iso-line's points, one polyline after the other
+std::string ContourCsv(const EnvelopeResult& r) {
   std::string contour = "line,x,y\n";
   const auto lines = ContourLines(r, 0.5);
   for (std::size_t l = 0; l < lines.size(); ++l) {
@@ -82,29 +102,34 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
       contour += std::to_string(l) + "," + FormatDouble(p[0]) + "," + FormatDouble(p[1]) + "\n";
     }
   }
-  const std::string failure =
-      std::string("a failed flight") +
-      (spec.fail_if ? " or " + spec.fail_if->metric + (spec.fail_if->maximize ? " > " : " < ") +
-                          FormatShort(spec.fail_if->threshold)
-                    : std::string());
+  return contour;
+}
+
+// what counts as a failure: "a failed flight" or "a failed flight or METRIC > VALUE"
+std::string FailureText(const EnvelopeSpec& spec) {
+  return std::string("a failed flight") +
+         (spec.fail_if ? " or " + spec.fail_if->metric + (spec.fail_if->maximize ? " > " : " < ") +
+                             FormatShort(spec.fail_if->threshold)
+                       : std::string());
+}
+
+// the summary line of envelope.md and of what `envelope` prints
+std::string EnvelopeSummary(const EnvelopeResult& r, const EnvelopeOptions& o,
+                            const LeafCounts& counts) {
   char summary[512];
   std::snprintf(summary, sizeof summary,
                 "%lld episodes in %d rounds; %lld cells (levels 0-%d), %lld with p >= 0.5, "
                 "%lld still undecided in [%g, %g]; stop: %s",
-                static_cast<long long>(r.episodes), r.rounds, static_cast<long long>(leaves),
-                spec.options.max_level, static_cast<long long>(failing),
-                static_cast<long long>(undecided), spec.options.p_low, spec.options.p_high,
-                r.stop_reason.c_str());
-  const std::string md = "# Failure envelope\n\nfailure: " + failure + "\n\nx: " + spec.x.origin +
-                         "\ny: " + spec.y.origin + "\n\n" + summary +
-                         "\n\nCells: envelope.csv (Wilson " +
-                         FormatShort(spec.options.level * 100) +
-                         " % intervals); 50 % contour: contour.csv; map: envelope.png.\n";
-  out << "failure envelope (" << failure << ")\n  x " << spec.x.origin << "\n  y " << spec.y.origin
-      << "\n  " << summary << "\n";
-  WriteFileAtomic(out_dir + "/envelope.csv", csv);
-  WriteFileAtomic(out_dir + "/contour.csv", contour);
-  WriteFileAtomic(out_dir + "/envelope.md", md);
+                static_cast<long long>(r.episodes), r.rounds, static_cast<long long>(counts.leaves),
+                o.max_level, static_cast<long long>(counts.failing),
+                static_cast<long long>(counts.undecided), o.p_low, o.p_high, r.stop_reason.c_str());
+  return summary;
+}
+
+// OUT/envelope.png: the map with its 50 % contour
+void WriteEnvelopePng(const AnalysisContext& context, const EnvelopeSpec& spec,
+                      const EnvelopeResult& r, const std::string& failure,
+                      const std::string& path) {
   EnvelopeMapSpec map;
   map.title = "Failure probability: " + ControllerDisplayName(context.scenario.config) + ", " +
               context.scenario.config.episode.name;
@@ -112,7 +137,12 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   map.y_label = spec.y.key.label();
   map.note = "failure: " + failure + "; " + std::to_string(r.episodes) +
              " episodes, cell centres, 50 % contour";
-  WriteEnvelopeMap(r, map, out_dir + "/envelope.png");
+  WriteEnvelopeMap(r, map, path);
+}
+
+// OUT/manifest.json: the scenario's manifest and the map's settings and ending
+nlohmann::ordered_json EnvelopeManifest(const AnalysisContext& context, const EnvelopeSpec& spec,
+                                        const EnvelopeResult& r, const std::string& failure) {
   nlohmann::ordered_json j =
       Manifest(context.scenario.config, context.config_path, context.options.command_line);
   nlohmann::ordered_json e;
@@ -132,7 +162,35 @@ int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
   e["rounds"] = r.rounds;
   e["stop"] = r.stop_reason;
   j["envelope"] = e;
-  WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace
+
+int RunEnvelope(const AnalysisContext& context, const EnvelopeSpec& spec,
+                const std::string& out_dir, std::ostream& out) {
+  CheckEnvelope(context, spec);
+  const auto lock = LockAnalysisDir(out_dir, OutputKind::kEnvelope, context.options);
+  const EnvelopeResult r = MapEnvelopeRounds(context, spec, out_dir);
+
+  LeafCounts counts;
+  const std::string csv = EnvelopeCsv(r, spec.options, &counts);
+  const std::string contour = ContourCsv(r);
+  const std::string failure = FailureText(spec);
+  const std::string summary = EnvelopeSummary(r, spec.options, counts);
+  const std::string md = "# Failure envelope\n\nfailure: " + failure + "\n\nx: " + spec.x.origin +
+                         "\ny: " + spec.y.origin + "\n\n" + summary +
+                         "\n\nCells: envelope.csv (Wilson " +
+                         FormatShort(spec.options.level * 100) +
+                         " % intervals); 50 % contour: contour.csv; map: envelope.png.\n";
+  out << "failure envelope (" << failure << ")\n  x " << spec.x.origin << "\n  y " << spec.y.origin
+      << "\n  " << summary << "\n";
+  WriteFileAtomic(out_dir + "/envelope.csv", csv);
+  WriteFileAtomic(out_dir + "/contour.csv", contour);
+  WriteFileAtomic(out_dir + "/envelope.md", md);
+  WriteEnvelopePng(context, spec, r, failure, out_dir + "/envelope.png");
+  WriteFileAtomic(out_dir + "/manifest.json",
+                  EnvelopeManifest(context, spec, r, failure).dump(2) + "\n");
   return kExitOk;
 }
 

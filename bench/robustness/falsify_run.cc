@@ -41,10 +41,11 @@ struct Row {
   std::uint64_t seed{0};
 };
 
-}  // namespace
-
-int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const std::string& out_dir,
-               const std::vector<std::string>& sets, std::ostream& out) {
+// The searched dimensions of `spec`, its options checked (InputError for bad input, nothing
+// written) and its corners checked against the scenario; *so: the options with the
+// objective's sense.
+std::vector<SearchDim> CheckFalsify(const AnalysisContext& context, const FalsifySpec& spec,
+                                    SearchOptions* so) {
   RequireOneProcess();
   if (spec.search.empty()) throw OptionError("search", ": give at least one (KEY=LO:HI)");
   for (std::size_t i = 0; i < spec.search.size(); ++i) {
@@ -67,19 +68,24 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   }
   probe.values = {lo, hi};
   probe.seeds = {0, 0};
-  SearchOptions so = spec.options;
-  so.maximize = spec.objective.maximize;
+  *so = spec.options;
+  so->maximize = spec.objective.maximize;
   try {
-    ValidateSearch(dims, so);
+    ValidateSearch(dims, *so);
   } catch (const std::invalid_argument& e) {
     throw OptionError(e, "falsify: ");
   }
   AddFixedColumns(context, &probe);
   CheckDesign(context, probe);
+  return dims;
+}
 
-  const auto lock = LockAnalysisDir(out_dir, OutputKind::kFalsify, context.options);
-  const std::uint64_t seed = EpisodeSeed(context.options.seed, 0);
-  std::vector<Row> rows;  // by history index
+// The search: each round's points flown as one design batch (OUT/rounds/NNN) with the
+// episode seed `seed`; *rows: every evaluation's row, by history index.
+SearchResult SearchWorstCase(const AnalysisContext& context, const FalsifySpec& spec,
+                             const std::vector<SearchDim>& dims, const SearchOptions& so,
+                             const std::string& out_dir, std::uint64_t seed,
+                             std::vector<Row>* rows) {
   const auto evaluate = [&](const std::vector<std::vector<double>>& points, int round) {
     auto design = std::make_shared<EpisodeDesign>();
     design->kind = "falsify round " + std::to_string(round);
@@ -100,19 +106,37 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
       r.reason = batch.table.reason[i];
       r.value = v[i];
       r.seed = batch.table.seed[i];
-      rows.push_back(r);
+      rows->push_back(r);
       outcomes.push_back({v[i], r.status != "ok"});
     }
     return outcomes;
   };
-  const SearchResult result = Falsify(dims, so, evaluate);
-  if (result.best < 0 || static_cast<std::size_t>(result.best) >= rows.size()) {
+  SearchResult result = Falsify(dims, so, evaluate);
+  if (result.best < 0 || static_cast<std::size_t>(result.best) >= rows->size()) {
     throw std::runtime_error("falsify: the search evaluated no point");
   }
-  const SearchEvaluation& best = result.history[static_cast<std::size_t>(result.best)];
-  const Row& worst = rows[static_cast<std::size_t>(result.best)];
+  return result;
+}
 
-  // the worst case as `run` flies it: the scenario keys as --set, the disturbances as events
+// the worst case found, as the files and the summary say it
+struct WorstCase {
+  const SearchEvaluation* best{nullptr};
+  const Row* row{nullptr};
+  std::vector<std::string> events;  // its disturbances as an event script
+  std::string replay;               // the `run` command that flies it again
+  std::string outcome;              // "base_max_error = 0.1 m" or "the flight failed: ..."
+  std::string where;                // "gust.amplitude = 3, ..."
+};
+
+// The worst case as `run` flies it: the scenario keys as --set, the disturbances as events.
+WorstCase DescribeWorstCase(const AnalysisContext& context, const FalsifySpec& spec,
+                            const std::vector<SearchDim>& dims, const SearchResult& result,
+                            const std::vector<Row>& rows, const std::vector<std::string>& sets,
+                            const std::string& out_dir) {
+  WorstCase w;
+  w.best = &result.history[static_cast<std::size_t>(result.best)];
+  w.row = &rows[static_cast<std::size_t>(result.best)];
+  const Row& worst = *w.row;
   std::vector<std::pair<std::string, double>> disturbance;
   std::vector<std::string> replay_sets;
   for (const auto& [key, text] : worst.drawn) {
@@ -125,60 +149,62 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
       replay_sets.push_back(key + "=" + text);
     }
   }
-  const std::vector<std::string> events = DisturbanceEvents(disturbance);
-  std::string replay = "deltabench run " + ShellWord(context.config_path);
-  for (const std::string& s : sets) replay += " --set " + ShellWord(s);
-  for (const std::string& s : replay_sets) replay += " --set " + ShellWord(s);
-  replay += " --seed " + std::to_string(worst.seed);
-  if (!events.empty()) replay += " --script " + ShellWord(out_dir + "/worst_case.events");
+  w.events = DisturbanceEvents(disturbance);
+  w.replay = "deltabench run " + ShellWord(context.config_path);
+  for (const std::string& s : sets) w.replay += " --set " + ShellWord(s);
+  for (const std::string& s : replay_sets) w.replay += " --set " + ShellWord(s);
+  w.replay += " --seed " + std::to_string(worst.seed);
+  if (!w.events.empty()) w.replay += " --script " + ShellWord(out_dir + "/worst_case.events");
   const MetricDisplay disp = DisplayOf(spec.objective.metric);
   char value_text[96];
   std::snprintf(value_text, sizeof value_text, "%.6g %s", worst.value * disp.scale,
                 disp.unit.c_str());
-  const std::string outcome =
-      worst.status == "ok" ? spec.objective.metric + " = " + value_text
-                           : "the flight failed: " + worst.status + " (" + worst.reason + ")";
-  std::string where;
+  w.outcome = worst.status == "ok"
+                  ? spec.objective.metric + " = " + value_text
+                  : "the flight failed: " + worst.status + " (" + worst.reason + ")";
   for (std::size_t k = 0; k < dims.size(); ++k) {
-    where += (k ? ", " : "") + dims[k].name + " = " + FormatShort(best.x[k]);
+    w.where += (k ? ", " : "") + dims[k].name + " = " + FormatShort(w.best->x[k]);
   }
+  return w;
+}
 
+// OUT/worst_case.events (the event script, its replay command in the comments)
+std::string WorstCaseScript(const FalsifySpec& spec, const SearchResult& result,
+                            const WorstCase& w) {
   std::string script = "# worst case of " + std::string(spec.objective.maximize ? "max:" : "min:") +
                        spec.objective.metric + " found by deltabench falsify (evaluation " +
-                       std::to_string(best.index) + " of " + std::to_string(result.history.size()) +
-                       "): " + outcome + "\n# " + where + "\n# replay: " + replay + "\n";
-  for (const std::string& e : events) script += e + "\n";
-  WriteFileAtomic(out_dir + "/history.csv", SearchHistoryCsv(dims, result));
-  WriteFileAtomic(out_dir + "/worst_case.events", script);
-  nlohmann::ordered_json w;
-  w["evaluation"] = best.index;
+                       std::to_string(w.best->index) + " of " +
+                       std::to_string(result.history.size()) + "): " + w.outcome + "\n# " +
+                       w.where + "\n# replay: " + w.replay + "\n";
+  for (const std::string& e : w.events) script += e + "\n";
+  return script;
+}
+
+// OUT/worst_case.json: its values, seed, metric, status and the replay command
+nlohmann::ordered_json WorstCaseJson(const FalsifySpec& spec, const WorstCase& w) {
+  const Row& worst = *w.row;
+  nlohmann::ordered_json j;
+  j["evaluation"] = w.best->index;
   nlohmann::ordered_json values = nlohmann::ordered_json::object();
   for (const auto& [key, text] : worst.drawn) values[key] = text;
-  w["values"] = values;
-  w["events"] = events;
-  w["seed"] = worst.seed;
-  w["metric"] = spec.objective.metric;
-  w["value"] =
+  j["values"] = values;
+  j["events"] = w.events;
+  j["seed"] = worst.seed;
+  j["metric"] = spec.objective.metric;
+  j["value"] =
       std::isfinite(worst.value) ? nlohmann::ordered_json(worst.value) : nlohmann::ordered_json();
-  w["status"] = worst.status;
-  w["reason"] = worst.reason;
-  w["replay"] = replay;
-  WriteFileAtomic(out_dir + "/worst_case.json", w.dump(2) + "\n");
+  j["status"] = worst.status;
+  j["reason"] = worst.reason;
+  j["replay"] = w.replay;
+  return j;
+}
 
-  std::int64_t failed = 0;
-  for (const SearchEvaluation& e : result.history) failed += e.failed ? 1 : 0;
-  const std::string summary =
-      std::to_string(result.history.size()) + " of " + std::to_string(so.budget) +
-      " evaluations (" + std::to_string(failed) + " failed flights), stop: " + result.stop_reason;
-  const std::string md =
-      "# Falsification\n\nobjective: " + std::string(spec.objective.maximize ? "max " : "min ") +
-      spec.objective.metric + " (" + disp.label + ")\n\n" + summary +
-      "\n\nworst case (evaluation " + std::to_string(best.index) + "): " + where + "\n\n" +
-      outcome + "\n\nreplay:\n\n    " + replay + "\n";
-  WriteFileAtomic(out_dir + "/falsify.md", md);
-  out << "falsify: " << summary << "\nworst case (evaluation " << best.index << "): " << where
-      << "\n  " << outcome << "\nreplay:\n  " << replay << "\n";
-
+// OUT/history.png: every evaluation's value by stage and the worst so far (nothing when no
+// evaluation has a value)
+void WriteHistoryPlot(const AnalysisContext& context, const FalsifySpec& spec,
+                      const SearchOptions& so, const SearchResult& result,
+                      const std::string& summary, const std::string& path) {
+  const MetricDisplay disp = DisplayOf(spec.objective.metric);
   PlotSpec plot;
   plot.title = "Falsification: " + disp.label + ", " +
                ControllerDisplayName(context.scenario.config) + ", " +
@@ -213,8 +239,13 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
     p->hi = p->y;
   }
   plot.series = {explore, local, running};
-  if (!running.x.empty()) WritePlot(plot, out_dir + "/history.png");
+  if (!running.x.empty()) WritePlot(plot, path);
+}
 
+// OUT/manifest.json: the scenario's manifest and the search's settings and ending
+nlohmann::ordered_json FalsifyManifest(const AnalysisContext& context, const FalsifySpec& spec,
+                                       const SearchOptions& so, const SearchResult& result,
+                                       std::uint64_t seed) {
   nlohmann::ordered_json j =
       Manifest(context.scenario.config, context.config_path, context.options.command_line);
   nlohmann::ordered_json f;
@@ -234,7 +265,43 @@ int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const st
   f["evaluations"] = result.history.size();
   f["stop"] = result.stop_reason;
   j["falsify"] = f;
-  WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace
+
+int RunFalsify(const AnalysisContext& context, const FalsifySpec& spec, const std::string& out_dir,
+               const std::vector<std::string>& sets, std::ostream& out) {
+  SearchOptions so;
+  const std::vector<SearchDim> dims = CheckFalsify(context, spec, &so);
+  const auto lock = LockAnalysisDir(out_dir, OutputKind::kFalsify, context.options);
+  const std::uint64_t seed = EpisodeSeed(context.options.seed, 0);
+  std::vector<Row> rows;  // by history index
+  const SearchResult result = SearchWorstCase(context, spec, dims, so, out_dir, seed, &rows);
+  const WorstCase w = DescribeWorstCase(context, spec, dims, result, rows, sets, out_dir);
+
+  WriteFileAtomic(out_dir + "/history.csv", SearchHistoryCsv(dims, result));
+  WriteFileAtomic(out_dir + "/worst_case.events", WorstCaseScript(spec, result, w));
+  WriteFileAtomic(out_dir + "/worst_case.json", WorstCaseJson(spec, w).dump(2) + "\n");
+
+  std::int64_t failed = 0;
+  for (const SearchEvaluation& e : result.history) failed += e.failed ? 1 : 0;
+  const std::string summary =
+      std::to_string(result.history.size()) + " of " + std::to_string(so.budget) +
+      " evaluations (" + std::to_string(failed) + " failed flights), stop: " + result.stop_reason;
+  const MetricDisplay disp = DisplayOf(spec.objective.metric);
+  const std::string md =
+      "# Falsification\n\nobjective: " + std::string(spec.objective.maximize ? "max " : "min ") +
+      spec.objective.metric + " (" + disp.label + ")\n\n" + summary +
+      "\n\nworst case (evaluation " + std::to_string(w.best->index) + "): " + w.where + "\n\n" +
+      w.outcome + "\n\nreplay:\n\n    " + w.replay + "\n";
+  WriteFileAtomic(out_dir + "/falsify.md", md);
+  out << "falsify: " << summary << "\nworst case (evaluation " << w.best->index << "): " << w.where
+      << "\n  " << w.outcome << "\nreplay:\n  " << w.replay << "\n";
+
+  WriteHistoryPlot(context, spec, so, result, summary, out_dir + "/history.png");
+  WriteFileAtomic(out_dir + "/manifest.json",
+                  FalsifyManifest(context, spec, so, result, seed).dump(2) + "\n");
   return kExitOk;
 }
 

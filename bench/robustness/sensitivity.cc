@@ -105,8 +105,10 @@ EpisodeDesign SensitivityDesign(const AnalysisContext& context, const Sensitivit
   return design;
 }
 
-int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
-                   const std::string& out_dir, std::ostream& out) {
+namespace {
+
+// Checks the options (InputError by option field, nothing written).
+void CheckSensitivityOptions(const SensitivityOptions& o) {
   if (o.factors.empty()) throw OptionError("factors", ": give at least one (KEY=DIST)");
   if (o.samples < 2 || o.samples > 1000000) {
     throw OptionError("samples", " " + std::to_string(o.samples) +
@@ -131,8 +133,13 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
   } catch (const InputError& e) {
     throw OptionError("metrics", std::string(e.what()).substr(std::string("metrics").size()));
   }
+}
+
+// The design, checked against the scenario at the extremes each factor takes in it (all low
+// and all high).
+std::shared_ptr<const EpisodeDesign> CheckedDesign(const AnalysisContext& context,
+                                                   const SensitivityOptions& o) {
   auto design = std::make_shared<EpisodeDesign>(SensitivityDesign(context, o));
-  // the extremes each factor takes in the design, all low and all high
   std::vector<std::vector<double>> corners(2, std::vector<double>(o.factors.size()));
   for (std::size_t j = 0; j < o.factors.size(); ++j) {
     corners[0][j] = corners[1][j] = design->values[0][j];
@@ -142,6 +149,122 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
     }
   }
   CheckDesign(context, *design, corners);
+  return design;
+}
+
+// the outputs of the analysis as they are assembled, metric by metric
+struct SensitivityReport {
+  std::string csv;
+  std::string md;
+  nlohmann::ordered_json per_metric = nlohmann::ordered_json::object();
+};
+
+// The head of sensitivity.md: the design and the estimators.
+std::string SensitivityMdHead(const SensitivityOptions& o, std::int64_t episodes, int dd) {
+  std::string md = "# Sensitivity indices\n\n";
+  md += "Saltelli design, N = " + std::to_string(o.samples) + " base samples, " +
+        std::to_string(episodes) + " episodes (N x (" + std::to_string(dd) +
+        " factors + 2)); first-order S_i (Saltelli 2010) and total-effect S_Ti (Jansen) with " +
+        FormatShort(o.level * 100) + " % percentile bootstrap intervals (" +
+        std::to_string(o.resamples) + " resamples). Noise (wind, turbulence and sensor " +
+        "realisation, the episode seed): " +
+        (o.noise_factor ? "a factor" : "fixed (one seed for every episode)") + ".\n";
+  return md;
+}
+
+// One metric's indices: its rows of sensitivity.csv, its bar chart, its table in the report
+// and on `out`, and its entry of the manifest.
+void AnalyseMetric(const AnalysisContext& context, const SensitivityOptions& o,
+                   const DesignBatch& batch, std::int64_t episodes,
+                   const std::vector<std::string>& names, const std::vector<std::string>& dists,
+                   const std::string& metric, const std::string& out_dir, std::ostream& out,
+                   SensitivityReport* report) {
+  const int dd = static_cast<int>(names.size());
+  const std::vector<double> y = batch.table.OkValues(metric);
+  const SobolAnalysis r =
+      EstimateSobol(y, o.samples, dd, o.resamples, context.options.seed, o.level);
+  const MetricDisplay disp = DisplayOf(metric);
+  BarChartSpec chart;
+  chart.title = "Sensitivity of " + disp.label + ": " +
+                ControllerDisplayName(context.scenario.config) + ", " +
+                context.scenario.config.episode.name;
+  chart.y_label = "Sobol index";
+  chart.note = "N = " + std::to_string(o.samples) + " (" + std::to_string(r.used) + " used), " +
+               std::to_string(episodes) + " episodes, " + FormatShort(o.level * 100) +
+               " % bootstrap CI";
+  BarSeries first{"first order S_i", {}, {}, {}};
+  BarSeries total{"total effect S_Ti", {}, {}, {}};
+  for (int j = 0; j < dd; ++j) {
+    const SobolIndex& s = r.factors[static_cast<std::size_t>(j)];
+    const std::string& dist = dists[static_cast<std::size_t>(j)];
+    report->csv += CsvQuote(metric) + "," + CsvQuote(names[j]) + "," + CsvQuote(dist) + "," +
+                   FormatDouble(s.first) + "," + FormatDouble(s.first_lo) + "," +
+                   FormatDouble(s.first_hi) + "," + FormatDouble(s.total) + "," +
+                   FormatDouble(s.total_lo) + "," + FormatDouble(s.total_hi) + "," +
+                   std::to_string(o.samples) + "," + std::to_string(r.used) + "," +
+                   FormatDouble(r.mean) + "," + FormatDouble(r.variance) + "\n";
+    chart.categories.push_back(names[j]);
+    first.value.push_back(s.first);
+    first.lo.push_back(s.first_lo);
+    first.hi.push_back(s.first_hi);
+    total.value.push_back(s.total);
+    total.lo.push_back(s.total_lo);
+    total.hi.push_back(s.total_hi);
+  }
+  chart.series = {first, total};
+  const std::string table = SobolTable(r, names, dists);
+  char head[256];
+  std::snprintf(head, sizeof head, "mean %.4g %s, std %.4g %s; %lld of %lld samples used",
+                r.mean * disp.scale, disp.unit.c_str(), std::sqrt(r.variance) * disp.scale,
+                disp.unit.c_str(), static_cast<long long>(r.used),
+                static_cast<long long>(o.samples));
+  // a metric that barely moves: its indices share out a variance that does not matter
+  std::string flat;
+  if (std::isfinite(r.variance) && std::sqrt(r.variance) < 1e-4 * std::abs(r.mean)) {
+    flat = "the metric barely varies (std / mean = " +
+           FormatShort(std::sqrt(r.variance) / std::abs(r.mean)) +
+           "): the factors do not move it, and its indices share out round-off and "
+           "negligible effects\n";
+  }
+  report->md += "\n## " + disp.label + " (" + metric + ")\n\n" + head + "\n\n" + flat + table;
+  out << disp.label << " (" << metric << "): " << head << "\n" << flat << table << "\n";
+  WriteBarChart(chart, out_dir + "/sensitivity_" + metric + ".png");
+  nlohmann::ordered_json m;
+  m["used"] = r.used;
+  m["mean"] = r.mean;
+  m["variance"] = r.variance;
+  report->per_metric[metric] = m;
+}
+
+// OUT/manifest.json: the scenario's manifest and the analysis's settings
+nlohmann::ordered_json SensitivityManifest(const AnalysisContext& context,
+                                           const SensitivityOptions& o, std::int64_t episodes,
+                                           const nlohmann::ordered_json& per_metric) {
+  nlohmann::ordered_json j =
+      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+  nlohmann::ordered_json s;
+  nlohmann::ordered_json f = nlohmann::ordered_json::object();
+  for (const SensitivityFactor& x : o.factors) f[x.key.key()] = x.dist.Text();
+  s["factors"] = f;
+  s["noise"] = o.noise_factor ? "factor" : "fixed";
+  s["samples"] = o.samples;
+  s["episodes"] = episodes;
+  s["master_seed"] = context.options.seed;
+  s["bootstrap"] = o.resamples;
+  s["level"] = o.level;
+  s["metrics"] = per_metric;
+  s["design"] = "design/";
+  j["sensitivity"] = s;
+  return j;
+}
+
+}  // namespace
+
+int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
+                   const std::string& out_dir, std::ostream& out) {
+  CheckSensitivityOptions(o);
+  const std::shared_ptr<const EpisodeDesign> design = CheckedDesign(context, o);
+  const std::int64_t episodes = design->size();
 
   std::shared_ptr<const OutputDirLock> lock;
   if (MpiLaunchRank() == 0)
@@ -151,8 +274,7 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
   RequireComplete(batch);
   if (context.options.shard_count >= 1) {
     out << "shard " << context.options.shard_index + 1 << "/" << context.options.shard_count << ": "
-        << batch.table.index.size() << " of " << design->size() << " design episodes in "
-        << batch.dir
+        << batch.table.index.size() << " of " << episodes << " design episodes in " << batch.dir
         << "\nmerge the shards' design directories into OUT/design (deltabench merge "
            "S1/design ... --out OUT/design), then run this command again with --out OUT "
            "--resume for the indices\n";
@@ -160,103 +282,28 @@ int RunSensitivity(const AnalysisContext& context, const SensitivityOptions& o,
   }
 
   const std::vector<std::string> names = FactorNames(o);
-  const int dd = static_cast<int>(names.size());
-  std::string csv =
+  SensitivityReport report;
+  report.csv =
       "metric,factor,distribution,first,first_lo,first_hi,total,total_lo,total_hi,samples,used,"
       "mean,variance\n";
-  std::string md = "# Sensitivity indices\n\n";
-  md += "Saltelli design, N = " + std::to_string(o.samples) + " base samples, " +
-        std::to_string(design->size()) + " episodes (N x (" + std::to_string(dd) +
-        " factors + 2)); first-order S_i (Saltelli 2010) and total-effect S_Ti (Jansen) with " +
-        FormatShort(o.level * 100) + " % percentile bootstrap intervals (" +
-        std::to_string(o.resamples) + " resamples). Noise (wind, turbulence and sensor " +
-        "realisation, the episode seed): " +
-        (o.noise_factor ? "a factor" : "fixed (one seed for every episode)") + ".\n";
-  nlohmann::ordered_json per_metric = nlohmann::ordered_json::object();
+  report.md = SensitivityMdHead(o, episodes, static_cast<int>(names.size()));
   std::vector<std::string> dists;  // the table's and the CSV's distribution column
   for (const SensitivityFactor& f : o.factors) dists.push_back(f.dist.Text());
   if (o.noise_factor) dists.emplace_back("episode seed");
   for (const std::string& metric : o.metrics) {
-    const std::vector<double> y = batch.table.OkValues(metric);
-    const SobolAnalysis r =
-        EstimateSobol(y, o.samples, dd, o.resamples, context.options.seed, o.level);
-    const MetricDisplay disp = DisplayOf(metric);
-    BarChartSpec chart;
-    chart.title = "Sensitivity of " + disp.label + ": " +
-                  ControllerDisplayName(context.scenario.config) + ", " +
-                  context.scenario.config.episode.name;
-    chart.y_label = "Sobol index";
-    chart.note = "N = " + std::to_string(o.samples) + " (" + std::to_string(r.used) + " used), " +
-                 std::to_string(design->size()) + " episodes, " + FormatShort(o.level * 100) +
-                 " % bootstrap CI";
-    BarSeries first{"first order S_i", {}, {}, {}};
-    BarSeries total{"total effect S_Ti", {}, {}, {}};
-    for (int j = 0; j < dd; ++j) {
-      const SobolIndex& s = r.factors[static_cast<std::size_t>(j)];
-      const std::string& dist = dists[static_cast<std::size_t>(j)];
-      csv += CsvQuote(metric) + "," + CsvQuote(names[j]) + "," + CsvQuote(dist) + "," +
-             FormatDouble(s.first) + "," + FormatDouble(s.first_lo) + "," +
-             FormatDouble(s.first_hi) + "," + FormatDouble(s.total) + "," +
-             FormatDouble(s.total_lo) + "," + FormatDouble(s.total_hi) + "," +
-             std::to_string(o.samples) + "," + std::to_string(r.used) + "," + FormatDouble(r.mean) +
-             "," + FormatDouble(r.variance) + "\n";
-      chart.categories.push_back(names[j]);
-      first.value.push_back(s.first);
-      first.lo.push_back(s.first_lo);
-      first.hi.push_back(s.first_hi);
-      total.value.push_back(s.total);
-      total.lo.push_back(s.total_lo);
-      total.hi.push_back(s.total_hi);
-    }
-    chart.series = {first, total};
-    const std::string table = SobolTable(r, names, dists);
-    char head[256];
-    std::snprintf(head, sizeof head, "mean %.4g %s, std %.4g %s; %lld of %lld samples used",
-                  r.mean * disp.scale, disp.unit.c_str(), std::sqrt(r.variance) * disp.scale,
-                  disp.unit.c_str(), static_cast<long long>(r.used),
-                  static_cast<long long>(o.samples));
-    // a metric that barely moves: its indices share out a variance that does not matter
-    std::string flat;
-    if (std::isfinite(r.variance) && std::sqrt(r.variance) < 1e-4 * std::abs(r.mean)) {
-      flat = "the metric barely varies (std / mean = " +
-             FormatShort(std::sqrt(r.variance) / std::abs(r.mean)) +
-             "): the factors do not move it, and its indices share out round-off and "
-             "negligible effects\n";
-    }
-    md += "\n## " + disp.label + " (" + metric + ")\n\n" + head + "\n\n" + flat + table;
-    out << disp.label << " (" << metric << "): " << head << "\n" << flat << table << "\n";
-    WriteBarChart(chart, out_dir + "/sensitivity_" + metric + ".png");
-    nlohmann::ordered_json m;
-    m["used"] = r.used;
-    m["mean"] = r.mean;
-    m["variance"] = r.variance;
-    per_metric[metric] = m;
+    AnalyseMetric(context, o, batch, episodes, names, dists, metric, out_dir, out, &report);
   }
   if (batch.table.failures() > 0) {
     const std::string note = std::to_string(batch.table.failures()) + " of " +
-                             std::to_string(design->size()) +
+                             std::to_string(episodes) +
                              " episodes failed; their samples are left out of the indices";
-    md += "\n" + note + ".\n";
+    report.md += "\n" + note + ".\n";
     out << note << "\n";
   }
-  WriteFileAtomic(out_dir + "/sensitivity.csv", csv);
-  WriteFileAtomic(out_dir + "/sensitivity.md", md);
-  nlohmann::ordered_json j =
-      Manifest(context.scenario.config, context.config_path, context.options.command_line);
-  nlohmann::ordered_json s;
-  nlohmann::ordered_json f = nlohmann::ordered_json::object();
-  for (const SensitivityFactor& x : o.factors) f[x.key.key()] = x.dist.Text();
-  s["factors"] = f;
-  s["noise"] = o.noise_factor ? "factor" : "fixed";
-  s["samples"] = o.samples;
-  s["episodes"] = design->size();
-  s["master_seed"] = context.options.seed;
-  s["bootstrap"] = o.resamples;
-  s["level"] = o.level;
-  s["metrics"] = per_metric;
-  s["design"] = "design/";
-  j["sensitivity"] = s;
-  WriteFileAtomic(out_dir + "/manifest.json", j.dump(2) + "\n");
+  WriteFileAtomic(out_dir + "/sensitivity.csv", report.csv);
+  WriteFileAtomic(out_dir + "/sensitivity.md", report.md);
+  WriteFileAtomic(out_dir + "/manifest.json",
+                  SensitivityManifest(context, o, episodes, report.per_metric).dump(2) + "\n");
   return kExitOk;
 }
 
