@@ -46,3 +46,13 @@ if(TARGET deltabench_render AND DELTABENCH_BUILD_TESTS)
   target_compile_definitions(cli_snapshot_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
   add_dependencies(cli_snapshot_test deltabench)
 endif()
+# the command-line ends of the lower rooms' tests: bad configs (bench/scenario/test), events
+# and controller plug-ins (bench/episode/test) through run, batch and keys
+deltabench_test(cli_config_test SOURCES test/config_cli_test.cc DEPS deltabench::cli LABELS cli)
+deltabench_test(cli_events_test SOURCES test/events_cli_test.cc DEPS deltabench::cli
+  LABELS closed_loop)
+deltabench_test(cli_plugin_test SOURCES test/plugin_cli_test.cc DEPS deltabench::cli LABELS cli)
+if(DELTABENCH_BUILD_TESTS)
+  target_compile_definitions(cli_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
+  add_dependencies(cli_plugin_test ${DELTABENCH_TEST_PLUGINS})
+endif()

@@ -11,10 +11,10 @@ deltabench_module(episode
     termination.cc
   PUBLIC_DEPS deltabench::scenario)
 
-deltabench_test(episode_events_test SOURCES test/events_test.cc DEPS deltabench::cli
+deltabench_test(episode_events_test SOURCES test/events_test.cc DEPS deltabench::episode
   LABELS closed_loop)
 deltabench_test(episode_plugin_test SOURCES test/plugin_test.cc
-  DEPS deltabench::cli LABELS cli)
+  DEPS deltabench::episode LABELS cli)
 if(DELTABENCH_BUILD_TESTS)
   target_compile_definitions(episode_plugin_test PRIVATE ${DELTABENCH_PLUGIN_DEFINITIONS})
   add_dependencies(episode_plugin_test ${DELTABENCH_TEST_PLUGINS})

@@ -17,5 +17,5 @@ deltabench_module(scenario
     deltabench::payloads nlohmann_json::nlohmann_json
   PRIVATE_DEPS Boost::program_options ${CMAKE_DL_LIBS})
 
-deltabench_test(scenario_config_test SOURCES test/config_test.cc DEPS deltabench::cli
+deltabench_test(scenario_config_test SOURCES test/config_test.cc DEPS deltabench::scenario
   LABELS cli)
