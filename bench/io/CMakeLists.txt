@@ -13,3 +13,8 @@ deltabench_module(io
 target_compile_definitions(deltabench_io PRIVATE
   DELTABENCH_VERSION="${PROJECT_VERSION}"
   DELTABENCH_BUILD_TYPE="$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},unknown>")
+
+deltabench_test(io_test
+  SOURCES test/atomic_file_test.cc test/csv_test.cc test/output_dir_test.cc test/plot_test.cc
+    test/process_test.cc
+  DEPS deltabench::io)

@@ -1,0 +1,120 @@
+// Output directories: what each command's files make of a directory, one command at a time
+// in each (the lock), and a directory of another kind refused.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/io/output_dir.h"
+#include "tests/test_files.h"
+
+namespace deltabench::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Dir(const std::string& name) {
+  const fs::path d = test::FreshDir("output_dir_test", name);
+  fs::create_directories(d);
+  return d;
+}
+
+void Put(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
+
+// The kind of a fresh directory holding `files` (a name ending in '/' is a directory).
+OutputKind KindOf(const std::string& name, std::initializer_list<std::string> files) {
+  const fs::path d = Dir(name);
+  for (const std::string& f : files) {
+    if (!f.empty() && f.back() == '/') {
+      fs::create_directories(d / f);
+    } else {
+      fs::create_directories((d / f).parent_path());
+      Put(d / f);
+    }
+  }
+  return DetectOutputKind(d.string());
+}
+
+TEST(OutputDirTest, KindsAreToldFromTheFilesEachCommandWrites) {
+  EXPECT_EQ(DetectOutputKind((test::FreshDir("output_dir_test", "absent")).string()),
+            OutputKind::kNone);
+  EXPECT_EQ(KindOf("empty", {}), OutputKind::kNone);
+  EXPECT_EQ(KindOf("unrelated", {"notes.txt"}), OutputKind::kNone);
+  EXPECT_EQ(KindOf("run", {"telemetry.csv", "summary.json", "manifest.json"}), OutputKind::kRun);
+  EXPECT_EQ(KindOf("batch", {"episodes.csv", "manifest.json"}), OutputKind::kBatch);
+  EXPECT_EQ(KindOf("sweep", {"sweep.csv", "cells/"}), OutputKind::kSweep);
+  EXPECT_EQ(KindOf("reproduce", {"reproduce.md"}), OutputKind::kReproduce);
+  EXPECT_EQ(KindOf("reproduce_cells", {"exp1_mass/cells/"}), OutputKind::kReproduce);
+  EXPECT_EQ(KindOf("snapshot", {"snapshot_t001.000.png"}), OutputKind::kSnapshot);
+  EXPECT_EQ(KindOf("video", {"frames.mp4"}), OutputKind::kSnapshot);
+  EXPECT_EQ(KindOf("sensitivity", {"sensitivity.csv", "design/"}), OutputKind::kSensitivity);
+  EXPECT_EQ(KindOf("envelope", {"envelope.csv", "rounds/"}), OutputKind::kEnvelope);
+  EXPECT_EQ(KindOf("falsify", {"history.csv", "worst_case.events"}), OutputKind::kFalsify);
+  // a manifest names what wrote it by its top-level key
+  const fs::path m = Dir("manifest_key");
+  Put(m / "manifest.json", "{\n  \"envelope\": {}\n}\n");
+  EXPECT_EQ(DetectOutputKind(m.string()), OutputKind::kEnvelope);
+
+  EXPECT_EQ(OutputKindName(OutputKind::kBatch), "a batch");
+  EXPECT_EQ(OutputKindName(OutputKind::kFalsify), "a falsification");
+  EXPECT_EQ(OutputKindName(OutputKind::kNone), "nothing");
+}
+
+TEST(OutputDirTest, TheLockKeepsASecondCommandOutNamingTheHolder) {
+  const fs::path d = Dir("lock");
+  {
+    const OutputDirLock first(d.string(), "batch");
+    EXPECT_GE(first.fd(), 0);
+    EXPECT_EQ(first.dir(), d.string());
+    EXPECT_EQ(test::Slurp(d / ".lock"), std::to_string(::getpid()) + " deltabench batch\n");
+    // another open file of the lock, as another process would hold it
+    try {
+      const OutputDirLock second(d.string(), "run");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "--out " + d.string() + " is in use by pid " +
+                                           std::to_string(::getpid()) +
+                                           " (deltabench batch); wait for it to end or choose "
+                                           "another output directory");
+    }
+  }
+  // released with its holder; the lock file stays
+  const OutputDirLock again(d.string(), "run");
+  EXPECT_TRUE(fs::exists(d / ".lock"));
+}
+
+TEST(OutputDirTest, LockOutputDirSharesItsLockAndRefusesAnotherKind) {
+  const fs::path d = Dir("kinds") / "out";
+  const auto lock = LockOutputDir(d.string(), OutputKind::kRun, "run");
+  EXPECT_TRUE(fs::is_directory(d));
+  EXPECT_EQ(LockOutputDir(d.string(), OutputKind::kRun, "run"), lock);  // held already
+  Put(d / "episodes.csv");
+  try {
+    (void)LockOutputDir(d.string(), OutputKind::kRun, "run");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--out " + d.string() +
+                  " holds the outputs of a batch; deltabench run writes those of a run and would "
+                  "overwrite or mix with them: choose another output directory");
+  }
+  EXPECT_EQ(LockOutputDir(d.string(), OutputKind::kBatch, "batch"), lock);
+  EXPECT_EQ(LockOutputDir(d.string(), OutputKind::kNone, "merge"), lock);  // any kind
+}
+
+TEST(OutputDirTest, LockingRemovesWhatAKilledCommandLeft) {
+  const fs::path d = Dir("leftovers");
+  Put(d / ("summary.json" + std::string(kTemporarySuffix)));
+  Put(d / "summary.json");
+  const auto lock = LockOutputDir(d.string(), OutputKind::kRun, "run");
+  EXPECT_FALSE(fs::exists(d / "summary.json.partial"));
+  EXPECT_TRUE(fs::exists(d / "summary.json"));
+}
+
+}  // namespace
+}  // namespace deltabench::bench
