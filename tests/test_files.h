@@ -51,4 +51,11 @@ inline std::filesystem::path FreshDir(const std::string& suite, const std::strin
   return dir;
 }
 
+/// FreshDir(suite, name), created: an empty directory.
+inline std::filesystem::path EmptyDir(const std::string& suite, const std::string& name) {
+  const std::filesystem::path dir = FreshDir(suite, name);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 }  // namespace deltabench::test

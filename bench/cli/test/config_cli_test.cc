@@ -29,10 +29,7 @@ class BadConfigCliTest : public testing::TestWithParam<BadCase> {};
 TEST_P(BadConfigCliTest, ExitsTwoWithTheMessageOnStderr) {
   const BadCase& c = GetParam();
   const std::string path = WriteFile(std::string(c.name) + ".ini", c.text);
-  std::string expected = c.message;
-  for (auto pos = expected.find("$F"); pos != std::string::npos; pos = expected.find("$F")) {
-    expected.replace(pos, 2, path);
-  }
+  const std::string expected = BadCaseMessage(c, path);
   const test::CliResult r = test::Cli({"keys", path});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_EQ(r.err, "error: " + expected + "\n");

@@ -20,11 +20,7 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = test::FreshDir("events_cli_test", name);
-  fs::create_directories(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::EmptyDir("events_cli_test", name); }
 
 TEST(EventsCliTest, BadEventExitsTwoNamingItAndWritesNothing) {
   const fs::path d = Dir("bad_event");

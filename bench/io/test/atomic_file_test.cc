@@ -19,11 +19,7 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = test::FreshDir("atomic_file_test", name);
-  fs::create_directories(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::EmptyDir("atomic_file_test", name); }
 
 void Put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 

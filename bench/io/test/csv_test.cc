@@ -18,11 +18,7 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = test::FreshDir("csv_test", name);
-  fs::create_directories(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::EmptyDir("csv_test", name); }
 
 TEST(CsvTest, QuotesOnlyWhatNeedsItAndSplitsItBack) {
   EXPECT_EQ(CsvQuote("plain"), "plain");

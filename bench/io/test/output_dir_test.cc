@@ -18,11 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = test::FreshDir("output_dir_test", name);
-  fs::create_directories(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::EmptyDir("output_dir_test", name); }
 
 void Put(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
 

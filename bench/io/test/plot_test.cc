@@ -23,11 +23,7 @@ namespace fs = std::filesystem;
 
 using test::Slurp;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = test::FreshDir("plot_test", name);
-  fs::create_directories(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return test::EmptyDir("plot_test", name); }
 
 PlotSpec TwoPoints() {
   PlotSpec spec;

@@ -107,8 +107,7 @@ TEST(SubprocessTest, FindOnPathLooksInThePathsDirectories) {
 }
 
 TEST(SubprocessTest, RunToolReportsItsStatusAndStderr) {
-  const fs::path d = test::FreshDir("subprocess_test", "tool");
-  fs::create_directories(d);
+  const fs::path d = test::EmptyDir("subprocess_test", "tool");
   const std::string log = (d / "tool.log").string();
   const std::string sh = FindOnPath("sh");
   ASSERT_FALSE(sh.empty());

@@ -56,6 +56,15 @@ inline const std::vector<BadCase>& BadConfigCases() {
   return cases;
 }
 
+/// The message of `c` for its file at `path` ("$F" replaced).
+inline std::string BadCaseMessage(const BadCase& c, const std::string& path) {
+  std::string expected = c.message;
+  for (auto pos = expected.find("$F"); pos != std::string::npos; pos = expected.find("$F")) {
+    expected.replace(pos, 2, path);
+  }
+  return expected;
+}
+
 inline std::string BadCaseName(const testing::TestParamInfo<BadCase>& p) {
   return std::string(p.param.name);
 }

@@ -72,10 +72,7 @@ class BadConfigTest : public testing::TestWithParam<BadCase> {};
 TEST_P(BadConfigTest, FailsWithExactMessage) {
   const BadCase& c = GetParam();
   const std::string path = WriteFile(std::string(c.name) + ".ini", c.text);
-  std::string expected = c.message;
-  for (auto pos = expected.find("$F"); pos != std::string::npos; pos = expected.find("$F")) {
-    expected.replace(pos, 2, path);
-  }
+  const std::string expected = BadCaseMessage(c, path);
   EXPECT_EQ(LoadError(path), expected);
   // the command line's exit code and message: Table/BadConfigCliTest (bench/cli/test)
 }
