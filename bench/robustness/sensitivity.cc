@@ -15,6 +15,7 @@
 #include "bench/montecarlo/mpi_batch.h"
 #include "bench/montecarlo/sweep.h"
 #include "bench/robustness/sobol.h"
+#include "bench/robustness/sobol_table.h"
 #include "bench/scenario/ini.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/plugin_library.h"

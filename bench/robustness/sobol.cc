@@ -2,14 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include <boost/random/sobol.hpp>
 
 #include "bench/montecarlo/stats.h"
-#include "bench/montecarlo/sweep.h"
-#include "common/number_text.h"
 #include "common/random_stream.h"
 
 namespace deltabench::bench {
@@ -98,21 +95,6 @@ void PercentileInterval(std::vector<double>* replicates, double level, double* l
   std::sort(replicates->begin(), replicates->end());
   *lo = Quantile(*replicates, 0.5 * (1.0 - level));
   *hi = Quantile(*replicates, 0.5 * (1.0 + level));
-}
-
-// an index with 3 decimals; "nan" when undefined, never "-0.000"
-std::string FormatIndex(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  std::string s = buf;
-  if (s == "-0.000") s = "0.000";
-  return s;
-}
-
-std::string FormatIndexCI(double v, double lo, double hi) {
-  return FormatIndex(v) + " [" + FormatIndex(lo) + ", " + FormatIndex(hi) + "]";
 }
 
 }  // namespace
@@ -241,29 +223,6 @@ SobolAnalysis EstimateSobol(const std::vector<double>& y, std::int64_t n, int D,
     PercentileInterval(&total[j], level, &f.total_lo, &f.total_hi);
   }
   return result;
-}
-
-std::string SobolTable(const SobolAnalysis& analysis, const std::vector<std::string>& names,
-                       const std::vector<std::string>& distributions) {
-  if (names.size() != analysis.factors.size()) {
-    throw std::invalid_argument("Sobol table: " + std::to_string(names.size()) + " names for " +
-                                std::to_string(analysis.factors.size()) + " factors");
-  }
-  if (!distributions.empty() && distributions.size() != names.size()) {
-    throw std::invalid_argument("Sobol table: " + std::to_string(distributions.size()) +
-                                " distributions for " + std::to_string(names.size()) + " factors");
-  }
-  const std::string ci = FormatShort(100.0 * analysis.level) + " % CI";
-  std::vector<std::string> header = {"factor", "S_i [" + ci + "]", "S_Ti [" + ci + "]"};
-  if (!distributions.empty()) header.insert(header.begin() + 1, "distribution");
-  std::vector<std::vector<std::string>> rows;
-  for (std::size_t j = 0; j < names.size(); ++j) {
-    const SobolIndex& f = analysis.factors[j];
-    rows.push_back({names[j], FormatIndexCI(f.first, f.first_lo, f.first_hi),
-                    FormatIndexCI(f.total, f.total_lo, f.total_hi)});
-    if (!distributions.empty()) rows.back().insert(rows.back().begin() + 1, distributions[j]);
-  }
-  return TextTable(header, rows);
 }
 
 }  // namespace deltabench::bench
