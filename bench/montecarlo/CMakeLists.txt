@@ -1,5 +1,5 @@
 # Monte Carlo: randomisation, the worker pool, the episode table and batch summary, shards,
-# MPI ranks, sweeps, the reference study's experiments, statistics.
+# MPI ranks, sweeps, the reference study's experiments (the statistics are bench/stats/).
 deltabench_module(montecarlo
   SOURCES
     batch.cc
@@ -10,11 +10,9 @@ deltabench_module(montecarlo
     randomize.cc
     reproduce.cc
     shard.cc
-    stats.cc
     sweep.cc
     worker_pool.cc
-  PUBLIC_DEPS deltabench::episode
-  PRIVATE_DEPS Boost::headers)
+  PUBLIC_DEPS deltabench::episode deltabench::stats)
 
 # optional MPI component: `mpirun -np N deltabench batch ...` (mpi_batch.cc)
 find_package(MPI COMPONENTS CXX QUIET)
@@ -28,8 +26,6 @@ endif()
 
 deltabench_test(montecarlo_reproduce_reach_test SOURCES test/reproduce_reach_test.cc
   DEPS deltabench::montecarlo LABELS unit)
-deltabench_test(montecarlo_stats_test SOURCES test/stats_test.cc DEPS deltabench::montecarlo
-  LABELS unit)
 deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc
   DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_batch_test SOURCES test/batch_test.cc DEPS deltabench::cli

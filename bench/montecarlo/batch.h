@@ -14,8 +14,8 @@
 #include "bench/montecarlo/design.h"
 #include "bench/montecarlo/episode_table.h"
 #include "bench/montecarlo/randomize.h"
-#include "bench/montecarlo/stats.h"
 #include "bench/montecarlo/worker_pool.h"
+#include "bench/stats/stats.h"
 
 /// Monte Carlo batches: N seeded episodes of a scenario on J worker processes.
 ///

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench/montecarlo/episode_table.h"
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 
 /// The statistics of one batch (summary.json, summary.md), computed from its episode table.
 namespace deltabench::bench {

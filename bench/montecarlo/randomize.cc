@@ -8,7 +8,7 @@
 #include "bench/scenario/ini.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 #include "common/random_stream.h"
 
 namespace deltabench::bench {

@@ -10,8 +10,8 @@
 #include "bench/io/errors.h"
 #include "bench/io/plot.h"
 #include "bench/montecarlo/mpi_batch.h"
-#include "bench/montecarlo/stats.h"
 #include "bench/montecarlo/sweep.h"
+#include "bench/stats/stats.h"
 #include "control/controller_factory.h"
 
 namespace deltabench::bench {

@@ -6,9 +6,9 @@
 #include <utility>
 #include <vector>
 
-#include "bench/montecarlo/batch.h"
 #include "bench/io/plot.h"
-#include "bench/montecarlo/stats.h"
+#include "bench/montecarlo/batch.h"
+#include "bench/stats/stats.h"
 
 /// Sweeps: a Cartesian grid of cells over any keys, each cell a Monte Carlo batch with the
 /// same master seed (common random numbers: episode i of every cell meets the same wind,

@@ -20,15 +20,13 @@ deltabench_module(robustness
     falsify_run.cc
     search.cc
     sensitivity.cc
-    sobol.cc
     sobol_table.cc
   PUBLIC_DEPS deltabench::montecarlo
   PRIVATE_DEPS Boost::headers ${DELTABENCH_NLOPT} Threads::Threads)
 
 # the estimators and searches on functions with known answers (one executable: one link)
 deltabench_test(robustness_test
-  SOURCES test/envelope_test.cc test/search_test.cc test/sobol_test.cc
-    test/sobol_table_test.cc
+  SOURCES test/envelope_test.cc test/search_test.cc test/sobol_table_test.cc
   DEPS deltabench::robustness LABELS unit)
 # the analyses end to end through the command line (flies short episodes)
 deltabench_test(robustness_analysis_cli_test SOURCES test/analysis_cli_test.cc

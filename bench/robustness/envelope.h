@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 
 /// Failure envelope over two factors: the probability that an episode fails, mapped over
 /// a rectangle of two factors (payload mass x mean wind speed, ...) by a quadtree that is

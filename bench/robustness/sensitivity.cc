@@ -14,11 +14,11 @@
 #include "bench/io/plot.h"
 #include "bench/montecarlo/mpi_batch.h"
 #include "bench/montecarlo/sweep.h"
-#include "bench/robustness/sobol.h"
 #include "bench/robustness/sobol_table.h"
 #include "bench/scenario/ini.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/plugin_library.h"
+#include "bench/stats/sobol.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

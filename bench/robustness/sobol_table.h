@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/robustness/sobol.h"
+#include "bench/stats/sobol.h"
 
 namespace deltabench::bench {
 

@@ -26,7 +26,7 @@
 #include "bench/cli/cli.h"
 #include "bench/episode/episode.h"
 #include "bench/io/errors.h"
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 #include "common/random_stream.h"
 #include "control/controller_factory.h"
 #include "tests/test_support.h"

@@ -12,7 +12,7 @@
 
 #include "bench/io/errors.h"
 #include "bench/scenario/scenario.h"
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 #include "common/random_stream.h"
 
 namespace deltabench::bench {

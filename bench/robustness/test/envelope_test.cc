@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "bench/io/plot.h"
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 #include "common/random_stream.h"
 
 namespace deltabench::bench {

@@ -1,4 +1,4 @@
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "bench/robustness/sobol.h"
+#include "bench/stats/sobol.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <boost/random/sobol.hpp>
 
-#include "bench/montecarlo/stats.h"
+#include "bench/stats/stats.h"
 #include "common/random_stream.h"
 
 namespace deltabench::bench {

@@ -1,4 +1,4 @@
-#include "bench/robustness/sobol.h"
+#include "bench/stats/sobol.h"
 
 #include <gtest/gtest.h>
 
