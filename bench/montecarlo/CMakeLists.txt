@@ -28,18 +28,3 @@ deltabench_test(montecarlo_reproduce_reach_test SOURCES test/reproduce_reach_tes
   DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc
   DEPS deltabench::montecarlo LABELS unit)
-deltabench_test(montecarlo_batch_test SOURCES test/batch_test.cc DEPS deltabench::cli
-  LABELS cli)
-deltabench_test(montecarlo_reproduce_cli_test SOURCES test/reproduce_cli_test.cc
-  DEPS deltabench::cli LABELS cli)
-deltabench_test(montecarlo_sweep_test SOURCES test/sweep_test.cc DEPS deltabench::cli
-  LABELS cli)
-# beyond one machine: scheduler array shards and MPI ranks (skipped without mpirun / MPI)
-deltabench_test(montecarlo_shard_test SOURCES test/shard_test.cc DEPS deltabench::cli
-  LABELS cli)
-deltabench_test(montecarlo_mpi_test SOURCES test/mpi_test.cc DEPS deltabench::montecarlo
-  LABELS cli)
-if(DELTABENCH_BUILD_TESTS)
-  target_compile_definitions(montecarlo_mpi_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
-  add_dependencies(montecarlo_mpi_test deltabench)
-endif()

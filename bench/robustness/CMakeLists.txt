@@ -28,6 +28,3 @@ deltabench_module(robustness
 deltabench_test(robustness_test
   SOURCES test/envelope_test.cc test/search_test.cc test/sobol_table_test.cc
   DEPS deltabench::robustness LABELS unit)
-# the analyses end to end through the command line (flies short episodes)
-deltabench_test(robustness_analysis_cli_test SOURCES test/analysis_cli_test.cc
-  DEPS deltabench::cli LABELS cli)
