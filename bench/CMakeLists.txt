@@ -4,9 +4,10 @@
 #   io          atomic files, CSV, plots, external tools, version
 #   scenario    INI files, the key table, scenario assembly, events, manifests, plug-in loading
 #   episode     one episode: set-up, events, termination, metrics, telemetry, plug-in adapter
-#   montecarlo  randomisation, worker pool, episode table, batch summary, shards, MPI,
-#               sweeps, reproduce, experiment designs
-#   robustness  sensitivity (Sobol indices), failure envelopes, falsification (NLopt)
+#   montecarlo  the batch engine: randomisation, experiment designs, worker pool, episode
+#               table, batch summary, shards, MPI
+#   studies     sweeps, reproduce, sensitivity (Sobol indices), failure envelopes,
+#               falsification (NLopt)
 #   render      headless OpenGL scenes (EGL)           (optional: libepoxy, libpng)
 #   snapshot    PNG frames and videos of an episode    (renders when render is built)
 #   viewer      the interactive window (GLFW + ImGui)  (optional)
@@ -16,7 +17,7 @@ add_subdirectory(io)
 add_subdirectory(scenario)
 add_subdirectory(episode)
 add_subdirectory(montecarlo)
-add_subdirectory(robustness)
+add_subdirectory(studies)
 add_subdirectory(render)
 add_subdirectory(snapshot)
 add_subdirectory(viewer)

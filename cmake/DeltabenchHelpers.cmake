@@ -63,7 +63,7 @@ function(deltabench_test name)
   # control, physics), for the sanitizer build (`make test-asan`), which so need not build the bench
   # rooms; a test executable that is not built has no label, so `ctest -L` skips it
   if(ARG_LABELS MATCHES "unit|physics" AND NOT ARG_DEPS MATCHES
-     "deltabench::(stats|io|scenario|episode|montecarlo|robustness|snapshot|render|viewer|cli)")
+     "deltabench::(stats|io|scenario|episode|montecarlo|studies|snapshot|render|viewer|cli)")
     set_property(GLOBAL APPEND PROPERTY DELTABENCH_UNIT_PHYSICS_TESTS ${name})
   endif()
   # one label per test: gtest_discover_tests flattens a list value of PROPERTIES

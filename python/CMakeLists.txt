@@ -13,7 +13,8 @@ message(STATUS "deltabench: Python module on (${Python3_EXECUTABLE}, pybind11 ${
 
 pybind11_add_module(deltabench_python MODULE NO_EXTRAS module.cc py_controller.cc)
 target_include_directories(deltabench_python PRIVATE ${DELTABENCH_ROOT})
-target_link_libraries(deltabench_python PRIVATE deltabench::options deltabench::montecarlo)
+target_link_libraries(deltabench_python PRIVATE deltabench::options deltabench::montecarlo
+  deltabench::studies)
 set(DELTABENCH_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 set_target_properties(deltabench_python PROPERTIES
   OUTPUT_NAME _deltabench

@@ -28,10 +28,10 @@
 #include "bench/io/version.h"
 #include "bench/montecarlo/batch.h"
 #include "bench/montecarlo/randomize.h"
-#include "bench/montecarlo/sweep.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
+#include "bench/studies/sweep.h"
 #include "python/py_controller.h"
 
 namespace deltabench::python {

@@ -20,7 +20,7 @@ deltabench_module(cli
     cmd_wind.cc
     mc_options.cc
     options.cc
-  PUBLIC_DEPS deltabench::snapshot deltabench::robustness deltabench::montecarlo
+  PUBLIC_DEPS deltabench::snapshot deltabench::studies deltabench::montecarlo
     Boost::program_options)
 if(TARGET deltabench_viewer)
   target_link_libraries(deltabench_cli PRIVATE deltabench::viewer)

@@ -6,7 +6,7 @@
 #include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
 #include "bench/io/errors.h"
-#include "bench/robustness/falsify_run.h"
+#include "bench/studies/falsify_run.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

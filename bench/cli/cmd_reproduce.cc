@@ -6,8 +6,8 @@
 #include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
 #include "bench/io/errors.h"
-#include "bench/montecarlo/reproduce.h"
 #include "bench/scenario/param_types.h"
+#include "bench/studies/reproduce.h"
 
 namespace deltabench::bench {
 

@@ -7,8 +7,8 @@
 #include "bench/cli/options.h"
 #include "bench/io/errors.h"
 #include "bench/montecarlo/shard.h"
-#include "bench/robustness/sensitivity.h"
 #include "bench/scenario/param_types.h"
+#include "bench/studies/sensitivity.h"
 
 namespace deltabench::bench {
 

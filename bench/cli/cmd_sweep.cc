@@ -7,8 +7,8 @@
 #include "bench/cli/options.h"
 #include "bench/io/errors.h"
 #include "bench/montecarlo/randomize.h"
-#include "bench/montecarlo/sweep.h"
 #include "bench/scenario/param_types.h"
+#include "bench/studies/sweep.h"
 
 namespace deltabench::bench {
 

@@ -7,7 +7,7 @@
 
 #include "bench/cli/options.h"
 #include "bench/montecarlo/batch.h"
-#include "bench/robustness/design_run.h"
+#include "bench/studies/design_run.h"
 
 namespace deltabench::bench {
 

@@ -1,5 +1,6 @@
-# Monte Carlo: randomisation, the worker pool, the episode table and batch summary, shards,
-# MPI ranks, sweeps, the reference study's experiments (the statistics are bench/stats/).
+# Monte Carlo, the batch engine: randomisation, experiment designs, the worker pool, the
+# episode table and batch summary, shards, MPI ranks (the statistics are bench/stats/, the
+# studies flown on the engine bench/studies/).
 deltabench_module(montecarlo
   SOURCES
     batch.cc
@@ -8,9 +9,7 @@ deltabench_module(montecarlo
     episode_table.cc
     mpi_batch.cc
     randomize.cc
-    reproduce.cc
     shard.cc
-    sweep.cc
     worker_pool.cc
   PUBLIC_DEPS deltabench::episode deltabench::stats)
 
@@ -24,7 +23,5 @@ else()
   message(STATUS "deltabench: MPI component off (no MPI found; install libopenmpi-dev)")
 endif()
 
-deltabench_test(montecarlo_reproduce_reach_test SOURCES test/reproduce_reach_test.cc
-  DEPS deltabench::montecarlo LABELS unit)
 deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc
   DEPS deltabench::montecarlo LABELS unit)

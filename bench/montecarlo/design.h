@@ -8,7 +8,7 @@
 #include "bench/scenario/scenario_config.h"
 
 /// Experiment designs: batches whose episodes fly given points instead of random draws
-/// (the sensitivity, envelope and falsification analyses, bench/robustness/).
+/// (the sensitivity, envelope and falsification analyses, bench/studies/).
 ///
 /// A design is a table: one row per episode with a value of each of its keys and the
 /// episode's seed. A cell of a batch with a design (BatchCell::design) flies row `index` as

@@ -1,7 +1,7 @@
 // Sweeps: axis parsing (lists, inclusive ranges, errors), the grid, and a small sweep
 // end to end (sweep.csv, paired comparisons, plot, common random numbers across cells).
 
-#include "bench/montecarlo/sweep.h"
+#include "bench/studies/sweep.h"
 
 #include <gtest/gtest.h>
 

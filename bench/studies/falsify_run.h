@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/robustness/design_run.h"
-#include "bench/robustness/search.h"
+#include "bench/studies/design_run.h"
+#include "bench/studies/search.h"
 
 /// `deltabench falsify`: the worst case of a metric within stated bounds of structured
 /// disturbances and scenario keys, under a budget of episodes.

@@ -1,4 +1,4 @@
-#include "bench/montecarlo/reproduce.h"
+#include "bench/studies/reproduce.h"
 
 #include <algorithm>
 #include <cctype>
@@ -10,8 +10,8 @@
 #include "bench/io/errors.h"
 #include "bench/io/plot.h"
 #include "bench/montecarlo/mpi_batch.h"
-#include "bench/montecarlo/sweep.h"
 #include "bench/stats/stats.h"
+#include "bench/studies/sweep.h"
 #include "control/controller_factory.h"
 
 namespace deltabench::bench {

@@ -1,4 +1,4 @@
-#include "bench/robustness/sobol_table.h"
+#include "bench/studies/sobol_table.h"
 
 #include <gtest/gtest.h>
 

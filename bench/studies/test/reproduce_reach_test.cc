@@ -7,9 +7,9 @@
 
 #include <iostream>
 
-#include "bench/montecarlo/reproduce.h"
 #include "bench/scenario/arm_path.h"
 #include "bench/scenario/scenario.h"
+#include "bench/studies/reproduce.h"
 #include "control/delta_kinematics.h"
 
 namespace deltabench::bench {

@@ -1,4 +1,4 @@
-#include "bench/robustness/design_run.h"
+#include "bench/studies/design_run.h"
 
 #include <cmath>
 #include <limits>
@@ -7,9 +7,9 @@
 #include "bench/episode/episode.h"
 #include "bench/io/errors.h"
 #include "bench/montecarlo/mpi_batch.h"
-#include "bench/montecarlo/sweep.h"
 #include "bench/scenario/ini.h"
 #include "bench/scenario/scenario.h"
+#include "bench/studies/sweep.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

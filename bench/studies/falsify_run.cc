@@ -1,4 +1,4 @@
-#include "bench/robustness/falsify_run.h"
+#include "bench/studies/falsify_run.h"
 
 #include <cctype>
 #include <cmath>
@@ -11,9 +11,9 @@
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "bench/io/plot.h"
-#include "bench/montecarlo/sweep.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/plugin_library.h"
+#include "bench/studies/sweep.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

@@ -1,4 +1,4 @@
-#include "bench/robustness/envelope_run.h"
+#include "bench/studies/envelope_run.h"
 
 #include <cstdio>
 #include <ostream>
@@ -8,9 +8,9 @@
 
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
-#include "bench/montecarlo/sweep.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/plugin_library.h"
+#include "bench/studies/sweep.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bench/io/plot.h"
-#include "bench/robustness/envelope.h"
+#include "bench/studies/envelope.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

@@ -1,4 +1,4 @@
-#include "bench/robustness/search.h"
+#include "bench/studies/search.h"
 
 #include <algorithm>
 #include <boost/random/sobol.hpp>

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "bench/robustness/design_run.h"
-#include "bench/robustness/envelope.h"
+#include "bench/studies/design_run.h"
+#include "bench/studies/envelope.h"
 
 /// `deltabench envelope`: where a controller fails over two factors.
 ///

@@ -1,4 +1,4 @@
-#include "bench/montecarlo/sweep.h"
+#include "bench/studies/sweep.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +11,10 @@
 #include <stdexcept>
 
 #include "bench/episode/episode.h"
-#include "bench/io/errors.h"
-#include "bench/scenario/ini.h"
-#include "bench/montecarlo/mpi_batch.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/errors.h"
+#include "bench/montecarlo/mpi_batch.h"
+#include "bench/scenario/ini.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
 

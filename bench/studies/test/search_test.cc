@@ -1,4 +1,4 @@
-#include "bench/robustness/search.h"
+#include "bench/studies/search.h"
 
 #include <dirent.h>
 #include <gtest/gtest.h>

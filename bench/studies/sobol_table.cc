@@ -1,10 +1,10 @@
-#include "bench/robustness/sobol_table.h"
+#include "bench/studies/sobol_table.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "bench/montecarlo/sweep.h"
+#include "bench/studies/sweep.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

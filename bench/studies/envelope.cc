@@ -1,4 +1,4 @@
-#include "bench/robustness/envelope.h"
+#include "bench/studies/envelope.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 
 #include "bench/montecarlo/design.h"
 #include "bench/montecarlo/randomize.h"
-#include "bench/robustness/design_run.h"
+#include "bench/studies/design_run.h"
 
 /// `deltabench sensitivity`: global (variance-based) sensitivity indices of episode metrics
 /// with respect to randomised factors.

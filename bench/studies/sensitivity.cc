@@ -1,4 +1,4 @@
-#include "bench/robustness/sensitivity.h"
+#include "bench/studies/sensitivity.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,12 +13,12 @@
 #include "bench/io/errors.h"
 #include "bench/io/plot.h"
 #include "bench/montecarlo/mpi_batch.h"
-#include "bench/montecarlo/sweep.h"
-#include "bench/robustness/sobol_table.h"
 #include "bench/scenario/ini.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/plugin_library.h"
 #include "bench/stats/sobol.h"
+#include "bench/studies/sobol_table.h"
+#include "bench/studies/sweep.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {
