@@ -21,7 +21,7 @@ deltabench_module(cli
     mc_options.cc
     options.cc
     snapshot_options.cc
-  PUBLIC_DEPS deltabench::snapshot deltabench::robustness deltabench::montecarlo
+  PUBLIC_DEPS deltabench::snapshot deltabench::studies deltabench::montecarlo
     Boost::program_options)
 if(TARGET deltabench_viewer)
   target_link_libraries(deltabench_cli PRIVATE deltabench::viewer)
@@ -40,6 +40,21 @@ if(DELTABENCH_BUILD_TESTS)
 endif()
 deltabench_test(cli_run_test SOURCES test/run_cli_test.cc DEPS deltabench::cli LABELS cli)
 deltabench_test(cli_wind_test SOURCES test/wind_cli_test.cc DEPS deltabench::cli LABELS cli)
+# batches, sweeps and reproduce through the command line (they fly short episodes)
+deltabench_test(cli_batch_test SOURCES test/batch_test.cc DEPS deltabench::cli LABELS cli)
+deltabench_test(cli_reproduce_test SOURCES test/reproduce_cli_test.cc DEPS deltabench::cli
+  LABELS cli)
+deltabench_test(cli_sweep_test SOURCES test/sweep_test.cc DEPS deltabench::cli LABELS cli)
+# beyond one machine: scheduler array shards and MPI ranks (skipped without mpirun / MPI)
+deltabench_test(cli_shard_test SOURCES test/shard_test.cc DEPS deltabench::cli LABELS cli)
+deltabench_test(cli_mpi_test SOURCES test/mpi_test.cc DEPS deltabench::montecarlo LABELS cli)
+if(DELTABENCH_BUILD_TESTS)
+  target_compile_definitions(cli_mpi_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
+  add_dependencies(cli_mpi_test deltabench)
+endif()
+# the analyses end to end through the command line (flies short episodes)
+deltabench_test(cli_analysis_test SOURCES test/analysis_cli_test.cc DEPS deltabench::cli
+  LABELS cli)
 if(TARGET deltabench_render AND DELTABENCH_BUILD_TESTS)
   deltabench_test(cli_snapshot_test SOURCES test/snapshot_cli_test.cc
     DEPS deltabench::cli deltabench::render LABELS render)

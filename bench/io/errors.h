@@ -35,7 +35,7 @@ inline std::string PrintableText(const std::string& text) {
 /// and what the key accepts as fields, for programs that embed the bench (the Python
 /// module); an analysis's error of one of its options carries the option's field as the
 /// key, its message starting with it ("budget ...": the CLI names it by its flag,
-/// bench/robustness/design_run.h OptionError); elsewhere they are empty.
+/// bench/studies/design_run.h OptionError); elsewhere they are empty.
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what) : std::runtime_error(PrintableText(what)) {}

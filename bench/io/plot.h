@@ -36,7 +36,7 @@ struct PlotSpec {
 };
 
 /// Building blocks of a gnuplot script, for plots of another kind (the failure envelope's
-/// map, bench/robustness/envelope_plot.cc).
+/// map, bench/studies/envelope_plot.cc).
 /// Text shown literally by gnuplot's enhanced-text mode (its markup characters escaped).
 std::string GnuplotLiteral(const std::string& s);
 /// A gnuplot string literal in single quotes.

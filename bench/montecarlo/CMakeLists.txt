@@ -1,5 +1,6 @@
-# Monte Carlo: randomisation, the worker pool, the episode table and batch summary, shards,
-# MPI ranks, sweeps, the reference study's experiments, statistics.
+# Monte Carlo, the batch engine: randomisation, experiment designs, the worker pool, the
+# episode table and batch summary, shards, MPI ranks (the statistics are bench/stats/, the
+# studies flown on the engine bench/studies/).
 deltabench_module(montecarlo
   SOURCES
     batch.cc
@@ -8,13 +9,9 @@ deltabench_module(montecarlo
     episode_table.cc
     mpi_batch.cc
     randomize.cc
-    reproduce.cc
     shard.cc
-    stats.cc
-    sweep.cc
     worker_pool.cc
-  PUBLIC_DEPS deltabench::episode
-  PRIVATE_DEPS Boost::headers)
+  PUBLIC_DEPS deltabench::episode deltabench::stats)
 
 # optional MPI component: `mpirun -np N deltabench batch ...` (mpi_batch.cc)
 find_package(MPI COMPONENTS CXX QUIET)
@@ -26,24 +23,5 @@ else()
   message(STATUS "deltabench: MPI component off (no MPI found; install libopenmpi-dev)")
 endif()
 
-deltabench_test(montecarlo_reproduce_reach_test SOURCES test/reproduce_reach_test.cc
-  DEPS deltabench::montecarlo LABELS unit)
-deltabench_test(montecarlo_stats_test SOURCES test/stats_test.cc DEPS deltabench::montecarlo
-  LABELS unit)
 deltabench_test(montecarlo_randomize_test SOURCES test/randomize_test.cc
   DEPS deltabench::montecarlo LABELS unit)
-deltabench_test(montecarlo_batch_test SOURCES test/batch_test.cc DEPS deltabench::cli
-  LABELS cli)
-deltabench_test(montecarlo_reproduce_cli_test SOURCES test/reproduce_cli_test.cc
-  DEPS deltabench::cli LABELS cli)
-deltabench_test(montecarlo_sweep_test SOURCES test/sweep_test.cc DEPS deltabench::cli
-  LABELS cli)
-# beyond one machine: scheduler array shards and MPI ranks (skipped without mpirun / MPI)
-deltabench_test(montecarlo_shard_test SOURCES test/shard_test.cc DEPS deltabench::cli
-  LABELS cli)
-deltabench_test(montecarlo_mpi_test SOURCES test/mpi_test.cc DEPS deltabench::montecarlo
-  LABELS cli)
-if(DELTABENCH_BUILD_TESTS)
-  target_compile_definitions(montecarlo_mpi_test PRIVATE DELTABENCH_BINARY="$<TARGET_FILE:deltabench>")
-  add_dependencies(montecarlo_mpi_test deltabench)
-endif()

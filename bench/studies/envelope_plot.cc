@@ -1,4 +1,4 @@
-// The map of a failure envelope (bench/robustness/envelope.h), drawn by gnuplot the way
+// The map of a failure envelope (bench/studies/envelope.h), drawn by gnuplot the way
 // bench/io/plot.cc draws line plots: script beside the PNG, data inline, PNG published
 // only when gnuplot succeeded.
 
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bench/io/plot.h"
-#include "bench/robustness/envelope.h"
+#include "bench/studies/envelope.h"
 #include "common/number_text.h"
 
 namespace deltabench::bench {

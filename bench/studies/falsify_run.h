@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/robustness/design_run.h"
-#include "bench/robustness/search.h"
+#include "bench/studies/design_run.h"
+#include "bench/studies/search.h"
 
 /// `deltabench falsify`: the worst case of a metric within stated bounds of structured
 /// disturbances and scenario keys, under a budget of episodes.
@@ -13,7 +13,7 @@
 /// Every evaluation flies the same episode seed (the wind, turbulence and sensor noise of
 /// episode 0 of the master seed: EpisodeSeed(seed, 0)), so the objective is a deterministic
 /// function of the searched values and the worst case replays exactly with `run`. The
-/// search (bench/robustness/search.h): a space-filling stage of Sobol points, then NLopt
+/// search (bench/studies/search.h): a space-filling stage of Sobol points, then NLopt
 /// local searches from the best of them in lockstep, one design batch per round
 /// (DIR/rounds/NNN: workers, --resume replays the finished rounds). A failed flight is the
 /// worst case of all: with --stop-on-failure (the default) the search ends there.

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "bench/robustness/design_run.h"
-#include "bench/robustness/envelope.h"
+#include "bench/studies/design_run.h"
+#include "bench/studies/envelope.h"
 
 /// `deltabench envelope`: where a controller fails over two factors.
 ///
@@ -13,7 +13,7 @@
 /// a bound, a servo singularity, ...) or, with a criterion, a metric passes a threshold —
 /// estimated per cell of the plane of two factors, with its Wilson interval, refined where
 /// the probability is undecided between p_low and p_high or where the 50 % boundary passes
-/// between neighbours (bench/robustness/envelope.h). The episodes of a cell fly at its
+/// between neighbours (bench/studies/envelope.h). The episodes of a cell fly at its
 /// centre; episode k of every cell flies the seed EpisodeSeed(master seed, k), so that
 /// neighbouring cells meet the same winds (common random numbers) and the map is smooth
 /// where the failure depends on the factors only. Each round is one design batch,

@@ -7,13 +7,13 @@
 
 #include "bench/montecarlo/design.h"
 #include "bench/montecarlo/randomize.h"
-#include "bench/robustness/design_run.h"
+#include "bench/studies/design_run.h"
 
 /// `deltabench sensitivity`: global (variance-based) sensitivity indices of episode metrics
 /// with respect to randomised factors.
 ///
 /// The design is Saltelli's: two quasi-random matrices A and B of `samples` rows (the
-/// Sobol sequence of dimension 2 d, bench/robustness/sobol.h), mapped through each factor's
+/// Sobol sequence of dimension 2 d, bench/stats/sobol.h), mapped through each factor's
 /// distribution (inverse CDF), and for every factor j the matrix AB^j (A with column j of
 /// B); `samples` (d + 2) episodes in all. The wind, turbulence and sensor-noise
 /// realisation (the episode seed) is one more factor, "noise", unless --noise fixed: rows
@@ -54,7 +54,7 @@ struct SensitivityOptions {
 /// The episodes a design needs: samples (factors + noise + 2).
 std::int64_t SensitivityEpisodes(const SensitivityOptions& options);
 
-/// The design (its rows in the order of bench/robustness/sobol.h, the fixed keys after the
+/// The design (its rows in the order of bench/stats/sobol.h, the fixed keys after the
 /// factors' columns).
 EpisodeDesign SensitivityDesign(const AnalysisContext& context, const SensitivityOptions& options);
 

@@ -1,4 +1,4 @@
-#include "bench/robustness/sobol.h"
+#include "bench/stats/sobol.h"
 
 #include <gtest/gtest.h>
 
@@ -255,19 +255,6 @@ TEST(SobolTest, SaltelliPointsFollowTheRowLayout) {
   EXPECT_EQ(p[5 + 4], (std::vector<double>{4, 5, -6}));
   EXPECT_THROW(SaltelliPoints(a, {b[0]}), std::invalid_argument);
   EXPECT_THROW(SaltelliPoints({{1, 2}, {3}}, {{1, 2}, {3, 4}}), std::invalid_argument);
-}
-
-TEST(SobolTest, TableIsPaddedMarkdown) {
-  SobolAnalysis s;
-  s.level = 0.95;
-  s.factors = {{0.31391, 0.3, 0.32, 0.5576, 0.55, 0.57}, {-0.0002, -0.01, 0.011, kNaN, kNaN, kNaN}};
-  const std::string table = SobolTable(s, {"wind", "payload mass"});
-  EXPECT_EQ(table,
-            "| factor       | S_i [95 % CI]         | S_Ti [95 % CI]       |\n"
-            "|--------------|-----------------------|----------------------|\n"
-            "| wind         | 0.314 [0.300, 0.320]  | 0.558 [0.550, 0.570] |\n"
-            "| payload mass | 0.000 [-0.010, 0.011] | nan [nan, nan]       |\n");
-  EXPECT_THROW(SobolTable(s, {"wind"}), std::invalid_argument);
 }
 
 TEST(SobolTest, BadArgumentsThrow) {
