@@ -17,7 +17,7 @@ deltabench_module(control
     hover_thrust_estimator.cc
     px4_controller.cc
     rate_controller.cc
-  PUBLIC_DEPS deltabench::common deltabench::estimator Eigen3::Eigen)
+  PUBLIC_DEPS deltabench::common deltabench::messages Eigen3::Eigen)
 
 deltabench_test(control_kinematics_test
   SOURCES test/delta_kinematics_test.cc

@@ -9,7 +9,7 @@ deltabench_module(estimator
     complementary_estimator.cc
     raw_estimator.cc
     estimator_factory.cc
-  PUBLIC_DEPS deltabench::common Eigen3::Eigen)
+  PUBLIC_DEPS deltabench::common deltabench::messages Eigen3::Eigen)
 
 # synthetic truth and sensors (Eigen and the random stream only), for the tests and perf
 if(DELTABENCH_BUILD_TESTS OR DELTABENCH_BUILD_BENCHMARKS)

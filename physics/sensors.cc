@@ -117,7 +117,7 @@ void Imu::Reset() {
   stream_ = initial_stream_;
   accel_bias_ = Draw3(config_.accel_bias_initial_std);
   gyro_bias_ = Draw3(config_.gyro_bias_initial_std);
-  last_ = ImuSample();
+  last_ = messages::ImuSample();
   last_.specific_force_B = Eigen::Vector3d(0.0, 0.0, config_.gravity);
   sample_count_ = 0;
 }
@@ -182,7 +182,7 @@ void MotionCapture::Reset() {
   have_velocity_ = false;
   previous_p_WB_.setZero();
   velocity_state_.setZero();
-  last_ = MocapSample();
+  last_ = messages::MocapSample();
   sample_count_ = 0;
   dropout_from_ = 0;
   dropout_until_ = 0;
@@ -206,7 +206,7 @@ bool MotionCapture::Sample(const TruthState& truth) {
       have_velocity_ = false;
       return DeliverDue(truth.tick);
     }
-    Frame frame{truth.tick, MocapSample()};
+    Frame frame{truth.tick, messages::MocapSample()};
     frame.sample.stamp = truth.t;
     frame.sample.p_WB = truth.p_WB + config_.position_noise_std * dp;
     frame.sample.q_WB =
@@ -266,7 +266,7 @@ ServoEncoders::ServoEncoders(const EncoderConfig& config, double physics_dt, Ran
 
 void ServoEncoders::Reset() {
   stream_ = initial_stream_;
-  last_ = EncoderSample();
+  last_ = messages::EncoderSample();
   sample_count_ = 0;
 }
 
@@ -316,17 +316,17 @@ SensorSamples SensorSuite::Sample(const TruthState& truth) {
   return s;
 }
 
-void SensorSuite::Fill(control::Observation* observation) const {
-  const MocapSample& mocap = mocap_.last();
+void SensorSuite::Fill(messages::Observation* observation) const {
+  const messages::MocapSample& mocap = mocap_.last();
   observation->mocap_stamp = mocap.stamp;
   observation->p_WB = mocap.p_WB;
   observation->q_WB = mocap.q_WB;
   observation->v_WB = mocap.v_WB;
-  const ImuSample& imu = imu_.last();
+  const messages::ImuSample& imu = imu_.last();
   observation->imu_stamp = imu.stamp;
   observation->specific_force_B = imu.specific_force_B;
   observation->omega_B = imu.omega_B;
-  const EncoderSample& encoders = encoders_.last();
+  const messages::EncoderSample& encoders = encoders_.last();
   observation->servo_stamp = encoders.stamp;
   observation->servo_q = encoders.q;
   observation->servo_q_dot = encoders.q_dot;

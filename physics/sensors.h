@@ -6,9 +6,10 @@
 #include <cstdint>
 #include <deque>
 
-#include "control/controller.h"
-#include "physics/truth_state.h"
 #include "common/random_stream.h"
+#include "messages/observation.h"
+#include "messages/sensor_samples.h"
+#include "physics/truth_state.h"
 
 namespace deltabench::physics {
 
@@ -93,13 +94,6 @@ struct SensorConfig {
 /// period is not a whole number of ticks.
 [[nodiscard]] std::int64_t SamplePeriodTicks(double rate_hz, double physics_dt, const char* field);
 
-/// One IMU output.
-struct ImuSample {
-  double stamp{-1.0};                                ///< s, time of the sample; -1 before the first
-  Eigen::Vector3d specific_force_B{0.0, 0.0, 9.81};  ///< m/s^2, R_WB^T (a_WB + g z_W) + noise
-  Eigen::Vector3d omega_B{Eigen::Vector3d::Zero()};  ///< rad/s, body rates + noise
-};
-
 /// IMU model: white noise of std density * sqrt(rate) plus a bias that random-walks
 /// (b += sigma_rw * sqrt(T) * n per sample of period T, exact for a Wiener process), both
 /// per axis. The output is a point sample of the truth at the sampling tick (no
@@ -116,7 +110,7 @@ class Imu {
   /// Back to the state right after construction (same initial bias, same draws).
   void Reset();
 
-  [[nodiscard]] const ImuSample& last() const { return last_; }
+  [[nodiscard]] const messages::ImuSample& last() const { return last_; }
   /// Mean sample period in physics ticks (2.5 for 400 Hz at 1 kHz).
   [[nodiscard]] double period_ticks() const { return 1.0 / samples_per_tick_; }
   /// Whether physics tick `tick` is a sampling tick.
@@ -139,16 +133,8 @@ class Imu {
   RandomStream stream_;
   Eigen::Vector3d accel_bias_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d gyro_bias_{Eigen::Vector3d::Zero()};
-  ImuSample last_;
+  messages::ImuSample last_;
   std::int64_t sample_count_{0};
-};
-
-/// One motion-capture output.
-struct MocapSample {
-  double stamp{-1.0};  ///< s, time at which the pose was true; -1 before the first
-  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};            ///< m
-  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};  ///< body -> world
-  Eigen::Vector3d v_WB{Eigen::Vector3d::Zero()};            ///< m/s, world
 };
 
 /// Motion-capture model. Frames are exposed on the mocap's ticks (stamps are whole multiples
@@ -175,7 +161,7 @@ class MotionCapture {
   /// noise is drawn all the same); the differenced velocity restarts after the gap.
   void Drop(std::int64_t from_tick, std::int64_t until_tick);
 
-  [[nodiscard]] const MocapSample& last() const { return last_; }
+  [[nodiscard]] const messages::MocapSample& last() const { return last_; }
   [[nodiscard]] std::int64_t period_ticks() const { return period_ticks_; }
   [[nodiscard]] std::int64_t latency_ticks() const { return latency_ticks_; }
   [[nodiscard]] std::int64_t sample_count() const { return sample_count_; }
@@ -183,7 +169,7 @@ class MotionCapture {
  private:
   struct Frame {
     std::int64_t tick;
-    MocapSample sample;
+    messages::MocapSample sample;
   };
 
   MotionCaptureConfig config_;
@@ -202,15 +188,8 @@ class MotionCapture {
   bool have_velocity_{false};
   Eigen::Vector3d previous_p_WB_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d velocity_state_{Eigen::Vector3d::Zero()};
-  MocapSample last_;
+  messages::MocapSample last_;
   std::int64_t sample_count_{0};
-};
-
-/// One servo-encoder output (three servos).
-struct EncoderSample {
-  double stamp{-1.0};                              ///< s; -1 before the first
-  Eigen::Vector3d q{Eigen::Vector3d::Zero()};      ///< rad, joint angles
-  Eigen::Vector3d q_dot{Eigen::Vector3d::Zero()};  ///< rad/s, joint rates
 };
 
 /// Servo-encoder model. Position: q = round(q_true / res) * res with res = 2 pi /
@@ -227,7 +206,7 @@ class ServoEncoders {
   bool Sample(const TruthState& truth);
   void Reset();
 
-  [[nodiscard]] const EncoderSample& last() const { return last_; }
+  [[nodiscard]] const messages::EncoderSample& last() const { return last_; }
   [[nodiscard]] std::int64_t period_ticks() const { return period_ticks_; }
   [[nodiscard]] double position_resolution() const { return resolution_; }  ///< rad/count
   [[nodiscard]] std::int64_t sample_count() const { return sample_count_; }
@@ -238,7 +217,7 @@ class ServoEncoders {
   double resolution_;
   RandomStream initial_stream_;
   RandomStream stream_;
-  EncoderSample last_;
+  messages::EncoderSample last_;
   std::int64_t sample_count_{0};
 };
 
@@ -264,7 +243,7 @@ class SensorSuite {
   SensorSamples Sample(const TruthState& truth);
   /// Writes the latest outputs and their stamps (zero-order hold) into the sensor fields of
   /// `observation`; leaves `t` and `motor_command` alone.
-  void Fill(control::Observation* observation) const;
+  void Fill(messages::Observation* observation) const;
   /// Back to the state right after construction.
   void Reset();
 

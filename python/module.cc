@@ -241,7 +241,7 @@ class Simulator {
     episode_.reset();
     summary_ = py::none();
     episode_ = std::make_unique<bench::Episode>(config_, bench::EpisodeOptions{});
-    source_->held().command = control::Command{};
+    source_->held().command = messages::Command{};
     Observe();
     return last_obs_;
   }
@@ -284,7 +284,7 @@ class Simulator {
   /// own controllers are given by Trim, for the caller's controller to start from.
   [[nodiscard]] py::object trim_point() const {
     if (!episode_) throw py::value_error("Simulator: call reset() first");
-    const control::TrimPoint* t = episode_->trim_point();
+    const messages::TrimPoint* t = episode_->trim_point();
     if (t == nullptr) return py::none();
     return py::cast(PyTrimPoint{bench::AbiTrimPoint(*t)});
   }
@@ -299,8 +299,8 @@ class Simulator {
 
  private:
   void Observe() {
-    control::Observation o;
-    control::Reference r;
+    messages::Observation o;
+    messages::Reference r;
     if (episode_->ControlInputs(&o, &r)) {
       last_obs_ = PyObservation{bench::AbiObservation(o, DELTABENCH_CONTROLLER_ABI_VERSION)};
       last_ref_ = PyReference{bench::AbiReference(r)};

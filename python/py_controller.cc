@@ -67,7 +67,7 @@ std::string PythonErrorText(const py::error_already_set& e) {
   return text;
 }
 
-control::Command ToCommand(const py::handle& value) {
+messages::Command ToCommand(const py::handle& value) {
   if (py::isinstance<PyCommand>(value)) return bench::CommandFromAbi(value.cast<PyCommand&>().c);
   dbc_command c{};
   c.thrust = Scalar(Field(value, "thrust", true), "thrust");
@@ -101,7 +101,7 @@ void PyController::Reset() {
   }
 }
 
-bool PyController::Trim(const control::TrimPoint& trim) {
+bool PyController::Trim(const messages::TrimPoint& trim) {
   py::gil_scoped_acquire gil;
   if (!py::hasattr(object_, "trim")) return false;
   try {
@@ -112,8 +112,8 @@ bool PyController::Trim(const control::TrimPoint& trim) {
   }
 }
 
-control::Command PyController::Update(const control::Observation& observation,
-                                      const control::Reference& reference) {
+messages::Command PyController::Update(const messages::Observation& observation,
+                                       const messages::Reference& reference) {
   if (!trim_error_.empty()) throw bench::ControllerFailure(trim_error_);
   py::gil_scoped_acquire gil;
   PyObservation o{bench::AbiObservation(observation, DELTABENCH_CONTROLLER_ABI_VERSION)};

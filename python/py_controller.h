@@ -14,6 +14,10 @@
 #include "bench/scenario/scenario_config.h"
 #include "control/controller.h"
 #include "control/plugin_abi.h"
+#include "messages/command.h"
+#include "messages/observation.h"
+#include "messages/reference.h"
+#include "messages/trim_point.h"
 
 namespace deltabench::python {
 
@@ -41,7 +45,7 @@ struct PyCommand {
 /// The command of a Python value: a deltabench.Command, a dict or an object with the fields
 /// thrust, body_rates, torque_ff (optional) and servo_velocity (optional). Throws
 /// bench::ControllerFailure naming the field that is missing or not of the right size.
-control::Command ToCommand(const py::handle& value);
+messages::Command ToCommand(const py::handle& value);
 
 /// One episode's controller: the Python object's update() at each control tick; its
 /// exception ends the episode (status controller_error, the exception's type and message).
@@ -52,12 +56,12 @@ class PyController : public control::Controller {
   PyController(const PyController&) = delete;
   PyController& operator=(const PyController&) = delete;
   void Reset() override;
-  control::Command Update(const control::Observation& observation,
-                          const control::Reference& reference) override;
+  messages::Command Update(const messages::Observation& observation,
+                           const messages::Reference& reference) override;
   /// The object's optional trim(point) on a trimmed start, as the plug-ins' dbc_trim: true
   /// when it returned a true value; without trim() the controller starts cold. An exception
   /// from trim() ends the episode at its first update (status controller_error).
-  bool Trim(const control::TrimPoint& trim) override;
+  bool Trim(const messages::TrimPoint& trim) override;
   [[nodiscard]] std::string name() const override { return name_; }
 
  private:

@@ -75,7 +75,7 @@ TEST_P(EveryControllerTest, CommandsAreFinite) {
   const ScenarioConfig config = Scenario(GetParam());
   const std::unique_ptr<control::Controller> c = Make(config);
   const double max_thrust = ResolveControllerConfig(config).vehicle.MaxCollectiveThrust();
-  for (const control::Command& cmd : Fly(c.get(), Inputs(config))) {
+  for (const messages::Command& cmd : Fly(c.get(), Inputs(config))) {
     ASSERT_TRUE(std::isfinite(cmd.thrust));
     ASSERT_TRUE(cmd.body_rates.allFinite());
     ASSERT_TRUE(cmd.torque_ff.allFinite());
@@ -89,7 +89,7 @@ TEST_P(EveryControllerTest, ResetRestoresTheInitialBehaviour) {
   const ScenarioConfig config = Scenario(GetParam());
   const std::vector<Step> steps = Inputs(config);
   const std::unique_ptr<control::Controller> c = Make(config);
-  const std::vector<control::Command> first = Fly(c.get(), steps);
+  const std::vector<messages::Command> first = Fly(c.get(), steps);
   c->Reset();
   ExpectSame(Fly(c.get(), steps), first);
   // after a partial flight too, and against a new instance
@@ -107,7 +107,7 @@ TEST_P(EveryControllerTest, SameInputsGiveTheSameOutputs) {
   // two instances alive at once, called alternately (no shared state between instances)
   const std::unique_ptr<control::Controller> a = Make(config);
   const std::unique_ptr<control::Controller> b = Make(config);
-  std::vector<control::Command> out_a, out_b;
+  std::vector<messages::Command> out_a, out_b;
   for (const Step& s : steps) {
     out_a.push_back(a->Update(control::test::WithRawEstimate(s.observation), s.reference));
     out_b.push_back(b->Update(control::test::WithRawEstimate(s.observation), s.reference));
@@ -178,12 +178,12 @@ TEST(NdobTest, EstimateConvergesWithTimeConstantMassOverGain) {
   const double tau = m / cc.reference_method.ndob_gain;
   const double f = 3.0;  // N, upward
   const double omega = std::sqrt((m * cc.vehicle.gravity - f) / (4.0 * cc.vehicle.k_f));
-  control::Observation o;
+  messages::Observation o;
   o.p_WB = {0.0, 0.0, 1.0};
   o.specific_force_B = {0.0, 0.0, cc.vehicle.gravity};
   o.servo_q = config.vehicle.arm.q_initial;
   o.motor_command = Eigen::Vector4d::Constant(omega);
-  control::Reference ref;
+  messages::Reference ref;
   ref.p_WB = o.p_WB;
   double crossing = -1.0;
   double at_tau = 0.0;

@@ -90,7 +90,7 @@ void PrintEpisodeSummary(std::ostream& out, const ScenarioConfig& config, const 
                   "  end-effector      RMSE %.3f mm   std %.3f mm   max %.3f mm (%s)\n"
                   "  loop closure max  %.2e m\n",
                   m.ee_rmse * 1e3, m.ee_std * 1e3, m.ee_max_error * 1e3,
-                  config.reference.effector_frame == control::Reference::EffectorFrame::kWorld
+                  config.reference.effector_frame == messages::Reference::EffectorFrame::kWorld
                       ? "world reference"
                       : "arm-frame reference, placed at the actual base",
                   m.closure_error_max);

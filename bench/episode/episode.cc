@@ -15,6 +15,8 @@
 #include "control/inner_loop.h"
 #include "control/trajectory.h"
 #include "estimator/estimator_factory.h"
+#include "messages/estimator_inputs.h"
+#include "messages/sensor_samples.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
 #include "wind/mean_wind.h"
@@ -40,7 +42,7 @@ double ArmMass(const physics::ArmConfig& arm) {
   return 3.0 * (arm.servo_mass + arm.upper_arm_mass + 2.0 * arm.rod_mass) + arm.platform_mass;
 }
 
-bool Finite(const control::Command& c) {
+bool Finite(const messages::Command& c) {
   return std::isfinite(c.thrust) && c.body_rates.allFinite() && c.torque_ff.allFinite() &&
          c.servo_velocity.allFinite();
 }
@@ -231,12 +233,12 @@ struct Episode::State {
   // what changes as it flies
   EpisodeResult result;
   MetricsRecorder metrics;
-  control::Observation obs;
-  control::Reference ref;
-  control::Command cmd;
+  messages::Observation obs;
+  messages::Reference ref;
+  messages::Command cmd;
   Eigen::Vector3d p_WE_des{Eigen::Vector3d::Zero()};
   Eigen::Vector3d p_AE_des{Eigen::Vector3d::Zero()};  // the desired end-effector in A
-  control::TrimPoint trim_point;  // what the controller and the inner loop start at
+  messages::TrimPoint trim_point;  // what the controller and the inner loop start at
   std::int64_t ticks{0};
   std::int64_t k{0};  // the tick the next Step runs
   bool ended{false};
@@ -245,8 +247,8 @@ struct Episode::State {
 
   void Sense(const physics::TruthState& s);
   void UpdateReference(double t);
-  void ReferenceAt(double t, control::Reference* r) const;
-  void ObserveAt(std::int64_t tick, control::Observation* o) const;
+  void ReferenceAt(double t, messages::Reference* r) const;
+  void ObserveAt(std::int64_t tick, messages::Observation* o) const;
   void DesiredEffector(const physics::TruthState& s);
   void ApplyEvents(std::int64_t tick);
   void WriteRow(const physics::TruthState& s, const std::string& status);
@@ -294,7 +296,7 @@ Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
   if (trimmed) {
     // the flight computer has been flying here: its filter has converged on this state and
     // on the IMU's turn-on biases
-    estimator::StartState at;
+    messages::StartState at;
     at.stamp = sim.state().t;
     at.p_WB = sim.state().p_WB;
     at.v_WB = Eigen::Vector3d::Zero();
@@ -312,12 +314,12 @@ Episode::State::State(const ScenarioConfig& c, EpisodeOptions o)
 void Episode::State::Sense(const physics::TruthState& s) {
   const physics::SensorSamples new_samples = sensors.Sample(s);
   if (new_samples.imu) {
-    const physics::ImuSample& imu = sensors.imu().last();
+    const messages::ImuSample& imu = sensors.imu().last();
     estimator->OnImu({imu.stamp, imu.specific_force_B, imu.omega_B});
   }
   if (new_samples.mocap) {
-    const physics::MocapSample& mocap = sensors.mocap().last();
-    estimator::PoseInput pose;
+    const messages::MocapSample& mocap = sensors.mocap().last();
+    messages::PoseInput pose;
     pose.stamp = mocap.stamp;
     pose.p_WB = mocap.p_WB;
     pose.q_WB = mocap.q_WB;
@@ -330,7 +332,7 @@ void Episode::State::Sense(const physics::TruthState& s) {
 // the reference at time t
 void Episode::State::UpdateReference(double t) { ReferenceAt(t, &ref); }
 
-void Episode::State::ReferenceAt(double t, control::Reference* r) const {
+void Episode::State::ReferenceAt(double t, messages::Reference* r) const {
   const control::TrajectorySample b = base_traj->Sample(t);
   const control::TrajectorySample e = ee_traj->Sample(t);
   r->p_WB = b.p;
@@ -346,7 +348,7 @@ void Episode::State::ReferenceAt(double t, control::Reference* r) const {
 }
 
 // the observation the controller gets at tick k (the samples, the estimate, t, the motors)
-void Episode::State::ObserveAt(std::int64_t tick, control::Observation* o) const {
+void Episode::State::ObserveAt(std::int64_t tick, messages::Observation* o) const {
   sensors.Fill(o);
   o->estimate = estimator->Estimate();
   o->t = static_cast<double>(tick) * dt;
@@ -358,7 +360,7 @@ void Episode::State::DesiredEffector(const physics::TruthState& s) {
   const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
   const Eigen::Vector3d p_WA = s.p_WB + R_WB * config.vehicle.arm.mount_B;
   p_AE_des = ref.p_E;
-  if (ref.effector_frame == control::Reference::EffectorFrame::kWorld) {
+  if (ref.effector_frame == messages::Reference::EffectorFrame::kWorld) {
     p_WE_des = ref.p_E;
     p_AE_des = R_WB.transpose() * (ref.p_E - p_WA);
   } else {
@@ -405,7 +407,7 @@ Episode::Episode(const ScenarioConfig& config, EpisodeOptions options)
   if (s.start.mode == StartMode::kTrimmed) {
     // the controller starts at the trim, before its first Update
     const physics::TrimSolution& trim = s.start.trim;
-    control::TrimPoint& tp = s.trim_point;
+    messages::TrimPoint& tp = s.trim_point;
     tp.t = 0.0;
     tp.p_WB = s.sim.state().p_WB;
     tp.v_WB = Eigen::Vector3d::Zero();
@@ -446,12 +448,12 @@ bool Episode::done() const { return s_->ended; }
 std::int64_t Episode::tick() const { return s_->k; }
 std::int64_t Episode::control_period() const { return s_->control_period; }
 
-const control::TrimPoint* Episode::trim_point() const {
+const messages::TrimPoint* Episode::trim_point() const {
   return s_->start.mode == StartMode::kTrimmed ? &s_->trim_point : nullptr;
 }
 
-bool Episode::ControlInputs(control::Observation* observation,
-                            control::Reference* reference) const {
+bool Episode::ControlInputs(messages::Observation* observation,
+                            messages::Reference* reference) const {
   const State& s = *s_;
   if (s.ended || s.k % s.control_period != 0) return false;
   *observation = s.obs;
@@ -478,7 +480,7 @@ bool Episode::Step() {
   if (control_tick) {
     // the estimate the controller flies on against the truth at that time
     const physics::TruthState& now = e.sim.state();
-    const estimator::StateEstimate& est = e.obs.estimate;
+    const messages::StateEstimate& est = e.obs.estimate;
     if (est.valid) {
       e.metrics.AddEstimate(t, est.p_WB - now.p_WB, est.v_WB - now.v_WB,
                             now.q_WB.angularDistance(est.q_WB.normalized()));

@@ -12,6 +12,10 @@
 #include "bench/episode/metrics.h"
 #include "bench/scenario/events.h"
 #include "bench/scenario/scenario_config.h"
+#include "messages/observation.h"
+#include "messages/reference.h"
+#include "messages/state_estimate.h"
+#include "messages/trim_point.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/sensors.h"
 #include "physics/trim.h"
@@ -58,9 +62,9 @@ nlohmann::ordered_json ResultJson(const EpisodeResult& result);
 /// viewer, tests). Valid only during the call.
 struct TickView {
   const physics::AerialManipulator& sim;
-  const control::Reference& reference;   ///< the reference of the last control step
+  const messages::Reference& reference;  ///< the reference of the last control step
   const Eigen::Vector3d& p_WE_des;       ///< m, desired end-effector position, world
-  const estimator::StateEstimate& estimate;  ///< the flight computer's state estimate
+  const messages::StateEstimate& estimate;   ///< the flight computer's state estimate
   const physics::SensorSuite& sensors;       ///< the sensors (their true biases, for tests)
 };
 
@@ -123,11 +127,11 @@ class Episode {
   /// not change) and returns true. Returns false, setting nothing, on other ticks and once
   /// the episode has ended. What an external controller that decides between two control
   /// ticks (the step API, bench/episode/external_controller.h) is shown.
-  bool ControlInputs(control::Observation* observation, control::Reference* reference) const;
+  bool ControlInputs(messages::Observation* observation, messages::Reference* reference) const;
   /// The steady flight a trimmed start (episode.start = trimmed) begins in, what the
   /// episode's controller was given by Controller::Trim; null for a still-air start. An
   /// external controller that flies the episode from outside trims itself with it.
-  [[nodiscard]] const control::TrimPoint* trim_point() const;
+  [[nodiscard]] const messages::TrimPoint* trim_point() const;
   /// The state as an observer sees it (valid until the next Step()).
   [[nodiscard]] TickView view() const;
   /// How it started (the trim, whether the controller and the estimator took it).

@@ -7,10 +7,10 @@ namespace deltabench::bench {
 HeldCommandController::HeldCommandController(std::string name, std::shared_ptr<HeldCommand> held)
     : name_(std::move(name)), held_(std::move(held)) {}
 
-void HeldCommandController::Reset() { held_->command = control::Command{}; }
+void HeldCommandController::Reset() { held_->command = messages::Command{}; }
 
-control::Command HeldCommandController::Update(const control::Observation& observation,
-                                               const control::Reference& reference) {
+messages::Command HeldCommandController::Update(const messages::Observation& observation,
+                                                const messages::Reference& reference) {
   held_->observation = observation;
   held_->reference = reference;
   ++held_->updates;

@@ -10,15 +10,18 @@
 
 #include "bench/scenario/scenario_config.h"
 #include "control/controller.h"
+#include "messages/command.h"
+#include "messages/observation.h"
+#include "messages/reference.h"
 
 namespace deltabench::bench {
 
 /// The command an external caller sets between two control ticks, and what the controller
 /// was last shown (the inputs of its last Update).
 struct HeldCommand {
-  control::Command command;  ///< returned by every Update until it is set again (zero at first)
-  control::Observation observation;  ///< the last Update's inputs
-  control::Reference reference;
+  messages::Command command;  ///< returned by every Update until it is set again (zero at first)
+  messages::Observation observation;  ///< the last Update's inputs
+  messages::Reference reference;
   std::int64_t updates{0};  ///< Update calls so far
 };
 
@@ -28,8 +31,8 @@ class HeldCommandController : public control::Controller {
  public:
   HeldCommandController(std::string name, std::shared_ptr<HeldCommand> held);
   void Reset() override;
-  control::Command Update(const control::Observation& observation,
-                          const control::Reference& reference) override;
+  messages::Command Update(const messages::Observation& observation,
+                           const messages::Reference& reference) override;
   [[nodiscard]] std::string name() const override { return name_; }
 
  private:

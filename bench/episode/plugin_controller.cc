@@ -34,7 +34,7 @@ PluginController::~PluginController() { library_->destroy(handle_); }
 
 void PluginController::Reset() { library_->reset(handle_); }
 
-dbc_observation AbiObservation(const control::Observation& o, int abi) {
+dbc_observation AbiObservation(const messages::Observation& o, int abi) {
   dbc_observation obs{};
   obs.t = o.t;
   obs.mocap_stamp = o.mocap_stamp;
@@ -49,7 +49,7 @@ dbc_observation AbiObservation(const control::Observation& o, int abi) {
   Copy3(o.servo_q_dot, obs.servo_q_dot);
   for (int i = 0; i < 4; ++i) obs.motor_command[i] = o.motor_command(i);
   if (abi >= 2) {
-    const estimator::StateEstimate& e = o.estimate;
+    const messages::StateEstimate& e = o.estimate;
     dbc_estimate& d = obs.estimate;
     d.stamp = e.stamp;
     d.valid = e.valid ? 1.0 : 0.0;
@@ -64,7 +64,7 @@ dbc_observation AbiObservation(const control::Observation& o, int abi) {
   return obs;
 }
 
-dbc_reference AbiReference(const control::Reference& r) {
+dbc_reference AbiReference(const messages::Reference& r) {
   dbc_reference ref{};
   Copy3(r.p_WB, ref.p_WB);
   Copy3(r.v_WB, ref.v_WB);
@@ -72,15 +72,15 @@ dbc_reference AbiReference(const control::Reference& r) {
   Copy3(r.j_WB, ref.j_WB);
   ref.yaw = r.yaw;
   ref.yaw_rate = r.yaw_rate;
-  ref.effector_frame = r.effector_frame == control::Reference::EffectorFrame::kWorld ? 1.0 : 0.0;
+  ref.effector_frame = r.effector_frame == messages::Reference::EffectorFrame::kWorld ? 1.0 : 0.0;
   Copy3(r.p_E, ref.p_E);
   Copy3(r.v_E, ref.v_E);
   Copy3(r.a_E, ref.a_E);
   return ref;
 }
 
-control::Command CommandFromAbi(const dbc_command& cmd) {
-  control::Command c;
+messages::Command CommandFromAbi(const dbc_command& cmd) {
+  messages::Command c;
   c.thrust = cmd.thrust;
   c.body_rates = Vec3(cmd.body_rates);
   c.torque_ff = Vec3(cmd.torque_ff);
@@ -88,8 +88,8 @@ control::Command CommandFromAbi(const dbc_command& cmd) {
   return c;
 }
 
-control::Command PluginController::Update(const control::Observation& o,
-                                          const control::Reference& r) {
+messages::Command PluginController::Update(const messages::Observation& o,
+                                           const messages::Reference& r) {
   const dbc_observation obs = AbiObservation(o, library_->abi);
   const dbc_reference ref = AbiReference(r);
   dbc_command cmd{};
@@ -112,7 +112,7 @@ control::Command PluginController::Update(const control::Observation& o,
   return CommandFromAbi(cmd);
 }
 
-dbc_trim_point AbiTrimPoint(const control::TrimPoint& trim) {
+dbc_trim_point AbiTrimPoint(const messages::TrimPoint& trim) {
   dbc_trim_point point{};
   point.t = trim.t;
   Copy3(trim.p_WB, point.p_WB);
@@ -127,7 +127,7 @@ dbc_trim_point AbiTrimPoint(const control::TrimPoint& trim) {
   return point;
 }
 
-bool PluginController::Trim(const control::TrimPoint& trim) {
+bool PluginController::Trim(const messages::TrimPoint& trim) {
   trim_note_ = "the plug-in does not export dbc_trim: it starts cold";
   if (library_->trim == nullptr) return false;
   dbc_trim_point point = AbiTrimPoint(trim);

@@ -14,6 +14,10 @@
 #include "bench/scenario/scenario_config.h"
 #include "control/controller.h"
 #include "control/controller_factory.h"
+#include "messages/command.h"
+#include "messages/observation.h"
+#include "messages/reference.h"
+#include "messages/trim_point.h"
 
 namespace deltabench::bench {
 
@@ -36,10 +40,10 @@ class PluginFailure : public ControllerFailure {
 /// observation as a plug-in of ABI version `abi` sees it (version 1: the estimate left
 /// zero), the reference, the command back, and the trim point of a trimmed start. What the plug-ins and the Python
 /// controllers (python/) are shown.
-dbc_observation AbiObservation(const control::Observation& o, int abi);
-dbc_reference AbiReference(const control::Reference& r);
-control::Command CommandFromAbi(const dbc_command& cmd);
-dbc_trim_point AbiTrimPoint(const control::TrimPoint& trim);
+dbc_observation AbiObservation(const messages::Observation& o, int abi);
+dbc_reference AbiReference(const messages::Reference& r);
+messages::Command CommandFromAbi(const dbc_command& cmd);
+dbc_trim_point AbiTrimPoint(const messages::TrimPoint& trim);
 
 /// control::Controller adapter around one instance of a plug-in.
 class PluginController : public control::Controller {
@@ -55,12 +59,12 @@ class PluginController : public control::Controller {
   void Reset() override;
   /// Throws PluginFailure when dbc_update fails; a non-finite command is returned as is
   /// (the episode ends with status non_finite).
-  control::Command Update(const control::Observation& observation,
-                          const control::Reference& reference) override;
+  messages::Command Update(const messages::Observation& observation,
+                           const messages::Reference& reference) override;
   [[nodiscard]] std::string name() const override { return library_->name; }
   /// dbc_trim when the plug-in exports it (true when it returned non-zero); false, the
   /// plug-in untouched, when it does not.
-  bool Trim(const control::TrimPoint& trim) override;
+  bool Trim(const messages::TrimPoint& trim) override;
   /// What the last Trim did, in words (for the manifest).
   [[nodiscard]] const std::string& trim_note() const { return trim_note_; }
 

@@ -6,21 +6,22 @@
 #include <vector>
 
 #include "bench/io/csv.h"
-#include "control/controller.h"
 #include "control/delta_kinematics.h"
-#include "estimator/state_estimator.h"
+#include "messages/command.h"
+#include "messages/reference.h"
+#include "messages/state_estimate.h"
 #include "physics/truth_state.h"
 
 namespace deltabench::bench {
 
 /// What one telemetry row shows besides the truth.
 struct TelemetryInputs {
-  const control::Reference& reference;     ///< of the last control step
+  const messages::Reference& reference;    ///< of the last control step
   const Eigen::Vector3d& p_WE_des;         ///< m, desired end-effector, world
   const Eigen::Vector3d& p_AE_des;         ///< m, the same in frame A (q_cmd solved from it)
   const Eigen::Vector3d& servo_q_measured; ///< rad, encoders as the controller saw them
-  const control::Command& command;         ///< of the last control step
-  const estimator::StateEstimate& estimate;  ///< the flight computer's, now
+  const messages::Command& command;        ///< of the last control step
+  const messages::StateEstimate& estimate;  ///< the flight computer's, now
   bool motor_saturated;
 };
 

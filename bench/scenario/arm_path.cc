@@ -14,7 +14,7 @@ namespace {
 Eigen::Vector3d InArm(const ScenarioConfig& config, const control::Trajectory& base,
                       const control::Trajectory& effector, double t) {
   const control::TrajectorySample e = effector.Sample(t);
-  if (config.reference.effector_frame != control::Reference::EffectorFrame::kWorld) return e.p;
+  if (config.reference.effector_frame != messages::Reference::EffectorFrame::kWorld) return e.p;
   const control::TrajectorySample b = base.Sample(t);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return R.transpose() * (e.p - b.p) - config.vehicle.arm.mount_B;

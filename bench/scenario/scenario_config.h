@@ -11,6 +11,7 @@
 #include "control/controller_factory.h"
 #include "control/trajectory.h"
 #include "estimator/estimator_config.h"
+#include "messages/reference.h"
 #include "physics/sensors.h"
 #include "physics/vehicle_config.h"
 #include "wind/wind_config.h"
@@ -64,7 +65,7 @@ struct ReferenceConfig {
     t.centre = {0.0, 0.0, -0.117};
     return t;
   }()};
-  control::Reference::EffectorFrame effector_frame{control::Reference::EffectorFrame::kArm};
+  messages::Reference::EffectorFrame effector_frame{messages::Reference::EffectorFrame::kArm};
 };
 
 /// The flight computer's state estimator (`[estimator]`). The sensor-model fields of

@@ -242,7 +242,7 @@ void RegisterReferences(ParamTable* t) {
   RegisterTrajectory(t, "effector_trajectory",
                      [](auto& c) -> auto& { return c.reference.effector; },
                      "end-effector (frame given by effector_trajectory.frame)");
-  using Frame = control::Reference::EffectorFrame;
+  using Frame = messages::Reference::EffectorFrame;
   t->Add(ChoiceParam<Frame>("effector_trajectory.frame",
                             [](auto& c) -> auto& { return c.reference.effector_frame; },
                             {{"arm", Frame::kArm}, {"world", Frame::kWorld}},

@@ -85,7 +85,7 @@ TEST(SensorsTest, RatesOverOneSecondAtOneKilohertz) {
   config.mocap.latency = 0.0;
   SensorSuite suite(config, kDt, 7);
   std::vector<double> imu_stamps, mocap_stamps, encoder_stamps;
-  control::Observation obs;
+  messages::Observation obs;
   double imu_prev = -1.0, mocap_prev = -1.0, enc_prev = -1.0;
   for (std::int64_t k = 1; k <= 1000; ++k) {
     suite.Sample(MovingTruth(k));
@@ -117,7 +117,7 @@ TEST(SensorsTest, ImuAt400HzOnAOneKilohertzTick) {
   ASSERT_EQ(config.imu.rate_hz, 400.0);
   SensorSuite suite(config, kDt, 3);
   std::vector<std::int64_t> ticks;
-  control::Observation obs;
+  messages::Observation obs;
   double prev = -1.0;
   for (std::int64_t k = 1; k <= 1000; ++k) {
     suite.Sample(TruthAt(k, kDt));
@@ -146,7 +146,7 @@ TEST(SensorsTest, ImuAt400HzOnAOneKilohertzTick) {
 
 TEST(SensorsTest, ZeroOrderHoldBetweenSamples) {
   SensorSuite suite(SensorConfig{}, kDt, 5);
-  control::Observation before, after;
+  messages::Observation before, after;
   suite.Sample(MovingTruth(10));
   suite.Fill(&before);
   suite.Sample(MovingTruth(11));  // no sensor samples at tick 11
@@ -168,7 +168,7 @@ void ExpectMocapLatency(double latency, std::int64_t ticks) {
   config.mocap.latency = latency;
   SensorSuite suite(config, kDt, 11);
   EXPECT_EQ(suite.mocap().latency_ticks(), ticks);
-  control::Observation obs;
+  messages::Observation obs;
   int deliveries = 0;
   for (std::int64_t k = 0; k <= 500; ++k) {
     suite.Sample(MovingTruth(k));
@@ -201,7 +201,7 @@ TEST(SensorsTest, MocapVelocityIsTheDifferenceOfItsPositions) {
   config.ideal = true;
   SensorSuite suite(config, kDt, 2);
   const Eigen::Vector3d v(0.7, -0.2, 0.05);
-  control::Observation obs;
+  messages::Observation obs;
   for (std::int64_t k = 0; k <= 200; ++k) {
     TruthState truth = TruthAt(k);
     truth.p_WB = Eigen::Vector3d(1.0, 2.0, 3.0) + v * truth.t;
@@ -235,7 +235,7 @@ TEST(SensorsTest, EncoderPositionIsAWholeCountWithinHalfACount) {
     const TruthState truth = MovingTruth(k);
     suite.Sample(truth);
     if (k % 10 != 0) continue;
-    const EncoderSample& s = suite.encoders().last();
+    const messages::EncoderSample& s = suite.encoders().last();
     for (int i = 0; i < 3; ++i) {
       const double counts = s.q[i] / res;
       EXPECT_NEAR(counts, std::round(counts), 1e-9);
@@ -393,7 +393,7 @@ TEST(SensorsTest, MocapNoiseStatistics) {
   for (int i = 0; i < n; ++i) {
     truth.tick = 10 * i;
     ASSERT_TRUE(mocap.Sample(truth));
-    const MocapSample& s = mocap.last();
+    const messages::MocapSample& s = mocap.last();
     const Eigen::AngleAxisd err(truth.q_WB.inverse() * s.q_WB);  // body-axis error
     const Eigen::Vector3d dtheta = err.angle() * err.axis();
     for (int a = 0; a < 3; ++a) {
@@ -439,7 +439,7 @@ TEST(SensorsTest, SpecificForceInHoverAndTilted) {
   config.ideal = true;
   config.imu.rate_hz = 500.0;  // a sample every second tick
   SensorSuite suite(config, kDt, 1);
-  control::Observation obs;
+  messages::Observation obs;
   TruthState truth = TruthAt(2);
   suite.Sample(truth);
   suite.Fill(&obs);
@@ -478,7 +478,7 @@ TEST(SensorsTest, SpecificForceInHoverAndTilted) {
 std::vector<double> Record(const SensorConfig& config, std::uint64_t seed, bool reset_midway) {
   SensorSuite suite(config, kDt, seed);
   std::vector<double> out;
-  control::Observation obs;
+  messages::Observation obs;
   for (int pass = 0; pass < (reset_midway ? 2 : 1); ++pass) {
     if (pass == 1) {
       suite.Reset();

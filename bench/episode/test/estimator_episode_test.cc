@@ -55,7 +55,7 @@ TEST(EstimatorEpisodeTest, EkfIsConsistentOverFiftyEpisodes) {
     Fly("configs/vehicle.ini",
         {"episode.duration=4", "episode.seed=" + std::to_string(seed), "controller.name=ndob",
          "payload.mass=0"},
-        [&](const physics::TruthState& s, const estimator::StateEstimate& e) {
+        [&](const physics::TruthState& s, const messages::StateEstimate& e) {
           if (s.t < 2.0) return;
           const auto& c = e.covariance_diag;
           sum_p += Nees(e.p_WB - s.p_WB, c.segment<3>(0));
@@ -115,7 +115,7 @@ TEST(EstimatorEpisodeTest, DelayCompensationHoldsTheCurrentPosition) {
       Fly("configs/figure_eight_wind.ini",
           {std::string("estimator.type=") + type, std::string("mocap.latency=") + latencies[l],
            "episode.duration=10", "wind.turbulence=none"},
-          [&](const physics::TruthState& s, const estimator::StateEstimate& e) {
+          [&](const physics::TruthState& s, const messages::StateEstimate& e) {
             if (s.t < 4.0) return;
             sum += (e.p_WB - s.p_WB).squaredNorm();
             ++n;
@@ -140,22 +140,22 @@ TEST(EstimatorEpisodeTest, DelayCompensationHoldsTheCurrentPosition) {
 TEST(EstimatorEpisodeTest, CoastsThroughADropoutAndRecovers) {
   double var_before = 0.0, var_end_of_gap = 0.0, var_after = 0.0;
   double worst_in_gap = 0.0, worst_after = 0.0;
-  const EpisodeResult r = Fly(
-      "configs/vehicle.ini",
-      {"episode.duration=5", "controller.name=ndob", "events.gap=2 mocap.dropout duration=0.5"},
-      [&](const physics::TruthState& s, const estimator::StateEstimate& e) {
-        const double var = e.covariance_diag.segment<3>(0).sum();
-        const double err = (e.p_WB - s.p_WB).norm();
-        if (s.t > 1.9 && s.t <= 2.0) var_before = var;
-        if (s.t > 2.0 && s.t <= 2.5 + 0.01) {  // the gap, and its last pose's latency
-          var_end_of_gap = std::max(var_end_of_gap, var);
-          worst_in_gap = std::max(worst_in_gap, err);
-        }
-        if (s.t >= 2.8 && s.t <= 3.5) {
-          var_after = std::max(var_after, var);
-          worst_after = std::max(worst_after, err);
-        }
-      });
+  const EpisodeResult r =
+      Fly("configs/vehicle.ini",
+          {"episode.duration=5", "controller.name=ndob", "events.gap=2 mocap.dropout duration=0.5"},
+          [&](const physics::TruthState& s, const messages::StateEstimate& e) {
+            const double var = e.covariance_diag.segment<3>(0).sum();
+            const double err = (e.p_WB - s.p_WB).norm();
+            if (s.t > 1.9 && s.t <= 2.0) var_before = var;
+            if (s.t > 2.0 && s.t <= 2.5 + 0.01) {  // the gap, and its last pose's latency
+              var_end_of_gap = std::max(var_end_of_gap, var);
+              worst_in_gap = std::max(worst_in_gap, err);
+            }
+            if (s.t >= 2.8 && s.t <= 3.5) {
+              var_after = std::max(var_after, var);
+              worst_after = std::max(worst_after, err);
+            }
+          });
   ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
   std::cout << "[ measured ] drop-out: position variance " << var_before << " -> "
             << var_end_of_gap << " -> " << var_after << " m^2; worst error in the gap "

@@ -45,8 +45,8 @@ TEST(ExternalControllerTest, HeldCommandsFlyTheBuiltInEpisode) {
   // the episode starts trimmed in its 2 m/s wind: the outside px4 starts at the same trim
   ASSERT_NE(episode.trim_point(), nullptr);
   ASSERT_TRUE(px4->Trim(*episode.trim_point()));
-  control::Observation o;
-  control::Reference r;
+  messages::Observation o;
+  messages::Reference r;
   std::int64_t control_ticks = 0;
   while (!episode.done()) {
     const bool control_tick = episode.ControlInputs(&o, &r);
@@ -102,8 +102,9 @@ class Failing : public ExternalControllerSource {
     struct C : control::Controller {
       bool nan;
       void Reset() override {}
-      control::Command Update(const control::Observation& o, const control::Reference&) override {
-        control::Command cmd;
+      messages::Command Update(const messages::Observation& o,
+                               const messages::Reference&) override {
+        messages::Command cmd;
         cmd.thrust = 15.0;
         if (o.t < 0.2) return cmd;
         if (nan) {
