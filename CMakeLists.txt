@@ -39,6 +39,7 @@ endif()
 # modules, lowest first: no module links one above it
 add_subdirectory(common)
 add_subdirectory(messages)
+add_subdirectory(kinematics)
 add_subdirectory(wind)
 add_subdirectory(payloads)
 add_subdirectory(estimator)

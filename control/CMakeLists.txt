@@ -1,7 +1,5 @@
 deltabench_module(control
   SOURCES
-    delta_kinematics.cc
-    delta_workspace.cc
     trajectory.cc
     butterworth.cc
     ndob.cc
@@ -17,15 +15,7 @@ deltabench_module(control
     hover_thrust_estimator.cc
     px4_controller.cc
     rate_controller.cc
-  PUBLIC_DEPS deltabench::common deltabench::messages Eigen3::Eigen)
-
-deltabench_test(control_kinematics_test
-  SOURCES test/delta_kinematics_test.cc
-  DEPS deltabench::control)
-
-deltabench_test(control_workspace_test
-  SOURCES test/delta_workspace_test.cc
-  DEPS deltabench::control)
+  PUBLIC_DEPS deltabench::common deltabench::messages deltabench::kinematics Eigen3::Eigen)
 
 deltabench_test(control_trajectory_test
   SOURCES test/trajectory_test.cc

@@ -3,10 +3,14 @@
 #include <Eigen/Core>
 
 #include "control/controller.h"
-#include "control/delta_kinematics.h"
 #include "control/vehicle_model.h"
+#include "kinematics/delta_kinematics.h"
 
 namespace deltabench::control {
+
+// The delta arm's kinematics (kinematics/), as the controllers name it.
+using kinematics::DeltaGeometry;
+using kinematics::DeltaKinematics;
 
 /// Gains and limits of the delta-arm task-space controller (model.md §6).
 struct ArmControllerConfig {

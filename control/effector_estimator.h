@@ -5,9 +5,13 @@
 #include <string>
 
 #include "control/butterworth.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 namespace deltabench::control {
+
+// The delta arm's kinematics (kinematics/), as the controllers name it.
+using kinematics::DeltaGeometry;
+using kinematics::DeltaKinematics;
 
 /// How the end-effector force is high-passed (model.md §4).
 enum class EffectorHighPass {

@@ -3,9 +3,12 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 namespace deltabench::control {
+
+// The delta arm's kinematics (kinematics/), as the controllers name it.
+using kinematics::DeltaGeometry;
 
 /// The controller's *belief* of the vehicle (model.md §1, §2): what system identification
 /// would have told the flight computer. It is deliberately separate from the physics'

@@ -7,7 +7,7 @@ deltabench_module(physics
     sensors.cc
     servo_profile.cc
     trim.cc
-  PUBLIC_DEPS deltabench::common deltabench::wind deltabench::payloads deltabench::messages deltabench::control Eigen3::Eigen
+  PUBLIC_DEPS deltabench::common deltabench::wind deltabench::payloads deltabench::messages deltabench::kinematics Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::BULLET)
 
 deltabench_test(physics_sensors_test SOURCES test/sensors_test.cc DEPS deltabench::physics LABELS unit)

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "physics/aero_drag.h"
 #include "physics/config_validation.h"
 #include "physics/rotor_model.h"
@@ -354,7 +354,7 @@ struct AerialManipulator::Impl {
   VehicleConfig config;
   wind::WindField* wind;
   RotorModel rotors;
-  std::optional<control::DeltaKinematics> kinematics;
+  std::optional<kinematics::DeltaKinematics> kinematics;
   std::vector<ServoProfile> servos;
 
   double base_mass{0.0};
@@ -462,7 +462,7 @@ void AerialManipulator::Impl::Build() {
     kinematics.emplace(arm.geometry);
     for (int i = 0; i < 3; ++i) servos.emplace_back(arm.servo, dt);
   }
-  const control::DeltaGeometry& g = arm.geometry;
+  const kinematics::DeltaGeometry& g = arm.geometry;
 
   // base mass properties: the quadrotor's own mass is placed so that the combined centre of
   // mass (quadrotor + servo housings at the shoulders) is B's origin
@@ -576,7 +576,7 @@ void AerialManipulator::Impl::Build() {
     platform_inertia = I_p;
 
     for (int i = 0; i < 3; ++i) {
-      const double phi = control::DeltaKinematics::Azimuth(i);
+      const double phi = kinematics::DeltaKinematics::Azimuth(i);
       const Eigen::Vector3d radial{std::cos(phi), std::sin(phi), 0.0};
       const Eigen::Vector3d tangent{-std::sin(phi), std::cos(phi), 0.0};
       const Eigen::Vector3d shoulder = kinematics->Shoulder(i);
@@ -1015,7 +1015,7 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
   state.p_WA = state.p_WB + R * config.arm.mount_B;
 
   if (config.arm.enabled) {
-    const control::DeltaGeometry& g = config.arm.geometry;
+    const kinematics::DeltaGeometry& g = config.arm.geometry;
     for (std::size_t i = 0; i < 3; ++i) {
       const auto e = static_cast<Eigen::Index>(i);
       btHingeConstraint* h = hinges[i];

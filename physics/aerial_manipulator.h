@@ -44,7 +44,7 @@ struct BodyPose {
 ///
 /// Frames: B's origin is the centre of mass of the rigid base body (quadrotor + the three
 /// servo housings), so TruthState::p_WB is that point; frame A = B shifted by
-/// ArmConfig::mount_B. Joint angle q_i follows control::DeltaKinematics (below the
+/// ArmConfig::mount_B. Joint angle q_i follows kinematics::DeltaKinematics (below the
 /// horizontal positive). One Step() is one Bullet step of world.dt (no substeps); every
 /// external force (thrust, drag) is applied exactly once per tick, wind sampled at
 /// t = tick * dt (the start of the tick), after one WindField::Advance per tick.

@@ -62,7 +62,7 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
 
   const ArmConfig& a = config.arm;
   if (a.enabled) {
-    const control::DeltaGeometry& g = a.geometry;
+    const kinematics::DeltaGeometry& g = a.geometry;
     Positive("arm.base_radius", g.base_radius, "m");
     Positive("arm.effector_radius", g.effector_radius, "m");
     Positive("arm.upper_arm", g.upper_arm, "m");
@@ -91,11 +91,11 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
       }
     }
     try {
-      const control::DeltaKinematics kinematics(g);
+      const kinematics::DeltaKinematics kinematics(g);
       if (!kinematics.TryForward(a.q_initial)) {
         Fail("arm.q_initial", a.q_initial.norm(), "a pose the linkage can close (FK fails)");
       }
-    } catch (const control::KinematicsError& e) {
+    } catch (const kinematics::KinematicsError& e) {
       throw std::invalid_argument(std::string("vehicle config: arm.q_initial: ") + e.what());
     }
     const ServoConfig& s = a.servo;

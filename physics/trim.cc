@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "physics/aero_drag.h"
 #include "physics/rotor_model.h"
 
@@ -45,7 +45,7 @@ FrozenVehicle Freeze(const VehicleConfig& config) {
   v.total_mass = v.base_mass;
   Eigen::Vector3d mount_point_B = arm.mount_B;  // where a payload hangs from
   if (arm.enabled) {
-    const control::DeltaKinematics kin(arm.geometry);
+    const kinematics::DeltaKinematics kin(arm.geometry);
     const Eigen::Vector3d p_AE = kin.Forward(arm.q_initial);
     for (int i = 0; i < 3; ++i) {
       const Eigen::Vector3d shoulder = kin.Shoulder(i);

@@ -5,7 +5,7 @@
 #include <optional>
 #include <cmath>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "payloads/payload.h"
 
 namespace deltabench::physics {
@@ -63,7 +63,7 @@ enum class LowerArmModel { kEquivalentRod, kTwoRods };
 struct ArmConfig {
   bool enabled{true};
   LowerArmModel lower_arm_model{LowerArmModel::kEquivalentRod};
-  control::DeltaGeometry geometry;
+  kinematics::DeltaGeometry geometry;
   Eigen::Vector3d mount_B{0.0, 0.0, -0.04};     ///< m, arm base (frame A origin) in B
   double servo_mass{0.021};                     ///< kg each, added to the base body
   double upper_arm_mass{0.008};                 ///< kg each

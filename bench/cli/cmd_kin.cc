@@ -12,8 +12,8 @@
 #include "bench/io/plot.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/scenario.h"
-#include "control/delta_kinematics.h"
-#include "control/delta_workspace.h"
+#include "kinematics/delta_kinematics.h"
+#include "kinematics/delta_workspace.h"
 
 namespace deltabench::bench {
 namespace {
@@ -31,7 +31,7 @@ std::string Row(const Eigen::Vector3d& v, int decimals = 9) {
 
 // Distance [m] from p to the workspace boundary: the smallest bisected distance along 26
 // directions (faces, edges and corners of a cube). An estimate from above, within 1e-5 m.
-double BoundaryDistance(const control::DeltaKinematics& kin, const Eigen::Vector3d& p) {
+double BoundaryDistance(const kinematics::DeltaKinematics& kin, const Eigen::Vector3d& p) {
   double best = 1.0;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
@@ -52,8 +52,8 @@ double BoundaryDistance(const control::DeltaKinematics& kin, const Eigen::Vector
   return best;
 }
 
-void PrintDetails(std::ostream& out, const control::DeltaKinematics& kin, const Eigen::Vector3d& q,
-                  const Eigen::Vector3d& p) {
+void PrintDetails(std::ostream& out, const kinematics::DeltaKinematics& kin,
+                  const Eigen::Vector3d& q, const Eigen::Vector3d& p) {
   out << "# q [rad]:       " << Row(q) << "\n";
   out << "# p_AE [m]:      " << Row(p) << "   (frame A: arm base, axes of the body, z up)\n";
   if (const auto J = kin.TryJacobian(q)) {
@@ -72,14 +72,15 @@ void PrintDetails(std::ostream& out, const control::DeltaKinematics& kin, const 
 }
 
 // The joint-limit reserve of every joint at p_AE, one line each.
-void PrintReserveAt(std::ostream& out, const control::DeltaGeometry& g, const Eigen::Vector3d& p) {
-  const std::optional<Eigen::Vector3d> q = control::UnboundedInverse(g, p);
+void PrintReserveAt(std::ostream& out, const kinematics::DeltaGeometry& g,
+                    const Eigen::Vector3d& p) {
+  const std::optional<Eigen::Vector3d> q = kinematics::UnboundedInverse(g, p);
   if (!q) {
     out << "# at " << Row(p, 4) << " m: out of the arms' reach (no pose, even with the servo "
         << "bounds opened)\n";
     return;
   }
-  const Eigen::Vector3d r = control::JointReserves(g, *q);
+  const Eigen::Vector3d r = kinematics::JointReserves(g, *q);
   const double range = g.q_max - g.q_min;
   out << "# at " << Row(p, 4) << " m: q = " << Row(*q, 4) << " rad; joint-limit margin "
       << Fixed(r.minCoeff() * range, 4) << " rad = " << Fixed(100.0 * r.minCoeff(), 1)
@@ -91,15 +92,15 @@ void PrintReserveAt(std::ostream& out, const control::DeltaGeometry& g, const Ei
   }
 }
 
-int Workspace(std::ostream& out, const control::DeltaGeometry& g, double reserve,
+int Workspace(std::ostream& out, const kinematics::DeltaGeometry& g, double reserve,
               const std::string& at, const std::string& plot) {
   if (!(reserve >= 0.0 && reserve < 0.5)) {
     throw InputError("deltabench kin --reserve " + FormatDouble(reserve) +
                      ": expected a fraction of the joint range in [0, 0.5)");
   }
-  control::WorkspaceScan scan;
+  kinematics::WorkspaceScan scan;
   scan.reserve = reserve;
-  const std::vector<control::WorkspaceRow> rows = control::WorkspaceTable(g, scan);
+  const std::vector<kinematics::WorkspaceRow> rows = kinematics::WorkspaceTable(g, scan);
   out << "# workspace of the delta arm within its joint limits [" << Fixed(g.q_min, 3) << ", "
       << Fixed(g.q_max, 3) << "] rad: for each height z of the platform centre in A, the\n"
       << "# largest radius rho such that every point within rho of the arm's axis is reachable\n"
@@ -109,7 +110,7 @@ int Workspace(std::ostream& out, const control::DeltaGeometry& g, double reserve
   out << "z_m radius_m radius_reserve_m axis_reserve\n";
   double best_z = 0.0;
   double best = -1.0;
-  for (const control::WorkspaceRow& r : rows) {
+  for (const kinematics::WorkspaceRow& r : rows) {
     out << Fixed(r.z, 3) << " " << Fixed(r.radius, 4) << " " << Fixed(r.radius_reserve, 4) << " "
         << Fixed(r.axis_reserve.value_or(std::nan("")), 3) << "\n";
     if (r.radius_reserve > best) {
@@ -141,7 +142,7 @@ int Workspace(std::ostream& out, const control::DeltaGeometry& g, double reserve
     spec.y_label = "lateral radius [m]";
     PlotSeries inside{"within the joint bounds", {}, {}, {}, {}};
     PlotSeries kept{"with " + FormatDouble(100.0 * reserve) + " % reserve", {}, {}, {}, {}};
-    for (const control::WorkspaceRow& r : rows) {
+    for (const kinematics::WorkspaceRow& r : rows) {
       for (PlotSeries* s : {&inside, &kept}) {
         const double y = s == &inside ? r.radius : r.radius_reserve;
         s->x.push_back(r.z);
@@ -203,7 +204,7 @@ int KinCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
 
   const ScenarioConfig config = LoadScenario(config_path, sets);
   if (workspace) return Workspace(out, config.vehicle.arm.geometry, reserve, at, plot);
-  const control::DeltaKinematics kin(config.vehicle.arm.geometry);
+  const kinematics::DeltaKinematics kin(config.vehicle.arm.geometry);
   const std::string option = fk.empty() ? "--ik" : "--fk";
   Eigen::Vector3d in;
   try {
@@ -222,7 +223,7 @@ int KinCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
       out << Row(q) << "\n";
       PrintDetails(out, kin, q, in);
     }
-  } catch (const control::KinematicsError& e) {
+  } catch (const kinematics::KinematicsError& e) {
     throw InputError("deltabench kin " + option + " " + (fk.empty() ? ik : fk) +
                      ": outside the workspace: " + e.what());
   }

@@ -11,10 +11,10 @@
 #include "bench/episode/termination.h"
 #include "bench/io/errors.h"
 #include "common/number_text.h"
-#include "control/delta_kinematics.h"
 #include "control/inner_loop.h"
 #include "control/trajectory.h"
 #include "estimator/estimator_factory.h"
+#include "kinematics/delta_kinematics.h"
 #include "messages/estimator_inputs.h"
 #include "messages/sensor_samples.h"
 #include "physics/aerial_manipulator.h"
@@ -223,7 +223,7 @@ struct Episode::State {
   std::unique_ptr<control::Trajectory> base_traj;
   std::unique_ptr<control::Trajectory> ee_traj;
   bool arm;
-  control::DeltaKinematics kin;
+  kinematics::DeltaKinematics kin;
   std::unique_ptr<wind::EpisodeWind> wind;
   EpisodeStartRecord start;         // the trim (trimmed start)
   physics::VehicleConfig vehicle;   // as built: at the trim attitude when trimmed

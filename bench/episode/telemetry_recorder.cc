@@ -34,7 +34,8 @@ std::vector<std::string> TelemetryRecorder::Columns() {
   return c;
 }
 
-TelemetryRecorder::TelemetryRecorder(const std::string& path, const control::DeltaKinematics& kin)
+TelemetryRecorder::TelemetryRecorder(const std::string& path,
+                                     const kinematics::DeltaKinematics& kin)
     : writer_(path, Columns()), kin_(kin) {}
 
 void TelemetryRecorder::Row(const physics::TruthState& s, const TelemetryInputs& in,

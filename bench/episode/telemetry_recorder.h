@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench/io/csv.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "messages/command.h"
 #include "messages/reference.h"
 #include "messages/state_estimate.h"
@@ -32,7 +32,7 @@ class TelemetryRecorder {
  public:
   /// Creates the temporary of `path` (bench/io/atomic_file.h): the file takes its name,
   /// complete, at Commit(). Throws OutputError when it cannot.
-  TelemetryRecorder(const std::string& path, const control::DeltaKinematics& kin);
+  TelemetryRecorder(const std::string& path, const kinematics::DeltaKinematics& kin);
 
   /// The column names (with units), in order.
   static std::vector<std::string> Columns();
@@ -47,7 +47,7 @@ class TelemetryRecorder {
 
  private:
   CsvWriter writer_;
-  const control::DeltaKinematics& kin_;
+  const kinematics::DeltaKinematics& kin_;
 };
 
 }  // namespace deltabench::bench

@@ -25,7 +25,7 @@ double Tilt(const Eigen::Quaterniond& q_WB) {
 std::optional<Termination> CheckTermination(const physics::TruthState& s, double tilt,
                                             const Eigen::Vector3d& p_ref,
                                             const EpisodeConfig& limits,
-                                            const control::DeltaKinematics* kin) {
+                                            const kinematics::DeltaKinematics* kin) {
   if (!Finite(s)) return Termination{EpisodeStatus::kNonFinite, "state became non-finite" + At(s.t)};
   if (tilt > limits.max_tilt) {
     return Termination{EpisodeStatus::kFlipped,

@@ -7,7 +7,7 @@
 
 #include "bench/episode/metrics.h"
 #include "bench/scenario/scenario_config.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "physics/truth_state.h"
 
 namespace deltabench::bench {
@@ -29,6 +29,6 @@ struct Termination {
 std::optional<Termination> CheckTermination(const physics::TruthState& s, double tilt,
                                             const Eigen::Vector3d& p_ref,
                                             const EpisodeConfig& limits,
-                                            const control::DeltaKinematics* kin);
+                                            const kinematics::DeltaKinematics* kin);
 
 }  // namespace deltabench::bench

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "common/constants.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 namespace deltabench::render {
 
@@ -112,7 +112,7 @@ void SceneBuilder::AddBase(const physics::BodyPose& pose) {
 
   // the delta's static plate and the three servo housings (rigidly part of the base)
   if (!config_.arm.enabled) return;
-  const control::DeltaGeometry& g = config_.arm.geometry;
+  const kinematics::DeltaGeometry& g = config_.arm.geometry;
   const Eigen::Vector3d& mount = config_.arm.mount_B;
   AddPart(Kind::kCylinder, {g.base_radius + 0.012, 0.004, 0.0}, style_.arm_plate,
           at(mount + Eigen::Vector3d(0.0, 0.0, 0.017)), q, 0.3f);
@@ -120,14 +120,14 @@ void SceneBuilder::AddBase(const physics::BodyPose& pose) {
   const double gap = z_arm - 0.015 * k - (mount.z() + 0.019);
   if (gap > 1e-3) {
     for (int i = 0; i < 3; ++i) {
-      const double a = control::DeltaKinematics::Azimuth(i) + kPi / 3.0;
+      const double a = kinematics::DeltaKinematics::Azimuth(i) + kPi / 3.0;
       const Eigen::Vector3d p =
           mount + Eigen::Vector3d(0.03 * std::cos(a), 0.03 * std::sin(a), 0.019 + 0.5 * gap);
       AddPart(Kind::kCylinder, {0.003, gap, 0.0}, style_.motor, at(p), q, 0.5f);
     }
   }
   for (int i = 0; i < 3; ++i) {
-    const double phi = control::DeltaKinematics::Azimuth(i);
+    const double phi = kinematics::DeltaKinematics::Azimuth(i);
     const Eigen::Vector3d radial{std::cos(phi), std::sin(phi), 0.0};
     const Eigen::Vector3d shoulder = mount + g.base_radius * radial;
     const Eigen::Quaterniond q_servo =
@@ -143,7 +143,7 @@ void SceneBuilder::AddBase(const physics::BodyPose& pose) {
 int SceneBuilder::AddVehicle(const std::vector<physics::BodyPose>& poses) {
   using Kind = SceneBody::Kind;
   const physics::ArmConfig& arm = config_.arm;
-  const control::DeltaGeometry& g = arm.geometry;
+  const kinematics::DeltaGeometry& g = arm.geometry;
   const double link_r = std::max(0.5 * arm.link_diameter, 0.0015);
   const double w = arm.parallelogram_width;
   int unknown = 0;
@@ -171,7 +171,7 @@ int SceneBuilder::AddVehicle(const std::vector<physics::BodyPose>& poses) {
       AddPart(Kind::kCylinder, {g.effector_radius + 0.006, thickness, 0.0}, style_.platform,
               pose.p_W, q, 0.35f);
       for (int i = 0; i < 3; ++i) {
-        const double phi = control::DeltaKinematics::Azimuth(i);
+        const double phi = kinematics::DeltaKinematics::Azimuth(i);
         const Eigen::Vector3d radial{std::cos(phi), std::sin(phi), 0.0};
         const Eigen::Quaterniond q_bar =
             q * Eigen::Quaterniond(Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ())) * ZToY();
@@ -308,11 +308,11 @@ std::vector<physics::BodyPose> SceneBuilder::KinematicPoses(const physics::Vehic
   add("base", p_WB, R_WB, config.quad.mass);
   Eigen::Vector3d payload_A = config.payload.com_offset;
   if (arm.enabled) {
-    const control::DeltaKinematics kinematics(arm.geometry);
+    const kinematics::DeltaKinematics kinematics(arm.geometry);
     const Eigen::Vector3d p_AE = kinematics.Forward(q);
     add("platform", to_world(p_AE), R_WB, arm.platform_mass);
     for (int i = 0; i < 3; ++i) {
-      const double phi = control::DeltaKinematics::Azimuth(i);
+      const double phi = kinematics::DeltaKinematics::Azimuth(i);
       const Eigen::Vector3d tangent{-std::sin(phi), std::cos(phi), 0.0};
       const Eigen::Vector3d shoulder = kinematics.Shoulder(i);
       const Eigen::Vector3d elbow = kinematics.Elbow(i, q[i]);

@@ -75,7 +75,7 @@ class SceneBuilder {
   /// Body poses of the vehicle at rest by the closed-form kinematics, with the names and
   /// body frames of physics::AerialManipulator::BodyPoses (base at p_WB [m] with attitude
   /// q_WB, servo angles q [rad]; a payload only if its mass is positive; no arm bodies if
-  /// the arm is disabled). Throws control::KinematicsError if q is outside the workspace.
+  /// the arm is disabled). Throws kinematics::KinematicsError if q is outside the workspace.
   static std::vector<physics::BodyPose> KinematicPoses(const physics::VehicleConfig& config,
                                                        const Eigen::Vector3d& p_WB,
                                                        const Eigen::Quaterniond& q_WB,

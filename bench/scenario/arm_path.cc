@@ -5,8 +5,8 @@
 #include <limits>
 #include <memory>
 
-#include "control/delta_workspace.h"
 #include "control/trajectory.h"
+#include "kinematics/delta_workspace.h"
 
 namespace deltabench::bench {
 namespace {
@@ -34,7 +34,7 @@ ArmPathReserve PlannedPathReserve(const ScenarioConfig& config, double step) {
     worst.reachable = false;
     return worst;
   }
-  const control::DeltaGeometry& g = config.vehicle.arm.geometry;
+  const kinematics::DeltaGeometry& g = config.vehicle.arm.geometry;
   const auto base = control::MakeTrajectory(config.reference.base, "base_trajectory");
   const auto effector = control::MakeTrajectory(config.reference.effector, "effector_trajectory");
   worst.reserve = std::numeric_limits<double>::infinity();
@@ -43,7 +43,7 @@ ArmPathReserve PlannedPathReserve(const ScenarioConfig& config, double step) {
     const double t = std::min(static_cast<double>(k) * step, config.episode.duration);
     const Eigen::Vector3d p = InArm(config, *base, *effector, t);
     ++worst.samples;
-    const std::optional<Eigen::Vector3d> q = control::UnboundedInverse(g, p);
+    const std::optional<Eigen::Vector3d> q = kinematics::UnboundedInverse(g, p);
     if (!q) {
       worst.reachable = false;
       worst.reserve = std::nan("");
@@ -51,7 +51,7 @@ ArmPathReserve PlannedPathReserve(const ScenarioConfig& config, double step) {
       worst.p_AE = p;
       return worst;
     }
-    const Eigen::Vector3d r = control::JointReserves(g, *q);
+    const Eigen::Vector3d r = kinematics::JointReserves(g, *q);
     Eigen::Index joint = 0;
     const double reserve = r.minCoeff(&joint);
     if (reserve < worst.reserve) {

@@ -13,7 +13,7 @@ namespace deltabench::bench {
 
 /// The tightest point of a planned end-effector path.
 struct ArmPathReserve {
-  /// -, the smallest joint-limit reserve over the path (control::JointReserve: the distance
+  /// -, the smallest joint-limit reserve over the path (kinematics::JointReserve: the distance
   /// to the nearest servo bound as a fraction of the joint range); negative outside the
   /// bounds; NaN when some point cannot be reached at all (then `reachable` is false)
   double reserve{0.0};

@@ -8,7 +8,7 @@
 #include "bench/scenario/ini.h"
 #include "bench/scenario/params.h"
 #include "bench/scenario/plugin_library.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "payloads/payload.h"
 #include "physics/config_validation.h"
 
@@ -64,12 +64,12 @@ void ValidateScenario(const ScenarioConfig& config) {
                      ") must be below quad.omega_max (" + FormatDouble(v.quad.omega_max) + ")");
   }
   if (v.arm.enabled) {
-    const control::DeltaGeometry& g = v.arm.geometry;
+    const kinematics::DeltaGeometry& g = v.arm.geometry;
     if (!(g.q_min < g.q_max)) {
       throw InputError("arm.q_min (" + FormatDouble(g.q_min) + ") must be below arm.q_max (" +
                        FormatDouble(g.q_max) + ")");
     }
-    std::optional<control::DeltaKinematics> kin;
+    std::optional<kinematics::DeltaKinematics> kin;
     try {
       kin.emplace(g);
     } catch (const std::invalid_argument& e) {

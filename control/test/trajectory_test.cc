@@ -14,7 +14,7 @@
 
 #include "common/constants.h"
 #include "common/random_stream.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 namespace deltabench::control {
 namespace {
@@ -78,7 +78,8 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 // the default end-effector pose, frame A
 Eigen::Vector3d DefaultEffector() {
-  return DeltaKinematics(DeltaGeometry{}).Forward(Eigen::Vector3d::Constant(0.35));
+  return kinematics::DeltaKinematics(kinematics::DeltaGeometry{})
+      .Forward(Eigen::Vector3d::Constant(0.35));
 }
 
 TEST(TrajectoryTest, HoldIsConstant) {
@@ -218,7 +219,7 @@ TEST(TrajectoryTest, CyclicWaypointsRepeat) {
 // experiment 1 (model.md §7): the end-effector moves at 5 or 10 cm/s with a peak
 // acceleration of about 0.3 g, within the arm's workspace
 TEST(TrajectoryTest, ExperimentOneEffectorMotionFitsTheArm) {
-  const DeltaKinematics kin{DeltaGeometry{}};
+  const kinematics::DeltaKinematics kin{kinematics::DeltaGeometry{}};
   const Eigen::Vector3d c = DefaultEffector();
   TrajectoryConfig config;
   config.type = "waypoints";

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/servo_profile.h"
 #include "physics/test/physics_test_support.h"
@@ -83,7 +83,7 @@ TEST(PhysicsServo, TorqueLimitedUnderLargeInertia) {
 
 TEST(PhysicsServo, SignMatchesKinematics) {
   VehicleConfig config = DefaultConfig(0.2);
-  const control::DeltaKinematics kin(config.arm.geometry);
+  const kinematics::DeltaKinematics kin(config.arm.geometry);
   AerialManipulator sim(config, nullptr);
   sim.EnableGravity(false);
   sim.HoldBase(true);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/random_stream.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "physics/aerial_manipulator.h"
 #include "physics/test/physics_test_support.h"
 
@@ -234,7 +234,7 @@ INSTANTIATE_TEST_SUITE_P(LowerArms, PhysicsTruthLinkage,
 
 TEST(PhysicsTruth, KinematicsConsistentAtRandomPoses) {
   VehicleConfig config = DefaultConfig(0.2);
-  const control::DeltaKinematics kin(config.arm.geometry);
+  const kinematics::DeltaKinematics kin(config.arm.geometry);
   AerialManipulator sim(config, nullptr);
   // built at the closed-form pose: joint readback and platform agree exactly at t = 0
   EXPECT_LT((sim.state().servo_q - config.arm.q_initial).cwiseAbs().maxCoeff(), 1e-9);

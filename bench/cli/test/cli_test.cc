@@ -10,7 +10,7 @@
 
 #include "bench/cli/cli.h"
 #include "bench/io/errors.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "tests/test_support.h"
 
 namespace deltabench::bench {
@@ -53,7 +53,7 @@ TEST(CliTest, UnknownCommandAndOptionExitTwo) {
 TEST(CliTest, KinForwardFirstLineIsTheAnswer) {
   const test::CliResult r = Cli({"kin", "--fk", "0.35,0.35,0.35"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
-  const control::DeltaKinematics kin{control::DeltaGeometry{}};
+  const kinematics::DeltaKinematics kin{kinematics::DeltaGeometry{}};
   const Eigen::Vector3d expected = kin.Forward(Eigen::Vector3d::Constant(0.35));
   EXPECT_LT((FirstLine(r.out) - expected).norm(), 1e-9);
   EXPECT_NE(r.out.find("# Jacobian"), std::string::npos);

@@ -10,7 +10,7 @@
 #include "bench/montecarlo/reproduce.h"
 #include "bench/scenario/arm_path.h"
 #include "bench/scenario/scenario.h"
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 namespace deltabench::bench {
 namespace {
@@ -41,7 +41,7 @@ TEST(ReproduceReachTest, ExperimentThreeStartsTheArmAtItsHoldPoint) {
     if (e.id.rfind("exp3", 0) != 0) continue;
     for (const ExperimentCase& c : e.cases) {
       const ScenarioConfig config = LoadScenario(e.config, c.sets);
-      const control::DeltaKinematics kin(config.vehicle.arm.geometry);
+      const kinematics::DeltaKinematics kin(config.vehicle.arm.geometry);
       const Eigen::Vector3d start = kin.Forward(config.vehicle.arm.q_initial);
       EXPECT_LT((start - PlannedEffectorInArm(config, 0.0)).norm(), 1e-6) << c.label;
     }

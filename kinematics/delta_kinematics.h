@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 
 /// Geometry of a rotary delta arm (model.md §2).
 ///
@@ -106,4 +106,4 @@ class DeltaKinematics {
   DeltaGeometry geometry_;
 };
 
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <iostream>
 
-#include "control/delta_workspace.h"
+#include "kinematics/delta_workspace.h"
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 namespace {
 
 TEST(DeltaWorkspaceTest, ReserveIsTheDistanceToTheNearestBoundOverTheRange) {
@@ -75,4 +75,4 @@ TEST(DeltaWorkspaceTest, TableSpansTheHeightsWhereTheAxisIsInsideTheBounds) {
 }
 
 }  // namespace
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics

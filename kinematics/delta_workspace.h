@@ -4,9 +4,9 @@
 #include <optional>
 #include <vector>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 
 // The delta arm's workspace within its joint limits, with a reserve: how far a pose is from
 // the servo bounds as a fraction of the joint range, and how far the platform can move
@@ -63,4 +63,4 @@ struct WorkspaceScan {
 [[nodiscard]] std::vector<WorkspaceRow> WorkspaceTable(const DeltaGeometry& geometry,
                                                        const WorkspaceScan& scan = {});
 
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics

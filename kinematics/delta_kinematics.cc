@@ -1,4 +1,4 @@
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -22,7 +22,7 @@
 // |det M| and |V_ii| are dimensionless and at most 1. V_ii > 0 is the elbow-out branch
 // (the elbow lies above the shoulder-to-joint line); V_ii = 0 is a stretched or folded arm.
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 namespace {
 
 std::string Num(double v, const char* format = "%.6g") {
@@ -442,4 +442,4 @@ std::string DeltaKinematics::WorkspaceViolation(const Eigen::Vector3d& p_AE) con
   return why;
 }
 
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics

@@ -1,10 +1,10 @@
-#include "control/delta_workspace.h"
+#include "kinematics/delta_workspace.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 namespace {
 
 DeltaGeometry Unbounded(const DeltaGeometry& g) {
@@ -87,4 +87,4 @@ std::vector<WorkspaceRow> WorkspaceTable(const DeltaGeometry& g, const Workspace
   return rows;
 }
 
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics

@@ -1,4 +1,4 @@
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "common/constants.h"
 #include "common/random_stream.h"
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 namespace {
 
 Eigen::Vector3d Radial(int i) {
@@ -389,4 +389,4 @@ TEST(DeltaKinematicsTest, WorkspaceContainsSphereAroundDefaultPose) {
 }
 
 }  // namespace
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics
