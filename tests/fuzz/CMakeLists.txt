@@ -5,9 +5,9 @@
 # What is fuzzed, the rooms that read what a user types (common: numbers as text; io;
 # scenario: the INI reader, --set, events, the parameter table), is compiled with coverage
 # for libFuzzer, AddressSanitizer and UBSan at -O1. The rooms below them that the scenario
-# checks call (wind, payloads, estimator, control, physics: Eigen and Bullet, most of the
-# build time) are compiled plainly at -O0 (the preset's flags), so that the fuzz build costs
-# CI a fraction of a sanitized build of everything.
+# checks call (wind, payloads, kinematics, estimator, control, physics: Eigen and Bullet,
+# most of the build time) are compiled plainly at -O0 (the preset's flags), so that the fuzz
+# build costs CI a fraction of a sanitized build of everything.
 set(DELTABENCH_FUZZ_FLAGS -O1 -gline-tables-only -fsanitize=fuzzer-no-link,address,undefined
   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 foreach(room IN ITEMS common io scenario)
