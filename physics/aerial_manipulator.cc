@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
 #include "physics/aero_drag.h"
 #include "physics/config_validation.h"
 #include "physics/rotor_model.h"
@@ -335,11 +335,11 @@ struct LegPose {
   Eigen::Vector3d com_U;
 };
 
-LegPose LegAtStart(const control::DeltaKinematics& kinematics, int i, double q_i,
+LegPose LegAtStart(const kinematics::DeltaKinematics& kinematics, int i, double q_i,
                    const Eigen::Vector3d& p_AE) {
   LegPose leg;
   leg.i = i;
-  const double phi = control::DeltaKinematics::Azimuth(i);
+  const double phi = kinematics::DeltaKinematics::Azimuth(i);
   leg.radial = Eigen::Vector3d{std::cos(phi), std::sin(phi), 0.0};
   leg.tangent = Eigen::Vector3d{-std::sin(phi), std::cos(phi), 0.0};
   leg.shoulder = kinematics.Shoulder(i);
@@ -434,7 +434,7 @@ struct AerialManipulator::Impl {
   VehicleConfig config;
   wind::WindField* wind;
   RotorModel rotors;
-  std::optional<control::DeltaKinematics> kinematics;
+  std::optional<kinematics::DeltaKinematics> kinematics;
   std::vector<ServoProfile> servos;
 
   double base_mass{0.0};
@@ -653,7 +653,7 @@ void AerialManipulator::Impl::AddGroundAndAnchor() {
 
 Eigen::Vector3d AerialManipulator::Impl::AddArm(const StartPose& start) {
   const ArmConfig& arm = config.arm;
-  const control::DeltaGeometry& g = arm.geometry;
+  const kinematics::DeltaGeometry& g = arm.geometry;
   const Eigen::Vector3d& q0 = arm.q_initial;
   const Eigen::Vector3d p_AE0 = kinematics->Forward(q0);
   const double link_d = arm.link_diameter;
@@ -694,7 +694,7 @@ Eigen::Vector3d AerialManipulator::Impl::AddArm(const StartPose& start) {
 // upper arm's direction in the arm, so that the hinge angle reads -q
 void AerialManipulator::Impl::AddHinge(const LegPose& leg, btRigidBody* upper) {
   const ArmConfig& arm = config.arm;
-  const control::DeltaGeometry& g = arm.geometry;
+  const kinematics::DeltaGeometry& g = arm.geometry;
   Eigen::Matrix3d F_B;
   F_B.col(0) = leg.radial;
   F_B.col(1) = -Eigen::Vector3d::UnitZ();
@@ -1118,7 +1118,7 @@ void AerialManipulator::Impl::UpdateState(const Eigen::Vector3d& v_prev,
 
 // the servos' angles, rates, torques and stops from the hinges
 void AerialManipulator::Impl::UpdateServoState(bool differentiate) {
-  const control::DeltaGeometry& g = config.arm.geometry;
+  const kinematics::DeltaGeometry& g = config.arm.geometry;
   for (std::size_t i = 0; i < 3; ++i) {
     const auto e = static_cast<Eigen::Index>(i);
     btHingeConstraint* h = hinges[i];

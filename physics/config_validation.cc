@@ -30,7 +30,7 @@ void ValidateInertia(const std::string& key, const Eigen::Vector3d& i) {
 
 void ValidateArm(const VehicleConfig& config) {
   const ArmConfig& a = config.arm;
-  const control::DeltaGeometry& g = a.geometry;
+  const kinematics::DeltaGeometry& g = a.geometry;
   const auto q_min = Key([](auto& v) -> auto& { return v.arm.geometry.q_min; });
   const auto q_max = Key([](auto& v) -> auto& { return v.arm.geometry.q_max; });
   if (!(g.q_max > g.q_min)) {
@@ -52,12 +52,12 @@ void ValidateArm(const VehicleConfig& config) {
     }
   }
   try {
-    const control::DeltaKinematics kinematics(g);
+    const kinematics::DeltaKinematics kinematics(g);
     if (!kinematics.TryForward(a.q_initial)) {
       Fail(q_initial + " = " + params::FormatVec3(a.q_initial) +
            " rad: a pose the linkage cannot close (forward kinematics fails)");
     }
-  } catch (const control::KinematicsError& e) {
+  } catch (const kinematics::KinematicsError& e) {
     Fail(q_initial + ": " + e.what());
   }
 }

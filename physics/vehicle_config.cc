@@ -57,7 +57,7 @@ SpecList<ArmConfig> ArmSpecs() {
       params::Boolean<A>("arm.enabled", &A::enabled,
                          "fly with the delta arm (false: a plain quadrotor)"),
   };
-  params::MountAll(&specs, control::DeltaGeometrySpecs(), &A::geometry);
+  params::MountAll(&specs, kinematics::DeltaGeometrySpecs(), &A::geometry);
   const SpecList<A> rest{
       params::Vector3<A>("arm.mount", &A::mount_B, -2.0, 2.0, "m",
                          "arm base (frame A origin) in the body frame"),

@@ -6,21 +6,22 @@
 #include <vector>
 
 #include "bench/io/csv.h"
-#include "control/controller.h"
-#include "control/delta_kinematics.h"
-#include "estimator/state_estimator.h"
+#include "kinematics/delta_kinematics.h"
+#include "messages/command.h"
+#include "messages/reference.h"
+#include "messages/state_estimate.h"
 #include "physics/truth_state.h"
 
 namespace deltabench::bench {
 
 /// What one telemetry row shows besides the truth.
 struct TelemetryInputs {
-  const control::Reference& reference;     ///< of the last control step
+  const messages::Reference& reference;    ///< of the last control step
   const Eigen::Vector3d& p_WE_des;         ///< m, desired end-effector, world
   const Eigen::Vector3d& p_AE_des;         ///< m, the same in frame A (q_cmd solved from it)
   const Eigen::Vector3d& servo_q_measured; ///< rad, encoders as the controller saw them
-  const control::Command& command;         ///< of the last control step
-  const estimator::StateEstimate& estimate;  ///< the flight computer's, now
+  const messages::Command& command;        ///< of the last control step
+  const messages::StateEstimate& estimate;  ///< the flight computer's, now
   bool motor_saturated;
 };
 
@@ -31,7 +32,7 @@ class TelemetryRecorder {
  public:
   /// Creates the temporary of `path` (bench/io/atomic_file.h): the file takes its name,
   /// complete, at Commit(). Throws OutputError when it cannot.
-  TelemetryRecorder(const std::string& path, const control::DeltaKinematics& kin);
+  TelemetryRecorder(const std::string& path, const kinematics::DeltaKinematics& kin);
 
   /// The column names (with units), in order.
   static std::vector<std::string> Columns();
@@ -46,7 +47,7 @@ class TelemetryRecorder {
 
  private:
   CsvWriter writer_;
-  const control::DeltaKinematics& kin_;
+  const kinematics::DeltaKinematics& kin_;
 };
 
 }  // namespace deltabench::bench

@@ -34,7 +34,7 @@ void RegisterReferences(ParamTable* t) {
                 control::TrajectorySpecs("effector_trajectory",
                                          "end-effector (frame given by effector_trajectory.frame)"),
                 [](auto& c) -> auto& { return c.reference.effector; });
-  using Frame = control::Reference::EffectorFrame;
+  using Frame = messages::Reference::EffectorFrame;
   t->Add(keys::Choice<Frame>("effector_trajectory.frame",
                              [](auto& c) -> auto& { return c.reference.effector_frame; },
                              {{"arm", Frame::kArm}, {"world", Frame::kWorld}},

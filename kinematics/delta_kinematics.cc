@@ -1,4 +1,6 @@
-#include "control/delta_kinematics.h"
+#include "kinematics/delta_kinematics.h"
+
+#include "kinematics/delta_geometry_spec.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -22,7 +24,7 @@
 // |det M| and |V_ii| are dimensionless and at most 1. V_ii > 0 is the elbow-out branch
 // (the elbow lies above the shoulder-to-joint line); V_ii = 0 is a stretched or folded arm.
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 namespace {
 
 std::string Num(double v, const char* format = "%.6g") {
@@ -268,27 +270,17 @@ void Require(bool ok, const std::string& what) {
 
 DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geometry) {
   const DeltaGeometry& g = geometry_;
-  Require(std::isfinite(g.base_radius) && g.base_radius > 0.0,
-          "arm.base_radius must be > 0 m (got " + Num(g.base_radius) + ")");
-  Require(std::isfinite(g.effector_radius) && g.effector_radius >= 0.0,
-          "arm.effector_radius must be >= 0 m (got " + Num(g.effector_radius) + ")");
-  Require(std::isfinite(g.upper_arm) && g.upper_arm > 0.0,
-          "arm.upper_arm must be > 0 m (got " + Num(g.upper_arm) + ")");
-  Require(std::isfinite(g.lower_arm) && g.lower_arm > 0.0,
-          "arm.lower_arm must be > 0 m (got " + Num(g.lower_arm) + ")");
+  const params::SpecList<DeltaGeometry>& specs = DeltaGeometrySpecs();
+  params::Check(g, specs);  // each key in its range
+  const auto key = [&specs](auto field) { return params::KeyOf(specs, field); };
   Require(g.effector_radius < g.base_radius + g.upper_arm + g.lower_arm,
-          "arm.effector_radius (" + Num(g.effector_radius) +
-              " m) must be below arm.base_radius + arm.upper_arm + arm.lower_arm (" +
+          key(&DeltaGeometry::effector_radius) + " (" + Num(g.effector_radius) +
+              " m) must be below " + key(&DeltaGeometry::base_radius) + " + " +
+              key(&DeltaGeometry::upper_arm) + " + " + key(&DeltaGeometry::lower_arm) + " (" +
               Num(g.base_radius + g.upper_arm + g.lower_arm) + " m)");
-  Require(
-      std::isfinite(g.q_min) && std::isfinite(g.q_max) && g.q_min < g.q_max,
-      "arm.q_min (" + Num(g.q_min) + " rad) must be below arm.q_max (" + Num(g.q_max) + " rad)");
-  Require(g.q_min >= -kPi && g.q_max <= kPi,
-          "arm.q_min and arm.q_max must lie in [-pi, pi] rad (got [" + Num(g.q_min) + ", " +
-              Num(g.q_max) + "])");
-  Require(std::isfinite(g.singularity_tolerance) && g.singularity_tolerance > 0.0 &&
-              g.singularity_tolerance < 1.0,
-          "arm.singularity_tolerance must be in (0, 1) (got " + Num(g.singularity_tolerance) + ")");
+  Require(g.q_min < g.q_max, key(&DeltaGeometry::q_min) + " (" + Num(g.q_min) +
+                                 " rad) must be below " + key(&DeltaGeometry::q_max) + " (" +
+                                 Num(g.q_max) + " rad)");
   // the symmetric pose (platform on the z axis, equal q) must close for some q in the
   // bounds: |R - r + L_u cos q| <= L_l, with cos q over [q_min, q_max]
   const double c_hi =
@@ -299,9 +291,10 @@ DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geom
   const double hi = offset + g.upper_arm * c_hi;
   const double min_gap = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
   Require(min_gap <= g.lower_arm,
-          "no arm can close: arm.lower_arm (" + Num(g.lower_arm) +
+          "no arm can close: " + key(&DeltaGeometry::lower_arm) + " (" + Num(g.lower_arm) +
               " m) is shorter than the smallest horizontal elbow-to-joint distance " +
-              Num(min_gap) + " m over [arm.q_min, arm.q_max]");
+              Num(min_gap) + " m over [" + key(&DeltaGeometry::q_min) + ", " +
+              key(&DeltaGeometry::q_max) + "]");
 }
 
 double DeltaKinematics::Azimuth(int i) {
@@ -442,4 +435,4 @@ std::string DeltaKinematics::WorkspaceViolation(const Eigen::Vector3d& p_AE) con
   return why;
 }
 
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics

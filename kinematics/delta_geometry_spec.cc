@@ -1,8 +1,8 @@
-#include "control/delta_geometry_spec.h"
+#include "kinematics/delta_geometry_spec.h"
 
 #include <cmath>
 
-namespace deltabench::control {
+namespace deltabench::kinematics {
 
 const params::SpecList<DeltaGeometry>& DeltaGeometrySpecs() {
   using G = DeltaGeometry;
@@ -24,4 +24,4 @@ const params::SpecList<DeltaGeometry>& DeltaGeometrySpecs() {
   return specs;
 }
 
-}  // namespace deltabench::control
+}  // namespace deltabench::kinematics
