@@ -23,8 +23,7 @@ void ValidateInertia(const std::string& key, const Eigen::Vector3d& i) {
   const double tol = 1e-12 * i.sum();
   if (i.x() + i.y() < i.z() - tol || i.y() + i.z() < i.x() - tol || i.x() + i.z() < i.y() - tol) {
     Fail(key + " = " + params::FormatVec3(i) +
-         " breaks the triangle inequality (each moment must be at most the sum of the other "
-         "two)");
+         ": expected each moment at most the sum of the other two (the triangle inequality)");
   }
 }
 
@@ -34,12 +33,12 @@ void ValidateArm(const VehicleConfig& config) {
   const auto q_min = Key([](auto& v) -> auto& { return v.arm.geometry.q_min; });
   const auto q_max = Key([](auto& v) -> auto& { return v.arm.geometry.q_max; });
   if (!(g.q_max > g.q_min)) {
-    Fail(q_max + " = " + FormatDouble(g.q_max) + " rad must be above " + q_min + " = " +
+    Fail(q_max + " = " + FormatDouble(g.q_max) + " rad: expected above " + q_min + " = " +
          FormatDouble(g.q_min) + " rad");
   }
   if (!(a.parallelogram_width < 2.0 * g.effector_radius * std::sqrt(3.0))) {
     Fail(Key([](auto& v) -> auto& { return v.arm.parallelogram_width; }) + " = " +
-         FormatDouble(a.parallelogram_width) + " m must be below sqrt(3) * 2 * " +
+         FormatDouble(a.parallelogram_width) + " m: expected below sqrt(3) * 2 * " +
          Key([](auto& v) -> auto& { return v.arm.geometry.effector_radius; }) +
          " (rods of neighbouring arms must not cross)");
   }
@@ -47,15 +46,16 @@ void ValidateArm(const VehicleConfig& config) {
   for (int k = 0; k < 3; ++k) {
     const double qk = a.q_initial[k];
     if (!(qk >= g.q_min && qk <= g.q_max)) {
-      Fail(q_initial + " = " + params::FormatVec3(a.q_initial) + " rad: servo " +
-           std::to_string(k) + " is outside [" + q_min + ", " + q_max + "]");
+      Fail(q_initial + " = " + params::FormatVec3(a.q_initial) + " rad: expected each angle in [" +
+           q_min + ", " + q_max + "] = [" + FormatDouble(g.q_min) + ", " + FormatDouble(g.q_max) +
+           "] rad (servo " + std::to_string(k) + " is not)");
     }
   }
   try {
     const kinematics::DeltaKinematics kinematics(g);
     if (!kinematics.TryForward(a.q_initial)) {
       Fail(q_initial + " = " + params::FormatVec3(a.q_initial) +
-           " rad: a pose the linkage cannot close (forward kinematics fails)");
+           " rad: expected a pose the linkage can close (forward kinematics fails)");
     }
   } catch (const kinematics::KinematicsError& e) {
     Fail(q_initial + ": " + e.what());
@@ -69,7 +69,7 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
   const QuadrotorConfig& q = config.quad;
   if (!(q.omega_max > q.omega_min)) {
     Fail(Key([](auto& v) -> auto& { return v.quad.omega_max; }) + " = " +
-         FormatDouble(q.omega_max) + " rad/s must be above " +
+         FormatDouble(q.omega_max) + " rad/s: expected above " +
          Key([](auto& v) -> auto& { return v.quad.omega_min; }) + " = " +
          FormatDouble(q.omega_min) + " rad/s");
   }

@@ -398,17 +398,17 @@ TEST(TrajectoryTest, BadConfigsNameTheField) {
          circle(c);
          c.speed = 0;
        },
-       "trajectory.speed must be > 0"},
+       "trajectory.speed or trajectory.period must be > 0"},
       {[&](TrajectoryConfig& c) {
          circle(c);
          c.speed = -1;
        },
-       "trajectory.speed must be > 0"},
+       "key 'trajectory.speed' value '-1'"},
       {[&](TrajectoryConfig& c) {
          circle(c);
          c.period = -2;
        },
-       "trajectory.period must be > 0"},
+       "key 'trajectory.period' value '-2'"},
       {[&](TrajectoryConfig& c) {
          circle(c);
          c.period = 3;
@@ -439,17 +439,17 @@ TEST(TrajectoryTest, BadConfigsNameTheField) {
          waypoints(c);
          c.waypoints[1].x() = std::nan("");
        },
-       "trajectory.waypoints[1]"},
+       "key 'trajectory.waypoints' value '0,0,0; nan,0,0'"},
       {[&](TrajectoryConfig& c) {
          waypoints(c);
          c.v_max = 0;
        },
-       "trajectory.v_max must be > 0"},
+       "key 'trajectory.v_max' value '0'"},
       {[&](TrajectoryConfig& c) {
          waypoints(c);
          c.a_max = -1;
        },
-       "trajectory.a_max must be > 0"},
+       "key 'trajectory.a_max' value '-1'"},
       {[&](TrajectoryConfig& c) {
          waypoints(c);
          c.j_max = -1;

@@ -78,8 +78,12 @@ TEST(EstimatorConfigTest, BadValuesNameTheirField) {
     EstimatorConfig config;
     bad.change(&config);
     const std::string message = ErrorOf(config);
-    EXPECT_EQ(message.rfind(std::string(bad.key) + ":", 0), 0u)
-        << "expected a message starting with " << bad.key << ", got '" << message << "'";
+    // a key's message names the key; the fields no key sets (rates, gravity) are named as
+    // the struct's
+    const std::string field = std::string(bad.key).substr(std::string("estimator.").size());
+    EXPECT_TRUE(message.find(bad.key) != std::string::npos ||
+                message.rfind("EstimatorConfig: " + field + " = ", 0) == 0)
+        << "expected a message naming " << bad.key << ", got '" << message << "'";
     // the factory and the constructors check as well
     EXPECT_THROW(MakeStateEstimator("ekf", config), std::invalid_argument) << bad.key;
     EXPECT_THROW(MakeStateEstimator("raw", config), std::invalid_argument) << bad.key;

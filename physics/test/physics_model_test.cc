@@ -170,7 +170,7 @@ TEST(PhysicsConfig, RejectsBadValuesNamingTheField) {
       {"quad.inertia",
        [](VehicleConfig& c) { c.quad.inertia_diag = Eigen::Vector3d(0.01, 0.01, 0.05); }},
       {"world.dt", [](VehicleConfig& c) { c.world.dt = 0.0; }},
-      {"arm.q_initial.0",
+      {"arm.q_initial",
        [](VehicleConfig& c) { c.arm.q_initial = Eigen::Vector3d(2.0, 0.3, 0.3); }},
       {"servo.torque_limit", [](VehicleConfig& c) { c.arm.servo.torque_limit = 0.0; }},
       {"arm.parallelogram_width", [](VehicleConfig& c) { c.arm.parallelogram_width = 0.0; }},

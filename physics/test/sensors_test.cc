@@ -614,14 +614,15 @@ TEST(SensorsTest, BadConfigNamesTheField) {
       {"imu.accel_bias_random_walk",
        [](SensorConfig* c) { c->imu.accel_bias_random_walk = -1e-3; }},
       {"imu.gyro_bias_initial", [](SensorConfig* c) { c->imu.gyro_bias_initial_std = -1.0; }},
-      {"imu.gravity", [](SensorConfig* c) { c->imu.gravity = -9.81; }},
+      {"Imu: gravity", [](SensorConfig* c) { c->imu.gravity = -9.81; }},
       {"mocap.latency", [](SensorConfig* c) { c->mocap.latency = -0.01; }},
       {"mocap.position_noise", [](SensorConfig* c) { c->mocap.position_noise_std = -1.0; }},
       {"mocap.attitude_noise", [](SensorConfig* c) { c->mocap.attitude_noise_std = INFINITY; }},
       {"mocap.velocity_cutoff", [](SensorConfig* c) { c->mocap.velocity_cutoff_hz = -5.0; }},
-      {"encoders.counts_per_turn", [](SensorConfig* c) { c->encoders.counts_per_turn = 0; }},
-      {"encoders.velocity_unit", [](SensorConfig* c) { c->encoders.velocity_unit = 0.0; }},
-      {"encoders.position_noise_std",
+      // the encoder fields no key sets are named as the model's
+      {"ServoEncoders: counts_per_turn", [](SensorConfig* c) { c->encoders.counts_per_turn = 0; }},
+      {"ServoEncoders: velocity_unit", [](SensorConfig* c) { c->encoders.velocity_unit = 0.0; }},
+      {"ServoEncoders: position_noise_std",
        [](SensorConfig* c) { c->encoders.position_noise_std = -1.0; }},
   };
   for (const Case& test_case : cases) {

@@ -58,14 +58,13 @@ TEST(WindConfig, UnknownNamesAreNamedWithTheChoices) {
     ParseTurbulenceModel("x");
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "wind.turbulence: unknown model 'x' (expected none, dryden, von_karman)");
+    EXPECT_STREQ(e.what(), "unknown turbulence model 'x' (expected none, dryden, von_karman)");
   }
   try {
     ParseShearModel("cubic");
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "wind.mean: unknown shear 'cubic' (expected none, log, power)");
+    EXPECT_STREQ(e.what(), "unknown shear 'cubic' (expected none, log, power)");
   }
   EXPECT_THROW(ParseTurbulenceForm("1797"), std::invalid_argument);
   EXPECT_THROW(ParseTurbulenceIntensity("strong"), std::invalid_argument);
@@ -80,7 +79,8 @@ TEST(WindConfig, ValidateNamesTheBadField) {
 
   WindConfig c;
   c.mean.speed = -1.0;
-  EXPECT_EQ(ErrorOf(c), "wind.speed: -1 m/s must be >= 0");
+  EXPECT_EQ(ErrorOf(c),
+            "key 'wind.speed' value '-1': expected a number in [0, 100] [m/s] (out of range)");
   c = WindConfig{};
   c.mean.shear = ShearModel::kLog;
   c.mean.roughness_length = 1.0;
@@ -94,20 +94,25 @@ TEST(WindConfig, ValidateNamesTheBadField) {
 
   c = Dryden();
   c.turbulence.v_min = 0.0;
-  EXPECT_EQ(ErrorOf(c), "wind.v_min: 0 m/s must be > 0");
+  EXPECT_EQ(ErrorOf(c),
+            "key 'wind.v_min' value '0': expected a number in [0.01, 50] [m/s] (out of range)");
   c = Dryden();
-  c.turbulence.height = 400.0;
-  EXPECT_NE(ErrorOf(c).find("wind.turbulence_height: 400 m is above"), std::string::npos);
-  c.turbulence.intensity = TurbulenceIntensity::kDirect;  // direct: any height
+  c.turbulence.height = 400.0;  // above the low-altitude model's 1000 ft, whatever the level
+  EXPECT_EQ(ErrorOf(c), "key 'wind.turbulence_height' value '400': expected a number in [0.1, "
+                        "304.8] [m] (out of range)");
+  c.turbulence.intensity = TurbulenceIntensity::kDirect;
+  EXPECT_NE(ErrorOf(c).find("key 'wind.turbulence_height'"), std::string::npos);
+  c.turbulence.height = 5.0;
   EXPECT_EQ(ErrorOf(c), "");
   c.turbulence.sigma.y() = -0.1;
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence_sigma.v: -0.1 m/s must be >= 0");
+  EXPECT_EQ(ErrorOf(c), "key 'wind.turbulence_sigma' value '1,-0.1,1': expected three "
+                        "comma-separated numbers x,y,z, each in [0, 50] [m/s] (out of range)");
   c.turbulence.sigma.y() = 0.1;
   c.turbulence.length.z() = 0.0;
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence_length.w: 0 m must be > 0");
+  EXPECT_NE(ErrorOf(c).find("key 'wind.turbulence_length' value '20,20,0'"), std::string::npos);
   c = Dryden();
   c.turbulence.model = static_cast<TurbulenceModel>(7);
-  EXPECT_EQ(ErrorOf(c), "wind.turbulence_model: invalid model invalid(7)");
+  EXPECT_EQ(ErrorOf(c), "wind: invalid turbulence model invalid(7)");
   c = Dryden();
   c.turbulence.intensity = TurbulenceIntensity::kW20;
   c.turbulence.w20 = -3.0;
@@ -119,7 +124,9 @@ TEST(WindConfig, ValidateNamesTheBadField) {
   c = WindConfig{};
   c.gusts.scheduled.resize(2);
   c.gusts.scheduled[1].rise = -1.0;
-  EXPECT_EQ(ErrorOf(c), "wind.gusts (gust 2) rise: -1 s must be >= 0");
+  EXPECT_EQ(ErrorOf(c), "key 'wind.gusts' value '0,0,0,0,1,0,1; 0,0,0,0,-1,0,1': expected gusts "
+                        "'start,ax,ay,az,rise,hold,fall; ...' (7 numbers each, times >= 0) "
+                        "(negative time)");
   c = WindConfig{};
   c.gusts.random.rate = 0.1;
   EXPECT_EQ(ErrorOf(c), "");

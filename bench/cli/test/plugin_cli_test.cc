@@ -78,8 +78,8 @@ TEST(PluginCliTest, ReferenceMethodKeysAreCheckedNamingTheKey) {
   const CliResult bad =
       Cli({"run", "configs/vehicle.ini", "--set", "reference_method.ndob_cutoff_hz=60"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("reference_method.ndob_cutoff_hz = 60, expected in (0, "
-                         "controller.outer_loop_rate / 2) Hz"),
+  EXPECT_NE(bad.err.find("reference_method.ndob_cutoff_hz = 60 Hz must be below 0.5 x "
+                         "controller.outer_loop_rate = 50 Hz"),
             std::string::npos)
       << bad.err;
   const CliResult choice =

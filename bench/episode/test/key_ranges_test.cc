@@ -148,10 +148,10 @@ TEST_P(KeyRanges, EveryValueInsideARangeIsAcceptedOrRejectedNamingTheKeys) {
         continue;
       }
       ++crossed;
-      // a check across keys: it names the other key (a message naming only this key would be
-      // a second range for it, written in a module)
+      // a check across keys: it names another key (a message calling this key's value out of
+      // a range would be a second range for it, written in a module)
       EXPECT_TRUE(NamesAnotherKey(error, p.key)) << set << ": " << error;
-      EXPECT_EQ(error.find(" expected a number in"), std::string::npos)
+      EXPECT_EQ(error.find("key '" + p.key + "' value"), std::string::npos)
           << set << " is inside " << r.Text() << " but was rejected as out of range: " << error;
     }
   }

@@ -48,7 +48,7 @@ inline const std::vector<BadCase>& BadConfigCases() {
       BadCase{"missing_include", "include = nowhere.ini\n",
               "$F:1: included file 'nowhere.ini' not found"},
       BadCase{"bounds_order", "[arm]\nq_min = 1.0\nq_max = 0.5\n",
-              "arm.q_min (1) must be below arm.q_max (0.5)"},
+              "arm.q_max = 0.5 rad: expected above arm.q_min = 1 rad"},
       BadCase{"arm_does_not_close", "[arm]\nlower_arm = 0.01\n",
               "arm geometry: no arm can close: arm.lower_arm (0.01 m) is shorter than the "
               "smallest horizontal elbow-to-joint distance 0.0599967 m over [arm.q_min, "
