@@ -249,18 +249,32 @@ Spec<C> Base(std::string key, const F& field, std::string unit, std::string help
 }
 }  // namespace detail
 
+namespace detail {
+// a value read from text and checked against `range` (`read(text, range)` throws when it is
+// not acceptable), written back by `write`
+template <typename C, typename F, typename Read, typename Write>
+Spec<C> Ranged(std::string key, F field, Range range, std::string unit, std::string help,
+               const std::string& what, Read read, Write write) {
+  Spec<C> p = Base<C>(std::move(key), field, std::move(unit), std::move(help),
+                      what + " " + range.Text());
+  p.range = range;
+  p.parse = [field, range, read](C& c, const std::string& s) { Field(field, c) = read(s, range); };
+  p.format = [field, write](const C& c) { return write(Field(field, c)); };
+  return p;
+}
+}  // namespace detail
+
 /// A number in `range`.
 template <typename C, typename F>
 Spec<C> Number(std::string key, F field, Range range, std::string unit, std::string help) {
-  Spec<C> p = detail::Base<C>(std::move(key), field, std::move(unit), std::move(help),
-                              "a number in " + range.Text());
-  p.range = range;
-  p.parse = [field, range](C& c, const std::string& s) {
-    const double v = ParseNumber(s);
-    if (!range.Contains(v)) throw std::invalid_argument("out of range");
-    Field(field, c) = v;
-  };
-  p.format = [field](const C& c) { return FormatDouble(Field(field, c)); };
+  Spec<C> p = detail::Ranged<C>(
+      std::move(key), field, range, std::move(unit), std::move(help), "a number in",
+      [](const std::string& s, const Range& r) {
+        const double v = ParseNumber(s);
+        if (!r.Contains(v)) throw std::invalid_argument("out of range");
+        return v;
+      },
+      [](double v) { return FormatDouble(v); });
   p.scalar = [field](C& c) -> double* { return &Field(field, c); };
   return p;
 }
@@ -293,6 +307,33 @@ Spec<C> OrWord(Spec<C> spec, const std::string& word) {
     return v == "nan" || v == "-nan" ? word : v;
   };
   return spec;
+}
+
+/// One number key of a table written as data (a run of number keys of one struct).
+template <typename C>
+struct NumberRow {
+  const char* key;
+  double C::*field;
+  Range range;
+  const char* unit;
+  const char* help;
+};
+
+/// The rows as Number entries, appended to `specs`: the key is `prefix` + the row's, the
+/// help `scope(row's key)` + the row's.
+template <typename C, std::size_t N, typename Scope>
+void AddNumbers(SpecList<C>* specs, const std::string& prefix, const NumberRow<C> (&rows)[N],
+                Scope scope) {
+  for (const NumberRow<C>& row : rows) {
+    specs->push_back(Number<C>(prefix + row.key, row.field, row.range, row.unit,
+                               scope(std::string(row.key)) + row.help));
+  }
+}
+
+/// The rows as Number entries, keys and help as written.
+template <typename C, std::size_t N>
+void AddNumbers(SpecList<C>* specs, const NumberRow<C> (&rows)[N]) {
+  AddNumbers(specs, "", rows, [](const std::string&) { return std::string(); });
 }
 
 /// An integer in [lo, hi], into a field of any integer type.
@@ -343,18 +384,17 @@ Spec<C> Boolean(std::string key, F field, std::string help) {
 /// Three numbers x,y,z, each in `range`.
 template <typename C, typename F>
 Spec<C> Vector3(std::string key, F field, Range range, std::string unit, std::string help) {
-  Spec<C> p = detail::Base<C>(std::move(key), field, std::move(unit), std::move(help),
-                              "three comma-separated numbers x,y,z, each in " + range.Text());
-  p.range = range;
-  p.parse = [field, range](C& c, const std::string& s) {
-    const Eigen::Vector3d v = ParseVec3(s);
-    for (int k = 0; k < 3; ++k) {
-      if (!range.Contains(v(k))) throw std::invalid_argument("out of range");
-    }
-    Field(field, c) = v;
-  };
-  p.format = [field](const C& c) { return FormatVec3(Field(field, c)); };
-  return p;
+  return detail::Ranged<C>(
+      std::move(key), field, range, std::move(unit), std::move(help),
+      "three comma-separated numbers x,y,z, each in",
+      [](const std::string& s, const Range& r) {
+        const Eigen::Vector3d v = ParseVec3(s);
+        for (int k = 0; k < 3; ++k) {
+          if (!r.Contains(v(k))) throw std::invalid_argument("out of range");
+        }
+        return v;
+      },
+      [](const Eigen::Vector3d& v) { return FormatVec3(v); });
 }
 
 /// Three numbers, each in the closed range [lo, hi].

@@ -13,25 +13,8 @@ using params::Above;
 using params::Range;
 using params::SpecList;
 
-/// One key of a double field (a table row of the lists below).
-template <typename Sub>
-struct NumberRow {
-  const char* key;
-  double Sub::*field;
-  Range range;
-  const char* unit;
-  const char* help;
-};
-
-/// `prefix` + key for each row; the help is `scope(key)` + the row's help.
-template <typename Sub, std::size_t N, typename Scope>
-void AddNumbers(SpecList<Sub>* specs, const std::string& prefix, const NumberRow<Sub> (&rows)[N],
-                Scope scope) {
-  for (const NumberRow<Sub>& row : rows) {
-    specs->push_back(params::Number<Sub>(prefix + row.key, row.field, row.range, row.unit,
-                                         scope(std::string(row.key)) + row.help));
-  }
-}
+using params::AddNumbers;
+using params::NumberRow;
 
 SpecList<HoverThrustEstimatorConfig> BuildHoverThrustEstimatorSpecs() {
   using H = HoverThrustEstimatorConfig;

@@ -87,78 +87,86 @@ params::Spec<GustConfig> ScheduledGustsSpec() {
 
 SpecList<MeanWindConfig> BuildMeanWindSpecs() {
   using M = MeanWindConfig;
-  return {
-      params::Number<M>("wind.speed", &M::speed, 0.0, 100.0, "m/s",
-                        "mean wind speed at wind.reference_height"),
-      params::Number<M>("wind.reference_height", &M::reference_height, 0.1, 1000.0, "m",
-                        "height of wind.speed (default 20 ft = 6.096 m: the W20)"),
-      params::Number<M>("wind.direction", &M::direction_deg, -360.0, 360.0, "deg",
-                        "azimuth the wind blows toward, counter-clockwise from east (x)"),
-      EnumKey<M>("wind.shear", &M::shear, kShear,
-                 "wind shear with height: none, MIL-F-8785C log law, or power law"),
-      params::Number<M>("wind.roughness", &M::roughness_length, 1e-4, 0.9, "m",
-                        "log-law roughness z0 (0.0457 m = 0.15 ft, terminal phases)"),
-      params::Number<M>("wind.power_exponent", &M::power_exponent, 0.01, 1.0, "",
-                        "power-law exponent"),
+  static const params::NumberRow<M> wind[] = {
+      {"wind.speed", &M::speed, {0.0, 100.0}, "m/s", "mean wind speed at wind.reference_height"},
+      {"wind.reference_height", &M::reference_height, {0.1, 1000.0}, "m",
+       "height of wind.speed (default 20 ft = 6.096 m: the W20)"},
+      {"wind.direction", &M::direction_deg, {-360.0, 360.0}, "deg",
+       "azimuth the wind blows toward, counter-clockwise from east (x)"},
   };
+  static const params::NumberRow<M> shear[] = {
+      {"wind.roughness", &M::roughness_length, {1e-4, 0.9}, "m",
+       "log-law roughness z0 (0.0457 m = 0.15 ft, terminal phases)"},
+      {"wind.power_exponent", &M::power_exponent, {0.01, 1.0}, "", "power-law exponent"},
+  };
+  SpecList<M> specs;
+  params::AddNumbers(&specs, wind);
+  specs.push_back(EnumKey<M>("wind.shear", &M::shear, kShear,
+                             "wind shear with height: none, MIL-F-8785C log law, or power law"));
+  params::AddNumbers(&specs, shear);
+  return specs;
 }
 
 SpecList<TurbulenceConfig> BuildTurbulenceSpecs() {
   using T = TurbulenceConfig;
-  return {
-      EnumKey<T>("wind.turbulence_form", &T::form, kForm,
-                 "specification the spectra and scale lengths follow"),
-      params::Number<T>("wind.turbulence_w20", &T::w20, 0.0, 100.0, "m/s",
-                        "W20 for wind.turbulence = w20"),
-      params::Number<T>("wind.turbulence_height", &T::height, 0.1, 304.8, "m",
-                        "height the low-altitude intensities and scale lengths are evaluated at"),
-      params::Vector3<T>("wind.turbulence_sigma", &T::sigma, 0.0, 50.0, "m/s",
-                         "sigma_u,v,w for wind.turbulence = direct"),
-      params::Vector3<T>(
-          "wind.turbulence_length", &T::length, 0.01, 1e4, "m",
-          "L_u,v,w for wind.turbulence = direct (in wind.turbulence_form's convention)"),
-      params::Number<T>("wind.v_min", &T::v_min, 0.01, 50.0, "m/s",
-                        "lower bound of the convection speed"),
-      EnumKey<T>("wind.v_eff", &T::v_eff, kConvection,
-                 "frozen field convected at the mean wind (same series for every controller) or "
-                 "at the vehicle's air-relative speed"),
-      params::Number<T>("wind.history", &T::history, 0.1, 1e4, "m",
-                        "length of frozen field kept downstream of the vehicle"),
+  static const params::NumberRow<T> level[] = {
+      {"wind.turbulence_w20", &T::w20, {0.0, 100.0}, "m/s", "W20 for wind.turbulence = w20"},
+      {"wind.turbulence_height", &T::height, {0.1, 304.8}, "m",
+       "height the low-altitude intensities and scale lengths are evaluated at"},
   };
+  SpecList<T> specs{EnumKey<T>("wind.turbulence_form", &T::form, kForm,
+                               "specification the spectra and scale lengths follow")};
+  params::AddNumbers(&specs, level);
+  specs.push_back(params::Vector3<T>("wind.turbulence_sigma", &T::sigma, 0.0, 50.0, "m/s",
+                                     "sigma_u,v,w for wind.turbulence = direct"));
+  specs.push_back(params::Vector3<T>(
+      "wind.turbulence_length", &T::length, 0.01, 1e4, "m",
+      "L_u,v,w for wind.turbulence = direct (in wind.turbulence_form's convention)"));
+  specs.push_back(params::Number<T>("wind.v_min", &T::v_min, 0.01, 50.0, "m/s",
+                                    "lower bound of the convection speed"));
+  specs.push_back(EnumKey<T>("wind.v_eff", &T::v_eff, kConvection,
+                             "frozen field convected at the mean wind (same series for every "
+                             "controller) or at the vehicle's air-relative speed"));
+  specs.push_back(params::Number<T>("wind.history", &T::history, 0.1, 1e4, "m",
+                                    "length of frozen field kept downstream of the vehicle"));
+  return specs;
 }
 
 SpecList<GustConfig> BuildGustSpecs() {
   using R = RandomGustConfig;
-  SpecList<R> random{
-      params::Number<R>("wind.gust_rate", &R::rate, 0.0, 100.0, "1/s",
-                        "mean arrival rate of random gusts (Poisson; 0: none)"),
-      params::Number<R>("wind.gust_begin", &R::begin, 0.0, 1e6, "s",
-                        "first time a random gust may start"),
-      EnumKey<R>("wind.gust_amplitude", &R::amplitude_distribution, kAmplitude,
-                 "distribution of random gust amplitudes"),
-      params::Number<R>("wind.gust_amplitude_min", &R::amplitude_min, 0.0, 100.0, "m/s",
-                        "uniform amplitude lower bound"),
-      params::Number<R>("wind.gust_amplitude_max", &R::amplitude_max, 0.0, 100.0, "m/s",
-                        "uniform amplitude upper bound"),
-      params::Number<R>("wind.gust_amplitude_mean", &R::amplitude_mean, -100.0, 100.0, "m/s",
-                        "normal amplitude mean"),
-      params::Number<R>("wind.gust_amplitude_std", &R::amplitude_std, 0.0, 100.0, "m/s",
-                        "normal amplitude standard deviation"),
-      EnumKey<R>("wind.gust_direction", &R::direction, kDirection,
-                 "azimuth of random gusts: uniform, or normal around the mean wind"),
-      params::Number<R>("wind.gust_direction_spread", &R::direction_spread_deg, 0.0, 180.0, "deg",
-                        "std of the azimuth for around_mean"),
-      params::Number<R>("wind.gust_rise_min", &R::rise_min, 0.0, 100.0, "s",
-                        "random gust rise time, lower bound"),
-      params::Number<R>("wind.gust_rise_max", &R::rise_max, 0.0, 100.0, "s",
-                        "random gust rise time, upper bound"),
-      params::Number<R>("wind.gust_hold_max", &R::hold_max, 0.0, 100.0, "s",
-                        "random gust plateau, upper bound (lower: 0)"),
-      params::Number<R>("wind.gust_fall_min", &R::fall_min, 0.0, 100.0, "s",
-                        "random gust fall time, lower bound"),
-      params::Number<R>("wind.gust_fall_max", &R::fall_max, 0.0, 100.0, "s",
-                        "random gust fall time, upper bound"),
+  static const params::NumberRow<R> arrival[] = {
+      {"wind.gust_rate", &R::rate, {0.0, 100.0}, "1/s",
+       "mean arrival rate of random gusts (Poisson; 0: none)"},
+      {"wind.gust_begin", &R::begin, {0.0, 1e6}, "s", "first time a random gust may start"},
   };
+  static const params::NumberRow<R> amplitude[] = {
+      {"wind.gust_amplitude_min", &R::amplitude_min, {0.0, 100.0}, "m/s",
+       "uniform amplitude lower bound"},
+      {"wind.gust_amplitude_max", &R::amplitude_max, {0.0, 100.0}, "m/s",
+       "uniform amplitude upper bound"},
+      {"wind.gust_amplitude_mean", &R::amplitude_mean, {-100.0, 100.0}, "m/s",
+       "normal amplitude mean"},
+      {"wind.gust_amplitude_std", &R::amplitude_std, {0.0, 100.0}, "m/s",
+       "normal amplitude standard deviation"},
+  };
+  static const params::NumberRow<R> shape[] = {
+      {"wind.gust_direction_spread", &R::direction_spread_deg, {0.0, 180.0}, "deg",
+       "std of the azimuth for around_mean"},
+      {"wind.gust_rise_min", &R::rise_min, {0.0, 100.0}, "s", "random gust rise time, lower bound"},
+      {"wind.gust_rise_max", &R::rise_max, {0.0, 100.0}, "s", "random gust rise time, upper bound"},
+      {"wind.gust_hold_max", &R::hold_max, {0.0, 100.0}, "s",
+       "random gust plateau, upper bound (lower: 0)"},
+      {"wind.gust_fall_min", &R::fall_min, {0.0, 100.0}, "s", "random gust fall time, lower bound"},
+      {"wind.gust_fall_max", &R::fall_max, {0.0, 100.0}, "s", "random gust fall time, upper bound"},
+  };
+  SpecList<R> random;
+  params::AddNumbers(&random, arrival);
+  random.push_back(EnumKey<R>("wind.gust_amplitude", &R::amplitude_distribution, kAmplitude,
+                              "distribution of random gust amplitudes"));
+  params::AddNumbers(&random, amplitude);
+  random.push_back(EnumKey<R>("wind.gust_direction", &R::direction, kDirection,
+                              "azimuth of random gusts: uniform, or normal around the mean wind"));
+  params::AddNumbers(&random, shape);
   SpecList<GustConfig> specs{ScheduledGustsSpec()};
   params::MountAll(&specs, random, &GustConfig::random);
   return specs;
