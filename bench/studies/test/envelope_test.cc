@@ -66,6 +66,13 @@ std::vector<bool> Stochastic(const std::vector<EnvelopeQuery>& queries, int /*ro
   return out;
 }
 
+// fails iff x > 0.5
+std::vector<bool> RightHalfFails(const std::vector<EnvelopeQuery>& queries, int /*round*/) {
+  std::vector<bool> out;
+  for (const EnvelopeQuery& q : queries) out.push_back(q.x > 0.5);
+  return out;
+}
+
 EnvelopeRange Unit() { return EnvelopeRange{0.0, 1.0}; }
 
 std::uint64_t Bits(double x) {
@@ -160,42 +167,38 @@ BoundaryFigures Measure(const EnvelopeResult& r, const EnvelopeOptions& o) {
   return f;
 }
 
-TEST(EnvelopeTest, DeterministicBoundaryIsTracedWithinOneFinestCell) {
-  const EnvelopeOptions o;  // 4 x 4, 3 levels: a 32 x 32 finest grid
-  const EnvelopeResult r = MapEnvelope(Unit(), Unit(), o, Deterministic);
+// the default options (4 x 4, 3 levels: a 32 x 32 finest grid) trace the boundary of
+// `evaluate` to within one finest cell's diagonal and decide the cells far from it
+EnvelopeResult ExpectTracedWithinOneFinestCell(const char* name,
+                                               const EnvelopeEvaluator& evaluate) {
+  const EnvelopeOptions o;
+  const EnvelopeResult r = MapEnvelope(Unit(), Unit(), o, evaluate);
   ExpectConsistent(r, o);
   const double diagonal = std::sqrt(2.0) / 32.0;
   const BoundaryFigures f = Measure(r, o);
-  std::printf("deterministic: %lld episodes in %d rounds, %zu cells; contour %.4f, "
+  std::printf("%s: %lld episodes in %d rounds, %zu cells; contour %.4f, "
               "coverage %.4f (diagonal %.4f); far cells %d\n",
-              static_cast<long long>(r.episodes), r.rounds, r.cells.size(), f.worst_point,
-              f.worst_coverage, diagonal, f.far_cells);
+              name, static_cast<long long>(r.episodes), r.rounds, r.cells.size(),
+              f.worst_point, f.worst_coverage, diagonal, f.far_cells);
   EXPECT_LT(f.worst_point, diagonal);
   EXPECT_LT(f.worst_coverage, diagonal);
   EXPECT_GE(f.far_cells, 6);
   EXPECT_EQ(f.far_wrong, 0);
+  return r;
+}
+
+TEST(EnvelopeTest, DeterministicBoundaryIsTracedWithinOneFinestCell) {
+  const EnvelopeResult r = ExpectTracedWithinOneFinestCell("deterministic", Deterministic);
   EXPECT_EQ(ContourLines(r, 0.5).size(), 1u);  // one line, from x = 0 to x = 1
   EXPECT_LT(r.episodes, 32 * 32 * 8 / 3);       // a uniform 32 x 32 grid: 8192
   EXPECT_EQ(r.stop_reason.rfind("done", 0), 0u) << r.stop_reason;
 }
 
 TEST(EnvelopeTest, StochasticBoundaryIsTracedWithinOneFinestCell) {
-  const EnvelopeOptions o;
-  const EnvelopeResult r = MapEnvelope(Unit(), Unit(), o, Stochastic);
-  ExpectConsistent(r, o);
-  const double diagonal = std::sqrt(2.0) / 32.0;
-  const BoundaryFigures f = Measure(r, o);
-  std::printf("stochastic: %lld episodes in %d rounds, %zu cells; contour %.4f, "
-              "coverage %.4f (diagonal %.4f); far cells %d\n",
-              static_cast<long long>(r.episodes), r.rounds, r.cells.size(), f.worst_point,
-              f.worst_coverage, diagonal, f.far_cells);
-  EXPECT_LT(f.worst_point, diagonal);
-  EXPECT_LT(f.worst_coverage, diagonal);
-  EXPECT_GE(f.far_cells, 6);
-  EXPECT_EQ(f.far_wrong, 0);
+  const EnvelopeResult r = ExpectTracedWithinOneFinestCell("stochastic", Stochastic);
   // the same rules on the uniform 32 x 32 grid from the start (8 episodes each, extra ones
   // where undecided): the adaptive map spends its episodes near the boundary only
-  EnvelopeOptions uniform = o;
+  EnvelopeOptions uniform;
   uniform.initial = 32;
   uniform.max_level = 0;
   const EnvelopeResult u = MapEnvelope(Unit(), Unit(), uniform, Stochastic);
@@ -212,12 +215,7 @@ TEST(EnvelopeTest, StraightBoundaryOnCellSides) {
   EnvelopeOptions o;
   o.initial = 2;
   o.max_level = 1;
-  const EnvelopeResult r = MapEnvelope(
-      Unit(), Unit(), o, [](const std::vector<EnvelopeQuery>& qs, int) {
-        std::vector<bool> out;
-        for (const EnvelopeQuery& q : qs) out.push_back(q.x > 0.5);
-        return out;
-      });
+  const EnvelopeResult r = MapEnvelope(Unit(), Unit(), o, RightHalfFails);
   ExpectConsistent(r, o);
   EXPECT_EQ(r.rounds, 2);
   EXPECT_EQ(r.episodes, 4 * 8 + 16 * 8);
@@ -402,12 +400,7 @@ TEST(EnvelopeTest, MapIsDrawnWithItsScriptBeside) {
   EnvelopeOptions o;
   o.initial = 2;
   o.max_level = 1;
-  const EnvelopeResult r = MapEnvelope(
-      Unit(), Unit(), o, [](const std::vector<EnvelopeQuery>& qs, int) {
-        std::vector<bool> out;
-        for (const EnvelopeQuery& q : qs) out.push_back(q.x > 0.5);
-        return out;
-      });
+  const EnvelopeResult r = MapEnvelope(Unit(), Unit(), o, RightHalfFails);
   const std::string dir = ::testing::TempDir() + "/envelope_map_test";
   std::filesystem::create_directories(dir);
   const std::string png = dir + "/map.png";
