@@ -69,6 +69,22 @@ double Nees(const Eigen::Vector3d& error, const Eigen::Matrix3d& P) {
   return error.dot(P.ldlt().solve(error));
 }
 
+// one bias (accelerometer or gyro) over the seeded runs: the sums of the squared initial
+// bias, of the squared error at the end and of its NEES there, the worst error at the end
+struct BiasTally {
+  double initial_sq{0.0};
+  double end_sq{0.0};
+  double end_nees{0.0};
+  double end_worst{0.0};
+
+  void AddEnd(const Eigen::Vector3d& error, const Eigen::Matrix3d& P) {
+    const double e = error.norm();
+    end_nees += Nees(error, P);
+    end_sq += e * e;
+    end_worst = std::max(end_worst, e);
+  }
+};
+
 // ---------------------------------------------------------------------------------------
 // consistency: NEES of position and velocity over seeded runs, biases
 
@@ -86,22 +102,16 @@ TEST(EkfEstimatorTest, ConsistentOverFiftyRunsAndBiasesConverge) {
   std::vector<double> nees_p(check_times.size(), 0.0);
   std::vector<double> nees_v(check_times.size(), 0.0);
   std::vector<int> counts(check_times.size(), 0);
-  double accel_bias_sq = 0.0;
-  double gyro_bias_sq = 0.0;
-  double accel_bias_worst = 0.0;
-  double gyro_bias_worst = 0.0;
-  double nees_accel_bias = 0.0;
-  double nees_gyro_bias = 0.0;
-  double accel_bias_initial_sq = 0.0;
-  double gyro_bias_initial_sq = 0.0;
+  BiasTally accel_bias;
+  BiasTally gyro_bias;
   for (int run = 0; run < kRuns; ++run) {
     EkfEstimator ekf(config);
     SensorSimulator sim(truth, sensors, 1000 + static_cast<std::uint64_t>(run));
     bool first = true;
     Feed(&ekf, &sim, kDuration, [&](const SensorTick& tick, const SensorSimulator& s) {
       if (first && tick.has_imu) {
-        accel_bias_initial_sq += s.accel_bias().squaredNorm();
-        gyro_bias_initial_sq += s.gyro_bias().squaredNorm();
+        accel_bias.initial_sq += s.accel_bias().squaredNorm();
+        gyro_bias.initial_sq += s.gyro_bias().squaredNorm();
         first = false;
       }
       if (!tick.has_pose) {
@@ -126,16 +136,9 @@ TEST(EkfEstimatorTest, ConsistentOverFiftyRunsAndBiasesConverge) {
                 << " m/s^2, gyro bias " << sigma.segment<3>(9).transpose() << " rad/s\n";
     }
     // biases at the end (the simulated biases random-walk: compare with the current ones)
-    const double accel_error = (ekf.Estimate().accel_bias_B - sim.accel_bias()).norm();
-    const double gyro_error = (ekf.Estimate().gyro_bias_B - sim.gyro_bias()).norm();
     const auto& P_end = ekf.covariance();
-    nees_accel_bias +=
-        Nees(ekf.Estimate().accel_bias_B - sim.accel_bias(), P_end.block<3, 3>(12, 12));
-    nees_gyro_bias += Nees(ekf.Estimate().gyro_bias_B - sim.gyro_bias(), P_end.block<3, 3>(9, 9));
-    accel_bias_sq += accel_error * accel_error;
-    gyro_bias_sq += gyro_error * gyro_error;
-    accel_bias_worst = std::max(accel_bias_worst, accel_error);
-    gyro_bias_worst = std::max(gyro_bias_worst, gyro_error);
+    accel_bias.AddEnd(ekf.Estimate().accel_bias_B - sim.accel_bias(), P_end.block<3, 3>(12, 12));
+    gyro_bias.AddEnd(ekf.Estimate().gyro_bias_B - sim.gyro_bias(), P_end.block<3, 3>(9, 9));
   }
   const boost::math::chi_squared chi2(3.0 * kRuns);
   const double lower = boost::math::quantile(chi2, 0.025) / kRuns;
@@ -157,18 +160,18 @@ TEST(EkfEstimatorTest, ConsistentOverFiftyRunsAndBiasesConverge) {
     mean_p += anees_p / static_cast<double>(check_times.size());
     mean_v += anees_v / static_cast<double>(check_times.size());
   }
-  const double accel_bias_rms = std::sqrt(accel_bias_sq / kRuns);
-  const double gyro_bias_rms = std::sqrt(gyro_bias_sq / kRuns);
+  const double accel_bias_rms = std::sqrt(accel_bias.end_sq / kRuns);
+  const double gyro_bias_rms = std::sqrt(gyro_bias.end_sq / kRuns);
   std::cout << "inside the band: position " << inside_p << " / " << check_times.size()
             << ", velocity " << inside_v << " / " << check_times.size() << "; mean ANEES position "
             << mean_p << ", velocity " << mean_v << "\n";
   std::cout << "bias error at " << kDuration << " s (norm over 3 axes): accel RMS "
-            << accel_bias_rms << " m/s^2 (worst " << accel_bias_worst << ", initial RMS "
-            << std::sqrt(accel_bias_initial_sq / kRuns) << "), gyro RMS " << gyro_bias_rms
-            << " rad/s (worst " << gyro_bias_worst << ", initial RMS "
-            << std::sqrt(gyro_bias_initial_sq / kRuns) << ")\n";
-  std::cout << "bias ANEES at " << kDuration << " s: accel " << nees_accel_bias / kRuns << ", gyro "
-            << nees_gyro_bias / kRuns << "\n";
+            << accel_bias_rms << " m/s^2 (worst " << accel_bias.end_worst << ", initial RMS "
+            << std::sqrt(accel_bias.initial_sq / kRuns) << "), gyro RMS " << gyro_bias_rms
+            << " rad/s (worst " << gyro_bias.end_worst << ", initial RMS "
+            << std::sqrt(gyro_bias.initial_sq / kRuns) << ")\n";
+  std::cout << "bias ANEES at " << kDuration << " s: accel " << accel_bias.end_nees / kRuns
+            << ", gyro " << gyro_bias.end_nees / kRuns << "\n";
   RecordProperty("anees_position_mean", std::to_string(mean_p));
   RecordProperty("anees_velocity_mean", std::to_string(mean_v));
   // 95 % bands: most instants inside, the time-averaged ANEES inside
@@ -180,14 +183,14 @@ TEST(EkfEstimatorTest, ConsistentOverFiftyRunsAndBiasesConverge) {
   EXPECT_GT(mean_v, lower);
   EXPECT_LT(mean_v, upper);
   // the bias errors are what the filter claims (one instant: the 95 % band)
-  EXPECT_GT(nees_accel_bias / kRuns, lower);
-  EXPECT_LT(nees_accel_bias / kRuns, upper);
-  EXPECT_GT(nees_gyro_bias / kRuns, lower);
-  EXPECT_LT(nees_gyro_bias / kRuns, upper);
+  EXPECT_GT(accel_bias.end_nees / kRuns, lower);
+  EXPECT_LT(accel_bias.end_nees / kRuns, upper);
+  EXPECT_GT(gyro_bias.end_nees / kRuns, lower);
+  EXPECT_LT(gyro_bias.end_nees / kRuns, upper);
   EXPECT_LT(accel_bias_rms, 3e-3);
-  EXPECT_LT(accel_bias_worst, 6e-3);
+  EXPECT_LT(accel_bias.end_worst, 6e-3);
   EXPECT_LT(gyro_bias_rms, 3e-4);
-  EXPECT_LT(gyro_bias_worst, 6e-4);
+  EXPECT_LT(gyro_bias.end_worst, 6e-4);
 }
 
 // ---------------------------------------------------------------------------------------
