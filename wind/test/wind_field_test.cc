@@ -134,12 +134,8 @@ TEST(WindField, TwoControllersMeetTheSameWindAtFixedPoints) {
 class FrozenField : public ::testing::Test {
  protected:
   void SetUp() override {
-    config_.mean.speed = 4.0;
-    config_.mean.direction_deg = 30.0;
+    config_ = test::DirectTurbulenceToward30Deg(4.0);
     config_.turbulence.model = TurbulenceModel::kDryden;
-    config_.turbulence.intensity = TurbulenceIntensity::kDirect;
-    config_.turbulence.sigma = Eigen::Vector3d(1.0, 0.8, 0.6);
-    config_.turbulence.length = Eigen::Vector3d(20.0, 20.0, 3.0);
   }
   std::unique_ptr<DrydenTurbulence> Make(double dt, std::uint64_t seed = 5) {
     FrozenFieldOptions o;

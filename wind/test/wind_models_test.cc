@@ -28,13 +28,8 @@ constexpr double kDt = 0.05;  // s, the physics tick the fields are advanced at
 /// uniform in [0, 2] m/s, azimuth uniform, elevation 0, rise and fall uniform in [0.5, 2] s,
 /// hold uniform in [0, 1] s).
 WindConfig Settings() {
-  WindConfig c;
-  c.mean.speed = 5.0;
-  c.mean.direction_deg = 30.0;
+  WindConfig c = test::DirectTurbulenceToward30Deg(5.0);
   c.mean.shear = ShearModel::kLog;
-  c.turbulence.intensity = TurbulenceIntensity::kDirect;
-  c.turbulence.sigma = Eigen::Vector3d(1.0, 0.8, 0.6);
-  c.turbulence.length = Eigen::Vector3d(20.0, 20.0, 3.0);
   c.turbulence.history = 2.0;  // m, short: each field generates it from its stationary start
   c.gusts.random.rate = 1.0;
   return c;

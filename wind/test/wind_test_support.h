@@ -15,6 +15,18 @@
 
 namespace deltabench::wind::test {
 
+/// A mean wind of `speed` [m/s] toward 30° (no shear) with turbulence given directly:
+/// sigma (1, 0.8, 0.6) m/s, length scales (20, 20, 3) m; the rest as WindConfig has it.
+inline WindConfig DirectTurbulenceToward30Deg(double speed) {
+  WindConfig c;
+  c.mean.speed = speed;
+  c.mean.direction_deg = 30.0;
+  c.turbulence.intensity = TurbulenceIntensity::kDirect;
+  c.turbulence.sigma = Eigen::Vector3d(1.0, 0.8, 0.6);
+  c.turbulence.length = Eigen::Vector3d(20.0, 20.0, 3.0);
+  return c;
+}
+
 /// Whether two series of wind vectors [m/s] hold the same values bit for bit.
 inline bool SameBytes(const std::vector<Eigen::Vector3d>& a,
                       const std::vector<Eigen::Vector3d>& b) {
