@@ -222,18 +222,14 @@ TEST(AnalysisCli, BadInputIsExitTwoNamingTheKey) {
     EXPECT_FALSE(fs::exists(dir)) << "nothing is written for bad input";
   };
   const std::string cfg = kConfig;
-  expect(
-      {"sensitivity", cfg, "--factor", "payload.mas=uniform(0,1)", "--samples", "4", "--out", dir},
-      "payload.mas");
-  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,90)", "--samples", "4", "--out",
-          dir},
-         "payload.mass");
-  expect(
-      {"sensitivity", cfg, "--factor", "payload.mass=choice(0,1)", "--samples", "4", "--out", dir},
-      "numeric distribution");
-  expect({"sensitivity", cfg, "--factor", "payload.mass=uniform(0,0.3)", "--samples", "1", "--out",
-          dir},
-         "--samples");
+  const auto sensitivity = [&](const std::string& factor, const std::string& samples,
+                               const std::string& text) {
+    expect({"sensitivity", cfg, "--factor", factor, "--samples", samples, "--out", dir}, text);
+  };
+  sensitivity("payload.mas=uniform(0,1)", "4", "payload.mas");
+  sensitivity("payload.mass=uniform(0,90)", "4", "payload.mass");
+  sensitivity("payload.mass=choice(0,1)", "4", "numeric distribution");
+  sensitivity("payload.mass=uniform(0,0.3)", "1", "--samples");
   expect({"envelope", cfg, "--x", "payload.mass=0.3:0.1", "--y", "wind.speed=0:5", "--out", dir},
          "lower bound");
   expect({"envelope", cfg, "--x", "payload.mass=0:0.3", "--y", "wind.speed=0:5", "--grid", "1",
