@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "control/test/config_checks.h"
+
 namespace deltabench::control {
 namespace {
 
@@ -176,16 +178,11 @@ TEST(Eso, ResetRestoresAFreshObserver) {
 
 TEST(Eso, ValidatesItsConfig) {
   EXPECT_NO_THROW(ValidateEsoConfig(EsoConfig{}));
+  test::ExpectEachChangeRejected<EsoConfig>(
+      [](const EsoConfig& c) { ValidateEsoConfig(c); },
+      {[](EsoConfig& c) { c.bandwidth = 0.0; }, [](EsoConfig& c) { c.rate_hz = -1.0; },
+       [](EsoConfig& c) { c.b0 = 0.0; }});
   EsoConfig bad;
-  bad.bandwidth = 0.0;
-  EXPECT_THROW(ValidateEsoConfig(bad), std::invalid_argument);
-  bad = EsoConfig{};
-  bad.rate_hz = -1.0;
-  EXPECT_THROW(ValidateEsoConfig(bad), std::invalid_argument);
-  bad = EsoConfig{};
-  bad.b0 = 0.0;
-  EXPECT_THROW(ValidateEsoConfig(bad), std::invalid_argument);
-  bad = EsoConfig{};
   bad.bandwidth = 320.0;  // > pi * 100 Hz
   EXPECT_THROW(Eso{bad}, std::invalid_argument);
   bad.bandwidth = std::nan("");

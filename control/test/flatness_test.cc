@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/constants.h"
+#include "control/test/config_checks.h"
 #include "control/trajectory.h"
 
 namespace deltabench::control {
@@ -252,18 +253,15 @@ TEST(Flatness, FreeFallFallsBackWithoutNan) {
 
 TEST(Flatness, ValidatesItsConfig) {
   EXPECT_NO_THROW(ValidateFlatnessConfig(FlatnessConfig{}));
+  test::ExpectEachChangeRejected<FlatnessConfig>(
+      [](const FlatnessConfig& c) { ValidateFlatnessConfig(c); },
+      {[](FlatnessConfig& c) { c.mass = 0.0; },
+       [](FlatnessConfig& c) { c.degenerate_threshold = 0.0; },
+       [](FlatnessConfig& c) { c.gravity = std::nan(""); }});
+  // the map checks its config as it is built
   FlatnessConfig bad;
-  bad.mass = 0.0;
-  EXPECT_THROW(ValidateFlatnessConfig(bad), std::invalid_argument);
-  bad = FlatnessConfig{};
   bad.rotor_drag.y() = -0.1;
   EXPECT_THROW(FlatnessMap{bad}, std::invalid_argument);
-  bad = FlatnessConfig{};
-  bad.degenerate_threshold = 0.0;
-  EXPECT_THROW(ValidateFlatnessConfig(bad), std::invalid_argument);
-  bad = FlatnessConfig{};
-  bad.gravity = std::nan("");
-  EXPECT_THROW(ValidateFlatnessConfig(bad), std::invalid_argument);
 }
 
 }  // namespace
