@@ -130,21 +130,27 @@ TEST(WindConfig, ValidateNamesTheBadField) {
   c = WindConfig{};
   c.gusts.random.rate = 0.1;
   EXPECT_EQ(ErrorOf(c), "");
-  c.gusts.random.amplitude_min = 3.0;
-  c.gusts.random.amplitude_max = 2.0;
-  EXPECT_NE(ErrorOf(c).find("wind.gust_amplitude_min"), std::string::npos);
-  c.gusts.random.amplitude_min = 1.0;
-  c.gusts.random.rise_max = 0.1;
-  EXPECT_NE(ErrorOf(c).find("wind.gust_rise_min"), std::string::npos);
-  c.gusts.random.rise_max = 3.0;
-  c.gusts.random.elevation_max_deg = 95.0;
-  EXPECT_NE(ErrorOf(c).find("wind.gusts.random.elevation"), std::string::npos);
-  c.gusts.random.elevation_max_deg = 10.0;
-  c.gusts.random.end = 0.0;
-  EXPECT_NE(ErrorOf(c).find("wind.gust_begin"), std::string::npos);
-  c = WindConfig{};
-  c.gusts.random.rate = -0.1;
-  EXPECT_NE(ErrorOf(c).find("wind.gust_rate"), std::string::npos);
+  // random gusts on, then one of their settings made bad at a time
+  const struct {
+    void (*make_bad)(RandomGustConfig&);
+    const char* key;
+  } bad_random_gusts[] = {
+      {[](RandomGustConfig& g) {
+         g.amplitude_min = 3.0;
+         g.amplitude_max = 2.0;
+       },
+       "wind.gust_amplitude_min"},
+      {[](RandomGustConfig& g) { g.rise_max = 0.1; }, "wind.gust_rise_min"},
+      {[](RandomGustConfig& g) { g.elevation_max_deg = 95.0; }, "wind.gusts.random.elevation"},
+      {[](RandomGustConfig& g) { g.end = 0.0; }, "wind.gust_begin"},
+      {[](RandomGustConfig& g) { g.rate = -0.1; }, "wind.gust_rate"},
+  };
+  for (const auto& bad : bad_random_gusts) {
+    c = WindConfig{};
+    c.gusts.random.rate = 0.1;
+    bad.make_bad(c.gusts.random);
+    EXPECT_NE(ErrorOf(c).find(bad.key), std::string::npos) << bad.key;
+  }
 }
 
 TEST(WindConfig, MeteorologicalDirection) {
