@@ -9,16 +9,12 @@
 namespace deltabench::control {
 namespace {
 
-using params::Above;
 using params::Range;
 using params::SpecList;
 
-using params::AddNumbers;
-using params::NumberRow;
-
 SpecList<HoverThrustEstimatorConfig> BuildHoverThrustEstimatorSpecs() {
   using H = HoverThrustEstimatorConfig;
-  static const NumberRow<H> rows[] = {
+  static const params::NumberRow<H> rows[] = {
       {"process_noise", &H::process_noise, {1e-4, 1.0}, "1/s",
        "HTE_HT_NOISE: hover-thrust process noise (1 sigma, normalised thrust per s)"},
       {"acc_gate", &H::acc_gate, {1.0, 10.0}, "SD",
@@ -34,7 +30,7 @@ SpecList<HoverThrustEstimatorConfig> BuildHoverThrustEstimatorSpecs() {
        "HTE_VZ_THR: above this vertical speed the measurement noise grows"},
   };
   SpecList<H> specs;
-  AddNumbers(&specs, "px4.hte.", rows,
+  params::AddNumbers(&specs, "px4.hte.", rows,
              [](const std::string&) { return std::string("px4 hover-thrust estimator, "); });
   return specs;
 }
@@ -42,10 +38,10 @@ SpecList<HoverThrustEstimatorConfig> BuildHoverThrustEstimatorSpecs() {
 SpecList<Px4Config> BuildPx4Specs() {
   using P = Px4Config;
   // PX4 cascade gains (PX4 parameter names in the help)
-  static const NumberRow<P> gains[] = {
+  static const params::NumberRow<P> gains[] = {
       {"xy_p", &P::xy_p, {0.0, 50.0}, "1/s", "MPC_XY_P"},
       {"z_p", &P::z_p, {0.0, 50.0}, "1/s", "MPC_Z_P"},
-      {"xy_vel_p", &P::xy_vel_p, Above(0.0, 50.0), "1/s", "MPC_XY_VEL_P_ACC"},
+      {"xy_vel_p", &P::xy_vel_p, params::Above(0.0, 50.0), "1/s", "MPC_XY_VEL_P_ACC"},
       {"xy_vel_i", &P::xy_vel_i, {0.0, 50.0}, "1/s^2", "MPC_XY_VEL_I_ACC"},
       {"xy_vel_d", &P::xy_vel_d, {0.0, 10.0}, "", "MPC_XY_VEL_D_ACC"},
       {"z_vel_p", &P::z_vel_p, {0.0, 50.0}, "1/s", "MPC_Z_VEL_P_ACC"},
@@ -60,7 +56,7 @@ SpecList<Px4Config> BuildPx4Specs() {
       {"yaw_p", &P::yaw_p, {0.0, 50.0}, "1/s", "MC_YAW_P"},
   };
   SpecList<P> specs;
-  AddNumbers(&specs, "px4.", gains,
+  params::AddNumbers(&specs, "px4.", gains,
              [](const std::string&) { return std::string("px4 cascade gain "); });
   // hover thrust and PX4's hover-thrust estimator
   specs.push_back(params::Number<P>(
@@ -88,7 +84,7 @@ std::string ReferenceScope(const std::string& key) {
 
 void AddReferenceNumbers(SpecList<ReferenceControllerConfig>* specs) {
   using R = ReferenceControllerConfig;
-  static const NumberRow<R> numbers[] = {
+  static const params::NumberRow<R> numbers[] = {
       {"xy_pos_p", &R::xy_pos_p, {0.0, 50.0}, "1/s",
        "position P, horizontal: v_cmd = v_d + K_pp (p_d - p)"},
       {"z_pos_p", &R::z_pos_p, {0.0, 50.0}, "1/s", "position P, vertical"},
@@ -133,8 +129,8 @@ void AddReferenceNumbers(SpecList<ReferenceControllerConfig>* specs) {
       {"effector_moving_mass", &R::effector_moving_mass, {0.0, 10.0}, "kg",
        "believed mass moving with the platform besides the payload"},
   };
-  AddNumbers(specs, "reference_method.", numbers, ReferenceScope);
-  static const NumberRow<AttitudeGains> attitude[] = {
+  params::AddNumbers(specs, "reference_method.", numbers, ReferenceScope);
+  static const params::NumberRow<AttitudeGains> attitude[] = {
       {"roll_p", &AttitudeGains::roll_p, {0.0, 50.0}, "1/s", "attitude P, roll"},
       {"pitch_p", &AttitudeGains::pitch_p, {0.0, 50.0}, "1/s", "attitude P, pitch"},
       {"yaw_p", &AttitudeGains::yaw_p, {0.0, 50.0}, "1/s", "attitude P, yaw"},
@@ -142,7 +138,7 @@ void AddReferenceNumbers(SpecList<ReferenceControllerConfig>* specs) {
        "yaw weight of the attitude error (tilt priority)"},
   };
   SpecList<AttitudeGains> gains;
-  AddNumbers(&gains, "reference_method.attitude.", attitude,
+  params::AddNumbers(&gains, "reference_method.attitude.", attitude,
              [](const std::string&) { return std::string(kEveryReference); });
   params::MountAll(specs, gains, &R::attitude);
 }
