@@ -231,20 +231,30 @@ std::array<double, 4> RampedPhase::Evaluate(double t) const {
 }
 
 // ---------------------------------------------------------------------------------------
-Circle::Circle(const Eigen::Vector3d& centre, double radius, double speed,
-               const Eigen::Vector3d& normal, double phase, double ramp_time, double yaw)
-    : centre_(centre), radius_(radius), yaw_(yaw) {
+PlanarLoop::PlanarLoop(const Eigen::Vector3d& centre, double yaw, const char* type)
+    : centre_(centre), yaw_(yaw) {
   if (!centre.allFinite() || !std::isfinite(yaw)) {
-    throw std::invalid_argument("circle: centre and yaw must be finite");
+    throw std::invalid_argument(std::string(type) + ": centre and yaw must be finite");
   }
-  RequirePositive(radius, "radius", "circle");
-  RequirePositive(speed, "speed", "circle");
-  CheckPlane(normal, phase, ramp_time, "circle");
-  std::tie(e1_, e2_) = PlaneAxes(normal);
-  phase_ = RampedPhase{speed / radius, ramp_time, phase};
 }
 
-double Circle::period() const { return 2.0 * kPi / phase_.omega; }
+void PlanarLoop::SetPlane(const Eigen::Vector3d& normal, double phase, double ramp_time,
+                          double omega, const char* type) {
+  CheckPlane(normal, phase, ramp_time, type);
+  std::tie(e1_, e2_) = PlaneAxes(normal);
+  phase_ = RampedPhase{omega, ramp_time, phase};
+}
+
+double PlanarLoop::period() const { return 2.0 * kPi / phase_.omega; }
+
+// ---------------------------------------------------------------------------------------
+Circle::Circle(const Eigen::Vector3d& centre, double radius, double speed,
+               const Eigen::Vector3d& normal, double phase, double ramp_time, double yaw)
+    : PlanarLoop(centre, yaw, "circle"), radius_(radius) {
+  RequirePositive(radius, "radius", "circle");
+  RequirePositive(speed, "speed", "circle");
+  SetPlane(normal, phase, ramp_time, speed / radius, "circle");
+}
 
 TrajectorySample Circle::Sample(double t) const {
   const std::array<double, 4> th = phase_.Evaluate(t);
@@ -257,23 +267,18 @@ TrajectorySample Circle::Sample(double t) const {
 FigureEight::FigureEight(const Eigen::Vector3d& centre, double amplitude, double max_speed,
                          double amplitude_y, const Eigen::Vector3d& normal, double phase,
                          double ramp_time, double yaw)
-    : centre_(centre), a_(amplitude), b_(amplitude_y > 0.0 ? amplitude_y : amplitude), yaw_(yaw) {
-  if (!centre.allFinite() || !std::isfinite(yaw)) {
-    throw std::invalid_argument("figure8: centre and yaw must be finite");
-  }
+    : PlanarLoop(centre, yaw, "figure8"),
+      a_(amplitude),
+      b_(amplitude_y > 0.0 ? amplitude_y : amplitude) {
   RequirePositive(amplitude, "amplitude", "figure8");
   if (!(std::isfinite(amplitude_y) && amplitude_y >= 0.0)) {
     throw std::invalid_argument("figure8: amplitude_y must be >= 0 (got " +
                                 FormatShort(amplitude_y) + ")");
   }
   RequirePositive(max_speed, "max_speed", "figure8");
-  CheckPlane(normal, phase, ramp_time, "figure8");
-  std::tie(e1_, e2_) = PlaneAxes(normal);
   // |dc/dtheta|^2 = A^2 cos^2 theta + B^2 cos^2 2 theta <= A^2 + B^2 (at theta = 0, pi)
-  phase_ = RampedPhase{max_speed / std::hypot(a_, b_), ramp_time, phase};
+  SetPlane(normal, phase, ramp_time, max_speed / std::hypot(a_, b_), "figure8");
 }
-
-double FigureEight::period() const { return 2.0 * kPi / phase_.omega; }
 
 TrajectorySample FigureEight::Sample(double t) const {
   const std::array<double, 4> th = phase_.Evaluate(t);
@@ -326,7 +331,8 @@ params::SpecList<TrajectoryConfig> TrajectorySpecs(const std::string& section,
                         what + ": figure-eight half-height (0: same as radius)"),
       params::Number<T>(s + "speed", &T::speed, 0.0, 100.0, "m/s",
                         what + ": circle speed / figure-eight peak speed"),
-      params::Number<T>(s + "period", &T::period, 0.0, 1e6, "s", what + ": period, instead of speed"),
+      params::Number<T>(s + "period", &T::period, 0.0, 1e6, "s",
+                        what + ": period, instead of speed"),
       params::Vector3<T>(s + "normal", &T::normal, -1.0, 1.0, "",
                          what + ": normal of the circle / figure-eight plane"),
       params::Number<T>(s + "phase", &T::phase, -10.0, 10.0, "rad", what + ": start phase"),

@@ -106,29 +106,45 @@ struct RampedPhase {
   [[nodiscard]] std::array<double, 4> Evaluate(double t) const;
 };
 
+/// What Circle and FigureEight share: a closed curve about a centre in a plane (axes e1, e2
+/// as described at Circle), run by a RampedPhase, at a constant yaw, without end.
+class PlanarLoop : public Trajectory {
+ public:
+  [[nodiscard]] double duration() const override { return std::numeric_limits<double>::infinity(); }
+  /// s, one lap (Circle) or one full eight (FigureEight) at full speed.
+  [[nodiscard]] double period() const;
+
+ protected:
+  /// Keeps centre and yaw; throws std::invalid_argument "TYPE: centre and yaw must be
+  /// finite" where they are not.
+  PlanarLoop(const Eigen::Vector3d& centre, double yaw, const char* type);
+  /// Checks normal, phase and ramp_time (std::invalid_argument naming `type`), then sets the
+  /// plane's axes and the phase ramping to omega [rad/s].
+  void SetPlane(const Eigen::Vector3d& normal, double phase, double ramp_time, double omega,
+                const char* type);
+
+  Eigen::Vector3d centre_;
+  Eigen::Vector3d e1_;
+  Eigen::Vector3d e2_;
+  RampedPhase phase_;
+  double yaw_;
+};
+
 /// A circle of radius [m] about centre [m] in the plane normal to `normal`, run
 /// counter-clockwise about the normal at tangential speed [m/s] after a ramp-in of
 /// ramp_time [s] from rest; phase 0 starts on the plane's first axis e1 (the world x axis
 /// projected into the plane, or y if x is parallel to the normal; e2 = normal x e1).
 /// Throws std::invalid_argument for a non-positive radius or speed, a negative ramp
 /// time or a zero normal.
-class Circle : public Trajectory {
+class Circle : public PlanarLoop {
  public:
   Circle(const Eigen::Vector3d& centre, double radius, double speed,
          const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(), double phase = 0.0,
          double ramp_time = 0.0, double yaw = 0.0);
   [[nodiscard]] TrajectorySample Sample(double t) const override;
-  [[nodiscard]] double duration() const override { return std::numeric_limits<double>::infinity(); }
-  /// s, one lap at full speed.
-  [[nodiscard]] double period() const;
 
  private:
-  Eigen::Vector3d centre_;
-  Eigen::Vector3d e1_;
-  Eigen::Vector3d e2_;
   double radius_;
-  RampedPhase phase_;
-  double yaw_;
 };
 
 /// A Gerono lemniscate (figure eight) about centre [m] in the plane normal to `normal`:
@@ -139,24 +155,16 @@ class Circle : public Trajectory {
 /// equals max_speed [m/s] and is never exceeded. Period 2 pi / omega. Throws
 /// std::invalid_argument for non-positive sizes or speed, a negative ramp time or a zero
 /// normal.
-class FigureEight : public Trajectory {
+class FigureEight : public PlanarLoop {
  public:
   FigureEight(const Eigen::Vector3d& centre, double amplitude, double max_speed,
               double amplitude_y = 0.0, const Eigen::Vector3d& normal = Eigen::Vector3d::UnitZ(),
               double phase = 0.0, double ramp_time = 0.0, double yaw = 0.0);
   [[nodiscard]] TrajectorySample Sample(double t) const override;
-  [[nodiscard]] double duration() const override { return std::numeric_limits<double>::infinity(); }
-  /// s, one full eight at full speed.
-  [[nodiscard]] double period() const;
 
  private:
-  Eigen::Vector3d centre_;
-  Eigen::Vector3d e1_;
-  Eigen::Vector3d e2_;
   double a_;
   double b_;
-  RampedPhase phase_;
-  double yaw_;
 };
 
 /// Another trajectory started at start_time [s] and moved by offset [m]: before
