@@ -49,25 +49,25 @@ bool ParseBatchArgs(const std::vector<std::string>& args, std::ostream& out, Bat
       "                 [--randomize key=dist ...] [--telemetry none|failed|all|first:K]\n"
       "                 [--controller-plugin PATH] [--episode-timeout S]\n"
       "                 [--resume [--retry-failed]] [--quiet] --out DIR";
-  if (!cl.Parse(args, out, usage,
-                "Runs N seeded episodes on J worker processes. Parameters listed in the config's\n"
-                "[randomize] section (key = dist) or with --randomize are drawn per episode.\n"
-                "Writes DIR/episodes.csv (one row per episode: index, seed, drawn parameters,\n"
-                "metrics, status, reason; appended as episodes finish, sorted by index at the\n"
-                "end), DIR/summary.json and DIR/summary.md (per metric mean, std, min, p5, p50,\n"
-                "p95, max, 95 % CI of the mean; failure rate with its Wilson interval) and\n"
-                "DIR/manifest.json. The same seed gives the same bytes whatever J. A batch\n"
-                "killed at any point continues with --resume, byte-identical to an\n"
-                "uninterrupted run. An episode past --episode-timeout is stopped (status\n"
-                "timeout). Exit 0 when the batch is complete (failed flights are results),\n"
-                "1 when the machine failed (an output that cannot be written, episodes whose\n"
-                "worker was killed from outside: --resume flies them again), 2 for bad input\n"
-                "or a directory in use or of another kind. --shard K/N runs one shard of a\n"
-                "scheduler array (deltabench merge combines them); under mpirun the episodes\n"
-                "are spread over the ranks, rank 0 writing the same files (docs/cluster.md)."))
+  if (!ParseMonteCarloCommandLine(
+          &cl, args, out, usage,
+          "Runs N seeded episodes on J worker processes. Parameters listed in the config's\n"
+          "[randomize] section (key = dist) or with --randomize are drawn per episode.\n"
+          "Writes DIR/episodes.csv (one row per episode: index, seed, drawn parameters,\n"
+          "metrics, status, reason; appended as episodes finish, sorted by index at the\n"
+          "end), DIR/summary.json and DIR/summary.md (per metric mean, std, min, p5, p50,\n"
+          "p95, max, 95 % CI of the mean; failure rate with its Wilson interval) and\n"
+          "DIR/manifest.json. The same seed gives the same bytes whatever J. A batch\n"
+          "killed at any point continues with --resume, byte-identical to an\n"
+          "uninterrupted run. An episode past --episode-timeout is stopped (status\n"
+          "timeout). Exit 0 when the batch is complete (failed flights are results),\n"
+          "1 when the machine failed (an output that cannot be written, episodes whose\n"
+          "worker was killed from outside: --resume flies them again), 2 for bad input\n"
+          "or a directory in use or of another kind. --shard K/N runs one shard of a\n"
+          "scheduler array (deltabench merge combines them); under mpirun the episodes\n"
+          "are spread over the ranks, rank 0 writing the same files (docs/cluster.md).",
+          &a))
     return false;
-  a.seed_given = cl.Given("seed");
-  ApplyControllerPluginOption(&a);
   if (a.config_path.empty()) cl.Fail("missing CONFIG");
   return true;
 }

@@ -30,18 +30,18 @@ int SweepCommand(const std::vector<std::string>& args, std::ostream& out, std::o
   const char* usage =
       "sweep CONFIG --sweep key=values [--sweep key=values ...] --episodes N [--jobs J]\n"
       "                 [--seed S] [--metrics a,b] [--compare KEY] [batch options] --out DIR";
-  if (!cl.Parse(args, out, usage,
-                "Runs a Cartesian grid of cells over the swept keys, each cell a batch of N\n"
-                "episodes with the same master seed (episode i of every cell meets the same\n"
-                "wind, draws and sensor noise). Writes DIR/cells/<cell>/ (each a batch output),\n"
-                "DIR/sweep.csv (one row per cell and metric: mean, std, percentiles, CI,\n"
-                "failure rate), DIR/sweep.md (the table, paired comparisons between the values\n"
-                "of --compare: relative improvement with CI and Wilcoxon signed-rank p),\n"
-                "DIR/paired.csv and DIR/<metric>.png (metric vs the first numeric key, one line\n"
-                "per other cell coordinate, 95 % CI bars; needs gnuplot)."))
+  if (!ParseMonteCarloCommandLine(
+          &cl, args, out, usage,
+          "Runs a Cartesian grid of cells over the swept keys, each cell a batch of N\n"
+          "episodes with the same master seed (episode i of every cell meets the same\n"
+          "wind, draws and sensor noise). Writes DIR/cells/<cell>/ (each a batch output),\n"
+          "DIR/sweep.csv (one row per cell and metric: mean, std, percentiles, CI,\n"
+          "failure rate), DIR/sweep.md (the table, paired comparisons between the values\n"
+          "of --compare: relative improvement with CI and Wilcoxon signed-rank p),\n"
+          "DIR/paired.csv and DIR/<metric>.png (metric vs the first numeric key, one line\n"
+          "per other cell coordinate, 95 % CI bars; needs gnuplot).",
+          &a))
     return kExitOk;
-  a.seed_given = cl.Given("seed");
-  ApplyControllerPluginOption(&a);
   if (sweeps.empty()) cl.Fail("give at least one --sweep key=values");
   std::vector<SweepAxis> axes;
   for (const std::string& s : sweeps) axes.push_back(ParseSweepAxis(s));

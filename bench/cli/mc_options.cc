@@ -67,6 +67,15 @@ void ApplyControllerPluginOption(MonteCarloArgs* a) {
                  {"controller.plugin=" + a->controller_plugin, "controller.name=plugin"});
 }
 
+bool ParseMonteCarloCommandLine(CommandLine* cl, const std::vector<std::string>& args,
+                                std::ostream& out, const std::string& usage,
+                                const std::string& summary, MonteCarloArgs* a) {
+  if (!cl->Parse(args, out, usage, summary)) return false;
+  a->seed_given = cl->Given("seed");
+  ApplyControllerPluginOption(a);
+  return true;
+}
+
 BatchOptions MonteCarloBatchOptions(const MonteCarloArgs& a, const std::string& command,
                                     const std::vector<std::string>& args, std::ostream& err,
                                     std::uint64_t config_seed) {

@@ -42,6 +42,13 @@ void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a, bool
 /// (SetPluginLoadTimeLimit).
 void ApplyControllerPluginOption(MonteCarloArgs* a);
 
+/// CommandLine::Parse of a command that flies a batch (batch, sweep): false after --help;
+/// otherwise notes whether --seed was given (a->seed_given) and applies
+/// ApplyControllerPluginOption.
+bool ParseMonteCarloCommandLine(CommandLine* cl, const std::vector<std::string>& args,
+                                std::ostream& out, const std::string& usage,
+                                const std::string& summary, MonteCarloArgs* a);
+
 /// The help text of --episode-timeout (batch, sweep, reproduce, run).
 std::string EpisodeTimeoutHelp();
 
