@@ -33,14 +33,10 @@ EsoConfig MakeEsoConfig(const ReferenceControllerConfig& c, double rate) {
 
 EffectorEstimatorConfig MakeEffectorConfig(const ReferenceControllerConfig& c,
                                            const VehicleModel& v, double rate) {
-  EffectorEstimatorConfig e;
-  e.payload_mass = v.payload_mass;
-  e.moving_mass = c.effector_moving_mass;
-  e.rate_hz = rate;
-  e.acceleration_cutoff_hz = c.effector_acc_cutoff_hz;
-  e.high_pass_cutoff_hz = c.effector_high_pass_hz;
-  e.high_pass = c.effector_high_pass;
-  return e;
+  // the believed payload and platform share, one update per outer-loop tick, the filters
+  return EffectorEstimatorConfig{v.payload_mass,           c.effector_moving_mass,
+                                 rate,                     c.effector_acc_cutoff_hz,
+                                 c.effector_high_pass_hz, c.effector_high_pass};
 }
 
 FlatnessConfig MakeFlatnessConfig(const VehicleModel& v) {

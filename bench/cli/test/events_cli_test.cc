@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/cli/cli.h"
+#include "bench/io/csv.h"
 #include "bench/io/errors.h"
 #include "tests/test_support.h"
 
@@ -33,28 +34,6 @@ TEST(EventsCliTest, BadEventExitsTwoNamingItAndWritesNothing) {
   EXPECT_NE(err.str().find("--event #1: event '1 payload.drop': unknown event"), std::string::npos)
       << err.str();
   EXPECT_FALSE(fs::exists(o));
-}
-
-// Splits one CSV line (quoted cells may contain commas).
-std::vector<std::string> Cells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char ch = line[i];
-    if (ch == '"') {
-      if (quoted && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else {
-        quoted = !quoted;
-      }
-    } else if (ch == ',' && !quoted) {
-      cells.emplace_back();
-    } else {
-      cells.back() += ch;
-    }
-  }
-  return cells;
 }
 
 TEST(EventsTest, ScriptedSequenceGivesIdenticalTelemetry) {
@@ -87,11 +66,11 @@ TEST(EventsTest, ScriptedSequenceGivesIdenticalTelemetry) {
   std::istringstream tel(telemetry[0]);
   std::string line;
   std::getline(tel, line);
-  const std::vector<std::string> header = Cells(line);
+  const std::vector<std::string> header = CsvSplit(line);
   ASSERT_EQ(header.back(), "event");
   std::vector<std::pair<double, std::string>> rows;
   while (std::getline(tel, line)) {
-    const std::vector<std::string> c = Cells(line);
+    const std::vector<std::string> c = CsvSplit(line);
     ASSERT_EQ(c.size(), header.size()) << line;
     if (!c.back().empty()) rows.emplace_back(std::stod(c[0]), c.back());
   }
