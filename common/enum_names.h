@@ -25,6 +25,15 @@ std::string NameOf(const EnumNames<E, N>& names, E value) {
   return "invalid(" + std::to_string(static_cast<int>(value)) + ")";
 }
 
+/// Whether `value` is one of the table's.
+template <typename E, std::size_t N>
+bool Holds(const EnumNames<E, N>& names, E value) {
+  for (const auto& entry : names) {
+    if (entry.first == value) return true;
+  }
+  return false;
+}
+
 /// The value named `name`, if any.
 template <typename E, std::size_t N>
 std::optional<E> FindName(const EnumNames<E, N>& names, std::string_view name) {

@@ -115,9 +115,9 @@ class BadValue : public std::invalid_argument {
 /// a name, empty text where text is required).
 template <typename C>
 void Check(const C& config, const SpecList<C>& specs) {
+  C copy = config;  // each parse writes back the value it read: the copy stays the config
   for (const Spec<C>& s : specs) {
     const std::string value = s.format(config);
-    C copy = config;
     try {
       s.parse(copy, value);
     } catch (const std::invalid_argument& e) {
@@ -162,15 +162,6 @@ std::string KeyOf(const SpecList<C>& specs, const F& f) {
     if (s.offset == offset) return s.key;
   }
   throw std::logic_error("a field without a key");
-}
-
-/// The entry of `key` in `specs` (std::logic_error when there is none).
-template <typename C>
-const Spec<C>& Find(const SpecList<C>& specs, const std::string& key) {
-  for (const Spec<C>& s : specs) {
-    if (s.key == key) return s;
-  }
-  throw std::logic_error("no key '" + key + "'");
 }
 
 /// The entry `spec` of an inner struct reached from an outer one through `get` (a member
@@ -247,9 +238,7 @@ Spec<C> Base(std::string key, const F& field, std::string unit, std::string help
   p.offset = OffsetOf<C>(field);
   return p;
 }
-}  // namespace detail
 
-namespace detail {
 // a value read from text and checked against `range` (`read(text, range)` throws when it is
 // not acceptable), written back by `write`
 template <typename C, typename F, typename Read, typename Write>

@@ -356,21 +356,21 @@ void ValidateTrajectoryConfig(const TrajectoryConfig& c, const std::string& key)
   params::Check(c, specs);
   const auto name = [&specs](auto field) { return params::KeyOf(specs, field); };
   const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  const std::string type = name(&TrajectoryConfig::type) + " = " + c.type;
+  const auto type = [&] { return name(&TrajectoryConfig::type) + " = " + c.type; };
   if (c.type == "circle" || c.type == "figure8") {
-    if (!(c.radius > 0.0)) fail(name(&TrajectoryConfig::radius) + " must be > 0 for " + type);
+    if (!(c.radius > 0.0)) fail(name(&TrajectoryConfig::radius) + " must be > 0 for " + type());
     if (c.speed > 0.0 && c.period > 0.0) {
       fail(name(&TrajectoryConfig::speed) + " and " + name(&TrajectoryConfig::period) +
            " are both set: give one of them");
     }
     if (!(c.speed > 0.0) && !(c.period > 0.0)) {
       fail(name(&TrajectoryConfig::speed) + " or " + name(&TrajectoryConfig::period) +
-           " must be > 0 for " + type);
+           " must be > 0 for " + type());
     }
     if (!(c.normal.norm() > 0.0)) fail(name(&TrajectoryConfig::normal) + " must be non-zero");
   } else if (c.type == "waypoints") {
     if (c.waypoints.empty()) {
-      fail(name(&TrajectoryConfig::waypoints) + " must hold at least one point for " + type);
+      fail(name(&TrajectoryConfig::waypoints) + " must hold at least one point for " + type());
     }
     if (c.cyclic && c.dwell == 0.0) {
       bool moves = false;

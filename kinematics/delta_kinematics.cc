@@ -262,8 +262,11 @@ bool SolveInverse(const DeltaGeometry& g, const Eigen::Vector3d& p, Eigen::Vecto
   return reasons.empty();
 }
 
-void Require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("arm geometry: " + what);
+// `what()` is the message, built only when the check fails (the workspace functions build
+// a kinematics per call)
+template <typename What>
+void Require(bool ok, const What& what) {
+  if (!ok) throw std::invalid_argument("arm geometry: " + what());
 }
 
 }  // namespace
@@ -274,30 +277,39 @@ DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geom
   const DeltaGeometry& g = geometry_;
   const params::SpecList<DeltaGeometry>& specs = DeltaGeometrySpecs();
   const auto key = [&specs](auto field) { return params::KeyOf(specs, field); };
-  Require(std::isfinite(g.base_radius) && g.base_radius > 0.0,
-          key(&DeltaGeometry::base_radius) + " must be > 0 m (got " + Num(g.base_radius) + ")");
-  Require(std::isfinite(g.effector_radius) && g.effector_radius >= 0.0,
-          key(&DeltaGeometry::effector_radius) + " must be >= 0 m (got " +
-              Num(g.effector_radius) + ")");
-  Require(std::isfinite(g.upper_arm) && g.upper_arm > 0.0,
-          key(&DeltaGeometry::upper_arm) + " must be > 0 m (got " + Num(g.upper_arm) + ")");
-  Require(std::isfinite(g.lower_arm) && g.lower_arm > 0.0,
-          key(&DeltaGeometry::lower_arm) + " must be > 0 m (got " + Num(g.lower_arm) + ")");
-  Require(g.effector_radius < g.base_radius + g.upper_arm + g.lower_arm,
-          key(&DeltaGeometry::effector_radius) + " (" + Num(g.effector_radius) +
-              " m) must be below " + key(&DeltaGeometry::base_radius) + " + " +
-              key(&DeltaGeometry::upper_arm) + " + " + key(&DeltaGeometry::lower_arm) + " (" +
-              Num(g.base_radius + g.upper_arm + g.lower_arm) + " m)");
-  Require(std::isfinite(g.q_min) && std::isfinite(g.q_max) && g.q_min < g.q_max,
-          key(&DeltaGeometry::q_min) + " (" + Num(g.q_min) + " rad) must be below " +
-              key(&DeltaGeometry::q_max) + " (" + Num(g.q_max) + " rad)");
-  Require(g.q_min >= -kPi && g.q_max <= kPi,
-          key(&DeltaGeometry::q_min) + " and " + key(&DeltaGeometry::q_max) +
-              " must lie in [-pi, pi] rad (got [" + Num(g.q_min) + ", " + Num(g.q_max) + "])");
+  Require(std::isfinite(g.base_radius) && g.base_radius > 0.0, [&] {
+    return key(&DeltaGeometry::base_radius) + " must be > 0 m (got " + Num(g.base_radius) + ")";
+  });
+  Require(std::isfinite(g.effector_radius) && g.effector_radius >= 0.0, [&] {
+    return key(&DeltaGeometry::effector_radius) + " must be >= 0 m (got " +
+           Num(g.effector_radius) + ")";
+  });
+  Require(std::isfinite(g.upper_arm) && g.upper_arm > 0.0, [&] {
+    return key(&DeltaGeometry::upper_arm) + " must be > 0 m (got " + Num(g.upper_arm) + ")";
+  });
+  Require(std::isfinite(g.lower_arm) && g.lower_arm > 0.0, [&] {
+    return key(&DeltaGeometry::lower_arm) + " must be > 0 m (got " + Num(g.lower_arm) + ")";
+  });
+  Require(g.effector_radius < g.base_radius + g.upper_arm + g.lower_arm, [&] {
+    return key(&DeltaGeometry::effector_radius) + " (" + Num(g.effector_radius) +
+           " m) must be below " + key(&DeltaGeometry::base_radius) + " + " +
+           key(&DeltaGeometry::upper_arm) + " + " + key(&DeltaGeometry::lower_arm) + " (" +
+           Num(g.base_radius + g.upper_arm + g.lower_arm) + " m)";
+  });
+  Require(std::isfinite(g.q_min) && std::isfinite(g.q_max) && g.q_min < g.q_max, [&] {
+    return key(&DeltaGeometry::q_min) + " (" + Num(g.q_min) + " rad) must be below " +
+           key(&DeltaGeometry::q_max) + " (" + Num(g.q_max) + " rad)";
+  });
+  Require(g.q_min >= -kPi && g.q_max <= kPi, [&] {
+    return key(&DeltaGeometry::q_min) + " and " + key(&DeltaGeometry::q_max) +
+           " must lie in [-pi, pi] rad (got [" + Num(g.q_min) + ", " + Num(g.q_max) + "])";
+  });
   Require(std::isfinite(g.singularity_tolerance) && g.singularity_tolerance > 0.0 &&
               g.singularity_tolerance < 1.0,
-          key(&DeltaGeometry::singularity_tolerance) + " must be in (0, 1) (got " +
-              Num(g.singularity_tolerance) + ")");
+          [&] {
+            return key(&DeltaGeometry::singularity_tolerance) + " must be in (0, 1) (got " +
+                   Num(g.singularity_tolerance) + ")";
+          });
   // the symmetric pose (platform on the z axis, equal q) must close for some q in the
   // bounds: |R - r + L_u cos q| <= L_l, with cos q over [q_min, q_max]
   const double c_hi =
@@ -307,11 +319,11 @@ DeltaKinematics::DeltaKinematics(const DeltaGeometry& geometry) : geometry_(geom
   const double lo = offset + g.upper_arm * c_lo;
   const double hi = offset + g.upper_arm * c_hi;
   const double min_gap = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
-  Require(min_gap <= g.lower_arm,
-          "no arm can close: " + key(&DeltaGeometry::lower_arm) + " (" + Num(g.lower_arm) +
-              " m) is shorter than the smallest horizontal elbow-to-joint distance " +
-              Num(min_gap) + " m over [" + key(&DeltaGeometry::q_min) + ", " +
-              key(&DeltaGeometry::q_max) + "]");
+  Require(min_gap <= g.lower_arm, [&] {
+    return "no arm can close: " + key(&DeltaGeometry::lower_arm) + " (" + Num(g.lower_arm) +
+           " m) is shorter than the smallest horizontal elbow-to-joint distance " + Num(min_gap) +
+           " m over [" + key(&DeltaGeometry::q_min) + ", " + key(&DeltaGeometry::q_max) + "]";
+  });
 }
 
 double DeltaKinematics::Azimuth(int i) {

@@ -68,6 +68,10 @@ const params::SpecList<PayloadSpec>& Specs() {
 
 void Validate(const PayloadSpec& spec) {
   params::Check(spec, Specs());
+  ValidateAcrossKeys(spec);
+}
+
+void ValidateAcrossKeys(const PayloadSpec& spec) {
   if (spec.mass > 0.0 && spec.mass < kMinPayloadMass) {
     // lighter, its inertia underflows (1e-320 kg gives 0 kg m^2): no body to simulate
     throw std::invalid_argument(params::KeyOf(Specs(), &PayloadSpec::mass) + " = " +

@@ -66,6 +66,9 @@ const params::SpecList<PayloadSpec>& Specs();
 /// its key's range (Specs), a mass that is neither 0 nor at least kMinPayloadMass, a given
 /// inertia that is not positive or breaks the triangle inequality.
 void Validate(const PayloadSpec& spec);
+/// What Validate checks beyond each key's range (the mass, a given inertia), for a caller
+/// that has checked the keys already (physics::ValidateVehicleConfig, whose list holds them).
+void ValidateAcrossKeys(const PayloadSpec& spec);
 
 inline constexpr EnumNames<Shape, 4> kShapes{{{Shape::kSphere, "sphere"},
                                               {Shape::kBox, "box"},

@@ -7,8 +7,6 @@
 namespace deltabench::physics {
 namespace {
 
-using V = VehicleConfig;
-
 // the key of a field of the vehicle (its one spelling is in VehicleSpecs)
 template <typename F>
 std::string Key(const F& field) {
@@ -75,12 +73,9 @@ void ValidateVehicleConfig(const VehicleConfig& config) {
   }
   ValidateInertia(Key([](auto& v) -> auto& { return v.quad.inertia_diag; }), q.inertia_diag);
   if (config.arm.enabled) ValidateArm(config);
-  payloads::Validate(config.payload);
-  if (config.payload.mass > 0.0) {
-    ValidateInertia("the payload's inertia (from " +
-                        Key([](auto& v) -> auto& { return v.payload.shape; }) + ")",
-                    payloads::PrincipalInertia(config.payload));
-  }
+  // the payload's keys are in VehicleSpecs; a derived shape's inertia (sphere, box, cylinder)
+  // satisfies the triangle inequality by construction, a given one is checked there
+  payloads::ValidateAcrossKeys(config.payload);
   const WorldConfig& w = config.world;
   if (w.initial_attitude) {
     const double n = w.initial_attitude->norm();

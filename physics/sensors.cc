@@ -10,11 +10,12 @@ namespace {
 
 [[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument(what); }
 
-// the key of a sensor field, and of the physics step (their one spelling is in the specs)
-template <typename F>
-std::string Key(const F& field) {
-  return params::KeyOf(SensorSpecs(), field);
-}
+// the keys of each sensor (SensorSpecs mounts them)
+const params::SpecList<ImuConfig>& ImuSpecs();
+const params::SpecList<MotionCaptureConfig>& MocapSpecs();
+const params::SpecList<EncoderConfig>& EncoderSpecs();
+
+// the key of the physics step (its one spelling is in VehicleSpecs)
 std::string DtKey() {
   return params::KeyOf(VehicleSpecs(), [](auto& v) -> auto& { return v.world.dt; });
 }
@@ -25,13 +26,6 @@ void CheckDt(double physics_dt) {
   }
 }
 
-// the fields of `config` (a part of SensorConfig, reached by `part`) against their keys
-template <typename Part, typename G>
-void CheckPart(const Part& config, G part) {
-  SensorConfig whole;
-  params::Field(part, whole) = config;
-  params::Check(whole, SensorSpecs());
-}
 
 Eigen::Quaterniond SmallRotation(const Eigen::Vector3d& dtheta) {
   const double angle = dtheta.norm();
@@ -87,9 +81,9 @@ Imu::Imu(const ImuConfig& config, double physics_dt, RandomStream stream)
       initial_stream_(stream),
       stream_(stream) {
   CheckDt(physics_dt);
-  CheckPart(config, &SensorConfig::imu);
+  params::Check(config, ImuSpecs());
   if (samples_per_tick_ > 1.0 + 1e-12) {
-    Fail(Key([](auto& c) -> auto& { return c.imu.rate_hz; }) + " = " +
+    Fail(params::KeyOf(ImuSpecs(), &ImuConfig::rate_hz) + " = " +
          FormatDouble(config.rate_hz) + " Hz must be at most the physics rate (1 / " + DtKey() +
          ") " + FormatDouble(1.0 / physics_dt) + " Hz");
   }
@@ -158,10 +152,10 @@ MotionCapture::MotionCapture(const MotionCaptureConfig& config, double physics_d
     : config_(config),
       period_ticks_(SamplePeriodTicks(
           config.rate_hz, physics_dt,
-          Key([](auto& c) -> auto& { return c.mocap.rate_hz; }).c_str())),
+          params::KeyOf(MocapSpecs(), &MotionCaptureConfig::rate_hz).c_str())),
       initial_stream_(stream),
       stream_(stream) {
-  CheckPart(config, &SensorConfig::mocap);
+  params::Check(config, MocapSpecs());
   const double latency_ticks = std::round(config.latency / physics_dt);
   latency_ticks_ = static_cast<std::int64_t>(latency_ticks);
   period_s_ = static_cast<double>(period_ticks_) * physics_dt;
@@ -245,11 +239,11 @@ ServoEncoders::ServoEncoders(const EncoderConfig& config, double physics_dt, Ran
     : config_(config),
       period_ticks_(SamplePeriodTicks(
           config.rate_hz, physics_dt,
-          Key([](auto& c) -> auto& { return c.encoders.rate_hz; }).c_str())),
+          params::KeyOf(EncoderSpecs(), &EncoderConfig::rate_hz).c_str())),
       resolution_(0.0),
       initial_stream_(stream),
       stream_(stream) {
-  CheckPart(config, &SensorConfig::encoders);
+  params::Check(config, EncoderSpecs());
   // the fields no key sets
   if (config.counts_per_turn <= 0) {
     Fail("ServoEncoders: counts_per_turn = " + std::to_string(config.counts_per_turn) +
@@ -345,50 +339,76 @@ void SensorSuite::Reset() {
 // ---------------------------------------------------------------------------------------
 // the keys
 
-const params::SpecList<SensorConfig>& SensorSpecs() {
-  using S = SensorConfig;
-  static const params::SpecList<S> specs{
-      params::Boolean<S>("sensors.ideal", &S::ideal,
-                         "no noise, bias or quantisation on any sensor (rates and latency kept)"),
-      params::Number<S>("imu.rate", [](auto& c) -> auto& { return c.imu.rate_hz; }, 1.0, 1e5,
-                        "Hz", "IMU output rate"),
-      params::Number<S>("imu.accel_noise_density",
-                        [](auto& c) -> auto& { return c.imu.accel_noise_density; }, 0.0, 1.0,
-                        "m/s^2/sqrt(Hz)", "accelerometer white noise"),
-      params::Number<S>("imu.gyro_noise_density",
-                        [](auto& c) -> auto& { return c.imu.gyro_noise_density; }, 0.0, 1.0,
-                        "rad/s/sqrt(Hz)", "gyro white noise"),
-      params::Number<S>("imu.accel_bias_random_walk",
-                        [](auto& c) -> auto& { return c.imu.accel_bias_random_walk; }, 0.0, 1.0,
-                        "m/s^3/sqrt(Hz)", "accelerometer bias random walk"),
-      params::Number<S>("imu.gyro_bias_random_walk",
-                        [](auto& c) -> auto& { return c.imu.gyro_bias_random_walk; }, 0.0, 1.0,
-                        "rad/s^2/sqrt(Hz)", "gyro bias random walk"),
-      params::Number<S>("imu.accel_bias_initial",
-                        [](auto& c) -> auto& { return c.imu.accel_bias_initial_std; }, 0.0, 10.0,
-                        "m/s^2", "turn-on accelerometer bias (1 sigma per axis)"),
-      params::Number<S>("imu.gyro_bias_initial",
-                        [](auto& c) -> auto& { return c.imu.gyro_bias_initial_std; }, 0.0, 1.0,
-                        "rad/s", "turn-on gyro bias (1 sigma per axis)"),
-      params::Number<S>("mocap.rate", [](auto& c) -> auto& { return c.mocap.rate_hz; }, 1.0, 1e4,
-                        "Hz", "motion-capture frame rate"),
-      params::Number<S>("mocap.latency", [](auto& c) -> auto& { return c.mocap.latency; }, 0.0,
-                        1.0, "s", "motion-capture latency"),
-      params::Number<S>("mocap.position_noise",
-                        [](auto& c) -> auto& { return c.mocap.position_noise_std; }, 0.0, 1.0,
-                        "m", "position noise (1 sigma per axis)"),
-      params::Number<S>("mocap.attitude_noise",
-                        [](auto& c) -> auto& { return c.mocap.attitude_noise_std; }, 0.0, 1.0,
-                        "rad", "attitude noise (1 sigma per axis)"),
-      params::Number<S>("mocap.velocity_cutoff",
-                        [](auto& c) -> auto& { return c.mocap.velocity_cutoff_hz; }, 0.0, 1e3,
-                        "Hz", "low-pass on the differenced velocity (0: none)"),
-      params::Number<S>("encoders.rate", [](auto& c) -> auto& { return c.encoders.rate_hz; },
-                        1.0, 1e4, "Hz", "servo encoder read rate"),
-      params::Boolean<S>("encoders.quantise",
-                         [](auto& c) -> auto& { return c.encoders.quantise; },
+namespace {
+
+const params::SpecList<ImuConfig>& ImuSpecs() {
+  using I = ImuConfig;
+  static const params::NumberRow<I> rows[] = {
+      {"imu.rate", &I::rate_hz, {1.0, 1e5}, "Hz", "IMU output rate"},
+      {"imu.accel_noise_density", &I::accel_noise_density, {0.0, 1.0}, "m/s^2/sqrt(Hz)",
+       "accelerometer white noise"},
+      {"imu.gyro_noise_density", &I::gyro_noise_density, {0.0, 1.0}, "rad/s/sqrt(Hz)",
+       "gyro white noise"},
+      {"imu.accel_bias_random_walk", &I::accel_bias_random_walk, {0.0, 1.0}, "m/s^3/sqrt(Hz)",
+       "accelerometer bias random walk"},
+      {"imu.gyro_bias_random_walk", &I::gyro_bias_random_walk, {0.0, 1.0}, "rad/s^2/sqrt(Hz)",
+       "gyro bias random walk"},
+      {"imu.accel_bias_initial", &I::accel_bias_initial_std, {0.0, 10.0}, "m/s^2",
+       "turn-on accelerometer bias (1 sigma per axis)"},
+      {"imu.gyro_bias_initial", &I::gyro_bias_initial_std, {0.0, 1.0}, "rad/s",
+       "turn-on gyro bias (1 sigma per axis)"},
+  };
+  static const params::SpecList<I> specs = [] {
+    params::SpecList<I> list;
+    params::AddNumbers(&list, rows);
+    return list;
+  }();
+  return specs;
+}
+
+const params::SpecList<MotionCaptureConfig>& MocapSpecs() {
+  using M = MotionCaptureConfig;
+  static const params::NumberRow<M> rows[] = {
+      {"mocap.rate", &M::rate_hz, {1.0, 1e4}, "Hz", "motion-capture frame rate"},
+      {"mocap.latency", &M::latency, {0.0, 1.0}, "s", "motion-capture latency"},
+      {"mocap.position_noise", &M::position_noise_std, {0.0, 1.0}, "m",
+       "position noise (1 sigma per axis)"},
+      {"mocap.attitude_noise", &M::attitude_noise_std, {0.0, 1.0}, "rad",
+       "attitude noise (1 sigma per axis)"},
+      {"mocap.velocity_cutoff", &M::velocity_cutoff_hz, {0.0, 1e3}, "Hz",
+       "low-pass on the differenced velocity (0: none)"},
+  };
+  static const params::SpecList<M> specs = [] {
+    params::SpecList<M> list;
+    params::AddNumbers(&list, rows);
+    return list;
+  }();
+  return specs;
+}
+
+const params::SpecList<EncoderConfig>& EncoderSpecs() {
+  using E = EncoderConfig;
+  static const params::SpecList<E> specs{
+      params::Number<E>("encoders.rate", &E::rate_hz, 1.0, 1e4, "Hz", "servo encoder read rate"),
+      params::Boolean<E>("encoders.quantise", &E::quantise,
                          "quantise position and velocity feedback"),
   };
+  return specs;
+}
+
+}  // namespace
+
+const params::SpecList<SensorConfig>& SensorSpecs() {
+  using S = SensorConfig;
+  static const params::SpecList<S> specs = [] {
+    params::SpecList<S> list{params::Boolean<S>(
+        "sensors.ideal", &S::ideal,
+        "no noise, bias or quantisation on any sensor (rates and latency kept)")};
+    params::MountAll(&list, ImuSpecs(), &S::imu);
+    params::MountAll(&list, MocapSpecs(), &S::mocap);
+    params::MountAll(&list, EncoderSpecs(), &S::encoders);
+    return list;
+  }();
   return specs;
 }
 

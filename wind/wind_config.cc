@@ -205,7 +205,7 @@ void CheckAcrossKeys(const WindConfig& c) {
          FormatDouble(c.mean.reference_height) + " m must be >= 0.9144 m (3 ft) with " +
          Key([](auto& w) -> auto& { return w.mean.shear; }) + " = log");
   }
-  if (!FindName(kModel, NameOf(kModel, c.turbulence.model))) {
+  if (!Holds(kModel, c.turbulence.model)) {
     Fail("wind: invalid turbulence model " + NameOf(kModel, c.turbulence.model));
   }
   const RandomGustConfig& r = c.gusts.random;
