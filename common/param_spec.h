@@ -325,6 +325,14 @@ void AddNumbers(SpecList<C>* specs, const NumberRow<C> (&rows)[N]) {
   AddNumbers(specs, "", rows, [](const std::string&) { return std::string(); });
 }
 
+/// The rows as a list of their own.
+template <typename C, std::size_t N>
+SpecList<C> Numbers(const NumberRow<C> (&rows)[N]) {
+  SpecList<C> specs;
+  AddNumbers(&specs, rows);
+  return specs;
+}
+
 /// An integer in [lo, hi], into a field of any integer type.
 template <typename C, typename F>
 Spec<C> Integer(std::string key, F field, long lo, long hi, std::string unit, std::string help) {

@@ -358,11 +358,7 @@ const params::SpecList<ImuConfig>& ImuSpecs() {
       {"imu.gyro_bias_initial", &I::gyro_bias_initial_std, {0.0, 1.0}, "rad/s",
        "turn-on gyro bias (1 sigma per axis)"},
   };
-  static const params::SpecList<I> specs = [] {
-    params::SpecList<I> list;
-    params::AddNumbers(&list, rows);
-    return list;
-  }();
+  static const params::SpecList<I> specs = params::Numbers(rows);
   return specs;
 }
 
@@ -378,11 +374,7 @@ const params::SpecList<MotionCaptureConfig>& MocapSpecs() {
       {"mocap.velocity_cutoff", &M::velocity_cutoff_hz, {0.0, 1e3}, "Hz",
        "low-pass on the differenced velocity (0: none)"},
   };
-  static const params::SpecList<M> specs = [] {
-    params::SpecList<M> list;
-    params::AddNumbers(&list, rows);
-    return list;
-  }();
+  static const params::SpecList<M> specs = params::Numbers(rows);
   return specs;
 }
 

@@ -123,9 +123,7 @@ SpecList<AeroConfig> AeroSpecs() {
        "drag coefficient of the moving platform (disc)"},
       {"aero.payload_cd", &A::payload_cd, {0.0, 5.0}, "", "drag coefficient of the payload"},
   };
-  SpecList<A> specs;
-  AddNumbers(&specs, drag);
-  return specs;
+  return params::Numbers(drag);
 }
 
 SpecList<VehicleConfig> BuildVehicleSpecs() {
