@@ -11,6 +11,7 @@
 #include "bench/cli/commands.h"
 #include "bench/cli/mc_options.h"
 #include "bench/cli/options.h"
+#include "bench/cli/run_command.h"
 #include "bench/cli/snapshot_options.h"
 #include "bench/episode/episode.h"
 #include "bench/episode/plugin_controller.h"
@@ -30,20 +31,35 @@ namespace deltabench::bench {
 
 namespace {
 
-// what the episode's process sends back: its exit code, then what it wrote on the two
-// streams ("CODE\nSIZE_OF_OUT\nOUTERR")
-std::string EncodeChildOutput(int code, const std::string& out, const std::string& err) {
-  return std::to_string(code) + "\n" + std::to_string(out.size()) + "\n" + out + err;
+// what the episode's process sends back: its exit code, its wall time, then what it wrote on
+// the two streams and summary.json's text, each after its size
+// ("CODE\nWALL\nSIZE\nOUT SIZE\nERR SIZE\nSUMMARY")
+std::string EncodeChildOutput(const RunOutcome& o) {
+  std::string text = std::to_string(o.code) + "\n" + FormatDouble(o.wall_s) + "\n";
+  for (const std::string* part : {&o.out, &o.err, &o.summary}) {
+    text += std::to_string(part->size()) + "\n" + *part;
+  }
+  return text;
 }
 
-int DecodeChildOutput(const std::string& text, std::ostream& out, std::ostream& err) {
-  const std::size_t a = text.find('\n');
-  const std::size_t b = text.find('\n', a + 1);
-  const int code = std::stoi(text.substr(0, a));
-  const std::size_t n = std::stoul(text.substr(a + 1, b - a - 1));
-  out << text.substr(b + 1, n);
-  err << text.substr(b + 1 + n);
-  return code;
+RunOutcome DecodeChildOutput(const std::string& text) {
+  RunOutcome o;
+  std::size_t at = 0;
+  const auto line = [&]() {
+    const std::size_t end = text.find('\n', at);
+    const std::string l = text.substr(at, end - at);
+    at = end + 1;
+    return l;
+  };
+  o.code = std::stoi(line());
+  o.wall_s = std::stod(line());
+  for (std::string* part : {&o.out, &o.err, &o.summary}) {
+    const std::size_t n = std::stoul(line());
+    *part = text.substr(at, n);
+    at += n;
+  }
+  o.flew = !o.summary.empty();
+  return o;
 }
 
 }  // namespace
@@ -217,63 +233,67 @@ void RemoveRunRecord(const std::string& out_dir) {
   }
 }
 
-// Flies the episode, prints its summary on `out` and (with --out) writes summary.json and
-// manifest.json; returns the exit code. Runs in the episode's own process.
-int FlyRun(const RunArgs& r, const std::vector<std::string>& args, const ScenarioConfig& config,
-           EpisodeOptions options, std::ostream& out) {
+// Flies the episode, prints its summary on `out` and (with an output directory) writes
+// summary.json and manifest.json; returns the exit code and summary.json's text. Runs in
+// the episode's own process.
+RunOutcome FlyRun(const RunJob& job, EpisodeOptions options, std::ostream& out) {
   const std::unique_ptr<EpisodeSnapshotter> snapshotter =
-      MakeRunSnapshotter(r.snapshots, config, r.out_dir);
+      MakeRunSnapshotter(job.snapshots, job.config, job.out_dir);
   if (snapshotter) snapshotter->Attach(&options);
   const auto start = std::chrono::steady_clock::now();
-  const EpisodeResult result = RunEpisode(config, options);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  PrintEpisodeSummary(out, config, result, wall);
+  const EpisodeResult result = RunEpisode(job.config, options);
+  RunOutcome o;
+  o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  PrintEpisodeSummary(out, job.config, result, o.wall_s);
   if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
-  if (!r.out_dir.empty()) {
-    std::vector<std::string> cmdline = {"deltabench", "run"};
-    cmdline.insert(cmdline.end(), args.begin(), args.end());
-    WriteFileAtomic(r.out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+  const std::string summary = ResultJson(result).dump(2) + "\n";
+  if (!job.out_dir.empty()) {
+    WriteFileAtomic(job.out_dir + "/summary.json", summary);
     // the manifest last: a directory with one holds the whole record of the run
-    nlohmann::ordered_json manifest = Manifest(config, r.config_path, cmdline);
+    nlohmann::ordered_json manifest = Manifest(job.config, job.config_path, job.command_line);
     manifest["start"] = StartJson(result.start);
-    WriteFileAtomic(r.out_dir + "/manifest.json", manifest.dump(2) + "\n");
-    out << "  wrote             " << r.out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
+    WriteFileAtomic(job.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+    out << "  wrote             " << job.out_dir
+        << "/{telemetry.csv, summary.json, manifest.json}\n";
   }
-  return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+  o.code = result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
+  o.summary = summary;
+  return o;
 }
 
 // FlyRun in the child process, its errors reported as the command line reports them
 // (bench/cli/cli.cc), what it wrote encoded for the parent
-std::string FlyRunInChild(const RunArgs& r, const std::vector<std::string>& args,
-                          const ScenarioConfig& config, const EpisodeOptions& options) {
-  std::ostringstream fly_out;
-  std::ostringstream fly_err;
-  int code = kExitFailure;
+std::string FlyRunInChild(const RunJob& job, const EpisodeOptions& options) {
+  std::ostringstream out;
+  RunOutcome o;
   try {
-    code = FlyRun(r, args, config, options, fly_out);
+    o = FlyRun(job, options, out);
   } catch (const InputError& e) {
-    fly_err << "error: " << e.what() << "\n";
-    code = kExitBadInput;
+    o = RunOutcome{};
+    o.err = std::string("error: ") + e.what() + "\n";
+    o.code = kExitBadInput;
   } catch (const std::exception& e) {
-    fly_err << "error: run: " << e.what() << "\n";
-    code = kExitFailure;
+    o = RunOutcome{};
+    o.err = std::string("error: run: ") + e.what() + "\n";
+    o.code = kExitFailure;
   }
-  return EncodeChildOutput(code, fly_out.str(), fly_err.str());
+  o.out = out.str();
+  if (job.child_done) job.child_done();
+  return EncodeChildOutput(o);
 }
 
 // The episode's process did not return (past its time limit, or it crashed): nothing of the
-// run stays, and `err` says what happened. Returns the exit code.
-int ReportLostRun(const ChildEnd& end, const std::string& out_dir, double limit,
-                  std::ostream& err) {
-  if (!out_dir.empty()) {
-    RemoveTemporaries(out_dir);
-    RemoveRunRecord(out_dir);
+// run stays, and the outcome's message says what happened.
+RunOutcome ReportLostRun(const ChildEnd& end, const RunJob& job, double limit) {
+  if (!job.out_dir.empty()) {
+    RemoveTemporaries(job.out_dir);
+    RemoveRunRecord(job.out_dir);
   }
-  const std::string nothing = out_dir.empty() ? "" : "; nothing written to " + out_dir;
+  const std::string nothing = job.out_dir.empty() ? "" : "; nothing written to " + job.out_dir;
+  std::ostringstream err;
   if (end.timed_out) {
     err << "error: run: the episode did not finish within its time limit of " << FormatShort(limit)
-        << " s of wall time (--episode-timeout; a controller that never returns?); stopped"
+        << " s of wall time (" << job.timeout_name << "; a controller that never returns?); stopped"
         << nothing << "\n";
   } else {
     err << "error: run: episode status crashed: the episode's process " << end.Describe()
@@ -281,34 +301,64 @@ int ReportLostRun(const ChildEnd& end, const std::string& out_dir, double limit,
         << (end.from_outside ? "" : " (a fault of the controller under test, or of the bench)")
         << nothing << "\n";
   }
-  return kExitFailure;
+  RunOutcome o;
+  o.code = kExitFailure;
+  o.err = err.str();
+  return o;
 }
 
 }  // namespace
+
+RunOutcome FlyRunJob(const RunJob& job) {
+  std::shared_ptr<const OutputDirLock> lock;
+  EpisodeOptions options;
+  if (!job.out_dir.empty()) {
+    lock = LockOutputDir(job.out_dir, OutputKind::kRun, "run");
+    // an earlier run's record goes first, so that the directory never mixes two runs
+    RemoveRunRecord(job.out_dir);
+    options.telemetry_path = job.out_dir + "/telemetry.csv";  // named once the episode ends
+  }
+  // the episode, its summary and its files in a process of its own: the controller under
+  // test may crash, exit or never return, and this process reports what happened
+  const double limit = job.episode_timeout_s > 0.0
+                           ? job.episode_timeout_s
+                           : DefaultEpisodeTimeout(job.config.episode.duration);
+  const ForkHooks& hooks = job.fork_hooks;
+  if (hooks.before) hooks.before();
+  ChildEnd end;
+  try {
+    end = RunInChild(
+        [&]() {
+          if (hooks.child) hooks.child();
+          return FlyRunInChild(job, options);
+        },
+        limit, "db-episode");
+  } catch (...) {
+    if (hooks.parent) hooks.parent();
+    throw;
+  }
+  if (hooks.parent) hooks.parent();
+  if (end.returned) return DecodeChildOutput(end.result);
+  return ReportLostRun(end, job, limit);
+}
 
 int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   RunArgs r;
   if (!ParseRunArgs(args, out, &r)) return kExitOk;
   CheckEpisodeTimeout(r.episode_timeout);
   if (r.episode_timeout > 0.0) SetPluginLoadTimeLimit(r.episode_timeout);
-  const ScenarioConfig config = RunScenario(r);
-
-  std::shared_ptr<const OutputDirLock> lock;
-  EpisodeOptions options;
-  if (!r.out_dir.empty()) {
-    lock = LockOutputDir(r.out_dir, OutputKind::kRun, "run");
-    // an earlier run's record goes first, so that the directory never mixes two runs
-    RemoveRunRecord(r.out_dir);
-    options.telemetry_path = r.out_dir + "/telemetry.csv";  // named once the episode ends
-  }
-  // the episode, its summary and its files in a process of its own: the controller under
-  // test may crash, exit or never return, and this process reports what happened
-  const double limit =
-      r.episode_timeout > 0.0 ? r.episode_timeout : DefaultEpisodeTimeout(config.episode.duration);
-  const ChildEnd end =
-      RunInChild([&]() { return FlyRunInChild(r, args, config, options); }, limit, "db-episode");
-  if (end.returned) return DecodeChildOutput(end.result, out, err);
-  return ReportLostRun(end, r.out_dir, limit, err);
+  RunJob job;
+  job.config = RunScenario(r);
+  job.config_path = r.config_path;
+  job.out_dir = r.out_dir;
+  job.command_line = {"deltabench", "run"};
+  job.command_line.insert(job.command_line.end(), args.begin(), args.end());
+  job.episode_timeout_s = r.episode_timeout;
+  job.snapshots = r.snapshots;
+  const RunOutcome o = FlyRunJob(job);
+  out << o.out;
+  err << o.err;
+  return o.code;
 }
 
 }  // namespace deltabench::bench
