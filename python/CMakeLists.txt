@@ -86,7 +86,8 @@ if(DELTABENCH_BUILD_TESTS)
   if(pytest_missing)
     message(STATUS "deltabench: Python tests off (needs python3-pytest)")
   else()
-    # one CTest test per test file; the CLI and the example plug-in are what they compare with
+    # one CTest test per test file; the CLI and the example plug-in are what they compare with,
+    # the fault shim (tests/faults) fails writes and logs renames and fsyncs under them
     file(GLOB DELTABENCH_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_*.py)
     foreach(test_file ${DELTABENCH_PY_TESTS})
       get_filename_component(test_name ${test_file} NAME_WE)
@@ -94,7 +95,7 @@ if(DELTABENCH_BUILD_TESTS)
         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
         WORKING_DIRECTORY ${DELTABENCH_ROOT})
       set_tests_properties(Python.${test_name} PROPERTIES LABELS python
-        ENVIRONMENT "PYTHONPATH=${DELTABENCH_PYTHON_DIR};DELTABENCH_BINARY=$<TARGET_FILE:deltabench>;DELTABENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:pd_controller>;PYTHONDONTWRITEBYTECODE=1")
+        ENVIRONMENT "PYTHONPATH=${DELTABENCH_PYTHON_DIR};DELTABENCH_BINARY=$<TARGET_FILE:deltabench>;DELTABENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:pd_controller>;DELTABENCH_FAULT_SHIM=$<TARGET_FILE:fault_shim>;PYTHONDONTWRITEBYTECODE=1")
     endforeach()
   endif()
 endif()

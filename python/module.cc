@@ -8,13 +8,18 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -22,6 +27,8 @@
 #include <vector>
 
 #include "bench/cli/cli.h"
+#include "bench/cli/mc_options.h"
+#include "bench/cli/run_command.h"
 #include "bench/episode/episode.h"
 #include "bench/episode/external_controller.h"
 #include "bench/episode/plugin_controller.h"
@@ -33,8 +40,10 @@
 #include "bench/montecarlo/randomize.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/param_types.h"
+#include "bench/scenario/plugin_library.h"
 #include "bench/scenario/scenario.h"
 #include "bench/studies/sweep.h"
+#include "common/number_text.h"
 #include "python/py_controller.h"
 
 namespace deltabench::python {
@@ -103,34 +112,196 @@ py::object JsonToPython(const nlohmann::ordered_json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
+// ---------------------------------------------------------------- failures and Ctrl-C
+
+// A failure of the bench or the machine (the command's exit code 1): deltabench.BenchError.
+class BenchFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A message of the command for Python: without "error: " and the line's end, options named
+// as the module's arguments
+std::string PythonText(std::string text) {
+  if (text.rfind("error: ", 0) == 0) text.erase(0, 7);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  for (std::size_t at = 0; (at = text.find("--resume", at)) != std::string::npos;) {
+    text.replace(at, 8, "resume=True");
+  }
+  return text;
+}
+
+// f(), its failures of the machine (an output that cannot be written, a process that
+// cannot be started) as BenchFailure; input errors and Python's own as they are
+template <typename F>
+auto MachineFailuresAsBenchErrors(const F& f) {
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const py::builtin_exception&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw BenchFailure(PythonText(e.what()));
+  }
+}
+
+// Ctrl-C while the bench flies for Python. The interpreter's SIGINT handler only notes the
+// signal (KeyboardInterrupt comes at its next bytecode): while run() or batch() hold the
+// interpreter, the batch would fly on, and an update() interrupted on a worker would be
+// that episode's controller_error, a flight result that resume=True keeps. So, for the
+// length of the call, this process's SIGINT handler notes the interrupt in memory shared
+// with its children and ends the episode's process of run(); the children (run()'s episode,
+// the workers) take SIGINT's default action, as the command's do, so that a terminal's
+// Ctrl-C ends them and their episodes are lost (status killed: not a result, flown again by
+// resume=True), and a worker about to start an episode after the interrupt ends the same way.
+// When the call returns, the interrupt is raised (KeyboardInterrupt, or the program's own
+// SIGINT handler). Where SIGINT is ignored or left at its default, nothing changes.
+struct SharedInterrupt {
+  volatile sig_atomic_t interrupted;
+  volatile sig_atomic_t child;  // run()'s episode process (0: none)
+};
+
+SharedInterrupt* Shared() {
+  static SharedInterrupt* shared = [] {
+    void* p = ::mmap(nullptr, sizeof(SharedInterrupt), PROT_READ | PROT_WRITE,
+                     MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw BenchFailure("cannot map memory for the interrupt flag");
+    return static_cast<SharedInterrupt*>(p);
+  }();
+  return shared;
+}
+
+SharedInterrupt* g_shared = nullptr;  // what the handler reads (set before it is installed)
+
+extern "C" void OnInterrupt(int /*sig*/) {
+  g_shared->interrupted = 1;
+  const pid_t child = g_shared->child;
+  if (child > 0) ::kill(child, SIGINT);
+}
+
+// In a child (run()'s episode process, a worker): SIGINT's default action; ends it as
+// Ctrl-C does when the caller was interrupted already.
+void EndIfInterrupted() {
+  std::signal(SIGINT, SIG_DFL);
+  if (g_shared != nullptr && g_shared->interrupted != 0) std::raise(SIGINT);
+}
+
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_shared = Shared();
+    g_shared->interrupted = 0;
+    g_shared->child = 0;
+    struct sigaction current {};
+    ::sigaction(SIGINT, nullptr, &current);
+    if (current.sa_handler == SIG_DFL || current.sa_handler == SIG_IGN) return;
+    struct sigaction mine {};
+    mine.sa_handler = OnInterrupt;
+    sigemptyset(&mine.sa_mask);
+    mine.sa_flags = SA_RESTART;
+    installed_ = ::sigaction(SIGINT, &mine, &previous_) == 0;
+  }
+  ~InterruptGuard() { Restore(); }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+  // The handler of before; raises the interrupt that came meanwhile (throws
+  // py::error_already_set).
+  void Finish() {
+    Restore();
+    if (g_shared->interrupted == 0) return;
+    g_shared->interrupted = 0;
+    PyErr_SetInterrupt();
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+
+ private:
+  void Restore() {
+    g_shared->child = 0;
+    if (installed_) ::sigaction(SIGINT, &previous_, nullptr);
+    installed_ = false;
+  }
+
+  struct sigaction previous_ {};
+  bool installed_{false};
+};
+
+// Python's stdout and stderr flushed (what a controller printed, before its process ends)
+void FlushPythonStreams() {
+  for (const char* name : {"stdout", "stderr"}) {
+    try {
+      const py::object stream = py::module_::import("sys").attr(name);
+      if (!stream.is_none()) stream.attr("flush")();
+    } catch (const py::error_already_set&) {
+    }
+  }
+}
+
+// The interpreter's fork handlers around the fork of run()'s episode process (the caller
+// holds the interpreter throughout, so the child starts holding it).
+bench::ForkHooks RunForkHooks() {
+  bench::ForkHooks hooks = PythonForkHooks();
+  const std::function<void()> child = hooks.child;
+  hooks.child = [child] {
+    child();
+    if (g_shared != nullptr) g_shared->child = static_cast<sig_atomic_t>(::getpid());
+    EndIfInterrupted();
+  };
+  return hooks;
+}
+
+// The time limit of an episode [s] (0: the command's default), as --episode-timeout is checked
+double CheckedTimeout(double timeout) {
+  try {
+    bench::CheckEpisodeTimeout(timeout);
+  } catch (const InputError& e) {
+    const std::string text = e.what();
+    const std::string option = "--episode-timeout";
+    throw InputError("timeout" + text.substr(text.rfind(option, 0) == 0 ? option.size() : 0),
+                     "timeout", FormatShort(timeout), "seconds in (0, 1e9], or None");
+  }
+  if (timeout > 0.0) bench::SetPluginLoadTimeLimit(timeout);
+  return timeout;
+}
+
 // ---------------------------------------------------------------- run
 
+// One episode as `deltabench run` flies it (bench/cli/run_command.h): the output directory
+// locked and of its kind, the episode in a process of its own (forked: a Python controller
+// flies in the child, on the interpreter's copy) under the time limit, the command's files.
 py::dict Run(const std::string& path, const std::vector<std::string>& sets,
              const std::vector<std::string>& events, const py::object& controller,
-             const std::string& out_dir, const std::vector<std::string>& command_line) {
-  const ScenarioConfig config = Load(path, sets, events, controller);
-  const bool files = !out_dir.empty();  // "": fly only (no telemetry, no files)
-  bench::CheckEpisode(config, files);   // every input error before anything is written
-  bench::EpisodeOptions options;
-  if (files) {
-    bench::PrepareOutputDir(out_dir);
-    options.telemetry_path = out_dir + "/telemetry.csv.partial";
+             const std::string& out_dir, const std::vector<std::string>& command_line,
+             double timeout) {
+  bench::RunJob job;
+  job.config = Load(path, sets, events, controller);
+  job.episode_timeout_s = CheckedTimeout(timeout);
+  // every input error before anything is written, without calling the Python controller
+  // here: the check builds a stand-in of its name
+  ScenarioConfig check = job.config;
+  if (check.external_controller) {
+    check.external_controller =
+        std::make_shared<bench::HeldCommandSource>(check.external_controller->name());
   }
-  const auto start = std::chrono::steady_clock::now();
-  const bench::EpisodeResult result = bench::RunEpisode(config, options);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::ordered_json summary = bench::ResultJson(result);
-  if (files) {
-    std::filesystem::rename(options.telemetry_path, out_dir + "/telemetry.csv");
-    bench::WriteFileAtomic(out_dir + "/summary.json", summary.dump(2) + "\n");
-    bench::WriteFileAtomic(out_dir + "/manifest.json",
-                           bench::Manifest(config, path, command_line).dump(2) + "\n");
+  bench::CheckEpisode(check, !out_dir.empty());  // "": fly only (no telemetry, no files)
+  job.config_path = path;
+  job.out_dir = out_dir;
+  job.command_line = command_line;
+  job.timeout_name = "run(timeout=...)";
+  job.fork_hooks = RunForkHooks();
+  job.child_done = FlushPythonStreams;
+  InterruptGuard interrupt;
+  const bench::RunOutcome o = MachineFailuresAsBenchErrors([&] { return bench::FlyRunJob(job); });
+  interrupt.Finish();
+  if (!o.flew) {
+    if (o.code == bench::kExitBadInput) throw InputError(PythonText(o.err));
+    throw BenchFailure(PythonText(o.err));
   }
   py::dict d;
-  d["summary"] = JsonToPython(summary);
-  d["controller"] = bench::ControllerDisplayName(config);
-  d["wall_s"] = wall;
+  d["summary"] = py::module_::import("json").attr("loads")(o.summary);
+  d["controller"] = bench::ControllerDisplayName(job.config);
+  d["wall_s"] = o.wall_s;
   return d;
 }
 
@@ -148,6 +319,7 @@ struct BatchArgs {
   bool resume{false};
   std::string telemetry{"none"};
   std::vector<std::string> command_line;
+  double timeout{0.0};
 };
 
 // BatchOptions as the CLI's batch and sweep make them (bench/cli/mc_options.cc)
@@ -161,7 +333,15 @@ bench::BatchOptions Options(const BatchArgs& a, std::uint64_t config_seed,
   o.resume = a.resume;
   o.telemetry = bench::ParseTelemetryPolicy(a.telemetry);
   o.command_line = a.command_line;
+  o.episode_timeout_s = CheckedTimeout(a.timeout);
+  // the workers end as Ctrl-C ends them (see InterruptGuard)
   o.fork_hooks = PythonForkHooks();
+  const std::function<void()> child = o.fork_hooks.child;
+  o.fork_hooks.child = [child] {
+    child();
+    std::signal(SIGINT, SIG_DFL);
+  };
+  o.before_episode = [](std::size_t, std::int64_t) { EndIfInterrupted(); };
   o.external_controller = std::move(source);
   return o;
 }
@@ -180,7 +360,12 @@ py::dict Batch(const BatchArgs& a) {
   cell.out_dir = a.out_dir;
   const bench::BatchOptions options = Options(a, cell.scenario.config.episode.seed, source);
   std::vector<bench::BatchCell> cells = {cell};
-  const bench::BatchReport report = bench::RunBatches(cells, options);
+  InterruptGuard interrupt;
+  const bench::BatchReport report =
+      MachineFailuresAsBenchErrors([&] { return bench::RunBatches(cells, options); });
+  interrupt.Finish();
+  // episodes lost to the bench or the machine: the command's exit code 1
+  if (report.lost() > 0) throw BenchFailure(PythonText(bench::LostEpisodesText(cells, report)));
   py::dict d;
   d["episodes"] = report.cells[0].episodes;
   d["ran"] = report.cells[0].ran;
@@ -208,7 +393,12 @@ py::dict Sweep(const BatchArgs& a, const std::vector<std::string>& axis_texts,
   const bench::BatchScenario base = bench::LoadBatchScenario(a.path, a.sets, a.randomize);
   const bench::BatchOptions options = Options(a, base.config.episode.seed, Source(a.controller));
   std::ostringstream text;
-  const int code = bench::RunSweep(a.path, a.sets, a.randomize, axes, so, a.out_dir, options, text);
+  InterruptGuard interrupt;
+  const int code = MachineFailuresAsBenchErrors([&] {
+    return bench::RunSweep(a.path, a.sets, a.randomize, axes, so, a.out_dir, options, text);
+  });
+  interrupt.Finish();
+  if (code != bench::kExitOk) throw BenchFailure(PythonText(text.str()));
   py::dict d;
   d["text"] = text.str();
   d["exit_code"] = code;
@@ -489,7 +679,7 @@ void BindEpisodeFunctions(py::module_& m) {
       py::arg("path"), py::arg("sets"));
 
   m.def("run", &Run, py::arg("path"), py::arg("sets"), py::arg("events"), py::arg("controller"),
-        py::arg("out"), py::arg("command_line"));
+        py::arg("out"), py::arg("command_line"), py::arg("timeout"));
 }
 
 // batch and sweep: the batch engine
@@ -499,13 +689,14 @@ void BindBatchFunctions(py::module_& m) {
       [](const std::string& path, const std::vector<std::string>& sets,
          const std::vector<std::string>& randomize, const py::object& controller,
          const std::string& out, std::int64_t episodes, int jobs, std::optional<std::uint64_t> seed,
-         bool resume, const std::string& telemetry, const std::vector<std::string>& command_line) {
+         bool resume, const std::string& telemetry, const std::vector<std::string>& command_line,
+         double timeout) {
         return Batch({path, sets, randomize, controller, out, episodes, jobs, seed, resume,
-                      telemetry, command_line});
+                      telemetry, command_line, timeout});
       },
       py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("controller"), py::arg("out"),
       py::arg("episodes"), py::arg("jobs"), py::arg("seed"), py::arg("resume"),
-      py::arg("telemetry"), py::arg("command_line"));
+      py::arg("telemetry"), py::arg("command_line"), py::arg("timeout"));
 
   m.def(
       "sweep",
@@ -514,15 +705,15 @@ void BindBatchFunctions(py::module_& m) {
          const std::vector<std::string>& metrics, const std::string& compare,
          const py::object& controller, const std::string& out, std::int64_t episodes, int jobs,
          std::optional<std::uint64_t> seed, bool resume, const std::string& telemetry,
-         const std::vector<std::string>& command_line) {
+         const std::vector<std::string>& command_line, double timeout) {
         return Sweep({path, sets, randomize, controller, out, episodes, jobs, seed, resume,
-                      telemetry, command_line},
+                      telemetry, command_line, timeout},
                      axes, metrics, compare);
       },
       py::arg("path"), py::arg("sets"), py::arg("randomize"), py::arg("axes"), py::arg("metrics"),
       py::arg("compare"), py::arg("controller"), py::arg("out"), py::arg("episodes"),
       py::arg("jobs"), py::arg("seed"), py::arg("resume"), py::arg("telemetry"),
-      py::arg("command_line"));
+      py::arg("command_line"), py::arg("timeout"));
 }
 
 // Simulator: the step API
@@ -551,6 +742,10 @@ PYBIND11_MODULE(_deltabench, m) {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       TranslateInputError(e);
+    } catch (const BenchFailure& e) {
+      PyErr_SetString(py::module_::import("deltabench").attr("BenchError").ptr(), e.what());
+    } catch (const bench::OutputError& e) {
+      PyErr_SetString(py::module_::import("deltabench").attr("BenchError").ptr(), e.what());
     }
   });
   BindEstimate(m);
@@ -566,6 +761,19 @@ PYBIND11_MODULE(_deltabench, m) {
   m.attr("VERSION") = deltabench::bench::Version();
   // the shipped configs of an installed module (the package gives the directory it was
   // installed beside) and `python3 -m deltabench`: the command's commands, in this process
+  // the command's check of a --seed text, for the seeds given to the package
+  m.def(
+      "parse_seed",
+      [](const std::string& text, const std::string& name) {
+        try {
+          return bench::ParseSeedOption(text, name);
+        } catch (const InputError& e) {
+          throw InputError(e.what(), name, text,
+                           "an integer in [0, " +
+                               std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
+        }
+      },
+      py::arg("text"), py::arg("name"));
   m.def("set_data_dir", &deltabench::bench::SetDataDir, py::arg("dir"));
   m.def("data_dir", &deltabench::bench::DataDir);
   m.def(

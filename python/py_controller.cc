@@ -2,8 +2,10 @@
 
 #include <pybind11/numpy.h>
 
+#include <csignal>
 #include <utility>
 
+#include "bench/io/child_process.h"
 #include "common/number_text.h"
 
 namespace deltabench::python {
@@ -47,6 +49,19 @@ py::object Field(const py::handle& value, const char* field, bool required) {
                                    "thrust, body_rates, torque_ff, servo_velocity)");
   }
   return py::none();
+}
+
+// KeyboardInterrupt is not a flight result: in a process of the episode's own (run()'s, a
+// batch worker) the process ends as Ctrl-C ends it (SIGINT at its default action: the episode
+// is lost, and resume=True flies it again); elsewhere the exception goes on up. Call it while
+// handling `e`.
+void EndOnKeyboardInterrupt(const py::error_already_set& e) {
+  if (!e.matches(PyExc_KeyboardInterrupt)) return;
+  if (bench::ProcessIsDisposable()) {
+    std::signal(SIGINT, SIG_DFL);
+    std::raise(SIGINT);
+  }
+  throw;
 }
 
 }  // namespace
@@ -96,6 +111,7 @@ void PyController::Reset() {
   try {
     if (py::hasattr(object_, "reset")) object_.attr("reset")();
   } catch (const py::error_already_set& e) {
+    EndOnKeyboardInterrupt(e);
     throw bench::ControllerFailure("python controller " + name_ + ": reset() raised " +
                                    PythonErrorText(e));
   }
@@ -107,6 +123,7 @@ bool PyController::Trim(const messages::TrimPoint& trim) {
   try {
     return py::bool_(object_.attr("trim")(py::cast(PyTrimPoint{bench::AbiTrimPoint(trim)})));
   } catch (const py::error_already_set& e) {
+    EndOnKeyboardInterrupt(e);
     trim_error_ = "python controller " + name_ + ": trim() raised " + PythonErrorText(e);
     return false;
   }
@@ -122,6 +139,7 @@ messages::Command PyController::Update(const messages::Observation& observation,
     const py::object command = update_(py::cast(std::move(o)), py::cast(std::move(r)));
     return ToCommand(command);
   } catch (const py::error_already_set& e) {
+    EndOnKeyboardInterrupt(e);
     throw bench::ControllerFailure("python controller " + name_ + ": update() raised " +
                                    PythonErrorText(e) + " at t = " + FormatDouble(observation.t) +
                                    " s");
@@ -161,6 +179,7 @@ std::unique_ptr<control::Controller> PySource::Make() const {
   try {
     if (factory_) controller = object_();
   } catch (const py::error_already_set& e) {
+    EndOnKeyboardInterrupt(e);
     throw bench::ControllerFailure("python controller " + name_ + ": making one raised " +
                                    PythonErrorText(e));
   }

@@ -7,7 +7,8 @@ episode.duration=10, wind.speed=3, moderate Dryden turbulence: base + closed-cha
 
   A  the episode flown by deltabench.run with the Python PD controller
      (examples/python/pd_controller.py) at the 100 Hz outer loop: CPU seconds of this
-     process (one core) and the real-time factor (target >= 30x);
+     process and of the episode's process it forks (one core at a time) and the real-time
+     factor (target >= 30x);
   B  the same episode flown by the example C plug-in (the same law in C): the C++ cost of
      one outer-loop period of 10 physics ticks at 1 kHz;
   C  the same episode stepped from Python (deltabench.Simulator, one step per outer-loop
@@ -25,6 +26,7 @@ usage: PYTHONPATH=build/release/python python3 bench/perf/python_perf.py [--roun
 
 import argparse
 import os
+import resource
 import statistics
 import sys
 import time
@@ -39,10 +41,20 @@ FULL_MODEL = {"episode.duration": 10, "wind.speed": 3,
               "wind.turbulence": "moderate", "wind.turbulence_model": "dryden"}
 
 
+def cpu_seconds():
+    """CPU time of this process and of its children that have ended (run() flies each
+    episode in a process of its own)."""
+    total = 0.0
+    for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN):
+        u = resource.getrusage(who)
+        total += u.ru_utime + u.ru_stime
+    return total
+
+
 def cpu(f):
-    start = time.process_time()
+    start = cpu_seconds()
     out = f()
-    return time.process_time() - start, out
+    return cpu_seconds() - start, out
 
 
 def fly_step_api(sim, pd, seed):

@@ -56,8 +56,16 @@ class InputError(ValueError):
         self.expected = expected
 
 
+class BenchError(RuntimeError):
+    """The bench or the machine failed, where the command exits 1: an output that could not
+    be written (a full disk), episodes of a batch or sweep lost to the machine (a worker
+    killed from outside, Ctrl-C: ``resume=True`` flies them again), or the process of
+    ``run()``'s episode that crashed, exited or ran past its time limit. The message is the
+    command's."""
+
+
 try:
-    from . import _deltabench as _core  # noqa: E402  (InputError first: the native part raises it)
+    from . import _deltabench as _core  # noqa: E402  (the errors first: the native part raises them)
 except ImportError as _error:
     raise _import_error(_error) from None
 from ._deltabench import (  # noqa: E402
@@ -76,7 +84,7 @@ if _DATA_DIR is not None:
     _core.set_data_dir(os.path.normpath(os.path.join(os.path.dirname(__file__), _DATA_DIR)))
 
 __all__ = [
-    "InputError", "Scenario", "run", "batch", "sweep", "Simulator", "RunResult", "BatchResult",
+    "InputError", "BenchError", "Scenario", "run", "batch", "sweep", "Simulator", "RunResult", "BatchResult",
     "SweepResult", "Box", "Observation", "Estimate", "Reference", "Command", "Truth",
     "OBSERVATION_FIELDS", "REFERENCE_FIELDS", "COMMAND_FIELDS", "ABI_VERSION", "VERSION",
 ]
@@ -117,6 +125,64 @@ def _text(value):
     if isinstance(value, (list, tuple, np.ndarray)):
         return ",".join(_text(v) for v in value)
     return str(value)
+
+
+def _bad(key, value, expected):
+    """The InputError of an argument of the wrong type or value, as the command names an option."""
+    return InputError(f"{key} {value!r}: expected {expected}", key, repr(value), expected)
+
+
+def _integer(value, key, expected):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise _bad(key, value, expected)
+    return int(value)
+
+
+def _seed(value, key="seed"):
+    """None or an integer in [0, 2^64-1], checked as the command checks --seed."""
+    if value is None:
+        return None
+    expected = f"an integer in [0, {2**64 - 1}]"
+    return _core.parse_seed(str(_integer(value, key, expected)), key)
+
+
+def _real(value, key, expected="a number"):
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+            value, (int, float, np.integer, np.floating)):
+        raise _bad(key, value, expected)
+    return float(value)
+
+
+def _flag(value, key):
+    if not isinstance(value, (bool, np.bool_)):
+        raise _bad(key, value, "True or False")
+    return bool(value)
+
+
+def _texts(values, key):
+    """A list or tuple of strings (not one string: its characters would be taken)."""
+    if isinstance(values, str) or not isinstance(values, (list, tuple)) or not all(
+            isinstance(v, str) for v in values):
+        raise _bad(key, values, "a list of strings")
+    return list(values)
+
+
+def _out(value, key="out"):
+    if value is None:
+        return None
+    if not isinstance(value, (str, os.PathLike)) or not isinstance(os.fspath(value), str):
+        raise _bad(key, value, "a directory (a str or os.PathLike), or None")
+    return os.fspath(value)
+
+
+def _timeout(value):
+    """The episode's wall-clock limit [s]: None (or 0) for the command's default, max(60 s,
+    20 x episode.duration); the native part checks the range as --episode-timeout's."""
+    if value is None:
+        return 0.0
+    return _real(value, "timeout", "seconds in (0, 1e9], or None")
 
 
 def _overrides(values, what):
@@ -171,6 +237,10 @@ def _controller(sets, controller):
         return sets, None
     if isinstance(controller, str):
         return sets + ["controller.name=" + controller], None
+    if not hasattr(controller, "update") and not callable(controller):
+        raise _bad("controller", controller,
+                   "a controller name, an object with reset() and update(observation, "
+                   "reference), or a class / callable that makes one")
     return sets + ["controller.name=external"], controller
 
 
@@ -222,32 +292,45 @@ class RunResult:
 
 
 def run(scenario, seed=None, events=(), controller=None, duration=None, out=None,
-        telemetry=True):
+        telemetry=True, timeout=None):
     """Flies one episode, as ``deltabench run``: ``seed`` (default: episode.seed), ``events``
     (["2.0 payload.release", ...], after the scenario's, as ``--event``), ``controller`` (a
-    built-in name or a Python controller), ``duration`` [s]. With ``out`` writes
-    telemetry.csv, summary.json and manifest.json there, byte for byte what the command
-    writes for the same configuration. ``telemetry=False`` (without ``out``) records no time
-    series: only the summary."""
+    built-in name or a Python controller), ``duration`` [s], ``timeout`` [s] (the episode's
+    wall-clock limit, as ``--episode-timeout``; None: max(60 s, 20 x episode.duration)).
+    With ``out`` writes telemetry.csv, summary.json and manifest.json there, byte for byte
+    what the command writes for the same configuration, under the command's lock and only
+    into a directory of a run. ``telemetry=False`` (without ``out``) records no time series:
+    only the summary.
+
+    The episode flies in a process of its own, forked from this one, as the command's does:
+    a Python controller's update() runs there, on the interpreter's copy (the object in
+    this process is not changed by the flight). A crash, an exit (even ``os._exit(0)``) or
+    a hang there raises BenchError, with nothing written; Ctrl-C raises KeyboardInterrupt."""
     scenario = _scenario(scenario)
+    seed = _seed(seed)
+    duration = _real(duration, "duration", "a number of seconds")
+    limit = _timeout(timeout)
+    events = _texts(events, "events")
+    out = _out(out)
+    telemetry = _flag(telemetry, "telemetry")
     sets, py_controller = _controller(list(scenario.sets), controller)
     if duration is not None:
-        sets.append("episode.duration=" + _text(float(duration)))
+        sets.append("episode.duration=" + _text(duration))
     if seed is not None:
-        sets.append("episode.seed=" + str(int(seed)))
-    events = [str(e) for e in events]
-    cmdline = _call_text("run", scenario=scenario.path, seed=seed, duration=duration)
+        sets.append("episode.seed=" + str(seed))
+    cmdline = _call_text("run", scenario=scenario.path, seed=seed, duration=duration,
+                         timeout=timeout)
     if out is None and not telemetry:
-        r = _core.run(scenario.path, sets, events, py_controller, "", cmdline)
+        r = _core.run(scenario.path, sets, events, py_controller, "", cmdline, limit)
         return RunResult(summary=r["summary"], telemetry={}, controller=r["controller"],
                          wall_s=r["wall_s"])
     with tempfile.TemporaryDirectory(prefix="deltabench-run-") as tmp:
-        directory = os.fspath(out) if out is not None else tmp
-        r = _core.run(scenario.path, sets, events, py_controller, directory, cmdline)
+        directory = out if out is not None else tmp
+        r = _core.run(scenario.path, sets, events, py_controller, directory, cmdline, limit)
         frame = _read_csv(os.path.join(directory, "telemetry.csv"))
     series = {c: frame[c].to_numpy() for c in frame.columns}
     return RunResult(summary=r["summary"], telemetry=series, controller=r["controller"],
-                     wall_s=r["wall_s"], out=os.fspath(out) if out is not None else None)
+                     wall_s=r["wall_s"], out=out)
 
 
 # ---------------------------------------------------------------- batch and sweep
@@ -263,32 +346,42 @@ class BatchResult:
     out: Optional[str] = None
 
 
-def _batch_args(scenario, controller, seed, episodes, jobs, telemetry):
+def _batch_args(scenario, controller, seed, episodes, jobs, telemetry, out, resume, timeout):
+    """The arguments of batch and sweep, each of the type the command's option takes."""
     scenario = _scenario(scenario)
+    episodes = _integer(episodes, "episodes", "an integer >= 1")
+    jobs = _integer(jobs, "jobs", "an integer >= 0 (0: every core)")
+    seed = _seed(seed)
+    if not isinstance(telemetry, str):
+        raise _bad("telemetry", telemetry, "none, failed, all or first:K")
+    out = _out(out)
+    resume = _flag(resume, "resume")
+    limit = _timeout(timeout)
     sets, py_controller = _controller(list(scenario.sets), controller)
-    return (scenario, sets, py_controller, None if seed is None else int(seed), int(episodes),
-            int(jobs), str(telemetry))
+    return scenario, sets, py_controller, seed, episodes, jobs, telemetry, out, resume, limit
 
 
 def batch(scenario, episodes, jobs=0, seed=None, controller=None, out=None, resume=False,
-          telemetry="none"):
+          telemetry="none", timeout=None):
     """N seeded episodes on worker processes, as ``deltabench batch`` (the scenario's
     ``randomize`` drawn per episode; ``jobs`` = 0: every core; ``seed``: the master seed,
-    default episode.seed). Writes episodes.csv, summary.json, summary.md and manifest.json to
-    ``out`` (a temporary directory when None), byte for byte the command's episodes.csv.
-    A Python controller flies on every worker; its exception is that episode's row."""
-    scenario, sets, py_controller, seed, episodes, jobs, telemetry = _batch_args(
-        scenario, controller, seed, episodes, jobs, telemetry)
+    default episode.seed; ``timeout``: each episode's wall-clock limit [s], as
+    ``--episode-timeout``). Writes episodes.csv, summary.json, summary.md and manifest.json
+    to ``out`` (a temporary directory when None), byte for byte the command's episodes.csv.
+    A Python controller flies on every worker; its exception is that episode's row.
+    Episodes lost to the bench or the machine (a worker killed from outside, a full disk,
+    Ctrl-C) raise BenchError, as the command exits 1: ``resume=True`` flies them again."""
+    scenario, sets, py_controller, seed, episodes, jobs, telemetry, out, resume, limit = \
+        _batch_args(scenario, controller, seed, episodes, jobs, telemetry, out, resume, timeout)
     cmdline = _call_text("batch", scenario=scenario.path, episodes=episodes, seed=seed)
     with tempfile.TemporaryDirectory(prefix="deltabench-batch-") as tmp:
-        directory = os.fspath(out) if out is not None else os.path.join(tmp, "batch")
+        directory = out if out is not None else os.path.join(tmp, "batch")
         report = _core.batch(scenario.path, sets, scenario.randomize, py_controller, directory,
-                             episodes, jobs, seed, bool(resume), telemetry, cmdline)
+                             episodes, jobs, seed, resume, telemetry, cmdline, limit)
         frame = _read_csv(os.path.join(directory, "episodes.csv"))
         summary_path = os.path.join(directory, "summary.json")
         summary = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
-    return BatchResult(episodes=frame, summary=summary, report=report,
-                       out=os.fspath(out) if out is not None else None)
+    return BatchResult(episodes=frame, summary=summary, report=report, out=out)
 
 
 @dataclass
@@ -311,16 +404,20 @@ def _axis_text(key, values):
 
 
 def sweep(scenario, axes, episodes, jobs=0, seed=None, metrics=("base_rmse", "base_max_error",
-          "ee_rmse"), compare=None, controller=None, out=None, resume=False, telemetry="none"):
+          "ee_rmse"), compare=None, controller=None, out=None, resume=False, telemetry="none",
+          timeout=None):
     """A grid of batches over the swept keys, as ``deltabench sweep``: ``axes`` is
     {key: [values]} or {key: "a:step:b"}, first key slowest; every cell runs the same master
     seed (common random numbers). A Python controller may be one of the values of the
     "controller" axis (it flies as controller.name = external), or ``controller`` for every
     cell. Writes OUT/cells/, sweep.csv, sweep.md, paired.csv, the plots (with gnuplot) and
-    manifest.json."""
+    manifest.json. ``timeout`` and lost episodes as in batch()."""
     import pandas as pd
-    scenario, sets, py_controller, seed, episodes, jobs, telemetry = _batch_args(
-        scenario, controller, seed, episodes, jobs, telemetry)
+    scenario, sets, py_controller, seed, episodes, jobs, telemetry, out, resume, limit = \
+        _batch_args(scenario, controller, seed, episodes, jobs, telemetry, out, resume, timeout)
+    metrics = _texts(metrics, "metrics")
+    if compare is not None and not isinstance(compare, str):
+        raise _bad("compare", compare, "a key, or None")
     axis_texts = []
     for key, values in dict(axes).items():
         if key in ("controller", "controller.name") and not isinstance(values, str):
@@ -339,10 +436,10 @@ def sweep(scenario, axes, episodes, jobs=0, seed=None, metrics=("base_rmse", "ba
     cmdline = _call_text("sweep", scenario=scenario.path, axes=axis_texts, episodes=episodes,
                          seed=seed)
     with tempfile.TemporaryDirectory(prefix="deltabench-sweep-") as tmp:
-        directory = os.fspath(out) if out is not None else os.path.join(tmp, "sweep")
-        r = _core.sweep(scenario.path, sets, scenario.randomize, axis_texts, list(metrics),
+        directory = out if out is not None else os.path.join(tmp, "sweep")
+        r = _core.sweep(scenario.path, sets, scenario.randomize, axis_texts, metrics,
                         compare or "", py_controller, directory, episodes, jobs, seed,
-                        bool(resume), telemetry, cmdline)
+                        resume, telemetry, cmdline, limit)
         table = _read_csv(os.path.join(directory, "sweep.csv"))
         paired_path = os.path.join(directory, "paired.csv")
         paired = _read_csv(paired_path) if os.path.exists(paired_path) else pd.DataFrame()
@@ -354,7 +451,7 @@ def sweep(scenario, axes, episodes, jobs=0, seed=None, metrics=("base_rmse", "ba
             frames.append(f)
         episodes_frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
     return SweepResult(table=table, episodes=episodes_frame, paired=paired, text=r["text"],
-                       out=os.fspath(out) if out is not None else None)
+                       out=out)
 
 
 def _number_or_text(value):
@@ -427,7 +524,7 @@ class Simulator:
         self.control_dt = self._sim.control_dt
 
     def reset(self, seed=None):
-        return self._sim.reset(None if seed is None else int(seed))
+        return self._sim.reset(_seed(seed))
 
     def step(self, command):
         if isinstance(command, np.ndarray):

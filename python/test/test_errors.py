@@ -46,5 +46,6 @@ def test_errors_of_run_batch_and_sweep_write_nothing(tmp_path):
 
 
 def test_a_controller_must_be_one():
-    with pytest.raises(TypeError, match="update"):
+    with pytest.raises(deltabench.InputError, match="update") as info:
         deltabench.run(CONFIG, controller=42, duration=0.1)
+    assert info.value.key == "controller"

@@ -140,26 +140,31 @@ def test_step_api_takes_arrays_and_reset_repeats():
     assert a[0] == c[0] == pytest.approx(0.05)  # t of both
 
 
-def test_trim_is_optional_and_its_exception_is_the_episodes_status():
+def test_trim_is_optional_and_its_exception_is_the_episodes_status(tmp_path):
     """A trimmed start calls trim(point) when the controller has one; an exception there
     ends the episode with controller_error at its first update, naming trim()."""
     scenario = deltabench.Scenario(CONFIG, set={"episode.duration": 0.3, "wind.speed": 2,
                                                 "episode.start": "trimmed"})
-    seen = []
+    seen = tmp_path / "seen"
 
     class Trims(PDController):
-        def trim(self, point):
-            seen.append((point.thrust, point.q_WB.shape, point.reference.p_WB.shape))
+        def trim(self, point):  # (in the episode's process: what it saw goes to a file)
+            with open(seen, "a") as f:
+                f.write(f"{point.thrust!r}|{point.q_WB.shape}|{point.reference.p_WB.shape}\n")
             return super().trim(point)
 
     class Raises(PDController):
         def trim(self, point):
             raise RuntimeError("no trim here")
 
-    ok = deltabench.run(scenario, seed=1, controller=Trims())
-    # (once for the episode; run() also builds it once to check the configuration first)
-    assert ok.status == "ok" and len(seen) >= 1 and all(x == seen[0] for x in seen)
-    assert seen[0][0] > 0.0 and seen[0][1] == (4,) and seen[0][2] == (3,)
+    ok = deltabench.run(scenario, seed=1, controller=Trims(), out=tmp_path / "ok")
+    # once: run() checks the configuration with a stand-in, never calling the controller here
+    lines = seen.read_text().splitlines()
+    assert ok.status == "ok" and len(lines) == 1
+    thrust, q_shape, p_shape = lines[0].split("|")
+    assert float(thrust) > 0.0 and q_shape == "(4,)" and p_shape == "(3,)"
+    with open(tmp_path / "ok" / "manifest.json") as f:
+        assert json.load(f)["start"]["controller_trimmed"] is True
     bad = deltabench.run(scenario, seed=1, controller=Raises())
     assert bad.status == "controller_error"
     assert "trim() raised RuntimeError: no trim here" in bad.reason
