@@ -162,11 +162,14 @@ def _flag(value, key):
 
 
 def _texts(values, key):
-    """A list or tuple of strings (not one string: its characters would be taken)."""
-    if isinstance(values, str) or not isinstance(values, (list, tuple)) or not all(
-            isinstance(v, str) for v in values):
+    """Strings from a list, tuple or other iterable (not one string: its characters would be
+    taken)."""
+    texts = None
+    if not isinstance(values, (str, bytes)) and hasattr(values, "__iter__"):
+        texts = list(values)
+    if texts is None or not all(isinstance(v, str) for v in texts):
         raise _bad(key, values, "a list of strings")
-    return list(values)
+    return texts
 
 
 def _out(value, key="out"):
@@ -191,8 +194,9 @@ def _overrides(values, what):
         return []
     if isinstance(values, dict):
         return [f"{k}={_text(v)}" for k, v in values.items()]
-    if isinstance(values, str):
-        raise TypeError(f"{what}: expected a dict {{key: value}} or a list of 'key=value'")
+    expected = "a dict {key: value} or a list of 'key=value'"
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+        raise _bad(what, values, expected)
     return [str(v) for v in values]
 
 

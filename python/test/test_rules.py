@@ -266,6 +266,19 @@ def test_a_batch_with_a_killed_worker_raises_and_resume_finishes_it(tmp_path):
     assert read_bytes(tmp_path / "b" / "episodes.csv") == read_bytes(tmp_path / "whole" / "episodes.csv")
 
 
+def test_a_sweep_with_a_killed_worker_raises(tmp_path):
+    scenario = deltabench.Scenario(CONFIG, set=SHORT)
+    marker = str(tmp_path / "killed")
+    with pytest.raises(deltabench.BenchError, match="resume=True"):
+        deltabench.sweep(scenario, {"payload.mass": [0.0, 0.1]}, episodes=2, jobs=2, seed=5,
+                         controller=KilledOnce(marker), metrics=["base_rmse"], out=tmp_path / "s")
+    assert not os.path.exists(tmp_path / "s" / "sweep.csv")
+    done = deltabench.sweep(scenario, {"payload.mass": [0.0, 0.1]}, episodes=2, jobs=2, seed=5,
+                            controller=KilledOnce(marker), metrics=["base_rmse"],
+                            out=tmp_path / "s", resume=True)
+    assert len(done.episodes) == 4 and (done.episodes["status"] == "ok").all()
+
+
 def test_a_batch_on_a_full_disk_raises(tmp_path):
     lib = shim()
     env = dict(os.environ, LD_PRELOAD=lib, DBFAULT_OP="write", DBFAULT_NTH="1",
@@ -352,6 +365,7 @@ def test_ctrl_c_during_a_batch_writes_no_row_that_resume_keeps(tmp_path):
     (lambda: deltabench.sweep(CONFIG, {"payload.mass": [0, 0.1]}, episodes=1.0), "episodes"),
     (lambda: deltabench.Simulator(CONFIG).reset(seed=1.7), "seed"),
     (lambda: deltabench.batch(CONFIG, episodes=1, controller=42), "controller"),
+    (lambda: deltabench.Scenario(CONFIG, set="payload.mass=0.1"), "set"),
 ])
 def test_bad_arguments_are_input_errors_naming_the_argument(call, key, tmp_path, monkeypatch):
     monkeypatch.setattr(deltabench.tempfile, "tempdir", str(tmp_path))
