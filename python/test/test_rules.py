@@ -200,9 +200,11 @@ def test_run_returns_the_childs_results():
     assert with_series.summary == r.summary and len(with_series.telemetry["t[s]"]) == 31
 
 
-def test_ctrl_c_during_run_raises_keyboard_interrupt(tmp_path):
-    """Ctrl-C (SIGINT to the process group, as a terminal sends it) while an episode flies:
-    KeyboardInterrupt in the caller, not an episode with status controller_error."""
+@pytest.mark.parametrize("to", ["group", "caller"])
+def test_ctrl_c_during_run_raises_keyboard_interrupt(tmp_path, to):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it, or to the caller alone)
+    while an episode flies: KeyboardInterrupt in the caller, not an episode with status
+    controller_error."""
     marker = tmp_path / "flying"
     p = python(f"""
         import os, time
@@ -223,7 +225,7 @@ def test_ctrl_c_during_run_raises_keyboard_interrupt(tmp_path):
             print("KeyboardInterrupt")
         """, new_session=True)
     wait_for(marker, p)
-    os.killpg(p.pid, signal.SIGINT)
+    (os.killpg if to == "group" else os.kill)(p.pid, signal.SIGINT)
     rc, out, err = finish(p)
     assert out.strip() == "KeyboardInterrupt", out + err
     assert sorted(os.listdir(tmp_path / "r")) == [".lock"]
