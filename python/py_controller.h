@@ -48,7 +48,10 @@ struct PyCommand {
 messages::Command ToCommand(const py::handle& value);
 
 /// One episode's controller: the Python object's update() at each control tick; its
-/// exception ends the episode (status controller_error, the exception's type and message).
+/// exception ends the episode (status controller_error, the exception's type and message),
+/// except KeyboardInterrupt, which is no flight result: in the episode's own process or a
+/// batch worker it ends the process as Ctrl-C does (SIGINT), so that the episode is lost
+/// (status killed) and flown again by resume.
 class PyController : public control::Controller {
  public:
   PyController(py::object object, std::string name);
