@@ -591,6 +591,211 @@ TEST(FaultsTest, PluginThatCrashesAtLoadStopsTheCommandWithAMessage) {
   }
 }
 
+// A plug-in that behaves at its first call and faults from the second on (crash, exit(0),
+// a loop, in dbc_create or in a library constructor): the command checks it at load in one
+// process and the episode in another, so its code never runs in the command's own
+// process. The command stops with exit 1 and a message naming the plug-in and how its
+// process ended, never the signal, never exit 0 with nothing written, never a hang.
+TEST(FaultsTest, PluginThatFaultsOnlyAtItsSecondCallNeverRunsInTheCommand) {
+  for (const auto& [plugin, how] : std::vector<std::array<std::string, 2>>{
+           {DELTABENCH_BROKEN_LATE_CREATE_SEGV, "was killed by signal 11 (Segmentation fault)"},
+           {DELTABENCH_BROKEN_LATE_CREATE_EXIT, "exited with status 0 before it finished"},
+           {DELTABENCH_BROKEN_LATE_CTOR_EXIT, "exited with status 0 before it finished"},
+           {DELTABENCH_BROKEN_LATE_CREATE_LOOP, "did not finish within 1 s (--episode-timeout)"}}) {
+    for (const std::string command : {"run", "batch", "sweep"}) {
+      const std::string what = command + " " + fs::path(plugin).stem().string();
+      const fs::path dir = FreshDir("late_" + command + "_" + fs::path(plugin).stem().string());
+      std::vector<std::string> args = {command, Config("hover_arm_payload.ini"),
+                                       "--controller-plugin", plugin, "--episode-timeout", "1",
+                                       "--out", "out"};
+      if (command == "batch") args = With(args, {"--episodes", "2", "--quiet"});
+      if (command == "sweep") {
+        args = With(args, {"--sweep", "wind.speed=0,1", "--episodes", "1", "--quiet"});
+      }
+      const std::vector<std::string> env = {"DELTABENCH_TEST_COUNT=" + (dir / "calls").string()};
+      const Result r = Deltabench(args, dir, env, 60.0);
+      EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
+      EXPECT_NE(r.err.find("controller plug-in '" + plugin + "'"), std::string::npos)
+          << what << "\n" << r.err;
+      EXPECT_NE(r.err.find(how), std::string::npos) << what << "\n" << r.err;
+      EXPECT_TRUE(ReadTree(dir / "out").empty()) << what << ": files written";
+    }
+  }
+}
+
+/// Every descendant of `pid` (children, their children, ...), from /proc.
+std::vector<pid_t> Descendants(pid_t pid) {
+  std::vector<pid_t> all;
+  std::vector<pid_t> todo = {pid};
+  while (!todo.empty()) {
+    const pid_t p = todo.back();
+    todo.pop_back();
+    std::error_code ec;
+    for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(p) + "/task", ec)) {
+      std::istringstream in(Slurp(task.path() / "children"));
+      for (pid_t child = -1; in >> child;) {
+        all.push_back(child);
+        todo.push_back(child);
+      }
+    }
+  }
+  return all;
+}
+
+/// The state letter of a process ('R', 'S', 'T', 'Z', ...; 0 when there is none).
+char ProcessState(pid_t pid) {
+  const std::string stat = Slurp("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t paren = stat.rfind(')');
+  return paren == std::string::npos || paren + 2 >= stat.size() ? 0 : stat[paren + 2];
+}
+
+/// Whether `pid` has ended (gone, or a zombie nobody reaps), waiting for it up to 10 s.
+bool ProcessEnded(pid_t pid) {
+  for (int i = 0; i < 1000; ++i) {
+    const char state = ProcessState(pid);
+    if (state == 0 || state == 'Z' || state == 'X') return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+/// The pids a BROKEN_FORK_SLEEP plug-in wrote to `file`, one a line.
+std::vector<pid_t> SleeperPids(const fs::path& file) {
+  std::vector<pid_t> pids;
+  std::istringstream in(Slurp(file));
+  for (pid_t p = -1; in >> p;) pids.push_back(p);
+  return pids;
+}
+
+// A plug-in that forks a child holding every descriptor of its process (the result pipe
+// of a worker or of `run`'s episode process among them): the episodes are results as
+// usual (`ok`), the command ends as soon as its processes are done, and the plug-in's
+// children are gone with them (each worker and episode process runs in a process group of
+// its own, ended with it).
+TEST(FaultsTest, PluginThatForksIsOkAndLeavesNoProcessBehind) {
+  const fs::path dir = FreshDir("fork_sleep");
+  const fs::path pids = dir / "pids";
+  const std::vector<std::string> env = {"DELTABENCH_TEST_PIDS=" + pids.string()};
+  const Result b = Deltabench({"batch", Config("hover_arm_payload.ini"), "--controller-plugin",
+                               DELTABENCH_BROKEN_FORK_SLEEP, "--episodes", "3", "--jobs", "2",
+                               "--set", "episode.duration=1", "--episode-timeout", "20",
+                               "--quiet", "--out", "out"},
+                              dir, env, 60.0);
+  EXPECT_EQ(b.code, 0) << b.Text();
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["status_counts"]["ok"], 3) << summary.dump();
+  const fs::path run_dir = FreshDir("fork_sleep_run");
+  const fs::path run_pids = run_dir / "pids";
+  const Result r = Deltabench({"run", Config("hover_arm_payload.ini"), "--controller-plugin",
+                               DELTABENCH_BROKEN_FORK_SLEEP, "--duration", "1",
+                               "--episode-timeout", "20", "--out", "out"},
+                              run_dir, {"DELTABENCH_TEST_PIDS=" + run_pids.string()}, 60.0);
+  EXPECT_EQ(r.code, 0) << r.Text();
+  EXPECT_NE(r.out.find("status            ok"), std::string::npos) << r.out;
+  EXPECT_EQ(ReadTree(run_dir / "out").size(), 3u);
+  std::vector<pid_t> sleepers = SleeperPids(pids);
+  const std::vector<pid_t> more = SleeperPids(run_pids);
+  sleepers.insert(sleepers.end(), more.begin(), more.end());
+  EXPECT_GE(sleepers.size(), 5u);  // the checks' processes, the workers', run's
+  for (const pid_t p : sleepers) EXPECT_TRUE(ProcessEnded(p)) << "the plug-in's child " << p;
+}
+
+// Ctrl-C of the whole command (SIGINT to its process group, as a terminal sends it) ends
+// the batch as the signal does, and with it its workers and their children, although each
+// worker has a process group of its own.
+TEST(FaultsTest, InterruptedBatchLeavesNoProcessBehind) {
+  const fs::path dir = FreshDir("interrupted");
+  const fs::path hold = dir / "hold";
+  std::ofstream(hold) << "held\n";
+  const fs::path pids = dir / "pids";
+  Command batch({"batch", Config("hover_arm_payload.ini"), "--controller-plugin",
+                 DELTABENCH_BROKEN_FORK_SLEEP, "--episodes", "4", "--jobs", "2", "--set",
+                 "episode.duration=1", "--quiet", "--out", "out"},
+                dir, {"DELTABENCH_TEST_HOLD=" + hold.string(), "DELTABENCH_TEST_PIDS=" + pids.string()});
+  ASSERT_GT(WaitForChild(batch.pid()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the workers hold
+  const std::vector<pid_t> processes = Descendants(batch.pid());
+  ::kill(-batch.pid(), SIGINT);
+  const Result r = batch.Wait(30.0);
+  EXPECT_TRUE(r.signal == SIGINT || r.code == 130) << r.Text();
+  std::vector<pid_t> all = SleeperPids(pids);
+  all.insert(all.end(), processes.begin(), processes.end());
+  EXPECT_GE(all.size(), 3u);
+  for (const pid_t p : all) EXPECT_TRUE(ProcessEnded(p)) << "process " << p << " left behind";
+  fs::remove(hold);
+}
+
+// A plug-in that changes the working directory in dbc_create: the command's outputs (and
+// its lock) stay where it was asked to put them.
+TEST(FaultsTest, PluginThatChangesDirectoryMovesNoOutput) {
+  const fs::path dir = FreshDir("chdir");
+  const fs::path elsewhere = dir / "elsewhere";
+  fs::create_directories(elsewhere);
+  const std::vector<std::string> env = {"DELTABENCH_TEST_CHDIR=" + elsewhere.string()};
+  const Result b = Deltabench({"batch", Config("hover_arm_payload.ini"), "--controller-plugin",
+                               DELTABENCH_BROKEN_CREATE_CHDIR, "--episodes", "2", "--jobs", "1",
+                               "--set", "episode.duration=1", "--telemetry", "all", "--quiet",
+                               "--out", "out"},
+                              dir, env);
+  EXPECT_EQ(b.code, 0) << b.Text();
+  const Files files = ReadTree(dir / "out");
+  for (const char* name : {"manifest.json", "episodes.csv", "summary.json", "telemetry/000000.csv",
+                           "telemetry/000001.csv"}) {
+    EXPECT_TRUE(files.count(name)) << name;
+  }
+  const Result r = Deltabench({"run", Config("hover_arm_payload.ini"), "--controller-plugin",
+                               DELTABENCH_BROKEN_CREATE_CHDIR, "--duration", "1", "--out",
+                               "run_out"},
+                              dir, env);
+  EXPECT_EQ(r.code, 0) << r.Text();
+  EXPECT_EQ(ReadTree(dir / "run_out").size(), 3u);
+  EXPECT_TRUE(fs::is_empty(elsewhere)) << "outputs moved to " << elsewhere;
+}
+
+// A batch suspended for longer than --episode-timeout (Ctrl-Z, `kill -STOP` of its process
+// group, a scheduler stopping every process of the job) and continued: the time it was
+// stopped is not the episodes', whose rows are `ok`.
+TEST(FaultsTest, SuspendedBatchRecordsHealthyEpisodesAsOk) {
+  const fs::path dir = FreshDir("suspended");
+  const fs::path hold = dir / "hold";
+  std::ofstream(hold) << "held\n";
+  Command batch({"batch", Config("hover_arm_payload.ini"), "--controller-plugin",
+                 DELTABENCH_BROKEN_LOOP, "--episodes", "4", "--jobs", "2", "--set",
+                 "episode.duration=1", "--set", "episode.settle_time=0.5", "--episode-timeout",
+                 "5", "--quiet", "--out", "out"},
+                dir, {"DELTABENCH_TEST_HOLD=" + hold.string()});
+  ASSERT_GT(WaitForChild(batch.pid()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // mid-episode, held
+  const auto pause = std::chrono::milliseconds(6000);  // past the limit of 5 s
+  // Ctrl-Z: SIGTSTP to the command's process group; its workers stop with it
+  ::kill(-batch.pid(), SIGTSTP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (const pid_t p : Descendants(batch.pid())) {
+    EXPECT_EQ(ProcessState(p), 'T') << "process " << p << " runs on after Ctrl-Z";
+  }
+  std::this_thread::sleep_for(pause);
+  ::kill(-batch.pid(), SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // kill -STOP / -CONT of the command's process group
+  ::kill(-batch.pid(), SIGSTOP);
+  std::this_thread::sleep_for(pause);
+  ::kill(-batch.pid(), SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // a scheduler's suspend: every process of the job
+  std::vector<pid_t> job = Descendants(batch.pid());
+  job.push_back(batch.pid());
+  for (const pid_t p : job) ::kill(p, SIGSTOP);
+  std::this_thread::sleep_for(pause);
+  for (const pid_t p : job) ::kill(p, SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  fs::remove(hold);
+  const Result r = batch.Wait(60.0);
+  EXPECT_EQ(r.code, 0) << r.Text();
+  const std::string csv = Slurp(dir / "out" / "episodes.csv");
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["status_counts"]["ok"], 4) << csv;
+}
+
 // ------------------------------------------------------------------ directories
 
 // A second command on a directory in use stops at once (exit 2, naming the holder's pid)

@@ -13,14 +13,40 @@
  *   BROKEN_CREATE_SEGV     dbc_create dereferences a null pointer (SIGSEGV at load)
  *   BROKEN_CREATE_LOOP     dbc_create never returns (a hang at load)
  *   BROKEN_CTOR_EXIT       a library constructor calls exit(0) (at dlopen)
+ * and those that behave at the first call and fault from the second on (the calls counted
+ * across processes in the file DELTABENCH_TEST_COUNT names, one byte a call; without it,
+ * in the process), so that a check in one process passes and the next call faults:
+ *   BROKEN_LATE_CREATE_SEGV  dbc_create dereferences a null pointer
+ *   BROKEN_LATE_CREATE_EXIT  dbc_create calls exit(0)
+ *   BROKEN_LATE_CREATE_LOOP  dbc_create never returns
+ *   BROKEN_LATE_CTOR_EXIT    a library constructor calls exit(0)
+ * and those that change the process around them:
+ *   BROKEN_CREATE_CHDIR    dbc_create changes the working directory (to the directory
+ *                          DELTABENCH_TEST_CHDIR names, else "/")
+ *   BROKEN_FORK_SLEEP      dbc_create forks a child that sleeps for 10 minutes holding
+ *                          every descriptor of the process (its pid appended as a line to
+ *                          the file DELTABENCH_TEST_PIDS names); dbc_update holds from
+ *                          t >= 0.5 s while the file DELTABENCH_TEST_HOLD names exists
  * Otherwise a hover-thrust controller (level attitude, arm still).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#if defined(BROKEN_LOOP) || defined(BROKEN_CREATE_LOOP)
+#if defined(BROKEN_LOOP) || defined(BROKEN_CREATE_LOOP) || defined(BROKEN_LATE_CREATE_LOOP) || \
+    defined(BROKEN_CREATE_CHDIR) || defined(BROKEN_FORK_SLEEP)
 #include <time.h>
 #include <unistd.h>
+#endif
+#if defined(BROKEN_LATE_CREATE_SEGV) || defined(BROKEN_LATE_CREATE_EXIT) || \
+    defined(BROKEN_LATE_CREATE_LOOP) || defined(BROKEN_LATE_CTOR_EXIT)
+#define BROKEN_LATE 1
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+#endif
+#ifdef BROKEN_FORK_SLEEP
+#include <string.h>
 #endif
 
 #include "control/plugin_abi.h"
@@ -31,6 +57,29 @@ typedef struct {
 
 #ifdef BROKEN_CTOR_EXIT
 __attribute__((constructor)) static void broken_constructor(void) { exit(0); }
+#endif
+
+#ifdef BROKEN_LATE
+/* the number of this call (1 for the first), counted across processes when
+   DELTABENCH_TEST_COUNT names a file */
+static long broken_call_number(void) {
+  static long local = 0;
+  const char* path = getenv("DELTABENCH_TEST_COUNT");
+  struct stat st;
+  int fd;
+  if (path == NULL) return ++local;
+  fd = open(path, O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) return ++local;
+  if (write(fd, "x", 1) != 1 || fstat(fd, &st) != 0) st.st_size = 1;
+  close(fd);
+  return (long)st.st_size;
+}
+#endif
+
+#ifdef BROKEN_LATE_CTOR_EXIT
+__attribute__((constructor)) static void broken_late_constructor(void) {
+  if (broken_call_number() >= 2) exit(0);
+}
 #endif
 
 DBC_EXPORT uint32_t dbc_abi_version(void) {
@@ -55,6 +104,52 @@ DBC_EXPORT void* dbc_create(const dbc_kv* config, size_t n, char* error, size_t 
   for (;;) {
     const struct timespec nap = {0, 1000000};
     nanosleep(&nap, NULL);
+  }
+#endif
+#if defined(BROKEN_LATE_CREATE_SEGV) || defined(BROKEN_LATE_CREATE_EXIT) || \
+    defined(BROKEN_LATE_CREATE_LOOP)
+  if (broken_call_number() >= 2) {
+#ifdef BROKEN_LATE_CREATE_SEGV
+    volatile int* volatile nowhere = NULL;
+    b->hover_thrust = *nowhere;
+#endif
+#ifdef BROKEN_LATE_CREATE_EXIT
+    exit(0);
+#endif
+#ifdef BROKEN_LATE_CREATE_LOOP
+    for (;;) {
+      const struct timespec nap = {0, 1000000};
+      nanosleep(&nap, NULL);
+    }
+#endif
+  }
+#endif
+#ifdef BROKEN_CREATE_CHDIR
+  {
+    const char* where = getenv("DELTABENCH_TEST_CHDIR");
+    if (chdir(where != NULL ? where : "/") != 0) {
+      snprintf(error, error_size, "chdir failed");
+      free(b);
+      return NULL;
+    }
+  }
+#endif
+#ifdef BROKEN_FORK_SLEEP
+  {
+    const pid_t child = fork();
+    if (child == 0) {
+      const struct timespec nap = {600, 0};
+      nanosleep(&nap, NULL);
+      _exit(0);
+    }
+    if (child > 0) {
+      const char* pids = getenv("DELTABENCH_TEST_PIDS");
+      FILE* f = pids != NULL ? fopen(pids, "a") : NULL;
+      if (f != NULL) {
+        fprintf(f, "%ld\n", (long)child);
+        fclose(f);
+      }
+    }
   }
 #endif
   if (b == NULL) {
@@ -82,6 +177,15 @@ DBC_EXPORT int dbc_update(void* controller, const dbc_observation* o, const dbc_
   if (o->t >= 0.5) {
     snprintf(error, error_size, "estimator diverged (test)");
     return 3;
+  }
+#endif
+#ifdef BROKEN_FORK_SLEEP
+  if (o->t >= 0.5) {
+    const char* hold = getenv("DELTABENCH_TEST_HOLD");
+    while (hold != NULL && access(hold, F_OK) == 0) {
+      const struct timespec nap = {0, 1000000};
+      nanosleep(&nap, NULL);
+    }
   }
 #endif
 #ifdef BROKEN_LOOP

@@ -1,6 +1,7 @@
 # Controllers under test for the suite: the example plug-in (its own CMake project, built
 # here) and tiny broken plug-ins for the error paths (and the fault-injection suite's looping,
-# crashing and exiting ones), all plain C against
+# crashing and exiting ones, and those that fault only from their second call, change the
+# working directory or fork), all plain C against
 # control/plugin_abi.h. Included from the top level before bench/, so that every test
 # directory sees DELTABENCH_PLUGIN_DEFINITIONS (the plug-ins' paths as compile
 # definitions) and DELTABENCH_TEST_PLUGINS (their targets).
@@ -8,7 +9,8 @@ enable_language(C)
 add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin
   ${CMAKE_BINARY_DIR}/examples/controller_plugin)
 set(DELTABENCH_BROKEN_PLUGINS MISSING_UPDATE ABI_VERSION NAN ERROR LOOP SEGV EXIT ABORT
-  CREATE_SEGV CREATE_LOOP CTOR_EXIT)
+  CREATE_SEGV CREATE_LOOP CTOR_EXIT LATE_CREATE_SEGV LATE_CREATE_EXIT LATE_CREATE_LOOP
+  LATE_CTOR_EXIT CREATE_CHDIR FORK_SLEEP)
 # the example built as a version-1 plug-in (it reports ABI 1 and reads the version-1 fields)
 add_library(pd_controller_v1 MODULE ${CMAKE_CURRENT_LIST_DIR}/../../examples/controller_plugin/pd_controller.c)
 target_include_directories(pd_controller_v1 PRIVATE ${DELTABENCH_ROOT})
@@ -40,4 +42,10 @@ set(DELTABENCH_PLUGIN_DEFINITIONS
   DELTABENCH_BROKEN_ABORT="$<TARGET_FILE:broken_abort>"
   DELTABENCH_BROKEN_CREATE_SEGV="$<TARGET_FILE:broken_create_segv>"
   DELTABENCH_BROKEN_CREATE_LOOP="$<TARGET_FILE:broken_create_loop>"
-  DELTABENCH_BROKEN_CTOR_EXIT="$<TARGET_FILE:broken_ctor_exit>")
+  DELTABENCH_BROKEN_CTOR_EXIT="$<TARGET_FILE:broken_ctor_exit>"
+  DELTABENCH_BROKEN_LATE_CREATE_SEGV="$<TARGET_FILE:broken_late_create_segv>"
+  DELTABENCH_BROKEN_LATE_CREATE_EXIT="$<TARGET_FILE:broken_late_create_exit>"
+  DELTABENCH_BROKEN_LATE_CREATE_LOOP="$<TARGET_FILE:broken_late_create_loop>"
+  DELTABENCH_BROKEN_LATE_CTOR_EXIT="$<TARGET_FILE:broken_late_ctor_exit>"
+  DELTABENCH_BROKEN_CREATE_CHDIR="$<TARGET_FILE:broken_create_chdir>"
+  DELTABENCH_BROKEN_FORK_SLEEP="$<TARGET_FILE:broken_fork_sleep>")

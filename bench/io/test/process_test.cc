@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -96,6 +97,42 @@ TEST(ChildProcessTest, AHangIsKilledAtItsTimeLimit) {
   EXPECT_TRUE(end.timed_out);
   EXPECT_EQ(end.Describe(), "ran past its time limit and was killed");
   EXPECT_LT(waited, 30.0);
+}
+
+// A child that forks a process holding its pipe: the parent waits for the child, not for
+// the pipe's end, gets its result, and the forked process ends with the child's group.
+TEST(ChildProcessTest, AProcessTheChildForksNeitherHoldsTheParentNorOutlivesIt) {
+  int pids[2];
+  ASSERT_EQ(::pipe(pids), 0);
+  const ChildEnd end = RunInChild(
+      [&]() -> std::string {
+        const pid_t sleeper = ::fork();
+        if (sleeper == 0) {
+          std::this_thread::sleep_for(std::chrono::seconds(600));
+          ::_exit(0);
+        }
+        (void)!::write(pids[1], &sleeper, sizeof sleeper);
+        return "done";
+      },
+      20.0, "db-io-test");
+  ::close(pids[1]);
+  pid_t sleeper = -1;
+  ASSERT_EQ(::read(pids[0], &sleeper, sizeof sleeper), static_cast<ssize_t>(sizeof sleeper));
+  ::close(pids[0]);
+  EXPECT_TRUE(end.returned) << end.Describe();
+  EXPECT_FALSE(end.timed_out);
+  EXPECT_EQ(end.result, "done");
+  // gone, or a zombie its new parent has not reaped yet
+  bool ended = false;
+  for (int i = 0; i < 1000 && !ended; ++i) {
+    std::string state;
+    std::ifstream stat("/proc/" + std::to_string(sleeper) + "/stat");
+    std::getline(stat, state);
+    const std::size_t paren = state.rfind(')');
+    ended = paren == std::string::npos || state.compare(paren + 2, 1, "Z") == 0;
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(ended) << "the forked process " << sleeper << " outlived the child";
 }
 
 TEST(SubprocessTest, FindOnPathLooksInThePathsDirectories) {
