@@ -38,7 +38,8 @@ void AddMonteCarloOptions(po::options_description& desc, MonteCarloArgs* a, bool
 }
 
 std::string EpisodeTimeoutHelp() {
-  return "wall-clock limit per episode [s]; past it the episode is stopped and recorded as "
+  return "wall-clock limit per episode [s], the time the command is stopped (Ctrl-Z, a "
+         "scheduler's suspend) left out; past it the episode is stopped and recorded as "
          "timeout (default: max(60 s, 20 x episode.duration))";
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <stdexcept>
 
@@ -9,6 +10,7 @@
 #include "bench/episode/plugin_controller.h"
 #include "bench/episode/telemetry_recorder.h"
 #include "bench/episode/termination.h"
+#include "bench/io/child_process.h"
 #include "bench/io/errors.h"
 #include "common/number_text.h"
 #include "control/inner_loop.h"
@@ -586,11 +588,125 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
   return episode.Finish();
 }
 
-EpisodeStartRecord CheckEpisode(const ScenarioConfig& config, bool telemetry) {
+namespace {
+
+EpisodeStartRecord CheckEpisodeHere(const ScenarioConfig& config, bool telemetry) {
   EpisodeOptions check;
   check.check_only = true;
   if (telemetry) check.telemetry_path = "(checked, never opened)";
   return RunEpisode(config, check).start;
+}
+
+// The start record as bytes, from the process that checked the episode to its parent
+// (the same binary: each number as its bytes), and back. Every field of
+// EpisodeStartRecord and physics::TrimSolution goes through here.
+void PutBytes(std::string* out, const void* data, std::size_t size) {
+  out->append(static_cast<const char*>(data), size);
+}
+void PutDoubles(std::string* out, const double* v, std::size_t n) {
+  PutBytes(out, v, n * sizeof(double));
+}
+void PutInt(std::string* out, int v) { PutBytes(out, &v, sizeof v); }
+
+std::string EncodeStart(const EpisodeStartRecord& s) {
+  std::string out;
+  PutInt(&out, static_cast<int>(s.mode));
+  PutDoubles(&out, s.mean_wind_W.data(), 3);
+  const physics::TrimSolution& t = s.trim;
+  PutDoubles(&out, t.q_WB.coeffs().data(), 4);
+  PutDoubles(&out, t.motor_omega.data(), 4);
+  PutDoubles(&out, &t.thrust, 1);
+  PutDoubles(&out, t.aero_force_W.data(), 3);
+  PutDoubles(&out, t.external_torque_B.data(), 3);
+  PutDoubles(&out, t.force_residual_W.data(), 3);
+  PutDoubles(&out, t.torque_residual_B.data(), 3);
+  PutDoubles(&out, &t.total_mass, 1);
+  PutInt(&out, t.iterations);
+  PutInt(&out, t.converged ? 1 : 0);
+  PutInt(&out, s.controller_trimmed ? 1 : 0);
+  PutInt(&out, s.estimator_started ? 1 : 0);
+  out += s.controller_note;  // the rest
+  return out;
+}
+
+class StartReader {
+ public:
+  explicit StartReader(const std::string& bytes) : bytes_(bytes) {}
+  void Get(void* data, std::size_t size) {
+    if (at_ + size > bytes_.size())
+      throw std::runtime_error("the episode check's answer is cut short");
+    std::memcpy(data, bytes_.data() + at_, size);
+    at_ += size;
+  }
+  void Doubles(double* v, std::size_t n) { Get(v, n * sizeof(double)); }
+  int Int() {
+    int v = 0;
+    Get(&v, sizeof v);
+    return v;
+  }
+  std::string Rest() const { return bytes_.substr(at_); }
+
+ private:
+  const std::string& bytes_;
+  std::size_t at_{0};
+};
+
+EpisodeStartRecord DecodeStart(const std::string& bytes) {
+  StartReader in(bytes);
+  EpisodeStartRecord s;
+  s.mode = static_cast<StartMode>(in.Int());
+  in.Doubles(s.mean_wind_W.data(), 3);
+  physics::TrimSolution& t = s.trim;
+  in.Doubles(t.q_WB.coeffs().data(), 4);
+  in.Doubles(t.motor_omega.data(), 4);
+  in.Doubles(&t.thrust, 1);
+  in.Doubles(t.aero_force_W.data(), 3);
+  in.Doubles(t.external_torque_B.data(), 3);
+  in.Doubles(t.force_residual_W.data(), 3);
+  in.Doubles(t.torque_residual_B.data(), 3);
+  in.Doubles(&t.total_mass, 1);
+  t.iterations = in.Int();
+  t.converged = in.Int() != 0;
+  s.controller_trimmed = in.Int() != 0;
+  s.estimator_started = in.Int() != 0;
+  s.controller_note = in.Rest();
+  return s;
+}
+
+}  // namespace
+
+EpisodeStartRecord CheckEpisode(const ScenarioConfig& config, bool telemetry) {
+  if (config.controller_plugin.empty() || ProcessIsDisposable()) {
+    return CheckEpisodeHere(config, telemetry);
+  }
+  // Building the episode runs the plug-in's code (dlopen and its constructors, dbc_create,
+  // dbc_trim, dbc_destroy): in a child, as the load check (CheckPlugin) does, and held to
+  // its time limit. A plug-in that passed that check may still fault here (at its second
+  // call, on some process ids): the child's end is this command's message, never its own.
+  const ChildEnd end = RunInChild(
+      [&config, telemetry]() -> std::string {
+        try {
+          return "ok\n" + EncodeStart(CheckEpisodeHere(config, telemetry));
+        } catch (const InputError& e) {
+          return std::string("input\n") + e.what();
+        } catch (const std::exception& e) {
+          return std::string("error\n") + e.what();
+        }
+      },
+      PluginLoadTimeLimit(), "db-episode-chk");
+  if (!end.returned) {
+    ThrowPluginProcessLost(config.controller_plugin,
+                           "the process checking the episode with it (dlopen and the "
+                           "library's constructors, dbc_create with the [plugin] keys, "
+                           "dbc_trim, dbc_destroy)",
+                           end);
+  }
+  const std::size_t nl = end.result.find('\n');
+  const std::string kind = end.result.substr(0, nl);
+  const std::string text = nl == std::string::npos ? "" : end.result.substr(nl + 1);
+  if (kind == "input") throw InputError(text);
+  if (kind != "ok") throw std::runtime_error(text);
+  return DecodeStart(text);
 }
 
 }  // namespace deltabench::bench

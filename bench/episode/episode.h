@@ -158,7 +158,10 @@ EpisodeResult RunEpisode(const ScenarioConfig& config, const EpisodeOptions& opt
 /// Throws the InputError RunEpisode would throw for `config` (with a telemetry file when
 /// `telemetry`), without flying or writing anything: for commands to call before they
 /// create their outputs. Returns how the episode would start (the trim, whether the
-/// controller takes it).
+/// controller takes it). With a controller plug-in, the episode is built in a child
+/// process (bench/io/child_process.h) held to PluginLoadTimeLimit(), unless this process
+/// is a disposable one: a crash, exit or hang of the plug-in's code there is a
+/// std::runtime_error naming the plug-in and how that process ended.
 EpisodeStartRecord CheckEpisode(const ScenarioConfig& config, bool telemetry);
 
 /// The controller configuration the episode uses: config.control with the vehicle belief

@@ -30,9 +30,15 @@ PluginController::PluginController(std::shared_ptr<const PluginLibrary> library,
                                    const std::vector<std::pair<std::string, std::string>>& config)
     : library_(std::move(library)), handle_(CreatePluginInstance(*library_, config)) {}
 
-PluginController::~PluginController() { library_->destroy(handle_); }
+PluginController::~PluginController() {
+  library_->destroy(handle_);
+  cwd_.Restore();
+}
 
-void PluginController::Reset() { library_->reset(handle_); }
+void PluginController::Reset() {
+  library_->reset(handle_);
+  cwd_.Restore();
+}
 
 dbc_observation AbiObservation(const messages::Observation& o, int abi) {
   dbc_observation obs{};
@@ -98,11 +104,13 @@ messages::Command PluginController::Update(const messages::Observation& o,
   try {
     rc = library_->update(handle_, &obs, &ref, &cmd, error, sizeof error);
   } catch (...) {
+    cwd_.Restore();
     throw PluginFailure("plug-in " + library_->name +
                         ": dbc_update threw an exception across "
                         "the C ABI at t = " +
                         FormatDouble(o.t) + " s");
   }
+  cwd_.Restore();
   if (rc != 0) {
     error[sizeof error - 1] = '\0';
     throw PluginFailure("plug-in " + library_->name + ": dbc_update returned " +
@@ -135,9 +143,11 @@ bool PluginController::Trim(const messages::TrimPoint& trim) {
   try {
     rc = library_->trim(handle_, &point);
   } catch (...) {
+    cwd_.Restore();
     trim_note_ = "dbc_trim threw an exception across the C ABI: it starts as it was left";
     return false;
   }
+  cwd_.Restore();
   trim_note_ = rc != 0 ? "dbc_trim accepted the trim" : "dbc_trim returned 0: it starts cold";
   return rc != 0;
 }

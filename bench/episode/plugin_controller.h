@@ -70,6 +70,7 @@ class PluginController : public control::Controller {
 
  private:
   std::shared_ptr<const PluginLibrary> library_;
+  WorkingDirectory cwd_;  // put back after each call: the plug-in's chdir moves nothing
   void* handle_{nullptr};
   std::string trim_note_;
 };

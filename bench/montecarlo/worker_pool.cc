@@ -25,14 +25,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Worker {
-  pid_t pid{-1};
+  pid_t pid{-1};      // also the id of its process group
   int task_fd{-1};    // parent writes task lines
-  int result_fd{-1};  // parent reads result lines
+  int result_fd{-1};  // parent reads result lines (non-blocking; -1 after its end of file)
   std::string buffer;
   std::optional<BatchTask> in_flight;
-  Clock::time_point started;  // of the task in flight
-  double limit_s{0.0};        // its time limit (<= 0: none)
-  bool timed_out{false};      // killed by the watchdog
+  double started{0.0};    // of the task in flight, on the pool's WatchClock
+  double limit_s{0.0};    // its time limit (<= 0: none)
+  bool timed_out{false};  // killed by the watchdog
+  bool ended{false};      // it has ended: it takes no more tasks
+  bool reaped{false};     // waited for, its group ended and released
 };
 
 [[noreturn]] void WorkerMain(int task_fd, int result_fd, pid_t parent, const TaskRun& run) {
@@ -41,6 +43,7 @@ struct Worker {
   if (::getppid() != parent) ::_exit(1);
   ::prctl(PR_SET_NAME, "db-worker");  // as ps shows it
   MarkProcessDisposable();            // it runs the controller under test itself
+  ResetChildGroupsAfterFork();
   std::signal(SIGPIPE, SIG_DFL);
   std::string buffer;
   char chunk[256];
@@ -107,17 +110,23 @@ class Pool {
     while (Alive() > 0) {
       std::vector<pollfd> fds;
       std::vector<std::size_t> who;
+      bool closed = false;  // a worker whose pipe has ended, not yet reaped
       for (std::size_t w = 0; w < workers_.size(); ++w) {
+        if (workers_[w].reaped) continue;
         if (workers_[w].result_fd >= 0) {
           fds.push_back({workers_[w].result_fd, POLLIN, 0});
           who.push_back(w);
+        } else {
+          closed = true;
         }
       }
-      const int ready = ::poll(fds.data(), fds.size(), 250);
+      const int wait_ms = closed ? 5 : static_cast<int>(WatchClock::kTick * 1000.0);
+      const int ready = ::poll(fds.data(), fds.size(), wait_ms);
       if (ready < 0 && errno != EINTR) throw std::runtime_error("poll failed");
       for (std::size_t k = 0; ready > 0 && k < fds.size(); ++k) {
         if (fds[k].revents != 0) Service(who[k]);
       }
+      Reap();
       Watchdog();
       Progress(false);
     }
@@ -127,20 +136,21 @@ class Pool {
  private:
   bool Pending() const { return next_ < tasks_.size(); }
 
-  // kills the workers whose task has run past its limit; their end of file follows
+  // kills the workers whose task has run past its limit (their groups: what they forked
+  // too); Reap gives the task its row
   void Watchdog() {
-    const auto now = Clock::now();
+    const double now = clock_.Read();
     for (Worker& w : workers_) {
-      if (!w.in_flight || w.timed_out || w.limit_s <= 0.0 || w.result_fd < 0) continue;
-      if (std::chrono::duration<double>(now - w.started).count() <= w.limit_s) continue;
+      if (w.reaped || !w.in_flight || w.timed_out || w.limit_s <= 0.0) continue;
+      if (now - w.started <= w.limit_s) continue;
       w.timed_out = true;
-      ::kill(w.pid, SIGKILL);
+      EndChildGroup(w.pid);
     }
   }
 
   std::size_t Alive() const {
-    return static_cast<std::size_t>(std::count_if(workers_.begin(), workers_.end(),
-                                                  [](const Worker& w) { return w.result_fd >= 0; }));
+    return static_cast<std::size_t>(
+        std::count_if(workers_.begin(), workers_.end(), [](const Worker& w) { return !w.reaped; }));
   }
 
   void Spawn() {
@@ -157,6 +167,7 @@ class Pool {
     const ForkHooks& hooks = options_.fork_hooks;
     if (hooks.before) hooks.before();
     const pid_t pid = ::fork();
+    if (pid == 0) ::setpgid(0, 0);  // a group of its own, ended with it
     if (pid == 0 && hooks.child) hooks.child();
     if (pid != 0 && hooks.parent) hooks.parent();
     if (pid < 0) {
@@ -176,10 +187,13 @@ class Pool {
       ::close(result_pipe[0]);
       WorkerMain(task_pipe[0], result_pipe[1], parent, run_);
     }
+    ::setpgid(pid, pid);  // also here: the group exists before either process goes on
+    AdoptChildGroup(pid);
     ::close(task_pipe[0]);
     ::close(result_pipe[1]);
     ::fcntl(task_pipe[1], F_SETFD, FD_CLOEXEC);
     ::fcntl(result_pipe[0], F_SETFD, FD_CLOEXEC);
+    ::fcntl(result_pipe[0], F_SETFL, ::fcntl(result_pipe[0], F_GETFL) | O_NONBLOCK);
     Worker w;
     w.pid = pid;
     w.task_fd = task_pipe[1];
@@ -192,7 +206,7 @@ class Pool {
   void Feed(std::size_t w) {
     Worker& worker = workers_[w];
     if (worker.task_fd < 0) return;
-    if (!Pending()) {
+    if (!Pending() || worker.ended) {
       ::close(worker.task_fd);
       worker.task_fd = -1;
       return;
@@ -208,52 +222,77 @@ class Pool {
     }
     ++next_;
     worker.in_flight = t;
-    worker.started = Clock::now();
+    worker.started = clock_.Read();
     worker.limit_s = options_.time_limit_s ? options_.time_limit_s(t) : 0.0;
   }
 
+  // what worker w has sent: its result lines
   void Service(std::size_t w) {
-    char chunk[65536];
-    const ssize_t n = ::read(workers_[w].result_fd, chunk, sizeof chunk);
-    if (n < 0 && errno == EINTR) return;
-    if (n > 0) {
-      workers_[w].buffer.append(chunk, static_cast<std::size_t>(n));
-      std::size_t nl;
-      while ((nl = workers_[w].buffer.find('\n')) != std::string::npos) {
-        const std::string line = workers_[w].buffer.substr(0, nl);
-        workers_[w].buffer.erase(0, nl + 1);
-        if (workers_[w].in_flight) Record(*workers_[w].in_flight, line);
-        workers_[w].in_flight.reset();
-        // a worker the watchdog has killed (its row came in just before) takes no more
-        if (!workers_[w].timed_out) Feed(w);
-      }
-      return;
-    }
-    // end of file: the worker has exited
     Worker& worker = workers_[w];
-    ::close(worker.result_fd);
-    worker.result_fd = -1;
-    if (worker.task_fd >= 0) {
-      ::close(worker.task_fd);
-      worker.task_fd = -1;
-    }
-    int status = 0;
-    while (::waitpid(worker.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (worker.in_flight) {
-      const BatchTask t = *worker.in_flight;
-      worker.in_flight.reset();
-      WorkerEnd how;
-      if (worker.timed_out) {
-        how.timed_out = true;
-        how.reason = "the episode ran past its time limit of " + Seconds(worker.limit_s) +
-                     " s (--episode-timeout); its worker was killed";
-      } else {
-        how = DescribeExit(status);
+    char chunk[65536];
+    while (worker.result_fd >= 0) {
+      const ssize_t n = ::read(worker.result_fd, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+      if (n <= 0) {
+        // its end of file: the worker is ending (Reap waits for it, under the watchdog:
+        // a worker that closed its end may still run)
+        ::close(worker.result_fd);
+        worker.result_fd = -1;
+        break;
       }
-      Record(t, options_.ended(t, how));
+      worker.buffer.append(chunk, static_cast<std::size_t>(n));
     }
-    if (Pending()) Spawn();
+    std::size_t nl;
+    while ((nl = workers_[w].buffer.find('\n')) != std::string::npos) {
+      const std::string line = workers_[w].buffer.substr(0, nl);
+      workers_[w].buffer.erase(0, nl + 1);
+      if (workers_[w].in_flight) Record(*workers_[w].in_flight, line);
+      workers_[w].in_flight.reset();
+      // a worker the watchdog has killed (its row came in just before) takes no more
+      if (!workers_[w].timed_out) Feed(w);
+    }
+  }
+
+  // The workers that have ended: the end of their pipe is not waited for (a process a
+  // plug-in forked may hold it), the worker itself is. Its group is ended (what it forked
+  // goes with it), what it sent before it ended is read, and its task in flight, if any,
+  // gets its row.
+  void Reap() {
+    for (std::size_t w = 0; w < workers_.size(); ++w) {
+      if (workers_[w].reaped || !ChildHasEnded(workers_[w].pid)) continue;
+      workers_[w].ended = true;
+      EndChildGroup(workers_[w].pid);
+      Service(w);
+      Worker& worker = workers_[w];
+      if (worker.result_fd >= 0) {
+        ::close(worker.result_fd);
+        worker.result_fd = -1;
+      }
+      if (worker.task_fd >= 0) {
+        ::close(worker.task_fd);
+        worker.task_fd = -1;
+      }
+      int status = 0;
+      while (::waitpid(worker.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      ReleaseChildGroup(worker.pid);
+      worker.reaped = true;
+      if (worker.in_flight) {
+        const BatchTask t = *worker.in_flight;
+        worker.in_flight.reset();
+        WorkerEnd how;
+        if (worker.timed_out) {
+          how.timed_out = true;
+          how.reason = "the episode ran past its time limit of " + Seconds(worker.limit_s) +
+                       " s (--episode-timeout); its worker was killed";
+        } else {
+          how = DescribeExit(status);
+        }
+        Record(t, options_.ended(t, how));
+      }
+      if (Pending()) Spawn();  // may move workers_: nothing of it is held here
+    }
   }
 
   void Record(const BatchTask& t, const std::string& result) {
@@ -292,6 +331,7 @@ class Pool {
   const std::vector<BatchTask>& tasks_;
   std::size_t next_{0};  // the next task to hand out
   std::vector<Worker> workers_;
+  WatchClock clock_;  // the tasks' time limits
   std::int64_t total_{0};
   std::int64_t done_{0};
   std::int64_t failed_{0};

@@ -1,6 +1,8 @@
 #include "bench/scenario/plugin_library.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -52,8 +54,10 @@ std::shared_ptr<const PluginLibrary> LoadPluginLibrary(const std::string& path,
   }
   // an absolute path: dlopen would search the library path for a name without a slash
   const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
+  const WorkingDirectory cwd;  // the library's constructors, dbc_abi_version, dbc_name
   ::dlerror();
   void* handle = ::dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  cwd.Restore();
   if (handle == nullptr) {
     const char* why = ::dlerror();
     throw InputError(where + ": cannot load the plug-in (" + std::string(why ? why : "?") + ")");
@@ -86,6 +90,7 @@ std::shared_ptr<const PluginLibrary> LoadPluginLibrary(const std::string& path,
   function(&name_fn, "dbc_name", false);
 
   const std::uint32_t version = library->abi_version();
+  cwd.Restore();
   if (version < 1 || version > DELTABENCH_CONTROLLER_ABI_VERSION) {
     ::dlclose(handle);
     throw InputError(where + ": plug-in ABI version " + std::to_string(version) +
@@ -94,6 +99,7 @@ std::shared_ptr<const PluginLibrary> LoadPluginLibrary(const std::string& path,
   }
   library->abi = version;
   const char* name = name_fn != nullptr ? name_fn() : nullptr;
+  cwd.Restore();
   library->name =
       (name != nullptr && name[0] != '\0') ? std::string(name) : fs::path(path).stem().string();
   // RTLD_NODELETE: the code stays mapped; the handle itself is not needed any more
@@ -108,12 +114,14 @@ void* CreatePluginInstance(const PluginLibrary& library,
   for (const auto& [key, value] : config) kv.push_back({key.c_str(), value.c_str()});
   char error[kErrorSize] = {0};
   void* handle = nullptr;
+  const WorkingDirectory cwd;
   try {
     handle = library.create(kv.data(), kv.size(), error, sizeof error);
   } catch (...) {
     handle = nullptr;
     std::snprintf(error, sizeof error, "dbc_create threw an exception across the C ABI");
   }
+  cwd.Restore();
   if (handle == nullptr) {
     error[sizeof error - 1] = '\0';
     throw InputError("controller plug-in " + Quoted(library.path) + " (" + library.name +
@@ -145,6 +153,31 @@ void ValidateControllerKeys(const ScenarioConfig& config) {
 }
 
 void SetPluginLoadTimeLimit(double seconds) { g_load_time_limit_s = seconds; }
+double PluginLoadTimeLimit() { return g_load_time_limit_s; }
+
+void ThrowPluginProcessLost(const std::string& plugin, const std::string& what,
+                            const ChildEnd& end) {
+  std::string how = end.Describe();
+  if (end.timed_out) {
+    how = "did not finish within " + FormatShort(g_load_time_limit_s) +
+          " s (--episode-timeout) and was killed";
+  }
+  throw std::runtime_error("controller plug-in " + Quoted(plugin) + ": " + what + " " + how +
+                           "; a fault of the plug-in, nothing was written");
+}
+
+WorkingDirectory::WorkingDirectory() : fd_(::open(".", O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {}
+
+WorkingDirectory::~WorkingDirectory() {
+  if (fd_ >= 0) {
+    Restore();
+    ::close(fd_);
+  }
+}
+
+void WorkingDirectory::Restore() const {
+  if (fd_ >= 0) (void)::fchdir(fd_);
+}
 
 std::string CheckPlugin(const ScenarioConfig& config) {
   std::error_code ec;
@@ -171,16 +204,11 @@ std::string CheckPlugin(const ScenarioConfig& config) {
         },
         g_load_time_limit_s, "db-plugin-load");
     if (!end.returned) {
-      std::string how = end.Describe();
-      if (end.timed_out) {
-        how = "did not finish within " + FormatShort(g_load_time_limit_s) +
-              " s (--episode-timeout) and was killed";
-      }
-      throw std::runtime_error(
-          "controller plug-in " + Quoted(config.controller_plugin) +
-          ": the process loading it (dlopen and the library's constructors, dbc_abi_version, "
-          "dbc_name, dbc_create with the [plugin] keys, dbc_destroy) " +
-          how + "; a fault of the plug-in, nothing was written");
+      ThrowPluginProcessLost(config.controller_plugin,
+                             "the process loading it (dlopen and the library's constructors, "
+                             "dbc_abi_version, dbc_name, dbc_create with the [plugin] keys, "
+                             "dbc_destroy)",
+                             end);
     }
     const std::size_t nl = end.result.find('\n');
     g_checked[key] = {end.result.substr(0, nl), end.result.substr(nl + 1)};

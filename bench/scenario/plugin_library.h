@@ -16,6 +16,8 @@
 
 namespace deltabench::bench {
 
+struct ChildEnd;  // bench/io/child_process.h
+
 /// A loaded plug-in library: its entry points, checked at load. Loaded with RTLD_NODELETE,
 /// so that the code stays mapped for the life of the process (instances may be created
 /// and destroyed many times, one per episode).
@@ -65,9 +67,32 @@ void ValidateControllerKeys(const ScenarioConfig& config);
 /// when it crashed, exited or ran past the load time limit while loading.
 std::string CheckPlugin(const ScenarioConfig& config);
 
-/// The wall-clock limit of CheckPlugin's child [s] (default 60; `run` and `batch` set it
-/// from --episode-timeout when given).
+/// The time limit of CheckPlugin's child and of every other process that checks a
+/// plug-in's code before the episodes fly (CheckEpisode) [s] (default 60; `run` and
+/// `batch` set it from --episode-timeout when given).
 void SetPluginLoadTimeLimit(double seconds);
+double PluginLoadTimeLimit();
+
+/// The std::runtime_error of a process that ran plug-in code to check it (`what`: "the
+/// process loading it (...)") and ended without an answer: it names the plug-in and how
+/// the process ended.
+[[noreturn]] void ThrowPluginProcessLost(const std::string& plugin, const std::string& what,
+                                         const ChildEnd& end);
+
+/// The working directory when it is made; Restore() (and the destructor) make it the
+/// working directory again. Held around each call into a plug-in, whose chdir would
+/// otherwise move every relative path of the bench (its outputs among them).
+class WorkingDirectory {
+ public:
+  WorkingDirectory();
+  ~WorkingDirectory();
+  WorkingDirectory(const WorkingDirectory&) = delete;
+  WorkingDirectory& operator=(const WorkingDirectory&) = delete;
+  void Restore() const;
+
+ private:
+  int fd_{-1};
+};
 
 /// The name of the controller under test for outputs: config.controller, for "plugin" the
 /// plug-in's name (CheckPlugin; its file stem when the check fails), for "external" the
