@@ -144,8 +144,11 @@ void CheckDesign(const AnalysisContext& context, const EpisodeDesign& design,
       (void)rows.Apply(&config, i);
       ValidateScenario(config);
       (void)CheckEpisode(config, false);
-    } catch (const std::exception& e) {
+    } catch (const InputError& e) {
       throw InputError("the analysis cannot fly the point " + where + ": " + e.what());
+    } catch (const std::exception& e) {
+      // not bad input: a plug-in whose check crashed, exited or hung (exit 1, as the others)
+      throw std::runtime_error("the analysis cannot fly the point " + where + ": " + e.what());
     }
   }
 }

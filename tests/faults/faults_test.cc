@@ -594,15 +594,16 @@ TEST(FaultsTest, PluginThatCrashesAtLoadStopsTheCommandWithAMessage) {
 // A plug-in that behaves at its first call and faults from the second on (crash, exit(0),
 // a loop, in dbc_create or in a library constructor): the command checks it at load in one
 // process and the episode in another, so its code never runs in the command's own
-// process. The command stops with exit 1 and a message naming the plug-in and how its
-// process ended, never the signal, never exit 0 with nothing written, never a hang.
+// process. The command (run, batch, sweep, sensitivity: the check of a design's points)
+// stops with exit 1 and a message naming the plug-in and how its process ended, never the
+// signal, never exit 0 with nothing written, never a hang.
 TEST(FaultsTest, PluginThatFaultsOnlyAtItsSecondCallNeverRunsInTheCommand) {
   for (const auto& [plugin, how] : std::vector<std::array<std::string, 2>>{
            {DELTABENCH_BROKEN_LATE_CREATE_SEGV, "was killed by signal 11 (Segmentation fault)"},
            {DELTABENCH_BROKEN_LATE_CREATE_EXIT, "exited with status 0 before it finished"},
            {DELTABENCH_BROKEN_LATE_CTOR_EXIT, "exited with status 0 before it finished"},
            {DELTABENCH_BROKEN_LATE_CREATE_LOOP, "did not finish within 1 s (--episode-timeout)"}}) {
-    for (const std::string command : {"run", "batch", "sweep"}) {
+    for (const std::string command : {"run", "batch", "sweep", "sensitivity"}) {
       const std::string what = command + " " + fs::path(plugin).stem().string();
       const fs::path dir = FreshDir("late_" + command + "_" + fs::path(plugin).stem().string());
       std::vector<std::string> args = {command, Config("hover_arm_payload.ini"),
@@ -611,6 +612,9 @@ TEST(FaultsTest, PluginThatFaultsOnlyAtItsSecondCallNeverRunsInTheCommand) {
       if (command == "batch") args = With(args, {"--episodes", "2", "--quiet"});
       if (command == "sweep") {
         args = With(args, {"--sweep", "wind.speed=0,1", "--episodes", "1", "--quiet"});
+      }
+      if (command == "sensitivity") {
+        args = With(args, {"--factor", "wind.speed=uniform(0,2)", "--samples", "4", "--quiet"});
       }
       const std::vector<std::string> env = {"DELTABENCH_TEST_COUNT=" + (dir / "calls").string()};
       const Result r = Deltabench(args, dir, env, 60.0);
