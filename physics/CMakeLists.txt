@@ -1,6 +1,7 @@
 deltabench_module(physics
   SOURCES
     aerial_manipulator.cc
+    constraint_solver.cc
     aero_drag.cc
     config_validation.cc
     vehicle_config.cc
@@ -49,5 +50,9 @@ deltabench_test(physics_linkage_models_test
   LABELS physics)
 deltabench_test(physics_servo_actuator_test
   SOURCES test/servo_actuator_test.cc
+  DEPS deltabench::physics
+  LABELS physics)
+deltabench_test(physics_constraint_solver_test
+  SOURCES test/constraint_solver_test.cc
   DEPS deltabench::physics
   LABELS physics)

@@ -1,7 +1,5 @@
 #include "physics/aerial_manipulator.h"
 
-#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
-#include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <Eigen/Eigenvalues>
@@ -18,6 +16,7 @@
 #include "physics/aero_drag.h"
 #include "physics/arm_calibration.h"
 #include "physics/config_validation.h"
+#include "physics/constraint_solver.h"
 #include "physics/rotor_model.h"
 #include "physics/servo_actuator.h"
 #include "physics/servo_profile.h"
@@ -100,67 +99,6 @@ double HingeQ(const btHingeConstraint& h) {
       std::atan2(swing.dot(frame_a.getColumn(0)), swing.dot(frame_a.getColumn(1)));
   return kHingeSign * hinge_angle;
 }
-
-// Bullet's Dantzig solver, fed so that it can factor the equality rows at once.
-//
-// btDantzigLCP moves rows with lo = -BT_INFINITY, hi = +BT_INFINITY to the front and solves
-// them by one LDL^T factorisation; only the bounded rows (motors, limits, contacts) are
-// pivoted. btMLCPSolver marks unbounded rows with +-SIMD_INFINITY (DBL_MAX) instead, so
-// the stock btDantzigSolver pivots every row (O(n) pivots of O(n^2)). This wrapper maps the
-// bounds and is otherwise the same algorithm; a failed or non-finite solve returns false,
-// and btMLCPSolver then falls back to its iterative solver (counted).
-//
-// One-sided rows (contacts, joint stops) and friction rows get their diagonal raised by a
-// relative 1e-6 (constraint-force mixing on those rows only): redundant contacts, e.g. a
-// box flat on the ground with four contact points, otherwise made the factorisation
-// singular and the solve fell back to the iterative solver hundreds of times per second
-// of ground contact. Equality rows (ball joints, hinges, fixed joints) and the
-// torque-limited servo motors stay exact.
-class EqualityAwareDantzigSolver : public btMLCPSolverInterface {
- public:
-  bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo,
-                 const btVectorXu& hi, const btAlignedObjectArray<int>& limitDependency,
-                 int /*numIterations*/, bool /*useSparsity*/) override {
-    const int n = b.rows();
-    if (n == 0) return true;
-    const auto size = static_cast<std::size_t>(n);
-    a_.assign(A.getBufferPointer(), A.getBufferPointer() + size * size);
-    b_.resize(size);
-    x_.assign(size, 0.0);
-    w_.assign(size, 0.0);
-    lo_.resize(size);
-    hi_.resize(size);
-    dependencies_.resize(size);
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      b_[k] = b[i];
-      lo_[k] = lo[i] <= -SIMD_INFINITY ? -BT_INFINITY : lo[i];
-      hi_[k] = hi[i] >= SIMD_INFINITY ? BT_INFINITY : hi[i];
-      dependencies_[k] = limitDependency[i];
-      // one-sided rows (contacts, joint stops) and friction rows; motors stay exact
-      if (lo_[k] == 0.0 || hi_[k] == 0.0 || dependencies_[k] >= 0) {
-        a_[k * size + k] *= 1.0 + kBoundedRowRegularisation;
-      }
-    }
-    if (!btSolveDantzigLCP(n, a_.data(), x_.data(), b_.data(), w_.data(), 0, lo_.data(), hi_.data(),
-                           dependencies_.data(), scratch_)) {
-      return false;
-    }
-    for (double v : x_) {
-      if (!std::isfinite(v) || std::abs(v) >= kMaxImpulse) return false;
-    }
-    for (int i = 0; i < n; ++i) x[i] = x_[static_cast<std::size_t>(i)];
-    return true;
-  }
-
- private:
-  // an impulse this large [N s] means the solve went wrong (as in btDantzigSolver)
-  static constexpr double kMaxImpulse = 1000.0;
-  static constexpr double kBoundedRowRegularisation = 1e-6;
-  std::vector<btScalar> a_, b_, x_, w_, lo_, hi_;
-  std::vector<int> dependencies_;
-  btDantzigScratchMemory scratch_;
-};
 
 // A ball joint whose buildJacobian() does nothing: btPoint2PointConstraint's fills
 // Jacobian entries that only Bullet's obsolete solver path reads (about 3 % of a step);
@@ -678,10 +616,10 @@ void AerialManipulator::Impl::SetMasses() {
   drag_hover_omega = hover_omega;
 }
 
-// MLCP with the Dantzig solver; no split impulse (it would solve a second LCP). Small
-// pools: the world has a handful of contact pairs at most (base, payloads and the ground;
-// Bullet allocates beyond a pool when one runs out), and the default pools of 4096
-// manifolds and algorithms cost about 1 ms of allocation and page faults per world.
+// the MLCP solved by config.world.solver (physics/constraint_solver.h); no split impulse (it would
+// solve a second LCP). Small pools: the world has a handful of contact pairs at most (base,
+// payloads and the ground; Bullet allocates beyond a pool when one runs out), and the default pools
+// of 4096 manifolds and algorithms cost about 1 ms of allocation and page faults per world.
 void AerialManipulator::Impl::MakeWorld() {
   btDefaultCollisionConstructionInfo pools;
   pools.m_defaultMaxPersistentManifoldPoolSize = 32;
@@ -690,7 +628,7 @@ void AerialManipulator::Impl::MakeWorld() {
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   lcp = std::make_unique<EqualityAwareDantzigSolver>();
-  solver = std::make_unique<btMLCPSolver>(lcp.get());
+  solver = MakeConstraintSolver(config.world, lcp.get());
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                     solver.get(), collision_config.get());
   world->setGravity(btVector3(0.0, 0.0, -config.world.gravity));
@@ -1499,6 +1437,35 @@ void AerialManipulator::EnableGravity(bool enabled) {
 }
 
 long AerialManipulator::solver_fallbacks() const { return impl_->solver->getNumFallbacks(); }
+
+namespace {
+const StructuredMlcpSolver* Structured(const btMLCPSolver* solver) {
+  return dynamic_cast<const StructuredMlcpSolver*>(solver);
+}
+}  // namespace
+
+long AerialManipulator::solver_pattern_builds() const {
+  const StructuredMlcpSolver* s = Structured(impl_->solver.get());
+  return s != nullptr ? s->pattern_builds() : 0;
+}
+int AerialManipulator::solver_rows() const {
+  const StructuredMlcpSolver* s = Structured(impl_->solver.get());
+  return s != nullptr ? s->rows() : 0;
+}
+int AerialManipulator::solver_bounded_rows() const {
+  const StructuredMlcpSolver* s = Structured(impl_->solver.get());
+  return s != nullptr ? s->bounded_rows() : 0;
+}
+void AerialManipulator::CrossCheckSolver(bool on) {
+  auto* s = dynamic_cast<StructuredMlcpSolver*>(impl_->solver.get());
+  if (s != nullptr) s->EnableCrossCheck(on);
+}
+AerialManipulator::SolverCrossCheck AerialManipulator::solver_cross_check() const {
+  const StructuredMlcpSolver* s = Structured(impl_->solver.get());
+  if (s == nullptr) return {};
+  const auto& c = s->cross_check();
+  return {c.steps, c.failures, c.difference, c.largest};
+}
 
 std::vector<BodyPose> AerialManipulator::BodyPoses() const {
   std::vector<BodyPose> poses;

@@ -69,8 +69,9 @@ class AerialManipulator {
  public:
   /// Builds the world with the arm at `config.arm.q_initial` (placed with the closed-form
   /// kinematics), the base at world.initial_position with world.initial_attitude (level at
-  /// initial_yaw when unset) and the arm and payload rigidly with it, everything at rest. `wind` may be null (still air); it is not owned
-  /// and must outlive this object. Throws std::invalid_argument for a bad config.
+  /// initial_yaw when unset) and the arm and payload rigidly with it, everything at rest. `wind`
+  /// may be null (still air); it is not owned and must outlive this object. Throws
+  /// std::invalid_argument for a bad config.
   AerialManipulator(const VehicleConfig& config, wind::WindField* wind);
   ~AerialManipulator();
   AerialManipulator(const AerialManipulator&) = delete;
@@ -142,6 +143,22 @@ class AerialManipulator {
   void EnableGravity(bool enabled);
   /// Times the MLCP solver fell back to its iterative solver.
   [[nodiscard]] long solver_fallbacks() const;
+  /// world.solver = structured: the constraint sets it built a pattern for, and the rows
+  /// (all, bounded) of the last step's solve; 0 with world.solver = mlcp.
+  [[nodiscard]] long solver_pattern_builds() const;
+  [[nodiscard]] int solver_rows() const;
+  [[nodiscard]] int solver_bounded_rows() const;
+  /// world.solver = structured: also solve every step's rows with the dense MLCP (the
+  /// solver before) and record the largest difference of the impulses [N s], the largest
+  /// impulse, and the steps compared (test hook; no effect with world.solver = mlcp).
+  void CrossCheckSolver(bool on);
+  struct SolverCrossCheck {
+    long steps{0};
+    long failures{0};
+    double impulse_difference{0.0};
+    double impulse_max{0.0};
+  };
+  [[nodiscard]] SolverCrossCheck solver_cross_check() const;
   /// Poses of every body (base, upper arms, rods, platform, payloads, then the cable).
   [[nodiscard]] std::vector<BodyPose> BodyPoses() const;
   /// Bullet's version number (e.g. 324).

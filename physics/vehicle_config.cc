@@ -28,6 +28,21 @@ SpecList<WorldConfig> WorldSpecs() {
                                      "base position at t = 0 (world, ENU)"));
   specs.push_back(params::Number<W>("world.initial_yaw", &W::initial_yaw, -M_PI, M_PI, "rad",
                                     "base yaw at t = 0"));
+  specs.push_back(params::Enum<W, ConstraintSolver>(
+      "world.solver", &W::solver, {ConstraintSolver::kStructured, ConstraintSolver::kMlcp},
+      [](ConstraintSolver s) { return NameOf(kConstraintSolvers, s); },
+      "constraint solver: structured (J M^-1 J^T by its sparsity, pattern kept per constraint "
+      "set, bounded rows on their Schur complement) or mlcp (Bullet's dense btMLCPSolver, the "
+      "solver before); the same rows and the same solution up to rounding"));
+  specs.push_back(params::Enum<W, SolverFactor>(
+      "world.solver_factor", &W::solver_factor,
+      {SolverFactor::kBlock, SolverFactor::kDense, SolverFactor::kSparseGraph,
+       SolverFactor::kSparseAmd},
+      [](SolverFactor f) { return NameOf(kSolverFactors, f); },
+      "world.solver = structured: the equality rows' factor, block (LDL^T in the constraint "
+      "graph's order over its fill pattern), dense (Eigen's Cholesky, storage reused), graph "
+      "(Eigen's sparse LDL^T in the constraint graph's order) or amd (Eigen's sparse LDL^T, "
+      "approximate minimum degree); the same solution up to rounding"));
   return specs;
 }
 

@@ -133,6 +133,28 @@ struct AeroConfig {
 };
 
 /// World and integration settings.
+/// The constraint solver of the Bullet world (physics/constraint_solver.h; docs/model.md §5):
+/// both solve the same mixed LCP of the same rows. kStructured: by the sparsity of J M^-1 J^T,
+/// its pattern built once per constraint set, the equality rows factored with a fixed order,
+/// the bounded rows (motors, stops, contacts) solved on their Schur complement by Bullet's
+/// Dantzig only when present. kMlcp: Bullet's btMLCPSolver, the dense matrix rebuilt and
+/// Dantzig on every row each step (the solver before; kept for comparison).
+enum class ConstraintSolver { kStructured, kMlcp };
+inline constexpr EnumNames<ConstraintSolver, 2> kConstraintSolvers{
+    {{ConstraintSolver::kStructured, "structured"}, {ConstraintSolver::kMlcp, "mlcp"}}};
+
+/// How the structured solver factors the equality rows A_EE: kBlock: an LDL^T in the order of
+/// the constraint graph (least-degree elimination of the joints' blocks), its fill pattern
+/// found once per constraint set and the update run over the pattern's contiguous runs of
+/// rows; kDense: Eigen's dense Cholesky, its storage reused; kSparseGraph: Eigen's
+/// SimplicialLDLT in the constraint graph's order; kSparseAmd: Eigen's SimplicialLDLT in its
+/// approximate-minimum-degree order. The same matrix, the same solution up to rounding.
+enum class SolverFactor { kBlock, kDense, kSparseGraph, kSparseAmd };
+inline constexpr EnumNames<SolverFactor, 4> kSolverFactors{{{SolverFactor::kBlock, "block"},
+                                                            {SolverFactor::kDense, "dense"},
+                                                            {SolverFactor::kSparseGraph, "graph"},
+                                                            {SolverFactor::kSparseAmd, "amd"}}};
+
 struct WorldConfig {
   double dt{0.001};                                 ///< s, physics step
   double gravity{9.81};                             ///< m/s^2
@@ -142,6 +164,8 @@ struct WorldConfig {
   /// Attitude of the base at t = 0 (body -> world), e.g. a trim's (physics/trim.h); unset:
   /// level at initial_yaw. The arm and payload are placed rigidly with the base.
   std::optional<Eigen::Quaterniond> initial_attitude;
+  ConstraintSolver solver{ConstraintSolver::kStructured};
+  SolverFactor solver_factor{SolverFactor::kBlock};
 };
 
 /// Everything the physics needs to build one vehicle.

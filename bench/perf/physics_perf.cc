@@ -1,4 +1,5 @@
-// Cost of one physics step (Bullet, MLCP/Dantzig) of the aerial manipulator.
+// Cost of one physics step (Bullet, the constraint solve by world.solver) of the aerial
+// manipulator; model 2 = full, 3 = full_two_rods, 1 = no_payload, 0 = quad_only.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,10 +13,16 @@ namespace deltabench::physics {
 namespace {
 
 // arm: 0 = disabled, 1 = arm without payload, 2 = arm with a 0.2 kg payload, 3 = as 2 with
-// both rods of every parallelogram as bodies (arm.lower_arm_model = two_rods)
+// both rods of every parallelogram as bodies (arm.lower_arm_model = two_rods); mlcp: 1 =
+// world.solver = mlcp (the dense solver before), 0 = the default (structured, factor block),
+// 2, 3, 4 = structured with world.solver_factor = graph, amd, dense
 void BM_PhysicsStep(benchmark::State& state) {
   const auto variant = state.range(0);
   VehicleConfig config;
+  if (state.range(1) == 1) config.world.solver = ConstraintSolver::kMlcp;
+  if (state.range(1) == 2) config.world.solver_factor = SolverFactor::kSparseGraph;
+  if (state.range(1) == 3) config.world.solver_factor = SolverFactor::kSparseAmd;
+  if (state.range(1) == 4) config.world.solver_factor = SolverFactor::kDense;
   config.arm.enabled = variant > 0;
   config.payload.mass = variant >= 2 ? 0.2 : 0.0;
   if (variant == 3) config.arm.lower_arm_model = LowerArmModel::kTwoRods;
@@ -52,10 +59,20 @@ void BM_PhysicsStep(benchmark::State& state) {
   state.counters["closure_error_max_m"] = closure;
   state.counters["solver_fallbacks"] = static_cast<double>(fallbacks);
 }
-BENCHMARK(BM_PhysicsStep)->Arg(2)->ArgName("full")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PhysicsStep)->Arg(3)->ArgName("full_two_rods")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PhysicsStep)->Arg(1)->ArgName("no_payload")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PhysicsStep)->Arg(0)->ArgName("quad_only")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PhysicsStep)
+    ->ArgNames({"model", "mlcp"})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Args({2, 2})
+    ->Args({2, 3})
+    ->Args({2, 4})
+    ->Args({3, 0})
+    ->Args({3, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace deltabench::physics

@@ -73,11 +73,24 @@ void ExpectHover(const VehicleConfig& config, const std::string& prefix) {
   EXPECT_LT(drift, 1e-3);
 }
 
-TEST(PhysicsTruth, HoverEquilibrium) {
-  VehicleConfig ideal = DefaultConfig(0.2);
+// the truths hold with both constraint solvers (world.solver): the structured one and
+// Bullet's dense MLCP it replaced
+class PhysicsTruth : public ::testing::TestWithParam<ConstraintSolver> {
+ protected:
+  [[nodiscard]] VehicleConfig Config(double payload_mass) const {
+    VehicleConfig config = DefaultConfig(payload_mass);
+    config.world.solver = GetParam();
+    return config;
+  }
+};
+
+std::string SolverName(ConstraintSolver s) { return NameOf(kConstraintSolvers, s); }
+
+TEST_P(PhysicsTruth, HoverEquilibrium) {
+  VehicleConfig ideal = Config(0.2);
   ideal.arm.servo.model = ServoModel::kIdeal;
   ExpectHover(ideal, "ideal_servo_");
-  const VehicleConfig config = DefaultConfig(0.2);
+  const VehicleConfig config = Config(0.2);
   AerialManipulator sim(config, nullptr);
   // the masses the model reports add up over its bodies, to the sum of the config's parts
   double body_mass = 0.0;
@@ -89,8 +102,8 @@ TEST(PhysicsTruth, HoverEquilibrium) {
   ExpectHover(config, "");
 }
 
-TEST(PhysicsTruth, ArmDisabledHover) {
-  VehicleConfig config = DefaultConfig(0.0);
+TEST_P(PhysicsTruth, ArmDisabledHover) {
+  VehicleConfig config = Config(0.0);
   config.arm.enabled = false;
   AerialManipulator sim(config, nullptr);
   EXPECT_NEAR(sim.TotalMass(), PartsMass(config), 1e-12);
@@ -106,13 +119,16 @@ TEST(PhysicsTruth, ArmDisabledHover) {
   EXPECT_NEAR(up.state().a_WB.z(), a_expected, 1e-6 * a_expected + 1e-9);
 }
 
-// the truths of the linkage hold for both models of the lower arms and both servo models
-class PhysicsTruthLinkage : public ::testing::TestWithParam<std::tuple<LowerArmModel, ServoModel>> {
+// the truths of the linkage hold for both models of the lower arms, both servo models and
+// both constraint solvers
+class PhysicsTruthLinkage
+    : public ::testing::TestWithParam<std::tuple<LowerArmModel, ServoModel, ConstraintSolver>> {
  protected:
   [[nodiscard]] VehicleConfig Config() const {
     VehicleConfig config = DefaultConfig(0.2);
     config.arm.lower_arm_model = std::get<0>(GetParam());
     config.arm.servo.model = std::get<1>(GetParam());
+    config.world.solver = std::get<2>(GetParam());
     return config;
   }
 };
@@ -233,14 +249,17 @@ TEST_P(PhysicsTruthLinkage, LoopClosureUnderFastMotion) {
 INSTANTIATE_TEST_SUITE_P(
     LowerArms, PhysicsTruthLinkage,
     ::testing::Combine(::testing::Values(LowerArmModel::kEquivalentRod, LowerArmModel::kTwoRods),
-                       ::testing::Values(ServoModel::kDcMotor, ServoModel::kIdeal)),
-    [](const ::testing::TestParamInfo<std::tuple<LowerArmModel, ServoModel>>& param) {
+                       ::testing::Values(ServoModel::kDcMotor, ServoModel::kIdeal),
+                       ::testing::Values(ConstraintSolver::kStructured, ConstraintSolver::kMlcp)),
+    [](const ::testing::TestParamInfo<std::tuple<LowerArmModel, ServoModel, ConstraintSolver>>&
+           param) {
       return std::string(NameOf(kLowerArmModels, std::get<0>(param.param))) + "_" +
-             std::string(NameOf(kServoModels, std::get<1>(param.param)));
+             std::string(NameOf(kServoModels, std::get<1>(param.param))) + "_" +
+             SolverName(std::get<2>(param.param));
     });
 
-TEST(PhysicsTruth, KinematicsConsistentAtRandomPoses) {
-  VehicleConfig config = DefaultConfig(0.2);
+TEST_P(PhysicsTruth, KinematicsConsistentAtRandomPoses) {
+  VehicleConfig config = Config(0.2);
   // an exact velocity source, so that the P loop below converges to 1e-3 rad; the motor's
   // backlash leaves it a few mrad off (servo_actuator_test)
   config.arm.servo.model = ServoModel::kIdeal;
@@ -279,9 +298,9 @@ TEST(PhysicsTruth, KinematicsConsistentAtRandomPoses) {
   EXPECT_LT(worst, 1e-4);
 }
 
-TEST(PhysicsTruth, GroundContactComesToRest) {
+TEST_P(PhysicsTruth, GroundContactComesToRest) {
   for (const bool arm : {false, true}) {
-    VehicleConfig config = DefaultConfig(0.0);
+    VehicleConfig config = Config(0.0);
     config.arm.enabled = arm;
     config.world.initial_position = Eigen::Vector3d(0.0, 0.0, 0.2);
     AerialManipulator sim(config, nullptr);
@@ -301,9 +320,9 @@ TEST(PhysicsTruth, GroundContactComesToRest) {
   }
 }
 
-TEST(PhysicsTruth, LandsOnPayloadWithoutSolverFallback) {
+TEST_P(PhysicsTruth, LandsOnPayloadWithoutSolverFallback) {
   // the payload under the arm touches the ground first; the vehicle settles on it
-  VehicleConfig config = DefaultConfig(0.2);
+  VehicleConfig config = Config(0.2);
   config.world.initial_position = Eigen::Vector3d(0.0, 0.0, 0.35);
   AerialManipulator sim(config, nullptr);
   double gap = 0.0;
@@ -320,8 +339,8 @@ TEST(PhysicsTruth, LandsOnPayloadWithoutSolverFallback) {
   EXPECT_EQ(sim.solver_fallbacks(), 0);
 }
 
-TEST(PhysicsTruth, Deterministic) {
-  const VehicleConfig config = DefaultConfig(0.2);
+TEST_P(PhysicsTruth, Deterministic) {
+  const VehicleConfig config = Config(0.2);
   AerialManipulator a(config, nullptr);
   AerialManipulator b(config, nullptr);
   for (AerialManipulator* sim : {&a, &b}) {
@@ -336,6 +355,12 @@ TEST(PhysicsTruth, Deterministic) {
   EXPECT_EQ(a.state().servo_q, b.state().servo_q);
   EXPECT_EQ(a.state().p_WE, b.state().p_WE);
 }
+
+INSTANTIATE_TEST_SUITE_P(Solvers, PhysicsTruth,
+                         ::testing::Values(ConstraintSolver::kStructured, ConstraintSolver::kMlcp),
+                         [](const ::testing::TestParamInfo<ConstraintSolver>& param) {
+                           return SolverName(param.param);
+                         });
 
 }  // namespace
 }  // namespace deltabench::physics
