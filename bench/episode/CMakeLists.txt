@@ -27,3 +27,5 @@ deltabench_test(episode_external_controller_test SOURCES test/external_controlle
   DEPS deltabench::episode LABELS closed_loop)
 deltabench_test(episode_encoder_rate_test SOURCES test/encoder_rate_test.cc
   DEPS deltabench::episode LABELS closed_loop)
+deltabench_test(episode_solver_test SOURCES test/solver_episode_test.cc
+  DEPS deltabench::episode LABELS closed_loop)
