@@ -22,8 +22,10 @@ bool Regularised(btScalar lo, btScalar hi, int dependency) {
   return lo == 0.0 || hi == 0.0 || dependency >= 0;
 }
 
+// (in pairs, so that it vectorises)
 double Dot6(const double* a, const double* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
+  return Eigen::Map<const Eigen::Matrix<double, 6, 1>>(a).dot(
+      Eigen::Map<const Eigen::Matrix<double, 6, 1>>(b));
 }
 
 }  // namespace
