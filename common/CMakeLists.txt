@@ -5,3 +5,5 @@ deltabench_module(common
   SOURCES
     number_text.cc
   PUBLIC_DEPS Eigen3::Eigen)
+
+deltabench_test(common_test SOURCES test/utf8_test.cc DEPS deltabench::common)

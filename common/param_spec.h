@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/number_text.h"
+#include "common/utf8.h"
 
 namespace deltabench::params {
 
@@ -80,11 +81,13 @@ template <typename C>
 using SpecList = std::vector<Spec<C>>;
 
 /// "key 'K' value 'V': expected E [U] (detail)": the one shape of a bad value's message,
-/// for the key table's parsing and every module's check.
+/// for the key table's parsing and every module's check. Bytes of the key or the value that
+/// are not UTF-8 are shown escaped ("caf\xE9"), so that the message itself is UTF-8.
 inline std::string Problem(const std::string& key, const std::string& value,
                            const std::string& expected, const std::string& unit,
                            const std::string& detail) {
-  std::string msg = "key '" + key + "' value '" + value + "': expected " + expected;
+  std::string msg = "key '" + EscapeInvalidUtf8(key) + "' value '" + EscapeInvalidUtf8(value) +
+                    "': expected " + expected;
   if (!unit.empty()) msg += " [" + unit + "]";
   if (!detail.empty() && detail != expected) msg += " (" + detail + ")";
   return msg;
@@ -481,13 +484,15 @@ Spec<C> Enum(std::string key, F field, std::initializer_list<T> values, N name,
   return Choice<C, T>(std::move(key), field, std::move(choices), std::move(help));
 }
 
-/// Free text (names, paths); `allow_empty` false rejects "".
+/// Free text (names, paths), UTF-8 (every output that records it is JSON or UTF-8 text);
+/// `allow_empty` false rejects "".
 template <typename C, typename F>
 Spec<C> Text(std::string key, F field, std::string help, bool allow_empty = false) {
   Spec<C> p = detail::Base<C>(std::move(key), field, "", std::move(help),
-                              allow_empty ? "text" : "non-empty text");
+                              allow_empty ? "UTF-8 text" : "non-empty UTF-8 text");
   p.parse = [field, allow_empty](C& c, const std::string& s) {
     if (!allow_empty && s.empty()) throw std::invalid_argument("empty");
+    if (!IsValidUtf8(s)) throw std::invalid_argument(Utf8Problem(s));
     Field(field, c) = s;
   };
   p.format = [field](const C& c) { return Field(field, c); };

@@ -138,7 +138,7 @@ void AddKeyOptionSets(const CommandLine& cl, const KeyOptions& k, std::vector<st
     sets->insert(sets->begin(), {"controller.plugin=" + k.plugin, "controller.name=plugin"});
   }
   if (cl.Given("controller")) sets->push_back("controller.name=" + k.controller);
-  if (cl.Given("duration")) sets->push_back("episode.duration=" + std::to_string(k.duration));
+  if (cl.Given("duration")) sets->push_back("episode.duration=" + FormatDouble(k.duration));
   if (cl.Given("seed")) sets->push_back("episode.seed=" + std::to_string(ParseSeedOption(k.seed)));
 }
 

@@ -25,7 +25,8 @@ class CommandLine {
 
   /// Parses `args` (after the command's name). With --help, prints "usage: deltabench
   /// USAGE", the summary and the options to `out` and returns false; otherwise returns
-  /// true. Throws InputError for a parse error.
+  /// true. Throws InputError for a parse error, text that is not UTF-8 (any option or
+  /// argument) or a number option that is not finite ("nan", "inf").
   bool Parse(const std::vector<std::string>& args, std::ostream& out, const std::string& usage,
              const std::string& summary);
 
@@ -36,6 +37,7 @@ class CommandLine {
   [[noreturn]] void Fail(const std::string& what) const;
 
  private:
+  void CheckValues() const;
   std::string name_;
   po::options_description options_{"options"};
   po::positional_options_description positional_;

@@ -59,15 +59,53 @@ void PrepareOutputDir(const std::string& dir) {
   }
 }
 
-std::string ReadFileText(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+namespace {
+
+// "a FIFO": what a file of this mode is, for messages
+std::string KindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
+}
+
+std::string NotRegularText(const std::string& path, mode_t mode) {
+  return "'" + path + "' is not a regular file (" + KindOf(mode) + ")";
+}
+
+}  // namespace
+
+std::string NotRegularFileProblem(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return "";
+  return NotRegularText(path, st.st_mode);
+}
+
+std::string ReadFileText(const std::string& path, std::size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+  if (::fstat(fd, &st) != 0) {
+    const int error = errno;
     ::close(fd);
-    throw std::runtime_error("cannot read '" + path + "': " +
-                             (S_ISDIR(st.st_mode) ? "it is a directory" : "not a regular file"));
+    throw std::runtime_error("cannot read '" + path + "': " + std::strerror(error));
   }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw std::runtime_error(NotRegularText(path, st.st_mode));
+  }
+  const auto too_large = [&path, max_bytes] {
+    return std::runtime_error("'" + path + "' is larger than " + std::to_string(max_bytes) +
+                              " bytes, the most read from an input file");
+  };
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
+    ::close(fd);
+    throw too_large();
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   std::string text;
   text.reserve(static_cast<std::size_t>(st.st_size));
   char chunk[65536];
@@ -80,6 +118,10 @@ std::string ReadFileText(const std::string& path) {
       throw std::runtime_error("cannot read '" + path + "': " + std::strerror(error));
     }
     if (n == 0) break;
+    if (static_cast<std::size_t>(n) > max_bytes - text.size()) {  // it grew while read
+      ::close(fd);
+      throw too_large();
+    }
     text.append(chunk, static_cast<std::size_t>(n));
   }
   ::close(fd);

@@ -18,9 +18,23 @@ inline constexpr const char* kTemporarySuffix = ".partial";
 /// Creates `dir` (and parents) and checks it is writable; throws InputError naming it.
 void PrepareOutputDir(const std::string& dir);
 
-/// The whole content of the regular file at `path`; throws std::runtime_error naming it
-/// when it is missing, a directory or cannot be read.
-std::string ReadFileText(const std::string& path);
+/// The most bytes the bench reads from one file a user writes by hand (a scenario file, an
+/// include, an event script): 16 MiB. The shipped configs are 1 to 6
+/// KiB and an event script is a line per event, so a file this large is not an input but a
+/// mistake (a log, a disk image), and reading it whole would hold it all in memory.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{16} << 20;
+
+/// The whole content of the regular file at `path`, at most `max_bytes` of it. The file is
+/// opened without blocking and checked before anything is read, so that a FIFO (which would
+/// wait for a writer forever), a device (`/dev/zero`: endless), a socket or a directory is
+/// refused at once. Throws std::runtime_error "'PATH' is not a regular file (a FIFO)",
+/// "'PATH' is larger than N bytes", or "cannot read 'PATH': REASON" (missing, unreadable).
+std::string ReadFileText(const std::string& path,
+                         std::size_t max_bytes = static_cast<std::size_t>(-1));
+
+/// "'PATH' is not a regular file (a FIFO)" when `path` exists and is not a regular file
+/// (a directory, FIFO, device or socket; a link is followed), else "".
+std::string NotRegularFileProblem(const std::string& path);
 
 /// An output file being written: bytes go to its temporary until Commit() gives it its
 /// name. Destroyed without Commit() (an exception, a discarded result), it removes the

@@ -1,29 +1,38 @@
 #pragma once
 
-#include <cstdio>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "common/utf8.h"
+
 namespace deltabench::bench {
 
 /// `text` with the bytes a terminal or a C string would hide or cut shown escaped: NUL as
-/// "\0", the other control characters but tab and line feed as "\xHH". Messages quote what
-/// the user wrote (a config line, a value), which may hold any byte.
+/// "\0", the other control characters but tab and line feed as "\xhh", and every byte that
+/// is not part of a UTF-8 character as "\xhh" too (common/utf8.h), so that a message is
+/// always UTF-8 text. Messages quote what the user wrote (a config line, a value), which may
+/// hold any byte.
 inline std::string PrintableText(const std::string& text) {
   std::string out;
   out.reserve(text.size());
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = Utf8CharLength(text, i);
+    const auto u = static_cast<unsigned char>(text[i]);
+    if (n > 1) {
+      out.append(text, i, n);
+      i += n;
+      continue;
+    }
     if (u == 0) {
       out += "\\0";
-    } else if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
+    } else if (n == 0 || (u < 0x20 && u != '\n' && u != '\t') || u == 0x7f) {
+      out += EscapedByte(u);
     } else {
-      out += c;
+      out += text[i];
     }
+    ++i;
   }
   return out;
 }

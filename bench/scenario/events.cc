@@ -1,16 +1,17 @@
 #include "bench/scenario/events.h"
 
 #include "common/enum_names.h"
+#include "common/utf8.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
+#include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "bench/scenario/param_types.h"
 #include "bench/scenario/params.h"
@@ -50,10 +51,12 @@ class EventParser {
   }
 
   [[noreturn]] void Fail(const std::string& why) const {
-    throw InputError(event_.origin + ": event '" + event_.text + "': " + why);
+    throw InputError(event_.origin + ": event '" + EscapeInvalidUtf8(event_.text) + "': " + why);
   }
 
   Event Parse() {
+    // every event is recorded in the manifest (JSON) and the telemetry: UTF-8 text only
+    if (!IsValidUtf8(event_.text)) Fail("expected UTF-8 text (" + Utf8Problem(event_.text) + ")");
     if (tokens_.size() < 2) Fail("expected 'T NAME [key=value ...]' (T in s)");
     event_.body = Join(tokens_, 1);
     try {
@@ -333,9 +336,16 @@ std::string RecordedText(const Event& event, double dt) {
 }
 
 std::vector<EventEntry> ReadEventScript(const std::string& path, const std::string& option) {
-  std::ifstream in(path);
-  if (!in) throw InputError(option + " '" + path + "': cannot be read");
+  // a regular file only, read whole and capped: a FIFO or a device (`/dev/zero`) is refused
+  // before it is read (bench/io/atomic_file.h)
+  std::string text;
+  try {
+    text = ReadFileText(path, kMaxInputFileBytes);
+  } catch (const std::runtime_error& e) {
+    throw InputError(option + " '" + path + "': cannot be read (" + e.what() + ")");
+  }
   std::vector<EventEntry> entries;
+  std::istringstream in(text);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     const std::size_t first = line.find_first_not_of(" \t\r");
@@ -344,7 +354,6 @@ std::vector<EventEntry> ReadEventScript(const std::string& path, const std::stri
     entries.push_back({"script " + std::to_string(n), line.substr(first, last - first + 1),
                        path + ":" + std::to_string(n)});
   }
-  if (in.bad()) throw InputError(option + " '" + path + "': read failed");
   return entries;
 }
 

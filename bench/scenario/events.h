@@ -110,7 +110,9 @@ std::string RecordedText(const Event& event, double dt);
 /// Reads an event script: one event "T NAME [ARG ...]" per line, blank lines and lines
 /// starting with '#' skipped (what the viewer's --save-events and falsify write). Returns
 /// the events as entries {"script N", TEXT, "PATH:N"} to append to ScenarioConfig::events
-/// (ResolveEvents then checks them). Throws InputError "OPTION 'PATH': cannot be read".
+/// (ResolveEvents then checks them, UTF-8 included). Only a regular file of at most
+/// kMaxInputFileBytes is read (a FIFO or a device is refused before it is read). Throws
+/// InputError "OPTION 'PATH': cannot be read (REASON)".
 std::vector<EventEntry> ReadEventScript(const std::string& path, const std::string& option);
 
 }  // namespace deltabench::bench

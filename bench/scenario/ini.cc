@@ -10,6 +10,8 @@
 #include "bench/io/atomic_file.h"
 #include "bench/io/data_dir.h"
 #include "bench/io/errors.h"
+#include "common/param_spec.h"
+#include "common/utf8.h"
 
 namespace deltabench::bench {
 namespace {
@@ -64,6 +66,18 @@ std::vector<Located> ScanKeys(const std::string& text, const std::string& path) 
   return keys;
 }
 
+// Every key and value is UTF-8 text: they are recorded in the manifest (JSON) and in
+// messages, so text that is not is refused here, where every entry of a file or of an
+// option enters, naming where it came from and showing the bad bytes escaped.
+void CheckUtf8(const IniEntry& e) {
+  const std::string& bad = IsValidUtf8(e.key) ? e.value : e.key;
+  if (IsValidUtf8(bad)) return;
+  const std::string expected = "UTF-8 text (every key and value is)";
+  throw InputError(EscapeInvalidUtf8(e.origin) + ": " +
+                       params::Problem(e.key, e.value, expected, "", Utf8Problem(bad)),
+                   EscapeInvalidUtf8(e.key), EscapeInvalidUtf8(e.value), expected);
+}
+
 void ReadInto(const fs::path& path, std::set<fs::path>* stack, std::vector<IniEntry>* out) {
   const std::string shown = path.lexically_normal().string();
   std::error_code ec;
@@ -71,9 +85,12 @@ void ReadInto(const fs::path& path, std::set<fs::path>* stack, std::vector<IniEn
     throw InputError(shown + ": is a directory, not a config file");
   }
   if (!fs::exists(path, ec)) throw InputError(shown + ": cannot open config file");
+  if (const std::string p = NotRegularFileProblem(path.string()); !p.empty()) {
+    throw InputError(EscapeInvalidUtf8(p) + ", not a config file");
+  }
   std::string text;
   try {
-    text = ReadFileText(path.string());
+    text = ReadFileText(path.string(), kMaxInputFileBytes);
   } catch (const std::runtime_error& e) {
     throw InputError(shown + ": cannot open config file (" + e.what() + ")");
   }
@@ -113,6 +130,9 @@ void ReadInto(const fs::path& path, std::set<fs::path>* stack, std::vector<IniEn
       if (fs::is_directory(inc)) {
         throw InputError(origin + ": included '" + value + "' is a directory, not a config file");
       }
+      if (const std::string p = NotRegularFileProblem(inc.string()); !p.empty()) {
+        throw InputError(origin + ": include " + EscapeInvalidUtf8(p) + ", not a config file");
+      }
       if (stack->size() >= kMaxIncludeDepth) {
         throw InputError(origin + ": include '" + value + "' nests deeper than " +
                          std::to_string(kMaxIncludeDepth) +
@@ -124,6 +144,7 @@ void ReadInto(const fs::path& path, std::set<fs::path>* stack, std::vector<IniEn
       stack->erase(canon);
       continue;
     }
+    CheckUtf8({opt.string_key, value, origin});
     own.push_back({opt.string_key, value, origin});
   }
   out->insert(out->end(), own.begin(), own.end());
@@ -143,9 +164,11 @@ std::vector<IniEntry> ReadIni(const std::string& given) {
 IniEntry ParseOverride(const std::string& text, const std::string& option) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || Trim(text.substr(0, eq)).empty()) {
-    throw InputError(option + " '" + text + "': expected key=value");
+    throw InputError(option + " '" + EscapeInvalidUtf8(text) + "': expected key=value");
   }
-  return {Trim(text.substr(0, eq)), Trim(text.substr(eq + 1)), option + " " + text};
+  IniEntry entry{Trim(text.substr(0, eq)), Trim(text.substr(eq + 1)), option + " " + text};
+  CheckUtf8(entry);
+  return entry;
 }
 
 }  // namespace deltabench::bench

@@ -9,9 +9,11 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdlib>
@@ -23,6 +25,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -668,6 +671,118 @@ TEST(FaultsTest, ReplacedPluginIsAnotherBatch) {
   const Result r = Deltabench(With(args, {"--resume"}), dir);
   EXPECT_EQ(r.code, 2) << r.Text();
   EXPECT_NE(r.err.find("holds a different batch"), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------------ inputs
+
+// Bad bytes in any text a user gives (--set, a config's value, a [plugin] key, an event, an
+// event script, a path) are input errors where they come in: exit 2 naming where, the key and
+// the bytes (escaped), and what was expected, with nothing written. Before, the manifest's
+// JSON writer failed on them half-way: exit 1 and a partial set of files.
+TEST(FaultsTest, TextThatIsNotUtf8IsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = FreshDir("utf8");
+  std::ofstream(dir / "latin1.ini")
+      << "include = " << Config("hover_arm_payload.ini") << "\n[episode]\nname = caf\xe9\n";
+  std::ofstream(dir / "plugin.ini")
+      << "include = " << Config("hover_arm_payload.ini") << "\n[plugin]\ngain = \xff\n";
+  std::ofstream(dir / "latin1.events") << "# a script\n0.5 controller.switch caf\xe9\n";
+  const std::string name = "episode.name=caf\xe9";
+  for (const auto& [args, where] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"run", Config("hover_arm_payload.ini"), "--set", name, "--out", "out"},
+            "--set episode.name=caf\\xe9: key 'episode.name' value 'caf\\xe9': expected UTF-8 "
+            "text"},
+           {{"batch", Config("hover_arm_payload.ini"), "--episodes", "1", "--set", name, "--out",
+             "out"},
+            "key 'episode.name' value 'caf\\xe9': expected UTF-8 text"},
+           {{"run", "latin1.ini", "--out", "out"},
+            "latin1.ini:3: key 'episode.name' value 'caf\\xe9': expected UTF-8 text"},
+           {{"batch", "latin1.ini", "--episodes", "1", "--out", "out"}, "latin1.ini:3: key"},
+           {{"run", "plugin.ini", "--out", "out"},
+            "plugin.ini:3: key 'plugin.gain' value '\\xff': expected UTF-8 text"},
+           {{"run", Config("hover_arm_payload.ini"), "--script", "latin1.events", "--out", "out"},
+            "latin1.events:2 [events] script 2: event '0.5 controller.switch caf\\xe9': "
+            "expected UTF-8 text"},
+           {{"run", Config("hover_arm_payload.ini"), "--event", "0.5 controller.switch caf\xe9",
+             "--out", "out"},
+            "--event '0.5 controller.switch caf\\xe9': expected UTF-8 text"},
+           {{"run", Config("hover_arm_payload.ini"), "--out", "caf\xe9"},
+            "--out 'caf\\xe9': expected UTF-8 text"}}) {
+    const Result r = Deltabench(args, dir);
+    const std::string what = args[0] + " " + args[1] + " ...";
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.Text();
+    EXPECT_NE(r.err.find(where), std::string::npos) << what << "\n" << r.err;
+    EXPECT_NE(r.err.find("the byte \\x"), std::string::npos) << what << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << what << ": wrote out/";
+    EXPECT_FALSE(fs::exists(dir / "caf\xe9")) << what << ": wrote its --out";
+  }
+}
+
+// A FIFO, a device or a directory as a config, an include, an event script or a
+// randomisation file is refused before it is read (exit 2, "'PATH' is not a regular file"):
+// a FIFO blocked the command forever and `--script /dev/zero` read without end. A regular
+// input file larger than kMaxInputFileBytes (16 MiB) is refused too.
+TEST(FaultsTest, InputFilesThatAreNotRegularFilesAreRefusedBeforeTheyAreRead) {
+  const fs::path dir = FreshDir("not_regular");
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  fs::create_directory(dir / "a_dir");
+  std::ofstream(dir / "includes_fifo.ini") << "include = fifo\n";
+  std::ofstream(dir / "big.events") << std::string((16u << 20) + 1, '#');
+  const std::string hover = Config("hover_arm_payload.ini");
+  for (const auto& [args, where] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"run", "fifo", "--out", "out"}, "'fifo' is not a regular file (a FIFO)"},
+           {{"batch", "fifo", "--episodes", "1", "--out", "out"}, "'fifo' is not a regular file"},
+           {{"run", "/dev/zero", "--out", "out"},
+            "'/dev/zero' is not a regular file (a character device)"},
+           {{"run", "includes_fifo.ini", "--out", "out"},
+            "includes_fifo.ini:1: include 'fifo' is not a regular file (a FIFO)"},
+           {{"run", hover, "--script", "fifo", "--out", "out"},
+            "--script 'fifo': cannot be read ('fifo' is not a regular file (a FIFO))"},
+           {{"run", hover, "--script", "/dev/zero", "--out", "out"},
+            "'/dev/zero' is not a regular file (a character device)"},
+           {{"run", hover, "--script", "a_dir", "--out", "out"},
+            "'a_dir' is not a regular file (a directory)"},
+           {{"run", hover, "--script", "big.events", "--out", "out"},
+            "'big.events' is larger than 16777216 bytes"},
+           {{"keys", "fifo"}, "'fifo' is not a regular file (a FIFO)"}}) {
+    std::string what;
+    for (const std::string& a : args) what += a + " ";
+    const Result r = Deltabench(args, dir, {}, 30.0);
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.Text();
+    EXPECT_NE(r.err.find(where), std::string::npos) << what << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << what << ": wrote out/";
+  }
+}
+
+// A number option that is not finite ("nan", "inf": Boost reads them as numbers) is bad
+// input in every command: `falsify --threshold nan` was taken and compared with nothing.
+TEST(FaultsTest, NumberOptionsThatAreNotFiniteAreRefused) {
+  const fs::path dir = FreshDir("non_finite");
+  const std::string hover = Config("hover_arm_payload.ini");
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--threshold", "nan", "--out",
+            "out"},
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--threshold", "inf", "--out",
+            "out"},
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--threshold", "-inf", "--out",
+            "out"},
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--explore", "nan", "--out", "out"},
+           {"envelope", hover, "--x", "payload.mass=0:0.4", "--y", "wind.speed=0:4", "--p-low",
+            "nan", "--out", "out"},
+           {"batch", hover, "--episodes", "1", "--episode-timeout", "inf", "--out", "out"},
+           {"run", hover, "--duration", "nan", "--out", "out"},
+           {"run", hover, "--episode-timeout", "nan", "--out", "out"},
+           {"kin", "--workspace", "--reserve", "nan"},
+           {"sim", hover, "--duration", "inf"},
+           {"wind", hover, "--duration", "nan", "--out", "out/w.csv"},
+           {"snapshot", hover, "--at", "1", "--fps", "inf", "--out", "out"}}) {
+    std::string what;
+    for (const std::string& a : args) what += a + " ";
+    const Result r = Deltabench(args, dir);
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.Text();
+    EXPECT_NE(r.err.find("': expected a finite number"), std::string::npos) << what << "\n"
+                                                                            << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << what << ": wrote out/";
+  }
 }
 
 }  // namespace
