@@ -28,6 +28,7 @@
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "bench/io/output_dir.h"
+#include "bench/montecarlo/shard.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/params.h"
 #include "bench/scenario/scenario.h"
@@ -491,8 +492,10 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
     WriteBatchSummary(s->cell->out_dir, summary, options.seed, s->cell->scenario.config.episode.name,
                       ControllerDisplayName(s->cell->scenario.config), s->cell->labels);
   }
-  WriteFileAtomic(s->cell->out_dir + "/manifest.json",
-                  CellManifest(*s, options, jobs, true).dump(2) + "\n");
+  nlohmann::ordered_json manifest = CellManifest(*s, options, jobs, true);
+  // a shard's rows as they are now, for merge to check (bench/montecarlo/shard.h)
+  if (options.shard_count >= 1) manifest["batch"]["shard"]["rows"] = EpisodeRowsHash(text);
+  WriteFileAtomic(s->cell->out_dir + "/manifest.json", manifest.dump(2) + "\n");
   RemoveTelemetryTemporaries(*s);
 }
 

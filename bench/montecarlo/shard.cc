@@ -1,6 +1,7 @@
 #include "bench/montecarlo/shard.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -77,6 +78,23 @@ Shard LoadShard(const std::string& dir) {
   }
   const std::string csv = dir + "/episodes.csv";
   const std::string text = Slurp(csv);
+  // the rows are the ones the shard wrote when it completed: no metric, status or row
+  // changed, added or dropped since
+  const Json& shard = s.manifest.at("batch").at("shard");
+  if (!shard.contains("rows") || !shard.at("rows").is_string()) {
+    throw InputError("merge: " + path +
+                     " records no hash of its rows (batch.shard.rows: a shard "
+                     "of an older deltabench); finish it again with the same deltabench batch "
+                     "command and --resume");
+  }
+  const std::string recorded = shard.at("rows").get<std::string>();
+  const std::string now = EpisodeRowsHash(text);
+  if (now != recorded) {
+    throw InputError("merge: " + csv + " is not the file shard " + ShardName(s.index, s.count) +
+                     " wrote: its rows hash to " + now + ", " + path + " records " + recorded +
+                     " (a metric, status or row was changed since the shard completed); fly "
+                     "the shard again");
+  }
   s.lines = CompleteLines(text);
   if (!text.empty() && text.back() != '\n') {
     throw InputError("merge: " + csv + ": the last line is cut short");
@@ -241,6 +259,13 @@ void WriteMergedManifest(const Json& m, const std::vector<Shard>& shards,
 }
 
 }  // namespace
+
+std::string EpisodeRowsHash(const std::string& episodes_csv) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(Fnv1a64(episodes_csv)));
+  return buf;
+}
 
 ShardSpec ParseShard(const std::string& text) {
   const std::size_t slash = text.find('/');

@@ -15,6 +15,14 @@
 /// summary.json and summary.md byte-identical to those of a single run of the batch.
 namespace deltabench::bench {
 
+/// The identity of a shard's rows: "fnv1a64:" and the 64-bit FNV-1a hash (the hash of a
+/// plug-in's contents, bench/io/atomic_file.h FileContentHash) of the bytes of its sorted
+/// episodes.csv, header included. A completed shard's manifest records it as
+/// batch.shard.rows; merge refuses a shard whose episodes.csv no longer has it (a metric,
+/// a status or a row edited, added or dropped since). A check of integrity against edits
+/// and damage, not a signature: whoever edits the rows can write the hash too.
+std::string EpisodeRowsHash(const std::string& episodes_csv);
+
 struct ShardSpec {
   std::int64_t index{0};  ///< 0-based (K - 1)
   std::int64_t count{0};  ///< N
@@ -30,8 +38,9 @@ struct MergeReport {
 };
 
 /// Merges the shard directories `dirs` (any order) into `out_dir`: every shard of one
-/// batch (same manifest hash and shard count), each complete, none missing or given twice,
-/// every episode present exactly once. Writes DIR/episodes.csv, summary.json, summary.md,
+/// batch (same manifest hash and shard count), each complete, its episodes.csv the bytes its
+/// manifest's batch.shard.rows names (EpisodeRowsHash), none missing or given twice, every
+/// episode present exactly once. Writes DIR/episodes.csv, summary.json, summary.md,
 /// manifest.json (a single run's manifest: that of shard 1 without batch.shard, with
 /// batch.jobs the sum over the shards and batch.merged_from the shard directories) and
 /// copies the shards' telemetry. Every check comes before anything is written: throws

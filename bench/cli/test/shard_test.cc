@@ -11,6 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "bench/montecarlo/batch.h"
 #include "bench/cli/cli.h"
@@ -163,6 +165,53 @@ TEST(Merge, RefusesAnIncompleteShardAndAnOccupiedOutput) {
   EXPECT_EQ(Cli({"merge", S(1), S(2), S(3), "--out", SingleDir()}, &err), 2);
   EXPECT_NE(err.find("already holds a batch"), std::string::npos) << err;
   EXPECT_EQ(Cli({"merge", "--out", out}, &err), 2);
+}
+
+// A completed shard's manifest records the hash of its rows; merge refuses a shard whose
+// episodes.csv was edited since (a metric, a status, a row dropped), naming the shard's file,
+// and nothing is written. A shard without the record (an older deltabench's) is refused too.
+TEST(Merge, RefusesAShardWhoseRowsWereEdited) {
+  const auto shard = nlohmann::json::parse(Slurp(S(2) + "/manifest.json"));
+  ASSERT_TRUE(shard["batch"]["shard"].contains("rows")) << shard.dump(2);
+  EXPECT_EQ(shard["batch"]["shard"]["rows"], EpisodeRowsHash(Slurp(S(2) + "/episodes.csv")));
+  EXPECT_EQ(shard["batch"]["shard"]["rows"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+
+  const std::string csv = Slurp(S(2) + "/episodes.csv");
+  const std::size_t row = csv.find('\n') + 1;  // the first row
+  const std::size_t eol = csv.find('\n', row);
+  const std::string first = csv.substr(row, eol - row);
+  ASSERT_NE(first.find(",ok,"), std::string::npos) << first;
+  std::string metric = csv;
+  const std::size_t digit = metric.find_last_of("0123456789", metric.find(",ok,", row));
+  metric[digit] = metric[digit] == '1' ? '2' : '1';  // the last digit of the last metric
+  std::string status = csv;
+  status.replace(status.find(",ok,", row), 4, ",flipped,");
+  std::string dropped = csv;
+  dropped.erase(row, eol - row + 1);
+  for (const auto& [what, text] : std::vector<std::pair<std::string, std::string>>{
+           {"metric", metric}, {"status", status}, {"dropped", dropped}}) {
+    const std::string edited = FreshDir("edited_" + what);
+    fs::remove_all(edited);
+    fs::copy(S(2), edited, fs::copy_options::recursive);
+    std::ofstream(edited + "/episodes.csv", std::ios::binary | std::ios::trunc) << text;
+    const std::string out = FreshDir("edited_out_" + what);
+    fs::remove_all(out);
+    std::string err;
+    EXPECT_EQ(Cli({"merge", S(1), edited, S(3), "--out", out}, &err), 2) << what;
+    EXPECT_NE(err.find("merge: " + edited + "/episodes.csv is not the file shard 2/3 wrote"),
+              std::string::npos)
+        << what << ": " << err;
+    EXPECT_FALSE(fs::exists(out)) << what << ": written";
+  }
+  const std::string old = FreshDir("no_rows_hash");
+  fs::remove_all(old);
+  fs::copy(S(2), old, fs::copy_options::recursive);
+  nlohmann::ordered_json m = nlohmann::ordered_json::parse(Slurp(old + "/manifest.json"));
+  m["batch"]["shard"].erase("rows");
+  std::ofstream(old + "/manifest.json", std::ios::trunc) << m.dump(2) << "\n";
+  std::string err;
+  EXPECT_EQ(Cli({"merge", S(1), old, S(3), "--out", FreshDir("no_rows_hash_out")}, &err), 2);
+  EXPECT_NE(err.find("records no hash of its rows"), std::string::npos) << err;
 }
 
 TEST(Shard, ResumeFinishesAShardAndRefusesAnotherShardsDirectory) {
