@@ -701,17 +701,23 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
     s.done[static_cast<std::size_t>(t.index)] = true;
     ++s.report.ran;
   };
-  if (options.executor) {
-    options.executor(tasks, run, record);
-  } else {
-    RunOnPool(tasks, states, options, jobs, run, record);
-  }
-
   BatchReport report;
   report.jobs = jobs;
-  for (CellState& s : states) {
-    FinalizeCell(&s, options, jobs);
-    report.cells.push_back(s.report);
+  try {
+    if (options.executor) {
+      options.executor(tasks, run, record);
+    } else {
+      RunOnPool(tasks, states, options, jobs, run, record);  // its workers ended, whatever comes
+    }
+    for (CellState& s : states) {
+      FinalizeCell(&s, options, jobs);
+      report.cells.push_back(s.report);
+    }
+  } catch (...) {
+    // the parent failed (a full disk under episodes.csv, the summary or the manifest): the
+    // telemetry its workers had open goes too, as it does when the batch ends
+    for (const CellState& s : states) RemoveTelemetryTemporaries(s);
+    throw;
   }
   report.locks = locks;
   report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();

@@ -99,6 +99,21 @@ class Pool {
   Pool(const std::vector<BatchTask>& tasks, const WorkerPoolOptions& options, const TaskRun& run,
        const TaskRecord& record)
       : options_(options), run_(run), record_(record), tasks_(tasks) {}
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+  // Left by an exception (the parent could not record a row): the workers still running are
+  // killed and reaped, so that none goes on writing (its telemetry) after the caller has
+  // cleaned up.
+  ~Pool() {
+    for (Worker& w : workers_) {
+      if (w.result_fd < 0) continue;
+      ::kill(w.pid, SIGKILL);
+      ::close(w.result_fd);
+      if (w.task_fd >= 0) ::close(w.task_fd);
+      while (::waitpid(w.pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
+  }
 
   void Run() {
     total_ = static_cast<std::int64_t>(tasks_.size());

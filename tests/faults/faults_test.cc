@@ -785,4 +785,28 @@ TEST(FaultsTest, NumberOptionsThatAreNotFiniteAreRefused) {
   }
 }
 
+// The parent of a batch fails on a full disk (its episodes.csv) while its workers have
+// telemetry open (one killed by the watchdog, one still flying): exit 1 naming the file, and
+// no telemetry temporary is left behind (the pool ends its workers before the batch cleans
+// up); --resume then finishes the batch.
+TEST(FaultsTest, WorkerTelemetryTemporaryIsRemovedWhenTheParentFailsOnAFullDisk) {
+  const fs::path dir = FreshDir("telemetry_partial");
+  std::vector<std::string> args = LoopBatchArgs("2");
+  args[std::find(args.begin(), args.end(), "--jobs") - args.begin() + 1] = "2";
+  args = With(args, {"--telemetry", "all", "--episode-timeout", "1"});
+  const std::string log = (dir / "calls.log").string();
+  const Result r =
+      Deltabench(args, dir, Fault("write", "*/out/episodes.csv", 1, "ENOSPC", log), 60.0);
+  EXPECT_EQ(r.code, 1) << r.Text();
+  EXPECT_NE(r.err.find("episodes.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::is_directory(dir / "out" / "telemetry")) << Slurp(log);
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out")) {
+    EXPECT_FALSE(IsTemporary(e.path().string())) << e.path() << " left behind";
+  }
+  const Result resumed = Deltabench(With(args, {"--resume"}), dir, {}, 60.0);
+  EXPECT_EQ(resumed.code, 0) << resumed.Text();
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+}
+
 }  // namespace
