@@ -1,5 +1,6 @@
 #include "bench/cli/cli.h"
 
+#include <algorithm>
 #include <exception>
 #include <ostream>
 
@@ -17,9 +18,13 @@ void PrintUsage(std::ostream& out) {
          "usage: deltabench COMMAND [ARGS...]\n"
          "       deltabench COMMAND --help   (options of one command)\n\n"
          "commands:\n";
+  // the names in a column as wide as the longest one and two spaces (a fixed width of 10
+  // cut "sensitivity" to "sensitivit" and ran it into its summary)
+  std::size_t width = 0;
+  for (const CommandInfo& c : Commands()) width = std::max(width, std::string(c.name).size());
   for (const CommandInfo& c : Commands()) {
     std::string name = c.name;
-    name.resize(10, ' ');
+    name.resize(width + 2, ' ');
     out << "  " << name << c.summary << "\n";
   }
   out << "\n  --version  print the version, build type and Bullet version\n"

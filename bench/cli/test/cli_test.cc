@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bench/cli/cli.h"
+#include "bench/cli/commands.h"
 #include "bench/io/errors.h"
 #include "kinematics/delta_kinematics.h"
 #include "tests/test_support.h"
@@ -39,6 +40,22 @@ TEST(CliTest, HelpAndVersion) {
   r = Cli({"kin", "--help"});
   EXPECT_EQ(r.code, kExitOk);
   EXPECT_NE(r.out.find("--fk"), std::string::npos);
+}
+
+// Every command's line of --help holds its whole name, then at least two spaces, then its
+// summary (a fixed column of 10 once printed "sensitivitSobol indices").
+TEST(CliTest, HelpListsEveryCommandWholeBeforeItsSummary) {
+  const test::CliResult r = Cli({"--help"});
+  ASSERT_EQ(r.code, kExitOk);
+  for (const CommandInfo& c : Commands()) {
+    const std::string name = c.name;
+    const std::size_t at = r.out.find("\n  " + name + "  ");
+    ASSERT_NE(at, std::string::npos) << name << "\n" << r.out;
+    const std::size_t eol = r.out.find('\n', at + 1);
+    const std::string line = r.out.substr(at + 1, eol - at - 1);
+    EXPECT_EQ(line.substr(line.find_first_not_of(' ', 2 + name.size())), c.summary) << line;
+  }
+  EXPECT_EQ(r.out.find("sensitivitSobol"), std::string::npos) << r.out;
 }
 
 TEST(CliTest, UnknownCommandAndOptionExitTwo) {
