@@ -19,6 +19,7 @@ deltabench_module(cli
     cmd_sweep.cc
     cmd_view.cc
     cmd_wind.cc
+    interrupt.cc
     mc_options.cc
     options.cc
     snapshot_options.cc

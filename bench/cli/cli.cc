@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <exception>
+#include <optional>
 #include <ostream>
 
 #include "bench/cli/commands.h"
+#include "bench/cli/interrupt.h"
 #include "bench/io/errors.h"
 #include "bench/io/version.h"
 #include "physics/aerial_manipulator.h"
@@ -86,6 +88,12 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
   for (const CommandInfo& c : Commands()) {
     if (args[0] != c.name) continue;
     const std::vector<std::string> rest(args.begin() + 1, args.end());
+    // the commands that write a directory over a long time say what an interrupt leaves
+    const std::string name = c.name;
+    const bool resumable = name == "batch" || name == "sweep" || name == "reproduce" ||
+                           name == "sensitivity" || name == "envelope" || name == "falsify";
+    std::optional<InterruptNotice> notice;
+    if (resumable || name == "run") notice.emplace(name, rest, OptionValue(rest, "out"), resumable);
     try {
       return c.run(rest, out, err);
     } catch (const InputError& e) {

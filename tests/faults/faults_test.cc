@@ -393,14 +393,14 @@ TEST(FaultsTest, BatchKilledAtEveryRenameFinishesToTheSameBytes) {
 }
 
 // Waits until `pid` has a batch worker (a child process named db-worker, not the short-lived
-// one that checks the plug-in at load) and returns it (-1 after 30 s).
-pid_t WaitForChild(pid_t pid) {
+// one that checks the plug-in at load; or another `name`) and returns it (-1 after 30 s).
+pid_t WaitForChild(pid_t pid, const std::string& name = "db-worker") {
   for (int i = 0; i < 3000; ++i) {
     std::istringstream in(
         Slurp("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children"));
     pid_t child = -1;
     while (in >> child) {
-      if (Slurp("/proc/" + std::to_string(child) + "/comm") == "db-worker\n") return child;
+      if (Slurp("/proc/" + std::to_string(child) + "/comm") == name + "\n") return child;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -807,6 +807,115 @@ TEST(FaultsTest, WorkerTelemetryTemporaryIsRemovedWhenTheParentFailsOnAFullDisk)
   const Result resumed = Deltabench(With(args, {"--resume"}), dir, {}, 60.0);
   EXPECT_EQ(resumed.code, 0) << resumed.Text();
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+}
+
+// The words between the backquotes of `line`, as a shell splits them (single quotes).
+std::vector<std::string> QuotedCommand(const std::string& line) {
+  const std::size_t open = line.find('`');
+  const std::size_t close = line.find('`', open + 1);
+  if (open == std::string::npos || close == std::string::npos) return {};
+  const std::string text = line.substr(open + 1, close - open - 1);
+  std::vector<std::string> words;
+  std::string word;
+  bool in_word = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ') {
+      if (in_word) words.push_back(word);
+      word.clear();
+      in_word = false;
+    } else if (c == '\'') {
+      const std::size_t end = text.find('\'', i + 1);
+      word += text.substr(i + 1, end - i - 1);
+      i = end;
+      in_word = true;
+    } else if (c == '\\') {
+      word += text[++i];
+      in_word = true;
+    } else {
+      word += c;
+      in_word = true;
+    }
+  }
+  if (in_word) words.push_back(word);
+  return words;
+}
+
+// SIGINT (Ctrl-C: the whole process group) or SIGTERM (the command alone) ends each command
+// as before (killed by the signal, 130 or 143 in a shell), after one line on stderr naming
+// the directory and the command that finishes it; that command, run as printed, finishes
+// the job. Every command flies a controller held mid-episode, so the signal comes while
+// episodes fly.
+TEST(FaultsTest, InterruptedCommandsSayWhereTheyStoppedAndHowToFinish) {
+  const std::string hover = Config("hover_arm_payload.ini");
+  const std::vector<std::string> common = {"--controller-plugin",
+                                           DELTABENCH_BROKEN_LOOP,
+                                           "--set",
+                                           "episode.duration=1",
+                                           "--set",
+                                           "episode.settle_time=0.5",
+                                           "--out",
+                                           "out"};
+  struct Case {
+    std::vector<std::string> args;
+    std::string child;  // the process that shows the command is flying
+    int signal;
+  };
+  const std::vector<Case> cases = {
+      {{"batch", hover, "--episodes", "2", "--jobs", "1", "--quiet"}, "db-worker", SIGINT},
+      {{"sweep", hover, "--sweep", "payload.mass=0.1,0.2", "--episodes", "1", "--jobs", "1",
+        "--quiet"},
+       "db-worker",
+       SIGTERM},
+      {{"sensitivity", hover, "--factor", "payload.mass=uniform(0.1, 0.3)", "--factor",
+        "wind.speed=uniform(0, 2)", "--samples", "2", "--jobs", "1"},
+       "db-worker",
+       SIGINT},
+      {{"envelope", hover, "--x", "payload.mass=0:0.4", "--y", "wind.speed=0:4", "--grid", "2",
+        "--levels", "0", "--episodes", "1", "--extra-episodes", "0", "--jobs", "1"},
+       "db-worker",
+       SIGTERM},
+      {{"falsify", hover, "--search", "payload.mass=0.1:0.3", "--budget", "4", "--jobs", "1"},
+       "db-worker",
+       SIGINT},
+      {{"run", hover}, "db-episode", SIGTERM},
+  };
+  for (const Case& c : cases) {
+    const std::string command = c.args[0];
+    const fs::path dir = FreshDir("interrupted_" + command);
+    const fs::path hold = dir / "hold";
+    std::ofstream(hold) << "held\n";
+    const std::vector<std::string> env = {"DELTABENCH_TEST_HOLD=" + hold.string()};
+    const std::vector<std::string> args = With(c.args, common);
+    Command running(args, dir, env);
+    ASSERT_GT(WaitForChild(running.pid(), c.child), 0) << command;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // mid-episode, held
+    ::kill(c.signal == SIGINT ? -running.pid() : running.pid(), c.signal);
+    const Result r = running.Wait(60.0);
+    fs::remove(hold);
+    EXPECT_EQ(r.signal, c.signal) << command << "\n" << r.Text();
+    const std::string head = "deltabench " + command + ": interrupted by " +
+                             (c.signal == SIGINT ? "SIGINT" : "SIGTERM") + "; ";
+    std::vector<std::string> said;  // the lines that say so: one, from the command alone
+    std::istringstream lines(r.err);
+    for (std::string l; std::getline(lines, l);) {
+      if (l.find("interrupted by") != std::string::npos) said.push_back(l);
+    }
+    ASSERT_EQ(said.size(), 1u) << command << "\n" << r.err;
+    EXPECT_EQ(said[0].rfind(head, 0), 0u) << command << "\n" << r.err;
+    if (command == "run") {
+      EXPECT_NE(said[0].find("no file in out is half-written"), std::string::npos) << r.err;
+      continue;
+    }
+    std::vector<std::string> again = QuotedCommand(said[0]);
+    ASSERT_GE(again.size(), 3u) << r.err;
+    EXPECT_EQ(again.front(), "deltabench");
+    EXPECT_EQ(again.back(), "--resume");
+    EXPECT_EQ(std::vector<std::string>(again.begin() + 1, again.end() - 1), args) << r.err;
+    const Result finished =
+        Deltabench(std::vector<std::string>(again.begin() + 1, again.end()), dir, env, 120.0);
+    EXPECT_EQ(finished.code, 0) << command << ", then " << r.err << finished.Text();
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "bench/cli/cli.h"
 #include "bench/cli/commands.h"
+#include "bench/cli/interrupt.h"
 #include "bench/io/errors.h"
 #include "kinematics/delta_kinematics.h"
 #include "tests/test_support.h"
@@ -56,6 +57,34 @@ TEST(CliTest, HelpListsEveryCommandWholeBeforeItsSummary) {
     EXPECT_EQ(line.substr(line.find_first_not_of(' ', 2 + name.size())), c.summary) << line;
   }
   EXPECT_EQ(r.out.find("sensitivitSobol"), std::string::npos) << r.out;
+}
+
+// The line SIGINT and SIGTERM print: the directory and the command that finishes it, the
+// arguments quoted as a shell reads them back.
+TEST(CliTest, InterruptNoticeNamesTheDirectoryAndTheResumeCommand) {
+  EXPECT_EQ(ShellQuoted({"batch", "a b.ini", "--randomize", "payload.mass=uniform(0.1, 0.3)",
+                         "it's", "--out", "out/b"}),
+            "batch 'a b.ini' --randomize 'payload.mass=uniform(0.1, 0.3)' 'it'\\''s' --out out/b");
+  EXPECT_EQ(OptionValue({"x.ini", "--out", "a", "--seed", "2"}, "out"), "a");
+  EXPECT_EQ(OptionValue({"x.ini", "--out=b"}, "out"), "b");
+  EXPECT_EQ(OptionValue({"x.ini"}, "out"), "");
+  {
+    const InterruptNotice batch("batch", {"x.ini", "--episodes", "3", "--out", "out/b"}, "out/b",
+                                true);
+    EXPECT_EQ(batch.sigint_line(),
+              "deltabench batch: interrupted by SIGINT; out/b holds what was finished, no file "
+              "half-written; `deltabench batch x.ini --episodes 3 --out out/b --resume` "
+              "finishes it\n");
+  }
+  const InterruptNotice resumed("sweep", {"x.ini", "--resume", "--out", "s"}, "s", true);
+  EXPECT_NE(resumed.sigint_line().find("`deltabench sweep x.ini --resume --out s` finishes it"),
+            std::string::npos)
+      << resumed.sigint_line();
+  const InterruptNotice run("run", {"x.ini", "--out", "r"}, "r", false);
+  EXPECT_NE(run.sigint_line().find("deltabench run: interrupted by SIGINT; no file in r is "
+                                   "half-written"),
+            std::string::npos)
+      << run.sigint_line();
 }
 
 TEST(CliTest, UnknownCommandAndOptionExitTwo) {
