@@ -70,6 +70,16 @@ TEST(RunCliTest, WritesTelemetrySummaryAndManifest) {
   EXPECT_EQ(manifest["seed"], 1);
 }
 
+// --duration S flies S as given, every digit of it (it was passed on with six decimals).
+TEST(RunCliTest, DurationOptionKeepsEveryDigit) {
+  const fs::path d = Dir("duration_digits");
+  const CliResult r = Cli({"run", "configs/hover_arm_payload.ini", "--duration", "1.2345678",
+                           "--set", "episode.settle_time=0.5", "--out", d.string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto manifest = nlohmann::json::parse(Slurp(d / "manifest.json"));
+  EXPECT_EQ(manifest["config"]["episode.duration"], "1.2345678");
+}
+
 TEST(RunCliTest, SameSeedSameBytesDifferentSeedDifferentNoise) {
   const fs::path a = Dir("seed_a"), b = Dir("seed_b"), c = Dir("seed_c");
   ASSERT_EQ(Cli(Args({"run", "configs/hover_arm_payload.ini", "--seed", "7", "--out", a.string()})).code, 0);
