@@ -12,9 +12,9 @@
 namespace deltabench::bench {
 namespace {
 
-// The lines, built before the handler is installed and never freed (the handler may run at
-// any time until the process ends). A handler reads only these and calls only write(2),
-// getpid(2) and raise(3).
+// The lines, built before the handler is installed and kept until the handlers in place
+// before are back (InterruptNotice's destructor). The handler reads only these and calls only
+// write(2), getpid(2) and raise(3).
 struct Notice {
   std::string sigint;
   std::string sigterm;
