@@ -2,6 +2,7 @@
 // temporary NAME.partial never outlives a failure, and every error names the file.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -141,6 +142,35 @@ TEST(AtomicFileTest, PublishCopyAndReadBack) {
   EXPECT_THROW((void)ReadFileText(d.string()), std::runtime_error);  // a directory
   EXPECT_THROW(CopyFileDurably((d / "absent.txt").string(), copy), std::runtime_error);
   EXPECT_EQ(Slurp(copy), "frames");
+}
+
+// An input file is read only when it is a regular file, and at most max_bytes of it: a FIFO
+// (which would wait for a writer), a device or a directory is refused before anything is
+// read, naming the path and what it is.
+TEST(AtomicFileTest, ReadFileTextReadsOnlyRegularFilesUpToItsCap) {
+  const fs::path d = Dir("not_regular");
+  const std::string fifo = (d / "fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const auto error = [](const std::string& path, std::size_t cap) {
+    try {
+      (void)ReadFileText(path, cap);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  const std::size_t any = static_cast<std::size_t>(-1);
+  EXPECT_EQ(error(fifo, any), "'" + fifo + "' is not a regular file (a FIFO)");
+  EXPECT_EQ(error("/dev/zero", any), "'/dev/zero' is not a regular file (a character device)");
+  EXPECT_EQ(error(d.string(), any), "'" + d.string() + "' is not a regular file (a directory)");
+  EXPECT_EQ(NotRegularFileProblem(fifo), "'" + fifo + "' is not a regular file (a FIFO)");
+  const std::string file = (d / "ten.txt").string();
+  Put(file, "0123456789");
+  EXPECT_EQ(NotRegularFileProblem(file), "");
+  EXPECT_EQ(NotRegularFileProblem((d / "absent").string()), "");
+  EXPECT_EQ(ReadFileText(file, 10), "0123456789");
+  EXPECT_EQ(error(file, 9),
+            "'" + file + "' is larger than 9 bytes, the most read from an input file");
 }
 
 TEST(AtomicFileTest, RemoveTemporariesTakesOnlyTheTemporaries) {

@@ -3,6 +3,7 @@
 // exit code 2.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -140,6 +141,29 @@ TEST(ConfigTest, ControlBytesInAMessageAreShownEscaped) {
   EXPECT_NE(msg.find("value '1\\0x'"), std::string::npos) << msg;
   EXPECT_EQ(msg.find('\0'), std::string::npos);
   EXPECT_EQ(PrintableText(std::string("a\0b\x1b[31mc\td\n", 12)), "a\\0b\\x1b[31mc\td\n");
+}
+
+// Keys and values are UTF-8 text, checked where they are read (a file's line, --set), with
+// the bad bytes shown escaped; a FIFO as a config or an include is refused before it is read.
+TEST(ConfigTest, TextThatIsNotUtf8AndFilesThatAreNotRegularAreErrors) {
+  const std::string latin1 = WriteFile("latin1.ini", "[episode]\nname = caf\xe9\n");
+  EXPECT_EQ(LoadError(latin1), latin1 +
+                                   ":2: key 'episode.name' value 'caf\\xe9': expected UTF-8 "
+                                   "text (every key and value is) (the byte \\xe9 at offset "
+                                   "3 is not part of a UTF-8 character)");
+  EXPECT_NE(
+      LoadError("", {"episode.name=\xff"}).find("--set episode.name=\\xff: key 'episode.name'"),
+      std::string::npos);
+  EXPECT_NE(LoadError("", {"\xffname=1"}).find("key '\\xffname'"), std::string::npos);
+  EXPECT_EQ(LoadError("", {"episode.name=caf\xc3\xa9"}), "(no error)");
+  const std::string fifo =
+      fs::path(WriteFile("anchor.ini", "")).parent_path().string() + "/config.fifo";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  EXPECT_EQ(LoadError(fifo), "'" + fifo + "' is not a regular file (a FIFO), not a config file");
+  const std::string top = WriteFile("includes_a_fifo.ini", "include = config.fifo\n");
+  EXPECT_EQ(LoadError(top), top + ":1: include '" + fs::path(top).parent_path().string() +
+                                "/config.fifo' is not a regular file (a FIFO), not a config file");
 }
 
 TEST(ConfigTest, PayloadTooLightForAnInertiaNamesItsKey) {
