@@ -19,7 +19,7 @@ inline constexpr const char* kTemporarySuffix = ".partial";
 void PrepareOutputDir(const std::string& dir);
 
 /// The most bytes the bench reads from one file a user writes by hand (a scenario file, an
-/// include, an event script): 16 MiB. The shipped configs are 1 to 6
+/// include, an event script): 16 MiB. The shipped configs are 1 to 4
 /// KiB and an event script is a line per event, so a file this large is not an input but a
 /// mistake (a log, a disk image), and reading it whole would hold it all in memory.
 inline constexpr std::size_t kMaxInputFileBytes = std::size_t{16} << 20;
