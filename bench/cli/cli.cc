@@ -1,9 +1,12 @@
 #include "bench/cli/cli.h"
 
+#include <algorithm>
 #include <exception>
+#include <optional>
 #include <ostream>
 
 #include "bench/cli/commands.h"
+#include "bench/cli/interrupt.h"
 #include "bench/io/errors.h"
 #include "bench/io/version.h"
 #include "physics/aerial_manipulator.h"
@@ -17,9 +20,13 @@ void PrintUsage(std::ostream& out) {
          "usage: deltabench COMMAND [ARGS...]\n"
          "       deltabench COMMAND --help   (options of one command)\n\n"
          "commands:\n";
+  // the names in a column as wide as the longest one and two spaces (a fixed width of 10
+  // cut "sensitivity" to "sensitivit" and ran it into its summary)
+  std::size_t width = 0;
+  for (const CommandInfo& c : Commands()) width = std::max(width, std::string(c.name).size());
   for (const CommandInfo& c : Commands()) {
     std::string name = c.name;
-    name.resize(10, ' ');
+    name.resize(width + 2, ' ');
     out << "  " << name << c.summary << "\n";
   }
   out << "\n  --version  print the version, build type and Bullet version\n"
@@ -81,6 +88,12 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
   for (const CommandInfo& c : Commands()) {
     if (args[0] != c.name) continue;
     const std::vector<std::string> rest(args.begin() + 1, args.end());
+    // the commands that write a directory over a long time say what an interrupt leaves
+    const std::string name = c.name;
+    const bool resumable = name == "batch" || name == "sweep" || name == "reproduce" ||
+                           name == "sensitivity" || name == "envelope" || name == "falsify";
+    std::optional<InterruptNotice> notice;
+    if (resumable || name == "run") notice.emplace(name, rest, OptionValue(rest, "out"), resumable);
     try {
       return c.run(rest, out, err);
     } catch (const InputError& e) {

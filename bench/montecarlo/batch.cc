@@ -28,6 +28,7 @@
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "bench/io/output_dir.h"
+#include "bench/montecarlo/shard.h"
 #include "bench/scenario/manifest.h"
 #include "bench/scenario/params.h"
 #include "bench/scenario/scenario.h"
@@ -491,8 +492,10 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
     WriteBatchSummary(s->cell->out_dir, summary, options.seed, s->cell->scenario.config.episode.name,
                       ControllerDisplayName(s->cell->scenario.config), s->cell->labels);
   }
-  WriteFileAtomic(s->cell->out_dir + "/manifest.json",
-                  CellManifest(*s, options, jobs, true).dump(2) + "\n");
+  nlohmann::ordered_json manifest = CellManifest(*s, options, jobs, true);
+  // a shard's rows as they are now, for merge to check (bench/montecarlo/shard.h)
+  if (options.shard_count >= 1) manifest["batch"]["shard"]["rows"] = EpisodeRowsHash(text);
+  WriteFileAtomic(s->cell->out_dir + "/manifest.json", manifest.dump(2) + "\n");
   RemoveTelemetryTemporaries(*s);
 }
 
@@ -698,17 +701,23 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
     s.done[static_cast<std::size_t>(t.index)] = true;
     ++s.report.ran;
   };
-  if (options.executor) {
-    options.executor(tasks, run, record);
-  } else {
-    RunOnPool(tasks, states, options, jobs, run, record);
-  }
-
   BatchReport report;
   report.jobs = jobs;
-  for (CellState& s : states) {
-    FinalizeCell(&s, options, jobs);
-    report.cells.push_back(s.report);
+  try {
+    if (options.executor) {
+      options.executor(tasks, run, record);
+    } else {
+      RunOnPool(tasks, states, options, jobs, run, record);  // its workers ended, whatever comes
+    }
+    for (CellState& s : states) {
+      FinalizeCell(&s, options, jobs);
+      report.cells.push_back(s.report);
+    }
+  } catch (...) {
+    // the parent failed (a full disk under episodes.csv, the summary or the manifest): the
+    // telemetry its workers had open goes too, as it does when the batch ends
+    for (const CellState& s : states) RemoveTelemetryTemporaries(s);
+    throw;
   }
   report.locks = locks;
   report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();

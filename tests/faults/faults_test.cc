@@ -9,9 +9,11 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdlib>
@@ -23,6 +25,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -390,14 +393,14 @@ TEST(FaultsTest, BatchKilledAtEveryRenameFinishesToTheSameBytes) {
 }
 
 // Waits until `pid` has a batch worker (a child process named db-worker, not the short-lived
-// one that checks the plug-in at load) and returns it (-1 after 30 s).
-pid_t WaitForChild(pid_t pid) {
+// one that checks the plug-in at load; or another `name`) and returns it (-1 after 30 s).
+pid_t WaitForChild(pid_t pid, const std::string& name = "db-worker") {
   for (int i = 0; i < 3000; ++i) {
     std::istringstream in(
         Slurp("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children"));
     pid_t child = -1;
     while (in >> child) {
-      if (Slurp("/proc/" + std::to_string(child) + "/comm") == "db-worker\n") return child;
+      if (Slurp("/proc/" + std::to_string(child) + "/comm") == name + "\n") return child;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -877,6 +880,251 @@ TEST(FaultsTest, ReplacedPluginIsAnotherBatch) {
   const Result r = Deltabench(With(args, {"--resume"}), dir);
   EXPECT_EQ(r.code, 2) << r.Text();
   EXPECT_NE(r.err.find("holds a different batch"), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------------ inputs
+
+// Bad bytes in any text a user gives (--set, a config's value, a [plugin] key, an event, an
+// event script, a path) are input errors where they come in: exit 2 naming where, the key and
+// the bytes (escaped), and what was expected, with nothing written. Before, the manifest's
+// JSON writer failed on them half-way: exit 1 and a partial set of files.
+TEST(FaultsTest, TextThatIsNotUtf8IsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = FreshDir("utf8");
+  std::ofstream(dir / "latin1.ini")
+      << "include = " << Config("hover_arm_payload.ini") << "\n[episode]\nname = caf\xe9\n";
+  std::ofstream(dir / "plugin.ini")
+      << "include = " << Config("hover_arm_payload.ini") << "\n[plugin]\ngain = \xff\n";
+  std::ofstream(dir / "latin1.events") << "# a script\n0.5 controller.switch caf\xe9\n";
+  const std::string name = "episode.name=caf\xe9";
+  for (const auto& [args, where] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"run", Config("hover_arm_payload.ini"), "--set", name, "--out", "out"},
+            "--set episode.name=caf\\xe9: key 'episode.name' value 'caf\\xe9': expected UTF-8 "
+            "text"},
+           {{"batch", Config("hover_arm_payload.ini"), "--episodes", "1", "--set", name, "--out",
+             "out"},
+            "key 'episode.name' value 'caf\\xe9': expected UTF-8 text"},
+           {{"run", "latin1.ini", "--out", "out"},
+            "latin1.ini:3: key 'episode.name' value 'caf\\xe9': expected UTF-8 text"},
+           {{"batch", "latin1.ini", "--episodes", "1", "--out", "out"}, "latin1.ini:3: key"},
+           {{"run", "plugin.ini", "--out", "out"},
+            "plugin.ini:3: key 'plugin.gain' value '\\xff': expected UTF-8 text"},
+           {{"run", Config("hover_arm_payload.ini"), "--script", "latin1.events", "--out", "out"},
+            "latin1.events:2 [events] script 2: event '0.5 controller.switch caf\\xe9': "
+            "expected UTF-8 text"},
+           {{"run", Config("hover_arm_payload.ini"), "--event", "0.5 controller.switch caf\xe9",
+             "--out", "out"},
+            "--event '0.5 controller.switch caf\\xe9': expected UTF-8 text"},
+           {{"run", Config("hover_arm_payload.ini"), "--out", "caf\xe9"},
+            "--out 'caf\\xe9': expected UTF-8 text"}}) {
+    const Result r = Deltabench(args, dir);
+    const std::string what = args[0] + " " + args[1] + " ...";
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.Text();
+    EXPECT_NE(r.err.find(where), std::string::npos) << what << "\n" << r.err;
+    EXPECT_NE(r.err.find("the byte \\x"), std::string::npos) << what << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << what << ": wrote out/";
+    EXPECT_FALSE(fs::exists(dir / "caf\xe9")) << what << ": wrote its --out";
+  }
+}
+
+// A FIFO, a device or a directory as a config, an include, an event script or a
+// randomisation file is refused before it is read (exit 2, "'PATH' is not a regular file"):
+// a FIFO blocked the command forever and `--script /dev/zero` read without end. A regular
+// input file larger than kMaxInputFileBytes (16 MiB) is refused too.
+TEST(FaultsTest, InputFilesThatAreNotRegularFilesAreRefusedBeforeTheyAreRead) {
+  const fs::path dir = FreshDir("not_regular");
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  fs::create_directory(dir / "a_dir");
+  std::ofstream(dir / "includes_fifo.ini") << "include = fifo\n";
+  std::ofstream(dir / "big.events") << std::string((16u << 20) + 1, '#');
+  const std::string hover = Config("hover_arm_payload.ini");
+  for (const auto& [args, where] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"run", "fifo", "--out", "out"}, "'fifo' is not a regular file (a FIFO)"},
+           {{"batch", "fifo", "--episodes", "1", "--out", "out"}, "'fifo' is not a regular file"},
+           {{"run", "/dev/zero", "--out", "out"},
+            "'/dev/zero' is not a regular file (a character device)"},
+           {{"run", "includes_fifo.ini", "--out", "out"},
+            "includes_fifo.ini:1: include 'fifo' is not a regular file (a FIFO)"},
+           {{"run", hover, "--script", "fifo", "--out", "out"},
+            "--script 'fifo': cannot be read ('fifo' is not a regular file (a FIFO))"},
+           {{"run", hover, "--script", "/dev/zero", "--out", "out"},
+            "'/dev/zero' is not a regular file (a character device)"},
+           {{"run", hover, "--script", "a_dir", "--out", "out"},
+            "'a_dir' is not a regular file (a directory)"},
+           {{"run", hover, "--script", "big.events", "--out", "out"},
+            "'big.events' is larger than 16777216 bytes"},
+           {{"keys", "fifo"}, "'fifo' is not a regular file (a FIFO)"}}) {
+    std::string what;
+    for (const std::string& a : args) what += a + " ";
+    const Result r = Deltabench(args, dir, {}, 30.0);
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.Text();
+    EXPECT_NE(r.err.find(where), std::string::npos) << what << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << what << ": wrote out/";
+  }
+}
+
+// A number option that is not finite ("nan", "inf": Boost reads them as numbers) is bad
+// input in every command: `falsify --threshold nan` was taken and compared with nothing.
+TEST(FaultsTest, NumberOptionsThatAreNotFiniteAreRefused) {
+  const fs::path dir = FreshDir("non_finite");
+  const std::string hover = Config("hover_arm_payload.ini");
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--threshold", "nan", "--out",
+            "out"},
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--threshold", "inf", "--out",
+            "out"},
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--threshold", "-inf", "--out",
+            "out"},
+           {"falsify", hover, "--search", "gust.amplitude=0:3", "--explore", "nan", "--out", "out"},
+           {"envelope", hover, "--x", "payload.mass=0:0.4", "--y", "wind.speed=0:4", "--p-low",
+            "nan", "--out", "out"},
+           {"batch", hover, "--episodes", "1", "--episode-timeout", "inf", "--out", "out"},
+           {"run", hover, "--duration", "nan", "--out", "out"},
+           {"run", hover, "--episode-timeout", "nan", "--out", "out"},
+           {"kin", "--workspace", "--reserve", "nan"},
+           {"sim", hover, "--duration", "inf"},
+           {"wind", hover, "--duration", "nan", "--out", "out/w.csv"},
+           {"snapshot", hover, "--at", "1", "--fps", "inf", "--out", "out"}}) {
+    std::string what;
+    for (const std::string& a : args) what += a + " ";
+    const Result r = Deltabench(args, dir);
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.Text();
+    EXPECT_NE(r.err.find("': expected a finite number"), std::string::npos) << what << "\n"
+                                                                            << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << what << ": wrote out/";
+  }
+}
+
+// The parent of a batch fails on a full disk (its episodes.csv) while its workers have
+// telemetry open (one killed by the watchdog, one still flying): exit 1 naming the file, and
+// no telemetry temporary is left behind (the pool ends its workers before the batch cleans
+// up); --resume then finishes the batch.
+TEST(FaultsTest, WorkerTelemetryTemporaryIsRemovedWhenTheParentFailsOnAFullDisk) {
+  const fs::path dir = FreshDir("telemetry_partial");
+  std::vector<std::string> args = LoopBatchArgs("2");
+  args[std::find(args.begin(), args.end(), "--jobs") - args.begin() + 1] = "2";
+  args = With(args, {"--telemetry", "all", "--episode-timeout", "1"});
+  const std::string log = (dir / "calls.log").string();
+  const Result r =
+      Deltabench(args, dir, Fault("write", "*/out/episodes.csv", 1, "ENOSPC", log), 60.0);
+  EXPECT_EQ(r.code, 1) << r.Text();
+  EXPECT_NE(r.err.find("episodes.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::is_directory(dir / "out" / "telemetry")) << Slurp(log);
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out")) {
+    EXPECT_FALSE(IsTemporary(e.path().string())) << e.path() << " left behind";
+  }
+  const Result resumed = Deltabench(With(args, {"--resume"}), dir, {}, 60.0);
+  EXPECT_EQ(resumed.code, 0) << resumed.Text();
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+}
+
+// The words between the backquotes of `line`, as a shell splits them (single quotes).
+std::vector<std::string> QuotedCommand(const std::string& line) {
+  const std::size_t open = line.find('`');
+  const std::size_t close = line.find('`', open + 1);
+  if (open == std::string::npos || close == std::string::npos) return {};
+  const std::string text = line.substr(open + 1, close - open - 1);
+  std::vector<std::string> words;
+  std::string word;
+  bool in_word = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ') {
+      if (in_word) words.push_back(word);
+      word.clear();
+      in_word = false;
+    } else if (c == '\'') {
+      const std::size_t end = text.find('\'', i + 1);
+      word += text.substr(i + 1, end - i - 1);
+      i = end;
+      in_word = true;
+    } else if (c == '\\') {
+      word += text[++i];
+      in_word = true;
+    } else {
+      word += c;
+      in_word = true;
+    }
+  }
+  if (in_word) words.push_back(word);
+  return words;
+}
+
+// SIGINT (Ctrl-C: the whole process group) or SIGTERM (the command alone) ends each command
+// as before (killed by the signal, 130 or 143 in a shell), after one line on stderr naming
+// the directory and the command that finishes it; that command, run as printed, finishes
+// the job. Every command flies a controller held mid-episode, so the signal comes while
+// episodes fly.
+TEST(FaultsTest, InterruptedCommandsSayWhereTheyStoppedAndHowToFinish) {
+  const std::string hover = Config("hover_arm_payload.ini");
+  const std::vector<std::string> common = {"--controller-plugin",
+                                           DELTABENCH_BROKEN_LOOP,
+                                           "--set",
+                                           "episode.duration=1",
+                                           "--set",
+                                           "episode.settle_time=0.5",
+                                           "--out",
+                                           "out"};
+  struct Case {
+    std::vector<std::string> args;
+    std::string child;  // the process that shows the command is flying
+    int signal;
+  };
+  const std::vector<Case> cases = {
+      {{"batch", hover, "--episodes", "2", "--jobs", "1", "--quiet"}, "db-worker", SIGINT},
+      {{"sweep", hover, "--sweep", "payload.mass=0.1,0.2", "--episodes", "1", "--jobs", "1",
+        "--quiet"},
+       "db-worker",
+       SIGTERM},
+      {{"sensitivity", hover, "--factor", "payload.mass=uniform(0.1, 0.3)", "--factor",
+        "wind.speed=uniform(0, 2)", "--samples", "2", "--jobs", "1"},
+       "db-worker",
+       SIGINT},
+      {{"envelope", hover, "--x", "payload.mass=0:0.4", "--y", "wind.speed=0:4", "--grid", "2",
+        "--levels", "0", "--episodes", "1", "--extra-episodes", "0", "--jobs", "1"},
+       "db-worker",
+       SIGTERM},
+      {{"falsify", hover, "--search", "payload.mass=0.1:0.3", "--budget", "4", "--jobs", "1"},
+       "db-worker",
+       SIGINT},
+      {{"run", hover}, "db-episode", SIGTERM},
+  };
+  for (const Case& c : cases) {
+    const std::string command = c.args[0];
+    const fs::path dir = FreshDir("interrupted_" + command);
+    const fs::path hold = dir / "hold";
+    std::ofstream(hold) << "held\n";
+    const std::vector<std::string> env = {"DELTABENCH_TEST_HOLD=" + hold.string()};
+    const std::vector<std::string> args = With(c.args, common);
+    Command running(args, dir, env);
+    ASSERT_GT(WaitForChild(running.pid(), c.child), 0) << command;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // mid-episode, held
+    ::kill(c.signal == SIGINT ? -running.pid() : running.pid(), c.signal);
+    const Result r = running.Wait(60.0);
+    fs::remove(hold);
+    EXPECT_EQ(r.signal, c.signal) << command << "\n" << r.Text();
+    const std::string head = "deltabench " + command + ": interrupted by " +
+                             (c.signal == SIGINT ? "SIGINT" : "SIGTERM") + "; ";
+    std::vector<std::string> said;  // the lines that say so: one, from the command alone
+    std::istringstream lines(r.err);
+    for (std::string l; std::getline(lines, l);) {
+      if (l.find("interrupted by") != std::string::npos) said.push_back(l);
+    }
+    ASSERT_EQ(said.size(), 1u) << command << "\n" << r.err;
+    EXPECT_EQ(said[0].rfind(head, 0), 0u) << command << "\n" << r.err;
+    if (command == "run") {
+      EXPECT_NE(said[0].find("no file in out is half-written"), std::string::npos) << r.err;
+      continue;
+    }
+    std::vector<std::string> again = QuotedCommand(said[0]);
+    ASSERT_GE(again.size(), 3u) << r.err;
+    EXPECT_EQ(again.front(), "deltabench");
+    EXPECT_EQ(again.back(), "--resume");
+    EXPECT_EQ(std::vector<std::string>(again.begin() + 1, again.end() - 1), args) << r.err;
+    const Result finished =
+        Deltabench(std::vector<std::string>(again.begin() + 1, again.end()), dir, env, 120.0);
+    EXPECT_EQ(finished.code, 0) << command << ", then " << r.err << finished.Text();
+  }
 }
 
 }  // namespace

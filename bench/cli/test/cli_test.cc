@@ -9,6 +9,8 @@
 #include <string>
 
 #include "bench/cli/cli.h"
+#include "bench/cli/commands.h"
+#include "bench/cli/interrupt.h"
 #include "bench/io/errors.h"
 #include "kinematics/delta_kinematics.h"
 #include "tests/test_support.h"
@@ -39,6 +41,50 @@ TEST(CliTest, HelpAndVersion) {
   r = Cli({"kin", "--help"});
   EXPECT_EQ(r.code, kExitOk);
   EXPECT_NE(r.out.find("--fk"), std::string::npos);
+}
+
+// Every command's line of --help holds its whole name, then at least two spaces, then its
+// summary (a fixed column of 10 once printed "sensitivitSobol indices").
+TEST(CliTest, HelpListsEveryCommandWholeBeforeItsSummary) {
+  const test::CliResult r = Cli({"--help"});
+  ASSERT_EQ(r.code, kExitOk);
+  for (const CommandInfo& c : Commands()) {
+    const std::string name = c.name;
+    const std::size_t at = r.out.find("\n  " + name + "  ");
+    ASSERT_NE(at, std::string::npos) << name << "\n" << r.out;
+    const std::size_t eol = r.out.find('\n', at + 1);
+    const std::string line = r.out.substr(at + 1, eol - at - 1);
+    EXPECT_EQ(line.substr(line.find_first_not_of(' ', 2 + name.size())), c.summary) << line;
+  }
+  EXPECT_EQ(r.out.find("sensitivitSobol"), std::string::npos) << r.out;
+}
+
+// The line SIGINT and SIGTERM print: the directory and the command that finishes it, the
+// arguments quoted as a shell reads them back.
+TEST(CliTest, InterruptNoticeNamesTheDirectoryAndTheResumeCommand) {
+  EXPECT_EQ(ShellQuoted({"batch", "a b.ini", "--randomize", "payload.mass=uniform(0.1, 0.3)",
+                         "it's", "--out", "out/b"}),
+            "batch 'a b.ini' --randomize 'payload.mass=uniform(0.1, 0.3)' 'it'\\''s' --out out/b");
+  EXPECT_EQ(OptionValue({"x.ini", "--out", "a", "--seed", "2"}, "out"), "a");
+  EXPECT_EQ(OptionValue({"x.ini", "--out=b"}, "out"), "b");
+  EXPECT_EQ(OptionValue({"x.ini"}, "out"), "");
+  {
+    const InterruptNotice batch("batch", {"x.ini", "--episodes", "3", "--out", "out/b"}, "out/b",
+                                true);
+    EXPECT_EQ(batch.sigint_line(),
+              "deltabench batch: interrupted by SIGINT; out/b holds what was finished, no file "
+              "half-written; `deltabench batch x.ini --episodes 3 --out out/b --resume` "
+              "finishes it\n");
+  }
+  const InterruptNotice resumed("sweep", {"x.ini", "--resume", "--out", "s"}, "s", true);
+  EXPECT_NE(resumed.sigint_line().find("`deltabench sweep x.ini --resume --out s` finishes it"),
+            std::string::npos)
+      << resumed.sigint_line();
+  const InterruptNotice run("run", {"x.ini", "--out", "r"}, "r", false);
+  EXPECT_NE(run.sigint_line().find("deltabench run: interrupted by SIGINT; no file in r is "
+                                   "half-written"),
+            std::string::npos)
+      << run.sigint_line();
 }
 
 TEST(CliTest, UnknownCommandAndOptionExitTwo) {
