@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/stats/stats.h"
+#include "common/random_stream.h"
+
 namespace deltabench::bench {
 namespace {
 
@@ -114,6 +117,104 @@ TEST(SobolTest, IshigamiIndicesLieInTheirIntervals) {
     EXPECT_NEAR(f.first, t.first[j], 0.03);
     EXPECT_NEAR(f.total, t.total[j], 0.03);
   }
+}
+
+// The intervals' level, measured: R independent replications of the Ishigami analysis, each
+// on its own pseudo-random design (A and B drawn i.i.d. uniform from RandomStream(r, ...),
+// the sampling the bootstrap's resampling of the samples assumes; the Sobol sequence has
+// no seed to replicate it with), n = 512 samples, 200 resamples. The model is Ishigami +
+// 100, a metric whose mean lies far from zero next to its spread (sd 3.7), as an episode
+// metric's does.
+//
+// The bounds. (1) Per index: the replications are independent, so the number K of them
+// whose interval covers the analytic index is Binomial(R, 0.95) if the interval has its
+// level: mean 0.95 R, sd s = sqrt(R 0.95 0.05). The test accepts |K - 0.95 R| <= 4 s (a
+// normal tail of 6.3e-5, so all six indices S_1..S_3, ST_1..ST_3 pass by chance with
+// probability 0.9996): with R = 500, s = 4.87, K in [456, 494], coverage 91.1 % to 98.9 %.
+// (2) Per tail, pooled: an equal-tailed interval misses below with probability 0.025 and
+// above with 0.025, so c_r, the number of the six indices whose truth lies below the
+// interval of replication r, has mean 6 x 0.025 = 0.15; the c_r are independent across
+// replications (the six indices of one replication are not), so their mean over R has
+// the sd sd(c) / sqrt(R) with sd(c) measured from the c_r themselves, and the test
+// accepts |mean(c) - 0.15| <= 4 sd(c) / sqrt(R); likewise above.
+//
+// Measured on this code: coverage 92.4 % to 94.8 % per index (the percentile interval of
+// these skewed ratio estimators falls short of its level at moderate n: ST_1, whose
+// estimator the x_3^4 term skews, is missed above in 4.6 % at n = 512 and in 5 % at
+// n = 256); mean misses per replication 0.18 below and 0.21 above (sd 0.43 and 0.46).
+// An interval whose lower end sits at the 5 % quantile: 0.33 below (bound 0.26), and S_1
+// covered in 448 of 500. The offset: with f(B) centred on the mean the analysis of
+// f + 100 is that of f to rounding; uncentred, V_j would gain 100 mean(f(AB^j) - f(A)) / n
+// terms, of order 100 x 5 / sqrt(n) / V, about 1.6 in S_j.
+TEST(SobolTest, BootstrapIntervalsCoverAtTheirLevel) {
+  constexpr int kReplications = 500;
+  constexpr std::int64_t kN = 512;
+  constexpr int kResamples = 200;
+  constexpr double kOffset = 100.0;
+  const double r_count = kReplications;
+  const IshigamiIndices t = IshigamiAnalytic();
+  const double truth[6] = {t.first[0], t.first[1], t.first[2], t.total[0], t.total[1], t.total[2]};
+  int covered[6] = {0, 0, 0, 0, 0, 0};
+  double below_sum = 0.0;
+  double below_sq = 0.0;
+  double above_sum = 0.0;
+  double above_sq = 0.0;
+  for (int r = 0; r < kReplications; ++r) {
+    RandomStream rng(static_cast<std::uint64_t>(r), 0x636f766572616765ULL);  // "coverage"
+    std::vector<std::vector<double>> a(kN, std::vector<double>(3));
+    std::vector<std::vector<double>> b(kN, std::vector<double>(3));
+    for (std::int64_t i = 0; i < kN; ++i) {
+      for (int j = 0; j < 3; ++j) a[i][j] = rng.Uniform();
+      for (int j = 0; j < 3; ++j) b[i][j] = rng.Uniform();
+    }
+    std::vector<double> y;
+    for (const auto& p : SaltelliPoints(a, b)) y.push_back(Ishigami(p) + kOffset);
+    const SobolAnalysis s = EstimateSobol(y, kN, 3, kResamples, static_cast<std::uint64_t>(r));
+    ASSERT_EQ(s.used, kN);
+    if (r == 0) {
+      // the indices are shares of Var f, which an offset does not change
+      for (double& v : y) v -= kOffset;
+      const SobolAnalysis plain = EstimateSobol(y, kN, 3, kResamples, 0);
+      for (std::size_t j = 0; j < 3; ++j) {
+        EXPECT_NEAR(s.factors[j].first, plain.factors[j].first, 1e-9) << "S_" << j + 1;
+        EXPECT_NEAR(s.factors[j].first_lo, plain.factors[j].first_lo, 1e-9) << "S_" << j + 1;
+        EXPECT_NEAR(s.factors[j].first_hi, plain.factors[j].first_hi, 1e-9) << "S_" << j + 1;
+        EXPECT_NEAR(s.factors[j].total, plain.factors[j].total, 1e-9) << "ST_" << j + 1;
+        EXPECT_NEAR(s.factors[j].total_lo, plain.factors[j].total_lo, 1e-9) << "ST_" << j + 1;
+        EXPECT_NEAR(s.factors[j].total_hi, plain.factors[j].total_hi, 1e-9) << "ST_" << j + 1;
+      }
+    }
+    int below = 0;
+    int above = 0;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double lo[2] = {s.factors[j].first_lo, s.factors[j].total_lo};
+      const double hi[2] = {s.factors[j].first_hi, s.factors[j].total_hi};
+      for (std::size_t k = 0; k < 2; ++k) {
+        const double x = truth[3 * k + j];
+        below += x < lo[k] ? 1 : 0;
+        above += x > hi[k] ? 1 : 0;
+        covered[3 * k + j] += lo[k] <= x && x <= hi[k] ? 1 : 0;
+      }
+    }
+    below_sum += below;
+    below_sq += below * below;
+    above_sum += above;
+    above_sq += above * above;
+  }
+  const char* names[6] = {"S_1", "S_2", "S_3", "ST_1", "ST_2", "ST_3"};
+  const double binomial_sd = std::sqrt(r_count * 0.95 * 0.05);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(covered[k], 0.95 * r_count, 4.0 * binomial_sd)
+        << names[k] << ": covered in " << covered[k] << " of " << kReplications;
+  }
+  const double below_mean = below_sum / r_count;
+  const double above_mean = above_sum / r_count;
+  const double below_sd = std::sqrt(below_sq / r_count - below_mean * below_mean);
+  const double above_sd = std::sqrt(above_sq / r_count - above_mean * above_mean);
+  EXPECT_NEAR(below_mean, 6 * 0.025, 4.0 * below_sd / std::sqrt(r_count))
+      << "indices below their interval per replication (sd " << below_sd << ")";
+  EXPECT_NEAR(above_mean, 6 * 0.025, 4.0 * above_sd / std::sqrt(r_count))
+      << "indices above their interval per replication (sd " << above_sd << ")";
 }
 
 TEST(SobolTest, IntervalsNarrowAsNGrows) {
