@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "physics/test/physics_test_support.h"
 #include "wind/wind_field.h"
@@ -52,8 +54,8 @@ TEST(TrimTest, BalancesASteadyWind) {
     EXPECT_NEAR(Yaw(s.q_WB), 0.7, 1e-12);  // yaw held
     // the packaged figures close the force balance: thrust + drag + weight = 0
     const Eigen::Vector3d z_B = s.q_WB * Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d sum =
-        s.thrust * z_B + s.aero_force_W - s.total_mass * config.world.gravity * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d sum = s.thrust * z_B + s.aero_force_W -
+                                s.total_mass * config.world.gravity * Eigen::Vector3d::UnitZ();
     EXPECT_LT(sum.norm(), 1e-9);
     // the drag pushes downwind, the thrust leans upwind
     EXPECT_GT(s.aero_force_W.head<2>().dot(wind.head<2>()), 0.0);
@@ -65,6 +67,46 @@ TEST(TrimTest, BalancesASteadyWind) {
   // 3 m/s along x: drag about 2.3 N (the bench's steady flight in this wind: 2.30 N)
   const TrimSolution s3 = SolveTrim(config, {3.0, 0.0, 0.0}, config.world.gravity);
   EXPECT_NEAR(s3.aero_force_W.x(), 2.3, 0.3);
+}
+
+// The trim flown: the Bullet vehicle built at each wind's trim attitude, with the trim's
+// rotor speeds held, hangs still for a second (open loop, nothing corrects it). The
+// residuals above are the solver's own model; this is the plant's. An error dF in the
+// trim's force balance accelerates the 1.6 kg vehicle by dF / m, a speed of dF / m after
+// the second; an error dM in its moments turns it at dM / J (J about 0.02 kg m^2).
+// Measured on this code: 0.7, 1.4 and 3.8 mm/s after 1 s and at most 1.0, 2.2 and 4.5
+// mrad/s at 3, 4.5 and 6 m/s (what Bullet's contact-free step and the arm's joints leave).
+// The bounds, 20 mm/s and 20 mrad/s, are 5 times the largest of these: a force error
+// above 0.03 N (1.4 % of the 2.3 N drag at 3 m/s) or a moment error above 4e-4 N m fails.
+// (A trim that takes each rod pair's drag for one rod's, 16 mN short at 3 m/s and 60 mN at
+// 6 m/s, flies off at 45 to 205 mm/s and 27 to 143 mrad/s.)
+TEST(TrimTest, TheTrimFliesStillForASecondInEveryWind) {
+  VehicleConfig config = DefaultConfig(0.2);
+  config.world.initial_yaw = 0.7;
+  for (const Eigen::Vector3d& wind_W :
+       {Eigen::Vector3d(3.0, 0.0, 0.0), Eigen::Vector3d(2.0, -4.0, 0.5),
+        Eigen::Vector3d(0.0, 6.0, 0.0)}) {
+    const TrimSolution s = SolveTrim(config, wind_W, config.world.gravity);
+    ASSERT_TRUE(s.converged) << wind_W.transpose();
+    wind::ConstantWind wind(wind_W);
+    VehicleConfig c = config;
+    c.world.initial_attitude = s.q_WB;
+    AerialManipulator sim(c, &wind);
+    sim.SetMotorSpeeds(s.motor_omega);
+    double max_rate = 0.0;
+    for (int k = 0; k < 1000; ++k) {  // 1 s
+      sim.Step();
+      max_rate = std::max(max_rate, sim.state().omega_B.norm());
+    }
+    const TruthState end = sim.state();
+    const std::string at = " at wind " + std::to_string(wind_W.norm()) + " m/s";
+    Measured("speed after 1 s flying the trim" + at, end.v_WB.norm(), "m/s");
+    Measured("largest body rate over 1 s flying the trim" + at, max_rate, "rad/s");
+    Measured("attitude change over 1 s flying the trim" + at, end.q_WB.angularDistance(s.q_WB),
+             "rad");
+    EXPECT_LT(end.v_WB.norm(), 0.02) << at;
+    EXPECT_LT(max_rate, 0.02) << at;
+  }
 }
 
 // An off-centre arm pose and payload in still air: the trim's unequal rotor speeds hold
@@ -104,8 +146,10 @@ TEST(TrimTest, TheBulletVehicleStartsStillAtTheTrimAttitudeInWind) {
     VehicleConfig c = config;
     if (trimmed) c.world.initial_attitude = s.q_WB;
     AerialManipulator sim(c, &wind);
-    EXPECT_LT(sim.state().q_WB.angularDistance(trimmed ? s.q_WB : Eigen::Quaterniond(
-        Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()))), 1e-12);
+    EXPECT_LT(sim.state().q_WB.angularDistance(
+                  trimmed ? s.q_WB
+                          : Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()))),
+              1e-12);
     sim.SetMotorSpeeds(s.motor_omega);
     for (int k = 0; k < 200; ++k) sim.Step();  // 0.2 s
     return sim.state();
