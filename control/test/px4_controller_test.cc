@@ -421,7 +421,8 @@ TEST(Px4ControllerTest, HoverThrustMatchesBelievedWeight) {
   Px4Controller loaded(with_payload.px4, with_payload.arm, with_payload.vehicle);
   obs.t = 0.0;
   ref.p_WB = obs.p_WB;
-  EXPECT_NEAR(loaded.Update(control::test::WithRawEstimate(obs), ref).thrust, config.vehicle.mass * config.vehicle.gravity, 1e-12);
+  EXPECT_NEAR(loaded.Update(control::test::WithRawEstimate(obs), ref).thrust,
+              config.vehicle.mass * config.vehicle.gravity, 1e-12);
 }
 
 // Told of a payload change, px4 moves its hover thrust by the mass change: the thrust steps
@@ -435,10 +436,57 @@ TEST(Px4ControllerTest, PayloadBeliefUpdateStepsTheHoverThrust) {
   obs.t = 0.01;
   const double after = controller.Update(control::test::WithRawEstimate(obs), ref).thrust;
   EXPECT_NEAR(after - before, 0.3 * config.vehicle.gravity, 1e-9);
-  EXPECT_NEAR(
-      controller.hover_thrust(),
-      (config.vehicle.mass + 0.3) * config.vehicle.gravity / config.vehicle.MaxCollectiveThrust(),
-      1e-12);
+  // PX4's hover thrust is the collective it commands at a zero acceleration setpoint
+  // (PositionControl::_accelerationControl, PX4-Autopilot src/modules/mc_pos_control/
+  // PositionControl/PositionControl.cpp at 0e548f07: collective = a_z h / g - h, NED, so
+  // |thrust| = h at a_z = 0): on the reference, at rest, the command over the largest
+  // thrust is hover_thrust(), and that thrust carries the believed weight (m + 0.3) g
+  EXPECT_NEAR(after / config.vehicle.MaxCollectiveThrust(), controller.hover_thrust(), 1e-12);
+  EXPECT_NEAR(after, (config.vehicle.mass + 0.3) * config.vehicle.gravity, 1e-9);
+}
+
+// The body rates against PX4's attitude law (PX4-Autopilot src/modules/mc_att_control/
+// AttitudeControl/AttitudeControl.cpp at 01486656, AttitudeControl::update and
+// setProportionalGain): rate = P .* 2 vec(q_e), q_e canonical, from the current to the
+// desired attitude; the yaw error is first scaled by MC_YAW_WEIGHT w (the yaw angle of
+// the desired attitude relative to the reduced one becomes w psi) and the yaw gain is
+// MC_YAW_P / w. So at rest on the reference (a vertical thrust setpoint, yaw 0):
+//   rolled by theta:   rate_x = -MC_ROLL_P 2 sin(theta / 2), rate_y = rate_z = 0
+//   pitched by theta:  rate_y = -MC_PITCH_P 2 sin(theta / 2)
+//   yawed by -psi:     rate_z = (MC_YAW_P / w) 2 sin(w psi / 2), no tilt rates
+// (within the rate limits MC_ROLLRATE_MAX ...: 220 deg/s, not reached here).
+TEST(Px4ControllerTest, BodyRatesFollowPx4sAttitudeLaw) {
+  const ControllerConfig config;
+  const Px4Config& px4 = config.px4;
+  const auto rates = [&](const Eigen::Quaterniond& q) {
+    Px4Controller controller(px4, config.arm, config.vehicle);
+    auto [obs, ref] = AtHover();
+    obs.q_WB = q;
+    // at rest: the IMU reads +g up, in the tilted body (no acceleration for the D term)
+    obs.specific_force_B = q.conjugate() * Eigen::Vector3d(0.0, 0.0, config.vehicle.gravity);
+    const Command c = controller.Update(control::test::WithRawEstimate(obs), ref);
+    // the attitude setpoint is level at yaw 0: the thrust vector is vertical
+    EXPECT_LT(controller.attitude_setpoint().angularDistance(Eigen::Quaterniond::Identity()),
+              1e-12);
+    return c.body_rates;
+  };
+  const double theta = 0.1;
+  const Eigen::Vector3d roll =
+      rates(Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitX())));
+  EXPECT_NEAR(roll.x(), -px4.roll_p * 2.0 * std::sin(theta / 2.0), 1e-9);
+  EXPECT_NEAR(roll.y(), 0.0, 1e-9);
+  EXPECT_NEAR(roll.z(), 0.0, 1e-9);
+  const Eigen::Vector3d pitch =
+      rates(Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY())));
+  EXPECT_NEAR(pitch.y(), -px4.pitch_p * 2.0 * std::sin(theta / 2.0), 1e-9);
+  EXPECT_NEAR(pitch.x(), 0.0, 1e-9);
+  const double psi = 0.5;
+  const double w = px4.yaw_weight;
+  const Eigen::Vector3d yaw =
+      rates(Eigen::Quaterniond(Eigen::AngleAxisd(-psi, Eigen::Vector3d::UnitZ())));
+  EXPECT_NEAR(yaw.z(), px4.yaw_p / w * 2.0 * std::sin(w * psi / 2.0), 1e-9);
+  EXPECT_NEAR(yaw.x(), 0.0, 1e-9);
+  EXPECT_NEAR(yaw.y(), 0.0, 1e-9);
 }
 
 TEST(Px4ControllerTest, FactoryBuildsPx4AndRejectsUnknownNames) {
