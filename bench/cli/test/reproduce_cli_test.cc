@@ -1,12 +1,15 @@
 // reproduce's attribution table for experiment 1: on the same episodes, px4 ->
 // reference_outer -> + NDOB -> + HPF -> each extra, every step's change the difference of
 // the two rows' means (as printed, to their three significant digits); the open readings'
-// rows in the tables; the budget's arithmetic on a tiny run; a randomisation applied to
-// every cell on common random numbers.
+// rows in the tables; the paired table recomputed from the cells' episodes (improvement, its
+// interval's width, the exact Wilcoxon p); the budget's arithmetic on a tiny run; a
+// randomisation applied to every cell on common random numbers.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -14,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/montecarlo/episode_table.h"
+#include "bench/studies/sweep.h"
 #include "tests/test_support.h"
 
 namespace deltabench::bench {
@@ -152,6 +157,139 @@ TEST(ReproduceCliTest, BudgetArithmeticHolds) {
   }
   EXPECT_NE(r.out.find("Sobol indices, ndob_hpf"), std::string::npos);
   EXPECT_TRUE(std::ifstream(dir / "budget" / "sobol_exp1_ndob_hpf" / "sensitivity.md").good());
+}
+
+// The exact two-sided p of Wilcoxon's signed-rank test, from its definition: under H0 each
+// of the n ranks carries a + or a - with probability 1/2, independently, so W+ takes each
+// of the 2^n sign patterns' rank sums with probability 2^-n; p = min(1, 2 min(P(W+ <= w),
+// P(W+ >= w))). Counted over the patterns (n <= 20), not by the bench's recursion.
+double ExactSignedRankP(const std::vector<double>& d) {
+  std::vector<double> magnitude;
+  for (const double x : d) magnitude.push_back(std::abs(x));
+  std::vector<double> sorted = magnitude;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = d.size();
+  double w = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rank = static_cast<double>(
+        std::lower_bound(sorted.begin(), sorted.end(), magnitude[i]) - sorted.begin() + 1);
+    if (d[i] > 0.0) w += rank;
+  }
+  std::uint64_t le = 0;
+  std::uint64_t ge = 0;
+  const std::uint64_t patterns = std::uint64_t{1} << n;
+  for (std::uint64_t m = 0; m < patterns; ++m) {
+    double sum = 0.0;
+    for (std::size_t r = 0; r < n; ++r) {
+      if ((m >> r) & 1U) sum += static_cast<double>(r + 1);
+    }
+    le += sum <= w ? 1 : 0;
+    ge += sum >= w ? 1 : 0;
+  }
+  return std::min(1.0, 2.0 * static_cast<double>(std::min(le, ge)) / static_cast<double>(patterns));
+}
+
+// reproduce's paired table recomputed from the cells' episodes.csv: every row pairs the
+// candidate's episode i with the baseline's episode i (the same index and seed), and
+//   - improvement = 1 - mean(b)/mean(a), to its three printed digits;
+//   - Wilcoxon p = the exact signed-rank p of d_i = a_i - b_i (8 untied pairs), to its two
+//     printed digits: a pairing of other rows changes it (the means would not);
+//   - the 95 % paired-bootstrap CI has the width the pairing gives. To first order a
+//     replicate of the ratio mean(b*)/mean(a*) is r + mean(u*)/mean(a), u_i = b_i - r a_i,
+//     so the bootstrap's sd is sd_n(u) / (sqrt(n) mean(a)) (sd_n: divisor n) and the 95 %
+//     half-width 1.96 times that; the BCa's corrections for bias and skew are of relative
+//     order n^-1/2, and the test accepts 0.7 to 1.4 times the first-order width (measured
+//     0.96 to 1.19). Resampling a and b apart would give the unpaired width,
+//     sqrt(var b + r^2 var a) / (sqrt(n) mean(a)): 1.5 to 27 times wider on these rows,
+//     and the rows where it is more than twice as wide must fail then.
+TEST(ReproduceCliTest, PairedTableRecomputesFromTheEpisodes) {
+  const auto dir = test::FreshDir("reproduce_cli", "paired");
+  const CliResult r = Cli({"reproduce", "--only", "3", "--episodes", "8", "--jobs", "2", "--set",
+                           "episode.duration=2.5", "--quiet", "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream md(dir / "reproduce.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find("Paired on the same episodes");
+  ASSERT_NE(at, std::string::npos);
+  std::map<std::string, std::string> metric_of;  // label -> metric name
+  for (const std::string& m : MetricNames()) metric_of[DisplayOf(m).label] = m;
+  const auto cell_dir = [](const std::string& label) {
+    std::string name;
+    for (std::size_t i = 0; i < label.size(); ++i) {
+      if (label.compare(i, 2, ", ") == 0) {
+        name += "__";
+        ++i;
+      } else {
+        name += label[i] == ' ' ? '_' : label[i];
+      }
+    }
+    return name;
+  };
+  std::vector<std::string> cases;
+  std::istringstream table(text.substr(at));
+  int checked = 0;
+  int discriminating = 0;
+  for (std::string line; std::getline(table, line);) {
+    if (checked > 0 && line.empty()) break;
+    const std::vector<std::string> c = Cells(line);
+    if (c.size() != 5 || c[0] == "case" || c[0].find("---") != std::string::npos) continue;
+    if (std::find(cases.begin(), cases.end(), c[0]) == cases.end()) cases.push_back(c[0]);
+    const std::size_t k = std::find(cases.begin(), cases.end(), c[0]) - cases.begin() + 1;
+    const std::size_t vs = c[1].find(" vs ");
+    ASSERT_NE(vs, std::string::npos) << line;
+    const std::string cells =
+        (dir / "exp3_ee_stabilisation" / "cells").string() + "/case" + std::to_string(k) + "_";
+    const EpisodeTable base =
+        ReadEpisodeTable(cells + cell_dir(c[1].substr(vs + 4)) + "/episodes.csv");
+    const EpisodeTable cand =
+        ReadEpisodeTable(cells + cell_dir(c[1].substr(0, vs)) + "/episodes.csv");
+    ASSERT_EQ(base.index, cand.index) << line;
+    ASSERT_EQ(base.seed, cand.seed) << line;
+    ASSERT_EQ(metric_of.count(c[2]), 1u) << line;
+    const std::vector<double> a = base.OkValues(metric_of[c[2]]);
+    const std::vector<double> b = cand.OkValues(metric_of[c[2]]);
+    ASSERT_EQ(a.size(), 8u);
+    double sa = 0.0;
+    double sb = 0.0;
+    std::vector<double> d;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(a[i]) && std::isfinite(b[i])) << line;
+      sa += a[i];
+      sb += b[i];
+      d.push_back(a[i] - b[i]);
+    }
+    const double n = static_cast<double>(a.size());
+    const double ratio = sb / sa;
+    double su = 0.0;
+    double sva = 0.0;
+    double svb = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      su += std::pow(b[i] - ratio * a[i], 2);
+      sva += std::pow(a[i] - sa / n, 2);
+      svb += std::pow(b[i] - sb / n, 2);
+    }
+    const double paired = 100.0 * 1.96 * std::sqrt(su / n) / (std::sqrt(n) * sa / n);
+    const double unpaired =
+        100.0 * 1.96 * std::sqrt((svb + ratio * ratio * sva) / n) / (std::sqrt(n) * sa / n);
+    // "x [lo, hi]" in percent
+    double improvement = 0.0;
+    double lo = 0.0;
+    double hi = 0.0;
+    ASSERT_EQ(std::sscanf(c[3].c_str(), "%lf [%lf, %lf]", &improvement, &lo, &hi), 3) << line;
+    const double expected = 100.0 * (1.0 - ratio);
+    EXPECT_NEAR(improvement, expected, 6e-3 * std::abs(expected) + 1e-3) << line;
+    EXPECT_LE(lo, improvement) << line;
+    EXPECT_GE(hi, improvement) << line;
+    const double half = 0.5 * (hi - lo);
+    EXPECT_GT(half, 0.7 * paired) << line << " (paired first-order half-width " << paired << ")";
+    EXPECT_LT(half, 1.4 * paired) << line << " (paired first-order half-width " << paired << ")";
+    discriminating += unpaired > 2.0 * paired ? 1 : 0;
+    const double p = ExactSignedRankP(d);
+    EXPECT_NEAR(std::strtod(c[4].c_str(), nullptr), p, 0.051 * p) << line;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4 * 5 * 2);  // 4 cases x 5 candidates x 2 metrics
+  EXPECT_GE(discriminating, 10) << "rows whose pairing narrows the interval more than twice";
 }
 
 // A randomisation flies in every cell with the same draws (common random numbers).
