@@ -39,16 +39,25 @@ double Nees(const Eigen::Vector3d& error, const Eigen::Vector3d& var) {
 
 // Over 50 seeded hover episodes the EKF's position and velocity errors are consistent with
 // its covariance: each episode's NEES, averaged over its IMU ticks from 2 s on, averaged
-// over the 50 episodes, lies in the 95 % band of chi2(3 N) / N (N = 50; averaging over
-// time only narrows the spread, so the band is conservative). The covariance is the
-// filter's diagonal (the cross terms of a near-hover flight are small), of its delayed state
-// (one pose latency of IMU noise less than the output's). Measured 3.37 (position) and 3.14
-// (velocity): the filter is slightly overconfident, per axis 1.07-1.26 instead of 1 (the
-// simulated IMU's point samples and Bullet's semi-implicit integration are errors it does not
-// model); docs/validation.md discusses it.
+// over the 50 episodes. The covariance is the filter's diagonal (the cross terms of a
+// near-hover flight are small), of its delayed state (one pose latency of IMU noise less
+// than the output's). A consistent filter's NEES has mean 3 (three axes). The bounds, from
+// the measured spread: the episodes are independent, so the 50-episode average has the
+// standard error se = sd(episode averages) / sqrt(50) (measured 0.086 for position, 0.10
+// for velocity: a time average of errors that correlate over seconds spreads nearly as
+// chi2(3) does, so chi2(150) / 50's band, 2.36 to 3.72, was about 2 se too wide on each
+// side). Below: 3 - 4 se (a filter whose covariance is 11 to 13 % too large fails; it
+// cannot come out lower by chance). Above, the filter is measured overconfident, 3.37
+// (position) and 3.14 (velocity): per axis 1.07-1.26 instead of 1 (the simulated IMU's
+// point samples and Bullet's semi-implicit integration are errors it does not model;
+// docs/validation.md discusses it), so the upper bound stays chi2's 3.72, 10 % above what
+// is measured. (With the filter's accelerometer noise variance 1.5 times the sensor's,
+// velocity NEES falls to 2.45: below 3 - 4 se, 2.71, inside chi2's band; doubled, to
+// 2.07. Position NEES hardly moves with it, 3.14 and 3.02: the motion capture holds it.)
 TEST(EstimatorEpisodeTest, EkfIsConsistentOverFiftyEpisodes) {
   constexpr int kEpisodes = 50;
   double nees_p = 0.0, nees_v = 0.0;
+  double sq_p = 0.0, sq_v = 0.0;
   for (int seed = 1; seed <= kEpisodes; ++seed) {
     double sum_p = 0.0, sum_v = 0.0;
     long n = 0;
@@ -65,15 +74,23 @@ TEST(EstimatorEpisodeTest, EkfIsConsistentOverFiftyEpisodes) {
     ASSERT_GT(n, 0);
     nees_p += sum_p / static_cast<double>(n) / kEpisodes;
     nees_v += sum_v / static_cast<double>(n) / kEpisodes;
+    sq_p += std::pow(sum_p / static_cast<double>(n), 2) / kEpisodes;
+    sq_v += std::pow(sum_v / static_cast<double>(n), 2) / kEpisodes;
   }
+  // the standard error of each average: the spread of the episodes' own averages
+  const double se_p =
+      std::sqrt((sq_p - nees_p * nees_p) * kEpisodes / (kEpisodes - 1.0) / kEpisodes);
+  const double se_v =
+      std::sqrt((sq_v - nees_v * nees_v) * kEpisodes / (kEpisodes - 1.0) / kEpisodes);
+  std::cout << "[ measured ] standard errors: position " << se_p << ", velocity " << se_v << "\n";
   const boost::math::chi_squared band(3 * kEpisodes);
-  const double lo = boost::math::quantile(band, 0.025) / kEpisodes;
   const double hi = boost::math::quantile(band, 0.975) / kEpisodes;
   std::cout << "[ measured ] average NEES over " << kEpisodes << " episodes: position " << nees_p
-            << ", velocity " << nees_v << " (95 % band [" << lo << ", " << hi << "])\n";
-  EXPECT_GE(nees_p, lo);
+            << ", velocity " << nees_v << " (lower bounds " << 3.0 - 4.0 * se_p << ", "
+            << 3.0 - 4.0 * se_v << "; upper " << hi << ")\n";
+  EXPECT_GE(nees_p, 3.0 - 4.0 * se_p);
   EXPECT_LE(nees_p, hi);
-  EXPECT_GE(nees_v, lo);
+  EXPECT_GE(nees_v, 3.0 - 4.0 * se_v);
   EXPECT_LE(nees_v, hi);
 }
 
@@ -127,7 +144,7 @@ TEST(EstimatorEpisodeTest, DelayCompensationHoldsTheCurrentPosition) {
               << "RMS ekf " << ekf_rms[l] * 1e3 << " mm, raw " << raw_rms[l] * 1e3 << " mm\n";
   }
   for (int l = 0; l < 3; ++l) {
-    EXPECT_LT(ekf_rms[l], 1e-3);                // below 1 mm at every latency
+    EXPECT_LT(ekf_rms[l], 1e-3);               // below 1 mm at every latency
     EXPECT_GT(raw_rms[l], 10.0 * ekf_rms[l]);  // the raw sample is the latency behind
   }
   EXPECT_LT(ekf_rms[2], 1.5 * ekf_rms[0]);  // the estimate's error hardly grows
@@ -157,9 +174,9 @@ TEST(EstimatorEpisodeTest, CoastsThroughADropoutAndRecovers) {
             }
           });
   ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
-  std::cout << "[ measured ] drop-out: position variance " << var_before << " -> "
-            << var_end_of_gap << " -> " << var_after << " m^2; worst error in the gap "
-            << worst_in_gap * 1e3 << " mm, after " << worst_after * 1e3 << " mm\n";
+  std::cout << "[ measured ] drop-out: position variance " << var_before << " -> " << var_end_of_gap
+            << " -> " << var_after << " m^2; worst error in the gap " << worst_in_gap * 1e3
+            << " mm, after " << worst_after * 1e3 << " mm\n";
   EXPECT_GT(var_end_of_gap, 10.0 * var_before);
   EXPECT_LT(var_after, 0.1 * var_end_of_gap);
   EXPECT_LT(worst_in_gap, 10e-3);
