@@ -20,9 +20,9 @@
 #include "bench/scenario/scenario.h"
 #include "control/controller_factory.h"
 #include "control/reference_controller.h"
+#include "control/test/raw_estimate.h"
 #include "control/test/recorded_inputs.h"
 #include "tests/test_support.h"
-#include "control/test/raw_estimate.h"
 
 namespace deltabench::bench {
 namespace {
@@ -137,8 +137,8 @@ TEST_P(EveryControllerTest, SameSeedSameBytesInClosedLoop) {
   EXPECT_NE(test::Slurp(paths[0]), test::Slurp(paths[2]));  // the seed reaches the loop
 }
 
-// Closed loop: from a (10, -5, -5) cm offset, 0.2 kg payload, noisy sensors; after 4 s the
-// base is back at the hover point.
+// Closed loop: from a (10, -5, -5) cm offset (asserted at the first control step), 0.2 kg
+// payload, noisy sensors; after 4 s the base is back at the hover point.
 TEST_P(EveryControllerTest, HoverConverges) {
   std::vector<std::string> sets = {"payload.mass=0.2", "world.initial_position=0.1,-0.05,0.95",
                                    "episode.duration=6", "episode.settle_time=4"};
@@ -153,8 +153,19 @@ TEST_P(EveryControllerTest, HoverConverges) {
   // the plug-in is told the mass by its own key (the built-ins by their vehicle belief)
   if (GetParam() == kPlugin) sets.push_back("plugin.mass=1.582");
   const ScenarioConfig config = Scenario(GetParam(), sets);
-  const EpisodeResult r = RunEpisode(config);
+  // the offset it recovers from: the base against the reference at the first control step
+  // (10 ms in: the trimmed start has not moved it by more than a fraction of a millimetre)
+  Eigen::Vector3d start_error = Eigen::Vector3d::Constant(std::nan(""));
+  EpisodeOptions options;
+  options.on_tick = [&](const TickView& v) {
+    if (std::isnan(start_error.x()) && v.sim.state().t >= 0.01 - 1e-9) {
+      start_error = v.sim.state().p_WB - v.reference.p_WB;
+    }
+  };
+  const EpisodeResult r = RunEpisode(config, options);
   ASSERT_EQ(StatusName(r.status), "ok") << r.reason;
+  EXPECT_LT((start_error - Eigen::Vector3d(0.1, -0.05, -0.05)).norm(), 1e-3)
+      << "start error " << start_error.transpose();
   std::cout << "measured: " << GetParam() << " hover after " << config.episode.settle_time
             << " s: base RMSE " << r.metrics.base_rmse * 1e3 << " mm, max "
             << r.metrics.base_max_error * 1e3 << " mm\n";
