@@ -1,9 +1,11 @@
 #include "bench/montecarlo/episode_table.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <system_error>
 
 #include "bench/episode/metrics.h"
 #include "bench/io/atomic_file.h"
@@ -18,6 +20,21 @@ std::string OneLine(std::string text) {
     if (c == '\n' || c == '\r') c = ' ';
   }
   return text;
+}
+
+// A metric cell as FormatRow writes it: empty (no value: NaN) or the whole cell one number
+// in std::to_chars's form ("inf" and "-inf" included); throws std::runtime_error naming the
+// file, line and column otherwise (std::stod would throw std::invalid_argument or
+// std::out_of_range for junk or "1e999", and read "1.5abc" as 1.5).
+double MetricCell(const std::string& cell, const std::string& where, const std::string& column) {
+  if (cell.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double value = 0.0;
+  const char* last = cell.data() + cell.size();
+  const auto [end, ec] = std::from_chars(cell.data(), last, value);
+  if (ec != std::errc() || end != last) {
+    throw std::runtime_error(where + ": " + column + " '" + cell + "' is not a number");
+  }
+  return value;
 }
 
 }  // namespace
@@ -104,7 +121,8 @@ EpisodeTable ReadEpisodeTable(const std::string& path) {
     t.reason.push_back(cells.back());
     for (std::size_t m = 0; m < metric_cols.size(); ++m) {
       const std::string& v = cells[metric_cols[m]];
-      t.metrics[m].push_back(v.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(v));
+      t.metrics[m].push_back(
+          MetricCell(v, path + ":" + std::to_string(k + 1), header[metric_cols[m]]));
     }
     for (std::size_t d = 0; d < drawn_cols.size(); ++d) t.drawn[d].push_back(cells[drawn_cols[d]]);
   }
