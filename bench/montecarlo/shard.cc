@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -19,6 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
+
+// a batch's workers (BatchOptions::jobs and the report's are ints)
+constexpr std::int64_t kMaxJobs = std::numeric_limits<int>::max();
 
 std::string Slurp(const std::string& path) {
   try {
@@ -42,6 +46,10 @@ struct Shard {
   std::uint64_t master_seed{0};
   bool design{false};  // the seeds are the design's rows' (the hash covers them)
   std::int64_t jobs{0};
+  // what the summary names: the scenario, the controller, the sweep cell's labels
+  std::string episode_name;
+  std::string controller;
+  std::vector<std::pair<std::string, std::string>> labels;
   std::vector<std::string> lines;  // episodes.csv, header first
 };
 
@@ -58,6 +66,11 @@ Shard LoadShard(const std::string& dir) {
     s.master_seed = b.at("master_seed").get<std::uint64_t>();
     s.design = b.contains("design");
     s.jobs = b.at("jobs").get<std::int64_t>();
+    // read here, with the other fields, so that a manifest without them is refused before
+    // anything is written
+    s.episode_name = s.manifest.at("config").at("episode.name").get<std::string>();
+    s.controller = s.manifest.at("controller").get<std::string>();
+    for (const auto& [k, v] : b.at("cell").items()) s.labels.emplace_back(k, v.get<std::string>());
     if (!b.contains("shard")) {
       throw InputError("merge: " + dir + " holds a whole batch, not a shard (no batch.shard in its manifest)");
     }
@@ -74,6 +87,15 @@ Shard LoadShard(const std::string& dir) {
   }
   if (s.count < 1 || s.index < 0 || s.index >= s.count) {
     throw InputError("merge: " + path + ": batch.shard " + ShardName(s.index, s.count) + " is not K/N with 1 <= K <= N");
+  }
+  // what a batch can have run (and no sum of the shards' jobs overflows)
+  if (s.episodes < 1 || s.episodes > kMaxEpisodes) {
+    throw InputError("merge: " + path + ": batch.episodes " + std::to_string(s.episodes) +
+                     " is not in [1, " + std::to_string(kMaxEpisodes) + "]");
+  }
+  if (s.jobs < 1 || s.jobs > kMaxJobs) {
+    throw InputError("merge: " + path + ": batch.jobs " + std::to_string(s.jobs) +
+                     " is not in [1, " + std::to_string(kMaxJobs) + "]");
   }
   const std::string csv = dir + "/episodes.csv";
   const std::string text = Slurp(csv);
@@ -175,7 +197,16 @@ void PlaceRow(const Shard& s, std::size_t l, std::vector<const std::string*>& ro
 // The rows by episode: each episode once, in its shard, with its seed.
 std::vector<const std::string*> CollectRows(const std::vector<Shard>& shards,
                                             const ShardIndex& by_index) {
-  std::vector<const std::string*> rows(static_cast<std::size_t>(shards.front().episodes), nullptr);
+  // fewer rows than episodes: some are missing (counted before a table of that size is made)
+  std::size_t given = 0;
+  for (const Shard& s : shards) given += s.lines.size() - 1;
+  const auto episodes = static_cast<std::size_t>(shards.front().episodes);
+  if (given < episodes) {
+    throw InputError("merge: " + std::to_string(episodes - given) +
+                     " episode(s) missing from the shards (" + std::to_string(given) +
+                     " rows for " + std::to_string(episodes) + " episodes)");
+  }
+  std::vector<const std::string*> rows(episodes, nullptr);
   for (const auto& [index, k] : by_index) {
     for (std::size_t l = 1; l < shards[k].lines.size(); ++l) PlaceRow(shards[k], l, rows);
   }
@@ -274,12 +305,10 @@ MergeReport MergeShards(const std::vector<std::string>& dirs, const std::string&
   const BatchSummary summary = SummarizeTable(table);
   report.episodes = summary.episodes;
   report.failed = summary.failures;
-  const Json& m = shards[by_index.at(0)].manifest;
-  std::vector<std::pair<std::string, std::string>> labels;
-  for (const auto& [k, v] : m.at("batch").at("cell").items()) labels.emplace_back(k, v.get<std::string>());
-  WriteBatchSummary(out_dir, summary, first.master_seed,
-                    m.at("config").at("episode.name").get<std::string>(),
-                    m.at("controller").get<std::string>(), labels);
+  const Shard& one = shards[by_index.at(0)];
+  WriteBatchSummary(out_dir, summary, first.master_seed, one.episode_name, one.controller,
+                    one.labels);
+  const Json& m = one.manifest;
   for (const auto& [index, k] : by_index) CopyTelemetry(shards[k], out_dir, &report);
   WriteMergedManifest(m, shards, by_index, out_dir);
   return report;

@@ -8,13 +8,16 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "bench/montecarlo/batch.h"
 #include "bench/cli/cli.h"
+#include "bench/io/csv.h"
 #include "bench/io/errors.h"
+#include "bench/montecarlo/episode_table.h"
 #include "tests/test_support.h"
 
 namespace deltabench::bench {
@@ -163,6 +166,61 @@ TEST(Merge, RefusesAnIncompleteShardAndAnOccupiedOutput) {
   EXPECT_EQ(Cli({"merge", S(1), S(2), S(3), "--out", SingleDir()}, &err), 2);
   EXPECT_NE(err.find("already holds a batch"), std::string::npos) << err;
   EXPECT_EQ(Cli({"merge", "--out", out}, &err), 2);
+}
+
+// What merge reads of a shard and trusts, each refused as bad input (exit 2) before anything
+// is written: a manifest without the fields the summary names, an episode count far past
+// the rows given (no table of that size is made), a metric cell that is not a number
+// (the fuzz targets' findings, tests/fuzz/corpus/merge and episodes).
+TEST(Merge, RefusesWhatItCannotUseBeforeWriting) {
+  const auto broken = [](const std::string& name, const std::function<void(nlohmann::json&)>& edit,
+                         const std::string& csv_from = "", const std::string& csv_to = "") {
+    const std::string dir = FreshDir(name);
+    fs::copy(S(1), dir, fs::copy_options::recursive);
+    nlohmann::json m = nlohmann::json::parse(Slurp(dir + "/manifest.json"));
+    edit(m);
+    std::ofstream(dir + "/manifest.json") << m.dump(2) << "\n";
+    if (!csv_from.empty()) {
+      std::string csv = Slurp(dir + "/episodes.csv");
+      const std::size_t at = csv.find(csv_from, csv.find('\n'));
+      EXPECT_NE(at, std::string::npos);
+      csv.replace(at, csv_from.size(), csv_to);
+      std::ofstream(dir + "/episodes.csv") << csv;
+    }
+    return dir;
+  };
+  const auto refused = [](const std::string& dir, const std::string& text) {
+    const std::string out = FreshDir("refused_out");
+    std::string err;
+    EXPECT_EQ(Cli({"merge", dir, S(2), S(3), "--out", out}, &err), 2) << err;
+    EXPECT_NE(err.find(text), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(out + "/episodes.csv")) << "nothing is written for bad input";
+  };
+  refused(broken("no_cell", [](nlohmann::json& m) { m["batch"].erase("cell"); }),
+          "is not a batch manifest");
+  refused(broken("no_controller", [](nlohmann::json& m) { m.erase("controller"); }),
+          "is not a batch manifest");
+  refused(broken("episodes_huge", [](nlohmann::json& m) { m["batch"]["episodes"] = 1000000000; }),
+          "missing from the shards");
+  refused(broken("episodes_negative", [](nlohmann::json& m) { m["batch"]["episodes"] = -3; }),
+          "batch.episodes -3");
+  // a metric cell: the row's first metric after the drawn payload mass
+  const std::string row =
+      Slurp(S(1) + "/episodes.csv").substr(Slurp(S(1) + "/episodes.csv").find('\n') + 1);
+  const std::vector<std::string> cells = CsvSplit(row.substr(0, row.find('\n')));
+  ASSERT_GT(cells.size(), 4u);
+  const std::string junk = broken(
+      "metric_junk", [](nlohmann::json&) {}, "," + cells[3] + ",", ",1.5abc,");
+  refused(junk, "is not a number");
+  // and the reader says so itself, as its std::runtime_error (std::stod read "1.5abc" as 1.5
+  // and threw std::invalid_argument for "abc")
+  try {
+    (void)ReadEpisodeTable(junk + "/episodes.csv");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'1.5abc' is not a number"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Shard, ResumeFinishesAShardAndRefusesAnotherShardsDirectory) {
