@@ -9,10 +9,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/episode/metrics.h"
 #include "bench/io/atomic_file.h"
+#include "bench/io/csv.h"
 #include "bench/io/errors.h"
 #include "bench/io/output_dir.h"
 #include "bench/montecarlo/batch.h"
+#include "bench/montecarlo/episode_table.h"
 #include "bench/montecarlo/randomize.h"
 
 namespace deltabench::bench {
@@ -50,8 +53,24 @@ struct Shard {
   std::string episode_name;
   std::string controller;
   std::vector<std::pair<std::string, std::string>> labels;
-  std::vector<std::string> lines;  // episodes.csv, header first
+  std::vector<std::string> columns;  // batch.columns: what the header must be
+  std::vector<std::string> lines;    // episodes.csv, header first
 };
+
+// the statuses a batch writes (episode_table.h): the flights' and the bench's
+bool KnownStatus(const std::string& status) {
+  for (const EpisodeStatus e :
+       {EpisodeStatus::kOk, EpisodeStatus::kNonFinite, EpisodeStatus::kFlipped,
+        EpisodeStatus::kGroundContact, EpisodeStatus::kPositionBound, EpisodeStatus::kSpeedBound,
+        EpisodeStatus::kServoSingularity, EpisodeStatus::kControllerError}) {
+    if (status == StatusName(e)) return true;
+  }
+  for (const char* other :
+       {kStatusCrashed, kStatusTimeout, kStatusError, kStatusKilled, kStatusBenchError}) {
+    if (status == other) return true;
+  }
+  return false;
+}
 
 Shard LoadShard(const std::string& dir) {
   Shard s;
@@ -71,6 +90,7 @@ Shard LoadShard(const std::string& dir) {
     s.episode_name = s.manifest.at("config").at("episode.name").get<std::string>();
     s.controller = s.manifest.at("controller").get<std::string>();
     for (const auto& [k, v] : b.at("cell").items()) s.labels.emplace_back(k, v.get<std::string>());
+    s.columns = b.at("columns").get<std::vector<std::string>>();
     if (!b.contains("shard")) {
       throw InputError("merge: " + dir + " holds a whole batch, not a shard (no batch.shard in its manifest)");
     }
@@ -104,6 +124,17 @@ Shard LoadShard(const std::string& dir) {
     throw InputError("merge: " + csv + ": the last line is cut short");
   }
   if (s.lines.empty()) throw InputError("merge: " + csv + ": empty");
+  // the header is the batch's (its columns are in the manifest's hash): the summary names
+  // its drawn columns
+  try {
+    if (CsvSplit(s.lines[0]) != s.columns) {
+      throw InputError("merge: " + csv + ": the header is not the manifest's batch.columns");
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError("merge: " + csv + ": " + e.what());
+  }
   try {
     (void)ReadEpisodeTable(csv);  // every cell parses
   } catch (const std::exception& e) {
@@ -182,6 +213,11 @@ void PlaceRow(const Shard& s, std::size_t l, std::vector<const std::string*>& ro
   if (e % s.count != s.index) {
     throw InputError("merge: " + where + ": episode " + cells[0] + " does not belong to shard " +
                      ShardName(s.index, s.count));
+  }
+  // the summary counts the statuses by name
+  if (!KnownStatus(cells[cells.size() - 2])) {
+    throw InputError("merge: " + where + ": episode " + cells[0] + " has no batch's status ('" +
+                     cells[cells.size() - 2] + "')");
   }
   if (!s.design &&
       cells[1] != std::to_string(EpisodeSeed(s.master_seed, static_cast<std::uint64_t>(e)))) {

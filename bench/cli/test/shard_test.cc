@@ -170,8 +170,9 @@ TEST(Merge, RefusesAnIncompleteShardAndAnOccupiedOutput) {
 
 // What merge reads of a shard and trusts, each refused as bad input (exit 2) before anything
 // is written: a manifest without the fields the summary names, an episode count far past
-// the rows given (no table of that size is made), a metric cell that is not a number
-// (the fuzz targets' findings, tests/fuzz/corpus/merge and episodes).
+// the rows given (no table of that size is made), a header other than the manifest's
+// columns, a status no batch writes, a metric cell that is not a number (the fuzz targets'
+// findings, tests/fuzz/corpus/merge and episodes).
 TEST(Merge, RefusesWhatItCannotUseBeforeWriting) {
   const auto broken = [](const std::string& name, const std::function<void(nlohmann::json&)>& edit,
                          const std::string& csv_from = "", const std::string& csv_to = "") {
@@ -204,6 +205,11 @@ TEST(Merge, RefusesWhatItCannotUseBeforeWriting) {
           "missing from the shards");
   refused(broken("episodes_negative", [](nlohmann::json& m) { m["batch"]["episodes"] = -3; }),
           "batch.episodes -3");
+  refused(broken("columns", [](nlohmann::json& m) { m["batch"]["columns"][2] = "payload.mas"; }),
+          "the header is not the manifest's batch.columns");
+  refused(broken(
+              "status", [](nlohmann::json&) {}, ",ok,", ",0k,"),
+          "has no batch's status ('0k')");
   // a metric cell: the row's first metric after the drawn payload mass
   const std::string row =
       Slurp(S(1) + "/episodes.csv").substr(Slurp(S(1) + "/episodes.csv").find('\n') + 1);
