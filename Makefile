@@ -56,13 +56,16 @@ test-asan: deps
 # the interpreter CMake built the Python module for (Debian's python3 by default)
 BUILT_PYTHON = $(shell sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' $(BUILD_DIR)/CMakeCache.txt 2>/dev/null | head -1)
 
-# the fuzz targets (tests/fuzz: INI reader, --set, events) under ASan + UBSan with clang's
-# libFuzzer, FUZZ_SECONDS each from a seed corpus of configs/ (builds only those)
+# the fuzz targets (tests/fuzz: INI reader, --set, events, the episodes.csv reader, a shard
+# as merge reads it) under ASan + UBSan with clang's libFuzzer, FUZZ_SECONDS each from the
+# corpus kept in tests/fuzz/corpus (builds only those); FUZZ_GROW=1 adds what they find
+# there (scripts/run-fuzz --grow)
 FUZZ_SECONDS ?= 20
+FUZZ_TARGETS := fuzz_ini fuzz_set fuzz_event fuzz_episodes fuzz_merge
 fuzz: deps
 	@test -f build/fuzz/CMakeCache.txt || cmake --preset fuzz $(CMAKE_QUIET) >/dev/null
-	@cmake --build build/fuzz -j $(JOBS) --target fuzz_ini fuzz_set fuzz_event -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
-	@scripts/run-fuzz build/fuzz $(FUZZ_SECONDS)
+	@cmake --build build/fuzz -j $(JOBS) --target $(FUZZ_TARGETS) -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
+	@scripts/run-fuzz build/fuzz $(FUZZ_SECONDS) $(if $(filter 1,$(FUZZ_GROW)),--grow)
 
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf
