@@ -10,7 +10,7 @@ ifeq ($(WERROR),1)
 CMAKE_QUIET += -DDELTABENCH_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan fuzz bench images package install format clean
+.PHONY: all deps configure build demo test test-asan test-tsan fuzz bench images package install format clean
 
 # PYTHON=/path/to/python: build the Python module for that interpreter (Debian's
 # /usr/bin/python3 by default; a virtual environment made with --system-site-packages, say);
@@ -52,6 +52,26 @@ test-asan: deps
 	@test -f build/asan-ubsan/CMakeCache.txt || cmake --preset asan-ubsan $(CMAKE_QUIET) >/dev/null
 	@cmake --build build/asan-ubsan -j $(JOBS) --target unit_physics_tests -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
 	@cd build/asan-ubsan && ctest --output-on-failure -j $(JOBS) -L 'unit|physics'
+
+# the threads under ThreadSanitizer: the robustness room (falsify's search threads, in
+# studies_test and through the command in cli_analysis_test) and the batch engine (its worker
+# pool and shards in cli_batch_test, randomisation in montecarlo_randomize_test); builds only
+# those. Each executable runs whole (ctest would start one process per test), and any report
+# fails it (halt_on_error); handle_segv=0 lets the batch tests' deliberately crashed worker
+# die by its signal (ThreadSanitizer would catch it and exit 66). Not in .ci/run yet: about
+# 3 minutes of tests on 2 shared cores besides the build (docs/performance.md).
+TSAN_TESTS := bench/studies/studies_test bench/cli/cli_analysis_test bench/cli/cli_batch_test \
+  bench/montecarlo/montecarlo_randomize_test
+test-tsan: deps
+	@test -f build/tsan/CMakeCache.txt || cmake --preset tsan $(CMAKE_QUIET) >/dev/null
+	@cmake --build build/tsan -j $(JOBS) --target $(notdir $(TSAN_TESTS)) -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
+	@status=0; for t in $(TSAN_TESTS); do \
+	  start=$$(date +%s); \
+	  if TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 handle_segv=0 $$TSAN_OPTIONS" build/tsan/$$t --gtest_brief=1 >build/tsan/$$(basename $$t).log 2>&1; then \
+	    echo "$$(basename $$t): passed under ThreadSanitizer in $$(( $$(date +%s) - start )) s"; \
+	  else \
+	    echo "$$(basename $$t): FAILED (log: build/tsan/$$(basename $$t).log)" >&2; tail -n 40 build/tsan/$$(basename $$t).log >&2; status=1; \
+	  fi; done; exit $$status
 
 # the interpreter CMake built the Python module for (Debian's python3 by default)
 BUILT_PYTHON = $(shell sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' $(BUILD_DIR)/CMakeCache.txt 2>/dev/null | head -1)
