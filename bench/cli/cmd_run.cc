@@ -120,6 +120,7 @@ struct RunArgs {
   std::string script;
   bool script_given{false};
   std::string out_dir;
+  std::string write_dir;  ///< where the files go: out_dir's staging directory beside it
   double episode_timeout{0.0};
   SnapshotArgs snapshots;
 };
@@ -209,12 +210,11 @@ ScenarioConfig RunScenario(const RunArgs& r) {
   return config;
 }
 
-// the files of a run's record in its directory
-void RemoveRunRecord(const std::string& out_dir) {
-  for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
-    std::error_code ec;
-    std::filesystem::remove(out_dir + name, ec);
-  }
+// the files of a run's record: what `run` replaces in its directory
+bool RunFile(const std::string& name) {
+  return name == "manifest.json" || name == "summary.json" || name == "telemetry.csv" ||
+         (name.rfind("snapshot_", 0) == 0 &&
+          name.find(kTemporarySuffix) == std::string::npos);  // its frames (and their scripts)
 }
 
 // Flies the episode, prints its summary on `out` and (with --out) writes summary.json and
@@ -222,7 +222,7 @@ void RemoveRunRecord(const std::string& out_dir) {
 int FlyRun(const RunArgs& r, const std::vector<std::string>& args, const ScenarioConfig& config,
            EpisodeOptions options, std::ostream& out) {
   const std::unique_ptr<EpisodeSnapshotter> snapshotter =
-      MakeRunSnapshotter(r.snapshots, config, r.out_dir);
+      MakeRunSnapshotter(r.snapshots, config, r.write_dir);
   if (snapshotter) snapshotter->Attach(&options);
   const auto start = std::chrono::steady_clock::now();
   const EpisodeResult result = RunEpisode(config, options);
@@ -233,11 +233,11 @@ int FlyRun(const RunArgs& r, const std::vector<std::string>& args, const Scenari
   if (!r.out_dir.empty()) {
     std::vector<std::string> cmdline = {"deltabench", "run"};
     cmdline.insert(cmdline.end(), args.begin(), args.end());
-    WriteFileAtomic(r.out_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
+    WriteFileAtomic(r.write_dir + "/summary.json", ResultJson(result).dump(2) + "\n");
     // the manifest last: a directory with one holds the whole record of the run
     nlohmann::ordered_json manifest = Manifest(config, r.config_path, cmdline);
     manifest["start"] = StartJson(result.start);
-    WriteFileAtomic(r.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+    WriteFileAtomic(r.write_dir + "/manifest.json", manifest.dump(2) + "\n");
     out << "  wrote             " << r.out_dir << "/{telemetry.csv, summary.json, manifest.json}\n";
   }
   return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
@@ -266,11 +266,8 @@ std::string FlyRunInChild(const RunArgs& r, const std::vector<std::string>& args
 // run stays, and `err` says what happened. Returns the exit code.
 int ReportLostRun(const ChildEnd& end, const std::string& out_dir, double limit,
                   std::ostream& err) {
-  if (!out_dir.empty()) {
-    RemoveTemporaries(out_dir);
-    RemoveRunRecord(out_dir);
-  }
-  const std::string nothing = out_dir.empty() ? "" : "; nothing written to " + out_dir;
+  const std::string nothing =
+      out_dir.empty() ? "" : "; nothing written to " + out_dir + " (it keeps what it held)";
   if (end.timed_out) {
     err << "error: run: the episode did not finish within its time limit of " << FormatShort(limit)
         << " s of wall time (--episode-timeout; a controller that never returns?); stopped"
@@ -294,12 +291,15 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
   const ScenarioConfig config = RunScenario(r);
 
   std::shared_ptr<const OutputDirLock> lock;
+  std::unique_ptr<StagedOutputDir> staged;
   EpisodeOptions options;
   if (!r.out_dir.empty()) {
     lock = LockOutputDir(r.out_dir, OutputKind::kRun, "run");
-    // an earlier run's record goes first, so that the directory never mixes two runs
-    RemoveRunRecord(r.out_dir);
-    options.telemetry_path = r.out_dir + "/telemetry.csv";  // named once the episode ends
+    // the new record is written whole beside the directory and then takes its place, so
+    // that a run that fails (a crash, a timeout, a full disk) leaves the earlier record
+    staged = std::make_unique<StagedOutputDir>(lock, "run");
+    r.write_dir = staged->path();
+    options.telemetry_path = r.write_dir + "/telemetry.csv";  // named once the episode ends
   }
   // the episode, its summary and its files in a process of its own: the controller under
   // test may crash, exit or never return, and this process reports what happened
@@ -307,8 +307,16 @@ int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ost
       r.episode_timeout > 0.0 ? r.episode_timeout : DefaultEpisodeTimeout(config.episode.duration);
   const ChildEnd end =
       RunInChild([&]() { return FlyRunInChild(r, args, config, options); }, limit, "db-episode");
-  if (end.returned) return DecodeChildOutput(end.result, out, err);
-  return ReportLostRun(end, r.out_dir, limit, err);
+  if (!end.returned) return ReportLostRun(end, r.out_dir, limit, err);
+  const int code = DecodeChildOutput(end.result, out, err);
+  if (staged) {
+    if (std::filesystem::exists(staged->path() + "/manifest.json")) {
+      staged->Replace(RunFile);  // the whole record (the manifest is written last)
+    } else {
+      err << "run: nothing written to " << r.out_dir << " (it keeps what it held)\n";
+    }
+  }
+  return code;
 }
 
 }  // namespace deltabench::bench

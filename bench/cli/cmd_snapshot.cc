@@ -75,6 +75,9 @@ int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std
   }
   EpisodeSnapshotter snapshotter(config, spec, out_dir);
   const auto lock = LockOutputDir(out_dir, OutputKind::kSnapshot, "snapshot");
+  std::vector<std::string> command_line = {"deltabench", "snapshot"};
+  command_line.insert(command_line.end(), args.begin(), args.end());
+  WriteStartManifest(out_dir, OutputKind::kSnapshot, command_line);  // the kind first
 
   EpisodeOptions options;
   snapshotter.Attach(&options);
@@ -91,6 +94,7 @@ int SnapshotCommand(const std::vector<std::string>& args, std::ostream& out, std
     out << "wrote " << video << " (" << snapshotter.written().size() << " frames at "
         << FormatDouble(rate) << " fps)\n";
   }
+  WriteKindManifest(out_dir, OutputKind::kSnapshot, command_line);  // the frames are whole
   return result.status == EpisodeStatus::kOk ? kExitOk : kExitFailure;
 }
 

@@ -124,6 +124,12 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
     error_lines_only = error_lines_only && s.style == PlotSeries::Style::kErrorLines;
   }
   const double dodge = spec.series.size() > 1 && error_lines_only ? 0.012 * span : 0.0;
+  // gnuplot refuses a plot whose every y is undefined ("all points y value undefined!"): such
+  // a plot gets a fixed y range and says in its middle that it has nothing to show
+  bool any_value = false;
+  for (const PlotSeries& s : spec.series) {
+    for (const double y : s.y) any_value = any_value || std::isfinite(y);
+  }
   const double pad = spec.x_categories.empty() ? 0.06 * span : 0.5;
 
   // the script as saved (drawing png_path) and as run (drawing the PNG's temporary)
@@ -135,9 +141,13 @@ bool WritePlot(const PlotSpec& spec, const std::string& png_path) {
        << (spec.key_inside ? "set key inside left top box opaque\n"
                            : "set key outside right top box opaque\n")
        << "set border 3\nset xtics nomirror\nset ytics nomirror\n"
-       << "set yrange [0:*]\n"
-       << "set xrange [" << GnuplotNumber(x_min - pad) << ":" << GnuplotNumber(x_max + pad) << "]\n"
+       << (any_value ? "set yrange [0:*]\n" : "set yrange [0:1]\n") << "set xrange ["
+       << GnuplotNumber(x_min - pad) << ":" << GnuplotNumber(x_max + pad) << "]\n"
        << "set bars 2\n";
+    if (!any_value) {
+      gp << "set label 1 " << GnuplotQuote(GnuplotLiteral(spec.empty_text))
+         << " at graph 0.5,0.5 center font ',18'\n";
+    }
     if (!spec.x_categories.empty()) {
       gp << "set xtics (";
       for (std::size_t i = 0; i < spec.x_categories.size(); ++i) {

@@ -33,6 +33,9 @@ struct PlotSpec {
   std::string note;  ///< small text under the title (e.g. "mean, 95 % CI, N = 20")
   /// The key inside the plot's top left corner (else outside, to the right).
   bool key_inside{false};
+  /// What the plot says, in its middle, when no point has a value (every y undefined: a
+  /// sweep whose flights all failed); the axes are drawn as usual, the y axis over [0, 1].
+  std::string empty_text{"no point has a value"};
 };
 
 /// Building blocks of a gnuplot script, for plots of another kind (the failure envelope's
@@ -64,8 +67,9 @@ std::string GnuplotExecutable();
 bool GnuplotAvailable();
 
 /// Writes `png_path` (1200 x 800 px) and its script `png_path` with ".gp" in place of
-/// ".png". Returns false, writing nothing, when gnuplot is not installed. Throws
-/// std::runtime_error when gnuplot fails on the script.
+/// ".png". A spec whose every y is undefined (NaN) is drawn as a plot that says so
+/// (PlotSpec::empty_text). Returns false, writing nothing, when gnuplot is not installed.
+/// Throws std::runtime_error when gnuplot fails on the script.
 bool WritePlot(const PlotSpec& spec, const std::string& png_path);
 
 /// One series of a bar chart: one bar per category (value[i] over category i) with the

@@ -114,6 +114,8 @@ std::uint64_t BatchHash(const CellState& s, const BatchOptions& options) {
   text += "master_seed=" + std::to_string(options.seed) + "\n";
   text += "episodes=" + std::to_string(options.episodes) + "\n";
   text += "header=" + s.header_line + "\n";
+  // which telemetry it keeps (a resumed batch with another policy would mix the two)
+  text += "telemetry=" + options.telemetry.Text() + "\n";
   // what the table keys do not hold: the plug-in's own bytes (a library replaced at the same
   // path is another controller), its [plugin] keys and the timed events
   const ScenarioConfig& c = s.cell->scenario.config;
@@ -129,10 +131,10 @@ std::uint64_t BatchHash(const CellState& s, const BatchOptions& options) {
   return Fnv1a64(text);
 }
 
-nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& options, int jobs,
+nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& options,
                                     bool complete) {
   nlohmann::ordered_json j =
-      Manifest(s.cell->scenario.config, s.cell->config_path, options.command_line);
+      Manifest(s.cell->scenario.config, s.cell->config_path, options.command_line, "batch");
   // the start of the cell's configuration (randomised keys at their configured values; an
   // episode whose draws change the mean wind or the vehicle starts at its own trim)
   j["start"] = StartJson(CheckEpisode(s.cell->scenario.config, false));
@@ -157,9 +159,9 @@ nlohmann::ordered_json CellManifest(const CellState& s, const BatchOptions& opti
     d["hash"] = Hex64(s.cell->design->Hash());
     b["design"] = d;
   }
+  b["telemetry"] = options.telemetry.Text();
   b["columns"] = s.header;
   b["hash"] = Hex64(s.hash);
-  b["jobs"] = jobs;
   b["complete"] = complete;
   if (options.shard_count >= 1) {
     nlohmann::ordered_json sh;
@@ -220,8 +222,8 @@ void CheckStoredBatch(const CellState& s, const BatchOptions& options,
   if (stored != Hex64(s.hash)) {
     throw InputError(std::string(options.resume ? "--resume: " : "--out ") + dir +
                      (options.resume ? " holds" : " already holds a batch:") +
-                     " a different batch (config, plug-in, randomisation, seed or episode count "
-                     "differ: manifest hash " +
+                     " a different batch (config, plug-in, randomisation, seed, episode count "
+                     "or --telemetry differ: manifest hash " +
                      stored + ", this batch " + Hex64(s.hash) + "); refusing to " +
                      (options.resume ? "resume" : "overwrite") +
                      " it; choose another output directory");
@@ -318,14 +320,14 @@ CellState PrepareCell(BatchCell* cell, const BatchOptions& options) {
   return s;
 }
 
-void OpenCell(CellState* s, const BatchOptions& options, int jobs) {
+void OpenCell(CellState* s, const BatchOptions& options) {
   if (options.telemetry.mode != TelemetryPolicy::Mode::kNone) {
     PrepareOutputDir(s->cell->out_dir + "/telemetry");
   }
   // the manifest first (a directory with episodes.csv always has one), marked incomplete,
   // and no summary of an earlier run while this one changes the table
   WriteFileAtomic(s->cell->out_dir + "/manifest.json",
-                  CellManifest(*s, options, jobs, false).dump(2) + "\n");
+                  CellManifest(*s, options, false).dump(2) + "\n");
   for (const char* name : {"/summary.json", "/summary.md"}) {
     std::error_code ec;
     fs::remove(s->cell->out_dir + name, ec);
@@ -430,7 +432,7 @@ void RemoveTelemetryTemporaries(const CellState& s) {
   RemoveTemporaries(s.cell->out_dir + "/telemetry");
 }
 
-void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
+void FinalizeCell(CellState* s, const BatchOptions& options) {
   if (s->rows) {
     s->rows->Close();
     s->rows.reset();
@@ -492,7 +494,7 @@ void FinalizeCell(CellState* s, const BatchOptions& options, int jobs) {
                       ControllerDisplayName(s->cell->scenario.config), s->cell->labels);
   }
   WriteFileAtomic(s->cell->out_dir + "/manifest.json",
-                  CellManifest(*s, options, jobs, true).dump(2) + "\n");
+                  CellManifest(*s, options, true).dump(2) + "\n");
   RemoveTelemetryTemporaries(*s);
 }
 
@@ -542,6 +544,20 @@ bool TelemetryPolicy::MayKeep(std::int64_t index) const {
 
 bool TelemetryPolicy::Keep(std::int64_t index, bool ok) const {
   return mode == Mode::kFailed ? !ok : MayKeep(index);
+}
+
+std::string TelemetryPolicy::Text() const {
+  switch (mode) {
+    case Mode::kNone:
+      return "none";
+    case Mode::kFailed:
+      return "failed";
+    case Mode::kAll:
+      return "all";
+    case Mode::kFirst:
+      return "first:" + std::to_string(first);
+  }
+  return "none";
 }
 
 TelemetryPolicy ParseTelemetryPolicy(const std::string& text) {
@@ -689,7 +705,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   const std::vector<BatchTask> tasks = PendingTasks(states, options);
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : AvailableCores(),
                                              static_cast<int>(std::min<std::size_t>(tasks.size(), 1u << 20))));
-  for (CellState& s : states) OpenCell(&s, options, jobs);
+  for (CellState& s : states) OpenCell(&s, options);
 
   const TaskRun run = [&](const BatchTask& t) { return RunBatchTask(cells, options, t); };
   const TaskRecord record = [&](const BatchTask& t, const std::string& row) {
@@ -707,7 +723,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   BatchReport report;
   report.jobs = jobs;
   for (CellState& s : states) {
-    FinalizeCell(&s, options, jobs);
+    FinalizeCell(&s, options);
     report.cells.push_back(s.report);
   }
   report.locks = locks;

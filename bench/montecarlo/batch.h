@@ -54,6 +54,9 @@ struct TelemetryPolicy {
   [[nodiscard]] bool MayKeep(std::int64_t index) const;
   /// True when episode `index` with outcome `ok` keeps its telemetry file.
   [[nodiscard]] bool Keep(std::int64_t index, bool ok) const;
+  /// As --telemetry takes it: "none", "failed", "all" or "first:K" (part of a batch's
+  /// identity).
+  [[nodiscard]] std::string Text() const;
 };
 
 /// Parses "none", "failed", "all" or "first:K" (K >= 1). Throws InputError.

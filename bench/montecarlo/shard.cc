@@ -41,7 +41,6 @@ struct Shard {
   std::int64_t episodes{0};
   std::uint64_t master_seed{0};
   bool design{false};  // the seeds are the design's rows' (the hash covers them)
-  std::int64_t jobs{0};
   std::vector<std::string> lines;  // episodes.csv, header first
 };
 
@@ -57,7 +56,6 @@ Shard LoadShard(const std::string& dir) {
     s.episodes = b.at("episodes").get<std::int64_t>();
     s.master_seed = b.at("master_seed").get<std::uint64_t>();
     s.design = b.contains("design");
-    s.jobs = b.at("jobs").get<std::int64_t>();
     if (!b.contains("shard")) {
       throw InputError("merge: " + dir + " holds a whole batch, not a shard (no batch.shard in its manifest)");
     }
@@ -221,20 +219,15 @@ MergeLocks LockMerge(const std::vector<Shard>& shards, const std::string& out_di
   return locks;
 }
 
-// The manifest of the first shard as a whole batch's: no shard, every shard's jobs, the
-// shards it was merged from.
+// The manifest of the first shard as a whole batch's: no shard, the shards it was merged
+// from.
 void WriteMergedManifest(const Json& m, const std::vector<Shard>& shards,
                          const ShardIndex& by_index, const std::string& out_dir) {
   Json manifest = m;
   Json& b = manifest["batch"];
   b.erase("shard");
-  std::int64_t jobs = 0;
   Json from = Json::array();
-  for (const auto& [index, k] : by_index) {
-    jobs += shards[k].jobs;
-    from.push_back(shards[k].dir);
-  }
-  b["jobs"] = jobs;
+  for (const auto& [index, k] : by_index) from.push_back(shards[k].dir);
   b["complete"] = true;
   b["merged_from"] = from;
   WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");

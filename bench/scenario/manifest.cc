@@ -12,8 +12,10 @@
 namespace deltabench::bench {
 
 nlohmann::ordered_json Manifest(const ScenarioConfig& config, const std::string& config_path,
-                                const std::vector<std::string>& command_line) {
+                                const std::vector<std::string>& command_line,
+                                const std::string& kind) {
   nlohmann::ordered_json j;
+  j["kind"] = kind;
   j["deltabench_version"] = Version();
   j["build_type"] = BuildType();
   const int bullet = physics::AerialManipulator::BulletVersion();

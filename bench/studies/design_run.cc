@@ -217,8 +217,11 @@ InputError OptionError(const std::invalid_argument& e, const std::string& prefix
 
 std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir, OutputKind kind,
                                                      const BatchOptions& options) {
-  return LockOutputDir(out_dir, kind,
-                       options.command_line.size() > 1 ? options.command_line[1] : "analysis");
+  auto lock = LockOutputDir(out_dir, kind,
+                            options.command_line.size() > 1 ? options.command_line[1] : "analysis");
+  // the kind first, before the design's or the rounds' batches and the plots
+  WriteStartManifest(out_dir, kind, options.command_line);
+  return lock;
 }
 
 }  // namespace deltabench::bench

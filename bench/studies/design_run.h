@@ -105,7 +105,8 @@ InputError OptionError(const std::string& field, const std::string& rest);
 /// ValidateEnvelopeOptions, ValidateSearch): the message without PREFIX, key() FIELD.
 InputError OptionError(const std::invalid_argument& e, const std::string& prefix);
 
-/// Locks `out_dir` as an output of `kind` for `command` (bench/io/output_dir.h).
+/// Locks `out_dir` as an output of `kind` for `command` (bench/io/output_dir.h) and writes
+/// its start manifest (WriteStartManifest) unless it has a manifest already.
 std::shared_ptr<const OutputDirLock> LockAnalysisDir(const std::string& out_dir, OutputKind kind,
                                                      const BatchOptions& options);
 

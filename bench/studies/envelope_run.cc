@@ -144,7 +144,8 @@ void WriteEnvelopePng(const AnalysisContext& context, const EnvelopeSpec& spec,
 nlohmann::ordered_json EnvelopeManifest(const AnalysisContext& context, const EnvelopeSpec& spec,
                                         const EnvelopeResult& r, const std::string& failure) {
   nlohmann::ordered_json j =
-      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+      Manifest(context.scenario.config, context.config_path, context.options.command_line,
+               "envelope");
   nlohmann::ordered_json e;
   e["x"] = {{"key", spec.x.key.key()}, {"lo", spec.x.lo}, {"hi", spec.x.hi}};
   e["y"] = {{"key", spec.y.key.key()}, {"lo", spec.y.lo}, {"hi", spec.y.hi}};
@@ -162,6 +163,7 @@ nlohmann::ordered_json EnvelopeManifest(const AnalysisContext& context, const En
   e["rounds"] = r.rounds;
   e["stop"] = r.stop_reason;
   j["envelope"] = e;
+  j["complete"] = true;  // written last: the analysis is whole
   return j;
 }
 

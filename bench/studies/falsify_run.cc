@@ -247,7 +247,8 @@ nlohmann::ordered_json FalsifyManifest(const AnalysisContext& context, const Fal
                                        const SearchOptions& so, const SearchResult& result,
                                        std::uint64_t seed) {
   nlohmann::ordered_json j =
-      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+      Manifest(context.scenario.config, context.config_path, context.options.command_line,
+               "falsify");
   nlohmann::ordered_json f;
   nlohmann::ordered_json bounds = nlohmann::ordered_json::object();
   for (const BoundedKey& b : spec.search) bounds[b.key.key()] = {b.lo, b.hi};
@@ -265,6 +266,7 @@ nlohmann::ordered_json FalsifyManifest(const AnalysisContext& context, const Fal
   f["evaluations"] = result.history.size();
   f["stop"] = result.stop_reason;
   j["falsify"] = f;
+  j["complete"] = true;  // written last: the analysis is whole
   return j;
 }
 

@@ -304,6 +304,7 @@ void WriteExperimentPlots(const Experiment& e, const std::vector<std::string>& c
                 " episodes per point, common random numbers";
     spec.x_label = "case";
     spec.y_label = d.label + " [" + d.unit + "]";
+    spec.empty_text = "no cell has a value: every flight failed (see reproduce.md)";
     for (const ExperimentCase& c : e.cases) spec.x_categories.push_back(c.label);
     for (std::size_t k = 0; k < controllers.size(); ++k) {
       PlotSeries s;
@@ -400,6 +401,7 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
   CheckReproduce(reproduce, options, all);
   const std::int64_t flights = ReproduceFlights(reproduce, options.episodes);
   const auto lock = LockOutputDir(out_dir, OutputKind::kReproduce, "reproduce");
+  WriteStartManifest(out_dir, OutputKind::kReproduce, options.command_line);  // the kind first
   out << "reproduce: " << flights << " flights (" << options.episodes << " episodes per cell"
       << (reproduce.budget ? ", with the error budgets" : "") << ")\n";
   const std::vector<std::string> randomize = Randomisation(reproduce);
@@ -435,6 +437,7 @@ int RunReproduce(const ReproduceOptions& reproduce, const std::string& out_dir,
     WriteFileAtomic(out_dir + "/budget.md", budget.str());
     out << "\nwrote " << out_dir << "/budget.md\n";
   }
+  WriteKindManifest(out_dir, OutputKind::kReproduce, options.command_line);  // whole
   return kExitOk;
 }
 

@@ -242,7 +242,8 @@ nlohmann::ordered_json SensitivityManifest(const AnalysisContext& context,
                                            const SensitivityOptions& o, std::int64_t episodes,
                                            const nlohmann::ordered_json& per_metric) {
   nlohmann::ordered_json j =
-      Manifest(context.scenario.config, context.config_path, context.options.command_line);
+      Manifest(context.scenario.config, context.config_path, context.options.command_line,
+               "sensitivity");
   nlohmann::ordered_json s;
   nlohmann::ordered_json f = nlohmann::ordered_json::object();
   for (const SensitivityFactor& x : o.factors) f[x.key.key()] = x.dist.Text();
@@ -256,6 +257,7 @@ nlohmann::ordered_json SensitivityManifest(const AnalysisContext& context,
   s["metrics"] = per_metric;
   s["design"] = "design/";
   j["sensitivity"] = s;
+  j["complete"] = true;  // written last: the analysis is whole
   return j;
 }
 

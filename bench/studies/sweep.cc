@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -368,6 +369,7 @@ void WriteSweepPlots(const std::vector<CellResult>& results, const std::vector<S
     spec.note = "mean with 95 % CI of the mean, " + std::to_string(episodes) +
                 " episodes per point, common random numbers";
     if (categorical) spec.x_categories = xa.values;
+    spec.empty_text = "no cell has a value: every flight failed (see sweep.md)";
     std::map<std::string, std::size_t> series_of;
     for (const CellResult& c : results) {
       std::string label;
@@ -509,11 +511,16 @@ std::string WritePairedComparisons(const std::vector<CellResult>& results,
   return paired_text;
 }
 
-void WriteSweepManifest(const std::string& config_path, const std::vector<std::string>& sets,
-                        const std::vector<std::string>& randomize,
-                        const std::vector<SweepAxis>& axes, const std::vector<CellResult>& results,
-                        const std::string& out_dir, const BatchOptions& options) {
+// OUT/manifest.json: the sweep's identity (its axes and values, the overrides, the
+// randomisation, the episodes and the seed), its cells and whether it is whole
+nlohmann::ordered_json SweepManifest(const std::string& config_path,
+                                     const std::vector<std::string>& sets,
+                                     const std::vector<std::string>& randomize,
+                                     const std::vector<SweepAxis>& axes,
+                                     const std::vector<CellSpec>& cells, const std::string& out_dir,
+                                     const BatchOptions& options, bool complete) {
   nlohmann::ordered_json manifest;
+  manifest["kind"] = OutputKindKey(OutputKind::kSweep);
   manifest["command_line"] = options.command_line;
   manifest["config_file"] = config_path;
   manifest["episodes_per_cell"] = options.episodes;
@@ -524,9 +531,59 @@ void WriteSweepManifest(const std::string& config_path, const std::vector<std::s
   manifest["set"] = sets;
   manifest["randomize"] = randomize;
   nlohmann::ordered_json cj = nlohmann::ordered_json::array();
-  for (const CellResult& r : results) cj.push_back(r.dir);
+  for (const CellSpec& c : cells) cj.push_back(out_dir + "/cells/" + c.dir_name);
   manifest["cells"] = cj;
-  WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  manifest["complete"] = complete;
+  return manifest;
+}
+
+// the axes of a sweep manifest as text: "controller=px4,ndob; payload.mass=0.1,0.2"
+std::string AxesText(const nlohmann::json& axes) {
+  std::string text;
+  for (const auto& a : axes) {
+    std::string values;
+    for (const auto& v : a.at("values"))
+      values += (values.empty() ? "" : ",") + v.get<std::string>();
+    text += (text.empty() ? "" : "; ") + a.at("key").get<std::string>() + "=" + values;
+  }
+  return text;
+}
+
+// A sweep's directory holds one sweep: a manifest there of another (other axes or values,
+// overrides, randomisation, episodes or seed) is refused before anything is written, instead
+// of mixing the two sweeps' cells in cells/. Returns whether there is one of this sweep.
+bool CheckStoredSweep(const std::string& out_dir, const nlohmann::ordered_json& mine) {
+  const std::string path = out_dir + "/manifest.json";
+  if (!std::filesystem::exists(path)) return false;
+  nlohmann::json stored;
+  try {
+    stored = nlohmann::json::parse(ReadFileText(path));
+    (void)AxesText(stored.at("axes"));
+  } catch (const std::exception& e) {
+    throw InputError("--out " + out_dir + ": " + path + " is not a sweep manifest (" + e.what() +
+                     "); choose another output directory");
+  }
+  const nlohmann::json me = nlohmann::json::parse(mine.dump());
+  std::vector<std::string> differ;
+  if (stored.at("axes") != me.at("axes")) {
+    differ.push_back("axes " + AxesText(stored.at("axes")) + " there, " + AxesText(me.at("axes")) +
+                     " here");
+  }
+  for (const auto& [key, what] :
+       std::vector<std::pair<std::string, std::string>>{{"set", "--set"},
+                                                        {"randomize", "--randomize"},
+                                                        {"episodes_per_cell", "--episodes"},
+                                                        {"master_seed", "--seed"}}) {
+    if (!stored.contains(key) || stored.at(key) != me.at(key)) {
+      differ.push_back(what + " " + (stored.contains(key) ? stored.at(key).dump() : "absent") +
+                       " there, " + me.at(key).dump() + " here");
+    }
+  }
+  if (differ.empty()) return true;
+  std::string text;
+  for (const std::string& d : differ) text += (text.empty() ? "" : "; ") + d;
+  throw InputError("--out " + out_dir + " holds another sweep (" + text +
+                   "); refusing to mix its cells with this one's: choose another output directory");
 }
 
 }  // namespace
@@ -538,6 +595,19 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
   CheckSweep(axes, sweep);
   const std::vector<CellSpec> cells = GridCells(axes);
   std::shared_ptr<const OutputDirLock> lock;
+  const auto manifest = [&](bool complete) {
+    return SweepManifest(config_path, sets, randomize, axes, cells, out_dir, options, complete);
+  };
+  if (MpiLaunchRank() == 0) {
+    // the directory is this sweep's before any cell is: its manifest first (kept when it is
+    // this sweep's already)
+    lock = LockOutputDir(
+        out_dir, OutputKind::kSweep,
+        options.command_line.size() > 1 ? options.command_line[1] : std::string("sweep"));
+    if (!CheckStoredSweep(out_dir, manifest(false))) {
+      WriteFileAtomic(out_dir + "/manifest.json", manifest(false).dump(2) + "\n");
+    }
+  }
   const std::vector<CellResult> results =
       RunCells(config_path, sets, randomize, cells, out_dir, options, &lock, OutputKind::kSweep);
   if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
@@ -556,7 +626,7 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
      << table;
   if (!paired_text.empty()) md << "\n" << paired_text;
   WriteFileAtomic(out_dir + "/sweep.md", md.str());
-  WriteSweepManifest(config_path, sets, randomize, axes, results, out_dir, options);
+  WriteFileAtomic(out_dir + "/manifest.json", manifest(true).dump(2) + "\n");
 
   std::int64_t ran = 0;
   for (const CellResult& r : results) ran += r.ran;

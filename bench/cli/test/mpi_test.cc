@@ -68,7 +68,8 @@ TEST_F(Mpi, TwoRanksWriteTheBytesOfASingleProcessRun) {
   const std::string log = Slurp(ranks + ".log");
   EXPECT_NE(log.find("rank 1: "), std::string::npos) << log;
   EXPECT_NE(log.find("9 episodes (9 run now, 0 resumed) on 2 workers"), std::string::npos) << log;
-  EXPECT_NE(Slurp(ranks + "/manifest.json").find("\"jobs\": 2"), std::string::npos);
+  // the manifest records nothing of the ranks (the single-process batch's bytes)
+  EXPECT_EQ(Slurp(ranks + "/manifest.json").find("\"jobs\""), std::string::npos);
 
   // more ranks than episodes; and a resumed batch
   const std::string few = FreshDir("np3_two_episodes");

@@ -106,7 +106,7 @@ TEST(Merge, ThreeShardsGiveTheBytesOfASingleRun) {
   EXPECT_EQ(merged["batch"]["hash"], single["batch"]["hash"]);
   EXPECT_EQ(merged["config"], single["config"]);
   EXPECT_FALSE(merged["batch"].contains("shard"));
-  EXPECT_EQ(merged["batch"]["jobs"], 3);
+  EXPECT_FALSE(merged["batch"].contains("jobs"));  // the bytes do not depend on the workers
   EXPECT_EQ(merged["batch"]["merged_from"].size(), 3u);
   EXPECT_EQ(merged["batch"]["merged_from"][0], S(1));
 }

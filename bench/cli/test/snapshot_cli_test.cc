@@ -157,9 +157,12 @@ TEST(SnapshotCliTest, SnapshotEveryWritesANumberedSequence) {
             kExitOk)
       << err;
   // frames at 0, 0.2 and 0.4 s
-  EXPECT_EQ(Files(dir),
-            (std::set<std::string>{"frame_00000.png", "frame_00001.png", "frame_00002.png"}));
-  for (const std::string& name : Files(dir)) ExpectSize(dir / name, 96, 64);
+  // and the manifest that makes the directory a snapshot directory
+  EXPECT_EQ(Files(dir), (std::set<std::string>{"frame_00000.png", "frame_00001.png",
+                                               "frame_00002.png", "manifest.json"}));
+  for (const std::string& name : Files(dir)) {
+    if (name != "manifest.json") ExpectSize(dir / name, 96, 64);
+  }
   EXPECT_NE(out.find("3 frames 96x64 via "), std::string::npos) << out;
 }
 

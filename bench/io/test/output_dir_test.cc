@@ -36,7 +36,7 @@ OutputKind KindOf(const std::string& name, std::initializer_list<std::string> fi
   return DetectOutputKind(d.string());
 }
 
-TEST(OutputDirTest, KindsAreToldFromTheFilesEachCommandWrites) {
+TEST(OutputDirTest, KindsAreToldFromTheManifestOrTheFilesEachCommandWrites) {
   EXPECT_EQ(DetectOutputKind((test::FreshDir("output_dir_test", "absent")).string()),
             OutputKind::kNone);
   EXPECT_EQ(KindOf("empty", {}), OutputKind::kNone);
@@ -55,6 +55,27 @@ TEST(OutputDirTest, KindsAreToldFromTheFilesEachCommandWrites) {
   const fs::path m = Dir("manifest_key");
   Put(m / "manifest.json", "{\n  \"envelope\": {}\n}\n");
   EXPECT_EQ(DetectOutputKind(m.string()), OutputKind::kEnvelope);
+
+  // the manifest's "kind" decides, whatever files happen to be there: a sensitivity analysis
+  // stopped between its plot and its table is one
+  const fs::path k = Dir("manifest_kind");
+  fs::create_directories(k / "design");
+  Put(k / "sensitivity_base_rmse.png");
+  Put(k / "manifest.json", "{\n  \"kind\": \"sensitivity\",\n  \"complete\": false\n}\n");
+  EXPECT_EQ(DetectOutputKind(k.string()), OutputKind::kSensitivity);
+  const fs::path w = Dir("start_manifest");
+  WriteStartManifest(w.string(), OutputKind::kSnapshot, {"deltabench", "snapshot", "a\"b"});
+  EXPECT_EQ(DetectOutputKind(w.string()), OutputKind::kSnapshot);
+  EXPECT_EQ(ReadFileText((w / "manifest.json").string()),
+            "{\n  \"kind\": \"snapshot\",\n  \"complete\": false,\n  \"command_line\": "
+            "[\"deltabench\", \"snapshot\", \"a\\\"b\"]\n}\n");
+  for (const OutputKind kind :
+       {OutputKind::kRun, OutputKind::kBatch, OutputKind::kSweep, OutputKind::kReproduce,
+        OutputKind::kSensitivity, OutputKind::kEnvelope, OutputKind::kFalsify}) {
+    const fs::path d = Dir("kind_" + OutputKindKey(kind));
+    WriteKindManifest(d.string(), kind, {});
+    EXPECT_EQ(DetectOutputKind(d.string()), kind) << OutputKindKey(kind);
+  }
 
   EXPECT_EQ(OutputKindName(OutputKind::kBatch), "a batch");
   EXPECT_EQ(OutputKindName(OutputKind::kFalsify), "a falsification");
@@ -110,6 +131,51 @@ TEST(OutputDirTest, LockingRemovesWhatAKilledCommandLeft) {
   const auto lock = LockOutputDir(d.string(), OutputKind::kRun, "run");
   EXPECT_FALSE(fs::exists(d / "summary.json.partial"));
   EXPECT_TRUE(fs::exists(d / "summary.json"));
+}
+
+// A staged set takes the place of the directory whole (the old set removed, the lock still
+// held: a second command is refused); beside files that are not the command's it is renamed
+// in file by file, the manifest last, and those files stay.
+TEST(OutputDirTest, StagedDirectoryTakesThePlaceOfTheOldOne) {
+  const fs::path d = Dir("staged") / "out";
+  const auto lock = LockOutputDir(d.string(), OutputKind::kRun, "run");
+  Put(d / "summary.json", "old");
+  Put(d / "telemetry.csv", "old");
+  Put(d / "manifest.json", "old");
+  const auto own = [](const std::string& name) { return name != "notes.txt"; };
+  {
+    StagedOutputDir staged(lock, "run");
+    EXPECT_EQ(staged.path(), d.string() + ".partial");
+    Put(fs::path(staged.path()) / "summary.json", "new");
+    Put(fs::path(staged.path()) / "manifest.json", "new");
+    staged.Replace(own);
+  }
+  EXPECT_EQ(ReadFileText((d / "summary.json").string()), "new");
+  EXPECT_EQ(ReadFileText((d / "manifest.json").string()), "new");
+  EXPECT_FALSE(fs::exists(d / "telemetry.csv"));  // the old set's, gone with it
+  EXPECT_FALSE(fs::exists(d.string() + ".partial"));
+  EXPECT_THROW(OutputDirLock(d.string(), "run"), InputError);  // still this process's
+
+  Put(d / "notes.txt", "mine");
+  {
+    StagedOutputDir staged(lock, "run");
+    Put(fs::path(staged.path()) / "telemetry.csv", "newer");
+    Put(fs::path(staged.path()) / "manifest.json", "newer");
+    staged.Replace(own);
+  }
+  EXPECT_EQ(ReadFileText((d / "notes.txt").string()), "mine");
+  EXPECT_EQ(ReadFileText((d / "telemetry.csv").string()), "newer");
+  EXPECT_EQ(ReadFileText((d / "manifest.json").string()), "newer");
+  EXPECT_FALSE(fs::exists(d / "summary.json"));
+  EXPECT_FALSE(fs::exists(d.string() + ".partial"));
+
+  // destroyed without Replace: DIR as it was, nothing beside
+  {
+    StagedOutputDir staged(lock, "run");
+    Put(fs::path(staged.path()) / "manifest.json", "lost");
+  }
+  EXPECT_EQ(ReadFileText((d / "manifest.json").string()), "newer");
+  EXPECT_FALSE(fs::exists(d.string() + ".partial"));
 }
 
 }  // namespace
