@@ -4,13 +4,19 @@
  * pattern fail with an errno, or kills the process (SIGKILL) right before or right after
  * that call. Configured by the environment:
  *
- *   DBFAULT_OP      write | fsync | rename            the call to fail (required)
+ *   DBFAULT_OP      write | fsync | rename            the call to fail (required; rename
+ *                                                     counts renameat2 too)
  *   DBFAULT_PATH    fnmatch pattern of the absolute   default "*" (every path); for write
  *                   path (rename: the destination)    and fsync the descriptor's path
  *   DBFAULT_NTH     N >= 1: the N-th matching call    0 (default): none, only counted
  *   DBFAULT_ACTION  an errno name (ENOSPC, EIO, EDQUOT, EROFS), kill (SIGKILL before the
  *                   call) or kill-after (SIGKILL once the call has returned); default ENOSPC
  *   DBFAULT_LOG     a file: one line "OP PATH" per matching call is appended to it
+ *   DBFAULT_EXCLUDE fnmatch pattern of paths left alone (e.g. "* /cells/ *" without the
+ *                   spaces: a sweep's batch cells, which the batch's cases cover)
+ *
+ * Only the deltabench program is touched (and the processes it forks): programs it runs
+ * (gnuplot, ffmpeg) inherit LD_PRELOAD but go straight to the C library.
  *
  * Calls are counted over the process and every process forked from it (a shared mapping
  * made at load), so that "the N-th" means the same call in every run of a deterministic
@@ -35,6 +41,7 @@ static long g_nth;
 static int g_errno = ENOSPC;
 static int g_kill; /* 1: before the call, 2: after it */
 static const char* g_log;
+static const char* g_exclude;
 static long* g_count; /* shared with forked children */
 
 static int ErrnoByName(const char* name) {
@@ -49,9 +56,13 @@ static int ErrnoByName(const char* name) {
   return ENOSPC;
 }
 
+extern char* program_invocation_short_name;
+
 __attribute__((constructor)) static void Init(void) {
+  if (strcmp(program_invocation_short_name, "deltabench") != 0) return; /* gnuplot, ffmpeg */
   g_op = getenv("DBFAULT_OP");
   if (g_op == NULL) return;
+  g_exclude = getenv("DBFAULT_EXCLUDE");
   const char* pattern = getenv("DBFAULT_PATH");
   if (pattern != NULL && pattern[0] != '\0') g_pattern = pattern;
   const char* nth = getenv("DBFAULT_NTH");
@@ -86,6 +97,7 @@ static void Log(const char* op, const char* path) {
 static int Hit(const char* op, const char* path) {
   if (g_op == NULL || strcmp(g_op, op) != 0 || path == NULL) return 0;
   if (fnmatch(g_pattern, path, 0) != 0) return 0;
+  if (g_exclude != NULL && g_exclude[0] != '\0' && fnmatch(g_exclude, path, 0) == 0) return 0;
   Log(op, path);
   const long k = g_count != NULL ? __atomic_add_fetch(g_count, 1, __ATOMIC_SEQ_CST) : 0;
   if (g_nth <= 0 || k != g_nth) return 0;
@@ -157,6 +169,32 @@ int rename(const char* from, const char* to) {
     return -1;
   }
   const int r = real(from, to);
+  if (hit == 2) raise(SIGKILL);
+  return r;
+}
+
+/* renameat2 (the swap of a directory for another, RENAME_EXCHANGE) counts as a rename of
+ * its destination; paths relative to a directory descriptor other than the working
+ * directory are matched as given */
+int renameat2(int from_dir, const char* from, int to_dir, const char* to, unsigned int flags) {
+  static int (*real)(int, const char*, int, const char*, unsigned int);
+  if (real == NULL) {
+    real = (int (*)(int, const char*, int, const char*, unsigned int))dlsym(RTLD_NEXT, "renameat2");
+  }
+  char absolute[4096];
+  const char* path = to;
+  if (g_op != NULL && to != NULL && to[0] != '/' && to_dir == AT_FDCWD &&
+      getcwd(absolute, sizeof absolute) != NULL) {
+    const size_t n = strlen(absolute);
+    snprintf(absolute + n, sizeof absolute - n, "/%s", to);
+    path = absolute;
+  }
+  const int hit = Hit("rename", path);
+  if (hit == 1) {
+    errno = g_errno;
+    return -1;
+  }
+  const int r = real(from_dir, from, to_dir, to, flags);
   if (hit == 2) raise(SIGKILL);
   return r;
 }

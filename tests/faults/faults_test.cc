@@ -12,11 +12,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -193,13 +195,15 @@ void ExpectNothingHalfWritten(const Files& files, const Files& reference, const 
     if (IsTemporary(path)) continue;  // not a final name
     const auto ref = reference.find(path);
     ASSERT_NE(ref, reference.end()) << what << ": unexpected file " << path;
-    if (path == "manifest.json") {
+    const std::string name = fs::path(path).filename().string();
+    if (name == "manifest.json") {
       const nlohmann::json m = nlohmann::json::parse(bytes);                     // complete JSON
+      if (m.contains("complete") && !m["complete"].get<bool>()) continue;        // marked so
       if (m.contains("batch") && !m["batch"]["complete"].get<bool>()) continue;  // marked so
       EXPECT_EQ(ManifestCore(bytes), ManifestCore(ref->second)) << what << ": " << path;
       continue;
     }
-    if (path == "episodes.csv") {
+    if (name == "episodes.csv") {
       // while a batch runs: its header and complete rows of the reference (or rows of the
       // bench's failures, flown again by --resume); a last line cut by a kill is dropped
       std::set<std::string> ref_lines;
@@ -271,22 +275,61 @@ const Files& Reference(const std::string& name, const std::vector<std::string>& 
   return cache[name] = ReadTree(dir / "out");
 }
 
-// the final name a shim-logged path stands for ("/x/out/summary.json.partial" ->
-// "summary.json")
+// the name of the file a shim-logged call is on, as the command's message names it: a
+// rename's destination ("rename /x/out/summary.json" -> "summary.json"), a write's or
+// fsync's temporary without its suffix ("write /x/out/summary.json.partial" ->
+// "summary.json"; the last suffix only: a temporary's own temporary names the temporary);
+// "" for a call on a directory (a flush, run's staging directory and its swap)
 std::string FinalName(const std::string& logged) {
-  std::string path = logged.substr(logged.find(' ') + 1);
-  const auto partial = path.find(".partial");
-  if (partial != std::string::npos) path.resize(partial);
-  return fs::path(path).filename().string();
+  const std::string op = logged.substr(0, logged.find(' '));
+  std::string name = fs::path(logged.substr(logged.find(' ') + 1)).filename().string();
+  if (name == "out" || name == "out.partial") return "";
+  if (op == "rename") return name;
+  const auto partial = name.rfind(".partial");
+  if (partial == std::string::npos) return "";
+  name.resize(partial);
+  return name;
 }
 
 // ------------------------------------------------------------------ failing writes
 
-// `run`: every write, fsync and rename of its outputs fails once, in turn: exit 1 with the
-// file and the reason named, nothing incomplete under a final name, no temporary left.
+/// Whether `files` are `reference`, byte for byte (manifests without the command line).
+bool SameSet(const Files& files, const Files& reference) {
+  if (files.size() != reference.size()) return false;
+  for (const auto& [path, bytes] : files) {
+    const auto ref = reference.find(path);
+    if (ref == reference.end()) return false;
+    const bool manifest = fs::path(path).filename() == "manifest.json";
+    if (manifest ? ManifestCore(bytes) != ManifestCore(ref->second) : bytes != ref->second) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string Names(const Files& files) {
+  std::string text;
+  for (const auto& [path, bytes] : files) text += path + " ";
+  return text;
+}
+
+/// Copies the files `files` into `dir` (an earlier command's outputs).
+void PlantFiles(const Files& files, const fs::path& dir) {
+  for (const auto& [path, bytes] : files) {
+    fs::create_directories((dir / path).parent_path());
+    std::ofstream(dir / path, std::ios::binary) << bytes;
+  }
+}
+
+// `run` into a directory holding an earlier run's record: every write, fsync and rename of
+// its outputs fails once, in turn: exit 1 with the file and the reason named, and the
+// directory holds the earlier record whole or the new one whole (the new set is written
+// beside it and swapped in), never a mix, an empty directory or a temporary.
 TEST(FaultsTest, RunReportsEveryFailedWriteAndLeavesNothingHalfWritten) {
   const Files& reference = Reference("run", RunArgs());
+  const Files& earlier = Reference("run_earlier", With(RunArgs(), {"--seed", "3"}));
   ASSERT_EQ(reference.size(), 3u);
+  ASSERT_FALSE(SameSet(reference, earlier));
   int cases = 0;
   for (const auto& [op, action, reason] :
        std::vector<std::array<std::string, 3>>{{"write", "ENOSPC", "No space left on device"},
@@ -297,23 +340,24 @@ TEST(FaultsTest, RunReportsEveryFailedWriteAndLeavesNothingHalfWritten) {
     for (std::size_t n = 1; n <= calls.size(); ++n) {
       const std::string what = "run, " + op + " #" + std::to_string(n) + " (" + calls[n - 1] + ")";
       const fs::path dir = FreshDir("run_" + op + std::to_string(n));
+      PlantFiles(earlier, dir / "out");
       const Result r =
           Deltabench(RunArgs(), dir, Fault(op, "*/out*", static_cast<long>(n), action));
       EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
       EXPECT_NE(r.err.find("cannot write '"), std::string::npos) << what << "\n" << r.err;
       EXPECT_NE(r.err.find(reason), std::string::npos) << what << "\n" << r.err;
-      if (calls[n - 1].find(".partial") != std::string::npos) {
+      if (!FinalName(calls[n - 1]).empty()) {
         EXPECT_NE(r.err.find(FinalName(calls[n - 1]) + "'"), std::string::npos) << what << "\n"
                                                                                 << r.err;
       }
       const Files left = ReadTree(dir / "out");
-      for (const auto& [path, bytes] : left)
-        EXPECT_FALSE(IsTemporary(path)) << what << ": " << path;
-      ExpectNothingHalfWritten(left, reference, what);
+      EXPECT_TRUE(SameSet(left, earlier) || SameSet(left, reference))
+          << what << ": out holds neither record whole: " << Names(left);
+      EXPECT_FALSE(fs::exists(dir / "out.partial")) << what << ": the new set left beside";
       ++cases;
     }
   }
-  std::printf("%d failing writes, fsyncs and renames of run\n", cases);
+  std::printf("%d failing writes, fsyncs and renames of run over an earlier run\n", cases);
 }
 
 // `batch`: every write, fsync and rename of its outputs (the parent's episodes.csv,
@@ -336,7 +380,7 @@ TEST(FaultsTest, BatchReportsEveryFailedWriteAndResumesToTheSameBytes) {
           Deltabench(BatchArgs(), dir, Fault(op, "*/out*", static_cast<long>(n), action));
       EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
       EXPECT_NE(r.err.find("cannot write '"), std::string::npos) << what << "\n" << r.err;
-      if (calls[n - 1].find(".partial") != std::string::npos) {
+      if (!FinalName(calls[n - 1]).empty()) {
         EXPECT_NE(r.err.find(FinalName(calls[n - 1]) + "'"), std::string::npos) << what << "\n"
                                                                                 << r.err;
       }
@@ -457,7 +501,7 @@ TEST(FaultsTest, WorkerKilledFromOutsideIsFlownAgainByResume) {
 
 // A controller that never returns: `batch` stops each episode at --episode-timeout and
 // records "timeout" (a result of the flight, kept by --resume); `run` stops with exit 1
-// and a message, leaving no file behind.
+// and a message, its directory holding the earlier run's record as it was.
 TEST(FaultsTest, LoopingControllerIsStoppedAtTheEpisodeTimeout) {
   const fs::path dir = FreshDir("looping");
   const auto start = std::chrono::steady_clock::now();
@@ -477,13 +521,19 @@ TEST(FaultsTest, LoopingControllerIsStoppedAtTheEpisodeTimeout) {
   EXPECT_NE(resumed.out.find("(0 run now, 2 resumed)"), std::string::npos) << resumed.out;
 
   const fs::path run_dir = FreshDir("looping_run");
+  ASSERT_EQ(Deltabench({"run", Config("hover_arm_payload.ini"), "--duration", "1", "--out", "out"},
+                       run_dir)
+                .code,
+            0);  // an earlier run's record, which the stopped run leaves whole
+  const Files earlier = ReadTree(run_dir / "out");
   const Result r = Deltabench(
       {"run", Config("hover_arm_payload.ini"), "--controller-plugin", DELTABENCH_BROKEN_LOOP,
        "--duration", "1", "--episode-timeout", "1", "--out", "out"},
       run_dir, {}, 60.0);
   EXPECT_EQ(r.code, 1) << r.Text();
   EXPECT_NE(r.err.find("did not finish within its time limit of 1 s"), std::string::npos) << r.err;
-  EXPECT_TRUE(ReadTree(run_dir / "out").empty()) << "run left files behind";
+  EXPECT_TRUE(SameSet(ReadTree(run_dir / "out"), earlier)) << "the earlier record changed";
+  EXPECT_FALSE(fs::exists(run_dir / "out.partial")) << "the new set left beside";
 }
 
 // A controller that crashes (SIGSEGV, abort()) or ends the process (exit(0)) in a batch
@@ -543,7 +593,7 @@ TEST(FaultsTest, CrashingControllerInBatchSnapshotsCostsOnlyTheFrames) {
 
 // The same controllers under `run`: the episode flies in a process of its own, so that its
 // crash or exit(0) ends only that process; the command says so and exits 1 (never 0, never
-// the signal), and the output directory holds nothing (an earlier run's record included).
+// the signal), and the output directory keeps the earlier run's record, whole.
 TEST(FaultsTest, RunReportsCrashingAndExitingControllersAsExit1) {
   for (const auto& [plugin, how] : std::vector<std::array<std::string, 2>>{
            {DELTABENCH_BROKEN_SEGV, "was killed by signal 11 (Segmentation fault)"},
@@ -553,13 +603,17 @@ TEST(FaultsTest, RunReportsCrashingAndExitingControllersAsExit1) {
     const std::vector<std::string> args = {"run", Config("hover_arm_payload.ini"),
                                            "--duration", "1", "--out", "out"};
     ASSERT_EQ(Deltabench(args, dir).code, 0);  // an earlier, good run in the directory
+    const Files earlier = ReadTree(dir / "out");
+    ASSERT_EQ(earlier.size(), 3u);
     const Result r = Deltabench(With(args, {"--controller-plugin", plugin}), dir);
     EXPECT_EQ(r.code, 1) << r.Text();
     EXPECT_NE(r.err.find("error: run: episode status crashed: the episode's process " + how),
               std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("nothing written to out"), std::string::npos) << r.err;
-    EXPECT_TRUE(ReadTree(dir / "out").empty()) << plugin << ": run left files behind";
+    EXPECT_TRUE(SameSet(ReadTree(dir / "out"), earlier))
+        << plugin << ": the earlier record changed";
+    EXPECT_FALSE(fs::exists(dir / "out.partial")) << plugin << ": the new set left beside";
   }
 }
 
@@ -668,6 +722,288 @@ TEST(FaultsTest, ReplacedPluginIsAnotherBatch) {
   const Result r = Deltabench(With(args, {"--resume"}), dir);
   EXPECT_EQ(r.code, 2) << r.Text();
   EXPECT_NE(r.err.find("holds a different batch"), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------------ re-runs and identities
+
+std::vector<std::string> SweepArgs(const std::string& values) {
+  return {"sweep",      Config("hover_arm_payload.ini"),
+          "--sweep",    "payload.mass=" + values,
+          "--episodes", "2",
+          "--jobs",     "1",
+          "--metrics",  "base_rmse",
+          "--set",      "episode.duration=0.5",
+          "--set",      "episode.settle_time=0.25",
+          "--quiet",    "--out",
+          "out"};
+}
+
+// A sweep's identity holds its axes and their values: a sweep over a directory holding a
+// sweep of other values is refused (exit 2, naming the directory and what differs) and
+// changes nothing, instead of replacing the tables and mixing the two sweeps' cells.
+TEST(FaultsTest, SweepOverASweepOfOtherValuesIsRefused) {
+  const fs::path dir = FreshDir("sweep_other_values");
+  ASSERT_EQ(Deltabench(SweepArgs("0.1,0.2"), dir).code, 0);
+  const Files before = ReadTree(dir / "out");
+  const Result r = Deltabench(SweepArgs("0.1,0.3"), dir);
+  EXPECT_EQ(r.code, 2) << r.Text();
+  EXPECT_NE(r.err.find("--out out holds another sweep (axes payload.mass=0.1,0.2 there, "
+                       "payload.mass=0.1,0.3 here)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(ReadTree(dir / "out") == before) << "a refused sweep changed the directory";
+  // the same sweep again resumes every cell
+  const Result again = Deltabench(With(SweepArgs("0.1,0.2"), {"--resume"}), dir);
+  EXPECT_EQ(again.code, 0) << again.Text();
+  ExpectSameFiles(ReadTree(dir / "out"), before, "the sweep resumed");
+}
+
+// --telemetry is part of a batch's identity: --resume with another policy is refused
+// instead of mixing the two in telemetry/.
+TEST(FaultsTest, ResumeWithAnotherTelemetryIsRefused) {
+  const fs::path dir = FreshDir("resume_telemetry");
+  std::vector<std::string> args = BatchArgs();
+  args[std::find(args.begin(), args.end(), "all") - args.begin()] = "none";
+  ASSERT_EQ(Deltabench(args, dir).code, 0);
+  const Files before = ReadTree(dir / "out");
+  const Result r = Deltabench(With(BatchArgs(), {"--resume"}), dir);  // --telemetry all
+  EXPECT_EQ(r.code, 2) << r.Text();
+  EXPECT_NE(r.err.find("holds a different batch"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--telemetry"), std::string::npos) << r.err;
+  EXPECT_TRUE(ReadTree(dir / "out") == before) << "a refused resume changed the batch";
+}
+
+// The manifest of a resumed batch is the uninterrupted one's, byte for byte (the command
+// line aside): it records nothing of the invocation, such as how many workers flew it.
+TEST(FaultsTest, ResumedBatchHasTheManifestOfAnUninterruptedOne) {
+  const fs::path dir = FreshDir("resumed_manifest");
+  std::vector<std::string> args = BatchArgs();
+  args[std::find(args.begin(), args.end(), "--jobs") - args.begin() + 1] = "2";
+  ASSERT_EQ(Deltabench(args, dir).code, 0);
+  const std::string manifest = Slurp(dir / "out" / "manifest.json");
+  const Result r = Deltabench(With(args, {"--resume"}), dir);  // nothing left to fly
+  EXPECT_EQ(r.code, 0) << r.Text();
+  EXPECT_TRUE(ManifestCore(Slurp(dir / "out" / "manifest.json")) == ManifestCore(manifest))
+      << "the resumed batch's manifest differs";
+  const Result one = Deltabench(With(BatchArgs(), {"--resume"}), dir);  // --jobs 1
+  EXPECT_EQ(one.code, 0) << one.Text();
+  EXPECT_TRUE(ManifestCore(Slurp(dir / "out" / "manifest.json")) == ManifestCore(manifest))
+      << "the manifest of the batch resumed on one worker differs";
+}
+
+std::vector<std::string> SensitivityArgs() {
+  return {"sensitivity", Config("hover_arm_payload.ini"),
+          "--factor",    "payload.mass=uniform(0.1,0.3)",
+          "--samples",   "2",
+          "--bootstrap", "100",
+          "--jobs",      "1",
+          "--set",       "episode.duration=0.5",
+          "--set",       "episode.settle_time=0.25",
+          "--out",       "out"};
+}
+
+// Every command's directory kind is its manifest's: a sensitivity analysis killed (or out
+// of disk) between its plot and its table is still a sensitivity analysis, which --resume
+// finishes to the bytes of one never interrupted.
+TEST(FaultsTest, SensitivityKilledBetweenItsPlotAndItsTableResumes) {
+  const fs::path ref_dir = FreshDir("sensitivity_whole");
+  const Result whole = Deltabench(SensitivityArgs(), ref_dir);
+  ASSERT_EQ(whole.code, 0) << whole.Text();
+  const Files reference = ReadTree(ref_dir / "out");
+  if (!reference.count("sensitivity_base_rmse.png")) GTEST_SKIP() << "no gnuplot: no plot";
+  for (const std::string action : {"kill", "ENOSPC"}) {
+    const fs::path dir = FreshDir("sensitivity_cut_" + action);
+    const Result cut =
+        Deltabench(SensitivityArgs(), dir, Fault("rename", "*/out/sensitivity.csv", 1, action));
+    ASSERT_TRUE(fs::exists(dir / "out" / "sensitivity_base_rmse.png")) << action;
+    ASSERT_FALSE(fs::exists(dir / "out" / "sensitivity.csv")) << action << "\n" << cut.Text();
+    const Result resumed = Deltabench(With(SensitivityArgs(), {"--resume"}), dir);
+    EXPECT_EQ(resumed.code, 0) << action << "\n" << resumed.Text();
+    ExpectSameFiles(ReadTree(dir / "out"), reference, "sensitivity cut by " + action + ", resumed");
+  }
+}
+
+// A sweep whose flights all fail has results (the failures): exit 0, its table says 100 %
+// failures, its plot is drawn and says that no cell has a value, and --resume exits 0 too.
+TEST(FaultsTest, SweepWhoseFlightsAllFailIsAResult) {
+  const fs::path dir = FreshDir("sweep_all_fail");
+  // the plug-in crashes its worker at t = 0.5 s, in every episode
+  const std::vector<std::string> args = With(
+      SweepArgs("0.1,0.2"),
+      {"--controller-plugin", DELTABENCH_BROKEN_SEGV, "--set", "episode.duration=1"});
+  const Result r = Deltabench(args, dir);
+  EXPECT_EQ(r.code, 0) << r.Text();
+  EXPECT_NE(Slurp(dir / "out" / "sweep.md").find("100"), std::string::npos);
+  if (r.out.find("plots skipped") == std::string::npos) {
+    EXPECT_GT(Slurp(dir / "out" / "base_rmse.png").size(), 1000u) << r.Text();
+    EXPECT_NE(Slurp(dir / "out" / "base_rmse.gp").find("no cell has a value"), std::string::npos);
+  }
+  const Result resumed = Deltabench(With(args, {"--resume"}), dir);
+  EXPECT_EQ(resumed.code, 0) << resumed.Text();
+}
+
+// ------------------------------------------------------------------ every command's writes
+
+/// A command of the fault suite: its arguments (writing into `out`), the paths the faults
+/// leave alone (the batches inside it, whose every write the batch's cases fail), what
+/// its directory needs first, and more environment.
+struct FaultJob {
+  std::string name;
+  std::vector<std::string> args;
+  std::string exclude;
+  std::function<void(const fs::path& dir)> setup;
+  std::vector<std::string> env;
+};
+
+std::vector<std::string> JobEnv(const FaultJob& job, const std::string& op, long nth,
+                                const std::string& action, const std::string& log = "") {
+  std::vector<std::string> env = Fault(op, "*/out*", nth, action, log);
+  if (!job.exclude.empty()) env.push_back("DBFAULT_EXCLUDE=" + job.exclude);
+  env.insert(env.end(), job.env.begin(), job.env.end());
+  return env;
+}
+
+/// Fails every write, fsync and rename of `job`'s outputs once, in turn: exit 1 with the
+/// file named, nothing incomplete under a final name. Returns the number of cases (0 when
+/// the job cannot run here, `skip` then says why).
+int EveryFailedWrite(const FaultJob& job, std::string* skip) {
+  const fs::path ref_dir = FreshDir("reference_" + job.name);
+  if (job.setup) job.setup(ref_dir);
+  const Result whole = Deltabench(job.args, ref_dir, job.env);
+  if (whole.err.find("rendering unavailable") != std::string::npos ||
+      whole.err.find("ffmpeg is not installed") != std::string::npos) {
+    *skip = whole.err;
+    return 0;
+  }
+  EXPECT_EQ(whole.code, 0) << job.name << "\n" << whole.Text();
+  const Files reference = ReadTree(ref_dir / "out");
+  int cases = 0;
+  for (const auto& [op, action] : std::vector<std::array<std::string, 2>>{
+           {"write", "ENOSPC"}, {"fsync", "EIO"}, {"rename", "EDQUOT"}}) {
+    const fs::path calls_dir = FreshDir(job.name + "_calls_" + op);
+    if (job.setup) job.setup(calls_dir);
+    const std::string log = (calls_dir / "calls.log").string();
+    EXPECT_EQ(Deltabench(job.args, calls_dir, JobEnv(job, op, 0, action, log)).code, 0);
+    std::vector<std::string> calls;
+    std::istringstream in(Slurp(log));
+    for (std::string line; std::getline(in, line);) calls.push_back(line);
+    EXPECT_GE(calls.size(), 2u) << job.name << " " << op;
+    for (std::size_t n = 1; n <= calls.size(); ++n) {
+      const std::string what =
+          job.name + ", " + op + " #" + std::to_string(n) + " (" + calls[n - 1] + ")";
+      const fs::path dir = FreshDir(job.name + "_" + op + std::to_string(n));
+      if (job.setup) job.setup(dir);
+      const Result r = Deltabench(job.args, dir, JobEnv(job, op, static_cast<long>(n), action));
+      EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
+      EXPECT_NE(r.err.find("cannot write '"), std::string::npos) << what << "\n" << r.err;
+      if (!FinalName(calls[n - 1]).empty()) {
+        EXPECT_NE(r.err.find(FinalName(calls[n - 1]) + "'"), std::string::npos) << what << "\n"
+                                                                                << r.err;
+      }
+      ExpectNothingHalfWritten(ReadTree(dir / "out"), reference, what);
+      ++cases;
+    }
+  }
+  return cases;
+}
+
+void ExpectEveryFailedWrite(const FaultJob& job) {
+  std::string skip;
+  const int cases = EveryFailedWrite(job, &skip);
+  if (cases == 0 && !skip.empty()) GTEST_SKIP() << skip;
+  std::printf("%d failing writes, fsyncs and renames of %s\n", cases, job.name.c_str());
+}
+
+TEST(FaultsTest, SweepReportsEveryFailedWrite) {
+  ExpectEveryFailedWrite({"sweep", SweepArgs("0.1"), "*/cells/*", {}, {}});
+}
+
+TEST(FaultsTest, MergeReportsEveryFailedWrite) {
+  // two shards of a batch, made once, merged into out
+  static const fs::path shards = [] {
+    const fs::path d = FreshDir("merge_shards");
+    for (const std::string k : {"1", "2"}) {
+      std::vector<std::string> args = BatchArgs();
+      args.back() = "s" + k;
+      args = With(args, {"--shard", k + "/2"});
+      EXPECT_EQ(Deltabench(args, d).code, 0);
+    }
+    return d;
+  }();
+  ExpectEveryFailedWrite(
+      {"merge",
+       {"merge", (shards / "s1").string(), (shards / "s2").string(), "--out", "out"},
+       "",
+       {},
+       {}});
+}
+
+TEST(FaultsTest, ReproduceReportsEveryFailedWrite) {
+  ExpectEveryFailedWrite(
+      {"reproduce",
+       {"reproduce", "--only", "2", "--episodes", "1", "--jobs", "2", "--set",
+        "episode.duration=0.5", "--set", "episode.settle_time=0.25", "--quiet", "--out", "out"},
+       "*/cells/*",
+       {},
+       {"DELTABENCH_DATA_DIR=" + fs::absolute(".").string()}});
+}
+
+TEST(FaultsTest, SensitivityReportsEveryFailedWrite) {
+  ExpectEveryFailedWrite({"sensitivity", SensitivityArgs(), "*/design/*", {}, {}});
+}
+
+TEST(FaultsTest, EnvelopeReportsEveryFailedWrite) {
+  ExpectEveryFailedWrite({"envelope",
+                          {"envelope",
+                           Config("hover_arm_payload.ini"),
+                           "--x",
+                           "payload.mass=0.05:0.4",
+                           "--y",
+                           "gust.amplitude=0:8",
+                           "--fix",
+                           "gust.time=0.2",
+                           "--fail-if",
+                           "base_max_error>0.05",
+                           "--grid",
+                           "2",
+                           "--levels",
+                           "1",
+                           "--episodes",
+                           "1",
+                           "--extra-episodes",
+                           "0",
+                           "--jobs",
+                           "2",
+                           "--set",
+                           "episode.duration=0.5",
+                           "--set",
+                           "episode.settle_time=0.25",
+                           "--out",
+                           "out"},
+                          "*/rounds/*",
+                          {},
+                          {}});
+}
+
+TEST(FaultsTest, FalsifyReportsEveryFailedWrite) {
+  ExpectEveryFailedWrite(
+      {"falsify",
+       {"falsify", Config("hover_arm_payload.ini"), "--search", "gust.amplitude=0:4", "--fix",
+        "gust.time=0.2", "--budget", "3", "--starts", "1", "--jobs", "2", "--set",
+        "episode.duration=0.5", "--set", "episode.settle_time=0.25", "--out", "out"},
+       "*/rounds/*",
+       {},
+       {}});
+}
+
+TEST(FaultsTest, SnapshotVideoReportsEveryFailedWrite) {
+  ExpectEveryFailedWrite(
+      {"snapshot_video",
+       {"snapshot", Config("hover_arm_payload.ini"), "--snapshot-every", "0.25", "--set",
+        "episode.duration=0.5", "--size", "64x48", "--video", "out/flight.mp4", "--out", "out"},
+       "",
+       {},
+       {}});
 }
 
 }  // namespace
