@@ -71,6 +71,15 @@ std::string JsonString(const std::string& s) {
   return out + "\"";
 }
 
+// `dir` as the directory it names (symbolic links resolved), without a trailing slash, "."
+// and "..": what its staging directory is named beside
+std::string PlainPath(const std::string& dir) {
+  std::error_code ec;
+  fs::path p = fs::weakly_canonical(fs::absolute(fs::path(dir), ec), ec).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();
+  return p.string();
+}
+
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -246,7 +255,8 @@ std::shared_ptr<const OutputDirLock> LockOutputDir(const std::string& dir, Outpu
   if (fresh) {
     RemoveTemporaries(dir);
     // the staging directory of a `run` killed before it swapped it in (StagedOutputDir)
-    if (IsDirectory(fs::path(dir + kTemporarySuffix))) fs::remove_all(dir + kTemporarySuffix, ec);
+    const std::string staging = PlainPath(dir) + kTemporarySuffix;
+    if (IsDirectory(staging)) fs::remove_all(staging, ec);
     held[key] = lock;
   }
   return lock;
@@ -265,14 +275,6 @@ int SyncDirectory(const std::string& dir) {
   if (::fsync(fd) != 0 && errno != EINVAL) error = errno;
   ::close(fd);
   return error;
-}
-
-// `dir` as a path without a trailing slash, "." and "..": what a sibling is named beside
-std::string PlainPath(const std::string& dir) {
-  std::error_code ec;
-  fs::path p = fs::absolute(fs::path(dir), ec).lexically_normal();
-  if (p.has_filename() == false) p = p.parent_path();
-  return p.string();
 }
 
 }  // namespace

@@ -89,7 +89,8 @@ class OutputDirLock {
 
 /// A directory's next contents, written whole beside it before they take its place (what
 /// `run --out DIR` does, so that a failed re-run leaves the previous run's complete set):
-/// DIR.partial (what a killed command left there removed first), with a lock of its own.
+/// DIR.partial beside the directory DIR names (symbolic links resolved; what a killed command
+/// left there removed first), with a lock of its own.
 /// Replace() then swaps it in for DIR in one step (renameat2 RENAME_EXCHANGE), so that DIR
 /// names its old set or its new one, never a mix, and removes the old set. Where DIR holds
 /// entries that are not the command's (`own` says which are), is this process's working

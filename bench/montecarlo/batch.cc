@@ -705,6 +705,7 @@ BatchReport RunBatches(std::vector<BatchCell>& cells, const BatchOptions& option
   const std::vector<BatchTask> tasks = PendingTasks(states, options);
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : AvailableCores(),
                                              static_cast<int>(std::min<std::size_t>(tasks.size(), 1u << 20))));
+  if (options.before_writing) options.before_writing();
   for (CellState& s : states) OpenCell(&s, options);
 
   const TaskRun run = [&](const BatchTask& t) { return RunBatchTask(cells, options, t); };

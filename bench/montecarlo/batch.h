@@ -111,6 +111,9 @@ struct BatchOptions {
   /// Test hook: called in the worker process right before episode `index` of cell
   /// `cell` runs (e.g. to raise a signal and check that the batch survives it).
   std::function<void(std::size_t cell, std::int64_t index)> before_episode;
+  /// Called once every cell is locked and checked, before the batch writes anything (a
+  /// sweep writes its manifest there, so that an input error leaves its directory as it was).
+  std::function<void()> before_writing;
   /// Shard `shard_index` (0-based) of `shard_count` (bench/shard.h): when shard_count >= 1,
   /// only the episodes with index % shard_count == shard_index run, episodes.csv holds
   /// just their rows, the manifest records the shard and no summary is written

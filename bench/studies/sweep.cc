@@ -554,7 +554,8 @@ std::string AxesText(const nlohmann::json& axes) {
 // of mixing the two sweeps' cells in cells/. Returns whether there is one of this sweep.
 bool CheckStoredSweep(const std::string& out_dir, const nlohmann::ordered_json& mine) {
   const std::string path = out_dir + "/manifest.json";
-  if (!std::filesystem::exists(path)) return false;
+  // another kind of directory is the lock's to refuse (LockOutputDir)
+  if (!std::filesystem::exists(path) || DetectOutputKind(out_dir) != OutputKind::kSweep) return false;
   nlohmann::json stored;
   try {
     stored = nlohmann::json::parse(ReadFileText(path));
@@ -598,18 +599,18 @@ int RunSweep(const std::string& config_path, const std::vector<std::string>& set
   const auto manifest = [&](bool complete) {
     return SweepManifest(config_path, sets, randomize, axes, cells, out_dir, options, complete);
   };
-  if (MpiLaunchRank() == 0) {
-    // the directory is this sweep's before any cell is: its manifest first (kept when it is
-    // this sweep's already)
-    lock = LockOutputDir(
-        out_dir, OutputKind::kSweep,
-        options.command_line.size() > 1 ? options.command_line[1] : std::string("sweep"));
-    if (!CheckStoredSweep(out_dir, manifest(false))) {
+  // the directory is this sweep's before any cell is written: a manifest of another sweep
+  // there is refused (before the cells are read, and again once the directory is locked),
+  // one of this sweep kept; else this sweep's goes first, once the cells are checked
+  if (MpiLaunchRank() == 0) (void)CheckStoredSweep(out_dir, manifest(false));
+  BatchOptions batch_options = options;
+  batch_options.before_writing = [&]() {
+    if (lock && !CheckStoredSweep(out_dir, manifest(false))) {
       WriteFileAtomic(out_dir + "/manifest.json", manifest(false).dump(2) + "\n");
     }
-  }
-  const std::vector<CellResult> results =
-      RunCells(config_path, sets, randomize, cells, out_dir, options, &lock, OutputKind::kSweep);
+  };
+  const std::vector<CellResult> results = RunCells(config_path, sets, randomize, cells, out_dir,
+                                                   batch_options, &lock, OutputKind::kSweep);
   if (results.empty()) return kExitOk;  // an MPI rank other than 0: rank 0 writes everything
   if (const std::string lost = LostCellsText(results); !lost.empty()) {
     throw std::runtime_error(lost.substr(0, lost.size() - 1));  // exit 1, no table written

@@ -49,9 +49,10 @@ TEST(SnapshotCliTest, WritesTheRequestedFramesAtTheRequestedSize) {
     frames.push_back(img);
   }
   EXPECT_NE(frames[0].rgb, frames[1].rgb);  // two moments, two pictures
-  // the two frames and the directory's lock (bench/io/output_dir.h)
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 3);
+  // the two frames, the directory's lock and its manifest (bench/io/output_dir.h)
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 4);
   EXPECT_TRUE(fs::exists(dir / ".lock"));
+  EXPECT_TRUE(fs::exists(dir / "manifest.json"));
 }
 
 TEST(SnapshotCliTest, BadArgumentsExitTwo) {

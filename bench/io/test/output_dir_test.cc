@@ -145,7 +145,7 @@ TEST(OutputDirTest, StagedDirectoryTakesThePlaceOfTheOldOne) {
   const auto own = [](const std::string& name) { return name != "notes.txt"; };
   {
     StagedOutputDir staged(lock, "run");
-    EXPECT_EQ(staged.path(), d.string() + ".partial");
+    EXPECT_EQ(staged.path(), fs::weakly_canonical(d).string() + ".partial");
     Put(fs::path(staged.path()) / "summary.json", "new");
     Put(fs::path(staged.path()) / "manifest.json", "new");
     staged.Replace(own);
