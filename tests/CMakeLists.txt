@@ -19,9 +19,10 @@ deltabench_test(trimmed_start_test SOURCES trimmed_start_test.cc DEPS deltabench
   LABELS closed_loop)
 
 # The fault-injection suite (tests/faults/): the deltabench binary under failing writes,
-# fsyncs and renames (an LD_PRELOAD shim built here), kills at every rename of a batch,
-# workers killed from outside, controllers that loop, crash or exit, concurrent commands
-# and output directories of another kind.
+# fsyncs and renames (an LD_PRELOAD shim built here) of run, batch, sweep, merge, reproduce,
+# sensitivity, envelope, falsify and snapshot --video, kills at every rename of a batch,
+# workers killed from outside, controllers that loop, crash or exit, concurrent commands,
+# re-runs over an earlier run or sweep and output directories of another kind.
 add_library(fault_shim MODULE faults/fault_shim.c)
 target_link_libraries(fault_shim PRIVATE ${CMAKE_DL_LIBS})
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")

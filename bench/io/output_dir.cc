@@ -80,6 +80,9 @@ std::string PlainPath(const std::string& dir) {
   return p.string();
 }
 
+// the staging directory of `run` inside DIR, where there is no room beside it
+constexpr const char* kInnerStaging = ".next.partial";
+
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -255,8 +258,10 @@ std::shared_ptr<const OutputDirLock> LockOutputDir(const std::string& dir, Outpu
   if (fresh) {
     RemoveTemporaries(dir);
     // the staging directory of a `run` killed before it swapped it in (StagedOutputDir)
-    const std::string staging = PlainPath(dir) + kTemporarySuffix;
-    if (IsDirectory(staging)) fs::remove_all(staging, ec);
+    for (const std::string& staging :
+         {PlainPath(dir) + kTemporarySuffix, PlainPath(dir) + "/" + kInnerStaging}) {
+      if (IsDirectory(staging)) fs::remove_all(staging, ec);
+    }
     held[key] = lock;
   }
   return lock;
@@ -286,7 +291,15 @@ StagedOutputDir::StagedOutputDir(std::shared_ptr<const OutputDirLock> dir_lock,
       staging_(PlainPath(dir_) + kTemporarySuffix) {
   std::error_code ec;
   fs::remove_all(staging_, ec);
-  PrepareOutputDir(staging_);
+  try {
+    PrepareOutputDir(staging_);
+  } catch (const InputError&) {
+    // no room beside DIR (a parent the user cannot write): inside it, renamed in one by one
+    staging_ = PlainPath(dir_) + "/" + kInnerStaging;
+    inside_ = true;
+    fs::remove_all(staging_, ec);
+    PrepareOutputDir(staging_);
+  }
   lock_ = std::make_unique<OutputDirLock>(staging_, command);
 }
 
@@ -306,6 +319,7 @@ void StagedOutputDir::Replace(const std::function<bool(const std::string& name)>
     if (name == ".lock" || (own(name) && entry.is_regular_file(ignored))) continue;
     whole = false;
   }
+  if (inside_) whole = false;
   // a directory a process works in is not swapped out from under it (this one's, at least)
   const std::string cwd = PlainPath(".");
   if (cwd == target || cwd.rfind(target + "/", 0) == 0) whole = false;

@@ -90,7 +90,8 @@ class OutputDirLock {
 /// A directory's next contents, written whole beside it before they take its place (what
 /// `run --out DIR` does, so that a failed re-run leaves the previous run's complete set):
 /// DIR.partial beside the directory DIR names (symbolic links resolved; what a killed command
-/// left there removed first), with a lock of its own.
+/// left there removed first), with a lock of its own; DIR/.next.partial where DIR's parent
+/// cannot be written (its files then renamed in one by one, below).
 /// Replace() then swaps it in for DIR in one step (renameat2 RENAME_EXCHANGE), so that DIR
 /// names its old set or its new one, never a mix, and removes the old set. Where DIR holds
 /// entries that are not the command's (`own` says which are), is this process's working
@@ -121,6 +122,7 @@ class StagedOutputDir {
   std::string dir_;
   std::string staging_;
   std::unique_ptr<OutputDirLock> lock_;
+  bool inside_{false};  ///< staged in DIR/.next.partial: no room beside DIR
   bool replaced_{false};
 };
 

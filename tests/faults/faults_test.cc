@@ -2,7 +2,8 @@
 // processes treat it. Each test runs the binary, injects one fault (a failing write, fsync
 // or rename through tests/faults/fault_shim.c, a SIGKILL at a rename, a worker killed from
 // outside, a controller that loops, crashes or exits, a second command on the same
-// directory, a directory of another kind) and asserts the exit code, that the message
+// directory, a directory of another kind or of another sweep or batch, a re-run over an
+// earlier run) and asserts the exit code, that the message
 // names the file, that nothing under a final name is incomplete, and the final bytes after
 // the command that finishes the job.
 
