@@ -288,8 +288,7 @@ std::string FlyRunInChild(const RunJob& job, const std::string& write_dir,
 // happened.
 RunOutcome ReportLostRun(const ChildEnd& end, const RunJob& job, double limit) {
   const std::string nothing =
-      job.out_dir.empty() ? ""
-                          : "; nothing written to " + job.out_dir + " (it keeps what it held)";
+      job.out_dir.empty() ? "" : "; nothing written to " + job.out_dir + " (it keeps what it held)";
   std::ostringstream err;
   if (end.timed_out) {
     err << "error: run: the episode did not finish within its time limit of " << FormatShort(limit)
