@@ -108,8 +108,10 @@ def test_run_renames_and_syncs_as_the_command(tmp_path, op):
                 """, env=env)
         calls[name] = logged_calls(env, p, tmp_path, name)
     assert calls["py"] == calls["cli"]
-    assert any(line.endswith("DIR/telemetry.csv") for line in calls["cli"]) or op == "fsync"
-    assert f"{op} DIR" in calls["cli"] or op == "rename"  # the directory synced after renames
+    # the record is written in DIR.partial beside DIR, which then takes DIR's place whole
+    assert any(line.endswith("DIR.partial/telemetry.csv") for line in calls["cli"]) or op == "fsync"
+    assert "rename DIR" in calls["cli"] or op == "fsync"  # the swap
+    assert f"{op} DIR.partial" in calls["cli"] or op == "rename"  # synced after renames
 
 
 def test_run_refuses_a_batch_directory_and_changes_nothing(tmp_path):

@@ -15,8 +15,9 @@
  *   DBFAULT_EXCLUDE fnmatch pattern of paths left alone (e.g. "* /cells/ *" without the
  *                   spaces: a sweep's batch cells, which the batch's cases cover)
  *
- * Only the deltabench program is touched (and the processes it forks): programs it runs
- * (gnuplot, ffmpeg) inherit LD_PRELOAD but go straight to the C library.
+ * The tools the command runs (gnuplot, ffmpeg) inherit LD_PRELOAD but go straight to the C
+ * library; the command (or a Python process embedding the bench) and what it forks are
+ * touched.
  *
  * Calls are counted over the process and every process forked from it (a shared mapping
  * made at load), so that "the N-th" means the same call in every run of a deterministic
@@ -59,7 +60,12 @@ static int ErrnoByName(const char* name) {
 extern char* program_invocation_short_name;
 
 __attribute__((constructor)) static void Init(void) {
-  if (strcmp(program_invocation_short_name, "deltabench") != 0) return; /* gnuplot, ffmpeg */
+  /* the tools the command runs: their own writes are theirs (their failures are gnuplot's or
+   * ffmpeg's messages), and their counts would restart at their exec */
+  static const char* const tools[] = {"gnuplot", "ffmpeg", "ffprobe"};
+  for (size_t i = 0; i < sizeof tools / sizeof tools[0]; ++i) {
+    if (strcmp(program_invocation_short_name, tools[i]) == 0) return;
+  }
   g_op = getenv("DBFAULT_OP");
   if (g_op == NULL) return;
   g_exclude = getenv("DBFAULT_EXCLUDE");
