@@ -225,20 +225,20 @@ ScenarioConfig RunScenario(const RunArgs& r) {
   return config;
 }
 
-// the files of a run's record in its directory
-void RemoveRunRecord(const std::string& out_dir) {
-  for (const char* name : {"/manifest.json", "/summary.json", "/telemetry.csv"}) {
-    std::error_code ec;
-    std::filesystem::remove(out_dir + name, ec);
-  }
+// the files of a run's record: what `run` replaces in its directory
+bool RunFile(const std::string& name) {
+  return name == "manifest.json" || name == "summary.json" || name == "telemetry.csv" ||
+         (name.rfind("snapshot_", 0) == 0 &&
+          name.find(kTemporarySuffix) == std::string::npos);  // its frames
 }
 
 // Flies the episode, prints its summary on `out` and (with an output directory) writes
-// summary.json and manifest.json; returns the exit code and summary.json's text. Runs in
-// the episode's own process.
-RunOutcome FlyRun(const RunJob& job, EpisodeOptions options, std::ostream& out) {
+// summary.json and manifest.json into `write_dir` (the output directory's staging directory);
+// returns the exit code and summary.json's text. Runs in the episode's own process.
+RunOutcome FlyRun(const RunJob& job, const std::string& write_dir, EpisodeOptions options,
+                  std::ostream& out) {
   const std::unique_ptr<EpisodeSnapshotter> snapshotter =
-      MakeRunSnapshotter(job.snapshots, job.config, job.out_dir);
+      MakeRunSnapshotter(job.snapshots, job.config, write_dir);
   if (snapshotter) snapshotter->Attach(&options);
   const auto start = std::chrono::steady_clock::now();
   const EpisodeResult result = RunEpisode(job.config, options);
@@ -248,11 +248,11 @@ RunOutcome FlyRun(const RunJob& job, EpisodeOptions options, std::ostream& out) 
   if (snapshotter) out << "  snapshots         " << snapshotter->Describe() << "\n";
   const std::string summary = ResultJson(result).dump(2) + "\n";
   if (!job.out_dir.empty()) {
-    WriteFileAtomic(job.out_dir + "/summary.json", summary);
+    WriteFileAtomic(write_dir + "/summary.json", summary);
     // the manifest last: a directory with one holds the whole record of the run
     nlohmann::ordered_json manifest = Manifest(job.config, job.config_path, job.command_line);
     manifest["start"] = StartJson(result.start);
-    WriteFileAtomic(job.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+    WriteFileAtomic(write_dir + "/manifest.json", manifest.dump(2) + "\n");
     out << "  wrote             " << job.out_dir
         << "/{telemetry.csv, summary.json, manifest.json}\n";
   }
@@ -263,11 +263,12 @@ RunOutcome FlyRun(const RunJob& job, EpisodeOptions options, std::ostream& out) 
 
 // FlyRun in the child process, its errors reported as the command line reports them
 // (bench/cli/cli.cc), what it wrote encoded for the parent
-std::string FlyRunInChild(const RunJob& job, const EpisodeOptions& options) {
+std::string FlyRunInChild(const RunJob& job, const std::string& write_dir,
+                          const EpisodeOptions& options) {
   std::ostringstream out;
   RunOutcome o;
   try {
-    o = FlyRun(job, options, out);
+    o = FlyRun(job, write_dir, options, out);
   } catch (const InputError& e) {
     o = RunOutcome{};
     o.err = std::string("error: ") + e.what() + "\n";
@@ -283,13 +284,11 @@ std::string FlyRunInChild(const RunJob& job, const EpisodeOptions& options) {
 }
 
 // The episode's process did not return (past its time limit, or it crashed): nothing of the
-// run stays, and the outcome's message says what happened.
+// run stays (the output directory keeps what it held), and the outcome's message says what
+// happened.
 RunOutcome ReportLostRun(const ChildEnd& end, const RunJob& job, double limit) {
-  if (!job.out_dir.empty()) {
-    RemoveTemporaries(job.out_dir);
-    RemoveRunRecord(job.out_dir);
-  }
-  const std::string nothing = job.out_dir.empty() ? "" : "; nothing written to " + job.out_dir;
+  const std::string nothing =
+      job.out_dir.empty() ? "" : "; nothing written to " + job.out_dir + " (it keeps what it held)";
   std::ostringstream err;
   if (end.timed_out) {
     err << "error: run: the episode did not finish within its time limit of " << FormatShort(limit)
@@ -311,12 +310,16 @@ RunOutcome ReportLostRun(const ChildEnd& end, const RunJob& job, double limit) {
 
 RunOutcome FlyRunJob(const RunJob& job) {
   std::shared_ptr<const OutputDirLock> lock;
+  std::unique_ptr<StagedOutputDir> staged;
+  std::string write_dir;
   EpisodeOptions options;
   if (!job.out_dir.empty()) {
     lock = LockOutputDir(job.out_dir, OutputKind::kRun, "run");
-    // an earlier run's record goes first, so that the directory never mixes two runs
-    RemoveRunRecord(job.out_dir);
-    options.telemetry_path = job.out_dir + "/telemetry.csv";  // named once the episode ends
+    // the new record is written whole beside the directory and then takes its place, so
+    // that a run that fails (a crash, a timeout, a full disk) leaves the earlier record
+    staged = std::make_unique<StagedOutputDir>(lock, "run");
+    write_dir = staged->path();
+    options.telemetry_path = write_dir + "/telemetry.csv";  // named once the episode ends
   }
   // the episode, its summary and its files in a process of its own: the controller under
   // test may crash, exit or never return, and this process reports what happened
@@ -330,7 +333,7 @@ RunOutcome FlyRunJob(const RunJob& job) {
     end = RunInChild(
         [&]() {
           if (hooks.child) hooks.child();
-          return FlyRunInChild(job, options);
+          return FlyRunInChild(job, write_dir, options);
         },
         limit, "db-episode");
   } catch (...) {
@@ -338,8 +341,16 @@ RunOutcome FlyRunJob(const RunJob& job) {
     throw;
   }
   if (hooks.parent) hooks.parent();
-  if (end.returned) return DecodeChildOutput(end.result);
-  return ReportLostRun(end, job, limit);
+  if (!end.returned) return ReportLostRun(end, job, limit);
+  RunOutcome o = DecodeChildOutput(end.result);
+  if (staged) {
+    if (std::filesystem::exists(staged->path() + "/manifest.json")) {
+      staged->Replace(RunFile);  // the whole record (the manifest is written last)
+    } else {
+      o.err += "run: nothing written to " + job.out_dir + " (it keeps what it held)\n";
+    }
+  }
+  return o;
 }
 
 int RunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {

@@ -44,10 +44,12 @@ struct RunOutcome {
 };
 
 /// Locks `job.out_dir` for a run (LockOutputDir: InputError when it is in use or holds
-/// another command's outputs), removes an earlier run's record, flies the episode in a
-/// process of its own (RunInChild, at most the time limit) and writes telemetry.csv,
-/// summary.json and manifest.json (with its `start` record) there. A crash, exit or time-out
-/// of that process leaves no record of the run and is `code` 1 with the command's message.
+/// another command's outputs), flies the episode in a process of its own (RunInChild, at most
+/// the time limit) and writes telemetry.csv, summary.json and manifest.json (with its `start`
+/// record) into the directory's staging directory, which then takes the directory's place
+/// whole (StagedOutputDir, bench/io/output_dir.h). A crash, exit or time-out of that process,
+/// or a file that cannot be written, leaves the directory as it was (an earlier run's record
+/// whole) and is `code` 1 with the command's message.
 RunOutcome FlyRunJob(const RunJob& job);
 
 }  // namespace deltabench::bench

@@ -25,9 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-// a batch's workers (BatchOptions::jobs and the report's are ints)
-constexpr std::int64_t kMaxJobs = std::numeric_limits<int>::max();
-
 std::string Slurp(const std::string& path) {
   try {
     return ReadFileText(path);
@@ -49,7 +46,6 @@ struct Shard {
   std::int64_t episodes{0};
   std::uint64_t master_seed{0};
   bool design{false};  // the seeds are the design's rows' (the hash covers them)
-  std::int64_t jobs{0};
   // what the summary names: the scenario, the controller, the sweep cell's labels
   std::string episode_name;
   std::string controller;
@@ -85,7 +81,6 @@ Shard LoadShard(const std::string& dir) {
     s.episodes = b.at("episodes").get<std::int64_t>();
     s.master_seed = b.at("master_seed").get<std::uint64_t>();
     s.design = b.contains("design");
-    s.jobs = b.at("jobs").get<std::int64_t>();
     // read here, with the other fields, so that a manifest without them is refused before
     // anything is written
     s.episode_name = s.manifest.at("config").at("episode.name").get<std::string>();
@@ -109,14 +104,10 @@ Shard LoadShard(const std::string& dir) {
   if (s.count < 1 || s.index < 0 || s.index >= s.count) {
     throw InputError("merge: " + path + ": batch.shard " + ShardName(s.index, s.count) + " is not K/N with 1 <= K <= N");
   }
-  // what a batch can have run (and no sum of the shards' jobs overflows)
+  // what a batch can have run
   if (s.episodes < 1 || s.episodes > kMaxEpisodes) {
     throw InputError("merge: " + path + ": batch.episodes " + std::to_string(s.episodes) +
                      " is not in [1, " + std::to_string(kMaxEpisodes) + "]");
-  }
-  if (s.jobs < 1 || s.jobs > kMaxJobs) {
-    throw InputError("merge: " + path + ": batch.jobs " + std::to_string(s.jobs) +
-                     " is not in [1, " + std::to_string(kMaxJobs) + "]");
   }
   const std::string csv = dir + "/episodes.csv";
   const std::string text = Slurp(csv);
@@ -306,20 +297,15 @@ MergeLocks LockMerge(const std::vector<Shard>& shards, const std::string& out_di
   return locks;
 }
 
-// The manifest of the first shard as a whole batch's: no shard, every shard's jobs, the
-// shards it was merged from.
+// The manifest of the first shard as a whole batch's: no shard, the shards it was merged
+// from.
 void WriteMergedManifest(const Json& m, const std::vector<Shard>& shards,
                          const ShardIndex& by_index, const std::string& out_dir) {
   Json manifest = m;
   Json& b = manifest["batch"];
   b.erase("shard");
-  std::int64_t jobs = 0;
   Json from = Json::array();
-  for (const auto& [index, k] : by_index) {
-    jobs += shards[k].jobs;
-    from.push_back(shards[k].dir);
-  }
-  b["jobs"] = jobs;
+  for (const auto& [index, k] : by_index) from.push_back(shards[k].dir);
   b["complete"] = true;
   b["merged_from"] = from;
   WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
