@@ -295,6 +295,32 @@ LegPose LegAtStart(const kinematics::AsBuiltDelta& kinematics, int i, double q_i
   return leg;
 }
 
+// Bullet's world with its continuous-collision pass skipped where it has nothing to do.
+// btDiscreteDynamicsWorld::createPredictiveContacts integrates every moving body's transform
+// once more each step (btTransformUtil::integrateTransform: a sine, a cosine, a quaternion
+// product) only to compare the motion with the body's CCD threshold; no body here sets one
+// (the threshold 0 turns the test off), so the prediction is discarded. Without a threshold
+// this does what Bullet's pass then does (release the last step's predictive manifolds, hit
+// fraction 1 on every body), bit for bit; a body with a threshold gets Bullet's pass.
+class World : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+ protected:
+  void createPredictiveContacts(btScalar time_step) override {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      if (m_nonStaticRigidBodies[i]->getCcdSquareMotionThreshold() != 0.0) {
+        btDiscreteDynamicsWorld::createPredictiveContacts(time_step);
+        return;
+      }
+    }
+    releasePredictiveContacts();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      m_nonStaticRigidBodies[i]->setHitFraction(1.0);
+    }
+  }
+};
+
 }  // namespace
 
 struct AerialManipulator::Impl {
@@ -629,8 +655,8 @@ void AerialManipulator::Impl::MakeWorld() {
   broadphase = std::make_unique<btDbvtBroadphase>();
   lcp = std::make_unique<EqualityAwareDantzigSolver>();
   solver = MakeConstraintSolver(config.world, lcp.get());
-  world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                    solver.get(), collision_config.get());
+  world = std::make_unique<World>(dispatcher.get(), broadphase.get(), solver.get(),
+                                  collision_config.get());
   world->setGravity(btVector3(0.0, 0.0, -config.world.gravity));
   btContactSolverInfo& info = world->getSolverInfo();
   info.m_splitImpulse = 0;
