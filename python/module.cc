@@ -174,7 +174,7 @@ SharedInterrupt* Shared() {
 
 SharedInterrupt* g_shared = nullptr;  // what the handler reads (set before it is installed)
 
-extern "C" void OnInterrupt(int /*sig*/) {
+extern "C" void OnCallInterrupt(int /*sig*/) {
   g_shared->interrupted = 1;
   const pid_t child = g_shared->child;
   if (child > 0) ::kill(child, SIGINT);
@@ -197,7 +197,7 @@ class InterruptGuard {
     ::sigaction(SIGINT, nullptr, &current);
     if (current.sa_handler == SIG_DFL || current.sa_handler == SIG_IGN) return;
     struct sigaction mine {};
-    mine.sa_handler = OnInterrupt;
+    mine.sa_handler = OnCallInterrupt;
     sigemptyset(&mine.sa_mask);
     mine.sa_flags = SA_RESTART;
     installed_ = ::sigaction(SIGINT, &mine, &previous_) == 0;

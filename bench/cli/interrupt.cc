@@ -22,7 +22,7 @@ struct Notice {
 };
 const Notice* volatile g_notice = nullptr;
 
-extern "C" void OnInterrupt(int sig) {
+extern "C" void OnInterruptNotice(int sig) {
   const int saved = errno;
   const Notice* notice = g_notice;
   if (notice != nullptr && ::getpid() == notice->pid) {
@@ -122,7 +122,7 @@ InterruptNotice::InterruptNotice(const std::string& command, const std::vector<s
   g_notice = &notice;
 
   struct sigaction action {};
-  action.sa_handler = OnInterrupt;
+  action.sa_handler = OnInterruptNotice;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESETHAND;
   const int signals[2] = {SIGINT, SIGTERM};
