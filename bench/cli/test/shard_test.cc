@@ -229,14 +229,17 @@ TEST(Merge, RefusesWhatItCannotUseBeforeWriting) {
     fs::copy(S(1), dir, fs::copy_options::recursive);
     nlohmann::json m = nlohmann::json::parse(Slurp(dir + "/manifest.json"));
     edit(m);
-    std::ofstream(dir + "/manifest.json") << m.dump(2) << "\n";
     if (!csv_from.empty()) {
       std::string csv = Slurp(dir + "/episodes.csv");
       const std::size_t at = csv.find(csv_from, csv.find('\n'));
       EXPECT_NE(at, std::string::npos);
       csv.replace(at, csv_from.size(), csv_to);
       std::ofstream(dir + "/episodes.csv") << csv;
+      // the rows' hash made to match, as a forged shard's would: the checks behind it are
+      // what is tested here (the hash itself: RefusesAShardWhoseRowsWereEdited)
+      m["batch"]["shard"]["rows"] = EpisodeRowsHash(csv);
     }
+    std::ofstream(dir + "/manifest.json") << m.dump(2) << "\n";
     return dir;
   };
   const auto refused = [](const std::string& dir, const std::string& text) {
