@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -109,6 +110,159 @@ void AddSnapshotEvery(double every, double duration, double dt, const std::strin
 
 // ---- the snapshotter ------------------------------------------------------------------
 
+// what one frame draws, taken from the episode at its tick
+struct SnapshotFrame {
+  std::int64_t tick{0};
+  double t{0.0};                         // s
+  std::vector<physics::BodyPose> poses;  // the bodies
+  Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()}, p_WB_ref{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d p_WE{Eigen::Vector3d::Zero()}, p_WE_des{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d wind_W{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond q_WB{Eigen::Quaterniond::Identity()};
+  std::size_t samples{0};  // path samples taken up to this tick
+};
+
+// An episode flown in a process of its own for its frames: how it ended, the frames and
+// the paths' samples.
+struct SnapshotRecording {
+  EpisodeStatus status{EpisodeStatus::kOk};
+  std::string reason;
+  std::vector<SnapshotFrame> frames;
+  std::vector<Eigen::Vector3d> base_path, base_ref, ee_path, ee_ref;
+};
+
+namespace {
+
+// the recording as bytes (the pipe from the episode's process) and back; doubles bit for bit
+class RecordingWriter {
+ public:
+  void Int(std::int64_t v) { Put(&v, sizeof v); }
+  void Doubles(const double* v, std::size_t n) { Put(v, n * sizeof(double)); }
+  void Vec(const Eigen::Vector3d& v) { Doubles(v.data(), 3); }
+  void Text(const std::string& s) {
+    Int(static_cast<std::int64_t>(s.size()));
+    bytes_.append(s);
+  }
+  void Path(const std::vector<Eigen::Vector3d>& path) {
+    Int(static_cast<std::int64_t>(path.size()));
+    for (const Eigen::Vector3d& p : path) Vec(p);
+  }
+  std::string bytes_;
+
+ private:
+  void Put(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+};
+
+class RecordingReader {
+ public:
+  explicit RecordingReader(const std::string& bytes) : bytes_(bytes) {}
+  std::int64_t Int() {
+    std::int64_t v = 0;
+    Get(&v, sizeof v);
+    return v;
+  }
+  std::size_t Count() {
+    const std::int64_t n = Int();
+    if (n < 0 || static_cast<std::size_t>(n) > bytes_.size()) Bad();
+    return static_cast<std::size_t>(n);
+  }
+  void Doubles(double* v, std::size_t n) { Get(v, n * sizeof(double)); }
+  Eigen::Vector3d Vec() {
+    Eigen::Vector3d v;
+    Doubles(v.data(), 3);
+    return v;
+  }
+  std::string Text() {
+    const std::size_t n = Count();
+    if (at_ + n > bytes_.size()) Bad();
+    std::string s = bytes_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+  std::vector<Eigen::Vector3d> Path() {
+    std::vector<Eigen::Vector3d> path(Count());
+    for (Eigen::Vector3d& p : path) p = Vec();
+    return path;
+  }
+
+ private:
+  [[noreturn]] static void Bad() {
+    throw std::runtime_error("snapshot: the episode's process sent a malformed recording");
+  }
+  void Get(void* p, std::size_t n) {
+    if (at_ + n > bytes_.size()) Bad();
+    std::memcpy(p, bytes_.data() + at_, n);
+    at_ += n;
+  }
+  const std::string& bytes_;
+  std::size_t at_{0};
+};
+
+std::string EncodeRecording(const SnapshotRecording& r) {
+  RecordingWriter w;
+  w.Int(static_cast<std::int64_t>(r.status));
+  w.Text(r.reason);
+  w.Path(r.base_path);
+  w.Path(r.base_ref);
+  w.Path(r.ee_path);
+  w.Path(r.ee_ref);
+  w.Int(static_cast<std::int64_t>(r.frames.size()));
+  for (const SnapshotFrame& f : r.frames) {
+    w.Int(f.tick);
+    w.Doubles(&f.t, 1);
+    w.Int(static_cast<std::int64_t>(f.poses.size()));
+    for (const physics::BodyPose& b : f.poses) {
+      w.Text(b.name);
+      w.Vec(b.p_W);
+      w.Doubles(b.q_W.coeffs().data(), 4);
+      w.Vec(b.v_W);
+      w.Vec(b.omega_W);
+      w.Doubles(&b.mass, 1);
+      w.Doubles(&b.length, 1);
+    }
+    for (const Eigen::Vector3d* v : {&f.p_WB, &f.p_WB_ref, &f.p_WE, &f.p_WE_des, &f.wind_W}) {
+      w.Vec(*v);
+    }
+    w.Doubles(f.q_WB.coeffs().data(), 4);
+    w.Int(static_cast<std::int64_t>(f.samples));
+  }
+  return w.bytes_;
+}
+
+SnapshotRecording DecodeRecording(const std::string& bytes) {
+  RecordingReader in(bytes);
+  SnapshotRecording r;
+  r.status = static_cast<EpisodeStatus>(in.Int());
+  r.reason = in.Text();
+  r.base_path = in.Path();
+  r.base_ref = in.Path();
+  r.ee_path = in.Path();
+  r.ee_ref = in.Path();
+  r.frames.resize(in.Count());
+  for (SnapshotFrame& f : r.frames) {
+    f.tick = in.Int();
+    in.Doubles(&f.t, 1);
+    f.poses.resize(in.Count());
+    for (physics::BodyPose& b : f.poses) {
+      b.name = in.Text();
+      b.p_W = in.Vec();
+      in.Doubles(b.q_W.coeffs().data(), 4);
+      b.v_W = in.Vec();
+      b.omega_W = in.Vec();
+      in.Doubles(&b.mass, 1);
+      in.Doubles(&b.length, 1);
+    }
+    for (Eigen::Vector3d* v : {&f.p_WB, &f.p_WB_ref, &f.p_WE, &f.p_WE_des, &f.wind_W}) {
+      *v = in.Vec();
+    }
+    in.Doubles(f.q_WB.coeffs().data(), 4);
+    f.samples = static_cast<std::size_t>(in.Int());
+  }
+  return r;
+}
+
+}  // namespace
+
 struct EpisodeSnapshotter::Impl {
   ScenarioConfig config;
   SnapshotSpec spec;
@@ -121,7 +275,17 @@ struct EpisodeSnapshotter::Impl {
   std::unique_ptr<render::OffscreenRenderer> renderer;
   std::vector<Eigen::Vector3d> base_path, base_ref, ee_path, ee_ref;
 
+  std::vector<SnapshotFrame> recorded;  // OnTick's frames (drawn at once, then dropped)
+
   void OnTick(const TickView& v) {
+    if (!RecordTick(v, &recorded)) return;
+    Draw(recorded.back());
+    recorded.clear();
+  }
+
+  // what the frame at this tick draws, added to `frames` (false when no frame is due); the
+  // paths' samples (every 10th tick) kept in `base_path`, ... up to here
+  bool RecordTick(const TickView& v, std::vector<SnapshotFrame>* frames) {
     const physics::TruthState& s = v.sim.state();
     if (s.tick % 10 == 0) {
       base_path.push_back(s.p_WB);
@@ -129,22 +293,43 @@ struct EpisodeSnapshotter::Impl {
       ee_path.push_back(s.p_WE);
       ee_ref.push_back(v.p_WE_des);
     }
-    const auto frame = spec.frames.find(s.tick);
+    if (spec.frames.find(s.tick) == spec.frames.end()) return false;
+    SnapshotFrame f;
+    f.tick = s.tick;
+    f.t = s.t;
+    f.poses = v.sim.BodyPoses();
+    f.p_WB = s.p_WB;
+    f.p_WB_ref = v.reference.p_WB;
+    f.p_WE = s.p_WE;
+    f.p_WE_des = v.p_WE_des;
+    f.wind_W = s.wind_W;
+    f.q_WB = s.q_WB;
+    f.samples = base_path.size();
+    frames->push_back(std::move(f));
+    return true;
+  }
+
+  // renders and writes one frame, its paths the first f.samples samples
+  void Draw(const SnapshotFrame& f) {
+    const auto frame = spec.frames.find(f.tick);
     if (frame == spec.frames.end()) return;
     const auto start = std::chrono::steady_clock::now();
     // the paths up to this tick, ending exactly at the current state
-    const auto with_now = [](std::vector<Eigen::Vector3d> path, const Eigen::Vector3d& now) {
+    const auto with_now = [&f](const std::vector<Eigen::Vector3d>& all,
+                               const Eigen::Vector3d& now) {
+      std::vector<Eigen::Vector3d> path(
+          all.begin(), all.begin() + static_cast<std::ptrdiff_t>(std::min(f.samples, all.size())));
       path.push_back(now);
       return path;
     };
     render::SceneBuilder builder(config.vehicle);
-    builder.AddEpisodeFrame(v.sim.BodyPoses(), with_now(base_ref, v.reference.p_WB),
-                            with_now(base_path, s.p_WB), with_now(ee_ref, v.p_WE_des),
-                            with_now(ee_path, s.p_WE), s.p_WB, s.wind_W);
-    builder.SetOverlay(s.t, config.controller, (s.p_WB - v.reference.p_WB).norm(),
-                       config.vehicle.arm.enabled ? (s.p_WE - v.p_WE_des).norm() : -1.0);
+    builder.AddEpisodeFrame(f.poses, with_now(base_ref, f.p_WB_ref), with_now(base_path, f.p_WB),
+                            with_now(ee_ref, f.p_WE_des), with_now(ee_path, f.p_WE), f.p_WB,
+                            f.wind_W);
+    builder.SetOverlay(f.t, config.controller, (f.p_WB - f.p_WB_ref).norm(),
+                       config.vehicle.arm.enabled ? (f.p_WE - f.p_WE_des).norm() : -1.0);
     const render::Camera cam =
-        render::Camera::FromPreset(preset, s.p_WB, render::Yaw(s.q_WB), s.p_WE);
+        render::Camera::FromPreset(preset, f.p_WB, render::Yaw(f.q_WB), f.p_WE);
     const render::Image image = renderer->Render(builder.scene(), cam, spec.width, spec.height);
     const std::string path = out_dir + "/" + frame->second;
     const std::vector<std::uint8_t> png = render::EncodePng(image);
@@ -193,6 +378,74 @@ void EpisodeSnapshotter::Attach(EpisodeOptions* options) {
 #else
   (void)options;
 #endif
+}
+
+std::shared_ptr<const SnapshotRecording> EpisodeSnapshotter::FlyInChild(
+    const ScenarioConfig& config, const SnapshotSpec& spec, double time_limit_s,
+    const std::string& timeout_name) {
+  // the frames' state recorded in the episode's process (no renderer there), drawn here
+  const ChildEnd end = RunInChild(
+      [&config, &spec]() -> std::string {
+        try {
+          Impl impl;
+          impl.config = config;
+          impl.spec = spec;
+          SnapshotRecording rec;
+          EpisodeOptions options;
+#ifdef DELTABENCH_HAVE_RENDER
+          options.on_tick = [&impl, &rec](const TickView& v) {
+            (void)impl.RecordTick(v, &rec.frames);
+          };
+#endif
+          const EpisodeResult result = RunEpisode(config, options);
+          rec.status = result.status;
+          rec.reason = result.reason;
+#ifdef DELTABENCH_HAVE_RENDER
+          rec.base_path = std::move(impl.base_path);
+          rec.base_ref = std::move(impl.base_ref);
+          rec.ee_path = std::move(impl.ee_path);
+          rec.ee_ref = std::move(impl.ee_ref);
+#endif
+          return "ok\n" + EncodeRecording(rec);
+        } catch (const InputError& e) {
+          return std::string("input\n") + e.what();
+        } catch (const std::exception& e) {
+          return std::string("error\n") + e.what();
+        }
+      },
+      time_limit_s, "db-snapshot");
+  if (!end.returned) {
+    const std::string who = config.controller_plugin.empty()
+                                ? "controller '" + config.controller + "'"
+                                : "controller plug-in '" + config.controller_plugin + "'";
+    const std::string how = end.timed_out ? "did not finish within " + FormatShort(time_limit_s) +
+                                                " s (" + timeout_name +
+                                                "; a controller that never returns?) and was killed"
+                                          : end.Describe();
+    throw std::runtime_error(
+        who + ": the process flying the episode with it " + how +
+        (end.from_outside ? "" : " (a fault of the controller under test, or of the bench)") +
+        "; no frame was written");
+  }
+  const std::size_t nl = end.result.find('\n');
+  const std::string kind = end.result.substr(0, nl);
+  const std::string text = nl == std::string::npos ? "" : end.result.substr(nl + 1);
+  if (kind == "input") throw InputError(text);
+  if (kind != "ok") throw std::runtime_error(text);
+  return std::make_shared<const SnapshotRecording>(DecodeRecording(text));
+}
+
+EpisodeStatus EpisodeSnapshotter::WriteFrames(const SnapshotRecording& flight,
+                                              std::string* reason) {
+#ifdef DELTABENCH_HAVE_RENDER
+  impl_->base_path = flight.base_path;
+  impl_->base_ref = flight.base_ref;
+  impl_->ee_path = flight.ee_path;
+  impl_->ee_ref = flight.ee_ref;
+  for (const SnapshotFrame& f : flight.frames) impl_->Draw(f);
+#endif
+  if (reason) *reason = flight.reason;
+  return flight.status;
 }
 
 const std::vector<std::string>& EpisodeSnapshotter::written() const { return impl_->written; }

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/montecarlo/batch.h"
 #include "bench/episode/episode.h"
+#include "bench/montecarlo/batch.h"
 #include "bench/scenario/scenario_config.h"
 
 /// PNG frames of an episode rendered headless (bench/render, EGL), shared by `snapshot`,
@@ -47,6 +47,10 @@ void AddSnapshotTimes(const std::string& text, const std::string& option, double
 void AddSnapshotEvery(double every, double duration, double dt, const std::string& prefix,
                       SnapshotSpec* spec);
 
+/// What the frames of an episode draw, recorded while it flew in a process of its own
+/// (EpisodeSnapshotter::FlyInChild): body poses, the paths and the overlay's figures.
+struct SnapshotRecording;
+
 /// Renders the frames of `spec` while an episode flies and writes them (atomically: a
 /// ".partial" file, then a rename) into an output directory.
 class EpisodeSnapshotter {
@@ -62,6 +66,21 @@ class EpisodeSnapshotter {
 
   /// Installs the tick observer on `options` (after any observer already there).
   void Attach(EpisodeOptions* options);
+
+  /// Flies the episode of `config` in a child process (RunInChild: a process group of its
+  /// own, at most `time_limit_s` s counted without the time the command was stopped) and
+  /// brings back, through its pipe, what each frame of `spec` draws; nothing is rendered
+  /// or written there, so the controller (a plug-in's code) never runs in this process.
+  /// Throws std::runtime_error naming the controller (its plug-in's path) and how its
+  /// process ended when it crashed, exited or ran past its limit (`timeout_name`, e.g.
+  /// "--episode-timeout"); InputError or std::runtime_error for what the episode threw.
+  static std::shared_ptr<const SnapshotRecording> FlyInChild(const ScenarioConfig& config,
+                                                             const SnapshotSpec& spec,
+                                                             double time_limit_s,
+                                                             const std::string& timeout_name);
+  /// Renders and writes the recorded frames (the bytes are those Attach writes while the
+  /// episode flies here); returns how the episode ended and its reason in `reason`.
+  EpisodeStatus WriteFrames(const SnapshotRecording& flight, std::string* reason);
 
   /// Paths written so far, in time order.
   [[nodiscard]] const std::vector<std::string>& written() const;
@@ -80,7 +99,6 @@ class EpisodeSnapshotter {
 /// that the caller holds no GL context (and no driver threads) before it forks workers.
 /// Returns "" when it does, else what is missing.
 std::string ProbeRenderingInChild();
-
 
 /// Assembles the numbered frames "<dir>/<prefix>%05d.png" into an H.264 MP4 at `fps`
 /// frames per second with ffmpeg. Throws InputError when ffmpeg is not installed and

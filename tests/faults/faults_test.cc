@@ -684,6 +684,72 @@ TEST(FaultsTest, PluginThatFaultsOnlyAtItsSecondCallNeverRunsInTheCommand) {
   }
 }
 
+// `snapshot` (stills and --video) flies the episode in a process of its own and renders, in
+// the command's process, what that process sends back for each frame: a plug-in that
+// crashes, exits or hangs at its second call (dbc_create, a constructor) or in flight
+// (dbc_update) ends only that process; the command exits 1 with a message naming the
+// plug-in and how its process ended, and writes no frame, no video, no manifest. A plug-in
+// that changes the working directory moves no frame.
+TEST(FaultsTest, SnapshotFliesThePluginInAProcessOfItsOwn) {
+  const auto snapshot = [](const std::string& plugin, bool video) {
+    std::vector<std::string> args = {"snapshot",
+                                     Config("hover_arm_payload.ini"),
+                                     "--set",
+                                     "controller.plugin=" + plugin,
+                                     "--set",
+                                     "controller.name=plugin",
+                                     "--set",
+                                     "episode.duration=1",
+                                     "--size",
+                                     "64x48",
+                                     "--episode-timeout",
+                                     "1",
+                                     "--out",
+                                     "out"};
+    return video ? With(args, {"--snapshot-every", "0.25", "--video", "out/flight.mp4"})
+                 : With(args, {"--at", "0.2,0.8"});
+  };
+  {
+    const fs::path dir = FreshDir("snapshot_plugin_chdir");
+    const fs::path elsewhere = dir / "elsewhere";
+    fs::create_directories(elsewhere);
+    const Result r = Deltabench(snapshot(DELTABENCH_BROKEN_CREATE_CHDIR, false), dir,
+                                {"DELTABENCH_TEST_CHDIR=" + elsewhere.string()});
+    if (r.err.find("rendering unavailable") != std::string::npos) GTEST_SKIP() << r.err;
+    EXPECT_EQ(r.code, 0) << r.Text();
+    const Files files = ReadTree(dir / "out");
+    for (const char* name : {"snapshot_t000.200.png", "snapshot_t000.800.png", "manifest.json"}) {
+      EXPECT_TRUE(files.count(name)) << name;
+    }
+    EXPECT_TRUE(fs::is_empty(elsewhere)) << "frames moved to " << elsewhere;
+  }
+  for (const auto& [plugin, how] : std::vector<std::array<std::string, 2>>{
+           {DELTABENCH_BROKEN_LATE_CREATE_SEGV, "was killed by signal 11 (Segmentation fault)"},
+           {DELTABENCH_BROKEN_LATE_CREATE_EXIT, "exited with status 0 before it finished"},
+           {DELTABENCH_BROKEN_LATE_CTOR_EXIT, "exited with status 0 before it finished"},
+           {DELTABENCH_BROKEN_LATE_CREATE_LOOP, "did not finish within 1 s (--episode-timeout"},
+           {DELTABENCH_BROKEN_SEGV, "was killed by signal 11 (Segmentation fault)"},
+           {DELTABENCH_BROKEN_EXIT, "exited with status 0 before it finished"},
+           {DELTABENCH_BROKEN_LOOP, "did not finish within 1 s (--episode-timeout"}}) {
+    for (const bool video : {false, true}) {
+      const std::string what =
+          std::string(video ? "snapshot --video " : "snapshot ") + fs::path(plugin).stem().string();
+      const fs::path dir = FreshDir(std::string("snapshot_") + (video ? "video_" : "") +
+                                    fs::path(plugin).stem().string());
+      const std::vector<std::string> env = {"DELTABENCH_TEST_COUNT=" + (dir / "calls").string()};
+      const Result r = Deltabench(snapshot(plugin, video), dir, env, 60.0);
+      if (r.err.find("rendering unavailable") != std::string::npos) GTEST_SKIP() << r.err;
+      if (video && r.err.find("ffmpeg is not installed") != std::string::npos) continue;
+      EXPECT_EQ(r.code, 1) << what << "\n" << r.Text();
+      EXPECT_NE(r.err.find("controller plug-in '" + plugin + "'"), std::string::npos)
+          << what << "\n"
+          << r.err;
+      EXPECT_NE(r.err.find(how), std::string::npos) << what << "\n" << r.err;
+      EXPECT_TRUE(ReadTree(dir / "out").empty()) << what << ": files written";
+    }
+  }
+}
+
 /// Every descendant of `pid` (children, their children, ...), from /proc.
 std::vector<pid_t> Descendants(pid_t pid) {
   std::vector<pid_t> all;
