@@ -61,7 +61,14 @@ void OnEndSignal(int sig, siginfo_t* info, void* context) {
   while (k < kEndCount && kEndSignals[k] != sig) ++k;
   if (k < kEndCount) {
     const struct sigaction& before = g_previous_end[k];
-    if ((before.sa_flags & SA_SIGINFO) != 0) {
+    if ((before.sa_flags & SA_RESETHAND) != 0 && before.sa_handler != SIG_DFL &&
+        before.sa_handler != SIG_IGN) {
+      // a one-shot handler (the command's interrupt notice, which raises the signal again
+      // to end by it): put it back and let the kernel deliver the signal to it with its own
+      // flags, as it would have; called from here, its raise would come back to this handler
+      ::sigaction(sig, &before, nullptr);
+      UnblockAndRaise(sig);
+    } else if ((before.sa_flags & SA_SIGINFO) != 0) {
       before.sa_sigaction(sig, info, context);
     } else if (before.sa_handler == SIG_DFL) {
       struct sigaction dfl {};
