@@ -21,3 +21,7 @@ deltabench_test(io_test
   SOURCES test/atomic_file_test.cc test/csv_test.cc test/output_dir_test.cc test/plot_test.cc
     test/process_test.cc
   DEPS deltabench::io)
+if(DELTABENCH_BUILD_TESTS)
+  # atomic_file_test's own fsync finds libc's with dlsym
+  target_link_libraries(io_test PRIVATE ${CMAKE_DL_LIBS})
+endif()

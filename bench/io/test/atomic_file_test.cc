@@ -1,17 +1,51 @@
 // Durable output files: a name holds its complete new bytes or what it held before, the
 // temporary NAME.partial never outlives a failure, and every error names the file.
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bench/io/atomic_file.h"
 #include "bench/io/errors.h"
 #include "tests/test_files.h"
+
+namespace deltabench::bench {
+namespace {
+
+// Every fsync of this test binary, recorded while `g_watched` names a file: whether it synced
+// a directory and what the watched name held at that moment (so a test sees the order of the
+// durable write's steps: the file's bytes synced before its name changes, the directory
+// after). This binary's own fsync is the one its durable writes call; it forwards to libc's.
+struct Sync {
+  bool directory;
+  std::string name_held;
+};
+const char* g_watched = nullptr;
+std::vector<Sync> g_syncs;
+
+}  // namespace
+}  // namespace deltabench::bench
+
+extern "C" int fsync(int fd) {
+  using Fn = int (*)(int);
+  static const Fn real = reinterpret_cast<Fn>(dlsym(RTLD_NEXT, "fsync"));
+  using deltabench::bench::g_watched;
+  if (g_watched != nullptr) {
+    struct stat st {};
+    const bool directory = ::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode);
+    std::ifstream in(g_watched, std::ios::binary);
+    deltabench::bench::g_syncs.push_back(
+        {directory, std::string(std::istreambuf_iterator<char>(in), {})});
+  }
+  return real(fd);
+}
 
 namespace deltabench::bench {
 namespace {
@@ -115,6 +149,34 @@ TEST(AtomicFileTest, FailureRemovesTheTemporaryAndNamesTheFile) {
             "cannot write 'out/x.json': No space left on device");
   EXPECT_EQ(OutputErrorText("out/x.json", "fsync", EIO),
             "cannot write 'out/x.json' (fsync): Input/output error");
+}
+
+// The durable write's two fsyncs, in their order: the temporary's bytes before the rename
+// (the name still holds its old bytes), the directory after it (the name holds the new
+// ones). Without either, a power cut can leave the name empty or as it was; the fault suite
+// sees only that an fsync which happens and fails is reported.
+TEST(AtomicFileTest, CommitAndPublishSyncTheBytesThenTheDirectory) {
+  const fs::path d = Dir("sync");
+  const std::string path = (d / "summary.json").string();
+  Put(path, "old");
+  const std::string video = (d / "episode.mp4").string();
+  Put(video + ".partial.mp4", "frames");
+  for (const bool publish : {false, true}) {
+    const std::string& name = publish ? video : path;
+    g_syncs.clear();
+    g_watched = name.c_str();
+    if (publish) {
+      PublishFile(video + ".partial.mp4", video);
+    } else {
+      WriteFileAtomic(path, "new");
+    }
+    g_watched = nullptr;
+    ASSERT_EQ(g_syncs.size(), 2u) << name;
+    EXPECT_FALSE(g_syncs[0].directory) << name;
+    EXPECT_EQ(g_syncs[0].name_held, publish ? "" : "old") << name;
+    EXPECT_TRUE(g_syncs[1].directory) << name;
+    EXPECT_EQ(g_syncs[1].name_held, publish ? "frames" : "new") << name;
+  }
 }
 
 TEST(AtomicFileTest, PublishCopyAndReadBack) {
