@@ -299,6 +299,36 @@ CsvTable ReadCsv(const std::string& path) {
 // each episode's seed and drawn wind (random speed and direction, gust arrivals and shapes)
 // reach both controllers' episodes: every row's wind is the same bytes, while the wind
 // varies within an episode, differs between episodes, and the bases are not at the same place.
+// --resume keeps only the rows of this batch, once each: a row whose seed is not its
+// episode's (another batch's row, or one altered) is flown again, and a row recorded twice
+// is kept once; the result is then the reference's bytes
+TEST(Batch, ResumeFliesARowOfAnotherSeedAgainAndKeepsARepeatedRowOnce) {
+  const std::string ref = ReferenceDir();
+  const std::string dir = FreshDir("foreign_seed");
+  fs::copy(ref, dir, fs::copy_options::recursive);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(Slurp(dir + "/episodes.csv"));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  ASSERT_EQ(lines.size(), 9u);
+  // episode 3's row (line 4) with episode 4's seed; episode 5's row (line 6) again at the end
+  const std::size_t a = lines[4].find(',');
+  const std::size_t b = lines[4].find(',', a + 1);
+  ASSERT_EQ(lines[4].substr(a + 1, b - a - 1), std::to_string(EpisodeSeed(11, 3)));
+  lines[4] = lines[4].substr(0, a + 1) + std::to_string(EpisodeSeed(11, 4)) + lines[4].substr(b);
+  lines.push_back(lines[6]);
+  {
+    std::ofstream out(dir + "/episodes.csv", std::ios::binary | std::ios::trunc);
+    for (const std::string& line : lines) out << line << "\n";
+  }
+  BatchOptions o = Options(8, 2);
+  o.resume = true;
+  EXPECT_EQ(RunOne(Cell(dir), o).cells[0].ran, 1);
+  EXPECT_TRUE(test::SameFileBytes(dir + "/episodes.csv", ref + "/episodes.csv"));
+  EXPECT_TRUE(test::SameFileBytes(dir + "/summary.json", ref + "/summary.json"));
+}
+
 TEST(Batch, ControllersMeetTheSameWindAndDraws) {
   const std::vector<std::string> names = control::ControllerNames();
   const std::string other = names.size() > 1 ? names[1] : names[0];
