@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "estimator/error_covariance.h"
 #include "estimator/estimator_factory.h"
 #include "estimator/nav_state.h"
 #include "estimator/test/sensor_simulator.h"
@@ -566,6 +568,60 @@ TEST(EkfEstimatorTest, IgnoresRepeatedAndNonFiniteInputs) {
   ekf.OnPose(pose);
   EXPECT_TRUE(ekf.Estimate().valid);
   EXPECT_TRUE(ekf.Estimate().p_WB.allFinite());
+}
+
+// Two 3-dof measurements fused one after the other are the joint 6-dof Kalman update (the
+// noises are independent): the second's innovation is its residual less what the first
+// already corrected in its block. Checked against the update formed here in one step, on a
+// covariance whose position and attitude errors are correlated (half a second of prediction
+// with a specific force and a rotation couples them through the velocity).
+TEST(ErrorCovarianceTest, SequentialFusionIsTheJointUpdate) {
+  ErrorCovariance P;
+  ErrorCovariance::Vector15 variances;
+  variances << Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.04),
+      Eigen::Vector3d::Constant(0.002), Eigen::Vector3d::Constant(1e-5),
+      Eigen::Vector3d::Constant(1e-3);
+  P.SetDiagonal(variances);
+  const ProcessNoise noise{0.01, 1e-4, 1e-5, 1e-7};
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, 1.0, 0.2).normalized();
+  NavState s;
+  for (int k = 0; k < 50; ++k) {
+    NavState e = s;
+    e.t = s.t + 0.01;
+    e.p_WB = s.p_WB + 0.01 * s.v_WB;
+    e.v_WB = s.v_WB + 0.01 * Eigen::Vector3d(1.5, -0.8, 0.3);
+    e.q_WB = (s.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(0.005, axis))).normalized();
+    P.Predict(s, e, noise, 9.81);
+    s = e;
+  }
+  const ErrorCovariance::Matrix15 P0 = P.matrix();
+  const double coupling =
+      P0.block<3, 3>(ErrorCovariance::kPosition, ErrorCovariance::kAttitude).norm();
+  const double position = P0.block<3, 3>(ErrorCovariance::kPosition, 0).norm();
+  ASSERT_GT(coupling, 1e-3 * position);
+  const Eigen::Vector3d r_position(0.02, -0.01, 0.03);
+  const Eigen::Vector3d r_attitude(-0.004, 0.006, 0.002);
+  const double v_position = 1e-4;
+  const double v_attitude = 1e-3;
+  ErrorCovariance::Vector15 dx = ErrorCovariance::Vector15::Zero();
+  (void)P.Fuse(ErrorCovariance::kPosition, r_position, v_position, &dx);
+  (void)P.Fuse(ErrorCovariance::kAttitude, r_attitude, v_attitude, &dx);
+
+  Eigen::Matrix<double, 6, 15> H = Eigen::Matrix<double, 6, 15>::Zero();
+  H.block<3, 3>(0, ErrorCovariance::kPosition).setIdentity();
+  H.block<3, 3>(3, ErrorCovariance::kAttitude).setIdentity();
+  Eigen::Matrix<double, 6, 1> noise_variances;
+  noise_variances << Eigen::Vector3d::Constant(v_position), Eigen::Vector3d::Constant(v_attitude);
+  const Eigen::Matrix<double, 6, 6> S =
+      H * P0 * H.transpose() + Eigen::Matrix<double, 6, 6>(noise_variances.asDiagonal());
+  const Eigen::Matrix<double, 15, 6> K = P0 * H.transpose() * S.inverse();
+  Eigen::Matrix<double, 6, 1> residual;
+  residual << r_position, r_attitude;
+  const ErrorCovariance::Vector15 dx_joint = K * residual;
+  const ErrorCovariance::Matrix15 P_joint = P0 - K * H * P0;
+  EXPECT_LT((dx - dx_joint).norm(), 1e-9 * dx_joint.norm()) << dx.transpose() << "\n"
+                                                            << dx_joint.transpose();
+  EXPECT_LT((P.matrix() - P_joint).norm(), 1e-9 * P0.norm());
 }
 
 }  // namespace
