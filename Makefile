@@ -10,7 +10,7 @@ ifeq ($(WERROR),1)
 CMAKE_QUIET += -DDELTABENCH_WERROR=ON
 endif
 
-.PHONY: all deps configure build demo test test-asan test-tsan fuzz bench images package install format clean
+.PHONY: all deps configure build demo test test-asan test-tsan fuzz mutants bench images package install format clean
 
 # PYTHON=/path/to/python: build the Python module for that interpreter (Debian's
 # /usr/bin/python3 by default; a virtual environment made with --system-site-packages, say);
@@ -86,6 +86,13 @@ fuzz: deps
 	@test -f build/fuzz/CMakeCache.txt || cmake --preset fuzz $(CMAKE_QUIET) >/dev/null
 	@cmake --build build/fuzz -j $(JOBS) --target $(FUZZ_TARGETS) -- --no-print-directory | { grep -Ev '^(\[|Consolidate|Built target)' || true; }
 	@scripts/run-fuzz build/fuzz $(FUZZ_SECONDS) $(if $(filter 1,$(FUZZ_GROW)),--grow)
+
+# the mutation check (scripts/mutants): each mutant of scripts/mutants.list built in a copy
+# of the tree (build/mutants) and the tests of its room run; fails when one survives.
+# MUTANTS=NAME... runs those only. Not in .ci/run: about 15 min on 2 shared cores with a warm
+# ccache, a second build of the rooms besides from a clean clone (docs/performance.md)
+mutants: deps
+	@scripts/mutants --jobs $(JOBS) $(MUTANTS)
 
 bench: build
 	@$(BUILD_DIR)/bench/perf/deltabench_perf
