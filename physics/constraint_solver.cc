@@ -258,7 +258,7 @@ void StructuredMlcpSolver::Rebuild(const btContactSolverInfo& info) {
       BlockPattern();
       dst = &factor_ld_;
     } else {
-      llt_ = Eigen::LLT<Eigen::MatrixXd>(n_e);
+      llt_.emplace(n_e);  // constructed in place: its storage sized for the rows once
     }
     dst->setZero(n_e, n_e);
     fill_.clear();
@@ -533,8 +533,8 @@ bool StructuredMlcpSolver::Factor() {
   if (equality_.empty()) return true;
   if (factor_ == SolverFactor::kBlock) return BlockFactor();
   if (factor_ == SolverFactor::kDense) {
-    llt_.compute(a_ee_dense_);
-    return llt_.info() == Eigen::Success;
+    llt_->compute(a_ee_dense_);
+    return llt_->info() == Eigen::Success;
   }
   ldlt_.factorize(a_ee_sparse_);
   return ldlt_.info() == Eigen::Success;
@@ -545,7 +545,7 @@ void StructuredMlcpSolver::SolveEquality(const Eigen::VectorXd& rhs, Eigen::Vect
     *x = rhs;
     BlockSolve(x->data());
   } else if (factor_ == SolverFactor::kDense) {
-    *x = llt_.solve(rhs);
+    *x = llt_->solve(rhs);
   } else {
     *x = ldlt_.solve(rhs);
   }
@@ -556,7 +556,7 @@ void StructuredMlcpSolver::SolveEquality(const Eigen::MatrixXd& rhs, Eigen::Matr
     *x = rhs;
     for (Eigen::Index c = 0; c < x->cols(); ++c) BlockSolve(x->col(c).data());
   } else if (factor_ == SolverFactor::kDense) {
-    *x = llt_.solve(rhs);
+    *x = llt_->solve(rhs);
   } else {
     *x = ldlt_.solve(rhs);
   }

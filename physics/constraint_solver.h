@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "physics/vehicle_config.h"
@@ -161,7 +162,7 @@ class StructuredMlcpSolver : public btMLCPSolver {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
       ldlt_;
   Eigen::MatrixXd a_ee_dense_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  std::optional<Eigen::LLT<Eigen::MatrixXd>> llt_;  // dense: made by Rebuild
   // kBlock: the factor in place of a copy of a_ee_dense_ (unit L below the diagonal, D on
   // it); the supernodes: runs of columns [k0, k1) with the same rows below k1 (rows p0 .. p1
   // of pattern_rows_, ascending)
